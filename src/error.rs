@@ -1,0 +1,25 @@
+//! The crate's error type.
+//!
+//! Every module that can fail on user input has its own error enum, so a
+//! caller who works with one module alone sees only the failures that
+//! module can produce. [`Error`] gathers them for the high-level API.
+
+use thiserror::Error as ThisError;
+
+/// Any failure a user of the crate can act on.
+#[derive(Debug, ThisError)]
+#[non_exhaustive]
+pub enum Error {
+    /// An invalid mesh: see [`crate::mesh::MeshError`].
+    #[error(transparent)]
+    Mesh(#[from] crate::mesh::MeshError),
+    /// An invalid material: see [`crate::material::MaterialError`].
+    #[error(transparent)]
+    Material(#[from] crate::material::MaterialError),
+    /// A failure while assembling matrices or loads: see [`crate::assembly::AssemblyError`].
+    #[error(transparent)]
+    Assembly(#[from] crate::assembly::AssemblyError),
+    /// A complementarity problem that is invalid or could not be solved.
+    #[error(transparent)]
+    Lcp(#[from] crate::lcp::LcpError),
+}
