@@ -13,6 +13,7 @@
 //! | [`mesh`] | nodes, bilinear quadrilaterals, generators, node sets |
 //! | [`material`] | linear elastic isotropic material (plane stress / strain) |
 //! | [`assembly`] | element matrices and global sparse `K`, `M`, loads, DOF map |
+//! | [`reference`] | exact one-dimensional solutions (bars in unilateral contact) |
 //! | [`lcp`] | linear complementarity problems: Lemke, projected Gauss–Seidel, the frictional contact LCP |
 //!
 //! Equation numbers in the documentation, "(eq. N)", refer to the paper;
@@ -23,5 +24,6 @@ pub mod error;
 pub mod lcp;
 pub mod material;
 pub mod mesh;
+pub mod reference;
 
 pub use error::Error;
