@@ -22,4 +22,28 @@ pub enum Error {
     /// A complementarity problem that is invalid or could not be solved.
     #[error(transparent)]
     Lcp(#[from] crate::lcp::LcpError),
+    /// An invalid contact pair or obstacle.
+    #[error(transparent)]
+    Contact(#[from] crate::contact::ContactError),
+    /// Invalid integrator parameters or time step.
+    #[error(transparent)]
+    Integrator(#[from] crate::integrator::IntegratorError),
+    /// A matrix that could not be factored.
+    #[error(transparent)]
+    Factorization(#[from] crate::linalg::FactorizationError),
+    /// An invalid problem description.
+    #[error(transparent)]
+    Problem(#[from] crate::problem::ProblemError),
+    /// A time step that failed; the simulation is still at its last good state.
+    #[error(transparent)]
+    Step(Box<crate::problem::StepError>),
+}
+
+impl From<crate::integrator::IntegratorFailure> for Error {
+    fn from(failure: crate::integrator::IntegratorFailure) -> Self {
+        match failure {
+            crate::integrator::IntegratorFailure::Parameters(e) => Error::Integrator(e),
+            crate::integrator::IntegratorFailure::Factorization(e) => Error::Factorization(e),
+        }
+    }
 }

@@ -13,17 +13,37 @@
 //! | [`mesh`] | nodes, bilinear quadrilaterals, generators, node sets |
 //! | [`material`] | linear elastic isotropic material (plane stress / strain) |
 //! | [`assembly`] | element matrices and global sparse `K`, `M`, loads, DOF map |
-//! | [`reference`] | exact one-dimensional solutions (bars in unilateral contact) |
+//! | [`contact`] | contact pairs, obstacles, the rows of `Dn`, `Dt` and the gaps |
 //! | [`lcp`] | linear complementarity problems: Lemke, projected Gauss–Seidel, the frictional contact LCP |
+//! | [`integrator`] | the Kim–Kwak scheme with the impact correction |
+//! | [`problem`] | the builder and the running [`Simulation`](problem::Simulation) |
+//! | [`reference`] | exact one-dimensional solutions (bars in unilateral contact) |
 //!
 //! Equation numbers in the documentation, "(eq. N)", refer to the paper;
 //! the corrected formulation lives in `docs/theory.md`.
 
 pub mod assembly;
+pub mod contact;
 pub mod error;
+pub mod integrator;
 pub mod lcp;
+mod linalg;
 pub mod material;
 pub mod mesh;
+pub mod problem;
 pub mod reference;
 
 pub use error::Error;
+pub use linalg::FactorizationError;
+
+/// The names most programs need.
+pub mod prelude {
+    pub use crate::assembly::MassMatrix;
+    pub use crate::contact::{Friction, Obstacle, PairStatus};
+    pub use crate::integrator::{ImpactCorrection, KimKwak};
+    pub use crate::lcp::{Lemke, LcpSolver, Pgs};
+    pub use crate::material::Material;
+    pub use crate::mesh::{Edge, Mesh};
+    pub use crate::problem::{Body, DynamicContactProblem, Energies, Simulation};
+    pub use crate::Error;
+}

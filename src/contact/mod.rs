@@ -1,0 +1,560 @@
+//! Contact pairs and their geometry: normals, tangents, the rows of `Dn`
+//! and `Dt`, and the initial gaps `gap0` (eqs. 23-27).
+//!
+//! A pair `j` couples a node `a1` of a body with either a rigid
+//! [`Obstacle`] or a node `a2` of another body. Its normal `n_j` is the
+//! outward normal of the second member (the obstacle, or body 2 at `a2`)
+//! and its tangent is `t_j = (n_y, -n_x)`, `n_j` turned by -90 degrees.
+//! Over a step, with `u` the displacement at the end of the step and `u1`
+//! at its start,
+//!
+//! ```text
+//! gap_j  = n_j . (u(a1) - u(a2)) - n_j . (u1(a1) - u1(a2)) + gap0_j      (eq. 23)
+//! slip_j = t_j . (u(a1) - u(a2)) - t_j . (u1(a1) - u1(a2))               (eq. 24)
+//! ```
+//!
+//! so row `j` of `Dn` holds `+n_j` on the degrees of freedom of `a1` and
+//! `-n_j` on those of `a2` (and likewise `Dt` with `t_j`); a rigid obstacle
+//! contributes no degrees of freedom. The contact force on the structure is
+//! `Dn^T Pn + Dt^T Pt`: a compressive `Pn_j >= 0` pushes `a1` along `+n_j`.
+//!
+//! [`ContactSet::update`] evaluates all of this on the current
+//! configuration `X + U1` at the start of each step (eqs. 25-26) and says
+//! whether any row changed since the previous step: against a flat wall, or
+//! between matched nodes with a given normal, the rows never change, and
+//! the integrator keeps every operator it derived from them.
+
+mod obstacle;
+
+pub use obstacle::{Obstacle, Projection};
+
+pub use crate::lcp::PairStatus;
+
+use obstacle::{dot, sub, unit};
+
+/// Errors in the definition of contact pairs and obstacles.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ContactError {
+    /// A coordinate or vector is not finite.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// What was not finite.
+        what: &'static str,
+    },
+    /// A normal vector of zero length.
+    #[error("{what} has zero length")]
+    ZeroNormal {
+        /// Which vector.
+        what: &'static str,
+    },
+    /// A polyline obstacle that is not a chain of segments.
+    #[error("invalid polyline obstacle: {reason}")]
+    DegeneratePolyline {
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A friction coefficient that is negative or not finite.
+    #[error("friction coefficient must be finite and non-negative, got {0}")]
+    InvalidFriction(f64),
+    /// A pair refers to a body that does not exist.
+    #[error("contact pair {pair}: body {body} does not exist ({bodies} bodies)")]
+    UnknownBody {
+        /// The pair.
+        pair: usize,
+        /// The body index.
+        body: usize,
+        /// How many bodies there are.
+        bodies: usize,
+    },
+    /// A pair refers to a node that does not exist.
+    #[error("contact pair {pair}: node {node} of body {body} does not exist (the body has {nodes} nodes)")]
+    UnknownNode {
+        /// The pair.
+        pair: usize,
+        /// The body.
+        body: usize,
+        /// The node.
+        node: usize,
+        /// How many nodes the body has.
+        nodes: usize,
+    },
+    /// A pair refers to an obstacle that does not exist.
+    #[error("contact pair {pair}: obstacle {obstacle} does not exist")]
+    UnknownObstacle {
+        /// The pair.
+        pair: usize,
+        /// The obstacle index.
+        obstacle: usize,
+    },
+    /// A node-to-node pair between two nodes of one body.
+    #[error("contact pair {pair}: both nodes belong to body {body}")]
+    SameBody {
+        /// The pair.
+        pair: usize,
+        /// The body.
+        body: usize,
+    },
+    /// A pair whose node cannot move: all its degrees of freedom are prescribed.
+    #[error("contact pair {pair}: neither member has a free degree of freedom")]
+    Immovable {
+        /// The pair.
+        pair: usize,
+    },
+}
+
+/// A Coulomb friction coefficient, validated (finite, non-negative).
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct Friction(f64);
+
+impl Friction {
+    /// Coulomb friction with coefficient `mu >= 0`.
+    pub fn coulomb(mu: f64) -> Result<Friction, ContactError> {
+        if mu.is_finite() && mu >= 0.0 {
+            Ok(Friction(mu))
+        } else {
+            Err(ContactError::InvalidFriction(mu))
+        }
+    }
+
+    /// No friction (`mu = 0`).
+    pub fn frictionless() -> Friction {
+        Friction(0.0)
+    }
+
+    /// The coefficient `mu`.
+    pub fn coefficient(self) -> f64 {
+        self.0
+    }
+}
+
+/// A node of a body: the body's index (in the order bodies were added) and
+/// the node's index in the body's own mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct BodyNode {
+    /// Body index.
+    pub body: usize,
+    /// Body-local node index.
+    pub node: usize,
+}
+
+/// What the first node of a pair can touch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Counterpart {
+    /// A rigid obstacle, by its index in the problem's list of obstacles.
+    Obstacle(usize),
+    /// A node of another body, with the outward unit normal of that body at
+    /// the node (kept fixed: the small-displacement assumption of the
+    /// paper's Example 1).
+    Node {
+        /// The node of body 2.
+        node: BodyNode,
+        /// Outward unit normal of body 2 at the node.
+        normal: [f64; 2],
+    },
+}
+
+/// A contact pair: a node and its counterpart, with a friction coefficient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactPair {
+    /// The node `a1`.
+    pub node: BodyNode,
+    /// The obstacle or node `a2`.
+    pub counterpart: Counterpart,
+    /// Coulomb friction between them.
+    pub friction: Friction,
+}
+
+/// Where a node is and which degrees of freedom move it: what the contact
+/// geometry needs to know about a node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeDofs {
+    /// Reference (undeformed) coordinates.
+    pub reference: [f64; 2],
+    /// Global degree-of-freedom numbers (x, y) in the all-DOF numbering.
+    pub global: [usize; 2],
+    /// Free degree-of-freedom numbers (x, y); `None` where prescribed.
+    pub free: [Option<usize>; 2],
+}
+
+/// One row of `Dn` or `Dt`: at most four non-zero entries (two nodes, two
+/// directions). Entries are indexed by position in
+/// [`ContactSet::contact_dofs`], the list of free degrees of freedom that
+/// any pair touches.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactRow {
+    entries: [(usize, f64); 4],
+    len: usize,
+}
+
+impl ContactRow {
+    fn push(&mut self, local: usize, coefficient: f64) {
+        self.entries[self.len] = (local, coefficient);
+        self.len += 1;
+    }
+
+    /// The non-zero entries: (index into the contact DOFs, coefficient).
+    pub fn entries(&self) -> &[(usize, f64)] {
+        &self.entries[..self.len]
+    }
+
+    /// The row times a vector indexed like the contact DOFs.
+    pub fn dot(&self, contact_values: &[f64]) -> f64 {
+        self.entries()
+            .iter()
+            .map(|&(k, c)| c * contact_values[k])
+            .sum()
+    }
+
+    /// `y += alpha * row^T` for `y` indexed like the contact DOFs.
+    pub fn add_transpose_to(&self, alpha: f64, y: &mut [f64]) {
+        for &(k, c) in self.entries() {
+            y[k] += alpha * c;
+        }
+    }
+}
+
+/// All contact pairs of a problem with their current geometry.
+#[derive(Clone, Debug)]
+pub struct ContactSet {
+    pairs: Vec<ContactPair>,
+    obstacles: Vec<Obstacle>,
+    first: Vec<NodeDofs>,
+    second: Vec<Option<NodeDofs>>,
+    friction: Vec<f64>,
+    contact_dofs: Vec<usize>,
+    /// For each pair, the contact-DOF positions of (a1 x, a1 y, a2 x, a2 y).
+    local: Vec<[Option<usize>; 4]>,
+    normals: Vec<[f64; 2]>,
+    gap0: Vec<f64>,
+    normal_rows: Vec<ContactRow>,
+    tangent_rows: Vec<ContactRow>,
+    updated_once: bool,
+}
+
+impl ContactSet {
+    /// Check the pairs and prepare their geometry. `node_dofs` describes a
+    /// body node, or returns `None` if it does not exist; `node_count`
+    /// gives the number of nodes of a body (`None` if no such body).
+    pub fn new(
+        pairs: Vec<ContactPair>,
+        obstacles: Vec<Obstacle>,
+        node_count: impl Fn(usize) -> Option<usize>,
+        node_dofs: impl Fn(BodyNode) -> NodeDofs,
+    ) -> Result<ContactSet, ContactError> {
+        let mut first = Vec::with_capacity(pairs.len());
+        let mut second = Vec::with_capacity(pairs.len());
+        let check = |pair: usize, n: BodyNode| -> Result<NodeDofs, ContactError> {
+            let Some(nodes) = node_count(n.body) else {
+                return Err(ContactError::UnknownBody {
+                    pair,
+                    body: n.body,
+                    bodies: (0..).find(|&b| node_count(b).is_none()).unwrap_or(0),
+                });
+            };
+            if n.node >= nodes {
+                return Err(ContactError::UnknownNode {
+                    pair,
+                    body: n.body,
+                    node: n.node,
+                    nodes,
+                });
+            }
+            Ok(node_dofs(n))
+        };
+        let mut validated = Vec::with_capacity(pairs.len());
+        for (j, pair) in pairs.into_iter().enumerate() {
+            let a1 = check(j, pair.node)?;
+            let mut pair = pair;
+            let a2 = match pair.counterpart {
+                Counterpart::Obstacle(k) => {
+                    if k >= obstacles.len() {
+                        return Err(ContactError::UnknownObstacle {
+                            pair: j,
+                            obstacle: k,
+                        });
+                    }
+                    None
+                }
+                Counterpart::Node { node, normal } => {
+                    if node.body == pair.node.body {
+                        return Err(ContactError::SameBody {
+                            pair: j,
+                            body: node.body,
+                        });
+                    }
+                    let normal = unit(normal, "contact normal")?;
+                    pair.counterpart = Counterpart::Node { node, normal };
+                    Some(check(j, node)?)
+                }
+            };
+            let movable = a1.free.iter().chain(a2.iter().flat_map(|d| d.free.iter()));
+            if movable.clone().all(|d| d.is_none()) {
+                return Err(ContactError::Immovable { pair: j });
+            }
+            first.push(a1);
+            second.push(a2);
+            validated.push(pair);
+        }
+        let pairs = validated;
+
+        // The free DOFs any pair touches, sorted, and each pair's positions
+        // in that list.
+        let mut contact_dofs: Vec<usize> = first
+            .iter()
+            .chain(second.iter().flatten())
+            .flat_map(|d| d.free.iter().flatten().copied())
+            .collect();
+        contact_dofs.sort_unstable();
+        contact_dofs.dedup();
+        let position = |dof: Option<usize>| dof.map(|d| contact_dofs.binary_search(&d).unwrap());
+        let local = first
+            .iter()
+            .zip(&second)
+            .map(|(a1, a2)| {
+                let [x2, y2] = a2.map_or([None, None], |d| d.free);
+                [
+                    position(a1.free[0]),
+                    position(a1.free[1]),
+                    position(x2),
+                    position(y2),
+                ]
+            })
+            .collect();
+        let n = pairs.len();
+        Ok(ContactSet {
+            friction: pairs.iter().map(|p| p.friction.coefficient()).collect(),
+            pairs,
+            obstacles,
+            first,
+            second,
+            contact_dofs,
+            local,
+            normals: vec![[0.0, 0.0]; n],
+            gap0: vec![0.0; n],
+            normal_rows: vec![ContactRow::default(); n],
+            tangent_rows: vec![ContactRow::default(); n],
+            updated_once: false,
+        })
+    }
+
+    /// Evaluate normals, tangents, `gap0` and the rows of `Dn`, `Dt` on the
+    /// configuration `X + u`, `u` being the displacement of all degrees of
+    /// freedom (global numbering, prescribed ones included). Returns `true`
+    /// if any row differs from the previous call (always on the first).
+    pub fn update(&mut self, displacement: &[f64]) -> bool {
+        let position = |d: &NodeDofs| {
+            [
+                d.reference[0] + displacement[d.global[0]],
+                d.reference[1] + displacement[d.global[1]],
+            ]
+        };
+        let mut changed = !self.updated_once;
+        for j in 0..self.pairs.len() {
+            let x1 = position(&self.first[j]);
+            let (normal, gap0) = match (&self.pairs[j].counterpart, &self.second[j]) {
+                (Counterpart::Obstacle(k), _) => {
+                    let p = self.obstacles[*k].project(x1);
+                    (p.normal, p.gap)
+                }
+                (Counterpart::Node { normal, .. }, Some(a2)) => {
+                    (*normal, dot(*normal, sub(x1, position(a2))))
+                }
+                (Counterpart::Node { .. }, None) => unreachable!("validated in ContactSet::new"),
+            };
+            self.gap0[j] = gap0;
+            if normal != self.normals[j] || !self.updated_once {
+                changed = true;
+                self.normals[j] = normal;
+                let tangent = [normal[1], -normal[0]];
+                let mut n_row = ContactRow::default();
+                let mut t_row = ContactRow::default();
+                let [x1l, y1l, x2l, y2l] = self.local[j];
+                for (slot, sign, component) in
+                    [(x1l, 1.0, 0), (y1l, 1.0, 1), (x2l, -1.0, 0), (y2l, -1.0, 1)]
+                {
+                    if let Some(k) = slot {
+                        if normal[component] != 0.0 {
+                            n_row.push(k, sign * normal[component]);
+                        }
+                        if tangent[component] != 0.0 {
+                            t_row.push(k, sign * tangent[component]);
+                        }
+                    }
+                }
+                self.normal_rows[j] = n_row;
+                self.tangent_rows[j] = t_row;
+            }
+        }
+        self.updated_once = true;
+        changed
+    }
+
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Whether there are no pairs.
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// The pairs, in the order they were given.
+    pub fn pairs(&self) -> &[ContactPair] {
+        &self.pairs
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Friction coefficient of every pair.
+    pub fn friction(&self) -> &[f64] {
+        &self.friction
+    }
+
+    /// Sorted free degrees of freedom touched by any pair; rows index into
+    /// this list.
+    pub fn contact_dofs(&self) -> &[usize] {
+        &self.contact_dofs
+    }
+
+    /// Current normal of every pair.
+    pub fn normals(&self) -> &[[f64; 2]] {
+        &self.normals
+    }
+
+    /// Current tangent of a pair, `t = (n_y, -n_x)`.
+    pub fn tangent(&self, pair: usize) -> [f64; 2] {
+        let n = self.normals[pair];
+        [n[1], -n[0]]
+    }
+
+    /// Current gaps `gap0` (start of the step).
+    pub fn gap0(&self) -> &[f64] {
+        &self.gap0
+    }
+
+    /// Row `j` of `Dn`.
+    pub fn normal_row(&self, pair: usize) -> &ContactRow {
+        &self.normal_rows[pair]
+    }
+
+    /// Row `j` of `Dt`.
+    pub fn tangent_row(&self, pair: usize) -> &ContactRow {
+        &self.tangent_rows[pair]
+    }
+
+    /// Global DOFs of the pair's first node.
+    pub fn first_node_dofs(&self, pair: usize) -> &NodeDofs {
+        &self.first[pair]
+    }
+
+    /// Global DOFs of the pair's second node (`None` for an obstacle).
+    pub fn second_node_dofs(&self, pair: usize) -> Option<&NodeDofs> {
+        self.second[pair].as_ref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dofs(node: BodyNode, coords: &[[f64; 2]], offset: usize) -> NodeDofs {
+        let g = 2 * (offset + node.node);
+        NodeDofs {
+            reference: coords[node.node],
+            global: [g, g + 1],
+            free: [Some(g), Some(g + 1)],
+        }
+    }
+
+    #[test]
+    fn rows_signs_and_gaps() {
+        // Body 0: one node at (0, 0.1) above a floor; body 1: one node at
+        // (0.05, 0) touching body 0's... only geometry matters here.
+        let coords0 = [[0.0, 0.1]];
+        let coords1 = [[0.0, 0.0]];
+        let pairs = vec![
+            ContactPair {
+                node: BodyNode { body: 0, node: 0 },
+                counterpart: Counterpart::Obstacle(0),
+                friction: Friction::coulomb(0.3).unwrap(),
+            },
+            ContactPair {
+                node: BodyNode { body: 0, node: 0 },
+                counterpart: Counterpart::Node {
+                    node: BodyNode { body: 1, node: 0 },
+                    normal: [0.0, 2.0],
+                },
+                friction: Friction::frictionless(),
+            },
+        ];
+        let mut set = ContactSet::new(
+            pairs,
+            vec![Obstacle::floor(0.0).unwrap()],
+            |b| (b < 2).then_some(1),
+            |n| if n.body == 0 { dofs(n, &coords0, 0) } else { dofs(n, &coords1, 1) },
+        )
+        .unwrap();
+        assert_eq!(set.contact_dofs(), &[0, 1, 2, 3]);
+        let mut u = vec![0.0; 4];
+        assert!(set.update(&u));
+        assert_eq!(set.gap0(), &[0.1, 0.1]);
+        assert_eq!(set.normal_row(0).entries(), &[(1, 1.0)]);
+        assert_eq!(set.tangent_row(0).entries(), &[(0, -1.0)]);
+        assert_eq!(set.normal_row(1).entries(), &[(1, 1.0), (3, -1.0)]);
+        // Moving the node down by 0.04 reduces both gaps; rows unchanged.
+        u[1] = -0.04;
+        assert!(!set.update(&u));
+        assert!((set.gap0()[0] - 0.06).abs() < 1e-15);
+        assert!((set.gap0()[1] - 0.06).abs() < 1e-15);
+    }
+
+    #[test]
+    fn invalid_pairs_are_errors() {
+        let coords = [[0.0, 0.0], [1.0, 0.0]];
+        let make = |pair: ContactPair| {
+            ContactSet::new(
+                vec![pair],
+                vec![Obstacle::floor(0.0).unwrap()],
+                |b| (b < 2).then_some(2),
+                |n| dofs(n, &coords, 2 * n.body),
+            )
+        };
+        let node = BodyNode { body: 0, node: 0 };
+        let base = ContactPair {
+            node,
+            counterpart: Counterpart::Obstacle(0),
+            friction: Friction::frictionless(),
+        };
+        assert!(make(base).is_ok());
+        let bad_node = ContactPair {
+            node: BodyNode { body: 0, node: 5 },
+            ..base
+        };
+        assert!(matches!(make(bad_node), Err(ContactError::UnknownNode { node: 5, .. })));
+        let bad_body = ContactPair {
+            node: BodyNode { body: 7, node: 0 },
+            ..base
+        };
+        assert!(matches!(make(bad_body), Err(ContactError::UnknownBody { body: 7, bodies: 2, .. })));
+        let bad_obstacle = ContactPair {
+            counterpart: Counterpart::Obstacle(3),
+            ..base
+        };
+        assert!(matches!(make(bad_obstacle), Err(ContactError::UnknownObstacle { .. })));
+        let same_body = ContactPair {
+            counterpart: Counterpart::Node {
+                node: BodyNode { body: 0, node: 1 },
+                normal: [1.0, 0.0],
+            },
+            ..base
+        };
+        assert!(matches!(make(same_body), Err(ContactError::SameBody { .. })));
+        assert!(Friction::coulomb(-0.1).is_err());
+        assert!(Friction::coulomb(f64::NAN).is_err());
+    }
+}

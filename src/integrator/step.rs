@@ -1,0 +1,611 @@
+//! One time step of the Kim–Kwak scheme: the solution procedure's steps 1
+//! to 4, in preallocated storage.
+
+use faer::ColRef;
+
+use crate::assembly::SystemMatrices;
+use crate::contact::{ContactSet, PairStatus};
+use crate::lcp::{ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution, LcpSolver};
+use crate::linalg::{FactorizationError, SparseCholesky};
+
+use super::dense;
+use super::operators::{ContactDofOperators, MassInverse, PairOperators};
+use super::{ImpactCorrection, IntegratorError, KimKwak};
+
+/// Why a step failed. The integrator's state is the one before the step.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum StepFailure {
+    /// The LCP could not be solved; the problem is attached so it can be
+    /// written with [`crate::lcp::write_lcp_json`] and replayed.
+    #[error("{source}")]
+    Lcp {
+        /// The solver's error.
+        source: LcpError,
+        /// The LCP that failed.
+        lcp: Box<Lcp>,
+    },
+    /// The LCP could not even be formed: its data are not finite (the
+    /// simulation has blown up, or a load returned a non-finite value).
+    #[error("the contact LCP could not be formed: {source}")]
+    InvalidLcp {
+        /// The reason.
+        source: LcpError,
+    },
+    /// The impulse system of eqs. 65-67 is singular.
+    #[error("the impulse system (eqs. 65-67) is singular for the {pairs} pairs in contact")]
+    SingularImpulseSystem {
+        /// Number of pairs in contact.
+        pairs: usize,
+    },
+}
+
+/// What one step produced, in storage reused from step to step.
+#[derive(Clone, Debug, Default)]
+pub struct StepOutcome {
+    /// Per pair: the final `Pn`, `Pt`, `gap3`, `slip3` and status.
+    pub contact: ContactSolution,
+    /// Normal impulses `Phi` applied at the start of the step.
+    pub normal_impulse: Vec<f64>,
+    /// Tangential impulses `Psi`.
+    pub tangential_impulse: Vec<f64>,
+    /// Kinetic energy just after the impulses minus just before (negative
+    /// when the impulses remove energy).
+    pub impulse_energy_change: f64,
+    /// Work of the contact forces over the step, `P . D (U3 - U1)`.
+    pub contact_work: f64,
+    /// Work of the external loads over the step, `F* . (U3 - U1)`.
+    pub external_work: f64,
+    /// Kinetic energy at the end of the step, `V3^T M V3 / 2`.
+    pub kinetic_energy: f64,
+    /// Elastic energy at the end of the step, `U3^T K U3 / 2` over all
+    /// degrees of freedom.
+    pub elastic_energy: f64,
+    /// Number of LCPs solved (0 without pairs, 1, or 2 with an impulse).
+    pub lcp_solves: usize,
+    /// Lemke pivots, summed over the LCPs of the step.
+    pub lcp_pivots: usize,
+    /// PGS sweeps, summed over the LCPs of the step.
+    pub lcp_iterations: usize,
+    /// Largest dimensionless residual of the step's LCPs (formulation.md).
+    pub lcp_residual: f64,
+    /// Whether `Q`, `W`, `H` were rebuilt because the rows changed.
+    pub operators_rebuilt: bool,
+}
+
+impl StepOutcome {
+    fn resize(&mut self, pairs: usize) {
+        self.normal_impulse.resize(pairs, 0.0);
+        self.tangential_impulse.resize(pairs, 0.0);
+    }
+}
+
+/// The Kim–Kwak integrator for one structure: factored `M*` and `M`, the
+/// cached contact operators, the current state on the free degrees of
+/// freedom, and every workspace a step needs.
+#[derive(Debug)]
+pub struct Integrator {
+    params: KimKwak,
+    dt: f64,
+    matrices: SystemMatrices,
+    effective: SparseCholesky,
+    dofs: ContactDofOperators,
+    pair_operators: PairOperators,
+    lcp: Option<FrictionalContactLcp>,
+    lcp_matrix_current: bool,
+    solution: LcpSolution,
+    first: ContactSolution,
+    warm_start: bool,
+    /// Energy of the prescribed displacements alone, `u_p^T K_pp u_p / 2`.
+    prescribed_energy: f64,
+
+    // State at the start of the next step, and products with it.
+    displacement: Vec<f64>,
+    velocity: Vec<f64>,
+    stiffness_displacement: Vec<f64>,
+    mass_velocity: Vec<f64>,
+
+    // Workspaces.
+    rhs: Vec<f64>,
+    next_displacement: Vec<f64>,
+    next_velocity: Vec<f64>,
+    next_stiffness_displacement: Vec<f64>,
+    next_mass_velocity: Vec<f64>,
+    stiffness_velocity: Vec<f64>,
+    contact_free: Vec<f64>,
+    contact_velocity: Vec<f64>,
+    contact_forces: Vec<f64>,
+    contact_impulses: Vec<f64>,
+    rn: Vec<f64>,
+    rt: Vec<f64>,
+    normal_velocity: Vec<f64>,
+    tangential_velocity: Vec<f64>,
+    in_contact: Vec<usize>,
+    impulse_matrix: Vec<f64>,
+    impulse_rhs: Vec<f64>,
+}
+
+impl Integrator {
+    /// Factor `M*` (and `M` for a consistent mass), compute the contact
+    /// operators for the pairs of `contact` (whose geometry must have been
+    /// updated once), and start from `displacement`, `velocity` (free
+    /// degrees of freedom).
+    pub fn new(
+        params: KimKwak,
+        dt: f64,
+        matrices: SystemMatrices,
+        contact: &ContactSet,
+        displacement: Vec<f64>,
+        velocity: Vec<f64>,
+    ) -> Result<Integrator, IntegratorFailure> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(IntegratorError::InvalidTimeStep(dt).into());
+        }
+        let n = matrices.num_free();
+        assert_eq!(displacement.len(), n, "displacement length");
+        assert_eq!(velocity.len(), n, "velocity length");
+        let effective_matrix =
+            matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
+        let effective = SparseCholesky::new(effective_matrix.as_ref(), "effective (M*)")?;
+        let mass_inverse = match matrices.lumped_mass_diagonal() {
+            Some(diagonal) => {
+                if diagonal.iter().any(|&m| !(m > 0.0)) {
+                    return Err(FactorizationError::NotPositiveDefinite { matrix: "mass" }.into());
+                }
+                MassInverse::Diagonal(diagonal.iter().map(|m| 1.0 / m).collect())
+            }
+            None => MassInverse::Factor(SparseCholesky::new(matrices.mass(), "mass")?),
+        };
+        let dofs = ContactDofOperators::new(contact.contact_dofs(), &effective, &mass_inverse);
+        let nc = contact.len();
+        let mut pair_operators = PairOperators::new(nc);
+        pair_operators.recompute(contact, &dofs, &params, dt);
+        let zeros = vec![0.0; n];
+        let prescribed_energy = matrices.elastic_energy(&zeros);
+        let m = dofs.len();
+        let mut integrator = Integrator {
+            params,
+            dt,
+            effective,
+            dofs,
+            pair_operators,
+            lcp: None,
+            lcp_matrix_current: false,
+            solution: LcpSolution::new(),
+            first: ContactSolution::default(),
+            warm_start: true,
+            prescribed_energy,
+            displacement,
+            velocity,
+            stiffness_displacement: zeros.clone(),
+            mass_velocity: zeros.clone(),
+            rhs: zeros.clone(),
+            next_displacement: zeros.clone(),
+            next_velocity: zeros.clone(),
+            next_stiffness_displacement: zeros.clone(),
+            next_mass_velocity: zeros.clone(),
+            stiffness_velocity: zeros,
+            contact_free: vec![0.0; m],
+            contact_velocity: vec![0.0; m],
+            contact_forces: vec![0.0; m],
+            contact_impulses: vec![0.0; m],
+            rn: vec![0.0; nc],
+            rt: vec![0.0; nc],
+            normal_velocity: vec![0.0; nc],
+            tangential_velocity: vec![0.0; nc],
+            in_contact: Vec::with_capacity(nc),
+            impulse_matrix: Vec::with_capacity(4 * nc * nc),
+            impulse_rhs: Vec::with_capacity(2 * nc),
+            matrices,
+        };
+        integrator
+            .matrices
+            .stiffness_times(&integrator.displacement, &mut integrator.stiffness_displacement);
+        integrator
+            .matrices
+            .mass_times(&integrator.velocity, &mut integrator.mass_velocity);
+        Ok(integrator)
+    }
+
+    /// Warm-start each LCP from the previous solution (default `true`).
+    pub fn set_warm_start(&mut self, warm_start: bool) {
+        self.warm_start = warm_start;
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &KimKwak {
+        &self.params
+    }
+
+    /// The time step.
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+
+    /// The assembled matrices.
+    pub fn matrices(&self) -> &SystemMatrices {
+        &self.matrices
+    }
+
+    /// Displacement of the free degrees of freedom.
+    pub fn displacement(&self) -> &[f64] {
+        &self.displacement
+    }
+
+    /// Velocity of the free degrees of freedom.
+    pub fn velocity(&self) -> &[f64] {
+        &self.velocity
+    }
+
+    /// `M V` of the current state (free degrees of freedom).
+    pub fn mass_velocity(&self) -> &[f64] {
+        &self.mass_velocity
+    }
+
+    /// Kinetic energy of the current state.
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * dot(&self.velocity, &self.mass_velocity)
+    }
+
+    /// Elastic energy of the current state (all degrees of freedom).
+    pub fn elastic_energy(&self) -> f64 {
+        self.elastic_energy_of(&self.displacement, &self.stiffness_displacement)
+    }
+
+    fn elastic_energy_of(&self, u: &[f64], ku: &[f64]) -> f64 {
+        // 0.5 U^T K U over all DOFs = 0.5 u K_ff u + u K_fp u_p + 0.5 u_p K_pp u_p,
+        // and the prescribed load is -K_fp u_p.
+        0.5 * dot(u, ku) - dot(u, self.matrices.prescribed_load()) + self.prescribed_energy
+    }
+
+    /// Number of nonzeros of the Cholesky factor of `M*`.
+    pub fn effective_factor_nnz(&self) -> usize {
+        self.effective.factor_nnz()
+    }
+
+    /// Advance one step. `contact` holds the geometry at the start of the
+    /// step (`rows_changed` as returned by its `update`); `load_start` and
+    /// `load_end` are the external loads `F(t_n)`, `F(t_n + dt)` on the
+    /// free degrees of freedom. On error the state is unchanged.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        contact: &ContactSet,
+        rows_changed: bool,
+        load_start: &[f64],
+        load_end: &[f64],
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+    ) -> Result<(), StepFailure> {
+        let n = self.displacement.len();
+        let nc = contact.len();
+        let dt = self.dt;
+        let (beta, gamma) = (self.params.beta(), self.params.gamma());
+        outcome.resize(nc);
+        outcome.operators_rebuilt = false;
+        if rows_changed {
+            self.pair_operators
+                .recompute(contact, &self.dofs, &self.params, dt);
+            self.lcp_matrix_current = false;
+            outcome.operators_rebuilt = true;
+        }
+
+        // Step 1: the free solution x = M*^-1 r with
+        // r = F* - K U1 + (2/dt) M V1 + dt (2 beta - gamma) K V1,
+        // which is r = -K U1 + F* + dt (M* - gamma K) V1 written with the
+        // products already at hand.
+        let velocity_stiffness = dt * (2.0 * beta - gamma);
+        if velocity_stiffness != 0.0 {
+            self.matrices
+                .stiffness_times(&self.velocity, &mut self.stiffness_velocity);
+        }
+        let prescribed = self.matrices.prescribed_load();
+        for i in 0..n {
+            let load = (1.0 - gamma) * load_start[i] + gamma * load_end[i];
+            let mut r = load + prescribed[i] - self.stiffness_displacement[i]
+                + (2.0 / dt) * self.mass_velocity[i];
+            if velocity_stiffness != 0.0 {
+                r += velocity_stiffness * self.stiffness_velocity[i];
+            }
+            self.rhs[i] = r;
+        }
+        self.effective.solve_in_place(&mut self.rhs);
+
+        outcome.lcp_solves = 0;
+        outcome.lcp_pivots = 0;
+        outcome.lcp_iterations = 0;
+        outcome.lcp_residual = 0.0;
+        outcome.impulse_energy_change = 0.0;
+        outcome.normal_impulse.iter_mut().for_each(|x| *x = 0.0);
+        outcome.tangential_impulse.iter_mut().for_each(|x| *x = 0.0);
+
+        if nc > 0 {
+            for (l, &d) in contact.contact_dofs().iter().enumerate() {
+                self.contact_free[l] = self.rhs[d];
+                self.contact_velocity[l] = self.velocity[d];
+            }
+            let gap0 = contact.gap0();
+            for j in 0..nc {
+                self.rn[j] = contact.normal_row(j).dot(&self.contact_free) + gap0[j];
+                self.rt[j] = contact.tangent_row(j).dot(&self.contact_free);
+                self.normal_velocity[j] = contact.normal_row(j).dot(&self.contact_velocity);
+                self.tangential_velocity[j] = contact.tangent_row(j).dot(&self.contact_velocity);
+            }
+            self.solve_lcp(contact, solver, outcome, false)?;
+            contact_solution(&self.lcp, &self.solution, &mut self.first);
+
+            // Steps 2-3: impulses and the second LCP.
+            let impulses = self.params.correction() == ImpactCorrection::Paper
+                && self.impulses(contact, outcome)?;
+            if impulses {
+                let h = &self.pair_operators.h;
+                for j in 0..nc {
+                    let (mut dn, mut dt_) = (0.0, 0.0);
+                    for k in 0..nc {
+                        let (phi, psi) = (outcome.normal_impulse[k], outcome.tangential_impulse[k]);
+                        dn += h[(j, k)] * phi + h[(j, nc + k)] * psi;
+                        dt_ += h[(nc + j, k)] * phi + h[(nc + j, nc + k)] * psi;
+                    }
+                    self.rn[j] += dn;
+                    self.rt[j] += dt_;
+                }
+                self.solve_lcp(contact, solver, outcome, true)?;
+                contact_solution(&self.lcp, &self.solution, &mut outcome.contact);
+            } else {
+                copy_contact_solution(&self.first, &mut outcome.contact);
+            }
+        } else {
+            copy_contact_solution(&ContactSolution::default(), &mut outcome.contact);
+        }
+
+        // Step 4: U3 and V3.
+        let impulse_effective = self.params.impulse_effective_coefficient(dt);
+        let impulse_mass = self.params.impulse_mass_coefficient(dt);
+        self.contact_forces.iter_mut().for_each(|x| *x = 0.0);
+        self.contact_impulses.iter_mut().for_each(|x| *x = 0.0);
+        let mut any_impulse = false;
+        for j in 0..nc {
+            let (phi, psi) = (outcome.normal_impulse[j], outcome.tangential_impulse[j]);
+            any_impulse |= phi != 0.0 || psi != 0.0;
+            let pn = outcome.contact.normal_force[j];
+            let pt = outcome.contact.tangential_force[j];
+            contact
+                .normal_row(j)
+                .add_transpose_to(pn + impulse_effective * phi, &mut self.contact_forces);
+            contact
+                .tangent_row(j)
+                .add_transpose_to(pt + impulse_effective * psi, &mut self.contact_forces);
+            contact.normal_row(j).add_transpose_to(phi, &mut self.contact_impulses);
+            contact.tangent_row(j).add_transpose_to(psi, &mut self.contact_impulses);
+        }
+        for i in 0..n {
+            self.next_displacement[i] = self.displacement[i] + self.rhs[i];
+            self.next_velocity[i] = -self.velocity[i];
+        }
+        if nc > 0 {
+            self.dofs
+                .add_effective_inverse(1.0, &self.contact_forces, &mut self.next_displacement);
+            if any_impulse {
+                self.dofs.add_mass_inverse(
+                    impulse_mass,
+                    &self.contact_impulses,
+                    &mut self.next_displacement,
+                );
+                // V1+ - V1 = M^-1 D^T I enters V3 with a minus sign.
+                self.dofs
+                    .add_mass_inverse(-1.0, &self.contact_impulses, &mut self.next_velocity);
+            }
+        }
+        for i in 0..n {
+            self.next_velocity[i] +=
+                (2.0 / dt) * (self.next_displacement[i] - self.displacement[i]);
+        }
+
+        // Energies and works.
+        self.matrices
+            .stiffness_times(&self.next_displacement, &mut self.next_stiffness_displacement);
+        self.matrices
+            .mass_times(&self.next_velocity, &mut self.next_mass_velocity);
+        outcome.kinetic_energy = 0.5 * dot(&self.next_velocity, &self.next_mass_velocity);
+        outcome.elastic_energy =
+            self.elastic_energy_of(&self.next_displacement, &self.next_stiffness_displacement);
+        let mut external_work = 0.0;
+        for i in 0..n {
+            let load = (1.0 - gamma) * load_start[i] + gamma * load_end[i];
+            external_work += load * (self.next_displacement[i] - self.displacement[i]);
+        }
+        outcome.external_work = external_work;
+        let mut contact_work = 0.0;
+        if nc > 0 {
+            for (l, &d) in contact.contact_dofs().iter().enumerate() {
+                self.contact_free[l] = self.next_displacement[d] - self.displacement[d];
+            }
+            for j in 0..nc {
+                contact_work += outcome.contact.normal_force[j]
+                    * contact.normal_row(j).dot(&self.contact_free)
+                    + outcome.contact.tangential_force[j]
+                        * contact.tangent_row(j).dot(&self.contact_free);
+            }
+        }
+        outcome.contact_work = contact_work;
+
+        std::mem::swap(&mut self.displacement, &mut self.next_displacement);
+        std::mem::swap(&mut self.velocity, &mut self.next_velocity);
+        std::mem::swap(
+            &mut self.stiffness_displacement,
+            &mut self.next_stiffness_displacement,
+        );
+        std::mem::swap(&mut self.mass_velocity, &mut self.next_mass_velocity);
+        Ok(())
+    }
+
+    /// Assemble (or update the right-hand side of) the LCP and solve it.
+    fn solve_lcp(
+        &mut self,
+        contact: &ContactSet,
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+        second: bool,
+    ) -> Result<(), StepFailure> {
+        let nc = contact.len();
+        let rn = ColRef::from_slice(&self.rn);
+        let rt = ColRef::from_slice(&self.rt);
+        let invalid = |source: LcpError| StepFailure::InvalidLcp { source };
+        if self.lcp_matrix_current {
+            self.lcp
+                .as_mut()
+                .expect("assembled before")
+                .set_rhs(rn, rt)
+                .map_err(invalid)?;
+        } else {
+            let q = &self.pair_operators.q;
+            let qnn = q.as_ref().submatrix(0, 0, nc, nc);
+            let qnt = q.as_ref().submatrix(0, nc, nc, nc);
+            let qtt = q.as_ref().submatrix(nc, nc, nc, nc);
+            match self.lcp.as_mut() {
+                Some(lcp) => lcp
+                    .assemble(qnn, qnt, qtt, rn, rt, contact.friction())
+                    .map_err(invalid)?,
+                None => {
+                    self.lcp = Some(
+                        FrictionalContactLcp::new(qnn, qnt, qtt, rn, rt, contact.friction())
+                            .map_err(invalid)?,
+                    )
+                }
+            }
+            self.lcp_matrix_current = true;
+        }
+        let lcp = self.lcp.as_ref().expect("assembled above");
+        let warm = second || self.warm_start;
+        solver
+            .solve_into(lcp.lcp(), &mut self.solution, warm)
+            .map_err(|source| StepFailure::Lcp {
+                source,
+                lcp: Box::new(lcp.lcp().clone()),
+            })?;
+        outcome.lcp_solves += 1;
+        outcome.lcp_pivots += self.solution.pivots();
+        outcome.lcp_iterations += self.solution.iterations();
+        outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
+        Ok(())
+    }
+
+    /// Solve eqs. 65-67 for the impulses of the pairs in contact after the
+    /// first LCP. Returns whether any impulse is non-zero.
+    fn impulses(
+        &mut self,
+        contact: &ContactSet,
+        outcome: &mut StepOutcome,
+    ) -> Result<bool, StepFailure> {
+        let nc = contact.len();
+        let first = &self.first;
+        self.in_contact.clear();
+        self.in_contact
+            .extend((0..nc).filter(|&j| first.status[j] != PairStatus::Open));
+        let p = self.in_contact.len();
+        if p == 0 {
+            return Ok(false);
+        }
+        let size = 2 * p;
+        self.impulse_matrix.clear();
+        self.impulse_matrix.resize(size * size, 0.0);
+        self.impulse_rhs.clear();
+        self.impulse_rhs.resize(size, 0.0);
+        let w = &self.pair_operators.w;
+        let gap0 = contact.gap0();
+        let a = &mut self.impulse_matrix;
+        // Unknowns: Phi of the pairs in contact, then their Psi.
+        for (row, &j) in self.in_contact.iter().enumerate() {
+            for (col, &k) in self.in_contact.iter().enumerate() {
+                a[row + size * col] = w[(j, k)];
+                a[row + size * (p + col)] = w[(j, nc + k)];
+            }
+            self.impulse_rhs[row] = -self.normal_velocity[j] - (2.0 / self.dt) * gap0[j];
+            let tangential_row = p + row;
+            match first.status[j] {
+                PairStatus::Stick => {
+                    for (col, &k) in self.in_contact.iter().enumerate() {
+                        a[tangential_row + size * col] = w[(nc + j, k)];
+                        a[tangential_row + size * (p + col)] = w[(nc + j, nc + k)];
+                    }
+                    self.impulse_rhs[tangential_row] = -self.tangential_velocity[j];
+                }
+                _ => {
+                    let mu = contact.friction()[j];
+                    let sign = signum(first.tangential_force[j]);
+                    a[tangential_row + size * (p + row)] = 1.0;
+                    a[tangential_row + size * row] = -mu * sign;
+                    self.impulse_rhs[tangential_row] = 0.0;
+                }
+            }
+        }
+        dense::solve_in_place(&mut self.impulse_matrix, &mut self.impulse_rhs)
+            .map_err(|_| StepFailure::SingularImpulseSystem { pairs: p })?;
+        let mut any = false;
+        for (row, &j) in self.in_contact.iter().enumerate() {
+            let (phi, psi) = (self.impulse_rhs[row], self.impulse_rhs[p + row]);
+            outcome.normal_impulse[j] = phi;
+            outcome.tangential_impulse[j] = psi;
+            any |= phi != 0.0 || psi != 0.0;
+        }
+        // Kinetic energy change of the jump: V1^T D^T I + I^T W I / 2.
+        let mut change = 0.0;
+        for &j in &self.in_contact {
+            let (phi, psi) = (outcome.normal_impulse[j], outcome.tangential_impulse[j]);
+            change += self.normal_velocity[j] * phi + self.tangential_velocity[j] * psi;
+            let mut w_times = (0.0, 0.0);
+            for &k in &self.in_contact {
+                let (phik, psik) = (outcome.normal_impulse[k], outcome.tangential_impulse[k]);
+                w_times.0 += w[(j, k)] * phik + w[(j, nc + k)] * psik;
+                w_times.1 += w[(nc + j, k)] * phik + w[(nc + j, nc + k)] * psik;
+            }
+            change += 0.5 * (phi * w_times.0 + psi * w_times.1);
+        }
+        outcome.impulse_energy_change = change;
+        Ok(any)
+    }
+}
+
+/// A failure while setting up the integrator.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum IntegratorFailure {
+    /// Invalid parameters.
+    #[error(transparent)]
+    Parameters(#[from] IntegratorError),
+    /// A matrix could not be factored.
+    #[error(transparent)]
+    Factorization(#[from] FactorizationError),
+}
+
+fn contact_solution(
+    lcp: &Option<FrictionalContactLcp>,
+    solution: &LcpSolution,
+    out: &mut ContactSolution,
+) {
+    lcp.as_ref()
+        .expect("an LCP was solved")
+        .contact_solution(solution, out);
+}
+
+fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {
+    to.normal_force.clone_from(&from.normal_force);
+    to.tangential_force.clone_from(&from.tangential_force);
+    to.gap.clone_from(&from.gap);
+    to.slip.clone_from(&from.slip);
+    to.status.clone_from(&from.status);
+}
+
+fn signum(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}

@@ -1,0 +1,166 @@
+//! An elastic body of a problem: its mesh, material, initial conditions
+//! and prescribed displacements.
+
+use crate::material::Material;
+use crate::mesh::Mesh;
+
+use super::ProblemError;
+
+#[derive(Clone, Debug, PartialEq)]
+enum NodalField {
+    Uniform([f64; 2]),
+    PerNode(Vec<f64>),
+}
+
+impl NodalField {
+    fn write_into(&self, out: &mut [f64]) {
+        match self {
+            NodalField::Uniform(v) => {
+                for pair in out.chunks_exact_mut(2) {
+                    pair.copy_from_slice(v);
+                }
+            }
+            NodalField::PerNode(values) => out.copy_from_slice(values),
+        }
+    }
+
+    fn validate(&self, body: usize, nodes: usize, field: &'static str) -> Result<(), ProblemError> {
+        let values: &[f64] = match self {
+            NodalField::Uniform(v) => v,
+            NodalField::PerNode(values) => {
+                if values.len() != 2 * nodes {
+                    return Err(ProblemError::FieldLength {
+                        body,
+                        field,
+                        found: values.len(),
+                        expected: 2 * nodes,
+                    });
+                }
+                values
+            }
+        };
+        if values.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(ProblemError::NonFinite { body, field })
+        }
+    }
+}
+
+/// An elastic body: a mesh with a material, initial displacement and
+/// velocity, and prescribed (fixed or imposed) displacements.
+///
+/// ```
+/// use contact2d::prelude::*;
+/// # fn main() -> Result<(), contact2d::Error> {
+/// let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.02], 60, 6)?;
+/// let rod = Body::new(mesh, Material::plane_stress(2.058e11, 0.3, 7850.0, 0.001)?)
+///     .with_initial_velocity([1.0, 0.0]);
+/// # let _ = rod; Ok(()) }
+/// ```
+#[derive(Clone, Debug)]
+pub struct Body {
+    mesh: Mesh,
+    material: Material,
+    initial_displacement: NodalField,
+    initial_velocity: NodalField,
+    prescribed: Vec<(usize, usize, f64)>,
+}
+
+impl Body {
+    /// A body at rest, undeformed, with no prescribed displacement.
+    pub fn new(mesh: Mesh, material: Material) -> Body {
+        Body {
+            mesh,
+            material,
+            initial_displacement: NodalField::Uniform([0.0, 0.0]),
+            initial_velocity: NodalField::Uniform([0.0, 0.0]),
+            prescribed: Vec::new(),
+        }
+    }
+
+    /// A uniform initial velocity (a rigid translation).
+    pub fn with_initial_velocity(mut self, velocity: [f64; 2]) -> Body {
+        self.initial_velocity = NodalField::Uniform(velocity);
+        self
+    }
+
+    /// An initial velocity per node: `[vx0, vy0, vx1, vy1, ...]`.
+    pub fn with_initial_velocity_field(mut self, velocity: Vec<f64>) -> Body {
+        self.initial_velocity = NodalField::PerNode(velocity);
+        self
+    }
+
+    /// An initial displacement per node: `[ux0, uy0, ux1, uy1, ...]`.
+    pub fn with_initial_displacement_field(mut self, displacement: Vec<f64>) -> Body {
+        self.initial_displacement = NodalField::PerNode(displacement);
+        self
+    }
+
+    /// Prescribe component `component` (0 = x, 1 = y) of the displacement
+    /// of `node` to `value`, constant in time (zero to fix it). The node's
+    /// velocity in that direction is zero.
+    pub fn with_prescribed_displacement(mut self, node: usize, component: usize, value: f64) -> Body {
+        self.prescribed.push((node, component, value));
+        self
+    }
+
+    /// Fix both components of the given nodes (a clamped support).
+    pub fn with_fixed_nodes(mut self, nodes: impl IntoIterator<Item = usize>) -> Body {
+        for node in nodes {
+            self.prescribed.push((node, 0, 0.0));
+            self.prescribed.push((node, 1, 0.0));
+        }
+        self
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The material.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// Prescribed displacements: (node, component, value).
+    pub fn prescribed(&self) -> &[(usize, usize, f64)] {
+        &self.prescribed
+    }
+
+    pub(crate) fn validate(&self, index: usize) -> Result<(), ProblemError> {
+        if self.mesh.num_elements() == 0 {
+            return Err(ProblemError::EmptyBody { body: index });
+        }
+        let nodes = self.mesh.num_nodes();
+        self.initial_displacement
+            .validate(index, nodes, "initial displacement")?;
+        self.initial_velocity
+            .validate(index, nodes, "initial velocity")?;
+        for &(node, component, value) in &self.prescribed {
+            if node >= nodes || component > 1 {
+                return Err(ProblemError::InvalidPrescription {
+                    body: index,
+                    node,
+                    component,
+                });
+            }
+            if !value.is_finite() {
+                return Err(ProblemError::NonFinite {
+                    body: index,
+                    field: "prescribed displacement",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    pub(crate) fn initial_displacement_into(&self, out: &mut [f64]) {
+        self.initial_displacement.write_into(out);
+    }
+
+    pub(crate) fn initial_velocity_into(&self, out: &mut [f64]) {
+        self.initial_velocity.write_into(out);
+    }
+}

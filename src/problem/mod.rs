@@ -1,0 +1,471 @@
+//! The high-level API: describe bodies, obstacles, contact pairs, loads and
+//! the integrator with [`DynamicContactProblem::builder`], then drive the
+//! [`Simulation`] it builds.
+//!
+//! ```no_run
+//! use contact2d::prelude::*;
+//!
+//! # fn main() -> Result<(), contact2d::Error> {
+//! // Example 2 of the paper: a plate falling obliquely on a rigid wall.
+//! let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?;
+//! let bottom = mesh.edge_nodes(Edge::Bottom)?;
+//! let plate = Body::new(mesh, Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01)?)
+//!     .with_initial_velocity([0.1, -0.1]);
+//!
+//! let mut simulation = DynamicContactProblem::builder()
+//!     .body(plate)
+//!     .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, 0.4)
+//!     .integrator(KimKwak::trapezoidal())
+//!     .time_step(0.005)
+//!     .build()?;
+//!
+//! simulation.run_until(0.2, |s| {
+//!     let energy = s.energies();
+//!     println!("t = {:.3}  kinetic = {:.3e}", s.time(), energy.kinetic);
+//! })?;
+//! # Ok(()) }
+//! ```
+
+mod body;
+mod simulation;
+
+pub use body::Body;
+pub use simulation::{Energies, Simulation, StepError};
+
+use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
+use crate::contact::{BodyNode, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle};
+use crate::integrator::{Integrator, KimKwak};
+use crate::lcp::{Lemke, LcpSolver};
+use crate::mesh::coincident_boundary_nodes;
+use crate::Error;
+
+/// A problem definition that is not valid, found by
+/// [`DynamicContactProblemBuilder::build`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ProblemError {
+    /// No body was added.
+    #[error("the problem has no body")]
+    NoBodies,
+    /// A body's mesh has no elements.
+    #[error("body {body} has no elements")]
+    EmptyBody {
+        /// The body.
+        body: usize,
+    },
+    /// No time step was given.
+    #[error("no time step was given")]
+    MissingTimeStep,
+    /// A nodal field (initial displacement or velocity) has the wrong length.
+    #[error("body {body}: the {field} has {found} values, expected {expected} (two per node)")]
+    FieldLength {
+        /// The body.
+        body: usize,
+        /// Which field.
+        field: &'static str,
+        /// Values given.
+        found: usize,
+        /// Values needed.
+        expected: usize,
+    },
+    /// A nodal field or load contains a value that is not finite.
+    #[error("body {body}: the {field} contains a value that is not finite")]
+    NonFinite {
+        /// The body (or the first body for loads).
+        body: usize,
+        /// Which field.
+        field: &'static str,
+    },
+    /// A prescribed displacement names a node that does not exist, or a
+    /// component other than 0 (x) or 1 (y).
+    #[error("body {body}: cannot prescribe component {component} of node {node}")]
+    InvalidPrescription {
+        /// The body.
+        body: usize,
+        /// The node.
+        node: usize,
+        /// The component.
+        component: usize,
+    },
+    /// Node-to-node pairing found no coincident nodes.
+    #[error("bodies {first} and {second} have no coincident boundary nodes")]
+    NoCoincidentNodes {
+        /// First body.
+        first: usize,
+        /// Second body.
+        second: usize,
+    },
+    /// A friction coefficient that is negative or not finite.
+    #[error("friction coefficient must be finite and non-negative, got {0}")]
+    InvalidFriction(f64),
+}
+
+/// The entry point of the high-level API; see the [module documentation](self).
+#[derive(Debug)]
+pub struct DynamicContactProblem;
+
+impl DynamicContactProblem {
+    /// Start describing a problem.
+    pub fn builder() -> DynamicContactProblemBuilder {
+        DynamicContactProblemBuilder::default()
+    }
+}
+
+/// A load: fills the external force vector `F(t)`, over all degrees of
+/// freedom in the global numbering (body after body, two per node: x then
+/// y; see [`Simulation::global_dof`]). The vector is zeroed before each
+/// call.
+pub type LoadFunction = Box<dyn FnMut(f64, &mut [f64]) + Send>;
+
+#[derive(Debug, Clone)]
+enum PairRequest {
+    Obstacle {
+        obstacle: usize,
+        body: usize,
+        nodes: Vec<usize>,
+        friction: f64,
+    },
+    Nodes {
+        first: usize,
+        second: usize,
+        pairs: Vec<(usize, usize)>,
+        normal: [f64; 2],
+        friction: f64,
+    },
+    Coincident {
+        first: usize,
+        second: usize,
+        normal: [f64; 2],
+        friction: f64,
+    },
+}
+
+/// Describes a problem; [`build`](DynamicContactProblemBuilder::build)
+/// validates it and returns a ready [`Simulation`].
+pub struct DynamicContactProblemBuilder {
+    bodies: Vec<Body>,
+    obstacles: Vec<Obstacle>,
+    pairs: Vec<PairRequest>,
+    loads: Vec<LoadFunction>,
+    integrator: KimKwak,
+    time_step: Option<f64>,
+    solver: Option<Box<dyn LcpSolver>>,
+    warm_start: bool,
+}
+
+impl Default for DynamicContactProblemBuilder {
+    fn default() -> Self {
+        DynamicContactProblemBuilder {
+            bodies: Vec::new(),
+            obstacles: Vec::new(),
+            pairs: Vec::new(),
+            loads: Vec::new(),
+            integrator: KimKwak::default(),
+            time_step: None,
+            solver: None,
+            warm_start: true,
+        }
+    }
+}
+
+impl std::fmt::Debug for DynamicContactProblemBuilder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DynamicContactProblemBuilder")
+            .field("bodies", &self.bodies.len())
+            .field("obstacles", &self.obstacles)
+            .field("pairs", &self.pairs)
+            .field("loads", &self.loads.len())
+            .field("integrator", &self.integrator)
+            .field("time_step", &self.time_step)
+            .field("solver", &self.solver)
+            .finish()
+    }
+}
+
+impl DynamicContactProblemBuilder {
+    /// Add a body; bodies are numbered 0, 1, ... in the order added.
+    pub fn body(mut self, body: Body) -> Self {
+        self.bodies.push(body);
+        self
+    }
+
+    /// A rigid obstacle, with the nodes of `body` that may touch it (one
+    /// pair per node, numbered in the order given) and their friction
+    /// coefficient.
+    pub fn rigid_obstacle(
+        mut self,
+        obstacle: Obstacle,
+        body: usize,
+        nodes: impl IntoIterator<Item = usize>,
+        friction: f64,
+    ) -> Self {
+        self.obstacles.push(obstacle);
+        self.pairs.push(PairRequest::Obstacle {
+            obstacle: self.obstacles.len() - 1,
+            body,
+            nodes: nodes.into_iter().collect(),
+            friction,
+        });
+        self
+    }
+
+    /// Node-to-node pairs between body `first` and body `second`:
+    /// `(node of first, node of second)`, with `normal` the outward normal
+    /// of `second` at its nodes (`formulation.md`: a compressive force
+    /// pushes the first body's node along `+normal`).
+    pub fn node_to_node(
+        mut self,
+        first: usize,
+        second: usize,
+        pairs: Vec<(usize, usize)>,
+        normal: [f64; 2],
+        friction: f64,
+    ) -> Self {
+        self.pairs.push(PairRequest::Nodes {
+            first,
+            second,
+            pairs,
+            normal,
+            friction,
+        });
+        self
+    }
+
+    /// Node-to-node pairs between all coincident boundary nodes of two
+    /// bodies (found at build time, within a relative tolerance of 1e-6 of
+    /// the element size), numbered in the order of the first body's nodes.
+    pub fn coincident_nodes(mut self, first: usize, second: usize, normal: [f64; 2], friction: f64) -> Self {
+        self.pairs.push(PairRequest::Coincident {
+            first,
+            second,
+            normal,
+            friction,
+        });
+        self
+    }
+
+    /// Add an external load `F(t)` (see [`LoadFunction`]); several loads add up.
+    pub fn load(mut self, load: impl FnMut(f64, &mut [f64]) + Send + 'static) -> Self {
+        self.loads.push(Box::new(load));
+        self
+    }
+
+    /// The integrator (default: [`KimKwak::trapezoidal`]).
+    pub fn integrator(mut self, integrator: KimKwak) -> Self {
+        self.integrator = integrator;
+        self
+    }
+
+    /// The time step (required).
+    pub fn time_step(mut self, dt: f64) -> Self {
+        self.time_step = Some(dt);
+        self
+    }
+
+    /// The LCP solver (default: [`Lemke::default`]).
+    pub fn solver(mut self, solver: impl LcpSolver + 'static) -> Self {
+        self.solver = Some(Box::new(solver));
+        self
+    }
+
+    /// The LCP solver, boxed.
+    pub fn boxed_solver(mut self, solver: Box<dyn LcpSolver>) -> Self {
+        self.solver = Some(solver);
+        self
+    }
+
+    /// Warm-start each step's LCP from the previous step's solution
+    /// (default `true`). Where the LCP has a unique solution this changes
+    /// nothing but the cost.
+    pub fn warm_start(mut self, warm_start: bool) -> Self {
+        self.warm_start = warm_start;
+        self
+    }
+
+    /// Validate the description, assemble and factor the matrices, and
+    /// return the simulation at `t = 0`.
+    pub fn build(self) -> Result<Simulation, Error> {
+        let DynamicContactProblemBuilder {
+            bodies,
+            obstacles,
+            pairs,
+            loads,
+            integrator,
+            time_step,
+            solver,
+            warm_start,
+        } = self;
+        if bodies.is_empty() {
+            return Err(ProblemError::NoBodies.into());
+        }
+        let dt = time_step.ok_or(ProblemError::MissingTimeStep)?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(crate::integrator::IntegratorError::InvalidTimeStep(dt).into());
+        }
+        for (b, body) in bodies.iter().enumerate() {
+            body.validate(b)?;
+        }
+
+        // Degrees of freedom and prescribed displacements.
+        let nodes_per_body: Vec<usize> = bodies.iter().map(|b| b.mesh().num_nodes()).collect();
+        let mut dof_map = DofMap::new(&nodes_per_body);
+        for (b, body) in bodies.iter().enumerate() {
+            for &(node, component, value) in body.prescribed() {
+                dof_map.prescribe(b, node, component, value)?;
+            }
+        }
+
+        // Contact pairs.
+        let contact_pairs = resolve_pairs(&bodies, &pairs)?;
+        let node_dofs = |n: BodyNode| {
+            let reference = bodies[n.body].mesh().nodes()[n.node];
+            let global = [0, 1].map(|c| {
+                dof_map
+                    .global_dof(n.body, n.node, c)
+                    .expect("node validated by ContactSet")
+            });
+            NodeDofs {
+                reference,
+                global,
+                free: global.map(|g| dof_map.free_index(g)),
+            }
+        };
+        let mut contact = ContactSet::new(
+            contact_pairs,
+            obstacles,
+            |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
+            node_dofs,
+        )?;
+
+        // Initial state.
+        let mut displacement_all = vec![0.0; dof_map.num_dofs()];
+        let mut velocity_all = vec![0.0; dof_map.num_dofs()];
+        for (b, body) in bodies.iter().enumerate() {
+            let range = dof_map.body_dof_range(b);
+            body.initial_displacement_into(&mut displacement_all[range.clone()]);
+            body.initial_velocity_into(&mut velocity_all[range]);
+        }
+        for (dof, value) in dof_map.prescribed().collect::<Vec<_>>() {
+            displacement_all[dof] = value;
+            velocity_all[dof] = 0.0;
+        }
+        let mut displacement = vec![0.0; dof_map.num_free()];
+        let mut velocity = vec![0.0; dof_map.num_free()];
+        dof_map.gather(&displacement_all, &mut displacement);
+        dof_map.gather(&velocity_all, &mut velocity);
+
+        // Matrices and the integrator.
+        let body_refs: Vec<BodyRef<'_>> = bodies
+            .iter()
+            .map(|b| BodyRef {
+                mesh: b.mesh(),
+                material: b.material(),
+            })
+            .collect();
+        let mass: MassMatrix = integrator.mass();
+        let matrices = SystemMatrices::assemble(&body_refs, &dof_map, mass)?;
+        // Geometry at t = 0; the integrator builds its operators from it, so
+        // whether the rows "changed" is irrelevant here.
+        contact.update(&displacement_all);
+        let mut stepper = Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
+        stepper.set_warm_start(warm_start);
+        let solver = solver.unwrap_or_else(|| Box::new(Lemke::default()));
+        Simulation::new(
+            bodies,
+            dof_map,
+            contact,
+            stepper,
+            solver,
+            loads,
+            displacement_all,
+            velocity_all,
+        )
+    }
+}
+
+fn resolve_pairs(bodies: &[Body], requests: &[PairRequest]) -> Result<Vec<ContactPair>, Error> {
+    let friction_of = |mu: f64| Friction::coulomb(mu).map_err(|_| ProblemError::InvalidFriction(mu));
+    let check_body = |b: usize| -> Result<&Body, Error> {
+        bodies.get(b).ok_or_else(|| {
+            crate::contact::ContactError::UnknownBody {
+                pair: 0,
+                body: b,
+                bodies: bodies.len(),
+            }
+            .into()
+        })
+    };
+    let mut pairs = Vec::new();
+    for request in requests {
+        match request {
+            PairRequest::Obstacle {
+                obstacle,
+                body,
+                nodes,
+                friction,
+            } => {
+                let friction = friction_of(*friction)?;
+                pairs.extend(nodes.iter().map(|&node| ContactPair {
+                    node: BodyNode { body: *body, node },
+                    counterpart: Counterpart::Obstacle(*obstacle),
+                    friction,
+                }));
+            }
+            PairRequest::Nodes {
+                first,
+                second,
+                pairs: node_pairs,
+                normal,
+                friction,
+            } => {
+                let friction = friction_of(*friction)?;
+                pairs.extend(node_pairs.iter().map(|&(a, b)| ContactPair {
+                    node: BodyNode {
+                        body: *first,
+                        node: a,
+                    },
+                    counterpart: Counterpart::Node {
+                        node: BodyNode {
+                            body: *second,
+                            node: b,
+                        },
+                        normal: *normal,
+                    },
+                    friction,
+                }));
+            }
+            PairRequest::Coincident {
+                first,
+                second,
+                normal,
+                friction,
+            } => {
+                let friction = friction_of(*friction)?;
+                let (a, b) = (check_body(*first)?, check_body(*second)?);
+                let found = coincident_boundary_nodes(a.mesh(), b.mesh(), 1e-6);
+                if found.is_empty() {
+                    return Err(ProblemError::NoCoincidentNodes {
+                        first: *first,
+                        second: *second,
+                    }
+                    .into());
+                }
+                pairs.extend(found.into_iter().map(|(na, nb)| ContactPair {
+                    node: BodyNode {
+                        body: *first,
+                        node: na,
+                    },
+                    counterpart: Counterpart::Node {
+                        node: BodyNode {
+                            body: *second,
+                            node: nb,
+                        },
+                        normal: *normal,
+                    },
+                    friction,
+                }));
+            }
+        }
+    }
+    Ok(pairs)
+}

@@ -1,0 +1,325 @@
+//! A running simulation: state, stepping, energies.
+
+use crate::assembly::DofMap;
+use crate::contact::ContactSet;
+use crate::integrator::{Integrator, StepFailure, StepOutcome};
+use crate::lcp::LcpSolver;
+use crate::Error;
+
+use super::{Body, LoadFunction, ProblemError};
+
+/// A step that failed, with where and when. The simulation stays at the
+/// state before the step.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("step {step} (from t = {time:e}) failed: {failure}")]
+pub struct StepError {
+    /// The number of the step that failed (1 for the first step).
+    pub step: usize,
+    /// The time at the start of the failed step.
+    pub time: f64,
+    /// What went wrong; for an LCP failure it carries the LCP.
+    pub failure: StepFailure,
+}
+
+/// Energies of the current state and the works accumulated since `t = 0`.
+///
+/// With the trapezoidal rule (`gamma = 1/2`, `beta = 1/4`) the scheme
+/// satisfies, at every step and to round-off,
+/// `kinetic + elastic = initial + external_work + contact_work
+/// + impulse_energy_change`; with `gamma > 1/2` the difference is the
+/// numerical dissipation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energies {
+    /// `V^T M V / 2`.
+    pub kinetic: f64,
+    /// `U^T K U / 2` over all degrees of freedom.
+    pub elastic: f64,
+    /// Work of the external loads since `t = 0`.
+    pub external_work: f64,
+    /// Work of the contact forces since `t = 0` (negative: contact
+    /// absorbs energy).
+    pub contact_work: f64,
+    /// Kinetic energy change of all impact impulses since `t = 0`
+    /// (negative when they removed energy).
+    pub impulse_energy_change: f64,
+}
+
+impl Energies {
+    /// `kinetic + elastic`.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.elastic
+    }
+}
+
+/// A simulation built by [`DynamicContactProblem::builder`](super::DynamicContactProblem::builder).
+pub struct Simulation {
+    bodies: Vec<Body>,
+    dof_map: DofMap,
+    contact: ContactSet,
+    integrator: Integrator,
+    solver: Box<dyn LcpSolver>,
+    loads: Vec<LoadFunction>,
+    step_index: usize,
+    displacement: Vec<f64>,
+    velocity: Vec<f64>,
+    load_all: Vec<f64>,
+    load_start: Vec<f64>,
+    load_end: Vec<f64>,
+    outcome: StepOutcome,
+    energies: Energies,
+    initial_energy: f64,
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("step", &self.step_index)
+            .field("time", &self.time())
+            .field("bodies", &self.bodies.len())
+            .field("pairs", &self.contact.len())
+            .field("dofs", &self.dof_map.num_dofs())
+            .field("solver", &self.solver)
+            .finish()
+    }
+}
+
+impl Simulation {
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn new(
+        bodies: Vec<Body>,
+        dof_map: DofMap,
+        contact: ContactSet,
+        integrator: Integrator,
+        solver: Box<dyn LcpSolver>,
+        loads: Vec<LoadFunction>,
+        displacement: Vec<f64>,
+        velocity: Vec<f64>,
+    ) -> Result<Simulation, Error> {
+        let n_all = dof_map.num_dofs();
+        let n_free = dof_map.num_free();
+        let pairs = contact.len();
+        let mut simulation = Simulation {
+            bodies,
+            dof_map,
+            contact,
+            integrator,
+            solver,
+            loads,
+            step_index: 0,
+            displacement,
+            velocity,
+            load_all: vec![0.0; n_all],
+            load_start: vec![0.0; n_free],
+            load_end: vec![0.0; n_free],
+            outcome: StepOutcome::default(),
+            energies: Energies::default(),
+            initial_energy: 0.0,
+        };
+        simulation.evaluate_loads(0.0, true)?;
+        simulation.energies.kinetic = simulation.integrator.kinetic_energy();
+        simulation.energies.elastic = simulation.integrator.elastic_energy();
+        simulation.initial_energy = simulation.energies.total();
+        // The state at t = 0: every pair open, no force, the initial gaps.
+        let c = &mut simulation.outcome;
+        c.contact.normal_force = vec![0.0; pairs];
+        c.contact.tangential_force = vec![0.0; pairs];
+        c.contact.slip = vec![0.0; pairs];
+        c.contact.gap = simulation.contact.gap0().to_vec();
+        c.contact.status = vec![crate::contact::PairStatus::Open; pairs];
+        c.normal_impulse = vec![0.0; pairs];
+        c.tangential_impulse = vec![0.0; pairs];
+        c.kinetic_energy = simulation.energies.kinetic;
+        c.elastic_energy = simulation.energies.elastic;
+        Ok(simulation)
+    }
+
+    /// Evaluate the loads at `t` into `load_start` (if `start`) or `load_end`.
+    fn evaluate_loads(&mut self, t: f64, start: bool) -> Result<(), Error> {
+        let target = if start {
+            &mut self.load_start
+        } else {
+            &mut self.load_end
+        };
+        if self.loads.is_empty() {
+            return Ok(());
+        }
+        self.load_all.iter_mut().for_each(|x| *x = 0.0);
+        for load in &mut self.loads {
+            load(t, &mut self.load_all);
+        }
+        if !self.load_all.iter().all(|x| x.is_finite()) {
+            return Err(ProblemError::NonFinite {
+                body: 0,
+                field: "load",
+            }
+            .into());
+        }
+        self.dof_map.gather(&self.load_all, target);
+        Ok(())
+    }
+
+    /// Advance one time step. On error the simulation stays where it was
+    /// (the error says which step failed and carries a failed LCP).
+    pub fn step(&mut self) -> Result<&StepOutcome, Error> {
+        let t_start = self.time();
+        let t_end = (self.step_index + 1) as f64 * self.integrator.time_step();
+        self.evaluate_loads(t_end, false)?;
+        let rows_changed = self.contact.update(&self.displacement);
+        let result = self.integrator.step(
+            &self.contact,
+            rows_changed,
+            &self.load_start,
+            &self.load_end,
+            self.solver.as_mut(),
+            &mut self.outcome,
+        );
+        if let Err(failure) = result {
+            // Nothing was committed: the contact geometry is that of the
+            // current state, and the integrator kept its state.
+            return Err(Error::Step(Box::new(StepError {
+                step: self.step_index + 1,
+                time: t_start,
+                failure,
+            })));
+        }
+        self.step_index += 1;
+        std::mem::swap(&mut self.load_start, &mut self.load_end);
+        self.dof_map
+            .scatter(self.integrator.displacement(), &mut self.displacement);
+        self.dof_map
+            .scatter_homogeneous(self.integrator.velocity(), &mut self.velocity);
+        let o = &self.outcome;
+        self.energies.kinetic = o.kinetic_energy;
+        self.energies.elastic = o.elastic_energy;
+        self.energies.external_work += o.external_work;
+        self.energies.contact_work += o.contact_work;
+        self.energies.impulse_energy_change += o.impulse_energy_change;
+        Ok(&self.outcome)
+    }
+
+    /// Step until `t_end` (the last step ends at the first multiple of the
+    /// time step not before `t_end`, within round-off), calling `observer`
+    /// after every completed step.
+    pub fn run_until(&mut self, t_end: f64, mut observer: impl FnMut(&Simulation)) -> Result<(), Error> {
+        let dt = self.integrator.time_step();
+        if !t_end.is_finite() {
+            return Err(ProblemError::NonFinite {
+                body: 0,
+                field: "end time",
+            }
+            .into());
+        }
+        let last = (t_end / dt - 1e-9).ceil().max(0.0) as usize;
+        while self.step_index < last {
+            self.step()?;
+            observer(self);
+        }
+        Ok(())
+    }
+
+    /// Number of completed steps.
+    pub fn step_count(&self) -> usize {
+        self.step_index
+    }
+
+    /// Current time `n dt` (computed as a product, never accumulated).
+    pub fn time(&self) -> f64 {
+        self.step_index as f64 * self.integrator.time_step()
+    }
+
+    /// The time step.
+    pub fn time_step(&self) -> f64 {
+        self.integrator.time_step()
+    }
+
+    /// Displacement of all degrees of freedom (global numbering).
+    pub fn displacement(&self) -> &[f64] {
+        &self.displacement
+    }
+
+    /// Velocity of all degrees of freedom (global numbering).
+    pub fn velocity(&self) -> &[f64] {
+        &self.velocity
+    }
+
+    /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`.
+    pub fn body_displacement(&self, body: usize) -> &[f64] {
+        &self.displacement[self.dof_map.body_dof_range(body)]
+    }
+
+    /// Velocity of one body's nodes.
+    pub fn body_velocity(&self, body: usize) -> &[f64] {
+        &self.velocity[self.dof_map.body_dof_range(body)]
+    }
+
+    /// Displacement of a node, or `None` if it does not exist.
+    pub fn node_displacement(&self, body: usize, node: usize) -> Option<[f64; 2]> {
+        let x = self.global_dof(body, node, 0)?;
+        Some([self.displacement[x], self.displacement[x + 1]])
+    }
+
+    /// Velocity of a node, or `None` if it does not exist.
+    pub fn node_velocity(&self, body: usize, node: usize) -> Option<[f64; 2]> {
+        let x = self.global_dof(body, node, 0)?;
+        Some([self.velocity[x], self.velocity[x + 1]])
+    }
+
+    /// Global degree-of-freedom number of a node's component (0 = x, 1 = y).
+    pub fn global_dof(&self, body: usize, node: usize, component: usize) -> Option<usize> {
+        if body >= self.bodies.len() || node >= self.bodies[body].mesh().num_nodes() {
+            return None;
+        }
+        self.dof_map.global_dof(body, node, component).ok()
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The degree-of-freedom map.
+    pub fn dof_map(&self) -> &DofMap {
+        &self.dof_map
+    }
+
+    /// The contact pairs and their geometry at the start of the last step.
+    pub fn contact(&self) -> &ContactSet {
+        &self.contact
+    }
+
+    /// What the last step produced (before the first step: every pair
+    /// open with its initial gap, no force).
+    pub fn last_step(&self) -> &StepOutcome {
+        &self.outcome
+    }
+
+    /// Energies of the current state and works since `t = 0`.
+    pub fn energies(&self) -> Energies {
+        self.energies
+    }
+
+    /// `kinetic + elastic` at `t = 0`.
+    pub fn initial_energy(&self) -> f64 {
+        self.initial_energy
+    }
+
+    /// Linear momentum `sum over nodes of (M V)` in x and y (all bodies).
+    pub fn momentum(&self) -> [f64; 2] {
+        let mass_velocity = self.integrator.mass_velocity();
+        let mut p = [0.0, 0.0];
+        for (free, &mv) in mass_velocity.iter().enumerate() {
+            p[self.dof_map.global_of_free(free) % 2] += mv;
+        }
+        p
+    }
+
+    /// The integrator (its parameters and factor statistics).
+    pub fn integrator(&self) -> &Integrator {
+        &self.integrator
+    }
+
+    /// The LCP solver.
+    pub fn solver(&self) -> &dyn LcpSolver {
+        self.solver.as_ref()
+    }
+}
