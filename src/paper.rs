@@ -1,0 +1,206 @@
+//! The paper's three benchmark problems, exactly as `examples.md` of this
+//! project fixes them (SI units).
+//!
+//! Each function returns a [`DynamicContactProblemBuilder`] with the
+//! bodies, pairs, friction, integrator and time step set, so a test, a
+//! benchmark or an example only adds what it wants to change (a solver,
+//! the impact correction) and calls `build()`. The constants document the
+//! numbers and let callers compare against them.
+//!
+//! | problem | bodies | pairs | DOFs | dt | steps |
+//! |---|---|---|---|---|---|
+//! | [`rod_impact`] | two rods, 60x6 and 30x6 Q4 | 7 node-to-node, mu = 0.1 | 1288 | 0.621 us | 242 |
+//! | [`oblique_plate`] | one plate, 16x8 Q4 | 17 node-to-wall | 306 | 5 ms | 40 |
+//! | [`round_plate`] | one plate with an arc bottom, 8x8 Q4 | 9 node-to-wall, mu = 0.1 | 162 | 10 us | 300 |
+
+use crate::integrator::KimKwak;
+use crate::material::Material;
+use crate::mesh::{Edge, Mesh};
+use crate::prelude::Obstacle;
+use crate::problem::{Body, DynamicContactProblem, DynamicContactProblemBuilder};
+use crate::Error;
+
+/// Example 1: longitudinal impact of two elastic rods.
+pub mod rods {
+    /// Element side `h = 0.1 / 30` m.
+    pub const ELEMENT_SIZE: f64 = 0.1 / 30.0;
+    /// Length of rod 1 (the moving one), m.
+    pub const LENGTH_1: f64 = 0.2;
+    /// Length of rod 2 (at rest), m.
+    pub const LENGTH_2: f64 = 0.1;
+    /// Width of both rods, m.
+    pub const WIDTH: f64 = 0.02;
+    /// Thickness, m.
+    pub const THICKNESS: f64 = 0.001;
+    /// Young's modulus, Pa.
+    pub const YOUNGS_MODULUS: f64 = 2.058e11;
+    /// Poisson's ratio.
+    pub const POISSONS_RATIO: f64 = 0.3;
+    /// Density, kg/m^3.
+    pub const DENSITY: f64 = 7850.0;
+    /// Initial velocity of rod 1, m/s (along +x).
+    pub const INITIAL_VELOCITY: f64 = 1.0;
+    /// Friction coefficient on the interface.
+    pub const FRICTION: f64 = 0.1;
+    /// Time step, s (the paper's rounded `dx / c`).
+    pub const TIME_STEP: f64 = 0.621e-6;
+    /// Number of steps (to t = 150.282 us).
+    pub const STEPS: usize = 242;
+    /// Elements of rod 1 along x and y.
+    pub const ELEMENTS_1: (usize, usize) = (60, 6);
+    /// Elements of rod 2 along x and y.
+    pub const ELEMENTS_2: (usize, usize) = (30, 6);
+
+    /// Bar-theory contact stress `rho c0 v0 / 2`, Pa (about 20.10 MPa).
+    pub fn bar_theory_stress() -> f64 {
+        0.5 * DENSITY * (YOUNGS_MODULUS / DENSITY).sqrt() * INITIAL_VELOCITY
+    }
+
+    /// Bar-theory first release `2 L2 / c0`, s (about 39.06 us).
+    pub fn bar_theory_release() -> f64 {
+        2.0 * LENGTH_2 / (YOUNGS_MODULUS / DENSITY).sqrt()
+    }
+}
+
+/// Example 2: oblique impact of a rectangular plate on a rigid wall.
+pub mod plate {
+    /// Width, m.
+    pub const WIDTH: f64 = 0.08;
+    /// Height, m.
+    pub const HEIGHT: f64 = 0.04;
+    /// Thickness, m.
+    pub const THICKNESS: f64 = 0.01;
+    /// Young's modulus, Pa.
+    pub const YOUNGS_MODULUS: f64 = 1.0e4;
+    /// Poisson's ratio.
+    pub const POISSONS_RATIO: f64 = 0.0;
+    /// Density, kg/m^3.
+    pub const DENSITY: f64 = 1.0e4;
+    /// Initial velocity, m/s.
+    pub const INITIAL_VELOCITY: [f64; 2] = [0.1, -0.1];
+    /// Elements along x and y.
+    pub const ELEMENTS: (usize, usize) = (16, 8);
+    /// Time step, s.
+    pub const TIME_STEP: f64 = 0.005;
+    /// Number of steps (to t = 0.2 s).
+    pub const STEPS: usize = 40;
+    /// The friction coefficients of the paper's three runs.
+    pub const FRICTIONS: [f64; 3] = [0.0, 0.1, 0.4];
+    /// Point A, the bottom-centre node (0.04, 0): node 8 of the mesh.
+    pub const POINT_A: usize = 8;
+}
+
+/// Example 3: oblique impact of a plate with a round boundary.
+pub mod round {
+    /// Width, m.
+    pub const WIDTH: f64 = 0.1;
+    /// Height at the centre line, m.
+    pub const HEIGHT: f64 = 0.1;
+    /// Radius of the bottom arc, m (centre (0, 0.25)).
+    pub const RADIUS: f64 = 0.25;
+    /// Thickness, m.
+    pub const THICKNESS: f64 = 0.01;
+    /// Young's modulus, Pa.
+    pub const YOUNGS_MODULUS: f64 = 1.0e7;
+    /// Poisson's ratio.
+    pub const POISSONS_RATIO: f64 = 0.25;
+    /// Density, kg/m^3.
+    pub const DENSITY: f64 = 1.0e3;
+    /// Initial velocity, m/s.
+    pub const INITIAL_VELOCITY: [f64; 2] = [3.0, -5.0];
+    /// Elements along x and y.
+    pub const ELEMENTS: (usize, usize) = (8, 8);
+    /// Friction coefficient.
+    pub const FRICTION: f64 = 0.1;
+    /// Time step, s.
+    pub const TIME_STEP: f64 = 1.0e-5;
+    /// Number of steps (to t = 3 ms).
+    pub const STEPS: usize = 300;
+
+    /// The bottom arc `y = 0.25 - sqrt(0.0625 - x^2)`.
+    pub fn arc(x: f64) -> f64 {
+        RADIUS - (RADIUS * RADIUS - x * x).sqrt()
+    }
+}
+
+/// A structured mesh of `nx x ny` Q4 elements with node `(i, j)` (number
+/// `j (nx + 1) + i`) at `position(i, j)`.
+fn structured(nx: usize, ny: usize, position: impl Fn(usize, usize) -> [f64; 2]) -> Result<Mesh, Error> {
+    let nodes = (0..=ny)
+        .flat_map(|j| (0..=nx).map(move |i| (i, j)))
+        .map(|(i, j)| position(i, j))
+        .collect();
+    let node = |i: usize, j: usize| j * (nx + 1) + i;
+    let elements = (0..ny)
+        .flat_map(|j| (0..nx).map(move |i| (i, j)))
+        .map(|(i, j)| [node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)])
+        .collect();
+    Ok(Mesh::new(nodes, elements)?)
+}
+
+/// Example 1 with the given integrator (the paper's runs: `(gamma, beta)
+/// = (0.5, 0.25)` and `(0.6, 0.3025)`).
+///
+/// Rod 1 (body 0) occupies `x in [-0.2, 0]` with nodes at `x = (i - 60) h`
+/// and moves at +1 m/s; rod 2 (body 1) occupies `x in [0, 0.1]` with nodes
+/// at `x = i h`. The 7 pairs couple rod 1's face node `(60, j)` with rod 2's
+/// `(0, j)`, `j = 0..6` from `y = 0` up, with normal `(-1, 0)` (the outward
+/// normal of rod 2) and `mu = 0.1`; `gap0 = 0` exactly.
+pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, Error> {
+    use rods::*;
+    let h = ELEMENT_SIZE;
+    let (n1x, ny) = ELEMENTS_1;
+    let (n2x, _) = ELEMENTS_2;
+    let dy = WIDTH / ny as f64;
+    let rod1 = structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy])?;
+    let rod2 = structured(n2x, ny, |i, j| [i as f64 * h, j as f64 * dy])?;
+    let steel = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    let pairs = (0..=ny).map(|j| (j * (n1x + 1) + n1x, j * (n2x + 1))).collect();
+    Ok(DynamicContactProblem::builder()
+        .body(Body::new(rod1, steel).with_initial_velocity([INITIAL_VELOCITY, 0.0]))
+        .body(Body::new(rod2, steel))
+        .node_to_node(0, 1, pairs, [-1.0, 0.0], FRICTION)
+        .integrator(integrator)
+        .time_step(TIME_STEP))
+}
+
+/// Example 2 with friction coefficient `mu` (the paper's runs: 0, 0.1, 0.4).
+///
+/// The plate `[0, 0.08] x [0, 0.04]` (16 x 8 elements) moves at
+/// (0.1, -0.1) m/s and touches the rigid wall `y = 0` with its 17 bottom
+/// nodes (pairs numbered left to right); trapezoidal rule, `dt = 5 ms`.
+pub fn oblique_plate(mu: f64) -> Result<DynamicContactProblemBuilder, Error> {
+    use plate::*;
+    let (nx, ny) = ELEMENTS;
+    let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx, ny)?;
+    let bottom = mesh.edge_nodes(Edge::Bottom)?;
+    let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    Ok(DynamicContactProblem::builder()
+        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
+        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
+        .integrator(KimKwak::trapezoidal())
+        .time_step(TIME_STEP))
+}
+
+/// Example 3.
+///
+/// An 8 x 8 mapped mesh: node `(i, j)` at `x = -0.05 + 0.0125 i`,
+/// `y = (1 - j/8) y_arc(x) + (j/8) 0.1`; the 9 bottom nodes (pairs 0 to 8,
+/// the paper's nodes 1 to 9, left to right) touch the wall `y = 0`, node 5
+/// (pair 4) first; `mu = 0.1`, trapezoidal rule, `dt = 10 us`.
+pub fn round_plate() -> Result<DynamicContactProblemBuilder, Error> {
+    use round::*;
+    let (nx, ny) = ELEMENTS;
+    let mesh = structured(nx, ny, |i, j| {
+        let x = -0.5 * WIDTH + (WIDTH / nx as f64) * i as f64;
+        let s = j as f64 / ny as f64;
+        [x, (1.0 - s) * arc(x) + s * HEIGHT]
+    })?;
+    let bottom: Vec<usize> = (0..=nx).collect();
+    let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    Ok(DynamicContactProblem::builder()
+        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
+        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, FRICTION)
+        .integrator(KimKwak::trapezoidal())
+        .time_step(TIME_STEP))
+}
