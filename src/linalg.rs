@@ -40,13 +40,22 @@ pub enum FactorizationError {
 }
 
 /// A sparse Cholesky factor `A = P^T L L^T P` with its solve workspace.
-#[derive(Debug)]
 pub(crate) struct SparseCholesky {
     symbolic: SymbolicCholesky<usize>,
     values: Vec<f64>,
     /// Workspace for solves with one right-hand side.
     single: MemBuffer,
     name: &'static str,
+}
+
+impl std::fmt::Debug for SparseCholesky {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SparseCholesky")
+            .field("matrix", &self.name)
+            .field("dim", &self.dim())
+            .field("factor_nnz", &self.factor_nnz())
+            .finish()
+    }
 }
 
 impl SparseCholesky {
@@ -104,15 +113,8 @@ impl SparseCholesky {
                 Default::default(),
             )
             .map(|_| ())
-            .map_err(|e| match e {
-                faer::sparse::linalg::LltError::Numeric(_) => {
-                    FactorizationError::NotPositiveDefinite { matrix: name }
-                }
-                other => FactorizationError::Failed {
-                    matrix: name,
-                    reason: format!("{other:?}"),
-                },
-            })
+            // faer's only numeric failure: a pivot that is not positive.
+            .map_err(|_| FactorizationError::NotPositiveDefinite { matrix: name })
     }
 
     /// Number of rows (and columns).

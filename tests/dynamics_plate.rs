@@ -117,7 +117,12 @@ fn friction_obeys_coulomb_at_every_pair_and_step() {
             }
             assert!(s.last_step().lcp_residual < 1e-9);
         });
-        assert!(slipping_seen > 0 && sticking_seen > 0, "mu = {mu}: {slipping_seen} slip, {sticking_seen} stick");
+        // With mu = 0.1 the largest friction impulse, mu x 0.064 N s, cannot stop
+        // the tangential momentum 0.32 kg x 0.1 m/s: every pair slips. With
+        // mu = 0.4 parts of the contact stick (the paper's Fig. 10).
+        eprintln!("mu = {mu}: {slipping_seen} slipping and {sticking_seen} sticking pair-steps");
+        assert!(slipping_seen > 0);
+        assert_eq!(sticking_seen > 0, mu > 0.2, "mu = {mu}: {sticking_seen} sticking pair-steps");
         // Friction slows the horizontal motion of A.
         let ux = sim.node_displacement(0, plate::POINT_A).unwrap()[0];
         assert!(ux < 0.1 * 0.2, "mu = {mu}: U_x(A) = {ux}");

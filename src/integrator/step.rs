@@ -13,7 +13,7 @@ use super::operators::{ContactDofOperators, MassInverse, PairOperators};
 use super::{ImpactCorrection, IntegratorError, KimKwak};
 
 /// Why a step failed. The integrator's state is the one before the step.
-#[derive(Debug, Clone, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum StepFailure {
     /// The LCP could not be solved; the problem is attached so it can be
