@@ -34,6 +34,9 @@ pub enum Error {
     /// An invalid problem description.
     #[error(transparent)]
     Problem(#[from] crate::problem::ProblemError),
+    /// Writing results failed.
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
     /// A time step that failed; the simulation is still at its last good state.
     #[error(transparent)]
     Step(Box<crate::problem::StepError>),

@@ -17,6 +17,7 @@
 //! | [`lcp`] | linear complementarity problems: Lemke, projected Gauss–Seidel, the frictional contact LCP |
 //! | [`integrator`] | the Kim–Kwak scheme with the impact correction |
 //! | [`problem`] | the builder and the running [`Simulation`](problem::Simulation) |
+//! | [`output`] | CSV time histories and VTK series for ParaView |
 //! | [`paper`] | the paper's three benchmark problems, exactly as specified |
 //! | [`reference`] | exact one-dimensional solutions (bars in unilateral contact) |
 //!
@@ -31,6 +32,7 @@ pub mod lcp;
 mod linalg;
 pub mod material;
 pub mod mesh;
+pub mod output;
 pub mod paper;
 pub mod problem;
 pub mod reference;

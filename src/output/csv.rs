@@ -1,0 +1,322 @@
+//! Time-history tables as CSV.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use super::{push_number, OutputError};
+use crate::contact::{Counterpart, PairStatus};
+use crate::problem::Simulation;
+
+/// A CSV file being written: the destination, its name for messages, and
+/// a line buffer reused from row to row.
+struct Table<W: Write> {
+    writer: W,
+    path: String,
+    line: String,
+}
+
+impl Table<BufWriter<File>> {
+    fn create(path: &Path, header: &str) -> Result<Self, OutputError> {
+        let name = path.display().to_string();
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|source| OutputError::Io {
+                path: name.clone(),
+                source,
+            })?;
+        }
+        let file = File::create(path).map_err(|source| OutputError::Io {
+            path: name.clone(),
+            source,
+        })?;
+        Table::new(BufWriter::new(file), name, header)
+    }
+}
+
+impl<W: Write> Table<W> {
+    fn new(writer: W, path: String, header: &str) -> Result<Self, OutputError> {
+        let mut table = Table {
+            writer,
+            path,
+            line: String::with_capacity(256),
+        };
+        table.line.push_str(header);
+        table.end_line()?;
+        Ok(table)
+    }
+
+    fn number(&mut self, x: f64) {
+        if !self.line.is_empty() {
+            self.line.push(',');
+        }
+        push_number(&mut self.line, x);
+    }
+
+    fn text(&mut self, s: &str) {
+        if !self.line.is_empty() {
+            self.line.push(',');
+        }
+        self.line.push_str(s);
+    }
+
+    fn integer(&mut self, k: usize) {
+        use std::fmt::Write as _;
+        if !self.line.is_empty() {
+            self.line.push(',');
+        }
+        let _ = write!(self.line, "{k}");
+    }
+
+    fn end_line(&mut self) -> Result<(), OutputError> {
+        self.line.push('\n');
+        let result = self.writer.write_all(self.line.as_bytes());
+        self.line.clear();
+        result.map_err(|source| OutputError::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    fn finish(mut self) -> Result<W, OutputError> {
+        self.writer.flush().map_err(|source| OutputError::Io {
+            path: self.path.clone(),
+            source,
+        })?;
+        Ok(self.writer)
+    }
+}
+
+fn status_name(status: PairStatus) -> &'static str {
+    match status {
+        PairStatus::Open => "open",
+        PairStatus::Stick => "stick",
+        PairStatus::Slip => "slip",
+    }
+}
+
+/// `history.csv`: one row per step, from the initial state.
+///
+/// Columns: `t, kinetic_energy, elastic_energy, external_work,
+/// impulse_energy_loss, total_normal_force, total_tangential_force,
+/// pairs_open, pairs_stick, pairs_slip, lcp_pivots, lcp_residual`.
+///
+/// - `external_work` is the work of the external loads since `t = 0`;
+/// - `impulse_energy_loss` is the kinetic energy the impact impulses
+///   removed in that step (positive when removed, negative when added);
+/// - the forces are the step's `sum Pn` and `sum Pt`;
+/// - `lcp_pivots` counts Lemke pivots (or PGS sweeps) over the step's LCPs,
+///   and `lcp_residual` is the largest dimensionless residual.
+pub struct HistoryWriter<W: Write = BufWriter<File>> {
+    table: Table<W>,
+}
+
+const HISTORY_HEADER: &str = "t,kinetic_energy,elastic_energy,external_work,impulse_energy_loss,\
+total_normal_force,total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual";
+
+impl HistoryWriter {
+    /// Create (or truncate) the file, creating its directory, and write the header.
+    pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
+        Ok(HistoryWriter {
+            table: Table::create(path.as_ref(), HISTORY_HEADER)?,
+        })
+    }
+}
+
+impl<W: Write> HistoryWriter<W> {
+    /// Write to any destination (the header first).
+    pub fn new(writer: W) -> Result<Self, OutputError> {
+        Ok(HistoryWriter {
+            table: Table::new(writer, "history".into(), HISTORY_HEADER)?,
+        })
+    }
+
+    /// Append the row of the simulation's current state.
+    pub fn write(&mut self, simulation: &Simulation) -> Result<(), OutputError> {
+        let step = simulation.last_step();
+        let energies = simulation.energies();
+        let count = |s: PairStatus| step.contact.status.iter().filter(|&&x| x == s).count();
+        let t = &mut self.table;
+        t.number(simulation.time());
+        t.number(energies.kinetic);
+        t.number(energies.elastic);
+        t.number(energies.external_work);
+        t.number(-step.impulse_energy_change);
+        t.number(step.contact.normal_force.iter().sum());
+        t.number(step.contact.tangential_force.iter().sum());
+        t.integer(count(PairStatus::Open));
+        t.integer(count(PairStatus::Stick));
+        t.integer(count(PairStatus::Slip));
+        t.integer(step.lcp_pivots + step.lcp_iterations);
+        t.number(step.lcp_residual);
+        t.end_line()
+    }
+
+    /// Flush and return the destination.
+    pub fn finish(self) -> Result<W, OutputError> {
+        self.table.finish()
+    }
+}
+
+/// `pairs.csv`: one row per contact pair per step (long format), from the
+/// initial state.
+///
+/// Columns: `t, pair, body1_node, body2_node, status, normal_force,
+/// tangential_force, gap, slip`. Nodes are body-local numbers;
+/// `body2_node` is empty for a rigid obstacle; `gap` and `slip` are the
+/// step's end values `gap3`, `slip3` (at `t = 0`: the initial gap and 0).
+pub struct PairsWriter<W: Write = BufWriter<File>> {
+    table: Table<W>,
+}
+
+const PAIRS_HEADER: &str = "t,pair,body1_node,body2_node,status,normal_force,tangential_force,gap,slip";
+
+impl PairsWriter {
+    /// Create (or truncate) the file, creating its directory, and write the header.
+    pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
+        Ok(PairsWriter {
+            table: Table::create(path.as_ref(), PAIRS_HEADER)?,
+        })
+    }
+}
+
+impl<W: Write> PairsWriter<W> {
+    /// Write to any destination (the header first).
+    pub fn new(writer: W) -> Result<Self, OutputError> {
+        Ok(PairsWriter {
+            table: Table::new(writer, "pairs".into(), PAIRS_HEADER)?,
+        })
+    }
+
+    /// Append the rows of the simulation's current state.
+    pub fn write(&mut self, simulation: &Simulation) -> Result<(), OutputError> {
+        let step = simulation.last_step();
+        let c = &step.contact;
+        for (j, pair) in simulation.contact().pairs().iter().enumerate() {
+            let t = &mut self.table;
+            t.number(simulation.time());
+            t.integer(j);
+            t.integer(pair.node.node);
+            match pair.counterpart {
+                Counterpart::Node { node, .. } => t.integer(node.node),
+                Counterpart::Obstacle(_) => t.text(""),
+            }
+            t.text(status_name(c.status[j]));
+            t.number(c.normal_force[j]);
+            t.number(c.tangential_force[j]);
+            t.number(c.gap[j]);
+            t.number(c.slip[j]);
+            t.end_line()?;
+        }
+        Ok(())
+    }
+
+    /// Flush and return the destination.
+    pub fn finish(self) -> Result<W, OutputError> {
+        self.table.finish()
+    }
+}
+
+/// A named node whose motion is recorded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Probe {
+    /// Name written in the `probe` column (no commas, quotes or line breaks).
+    pub name: String,
+    /// Body index.
+    pub body: usize,
+    /// Body-local node index.
+    pub node: usize,
+}
+
+impl Probe {
+    /// A probe on `node` of `body`.
+    pub fn new(name: impl Into<String>, body: usize, node: usize) -> Probe {
+        Probe {
+            name: name.into(),
+            body,
+            node,
+        }
+    }
+}
+
+/// `probes.csv`: `t, probe, ux, uy, vx, vy` for named probe nodes, one row
+/// per probe per step, from the initial state.
+pub struct ProbesWriter<W: Write = BufWriter<File>> {
+    table: Table<W>,
+    probes: Vec<Probe>,
+}
+
+const PROBES_HEADER: &str = "t,probe,ux,uy,vx,vy";
+
+fn check_probes(simulation: &Simulation, probes: &[Probe]) -> Result<(), OutputError> {
+    for p in probes {
+        if p.name.contains([',', '"', '\n', '\r']) {
+            return Err(OutputError::InvalidName(p.name.clone()));
+        }
+        if simulation.node_displacement(p.body, p.node).is_none() {
+            return Err(OutputError::UnknownProbeNode {
+                name: p.name.clone(),
+                body: p.body,
+                node: p.node,
+            });
+        }
+    }
+    Ok(())
+}
+
+impl ProbesWriter {
+    /// Create (or truncate) the file for `probes` of `simulation`, checking
+    /// that every probe node exists.
+    pub fn create(
+        path: impl AsRef<Path>,
+        simulation: &Simulation,
+        probes: Vec<Probe>,
+    ) -> Result<Self, OutputError> {
+        check_probes(simulation, &probes)?;
+        Ok(ProbesWriter {
+            table: Table::create(path.as_ref(), PROBES_HEADER)?,
+            probes,
+        })
+    }
+}
+
+impl<W: Write> ProbesWriter<W> {
+    /// Write to any destination.
+    pub fn new(writer: W, simulation: &Simulation, probes: Vec<Probe>) -> Result<Self, OutputError> {
+        check_probes(simulation, &probes)?;
+        Ok(ProbesWriter {
+            table: Table::new(writer, "probes".into(), PROBES_HEADER)?,
+            probes,
+        })
+    }
+
+    /// The probes.
+    pub fn probes(&self) -> &[Probe] {
+        &self.probes
+    }
+
+    /// Append the rows of the simulation's current state.
+    pub fn write(&mut self, simulation: &Simulation) -> Result<(), OutputError> {
+        for p in &self.probes {
+            let u = simulation
+                .node_displacement(p.body, p.node)
+                .expect("checked when the writer was created");
+            let v = simulation
+                .node_velocity(p.body, p.node)
+                .expect("checked when the writer was created");
+            let t = &mut self.table;
+            t.number(simulation.time());
+            t.text(&p.name);
+            t.number(u[0]);
+            t.number(u[1]);
+            t.number(v[0]);
+            t.number(v[1]);
+            t.end_line()?;
+        }
+        Ok(())
+    }
+
+    /// Flush and return the destination.
+    pub fn finish(self) -> Result<W, OutputError> {
+        self.table.finish()
+    }
+}

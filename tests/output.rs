@@ -1,0 +1,121 @@
+//! The output writers: what is written reads back, exactly.
+
+use contact2d::output::{HistoryWriter, PairsWriter, Probe, ProbesWriter, VtkSeries};
+use contact2d::paper::{self, plate};
+
+fn csv_rows(bytes: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = String::from_utf8(bytes.to_vec()).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    (header, rows)
+}
+
+#[test]
+fn csv_tables_read_back_exactly() {
+    let mut sim = paper::oblique_plate(0.4).unwrap().build().unwrap();
+    let mut history = HistoryWriter::new(Vec::new()).unwrap();
+    let mut pairs = PairsWriter::new(Vec::new()).unwrap();
+    let mut probes = ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("A", 0, plate::POINT_A)]).unwrap();
+    assert!(ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("B", 0, 999)]).is_err());
+    assert!(ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("a,b", 0, 1)]).is_err());
+    let mut expected_uy = vec![];
+    let mut expected_pn8 = vec![];
+    let mut record = |s: &contact2d::problem::Simulation| {
+        history.write(s).unwrap();
+        pairs.write(s).unwrap();
+        probes.write(s).unwrap();
+        expected_uy.push(s.node_displacement(0, plate::POINT_A).unwrap()[1]);
+        expected_pn8.push(s.last_step().contact.normal_force[8]);
+    };
+    record(&sim);
+    sim.run_until(0.1, &mut record).unwrap();
+    let (header, rows) = csv_rows(&history.finish().unwrap());
+    assert_eq!(
+        header.join(","),
+        "t,kinetic_energy,elastic_energy,external_work,impulse_energy_loss,total_normal_force,\
+total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual"
+    );
+    assert_eq!(rows.len(), 21);
+    for (k, row) in rows.iter().enumerate() {
+        // Times are k dt exactly.
+        assert_eq!(row[0].parse::<f64>().unwrap(), k as f64 * plate::TIME_STEP);
+        let counts: usize = row[7..10].iter().map(|c| c.parse::<usize>().unwrap()).sum();
+        assert_eq!(counts, 17);
+    }
+    assert_eq!(rows[0][7], "17", "all pairs open at t = 0");
+    let (header, rows) = csv_rows(&pairs.finish().unwrap());
+    assert_eq!(header.len(), 9);
+    assert_eq!(rows.len(), 21 * 17);
+    for (k, row) in rows.iter().filter(|r| r[1] == "8").enumerate() {
+        assert_eq!(row[2], "8");
+        assert_eq!(row[3], "", "a rigid obstacle has no second node");
+        assert_eq!(row[5].parse::<f64>().unwrap().to_bits(), expected_pn8[k].to_bits());
+        assert!(["open", "stick", "slip"].contains(&row[4].as_str()));
+    }
+    let (header, rows) = csv_rows(&probes.finish().unwrap());
+    assert_eq!(header.join(","), "t,probe,ux,uy,vx,vy");
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[1], "A");
+        assert_eq!(row[3].parse::<f64>().unwrap().to_bits(), expected_uy[k].to_bits());
+    }
+}
+
+/// The `k`-th DataArray named `name` of a `.vtu` file, as numbers.
+fn vtu_array(text: &str, name: &str) -> Vec<f64> {
+    let start = text.find(&format!("Name=\"{name}\"")).unwrap_or_else(|| panic!("no array {name}"));
+    let body_start = start + text[start..].find('>').unwrap() + 1;
+    let body_end = body_start + text[body_start..].find("</DataArray>").unwrap();
+    text[body_start..body_end]
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn vtk_series_reads_back() {
+    let dir = std::env::temp_dir().join(format!("contact2d-vtk-{}", std::process::id()));
+    let mut sim = paper::rod_impact(contact2d::integrator::KimKwak::trapezoidal())
+        .unwrap()
+        .build()
+        .unwrap();
+    let mut series = VtkSeries::new(&dir, "rods").unwrap();
+    series.write(&sim).unwrap();
+    for _ in 0..10 {
+        sim.step().unwrap();
+    }
+    let path = series.write(&sim).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let nodes = 61 * 7 + 31 * 7;
+    let cells = 60 * 6 + 30 * 6;
+    assert!(text.contains(&format!("NumberOfPoints=\"{nodes}\" NumberOfCells=\"{cells}\"")));
+    let displacement = vtu_array(&text, "displacement");
+    assert_eq!(displacement.len(), 3 * nodes);
+    for (k, pair) in sim.displacement().chunks_exact(2).enumerate() {
+        assert_eq!(displacement[3 * k].to_bits(), pair[0].to_bits());
+        assert_eq!(displacement[3 * k + 1].to_bits(), pair[1].to_bits());
+        assert_eq!(displacement[3 * k + 2], 0.0);
+    }
+    let status = vtu_array(&text, "contact_status");
+    assert_eq!(status.iter().filter(|&&s| s >= 0.0).count(), 14, "7 pairs, two nodes each");
+    let normal = vtu_array(&text, "normal_force");
+    let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+    // Each pair's force is written on both of its nodes.
+    assert!((normal.iter().sum::<f64>() - 2.0 * total).abs() <= 1e-12 * total.abs());
+    assert!(total > 0.0, "the rods are pressed together");
+    let sxx = vtu_array(&text, "sigma_xx");
+    assert_eq!(sxx.len(), cells);
+    assert!(sxx.iter().any(|&s| s < 0.0), "compressive stress near the interface");
+    let connectivity = vtu_array(&text, "connectivity");
+    assert_eq!(connectivity.len(), 4 * cells);
+    assert!(connectivity.iter().all(|&n| (n as usize) < nodes));
+    let pvd_path = series.finish().unwrap();
+    let pvd = std::fs::read_to_string(&pvd_path).unwrap();
+    assert!(pvd.contains("timestep=\"0\" group=\"\" part=\"0\" file=\"rods_0000.vtu\""));
+    let t10 = 10.0 * contact2d::paper::rods::TIME_STEP;
+    let mut expected = String::new();
+    expected.push_str(&format!("{t10:e}"));
+    assert!(pvd.contains(&format!("timestep=\"{expected}\"")), "{pvd}");
+    assert!(dir.join("rods_0001.vtu").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
