@@ -1,6 +1,300 @@
-//! Materials (filled in by the finite-element core work).
+//! Linear elastic isotropic materials in plane stress or plane strain.
+//!
+//! A [`Material`] holds Young's modulus `E`, Poisson's ratio `nu`, the
+//! density `rho` and the out-of-plane thickness `t` of a two-dimensional
+//! body. Stresses and strains use Voigt notation with the *engineering*
+//! shear strain,
+//!
+//! ```text
+//! eps   = (eps_xx, eps_yy, gamma_xy),   gamma_xy = du_x/dy + du_y/dx,
+//! sigma = (sigma_xx, sigma_yy, sigma_xy) = D eps,
+//! ```
+//!
+//! and the constitutive matrix `D` depends on the plane condition:
+//!
+//! ```text
+//!                   E     | 1   nu     0      |
+//! plane stress: -------   | nu  1      0      |     (sigma_zz = 0)
+//!               1 - nu^2  | 0   0  (1 - nu)/2 |
+//!
+//!                        E           | 1 - nu   nu        0       |
+//! plane strain: -------------------  | nu     1 - nu      0       |   (eps_zz = 0)
+//!               (1 + nu) (1 - 2 nu)  | 0        0    (1 - 2 nu)/2 |
+//! ```
+//!
+//! Both have the shear entry `G = E / (2 (1 + nu))`. `D` is positive
+//! definite exactly when `E > 0` and `-1 < nu < 1/2`, which the constructors
+//! enforce (plane stress alone would allow `nu` up to 1, but a material with
+//! `nu >= 1/2` is not a valid isotropic solid).
+//!
+//! The thickness `t` multiplies every area integral (stiffness, mass, loads),
+//! so forces are forces and not forces per unit thickness; the density is
+//! mass per unit *volume*.
 
-/// Errors from material construction.
-#[derive(Debug, thiserror::Error)]
+/// The two-dimensional idealisation of a thin or a long body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaneCondition {
+    /// Thin plate loaded in its plane: `sigma_zz = sigma_xz = sigma_yz = 0`.
+    PlaneStress,
+    /// Long prism loaded uniformly along its axis: `eps_zz = 0`, so
+    /// `sigma_zz = nu (sigma_xx + sigma_yy)`.
+    PlaneStrain,
+}
+
+/// A validated linear elastic isotropic material with density and thickness.
+///
+/// ```
+/// use contact2d::material::Material;
+/// # fn main() -> Result<(), contact2d::material::MaterialError> {
+/// let steel = Material::plane_stress(2.058e11, 0.3, 7850.0, 0.001)?;
+/// assert!((steel.bar_wave_speed() - 5120.2).abs() < 0.1);
+/// assert!((steel.dilatational_wave_speed() - 5367.4).abs() < 0.1);
+/// # Ok(()) }
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    youngs_modulus: f64,
+    poissons_ratio: f64,
+    density: f64,
+    thickness: f64,
+    condition: PlaneCondition,
+}
+
+/// An invalid material parameter; each variant carries the rejected value.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[non_exhaustive]
-pub enum MaterialError {}
+pub enum MaterialError {
+    /// Young's modulus must be finite and positive.
+    #[error("Young's modulus must be finite and positive, got {value}")]
+    InvalidYoungsModulus {
+        /// The rejected value.
+        value: f64,
+    },
+    /// Poisson's ratio must be finite and in the open interval (-1, 0.5).
+    #[error("Poisson's ratio must be finite and in (-1, 0.5), got {value}")]
+    InvalidPoissonsRatio {
+        /// The rejected value.
+        value: f64,
+    },
+    /// The density must be finite and positive.
+    #[error("density must be finite and positive, got {value}")]
+    InvalidDensity {
+        /// The rejected value.
+        value: f64,
+    },
+    /// The thickness must be finite and positive.
+    #[error("thickness must be finite and positive, got {value}")]
+    InvalidThickness {
+        /// The rejected value.
+        value: f64,
+    },
+}
+
+fn positive(value: f64) -> bool {
+    value.is_finite() && value > 0.0
+}
+
+impl Material {
+    fn new(
+        youngs_modulus: f64,
+        poissons_ratio: f64,
+        density: f64,
+        thickness: f64,
+        condition: PlaneCondition,
+    ) -> Result<Material, MaterialError> {
+        if !positive(youngs_modulus) {
+            return Err(MaterialError::InvalidYoungsModulus {
+                value: youngs_modulus,
+            });
+        }
+        if !(poissons_ratio > -1.0 && poissons_ratio < 0.5) {
+            return Err(MaterialError::InvalidPoissonsRatio {
+                value: poissons_ratio,
+            });
+        }
+        if !positive(density) {
+            return Err(MaterialError::InvalidDensity { value: density });
+        }
+        if !positive(thickness) {
+            return Err(MaterialError::InvalidThickness { value: thickness });
+        }
+        Ok(Material {
+            youngs_modulus,
+            poissons_ratio,
+            density,
+            thickness,
+            condition,
+        })
+    }
+
+    /// A plane-stress material (thin plate of the given thickness).
+    ///
+    /// # Errors
+    /// [`MaterialError`] naming the first invalid parameter: `E > 0`,
+    /// `-1 < nu < 0.5`, `density > 0`, `thickness > 0`, all finite.
+    pub fn plane_stress(
+        youngs_modulus: f64,
+        poissons_ratio: f64,
+        density: f64,
+        thickness: f64,
+    ) -> Result<Material, MaterialError> {
+        Material::new(
+            youngs_modulus,
+            poissons_ratio,
+            density,
+            thickness,
+            PlaneCondition::PlaneStress,
+        )
+    }
+
+    /// A plane-strain material; `thickness` is the length of the slice
+    /// modelled (use 1 for results per unit length).
+    ///
+    /// # Errors
+    /// As [`Material::plane_stress`].
+    pub fn plane_strain(
+        youngs_modulus: f64,
+        poissons_ratio: f64,
+        density: f64,
+        thickness: f64,
+    ) -> Result<Material, MaterialError> {
+        Material::new(
+            youngs_modulus,
+            poissons_ratio,
+            density,
+            thickness,
+            PlaneCondition::PlaneStrain,
+        )
+    }
+
+    /// Young's modulus `E`.
+    pub fn youngs_modulus(&self) -> f64 {
+        self.youngs_modulus
+    }
+
+    /// Poisson's ratio `nu`.
+    pub fn poissons_ratio(&self) -> f64 {
+        self.poissons_ratio
+    }
+
+    /// Density `rho` (mass per unit volume).
+    pub fn density(&self) -> f64 {
+        self.density
+    }
+
+    /// Out-of-plane thickness `t`.
+    pub fn thickness(&self) -> f64 {
+        self.thickness
+    }
+
+    /// Plane stress or plane strain.
+    pub fn condition(&self) -> PlaneCondition {
+        self.condition
+    }
+
+    /// Shear modulus `G = E / (2 (1 + nu))`.
+    pub fn shear_modulus(&self) -> f64 {
+        self.youngs_modulus / (2.0 * (1.0 + self.poissons_ratio))
+    }
+
+    /// The constitutive matrix `D` (see the module documentation) in Voigt
+    /// order `(xx, yy, xy)` with engineering shear strain: `sigma = D eps`.
+    pub fn constitutive_matrix(&self) -> [[f64; 3]; 3] {
+        let (e, nu) = (self.youngs_modulus, self.poissons_ratio);
+        let g = self.shear_modulus();
+        let (diag, off) = match self.condition {
+            PlaneCondition::PlaneStress => {
+                let c = e / (1.0 - nu * nu);
+                (c, c * nu)
+            }
+            PlaneCondition::PlaneStrain => {
+                let c = e / ((1.0 + nu) * (1.0 - 2.0 * nu));
+                (c * (1.0 - nu), c * nu)
+            }
+        };
+        [[diag, off, 0.0], [off, diag, 0.0], [0.0, 0.0, g]]
+    }
+
+    /// The bar (one-dimensional) wave speed `c0 = sqrt(E / rho)`.
+    pub fn bar_wave_speed(&self) -> f64 {
+        (self.youngs_modulus / self.density).sqrt()
+    }
+
+    /// The speed of longitudinal (dilatational) waves in the plane,
+    /// `sqrt(D_11 / rho)`: `sqrt(E / ((1 - nu^2) rho))` in plane stress (the
+    /// plate speed) and the P-wave speed
+    /// `sqrt(E (1 - nu) / ((1 + nu) (1 - 2 nu) rho))` in plane strain.
+    pub fn dilatational_wave_speed(&self) -> f64 {
+        (self.constitutive_matrix()[0][0] / self.density).sqrt()
+    }
+
+    /// The shear wave speed `sqrt(G / rho)`.
+    pub fn shear_wave_speed(&self) -> f64 {
+        (self.shear_modulus() / self.density).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plane_stress_matrix() {
+        let m = Material::plane_stress(1.0, 0.25, 1.0, 1.0).unwrap();
+        let d = m.constitutive_matrix();
+        let c = 1.0 / (1.0 - 0.0625);
+        assert!((d[0][0] - c).abs() < 1e-15 && (d[0][1] - 0.25 * c).abs() < 1e-15);
+        assert!((d[2][2] - 0.4).abs() < 1e-15);
+        assert_eq!(m.condition(), PlaneCondition::PlaneStress);
+    }
+
+    #[test]
+    fn plane_strain_matrix_and_wave_speeds() {
+        let m = Material::plane_strain(2.0, 0.3, 4.0, 1.0).unwrap();
+        let d = m.constitutive_matrix();
+        let lambda = 2.0 * 0.3 / (1.3 * 0.4);
+        let mu = 2.0 / 2.6;
+        assert!((d[0][0] - (lambda + 2.0 * mu)).abs() < 1e-14);
+        assert!((d[0][1] - lambda).abs() < 1e-14);
+        assert!((d[2][2] - mu).abs() < 1e-15);
+        assert!((m.dilatational_wave_speed() - ((lambda + 2.0 * mu) / 4.0).sqrt()).abs() < 1e-14);
+        assert!((m.shear_wave_speed() - (mu / 4.0).sqrt()).abs() < 1e-15);
+        assert!((m.bar_wave_speed() - 0.5f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn invalid_parameters_are_named() {
+        use MaterialError::*;
+        let ps = Material::plane_stress;
+        assert_eq!(
+            ps(0.0, 0.3, 1.0, 1.0),
+            Err(InvalidYoungsModulus { value: 0.0 })
+        );
+        assert!(matches!(
+            ps(f64::NAN, 0.3, 1.0, 1.0),
+            Err(InvalidYoungsModulus { .. })
+        ));
+        assert!(matches!(
+            ps(f64::INFINITY, 0.3, 1.0, 1.0),
+            Err(InvalidYoungsModulus { .. })
+        ));
+        assert_eq!(
+            ps(1.0, 0.5, 1.0, 1.0),
+            Err(InvalidPoissonsRatio { value: 0.5 })
+        );
+        assert_eq!(
+            ps(1.0, -1.0, 1.0, 1.0),
+            Err(InvalidPoissonsRatio { value: -1.0 })
+        );
+        assert!(matches!(
+            ps(1.0, f64::NAN, 1.0, 1.0),
+            Err(InvalidPoissonsRatio { .. })
+        ));
+        assert_eq!(ps(1.0, 0.3, -1.0, 1.0), Err(InvalidDensity { value: -1.0 }));
+        assert_eq!(ps(1.0, 0.3, 1.0, 0.0), Err(InvalidThickness { value: 0.0 }));
+        assert!(matches!(
+            Material::plane_strain(1.0, 0.3, 1.0, f64::NAN),
+            Err(InvalidThickness { .. })
+        ));
+    }
+}

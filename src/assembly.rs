@@ -1,6 +1,0 @@
-//! Assembly (filled in by the finite-element core work).
-
-/// Errors from assembly.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum AssemblyError {}

@@ -1,0 +1,282 @@
+//! Consistent nodal loads: body forces and edge tractions.
+//!
+//! A distributed load is turned into the nodal forces that do the same
+//! virtual work on every interpolated displacement:
+//!
+//! ```text
+//! f_a = t  integral over the body of  N_a b dA             (body force b, force / volume)
+//! f_a = t  integral along the edge of  N_a t_s ds          (traction t_s, force / area)
+//! ```
+//!
+//! The area integral uses the 2x2 Gauss rule; the edge integral uses the
+//! two-point rule on each segment, exact for tractions up to quadratic in
+//! the arc length (so a constant traction `t_s` on a segment of length `L`
+//! gives `t t_s L / 2` at each end, and Timoshenko's parabolic shear is
+//! integrated exactly).
+
+use super::shape::{jacobian_determinant, shape_functions};
+use super::{AssemblyError, GAUSS_2X2, GAUSS_LINE_2};
+use crate::material::Material;
+use crate::mesh::Mesh;
+
+fn check_load_len(mesh: &Mesh, load: &[f64]) -> Result<(), AssemblyError> {
+    let expected = 2 * mesh.num_nodes();
+    if load.len() != expected {
+        return Err(AssemblyError::SizeMismatch {
+            what: "load vector",
+            expected,
+            found: load.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Add the consistent nodal forces of a uniform body force (force per unit
+/// volume, e.g. `rho g`) into `load`, which holds the body's own DOFs
+/// (length `2 * mesh.num_nodes()`, node `i` at `2i`, `2i + 1`).
+///
+/// The forces sum to `body_force` times the body's volume `t A`.
+///
+/// # Errors
+/// [`AssemblyError::SizeMismatch`] for a load vector of the wrong length,
+/// [`AssemblyError::NonFinite`] for a non-finite body force. `load` is left
+/// untouched on error.
+pub fn add_body_force(
+    mesh: &Mesh,
+    material: &Material,
+    body_force: [f64; 2],
+    load: &mut [f64],
+) -> Result<(), AssemblyError> {
+    check_load_len(mesh, load)?;
+    if body_force.iter().any(|v| !v.is_finite()) {
+        return Err(AssemblyError::NonFinite { what: "body force" });
+    }
+    let t = material.thickness();
+    for conn in mesh.elements() {
+        let coords = conn.map(|n| mesh.nodes()[n]);
+        for &([xi, eta], w) in &GAUSS_2X2 {
+            let f = t * w * jacobian_determinant(&coords, xi, eta);
+            let n = shape_functions(xi, eta);
+            for a in 0..4 {
+                load[2 * conn[a]] += f * n[a] * body_force[0];
+                load[2 * conn[a] + 1] += f * n[a] * body_force[1];
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Add the consistent nodal forces of a uniform traction (force per unit
+/// area of the boundary surface; multiplied by the thickness here) acting on
+/// the chain of boundary nodes `edge_nodes` into `load` (body-local DOFs,
+/// length `2 * mesh.num_nodes()`).
+///
+/// Each consecutive pair of `edge_nodes` must be a boundary edge of the mesh
+/// (in either direction), e.g. the output of
+/// [`Mesh::edge_nodes`](crate::mesh::Mesh::edge_nodes). The forces sum to
+/// `traction` times `t` times the chain's length.
+///
+/// ```
+/// use contact2d::assembly::add_edge_traction;
+/// use contact2d::material::Material;
+/// use contact2d::mesh::{Edge, Mesh};
+/// # fn main() -> Result<(), contact2d::Error> {
+/// let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 4, 2)?;
+/// let mat = Material::plane_stress(1.0, 0.3, 1.0, 0.1)?;
+/// let mut load = vec![0.0; 2 * mesh.num_nodes()];
+/// add_edge_traction(&mesh, &mat, &mesh.edge_nodes(Edge::Top)?, [0.0, -5.0], &mut load)?;
+/// let total: f64 = load.iter().skip(1).step_by(2).sum();
+/// assert!((total + 5.0 * 0.1 * 2.0).abs() < 1e-14);
+/// # Ok(()) }
+/// ```
+///
+/// # Errors
+/// [`AssemblyError::SizeMismatch`] for a load vector of the wrong length,
+/// [`AssemblyError::NonFinite`] for a non-finite traction,
+/// [`AssemblyError::EdgeTooShort`] for fewer than two nodes,
+/// [`AssemblyError::UnknownNode`] for a node that does not exist,
+/// [`AssemblyError::NotABoundaryEdge`] for a pair that is not a boundary
+/// edge. `load` is left untouched on error.
+pub fn add_edge_traction(
+    mesh: &Mesh,
+    material: &Material,
+    edge_nodes: &[usize],
+    traction: [f64; 2],
+    load: &mut [f64],
+) -> Result<(), AssemblyError> {
+    if traction.iter().any(|v| !v.is_finite()) {
+        return Err(AssemblyError::NonFinite { what: "traction" });
+    }
+    add_edge_traction_field(mesh, material, edge_nodes, |_| traction, load)
+}
+
+/// As [`add_edge_traction`], with a traction that varies along the edge:
+/// `traction(x)` is evaluated at the two Gauss points of each segment, so a
+/// traction up to quadratic along each segment is integrated exactly.
+///
+/// # Errors
+/// As [`add_edge_traction`]; [`AssemblyError::NonFinite`] if `traction`
+/// returns a non-finite value. `load` is left untouched on error.
+pub fn add_edge_traction_field(
+    mesh: &Mesh,
+    material: &Material,
+    edge_nodes: &[usize],
+    traction: impl Fn([f64; 2]) -> [f64; 2],
+    load: &mut [f64],
+) -> Result<(), AssemblyError> {
+    check_load_len(mesh, load)?;
+    if edge_nodes.len() < 2 {
+        return Err(AssemblyError::EdgeTooShort {
+            found: edge_nodes.len(),
+        });
+    }
+    if let Some(&node) = edge_nodes.iter().find(|&&n| n >= mesh.num_nodes()) {
+        return Err(AssemblyError::UnknownNode {
+            body: 0,
+            node,
+            num_nodes: mesh.num_nodes(),
+        });
+    }
+    let mut boundary: Vec<[usize; 2]> = mesh
+        .boundary_edges()
+        .into_iter()
+        .map(|[a, b]| [a.min(b), a.max(b)])
+        .collect();
+    boundary.sort_unstable();
+    // Compute everything first so that `load` is untouched on error.
+    let t = material.thickness();
+    let mut forces = Vec::with_capacity(edge_nodes.len() - 1);
+    for pair in edge_nodes.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        if boundary.binary_search(&[a.min(b), a.max(b)]).is_err() {
+            return Err(AssemblyError::NotABoundaryEdge {
+                first: a,
+                second: b,
+            });
+        }
+        let (p, q) = (mesh.nodes()[a], mesh.nodes()[b]);
+        let half_length = 0.5 * ((q[0] - p[0]).hypot(q[1] - p[1]));
+        let mut fa = [0.0; 2];
+        let mut fb = [0.0; 2];
+        for &(s, w) in &GAUSS_LINE_2 {
+            let (na, nb) = (0.5 * (1.0 - s), 0.5 * (1.0 + s));
+            let x = [na * p[0] + nb * q[0], na * p[1] + nb * q[1]];
+            let ts = traction(x);
+            if ts.iter().any(|v| !v.is_finite()) {
+                return Err(AssemblyError::NonFinite { what: "traction" });
+            }
+            let f = t * w * half_length;
+            for c in 0..2 {
+                fa[c] += f * na * ts[c];
+                fb[c] += f * nb * ts[c];
+            }
+        }
+        forces.push((a, fa, b, fb));
+    }
+    for (a, fa, b, fb) in forces {
+        for c in 0..2 {
+            load[2 * a + c] += fa[c];
+            load[2 * b + c] += fb[c];
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Edge;
+
+    fn setup() -> (Mesh, Material) {
+        let mesh = Mesh::mapped(
+            3,
+            2,
+            |s| [2.0 * s, 0.2 * s * s],
+            |s| [2.0 * s, 1.0 + 0.1 * s],
+        )
+        .unwrap();
+        (mesh, Material::plane_stress(1.0, 0.3, 1.0, 0.5).unwrap())
+    }
+
+    #[test]
+    fn body_force_sums_to_weight() {
+        let (mesh, mat) = setup();
+        let mut load = vec![0.0; 2 * mesh.num_nodes()];
+        add_body_force(&mesh, &mat, [1.0, -2.0], &mut load).unwrap();
+        let area: f64 = mesh
+            .elements()
+            .iter()
+            .map(|c| {
+                let p = c.map(|n| mesh.nodes()[n]);
+                // shoelace
+                0.5 * (0..4)
+                    .map(|a| p[a][0] * p[(a + 1) % 4][1] - p[(a + 1) % 4][0] * p[a][1])
+                    .sum::<f64>()
+            })
+            .sum();
+        let fx: f64 = load.iter().step_by(2).sum();
+        let fy: f64 = load.iter().skip(1).step_by(2).sum();
+        assert!((fx - 0.5 * area).abs() < 1e-14 && (fy + 1.0 * area).abs() < 1e-14);
+    }
+
+    #[test]
+    fn linear_traction_is_integrated_exactly() {
+        let (mesh, mat) = setup();
+        let left = mesh.edge_nodes(Edge::Left).unwrap();
+        let mut load = vec![0.0; 2 * mesh.num_nodes()];
+        add_edge_traction_field(&mesh, &mat, &left, |x| [x[1], 0.0], &mut load).unwrap();
+        // Left edge is x = 0, y in [0, 1]: total t * 1/2, moment about 0: t * 1/3
+        let total: f64 = left.iter().map(|&n| load[2 * n]).sum();
+        let moment: f64 = left.iter().map(|&n| load[2 * n] * mesh.nodes()[n][1]).sum();
+        assert!((total - 0.25).abs() < 1e-15);
+        assert!((moment - 0.5 / 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn invalid_loads_are_errors() {
+        let (mesh, mat) = setup();
+        let n = 2 * mesh.num_nodes();
+        let mut short = vec![0.0; n - 1];
+        assert!(matches!(
+            add_body_force(&mesh, &mat, [0.0, 1.0], &mut short),
+            Err(AssemblyError::SizeMismatch { .. })
+        ));
+        let mut load = vec![0.0; n];
+        assert!(matches!(
+            add_body_force(&mesh, &mat, [f64::NAN, 1.0], &mut load),
+            Err(AssemblyError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            add_edge_traction(&mesh, &mat, &[0], [1.0, 0.0], &mut load),
+            Err(AssemblyError::EdgeTooShort { found: 1 })
+        ));
+        assert!(matches!(
+            add_edge_traction(&mesh, &mat, &[0, 99], [1.0, 0.0], &mut load),
+            Err(AssemblyError::UnknownNode { node: 99, .. })
+        ));
+        // 0 -> 5 is a diagonal, 4 -> 5 an interior edge
+        assert!(matches!(
+            add_edge_traction(&mesh, &mat, &[0, 5], [1.0, 0.0], &mut load),
+            Err(AssemblyError::NotABoundaryEdge {
+                first: 0,
+                second: 5
+            })
+        ));
+        assert!(matches!(
+            add_edge_traction(&mesh, &mat, &[1, 0, 4, 5], [1.0, 0.0], &mut load),
+            Err(AssemblyError::NotABoundaryEdge {
+                first: 4,
+                second: 5
+            })
+        ));
+        assert!(matches!(
+            add_edge_traction(&mesh, &mat, &[0, 1], [f64::INFINITY, 0.0], &mut load),
+            Err(AssemblyError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            add_edge_traction_field(&mesh, &mat, &[0, 1], |_| [f64::NAN, 0.0], &mut load),
+            Err(AssemblyError::NonFinite { .. })
+        ));
+        assert!(load.iter().all(|&v| v == 0.0));
+    }
+}

@@ -1,0 +1,97 @@
+//! Bilinear quadrilateral elements and the global sparse matrices `K`, `M`.
+//!
+//! This module turns two-dimensional elastic bodies ([`crate::mesh::Mesh`] plus
+//! [`crate::material::Material`]) into the linear system of structural
+//! dynamics on the free degrees of freedom,
+//!
+//! ```text
+//! M U'' + K U = F ,
+//! ```
+//!
+//! in small pieces, each usable alone:
+//!
+//! | piece | items |
+//! |---|---|
+//! | reference element | [`shape_functions`], [`shape_function_derivatives`], [`jacobian`], [`jacobian_determinant`] |
+//! | quadrature | [`GAUSS_2X2`], [`GAUSS_LINE_2`] |
+//! | element matrices | [`element_stiffness`], [`element_consistent_mass`], [`element_lumped_mass`], [`element_stress`], [`von_mises`] |
+//! | loads | [`add_body_force`], [`add_edge_traction`], [`add_edge_traction_field`] |
+//! | numbering | [`DofMap`]: several bodies, prescribed displacements, free numbering |
+//! | global matrices | [`SystemMatrices`]: `K` and `M` on one shared `faer` sparsity pattern |
+//!
+//! # The element
+//!
+//! The four-node isoparametric quadrilateral (Q4) interpolates each
+//! displacement component bilinearly in the reference coordinates,
+//! `u(xi, eta) = sum_a N_a(xi, eta) u_a` (see [`shape_functions`] for the
+//! `N_a`), and is integrated with the full 2x2 Gauss rule: no reduced
+//! integration, no hourglass control, no incompatible modes. Its stiffness
+//!
+//! ```text
+//! K_e = t sum_g w_g B_g^T D B_g det J_g
+//! ```
+//!
+//! (see [`element_stiffness`] for `B`) is exact on parallelograms and has
+//! exactly the three rigid-body motions as its null space. The element is
+//! known to be too stiff in bending on coarse meshes (shear locking); the
+//! cantilever test and `docs/finite-elements.md` measure the resulting
+//! second-order convergence of the tip deflection.
+//!
+//! The consistent mass `M_e = rho t sum_g w_g N_g N_g^T det J_g` (each
+//! direction alike) is exact on parallelograms; the lumped mass is its row
+//! sum.
+//!
+//! # Degrees of freedom
+//!
+//! Node `i` of a body has the body-local DOFs `2 i` (x) and `2 i + 1` (y);
+//! element-local DOFs follow the element's corner order, x before y. A
+//! [`DofMap`] numbers the nodes of several bodies consecutively and removes
+//! prescribed DOFs; the global matrices act on the remaining free DOFs, and
+//! the prescribed values enter as the load `-K_fp u_p`.
+//!
+//! # Example: a clamped plate under its own weight
+//!
+//! ```
+//! use contact2d::assembly::{add_body_force, Body, DofMap, MassMatrix, SystemMatrices};
+//! use contact2d::material::Material;
+//! use contact2d::mesh::{Edge, Mesh};
+//! # fn main() -> Result<(), contact2d::Error> {
+//! let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 8, 4)?;
+//! let steel = Material::plane_stress(2.0e11, 0.3, 7850.0, 0.01)?;
+//! let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+//! for node in mesh.edge_nodes(Edge::Left)? {
+//!     dofs.prescribe(0, node, 0, 0.0)?;
+//!     dofs.prescribe(0, node, 1, 0.0)?;
+//! }
+//! let sys = SystemMatrices::assemble(&[Body::new(&mesh, &steel)], &dofs, MassMatrix::Consistent)?;
+//! let mut body_load = vec![0.0; 2 * mesh.num_nodes()];
+//! add_body_force(&mesh, &steel, [0.0, -7850.0 * 9.81], &mut body_load)?;
+//! let mut load = vec![0.0; sys.num_free()];
+//! dofs.gather(&body_load, &mut load);
+//! assert_eq!(sys.num_free(), 2 * 9 * 5 - 2 * 5);
+//! # Ok(()) }
+//! ```
+
+mod dof_map;
+mod element;
+mod error;
+mod load;
+mod quadrature;
+pub(crate) mod shape;
+mod system;
+
+pub use dof_map::DofMap;
+pub use element::{
+    element_consistent_mass, element_lumped_mass, element_stiffness, element_stress, von_mises,
+};
+pub use error::AssemblyError;
+pub use load::{add_body_force, add_edge_traction, add_edge_traction_field};
+pub use quadrature::{GAUSS_2X2, GAUSS_ABSCISSA, GAUSS_LINE_2};
+pub use shape::{
+    jacobian, jacobian_determinant, shape_function_derivatives, shape_functions, CORNERS,
+    JACOBIAN_TOLERANCE,
+};
+pub use system::{Body, MassMatrix, SystemMatrices};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,539 @@
+//! Global sparse stiffness and mass matrices on the free DOFs.
+
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+
+use super::element::stiffness_and_mass;
+use super::shape::{check_geometry, GeometryDefect};
+use super::{AssemblyError, DofMap};
+use crate::material::Material;
+use crate::mesh::Mesh;
+
+/// Which mass matrix to assemble.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MassMatrix {
+    /// The consistent mass `rho t integral of N_a N_b dA` (the paper's choice).
+    #[default]
+    Consistent,
+    /// The row-sum lumped (diagonal) mass.
+    Lumped,
+}
+
+/// A body for assembly: a borrowed mesh and its material.
+#[derive(Clone, Copy, Debug)]
+pub struct Body<'a> {
+    /// The body's mesh.
+    pub mesh: &'a Mesh,
+    /// The body's material.
+    pub material: &'a Material,
+}
+
+impl<'a> Body<'a> {
+    /// Pair a mesh with a material.
+    pub const fn new(mesh: &'a Mesh, material: &'a Material) -> Body<'a> {
+        Body { mesh, material }
+    }
+}
+
+/// Marks an element-matrix entry that couples a prescribed DOF.
+const NOT_FREE: u32 = u32::MAX;
+
+/// The global stiffness `K` and mass `M` of one or several bodies on the
+/// free DOFs of a [`DofMap`], stored on one shared sparsity pattern.
+///
+/// # Storage
+///
+/// Both matrices are `N x N` (`N = num_free()`), symmetric, and stored in
+/// full (both triangles) in compressed sparse columns with sorted row
+/// indices, on the same [`faer::sparse::SymbolicSparseColMat`]: entry
+/// `(i, j)` is in the pattern when free DOFs `i` and `j` belong to nodes
+/// that share an element. Because the pattern is shared, any combination
+/// `a M + b K` (such as the integrator's `M* = (2/dt^2) M + 2 beta K`) is an
+/// elementwise combination of the two value arrays
+/// ([`SystemMatrices::combination`], [`SystemMatrices::combination_into`]),
+/// and one symbolic Cholesky analysis of the pattern serves every such
+/// matrix. A lumped mass is stored on the same pattern (zero off the
+/// diagonal) and also as a diagonal vector.
+///
+/// # Assembly
+///
+/// [`SystemMatrices::assemble`] computes the pattern once, directly from the
+/// element connectivity (no triplet sort), together with a scatter map
+/// giving, for each of the 64 entries of each element matrix, its position
+/// in the value arrays. Filling values is then one pass over the elements
+/// computing `K_e` and `M_e` together and adding them in place;
+/// [`SystemMatrices::reassemble`] repeats only that pass (new materials or
+/// moved nodes, same connectivity) without allocating.
+///
+/// Entries of `K_e` coupling a free DOF `i` to a prescribed DOF `p` go into
+/// the constant load `-K_fp u_p` ([`SystemMatrices::prescribed_load`]);
+/// those coupling two prescribed DOFs into the constant
+/// `u_p^T K_pp u_p / 2` of [`SystemMatrices::elastic_energy`].
+///
+/// ```
+/// use contact2d::assembly::{Body, DofMap, MassMatrix, SystemMatrices};
+/// use contact2d::material::Material;
+/// use contact2d::mesh::Mesh;
+/// # fn main() -> Result<(), contact2d::Error> {
+/// let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?;
+/// let mat = Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01)?;
+/// let dofs = DofMap::new(&[mesh.num_nodes()]);
+/// let sys = SystemMatrices::assemble(&[Body::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)?;
+/// assert_eq!(sys.num_free(), 306);
+/// // M* = (2 / dt^2) M + 2 beta K on the shared pattern
+/// let (dt, beta) = (0.005, 0.25);
+/// let m_star = sys.combination(2.0 / (dt * dt), 2.0 * beta);
+/// assert_eq!(m_star.compute_nnz(), sys.stiffness().compute_nnz());
+/// # Ok(()) }
+/// ```
+#[derive(Clone, Debug)]
+pub struct SystemMatrices {
+    dofs: DofMap,
+    mass_kind: MassMatrix,
+    symbolic: SymbolicSparseColMat<usize>,
+    stiffness: Vec<f64>,
+    mass: Vec<f64>,
+    lumped: Option<Vec<f64>>,
+    /// For each element of each body in turn, 64 positions in the value
+    /// arrays, entry `8 q + p` for element-matrix entry `(p, q)`.
+    positions: Vec<u32>,
+    /// Connectivity assembled, per body, to check `reassemble`.
+    connectivity: Vec<Vec<[usize; 4]>>,
+    prescribed_load: Vec<f64>,
+    prescribed_energy: f64,
+}
+
+fn check_bodies(bodies: &[Body<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
+    if bodies.len() != dofs.num_bodies() {
+        return Err(AssemblyError::SizeMismatch {
+            what: "list of bodies",
+            expected: dofs.num_bodies(),
+            found: bodies.len(),
+        });
+    }
+    for (body, b) in bodies.iter().enumerate() {
+        if b.mesh.num_nodes() != dofs.num_nodes(body) {
+            return Err(AssemblyError::NodeCountMismatch {
+                body,
+                expected: dofs.num_nodes(body),
+                found: b.mesh.num_nodes(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Free indices of the eight DOFs of an element (`usize::MAX` for
+/// prescribed ones) and their global DOFs.
+fn element_dofs(
+    conn: &[usize; 4],
+    offset: usize,
+    free_of_global: &[usize],
+) -> ([usize; 8], [usize; 8]) {
+    let mut global = [0; 8];
+    let mut free = [0; 8];
+    for a in 0..4 {
+        for c in 0..2 {
+            let g = 2 * (offset + conn[a]) + c;
+            global[2 * a + c] = g;
+            free[2 * a + c] = free_of_global[g];
+        }
+    }
+    (free, global)
+}
+
+/// Compressed-column pattern of the node-adjacency graph expanded to free DOFs.
+fn build_pattern(bodies: &[Body<'_>], dofs: &DofMap) -> (Vec<usize>, Vec<usize>) {
+    let free_of_global = dofs.free_of_global();
+    let mut col_ptr = Vec::with_capacity(dofs.num_free() + 1);
+    col_ptr.push(0);
+    // A structured mesh has at most 9 neighbours per node, 18 rows per column.
+    let mut row_idx = Vec::with_capacity(18 * dofs.num_free());
+    let mut offset = 0;
+    let mut neighbours = Vec::with_capacity(32);
+    for body in bodies {
+        let mesh = body.mesh;
+        let nn = mesh.num_nodes();
+        // elements of each node, compressed
+        let mut start = vec![0usize; nn + 1];
+        for conn in mesh.elements() {
+            for &n in conn {
+                start[n + 1] += 1;
+            }
+        }
+        for n in 0..nn {
+            start[n + 1] += start[n];
+        }
+        let mut cursor = start.clone();
+        let mut elements_of = vec![0usize; start[nn]];
+        for (e, conn) in mesh.elements().iter().enumerate() {
+            for &n in conn {
+                elements_of[cursor[n]] = e;
+                cursor[n] += 1;
+            }
+        }
+        for node in 0..nn {
+            neighbours.clear();
+            for &e in &elements_of[start[node]..start[node + 1]] {
+                neighbours.extend_from_slice(&mesh.elements()[e]);
+            }
+            neighbours.sort_unstable();
+            neighbours.dedup();
+            for c in 0..2 {
+                if free_of_global[2 * (offset + node) + c] == usize::MAX {
+                    continue;
+                }
+                for &m in &neighbours {
+                    for c2 in 0..2 {
+                        let f = free_of_global[2 * (offset + m) + c2];
+                        if f != usize::MAX {
+                            row_idx.push(f);
+                        }
+                    }
+                }
+                col_ptr.push(row_idx.len());
+            }
+        }
+        offset += nn;
+    }
+    (col_ptr, row_idx)
+}
+
+impl SystemMatrices {
+    /// Assemble `K` and `M` of `bodies` (body `b` numbered as body `b` of
+    /// `dofs`) on the free DOFs of `dofs`, with the chosen mass matrix.
+    ///
+    /// # Errors
+    /// [`AssemblyError::SizeMismatch`] if the number of bodies differs from
+    /// `dofs.num_bodies()`, [`AssemblyError::NodeCountMismatch`] if a mesh
+    /// has a different number of nodes than `dofs` expects,
+    /// [`AssemblyError::TooLarge`] beyond about `4 x 10^9` nonzeros.
+    pub fn assemble(
+        bodies: &[Body<'_>],
+        dofs: &DofMap,
+        mass: MassMatrix,
+    ) -> Result<SystemMatrices, AssemblyError> {
+        check_bodies(bodies, dofs)?;
+        let n = dofs.num_free();
+        let (col_ptr, row_idx) = build_pattern(bodies, dofs);
+        let nnz = row_idx.len();
+        if nnz >= NOT_FREE as usize {
+            return Err(AssemblyError::TooLarge { nnz });
+        }
+        let free_of_global = dofs.free_of_global();
+        let num_elements: usize = bodies.iter().map(|b| b.mesh.num_elements()).sum();
+        let mut positions = Vec::with_capacity(64 * num_elements);
+        let mut offset = 0;
+        for body in bodies {
+            for conn in body.mesh.elements() {
+                let (free, _) = element_dofs(conn, offset, free_of_global);
+                for &col in &free {
+                    if col == usize::MAX {
+                        positions.extend_from_slice(&[NOT_FREE; 8]);
+                        continue;
+                    }
+                    let (lo, hi) = (col_ptr[col], col_ptr[col + 1]);
+                    let rows = &row_idx[lo..hi];
+                    for &row in &free {
+                        let pos = if row == usize::MAX {
+                            NOT_FREE
+                        } else {
+                            match rows.binary_search(&row) {
+                                // nnz < u32::MAX was checked above
+                                Ok(k) => (lo + k) as u32,
+                                // unreachable: the pattern holds every element coupling
+                                Err(_) => NOT_FREE,
+                            }
+                        };
+                        positions.push(pos);
+                    }
+                }
+            }
+            offset += body.mesh.num_nodes();
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let mut this = SystemMatrices {
+            dofs: dofs.clone(),
+            mass_kind: mass,
+            symbolic,
+            stiffness: vec![0.0; nnz],
+            mass: vec![0.0; nnz],
+            lumped: (mass == MassMatrix::Lumped).then(|| vec![0.0; n]),
+            positions,
+            connectivity: bodies.iter().map(|b| b.mesh.elements().to_vec()).collect(),
+            prescribed_load: vec![0.0; n],
+            prescribed_energy: 0.0,
+        };
+        this.fill(bodies)?;
+        Ok(this)
+    }
+
+    /// Recompute all values in place for the same meshes (same connectivity;
+    /// node coordinates may have moved) and possibly new materials, without
+    /// reallocating. The DOF map and the mass kind stay those of
+    /// [`SystemMatrices::assemble`].
+    ///
+    /// # Errors
+    /// As [`SystemMatrices::assemble`], plus [`AssemblyError::PatternMismatch`]
+    /// if a mesh's connectivity differs from the one assembled first. The
+    /// values are unchanged on error.
+    pub fn reassemble(&mut self, bodies: &[Body<'_>]) -> Result<(), AssemblyError> {
+        check_bodies(bodies, &self.dofs)?;
+        for (body, (b, conn)) in bodies.iter().zip(&self.connectivity).enumerate() {
+            if b.mesh.elements() != conn.as_slice() {
+                return Err(AssemblyError::PatternMismatch { body });
+            }
+        }
+        self.fill(bodies)
+    }
+
+    /// One pass over all elements adding `K_e` and `M_e` into the value arrays.
+    fn fill(&mut self, bodies: &[Body<'_>]) -> Result<(), AssemblyError> {
+        // Validate every element first, so that values stay unchanged on error.
+        for (body, b) in bodies.iter().enumerate() {
+            for element in 0..b.mesh.num_elements() {
+                let coords = b.mesh.element_coordinates(element).unwrap_or_default();
+                if let Err(defect) = check_geometry(&coords) {
+                    let jacobian = match defect {
+                        GeometryDefect::Jacobian(j) => j,
+                        GeometryDefect::NonFinite => f64::NAN,
+                    };
+                    return Err(AssemblyError::InvalidMeshElement {
+                        body,
+                        element,
+                        jacobian,
+                    });
+                }
+            }
+        }
+        self.stiffness.fill(0.0);
+        self.mass.fill(0.0);
+        self.prescribed_load.fill(0.0);
+        self.prescribed_energy = 0.0;
+        if let Some(l) = self.lumped.as_mut() {
+            l.fill(0.0);
+        }
+        let free_of_global = self.dofs.free_of_global();
+        let (mut k, mut m) = ([[0.0; 8]; 8], [[0.0; 4]; 4]);
+        let mut offset = 0;
+        let mut base = 0;
+        for body in bodies {
+            let d = body.material.constitutive_matrix();
+            let (t, rho) = (body.material.thickness(), body.material.density());
+            let nodes = body.mesh.nodes();
+            for conn in body.mesh.elements() {
+                let coords = conn.map(|n| nodes[n]);
+                stiffness_and_mass(&coords, &d, t, rho, &mut k, &mut m);
+                let pos = &self.positions[base..base + 64];
+                let (free, global) = element_dofs(conn, offset, free_of_global);
+                for q in 0..8 {
+                    for p in 0..8 {
+                        let at = pos[8 * q + p];
+                        if at != NOT_FREE {
+                            let at = at as usize;
+                            self.stiffness[at] += k[p][q];
+                            if self.lumped.is_none() && p % 2 == q % 2 {
+                                self.mass[at] += m[p / 2][q / 2];
+                            }
+                        } else if free[q] == usize::MAX {
+                            let uq = self.dofs.prescribed_value(global[q]).unwrap_or(0.0);
+                            if free[p] != usize::MAX {
+                                self.prescribed_load[free[p]] -= k[p][q] * uq;
+                            } else {
+                                let up = self.dofs.prescribed_value(global[p]).unwrap_or(0.0);
+                                self.prescribed_energy += 0.5 * up * k[p][q] * uq;
+                            }
+                        }
+                    }
+                }
+                if let Some(lumped) = self.lumped.as_mut() {
+                    for p in 0..8 {
+                        if free[p] != usize::MAX {
+                            let row_sum: f64 = m[p / 2].iter().sum();
+                            lumped[free[p]] += row_sum;
+                            self.mass[pos[9 * p] as usize] += row_sum;
+                        }
+                    }
+                }
+                base += 64;
+            }
+            offset += body.mesh.num_nodes();
+        }
+        Ok(())
+    }
+
+    /// Number of free DOFs `N`, the order of the matrices.
+    pub fn num_free(&self) -> usize {
+        self.dofs.num_free()
+    }
+
+    /// The DOF map the matrices were assembled for.
+    pub fn dofs(&self) -> &DofMap {
+        &self.dofs
+    }
+
+    /// The shared sparsity pattern of `K`, `M` and every combination: give
+    /// it to a symbolic Cholesky analysis once.
+    pub fn pattern(&self) -> SymbolicSparseColMatRef<'_, usize> {
+        self.symbolic.as_ref()
+    }
+
+    /// The stiffness matrix `K_ff` (full symmetric storage).
+    pub fn stiffness(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.symbolic.as_ref(), &self.stiffness)
+    }
+
+    /// The mass matrix `M_ff` (full symmetric storage; for a lumped mass,
+    /// zero off the diagonal).
+    pub fn mass(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.symbolic.as_ref(), &self.mass)
+    }
+
+    /// The values of `K` in the order of [`SystemMatrices::pattern`].
+    pub fn stiffness_values(&self) -> &[f64] {
+        &self.stiffness
+    }
+
+    /// The values of `M` in the order of [`SystemMatrices::pattern`].
+    pub fn mass_values(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// Consistent or lumped.
+    pub fn mass_kind(&self) -> MassMatrix {
+        self.mass_kind
+    }
+
+    /// The diagonal of a lumped mass matrix on the free DOFs; `None` for a
+    /// consistent mass.
+    pub fn lumped_mass_diagonal(&self) -> Option<&[f64]> {
+        self.lumped.as_deref()
+    }
+
+    /// `a M + b K` on the shared pattern, in a newly allocated matrix.
+    pub fn combination(
+        &self,
+        mass_coefficient: f64,
+        stiffness_coefficient: f64,
+    ) -> SparseColMat<usize, f64> {
+        let values = self
+            .mass
+            .iter()
+            .zip(&self.stiffness)
+            .map(|(&m, &k)| mass_coefficient * m + stiffness_coefficient * k)
+            .collect();
+        SparseColMat::new(self.symbolic.clone(), values)
+    }
+
+    /// `a M + b K` written into `out`, which must have been made by
+    /// [`SystemMatrices::combination`] (or otherwise have the same pattern);
+    /// no allocation.
+    ///
+    /// # Panics
+    /// If `out` has a different size or number of nonzeros (and, in debug
+    /// builds, a different pattern).
+    pub fn combination_into(
+        &self,
+        mass_coefficient: f64,
+        stiffness_coefficient: f64,
+        out: &mut SparseColMat<usize, f64>,
+    ) {
+        let n = self.num_free();
+        assert!(
+            out.nrows() == n && out.ncols() == n && out.val().len() == self.stiffness.len(),
+            "combination_into: the output matrix does not have the shared pattern"
+        );
+        debug_assert!(
+            out.symbolic().col_ptr() == self.symbolic.col_ptr()
+                && out.symbolic().row_idx() == self.symbolic.row_idx()
+        );
+        for ((o, &m), &k) in out
+            .val_mut()
+            .iter_mut()
+            .zip(&self.mass)
+            .zip(&self.stiffness)
+        {
+            *o = mass_coefficient * m + stiffness_coefficient * k;
+        }
+    }
+
+    /// The load on the free DOFs due to the prescribed displacements,
+    /// `-K_fp u_p` (constant; zero without nonzero prescribed values).
+    pub fn prescribed_load(&self) -> &[f64] {
+        &self.prescribed_load
+    }
+
+    /// The elastic energy `U^T K U / 2` over all DOFs, `U` made of `u_free`
+    /// and the prescribed values:
+    /// `u_f^T K_ff u_f / 2 + u_f^T K_fp u_p + u_p^T K_pp u_p / 2`.
+    /// No allocation.
+    ///
+    /// # Panics
+    /// If `u_free.len() != self.num_free()`.
+    pub fn elastic_energy(&self, u_free: &[f64]) -> f64 {
+        let n = self.num_free();
+        assert_eq!(u_free.len(), n, "elastic_energy: wrong vector length");
+        let col_ptr = self.symbolic.col_ptr();
+        let row_idx = self.symbolic.row_idx();
+        let mut quadratic = 0.0;
+        for j in 0..n {
+            let mut s = 0.0;
+            for k in col_ptr[j]..col_ptr[j + 1] {
+                s += self.stiffness[k] * u_free[row_idx[k]];
+            }
+            quadratic += u_free[j] * s;
+        }
+        let linear: f64 = u_free
+            .iter()
+            .zip(&self.prescribed_load)
+            .map(|(u, f)| u * f)
+            .sum();
+        0.5 * quadratic - linear + self.prescribed_energy
+    }
+
+    fn symmetric_times(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        let n = self.num_free();
+        assert!(
+            x.len() == n && y.len() == n,
+            "matrix-vector product: wrong vector length"
+        );
+        let col_ptr = self.symbolic.col_ptr();
+        let row_idx = self.symbolic.row_idx();
+        // The matrix is symmetric, so row j is column j: y_j = column_j . x
+        for (j, yj) in y.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for k in col_ptr[j]..col_ptr[j + 1] {
+                s += values[k] * x[row_idx[k]];
+            }
+            *yj = s;
+        }
+    }
+
+    /// `y = K x` on the free DOFs, into a preallocated `y`.
+    ///
+    /// # Panics
+    /// If `x` or `y` does not have length `num_free()`.
+    pub fn stiffness_times(&self, x: &[f64], y: &mut [f64]) {
+        self.symmetric_times(&self.stiffness, x, y);
+    }
+
+    /// `y = M x` on the free DOFs, into a preallocated `y` (a diagonal
+    /// scaling for a lumped mass).
+    ///
+    /// # Panics
+    /// If `x` or `y` does not have length `num_free()`.
+    pub fn mass_times(&self, x: &[f64], y: &mut [f64]) {
+        match &self.lumped {
+            Some(diag) => {
+                let n = self.num_free();
+                assert!(
+                    x.len() == n && y.len() == n,
+                    "matrix-vector product: wrong vector length"
+                );
+                for ((yi, &d), &xi) in y.iter_mut().zip(diag).zip(x) {
+                    *yi = d * xi;
+                }
+            }
+            None => self.symmetric_times(&self.mass, x, y),
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! Errors from mesh construction and queries.
+
+/// An invalid mesh, an invalid generator input, or a query that does not
+/// apply to this mesh.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// The mesh has no nodes or no elements.
+    #[error("the mesh has no nodes or no elements")]
+    EmptyMesh,
+    /// A node coordinate is NaN or infinite.
+    #[error("node {node} has a non-finite coordinate")]
+    NonFiniteCoordinate {
+        /// The node.
+        node: usize,
+    },
+    /// An element refers to a node that does not exist.
+    #[error("element {element} refers to node {node}, but the mesh has {num_nodes} nodes")]
+    NodeOutOfRange {
+        /// The element.
+        element: usize,
+        /// The offending node number.
+        node: usize,
+        /// The number of nodes in the mesh.
+        num_nodes: usize,
+    },
+    /// An element lists the same node twice.
+    #[error("element {element} lists node {node} more than once")]
+    DuplicateNodeInElement {
+        /// The element.
+        element: usize,
+        /// The repeated node.
+        node: usize,
+    },
+    /// The Jacobian determinant of an element is not positive (relative to
+    /// its size, see [`crate::assembly::JACOBIAN_TOLERANCE`]) at one of its
+    /// 2x2 Gauss points: the element is inverted, numbered clockwise,
+    /// collapsed, or too distorted.
+    #[error(
+        "element {element} is inverted, clockwise or degenerate: \
+         Jacobian determinant {jacobian} at a Gauss point"
+    )]
+    InvertedElement {
+        /// The element.
+        element: usize,
+        /// The smallest Jacobian determinant over the Gauss points.
+        jacobian: f64,
+    },
+    /// A node is used by no element (it would have no stiffness and no mass).
+    #[error("node {node} belongs to no element")]
+    UnreferencedNode {
+        /// The node.
+        node: usize,
+    },
+    /// A structured generator was given zero divisions, or so many that the
+    /// node count overflows.
+    #[error("invalid number of divisions: nx = {nx}, ny = {ny} (each must be at least 1)")]
+    InvalidDivisions {
+        /// Divisions along the first direction.
+        nx: usize,
+        /// Divisions along the second direction.
+        ny: usize,
+    },
+    /// A rectangle with a non-finite origin or a size that is not finite and
+    /// positive.
+    #[error(
+        "invalid rectangle: origin {origin:?}, size {size:?} (size must be finite and positive)"
+    )]
+    InvalidRectangle {
+        /// The origin given.
+        origin: [f64; 2],
+        /// The size given.
+        size: [f64; 2],
+    },
+    /// The query needs a structured mesh (from [`crate::mesh::Mesh::rectangle`]
+    /// or [`crate::mesh::Mesh::mapped`]).
+    #[error("the mesh is not structured")]
+    NotStructured,
+    /// A node number that does not exist.
+    #[error("unknown node {node}: the mesh has {num_nodes} nodes")]
+    UnknownNode {
+        /// The offending node number.
+        node: usize,
+        /// The number of nodes in the mesh.
+        num_nodes: usize,
+    },
+    /// A node set of this name exists already.
+    #[error("a node set named {name:?} exists already")]
+    DuplicateNodeSet {
+        /// The name.
+        name: String,
+    },
+}

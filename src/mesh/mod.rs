@@ -1,0 +1,375 @@
+//! Meshes of bilinear quadrilaterals (Q4).
+//!
+//! A [`Mesh`] is a list of node coordinates and a list of elements, each
+//! element four node numbers in **counter-clockwise** order. Node `i` of a
+//! mesh carries the degrees of freedom `2 i` (x) and `2 i + 1` (y) of its
+//! body (see [`crate::assembly::DofMap`] for several bodies).
+//!
+//! # Building a mesh
+//!
+//! - [`Mesh::rectangle`]: a structured `nx x ny` grid on an axis-aligned
+//!   rectangle.
+//! - [`Mesh::mapped`]: a structured `nx x ny` grid between a bottom and a
+//!   top curve, node `(i, j)` on the straight line between the curves' points
+//!   at `s = i / nx`, a fraction `j / ny` of the way up:
+//!
+//!   ```text
+//!   x(i, j) = (1 - j/ny) bottom(i/nx) + (j/ny) top(i/nx)
+//!   ```
+//!
+//!   (a transfinite map linear in the second direction). Example 3's plate
+//!   with a circular-arc bottom is such a mesh.
+//! - [`Mesh::new`]: any nodes and connectivity.
+//!
+//! In both structured generators node `(i, j)`, `0 <= i <= nx`,
+//! `0 <= j <= ny`, is number `j (nx + 1) + i` and element `(i, j)`,
+//! `0 <= i < nx`, `0 <= j < ny`, is number `j nx + i` with corners
+//! `(i, j), (i+1, j), (i+1, j+1), (i, j+1)`. The four edges are available
+//! through [`Mesh::edge_nodes`] and as the node sets `"bottom"`, `"right"`,
+//! `"top"` and `"left"`.
+//!
+//! # Validation
+//!
+//! Every constructor checks the whole mesh and returns a [`MeshError`]
+//! naming the first problem: no nodes or elements, non-finite coordinates,
+//! node numbers out of range, a node repeated within an element, a node used
+//! by no element, and an element whose Jacobian determinant is not positive
+//! at one of the 2x2 Gauss points (relative to the element's size; see
+//! [`crate::assembly::JACOBIAN_TOLERANCE`]). An element numbered clockwise has
+//! a negative Jacobian and is rejected: there is no silent reordering. A
+//! `Mesh` that exists is valid, so assembly never meets a bad element.
+//!
+//! # Several bodies
+//!
+//! Each body has its own mesh. Two bodies whose faces touch share
+//! coordinates but not nodes; [`coincident_boundary_nodes`] finds the pairs
+//! of boundary nodes at the same place (Example 1's contact pairs).
+//!
+//! ```
+//! use contact2d::mesh::{coincident_boundary_nodes, Edge, Mesh};
+//! # fn main() -> Result<(), contact2d::mesh::MeshError> {
+//! let h = 0.1 / 30.0;
+//! let rod1 = Mesh::rectangle([-0.2, 0.0], [0.2, 0.02], 60, 6)?;
+//! let rod2 = Mesh::rectangle([0.0, 0.0], [0.1, 0.02], 30, 6)?;
+//! let pairs = coincident_boundary_nodes(&rod1, &rod2, 1e-6);
+//! assert_eq!(pairs.len(), 7);
+//! assert_eq!(pairs[0], (60, 0));
+//! assert_eq!(rod1.edge_nodes(Edge::Right)?, pairs.iter().map(|p| p.0).collect::<Vec<_>>());
+//! assert!((rod1.characteristic_length() - h).abs() < 1e-12 * h);
+//! # Ok(()) }
+//! ```
+
+mod error;
+mod generate;
+mod query;
+
+use std::collections::BTreeMap;
+
+pub use error::MeshError;
+pub use query::coincident_boundary_nodes;
+
+use crate::assembly::shape::{check_geometry, GeometryDefect};
+
+/// One of the four edges of a structured mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Edge {
+    /// `j = 0`.
+    Bottom,
+    /// `i = nx`.
+    Right,
+    /// `j = ny`.
+    Top,
+    /// `i = 0`.
+    Left,
+}
+
+impl Edge {
+    /// The name of the node set holding this edge in structured meshes:
+    /// `"bottom"`, `"right"`, `"top"` or `"left"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Edge::Bottom => "bottom",
+            Edge::Right => "right",
+            Edge::Top => "top",
+            Edge::Left => "left",
+        }
+    }
+
+    /// All four edges, counter-clockwise from the bottom.
+    pub const ALL: [Edge; 4] = [Edge::Bottom, Edge::Right, Edge::Top, Edge::Left];
+}
+
+/// A validated mesh of bilinear quadrilaterals: nodes, counter-clockwise
+/// elements, named node sets, and the grid size of structured meshes.
+///
+/// See the [module documentation](self) for numbering and validation.
+#[derive(Clone, Debug)]
+pub struct Mesh {
+    nodes: Vec<[f64; 2]>,
+    elements: Vec<[usize; 4]>,
+    node_sets: BTreeMap<String, Vec<usize>>,
+    structured: Option<(usize, usize)>,
+    characteristic_length: f64,
+}
+
+impl Mesh {
+    /// A mesh from node coordinates and counter-clockwise connectivity.
+    ///
+    /// # Errors
+    /// The first problem found, in this order: [`MeshError::EmptyMesh`],
+    /// [`MeshError::NonFiniteCoordinate`], then element by element
+    /// [`MeshError::NodeOutOfRange`], [`MeshError::DuplicateNodeInElement`],
+    /// [`MeshError::InvertedElement`]; finally
+    /// [`MeshError::UnreferencedNode`].
+    ///
+    /// ```
+    /// use contact2d::mesh::{Mesh, MeshError};
+    /// let nodes = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    /// assert!(Mesh::new(nodes.clone(), vec![[0, 1, 2, 3]]).is_ok());
+    /// // clockwise
+    /// assert!(matches!(
+    ///     Mesh::new(nodes, vec![[0, 3, 2, 1]]),
+    ///     Err(MeshError::InvertedElement { element: 0, .. })
+    /// ));
+    /// ```
+    pub fn new(nodes: Vec<[f64; 2]>, elements: Vec<[usize; 4]>) -> Result<Mesh, MeshError> {
+        Mesh::validated(nodes, elements, None)
+    }
+
+    pub(crate) fn validated(
+        nodes: Vec<[f64; 2]>,
+        elements: Vec<[usize; 4]>,
+        structured: Option<(usize, usize)>,
+    ) -> Result<Mesh, MeshError> {
+        if nodes.is_empty() || elements.is_empty() {
+            return Err(MeshError::EmptyMesh);
+        }
+        if let Some(node) = nodes
+            .iter()
+            .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+        {
+            return Err(MeshError::NonFiniteCoordinate { node });
+        }
+        let num_nodes = nodes.len();
+        let mut referenced = vec![false; num_nodes];
+        let mut shortest_sq = f64::INFINITY;
+        for (element, conn) in elements.iter().enumerate() {
+            for (k, &node) in conn.iter().enumerate() {
+                if node >= num_nodes {
+                    return Err(MeshError::NodeOutOfRange {
+                        element,
+                        node,
+                        num_nodes,
+                    });
+                }
+                if conn[..k].contains(&node) {
+                    return Err(MeshError::DuplicateNodeInElement { element, node });
+                }
+            }
+            let coords = conn.map(|n| nodes[n]);
+            match check_geometry(&coords) {
+                Ok(()) => {}
+                Err(GeometryDefect::Jacobian(jacobian)) => {
+                    return Err(MeshError::InvertedElement { element, jacobian })
+                }
+                // Coordinates were checked above; keep the mapping total anyway.
+                Err(GeometryDefect::NonFinite) => {
+                    return Err(MeshError::NonFiniteCoordinate { node: conn[0] })
+                }
+            }
+            for a in 0..4 {
+                referenced[conn[a]] = true;
+                let (p, q) = (coords[a], coords[(a + 1) % 4]);
+                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                shortest_sq = shortest_sq.min(dx * dx + dy * dy);
+            }
+        }
+        if let Some(node) = referenced.iter().position(|&r| !r) {
+            return Err(MeshError::UnreferencedNode { node });
+        }
+        let mut mesh = Mesh {
+            nodes,
+            elements,
+            node_sets: BTreeMap::new(),
+            structured,
+            characteristic_length: shortest_sq.sqrt(),
+        };
+        if structured.is_some() {
+            for edge in Edge::ALL {
+                let nodes = mesh.edge_nodes(edge)?;
+                mesh.node_sets.insert(edge.name().to_owned(), nodes);
+            }
+        }
+        Ok(mesh)
+    }
+
+    /// Node coordinates; node `i` is `nodes()[i]`.
+    pub fn nodes(&self) -> &[[f64; 2]] {
+        &self.nodes
+    }
+
+    /// Element connectivity, four node numbers counter-clockwise per element.
+    pub fn elements(&self) -> &[[usize; 4]] {
+        &self.elements
+    }
+
+    /// The corner coordinates of element `element`, or `None` if it does not
+    /// exist.
+    pub fn element_coordinates(&self, element: usize) -> Option<[[f64; 2]; 4]> {
+        self.elements
+            .get(element)
+            .map(|conn| conn.map(|n| self.nodes[n]))
+    }
+
+    /// Number of nodes.
+    pub fn num_nodes(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Number of elements.
+    pub fn num_elements(&self) -> usize {
+        self.elements.len()
+    }
+
+    /// `Some((nx, ny))` for a mesh made by a structured generator.
+    pub fn structured_size(&self) -> Option<(usize, usize)> {
+        self.structured
+    }
+
+    /// Node `(i, j)` of a structured mesh, `j (nx + 1) + i`; `None` if the
+    /// mesh is not structured or the indices are out of range.
+    pub fn structured_node(&self, i: usize, j: usize) -> Option<usize> {
+        let (nx, ny) = self.structured?;
+        (i <= nx && j <= ny).then(|| j * (nx + 1) + i)
+    }
+
+    /// Nodes of an edge of a structured mesh, ordered: `Bottom` and `Top` by
+    /// increasing `i` (left to right), `Left` and `Right` by increasing `j`
+    /// (bottom to top).
+    ///
+    /// # Errors
+    /// [`MeshError::NotStructured`] for a mesh built by [`Mesh::new`].
+    pub fn edge_nodes(&self, edge: Edge) -> Result<Vec<usize>, MeshError> {
+        let (nx, ny) = self.structured.ok_or(MeshError::NotStructured)?;
+        let row = nx + 1;
+        Ok(match edge {
+            Edge::Bottom => (0..=nx).collect(),
+            Edge::Top => (0..=nx).map(|i| ny * row + i).collect(),
+            Edge::Left => (0..=ny).map(|j| j * row).collect(),
+            Edge::Right => (0..=ny).map(|j| j * row + nx).collect(),
+        })
+    }
+
+    /// Store a named node set (kept in the order given; duplicates allowed).
+    ///
+    /// # Errors
+    /// [`MeshError::UnknownNode`] if a node does not exist,
+    /// [`MeshError::DuplicateNodeSet`] if the name is taken (structured
+    /// meshes come with `"bottom"`, `"right"`, `"top"` and `"left"`).
+    pub fn add_node_set(&mut self, name: &str, nodes: Vec<usize>) -> Result<(), MeshError> {
+        if let Some(&node) = nodes.iter().find(|&&n| n >= self.nodes.len()) {
+            return Err(MeshError::UnknownNode {
+                node,
+                num_nodes: self.nodes.len(),
+            });
+        }
+        if self.node_sets.contains_key(name) {
+            return Err(MeshError::DuplicateNodeSet {
+                name: name.to_owned(),
+            });
+        }
+        self.node_sets.insert(name.to_owned(), nodes);
+        Ok(())
+    }
+
+    /// The node set called `name`, if any.
+    pub fn node_set(&self, name: &str) -> Option<&[usize]> {
+        self.node_sets.get(name).map(Vec::as_slice)
+    }
+
+    /// Names of all node sets, in lexicographic order.
+    pub fn node_set_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.node_sets.keys().map(String::as_str)
+    }
+
+    /// The length of the shortest element edge. It is the mesh size that
+    /// matters for tolerances (coincident nodes) and for explicit stability
+    /// estimates; for Example 1's square elements it is `h = 0.1 / 30`.
+    pub fn characteristic_length(&self) -> f64 {
+        self.characteristic_length
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit_square() -> (Vec<[f64; 2]>, Vec<[usize; 4]>) {
+        (
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            vec![[0, 1, 2, 3]],
+        )
+    }
+
+    #[test]
+    fn validation_errors() {
+        let (nodes, elems) = unit_square();
+        assert_eq!(Mesh::new(vec![], vec![]).unwrap_err(), MeshError::EmptyMesh);
+        assert_eq!(
+            Mesh::new(nodes.clone(), vec![]).unwrap_err(),
+            MeshError::EmptyMesh
+        );
+        let mut bad = nodes.clone();
+        bad[2][1] = f64::INFINITY;
+        assert_eq!(
+            Mesh::new(bad, elems.clone()).unwrap_err(),
+            MeshError::NonFiniteCoordinate { node: 2 }
+        );
+        assert_eq!(
+            Mesh::new(nodes.clone(), vec![[0, 1, 2, 7]]).unwrap_err(),
+            MeshError::NodeOutOfRange {
+                element: 0,
+                node: 7,
+                num_nodes: 4
+            }
+        );
+        assert_eq!(
+            Mesh::new(nodes.clone(), vec![[0, 1, 2, 1]]).unwrap_err(),
+            MeshError::DuplicateNodeInElement {
+                element: 0,
+                node: 1
+            }
+        );
+        let mut extra = nodes.clone();
+        extra.push([5.0, 5.0]);
+        assert_eq!(
+            Mesh::new(extra, elems).unwrap_err(),
+            MeshError::UnreferencedNode { node: 4 }
+        );
+    }
+
+    #[test]
+    fn node_sets() {
+        let (nodes, elems) = unit_square();
+        let mut mesh = Mesh::new(nodes, elems).unwrap();
+        assert_eq!(mesh.edge_nodes(Edge::Top), Err(MeshError::NotStructured));
+        mesh.add_node_set("base", vec![0, 1]).unwrap();
+        assert_eq!(mesh.node_set("base"), Some(&[0, 1][..]));
+        assert_eq!(
+            mesh.add_node_set("base", vec![2]),
+            Err(MeshError::DuplicateNodeSet {
+                name: "base".into()
+            })
+        );
+        assert_eq!(
+            mesh.add_node_set("x", vec![4]),
+            Err(MeshError::UnknownNode {
+                node: 4,
+                num_nodes: 4
+            })
+        );
+        assert_eq!(mesh.node_set_names().collect::<Vec<_>>(), ["base"]);
+        assert_eq!(mesh.characteristic_length(), 1.0);
+        assert_eq!(mesh.structured_node(0, 0), None);
+    }
+}
