@@ -143,9 +143,14 @@ fn scalar_mass(
         let n = shape_functions(xi, eta);
         let f = f0 * det * w;
         for a in 0..4 {
-            for b in 0..4 {
+            for b in a..4 {
                 m[a][b] += f * n[a] * n[b];
             }
+        }
+    }
+    for a in 0..4 {
+        for b in 0..a {
+            m[a][b] = m[b][a];
         }
     }
     Ok(m)

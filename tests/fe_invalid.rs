@@ -1,0 +1,339 @@
+//! Every invalid input to the finite-element core returns its error (never a
+//! panic), the error names what is wrong, and it converts into the crate's
+//! `Error`.
+
+use contact2d::assembly::{
+    add_body_force, add_edge_traction, add_edge_traction_field, element_consistent_mass,
+    element_lumped_mass, element_stiffness, element_stress, AssemblyError, Body, DofMap,
+    MassMatrix, SystemMatrices,
+};
+use contact2d::material::{Material, MaterialError};
+use contact2d::mesh::{Edge, Mesh, MeshError};
+
+fn square() -> Vec<[f64; 2]> {
+    vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+}
+
+#[test]
+fn invalid_meshes() {
+    use MeshError::*;
+    let ccw = vec![[0, 1, 2, 3]];
+    assert_eq!(Mesh::new(vec![], ccw.clone()).unwrap_err(), EmptyMesh);
+    assert_eq!(Mesh::new(square(), vec![]).unwrap_err(), EmptyMesh);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut nodes = square();
+        nodes[1][0] = bad;
+        assert_eq!(
+            Mesh::new(nodes, ccw.clone()).unwrap_err(),
+            NonFiniteCoordinate { node: 1 }
+        );
+    }
+    assert_eq!(
+        Mesh::new(square(), vec![[0, 1, 2, 4]]).unwrap_err(),
+        NodeOutOfRange {
+            element: 0,
+            node: 4,
+            num_nodes: 4
+        }
+    );
+    assert_eq!(
+        Mesh::new(square(), vec![[0, 1, 2, usize::MAX]]).unwrap_err(),
+        NodeOutOfRange {
+            element: 0,
+            node: usize::MAX,
+            num_nodes: 4
+        }
+    );
+    assert_eq!(
+        Mesh::new(square(), vec![[0, 1, 1, 3]]).unwrap_err(),
+        DuplicateNodeInElement {
+            element: 0,
+            node: 1
+        }
+    );
+    // clockwise and bow-tie (self-intersecting) elements; then a line and a sliver
+    let mut two = square();
+    two.extend([[2.0, 0.0], [2.0, 1.0]]);
+    for (conn, expect_negative) in [([0, 3, 2, 1], true), ([0, 2, 1, 3], false)] {
+        match Mesh::new(two.clone(), vec![[1, 4, 5, 2], conn]) {
+            Err(InvertedElement { element, jacobian }) => {
+                assert_eq!(element, 1);
+                assert!(!expect_negative || jacobian < 0.0);
+            }
+            other => panic!("expected InvertedElement for {conn:?}, got {other:?}"),
+        }
+    }
+    assert!(Mesh::new(two.clone(), vec![[0, 1, 2, 3], [1, 4, 5, 2]]).is_ok());
+    let line = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]];
+    assert!(matches!(
+        Mesh::new(line, ccw.clone()),
+        Err(InvertedElement { element: 0, .. })
+    ));
+    let sliver = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1e-14], [0.0, 1e-14]];
+    assert!(matches!(
+        Mesh::new(sliver, ccw.clone()),
+        Err(InvertedElement { .. })
+    ));
+    // tiny but well-shaped elements are fine: tolerances are relative
+    let tiny: Vec<[f64; 2]> = square()
+        .iter()
+        .map(|p| [p[0] * 1e-9, p[1] * 1e-9])
+        .collect();
+    assert!(Mesh::new(tiny, ccw.clone()).is_ok());
+    let mut extra = square();
+    extra.push([0.5, 0.5]);
+    assert_eq!(
+        Mesh::new(extra, ccw.clone()).unwrap_err(),
+        UnreferencedNode { node: 4 }
+    );
+
+    // generators
+    assert_eq!(
+        Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 3, 0).unwrap_err(),
+        InvalidDivisions { nx: 3, ny: 0 }
+    );
+    for (origin, size) in [
+        ([0.0, f64::NAN], [1.0, 1.0]),
+        ([0.0, 0.0], [0.0, 1.0]),
+        ([0.0, 0.0], [1.0, -1.0]),
+        ([0.0, 0.0], [f64::INFINITY, 1.0]),
+        ([f64::MAX, 0.0], [f64::MAX, 1.0]),
+    ] {
+        assert!(matches!(
+            Mesh::rectangle(origin, size, 2, 2),
+            Err(InvalidRectangle { .. })
+        ));
+    }
+    assert!(matches!(
+        Mesh::rectangle([0.0, 0.0], [1.0, 1.0], usize::MAX / 2, usize::MAX / 2),
+        Err(InvalidDivisions { .. })
+    ));
+    assert!(matches!(
+        Mesh::mapped(0, 2, |s| [s, 0.0], |s| [s, 1.0]),
+        Err(InvalidDivisions { nx: 0, ny: 2 })
+    ));
+    assert!(matches!(
+        Mesh::mapped(2, 2, |s| [s, 0.0], |s| [s, 1.0 / (s - 0.5)]),
+        Err(NonFiniteCoordinate { .. })
+    ));
+    // crossing curves
+    assert!(matches!(
+        Mesh::mapped(4, 2, |s| [s, 0.0], |s| [s, 1.0 - 2.0 * s]),
+        Err(InvertedElement { .. })
+    ));
+
+    // queries
+    let mut m = Mesh::new(square(), ccw).unwrap();
+    assert_eq!(m.edge_nodes(Edge::Left).unwrap_err(), NotStructured);
+    assert_eq!(
+        m.add_node_set("a", vec![0, 9]).unwrap_err(),
+        UnknownNode {
+            node: 9,
+            num_nodes: 4
+        }
+    );
+    m.add_node_set("a", vec![0]).unwrap();
+    assert_eq!(
+        m.add_node_set("a", vec![1]).unwrap_err(),
+        DuplicateNodeSet { name: "a".into() }
+    );
+    let mut r = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 2, 2).unwrap();
+    assert!(matches!(
+        r.add_node_set("top", vec![0]),
+        Err(DuplicateNodeSet { .. })
+    ));
+    assert_eq!(r.structured_node(3, 0), None);
+    assert_eq!(r.structured_node(0, 3), None);
+}
+
+#[test]
+fn invalid_materials() {
+    use MaterialError::*;
+    for f in [Material::plane_stress, Material::plane_strain] {
+        for e in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                f(e, 0.3, 1.0, 1.0),
+                Err(InvalidYoungsModulus { .. })
+            ));
+        }
+        for nu in [0.5, 0.7, -1.0, -2.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                f(1.0, nu, 1.0, 1.0),
+                Err(InvalidPoissonsRatio { .. })
+            ));
+        }
+        for rho in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(f(1.0, 0.3, rho, 1.0), Err(InvalidDensity { .. })));
+        }
+        for t in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(f(1.0, 0.3, 1.0, t), Err(InvalidThickness { .. })));
+        }
+        // the limits inside the open interval are accepted
+        assert!(f(1.0, 0.4999, 1.0, 1.0).is_ok() && f(1.0, -0.999, 1.0, 1.0).is_ok());
+    }
+    let msg = Material::plane_stress(1.0, 0.6, 1.0, 1.0)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("Poisson") && msg.contains("0.6"), "{msg}");
+}
+
+#[test]
+fn invalid_elements_and_loads() {
+    let mat = Material::plane_stress(1.0, 0.3, 1.0, 1.0).unwrap();
+    let cw = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]];
+    let nan = [[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0], [0.0, 1.0]];
+    let ok = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    for coords in [cw, nan] {
+        assert!(element_stiffness(&coords, &mat).is_err());
+        assert!(element_consistent_mass(&coords, &mat).is_err());
+        assert!(element_lumped_mass(&coords, &mat).is_err());
+        assert!(element_stress(&coords, &mat, &[0.0; 8]).is_err());
+    }
+    assert!(
+        matches!(element_stiffness(&cw, &mat), Err(AssemblyError::InvalidElement { jacobian }) if jacobian < 0.0)
+    );
+    assert!(matches!(
+        element_stiffness(&nan, &mat),
+        Err(AssemblyError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        element_stress(&ok, &mat, &[f64::NAN; 8]),
+        Err(AssemblyError::NonFinite { .. })
+    ));
+
+    let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 2, 1).unwrap();
+    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut wrong = vec![0.0; 3];
+    assert_eq!(
+        add_body_force(&mesh, &mat, [0.0, 1.0], &mut wrong),
+        Err(AssemblyError::SizeMismatch {
+            what: "load vector",
+            expected: 12,
+            found: 3
+        })
+    );
+    assert!(matches!(
+        add_edge_traction(&mesh, &mat, &[0, 1], [0.0, 1.0], &mut wrong),
+        Err(AssemblyError::SizeMismatch { .. })
+    ));
+    assert!(matches!(
+        add_body_force(&mesh, &mat, [0.0, f64::INFINITY], &mut load),
+        Err(AssemblyError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        add_edge_traction(&mesh, &mat, &[], [0.0, 1.0], &mut load),
+        Err(AssemblyError::EdgeTooShort { found: 0 })
+    ));
+    assert!(matches!(
+        add_edge_traction(&mesh, &mat, &[0, 1, 6], [0.0, 1.0], &mut load),
+        Err(AssemblyError::UnknownNode { node: 6, .. })
+    ));
+    // 1 -> 4 is the interior edge between the two elements; 0 -> 2 skips a node
+    assert!(matches!(
+        add_edge_traction(&mesh, &mat, &[1, 4], [0.0, 1.0], &mut load),
+        Err(AssemblyError::NotABoundaryEdge {
+            first: 1,
+            second: 4
+        })
+    ));
+    assert!(matches!(
+        add_edge_traction(&mesh, &mat, &[0, 2], [0.0, 1.0], &mut load),
+        Err(AssemblyError::NotABoundaryEdge { .. })
+    ));
+    assert!(matches!(
+        add_edge_traction_field(
+            &mesh,
+            &mat,
+            &[0, 1],
+            |x| [1.0 / (x[0] - x[0]), 0.0],
+            &mut load
+        ),
+        Err(AssemblyError::NonFinite { .. })
+    ));
+    assert!(
+        load.iter().all(|&v| v == 0.0),
+        "failed calls leave the load untouched"
+    );
+}
+
+#[test]
+fn invalid_dofs_and_assembly() {
+    let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 2, 1).unwrap();
+    let other = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 1, 2).unwrap();
+    let mat = Material::plane_stress(1.0, 0.3, 1.0, 1.0).unwrap();
+    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    assert_eq!(
+        dofs.prescribe(1, 0, 0, 0.0),
+        Err(AssemblyError::UnknownBody {
+            body: 1,
+            num_bodies: 1
+        })
+    );
+    assert_eq!(
+        dofs.prescribe(0, 6, 0, 0.0),
+        Err(AssemblyError::UnknownNode {
+            body: 0,
+            node: 6,
+            num_nodes: 6
+        })
+    );
+    assert_eq!(
+        dofs.prescribe(0, 0, 2, 0.0),
+        Err(AssemblyError::BadComponent { component: 2 })
+    );
+    assert!(matches!(
+        dofs.prescribe(0, 0, 0, f64::NAN),
+        Err(AssemblyError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        dofs.global_dof(0, 0, 5),
+        Err(AssemblyError::BadComponent { .. })
+    ));
+
+    let body = Body::new(&mesh, &mat);
+    assert!(matches!(
+        SystemMatrices::assemble(&[body, body], &dofs, MassMatrix::Consistent),
+        Err(AssemblyError::SizeMismatch {
+            expected: 1,
+            found: 2,
+            ..
+        })
+    ));
+    let wrong = DofMap::new(&[5]);
+    assert!(matches!(
+        SystemMatrices::assemble(&[body], &wrong, MassMatrix::Consistent),
+        Err(AssemblyError::NodeCountMismatch {
+            body: 0,
+            expected: 5,
+            found: 6
+        })
+    ));
+    let mut sys = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
+    assert_eq!(
+        sys.reassemble(&[Body::new(&other, &mat)]),
+        Err(AssemblyError::PatternMismatch { body: 0 })
+    );
+}
+
+#[test]
+fn errors_convert_into_the_crate_error() {
+    fn build() -> Result<SystemMatrices, contact2d::Error> {
+        let mesh = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 2, 2)?;
+        let mat = Material::plane_stress(1.0, 0.3, 1.0, 1.0)?;
+        let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+        dofs.prescribe(0, 99, 0, 0.0)?;
+        Ok(SystemMatrices::assemble(
+            &[Body::new(&mesh, &mat)],
+            &dofs,
+            MassMatrix::Consistent,
+        )?)
+    }
+    let err = build().err().unwrap();
+    assert!(matches!(
+        err,
+        contact2d::Error::Assembly(AssemblyError::UnknownNode { node: 99, .. })
+    ));
+    assert!(err.to_string().contains("99"));
+    let mesh_err: contact2d::Error = MeshError::EmptyMesh.into();
+    assert!(matches!(mesh_err, contact2d::Error::Mesh(_)));
+}
