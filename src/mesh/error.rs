@@ -53,8 +53,8 @@ pub enum MeshError {
         node: usize,
     },
     /// A structured generator was given zero divisions, or so many that the
-    /// node count overflows.
-    #[error("invalid number of divisions: nx = {nx}, ny = {ny} (each must be at least 1)")]
+    /// mesh cannot be counted or allocated.
+    #[error("invalid number of divisions: nx = {nx}, ny = {ny} (each must be at least 1, and the mesh must fit in memory)")]
     InvalidDivisions {
         /// Divisions along the first direction.
         nx: usize,

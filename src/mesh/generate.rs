@@ -2,6 +2,32 @@
 
 use super::{Mesh, MeshError};
 
+/// Check the divisions of a structured grid and return its node and element
+/// counts: both at least one, and every count (including the 64-entry
+/// element scatter map of assembly) representable.
+fn divisions(nx: usize, ny: usize) -> Result<(usize, usize), MeshError> {
+    let invalid = MeshError::InvalidDivisions { nx, ny };
+    if nx == 0 || ny == 0 {
+        return Err(invalid);
+    }
+    let num_nodes = nx
+        .checked_add(1)
+        .zip(ny.checked_add(1))
+        .and_then(|(a, b)| a.checked_mul(b))
+        .filter(|n| n.checked_mul(2 * std::mem::size_of::<[f64; 2]>()).is_some());
+    let num_elements = nx.checked_mul(ny).filter(|n| n.checked_mul(64).is_some());
+    num_nodes.zip(num_elements).ok_or(invalid)
+}
+
+/// A vector with room for `n` items, or `InvalidDivisions` if that much
+/// memory cannot be had (instead of aborting).
+fn reserve<T>(n: usize, nx: usize, ny: usize) -> Result<Vec<T>, MeshError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| MeshError::InvalidDivisions { nx, ny })?;
+    Ok(v)
+}
+
 /// Node and element lists of a structured `nx x ny` grid whose node `(i, j)`
 /// is at `position(i, j)`.
 fn structured(
@@ -9,24 +35,15 @@ fn structured(
     ny: usize,
     mut position: impl FnMut(usize, usize) -> [f64; 2],
 ) -> Result<Mesh, MeshError> {
-    let invalid = MeshError::InvalidDivisions { nx, ny };
-    if nx == 0 || ny == 0 {
-        return Err(invalid);
-    }
-    let num_nodes = (nx + 1)
-        .checked_mul(ny + 1)
-        // two degrees of freedom per node must be countable too
-        .filter(|n| n.checked_mul(2).is_some())
-        .ok_or(invalid.clone())?;
-    let num_elements = nx.checked_mul(ny).ok_or(invalid)?;
-    let mut nodes = Vec::with_capacity(num_nodes);
+    let (num_nodes, num_elements) = divisions(nx, ny)?;
+    let mut nodes = reserve(num_nodes, nx, ny)?;
     for j in 0..=ny {
         for i in 0..=nx {
             nodes.push(position(i, j));
         }
     }
     let row = nx + 1;
-    let mut elements = Vec::with_capacity(num_elements);
+    let mut elements = reserve(num_elements, nx, ny)?;
     for j in 0..ny {
         for i in 0..nx {
             let n0 = j * row + i;
@@ -59,8 +76,8 @@ impl Mesh {
     /// ```
     ///
     /// # Errors
-    /// [`MeshError::InvalidDivisions`] if `nx` or `ny` is zero (or the node
-    /// count overflows), [`MeshError::InvalidRectangle`] unless the origin is
+    /// [`MeshError::InvalidDivisions`] if `nx` or `ny` is zero (or the mesh
+    /// is too large to count or allocate), [`MeshError::InvalidRectangle`] unless the origin is
     /// finite and the size finite and positive.
     pub fn rectangle(
         origin: [f64; 2],
@@ -74,9 +91,7 @@ impl Mesh {
         if !(finite && positive && far.iter().all(|v| v.is_finite())) {
             return Err(MeshError::InvalidRectangle { origin, size });
         }
-        if nx == 0 || ny == 0 {
-            return Err(MeshError::InvalidDivisions { nx, ny });
-        }
+        divisions(nx, ny)?;
         structured(nx, ny, |i, j| {
             let x = if i == nx {
                 far[0]
@@ -119,8 +134,8 @@ impl Mesh {
     /// ```
     ///
     /// # Errors
-    /// [`MeshError::InvalidDivisions`] if `nx` or `ny` is zero,
-    /// [`MeshError::NonFiniteCoordinate`] if a curve returns NaN or infinity,
+    /// [`MeshError::InvalidDivisions`] if `nx` or `ny` is zero (or the mesh
+    /// is too large to allocate), [`MeshError::NonFiniteCoordinate`] if a curve returns NaN or infinity,
     /// [`MeshError::InvertedElement`] if the curves cross or run right to
     /// left.
     pub fn mapped(
@@ -129,15 +144,12 @@ impl Mesh {
         bottom: impl Fn(f64) -> [f64; 2],
         top: impl Fn(f64) -> [f64; 2],
     ) -> Result<Mesh, MeshError> {
-        if nx == 0 || ny == 0 {
-            return Err(MeshError::InvalidDivisions { nx, ny });
+        divisions(nx, ny)?;
+        let mut ends: Vec<([f64; 2], [f64; 2])> = reserve(nx + 1, nx, ny)?;
+        for i in 0..=nx {
+            let s = fraction(i, nx);
+            ends.push((bottom(s), top(s)));
         }
-        let ends: Vec<([f64; 2], [f64; 2])> = (0..=nx)
-            .map(|i| {
-                let s = fraction(i, nx);
-                (bottom(s), top(s))
-            })
-            .collect();
         structured(nx, ny, |i, j| {
             let (b, t) = ends[i];
             if j == 0 {
@@ -200,6 +212,15 @@ mod tests {
         ));
         assert!(matches!(
             Mesh::rectangle([0.0, 0.0], [1.0, 1.0], usize::MAX, 3),
+            Err(MeshError::InvalidDivisions { .. })
+        ));
+        assert!(matches!(
+            Mesh::mapped(usize::MAX, 1, |s| [s, 0.0], |s| [s, 1.0]),
+            Err(MeshError::InvalidDivisions { .. })
+        ));
+        // representable but far too large to allocate
+        assert!(matches!(
+            Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 1 << 36, 1 << 20),
             Err(MeshError::InvalidDivisions { .. })
         ));
         assert!(matches!(

@@ -1,0 +1,182 @@
+//! Benchmarks of the finite-element core on structured square meshes of
+//! about 1e3, 1e4 and 1e5 DOFs (steel, Example 1's material):
+//!
+//! - `assemble`: `SystemMatrices::assemble` (pattern, scatter map, K and M values);
+//! - `reassemble`: refilling K and M values on the existing pattern;
+//! - `triplets`: the baseline of building K and M from triplets with faer;
+//! - `cholesky_symbolic`: the symbolic analysis (AMD) of `M* = (2/dt^2) M + 2 beta K`;
+//! - `cholesky_numeric`: its numeric LL^T into preallocated storage (`Par::Seq`);
+//! - `solve`: one solve with the factor, preallocated workspace;
+//! - `stiffness_times`: `y = K x`.
+//!
+//! The sizes of L are printed once per mesh. Settings are modest (10
+//! samples, short measurement) so that the whole run takes a few minutes.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use contact2d::assembly::{
+    element_consistent_mass, element_stiffness, Body, DofMap, MassMatrix, SystemMatrices,
+};
+use contact2d::material::Material;
+use contact2d::mesh::Mesh;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Conj, Par, Side};
+
+/// Square meshes: (n + 1)^2 nodes, 2 (n + 1)^2 DOFs = 968, 10 082, 100 352.
+const SIZES: [usize; 3] = [21, 70, 223];
+
+fn steel() -> Material {
+    Material::plane_stress(2.058e11, 0.3, 7850.0, 0.001).unwrap()
+}
+
+fn mesh(n: usize) -> Mesh {
+    Mesh::rectangle([0.0, 0.0], [0.1, 0.1], n, n).unwrap()
+}
+
+fn label(mesh: &Mesh) -> String {
+    format!("{}_dofs", 2 * mesh.num_nodes())
+}
+
+fn triplet_assembly(
+    mesh: &Mesh,
+    mat: &Material,
+) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
+    let n = 2 * mesh.num_nodes();
+    let mut k = Vec::with_capacity(64 * mesh.num_elements());
+    let mut m = Vec::with_capacity(64 * mesh.num_elements());
+    for conn in mesh.elements() {
+        let coords = conn.map(|i| mesh.nodes()[i]);
+        let ke = element_stiffness(&coords, mat).unwrap();
+        let me = element_consistent_mass(&coords, mat).unwrap();
+        for p in 0..8 {
+            for q in 0..8 {
+                let (gp, gq) = (2 * conn[p / 2] + p % 2, 2 * conn[q / 2] + q % 2);
+                k.push(Triplet::new(gp, gq, ke[p][q]));
+                m.push(Triplet::new(gp, gq, me[p][q]));
+            }
+        }
+    }
+    (
+        SparseColMat::try_new_from_triplets(n, n, &k).unwrap(),
+        SparseColMat::try_new_from_triplets(n, n, &m).unwrap(),
+    )
+}
+
+/// M* = (2/dt^2) M + 2 beta K with dt = h / c (the paper's choice), beta = 1/4.
+fn m_star(sys: &SystemMatrices, mesh: &Mesh, mat: &Material) -> SparseColMat<usize, f64> {
+    let dt = mesh.characteristic_length() / mat.dilatational_wave_speed();
+    sys.combination(2.0 / (dt * dt), 2.0 * 0.25)
+}
+
+fn symbolic(sys: &SystemMatrices, threshold: SupernodalThreshold) -> SymbolicCholesky<usize> {
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold: threshold,
+        ..Default::default()
+    };
+    factorize_symbolic_cholesky(sys.pattern(), Side::Lower, SymmetricOrdering::Amd, params).unwrap()
+}
+
+fn benches(c: &mut Criterion) {
+    let mat = steel();
+    let mut group = c.benchmark_group("fe");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for n in SIZES {
+        let mesh = mesh(n);
+        let id = label(&mesh);
+        let dofs = DofMap::new(&[mesh.num_nodes()]);
+        let bodies = [Body::new(&mesh, &mat)];
+
+        group.bench_with_input(BenchmarkId::new("assemble", &id), &bodies, |b, bodies| {
+            b.iter(|| {
+                SystemMatrices::assemble(black_box(bodies), &dofs, MassMatrix::Consistent).unwrap()
+            })
+        });
+        let mut sys = SystemMatrices::assemble(&bodies, &dofs, MassMatrix::Consistent).unwrap();
+        group.bench_function(BenchmarkId::new("reassemble", &id), |b| {
+            b.iter(|| sys.reassemble(black_box(&bodies)).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("triplets", &id), |b| {
+            b.iter(|| triplet_assembly(black_box(&mesh), &mat))
+        });
+
+        let a = m_star(&sys, &mesh, &mat);
+        group.bench_function(BenchmarkId::new("cholesky_symbolic", &id), |b| {
+            b.iter(|| symbolic(black_box(&sys), SupernodalThreshold::AUTO))
+        });
+        let sym = symbolic(&sys, SupernodalThreshold::AUTO);
+        let simplicial = symbolic(&sys, SupernodalThreshold::FORCE_SIMPLICIAL);
+        println!(
+            "{id}: nnz(K) = {}, nnz(L) = {} (AMD), L storage = {} values ({})",
+            sys.stiffness().compute_nnz(),
+            simplicial.len_val(),
+            sym.len_val(),
+            match sym.raw() {
+                faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Simplicial(_) => "simplicial",
+                faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_) => "supernodal",
+            }
+        );
+        let mut l_values = vec![0.0; sym.len_val()];
+        let mut factor_mem =
+            MemBuffer::new(sym.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let reg = LltRegularization::default();
+        group.bench_function(BenchmarkId::new("cholesky_numeric", &id), |b| {
+            b.iter(|| {
+                sym.factorize_numeric_llt(
+                    &mut l_values,
+                    black_box(a.as_ref()),
+                    Side::Lower,
+                    reg,
+                    Par::Seq,
+                    MemStack::new(&mut factor_mem),
+                    Default::default(),
+                )
+                .map(|_| ())
+                .unwrap()
+            })
+        });
+        sym.factorize_numeric_llt(
+            &mut l_values,
+            a.as_ref(),
+            Side::Lower,
+            reg,
+            Par::Seq,
+            MemStack::new(&mut factor_mem),
+            Default::default(),
+        )
+        .unwrap();
+        let llt = LltRef::new(&sym, &l_values);
+        let mut solve_mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(1, Par::Seq));
+        let mut rhs = faer::Mat::<f64>::from_fn(sys.num_free(), 1, |i, _| (i as f64).sin());
+        group.bench_function(BenchmarkId::new("solve", &id), |b| {
+            b.iter(|| {
+                llt.solve_in_place_with_conj(
+                    Conj::No,
+                    rhs.as_mut(),
+                    Par::Seq,
+                    MemStack::new(&mut solve_mem),
+                );
+            })
+        });
+        let x: Vec<f64> = (0..sys.num_free()).map(|i| (i as f64).cos()).collect();
+        let mut y = vec![0.0; x.len()];
+        group.bench_function(BenchmarkId::new("stiffness_times", &id), |b| {
+            b.iter(|| sys.stiffness_times(black_box(&x), &mut y))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(fe_benches, benches);
+criterion_main!(fe_benches);
