@@ -4,6 +4,9 @@
 //! - `assemble`: `SystemMatrices::assemble` (pattern, scatter map, K and M values);
 //! - `reassemble`: refilling K and M values on the existing pattern;
 //! - `triplets`: the baseline of building K and M from triplets with faer;
+//! - `argsort_refill`: the other baseline, faer's pattern from
+//!   `try_new_from_indices` computed once and K and M refilled with
+//!   `new_from_argsort` (which allocates the values each time);
 //! - `cholesky_symbolic`: the symbolic analysis (AMD) of `M* = (2/dt^2) M + 2 beta K`;
 //! - `cholesky_numeric`: its numeric LL^T into preallocated storage (`Par::Seq`);
 //! - `solve`: one solve with the factor, preallocated workspace;
@@ -28,7 +31,7 @@ use faer::sparse::linalg::cholesky::{
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat, Triplet};
 use faer::{Conj, Par, Side};
 
 /// Square meshes: (n + 1)^2 nodes, 2 (n + 1)^2 DOFs = 968, 10 082, 100 352.
@@ -71,6 +74,58 @@ fn triplet_assembly(
     )
 }
 
+/// faer's own refill path: indices once, then element values in triplet
+/// order and `new_from_argsort` for K and M.
+struct ArgsortAssembly {
+    symbolic: SymbolicSparseColMat<usize>,
+    argsort: faer::sparse::Argsort<usize>,
+    k: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl ArgsortAssembly {
+    fn new(mesh: &Mesh) -> ArgsortAssembly {
+        let n = 2 * mesh.num_nodes();
+        let mut idx = Vec::with_capacity(64 * mesh.num_elements());
+        for conn in mesh.elements() {
+            for p in 0..8 {
+                for q in 0..8 {
+                    idx.push(Pair::new(2 * conn[p / 2] + p % 2, 2 * conn[q / 2] + q % 2));
+                }
+            }
+        }
+        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &idx).unwrap();
+        ArgsortAssembly {
+            symbolic,
+            argsort,
+            k: vec![0.0; idx.len()],
+            m: vec![0.0; idx.len()],
+        }
+    }
+
+    fn refill(
+        &mut self,
+        mesh: &Mesh,
+        mat: &Material,
+    ) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
+        for (e, conn) in mesh.elements().iter().enumerate() {
+            let coords = conn.map(|i| mesh.nodes()[i]);
+            let ke = element_stiffness(&coords, mat).unwrap();
+            let me = element_consistent_mass(&coords, mat).unwrap();
+            for p in 0..8 {
+                for q in 0..8 {
+                    self.k[64 * e + 8 * p + q] = ke[p][q];
+                    self.m[64 * e + 8 * p + q] = me[p][q];
+                }
+            }
+        }
+        (
+            SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, &self.k).unwrap(),
+            SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, &self.m).unwrap(),
+        )
+    }
+}
+
 /// M* = (2/dt^2) M + 2 beta K with dt = h / c (the paper's choice), beta = 1/4.
 fn m_star(sys: &SystemMatrices, mesh: &Mesh, mat: &Material) -> SparseColMat<usize, f64> {
     let dt = mesh.characteristic_length() / mat.dilatational_wave_speed();
@@ -109,6 +164,11 @@ fn benches(c: &mut Criterion) {
         });
         group.bench_function(BenchmarkId::new("triplets", &id), |b| {
             b.iter(|| triplet_assembly(black_box(&mesh), &mat))
+        });
+
+        let mut faer_refill = ArgsortAssembly::new(&mesh);
+        group.bench_function(BenchmarkId::new("argsort_refill", &id), |b| {
+            b.iter(|| faer_refill.refill(black_box(&mesh), &mat))
         });
 
         let a = m_star(&sys, &mesh, &mat);
