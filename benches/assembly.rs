@@ -19,7 +19,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use contact2d::assembly::{
-    element_consistent_mass, element_stiffness, Body, DofMap, MassMatrix, SystemMatrices,
+    element_consistent_mass, element_stiffness, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
 use contact2d::material::Material;
 use contact2d::mesh::Mesh;
@@ -151,7 +151,7 @@ fn benches(c: &mut Criterion) {
         let mesh = mesh(n);
         let id = label(&mesh);
         let dofs = DofMap::new(&[mesh.num_nodes()]);
-        let bodies = [Body::new(&mesh, &mat)];
+        let bodies = [BodyRef::new(&mesh, &mat)];
 
         group.bench_with_input(BenchmarkId::new("assemble", &id), &bodies, |b, bodies| {
             b.iter(|| {

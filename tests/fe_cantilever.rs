@@ -25,7 +25,7 @@
 
 mod fe_common;
 
-use contact2d::assembly::{add_edge_traction_field, Body, DofMap, MassMatrix, SystemMatrices};
+use contact2d::assembly::{add_edge_traction_field, BodyRef, DofMap, MassMatrix, SystemMatrices};
 use contact2d::material::Material;
 use contact2d::mesh::{Edge, Mesh};
 use fe_common::{max_abs, solve_static};
@@ -71,7 +71,7 @@ fn solve(ny: usize) -> Result {
         dofs.prescribe(0, n, 1, u[1]).unwrap();
     }
     let sys =
-        SystemMatrices::assemble(&[Body::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
+        SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
     let mut load = vec![0.0; 2 * mesh.num_nodes()];
     let shear = |p: [f64; 2]| [0.0, P / (2.0 * inertia()) * (D * D / 4.0 - p[1] * p[1])];
     add_edge_traction_field(

@@ -4,7 +4,7 @@
 
 use contact2d::assembly::{
     add_body_force, add_edge_traction, add_edge_traction_field, element_consistent_mass,
-    element_lumped_mass, element_stiffness, element_stress, AssemblyError, Body, DofMap,
+    element_lumped_mass, element_stiffness, element_stress, AssemblyError, BodyRef, DofMap,
     MassMatrix, SystemMatrices,
 };
 use contact2d::material::{Material, MaterialError};
@@ -290,7 +290,7 @@ fn invalid_dofs_and_assembly() {
         Err(AssemblyError::BadComponent { .. })
     ));
 
-    let body = Body::new(&mesh, &mat);
+    let body = BodyRef::new(&mesh, &mat);
     assert!(matches!(
         SystemMatrices::assemble(&[body, body], &dofs, MassMatrix::Consistent),
         Err(AssemblyError::SizeMismatch {
@@ -310,7 +310,7 @@ fn invalid_dofs_and_assembly() {
     ));
     let mut sys = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
     assert_eq!(
-        sys.reassemble(&[Body::new(&other, &mat)]),
+        sys.reassemble(&[BodyRef::new(&other, &mat)]),
         Err(AssemblyError::PatternMismatch { body: 0 })
     );
 }
@@ -323,7 +323,7 @@ fn errors_convert_into_the_crate_error() {
         let mut dofs = DofMap::new(&[mesh.num_nodes()]);
         dofs.prescribe(0, 99, 0, 0.0)?;
         Ok(SystemMatrices::assemble(
-            &[Body::new(&mesh, &mat)],
+            &[BodyRef::new(&mesh, &mat)],
             &dofs,
             MassMatrix::Consistent,
         )?)

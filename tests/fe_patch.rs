@@ -9,7 +9,7 @@
 mod fe_common;
 
 use contact2d::assembly::{
-    add_edge_traction, element_stress, Body, DofMap, MassMatrix, SystemMatrices,
+    add_edge_traction, element_stress, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
 use contact2d::material::Material;
 use contact2d::mesh::Mesh;
@@ -62,7 +62,7 @@ fn displacement_patch(
         dofs.prescribe(0, n, 1, u[1]).unwrap();
     }
     let sys =
-        SystemMatrices::assemble(&[Body::new(mesh, mat)], &dofs, MassMatrix::Consistent).unwrap();
+        SystemMatrices::assemble(&[BodyRef::new(mesh, mat)], &dofs, MassMatrix::Consistent).unwrap();
     let u_free = solve_static(&sys, sys.prescribed_load());
     let mut u = vec![0.0; dofs.num_dofs()];
     dofs.scatter(&u_free, &mut u);
@@ -132,7 +132,7 @@ fn macneal_harder_traction_patch() {
     dofs.prescribe(0, 0, 1, 0.0).unwrap();
     dofs.prescribe(0, 3, 0, 0.0).unwrap();
     let sys =
-        SystemMatrices::assemble(&[Body::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
+        SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
     let mut load = vec![0.0; 2 * mesh.num_nodes()];
     add_edge_traction(&mesh, &mat, &[1, 2], [s, 0.0], &mut load).unwrap();
     let mut f = vec![0.0; sys.num_free()];

@@ -8,7 +8,7 @@ mod fe_common;
 
 use contact2d::assembly::{
     element_consistent_mass, element_lumped_mass, element_stiffness, shape_function_derivatives,
-    shape_functions, Body, DofMap, MassMatrix, SystemMatrices,
+    shape_functions, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
 use contact2d::material::Material;
 use contact2d::mesh::Mesh;
@@ -189,7 +189,7 @@ proptest! {
     ) {
         let mesh = jittered_mesh(nx, ny, &jitter);
         let dofs = DofMap::new(&[mesh.num_nodes()]);
-        let sys = SystemMatrices::assemble(&[Body::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
+        let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
         let mut r = vec![0.0; dofs.num_dofs()];
         for (n, p) in mesh.nodes().iter().enumerate() {
             r[2 * n] = tx - w * (p[1] - oy);
@@ -215,7 +215,7 @@ proptest! {
         let sum_cross: f64 = m1.iter().skip(1).step_by(2).sum();
         prop_assert!((sum_x - total).abs() <= 1e-13 * total);
         prop_assert!(sum_cross == 0.0);
-        let lumped = SystemMatrices::assemble(&[Body::new(&mesh, &mat)], &dofs, MassMatrix::Lumped).unwrap();
+        let lumped = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Lumped).unwrap();
         let ones = vec![1.0; r.len()];
         let mut row_sums = vec![0.0; r.len()];
         sys.mass_times(&ones, &mut row_sums);

@@ -52,7 +52,7 @@
 //! # Example: a clamped plate under its own weight
 //!
 //! ```
-//! use contact2d::assembly::{add_body_force, Body, DofMap, MassMatrix, SystemMatrices};
+//! use contact2d::assembly::{add_body_force, BodyRef, DofMap, MassMatrix, SystemMatrices};
 //! use contact2d::material::Material;
 //! use contact2d::mesh::{Edge, Mesh};
 //! # fn main() -> Result<(), contact2d::Error> {
@@ -63,7 +63,7 @@
 //!     dofs.prescribe(0, node, 0, 0.0)?;
 //!     dofs.prescribe(0, node, 1, 0.0)?;
 //! }
-//! let sys = SystemMatrices::assemble(&[Body::new(&mesh, &steel)], &dofs, MassMatrix::Consistent)?;
+//! let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &steel)], &dofs, MassMatrix::Consistent)?;
 //! let mut body_load = vec![0.0; 2 * mesh.num_nodes()];
 //! add_body_force(&mesh, &steel, [0.0, -7850.0 * 9.81], &mut body_load)?;
 //! let mut load = vec![0.0; sys.num_free()];
@@ -91,7 +91,7 @@ pub use shape::{
     jacobian, jacobian_determinant, shape_function_derivatives, shape_functions, CORNERS,
     JACOBIAN_TOLERANCE,
 };
-pub use system::{Body, MassMatrix, SystemMatrices};
+pub use system::{BodyRef, MassMatrix, SystemMatrices};
 
 #[cfg(test)]
 mod tests;

@@ -20,17 +20,17 @@ pub enum MassMatrix {
 
 /// A body for assembly: a borrowed mesh and its material.
 #[derive(Clone, Copy, Debug)]
-pub struct Body<'a> {
+pub struct BodyRef<'a> {
     /// The body's mesh.
     pub mesh: &'a Mesh,
     /// The body's material.
     pub material: &'a Material,
 }
 
-impl<'a> Body<'a> {
+impl<'a> BodyRef<'a> {
     /// Pair a mesh with a material.
-    pub const fn new(mesh: &'a Mesh, material: &'a Material) -> Body<'a> {
-        Body { mesh, material }
+    pub const fn new(mesh: &'a Mesh, material: &'a Material) -> BodyRef<'a> {
+        BodyRef { mesh, material }
     }
 }
 
@@ -70,14 +70,14 @@ const NOT_FREE: u32 = u32::MAX;
 /// `u_p^T K_pp u_p / 2` of [`SystemMatrices::elastic_energy`].
 ///
 /// ```
-/// use contact2d::assembly::{Body, DofMap, MassMatrix, SystemMatrices};
+/// use contact2d::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 /// use contact2d::material::Material;
 /// use contact2d::mesh::Mesh;
 /// # fn main() -> Result<(), contact2d::Error> {
 /// let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?;
 /// let mat = Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01)?;
 /// let dofs = DofMap::new(&[mesh.num_nodes()]);
-/// let sys = SystemMatrices::assemble(&[Body::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)?;
+/// let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)?;
 /// assert_eq!(sys.num_free(), 306);
 /// // M* = (2 / dt^2) M + 2 beta K on the shared pattern
 /// let (dt, beta) = (0.005, 0.25);
@@ -102,7 +102,7 @@ pub struct SystemMatrices {
     prescribed_energy: f64,
 }
 
-fn check_bodies(bodies: &[Body<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
+fn check_bodies(bodies: &[BodyRef<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
     if bodies.len() != dofs.num_bodies() {
         return Err(AssemblyError::SizeMismatch {
             what: "list of bodies",
@@ -142,7 +142,7 @@ fn element_dofs(
 }
 
 /// Compressed-column pattern of the node-adjacency graph expanded to free DOFs.
-fn build_pattern(bodies: &[Body<'_>], dofs: &DofMap) -> (Vec<usize>, Vec<usize>) {
+fn build_pattern(bodies: &[BodyRef<'_>], dofs: &DofMap) -> (Vec<usize>, Vec<usize>) {
     let free_of_global = dofs.free_of_global();
     let mut col_ptr = Vec::with_capacity(dofs.num_free() + 1);
     col_ptr.push(0);
@@ -208,7 +208,7 @@ impl SystemMatrices {
     /// has a different number of nodes than `dofs` expects,
     /// [`AssemblyError::TooLarge`] beyond about `4 x 10^9` nonzeros.
     pub fn assemble(
-        bodies: &[Body<'_>],
+        bodies: &[BodyRef<'_>],
         dofs: &DofMap,
         mass: MassMatrix,
     ) -> Result<SystemMatrices, AssemblyError> {
@@ -276,7 +276,7 @@ impl SystemMatrices {
     /// As [`SystemMatrices::assemble`], plus [`AssemblyError::PatternMismatch`]
     /// if a mesh's connectivity differs from the one assembled first. The
     /// values are unchanged on error.
-    pub fn reassemble(&mut self, bodies: &[Body<'_>]) -> Result<(), AssemblyError> {
+    pub fn reassemble(&mut self, bodies: &[BodyRef<'_>]) -> Result<(), AssemblyError> {
         check_bodies(bodies, &self.dofs)?;
         for (body, (b, conn)) in bodies.iter().zip(&self.connectivity).enumerate() {
             if b.mesh.elements() != conn.as_slice() {
@@ -287,7 +287,7 @@ impl SystemMatrices {
     }
 
     /// One pass over all elements adding `K_e` and `M_e` into the value arrays.
-    fn fill(&mut self, bodies: &[Body<'_>]) -> Result<(), AssemblyError> {
+    fn fill(&mut self, bodies: &[BodyRef<'_>]) -> Result<(), AssemblyError> {
         // Validate every element first, so that values stay unchanged on error.
         for (body, b) in bodies.iter().enumerate() {
             for element in 0..b.mesh.num_elements() {

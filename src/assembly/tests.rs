@@ -9,7 +9,7 @@ use crate::material::Material;
 use crate::mesh::Mesh;
 
 /// Dense K and M (consistent) over all DOFs of several bodies.
-fn dense(bodies: &[Body<'_>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+fn dense(bodies: &[BodyRef<'_>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let n: usize = bodies.iter().map(|b| 2 * b.mesh.num_nodes()).sum();
     let mut k = vec![vec![0.0; n]; n];
     let mut m = vec![vec![0.0; n]; n];
@@ -64,7 +64,7 @@ fn fixture() -> (Mesh, Mesh, Material, Material) {
 #[test]
 fn assembled_matrices_match_dense_reference_with_prescribed_dofs() {
     let (a, b, ma, mb) = fixture();
-    let bodies = [Body::new(&a, &ma), Body::new(&b, &mb)];
+    let bodies = [BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)];
     let mut dofs = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
     dofs.prescribe(0, 0, 0, 0.1).unwrap();
     dofs.prescribe(0, 0, 1, -0.2).unwrap();
@@ -132,7 +132,7 @@ fn assembled_matrices_match_dense_reference_with_prescribed_dofs() {
 #[test]
 fn lumped_mass_is_row_sum_on_the_diagonal() {
     let (a, _, ma, _) = fixture();
-    let bodies = [Body::new(&a, &ma)];
+    let bodies = [BodyRef::new(&a, &ma)];
     let mut dofs = DofMap::new(&[a.num_nodes()]);
     dofs.prescribe(0, 2, 1, 0.0).unwrap();
     let sys = SystemMatrices::assemble(&bodies, &dofs, MassMatrix::Lumped).unwrap();
@@ -165,11 +165,11 @@ fn reassemble_and_combinations() {
     let (a, _, ma, _) = fixture();
     let dofs = DofMap::new(&[a.num_nodes()]);
     let mut sys =
-        SystemMatrices::assemble(&[Body::new(&a, &ma)], &dofs, MassMatrix::Consistent).unwrap();
+        SystemMatrices::assemble(&[BodyRef::new(&a, &ma)], &dofs, MassMatrix::Consistent).unwrap();
     let k0 = sys.stiffness_values().to_vec();
     let m0 = sys.mass_values().to_vec();
     let stiffer = Material::plane_stress(30.0, 0.3, 4.0, 0.5).unwrap();
-    sys.reassemble(&[Body::new(&a, &stiffer)]).unwrap();
+    sys.reassemble(&[BodyRef::new(&a, &stiffer)]).unwrap();
     for (k, k0) in sys.stiffness_values().iter().zip(&k0) {
         assert!((k - 3.0 * k0).abs() <= 1e-14 * k0.abs().max(1.0));
     }
@@ -200,14 +200,14 @@ fn reassemble_and_combinations() {
     })
     .unwrap();
     assert_eq!(
-        sys.reassemble(&[Body::new(&swapped, &ma)]),
+        sys.reassemble(&[BodyRef::new(&swapped, &ma)]),
         Err(AssemblyError::PatternMismatch { body: 0 })
     );
     // same connectivity, moved nodes: fine
-    sys.reassemble(&[Body::new(&other, &ma)]).unwrap();
+    sys.reassemble(&[BodyRef::new(&other, &ma)]).unwrap();
     let small = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 1, 1).unwrap();
     assert_eq!(
-        sys.reassemble(&[Body::new(&small, &ma)]),
+        sys.reassemble(&[BodyRef::new(&small, &ma)]),
         Err(AssemblyError::NodeCountMismatch {
             body: 0,
             expected: 12,
@@ -223,7 +223,7 @@ fn reassemble_and_combinations() {
         })
     ));
     assert!(matches!(
-        SystemMatrices::assemble(&[Body::new(&small, &ma)], &dofs, MassMatrix::Lumped),
+        SystemMatrices::assemble(&[BodyRef::new(&small, &ma)], &dofs, MassMatrix::Lumped),
         Err(AssemblyError::NodeCountMismatch { .. })
     ));
 }
@@ -237,7 +237,7 @@ fn everything_prescribed_gives_empty_matrices() {
         dofs.prescribe(0, n, 0, small.nodes()[n][0]).unwrap();
         dofs.prescribe(0, n, 1, 0.0).unwrap();
     }
-    let sys = SystemMatrices::assemble(&[Body::new(&small, &mat)], &dofs, MassMatrix::Consistent)
+    let sys = SystemMatrices::assemble(&[BodyRef::new(&small, &mat)], &dofs, MassMatrix::Consistent)
         .unwrap();
     assert_eq!(sys.num_free(), 0);
     assert_eq!(sys.stiffness().compute_nnz(), 0);
