@@ -21,6 +21,8 @@ fn build(
 #[test]
 fn invalid_descriptions_are_errors() {
     assert!(matches!(build(|b| b), Err(Error::Problem(ProblemError::NoBodies))));
+    // A body with no elements cannot even be meshed.
+    assert!(Mesh::new(vec![[0.0, 0.0]], vec![]).is_err());
     assert!(matches!(
         DynamicContactProblem::builder().body(plate_body()).build(),
         Err(Error::Problem(ProblemError::MissingTimeStep))

@@ -130,9 +130,7 @@ impl Body {
     }
 
     pub(crate) fn validate(&self, index: usize) -> Result<(), ProblemError> {
-        if self.mesh.num_elements() == 0 {
-            return Err(ProblemError::EmptyBody { body: index });
-        }
+        // A mesh always has elements: `Mesh::new` refuses an empty one.
         let nodes = self.mesh.num_nodes();
         self.initial_displacement
             .validate(index, nodes, "initial displacement")?;

@@ -47,12 +47,6 @@ pub enum ProblemError {
     /// No body was added.
     #[error("the problem has no body")]
     NoBodies,
-    /// A body's mesh has no elements.
-    #[error("body {body} has no elements")]
-    EmptyBody {
-        /// The body.
-        body: usize,
-    },
     /// No time step was given.
     #[error("no time step was given")]
     MissingTimeStep,
