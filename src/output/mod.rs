@@ -8,6 +8,7 @@
 //! | [`PairsWriter`] | `pairs.csv` | pair per step: status, forces, gap, slip |
 //! | [`ProbesWriter`] | `probes.csv` | probe node per step: displacement, velocity |
 //! | [`VtkSeries`] | `<name>_NNNN.vtu`, `<name>.pvd` | saved step: the deformed bodies |
+//! | [`Recorder`] | all of the above in one directory | |
 //!
 //! Every writer takes the simulation *state*, so the natural use is to
 //! write the initial state once and then every completed step:
@@ -37,9 +38,11 @@
 //! simulation computes them (`n dt`, a product).
 
 mod csv;
+mod recorder;
 mod vtk;
 
 pub use csv::{HistoryWriter, PairsWriter, Probe, ProbesWriter};
+pub use recorder::Recorder;
 pub use vtk::VtkSeries;
 
 use std::fmt::Write as _;

@@ -1,0 +1,112 @@
+//! Everything at once: the three tables and the VTK series in one directory.
+
+use std::path::{Path, PathBuf};
+
+use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkSeries};
+use crate::problem::Simulation;
+
+/// Writes `history.csv`, `pairs.csv`, `probes.csv` and (optionally) a VTK
+/// series `<vtk_name>_NNNN.vtu` + `<vtk_name>.pvd` into one directory.
+///
+/// Call [`Recorder::record`] with the initial state and then from the
+/// observer of [`Simulation::run_until`]; an observer cannot return an
+/// error, so the recorder keeps the first one and returns it from
+/// [`Recorder::finish`].
+///
+/// ```no_run
+/// use contact2d::output::{Probe, Recorder};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let mut simulation = contact2d::paper::oblique_plate(0.4)?.build()?;
+/// let probes = vec![Probe::new("A", 0, contact2d::paper::plate::POINT_A)];
+/// let mut recorder = Recorder::new("out/plate", &simulation, probes, Some(("plate", 4)))?;
+/// recorder.record(&simulation);
+/// simulation.run_until(0.2, |s| recorder.record(s))?;
+/// recorder.finish()?;
+/// # Ok(()) }
+/// ```
+pub struct Recorder {
+    directory: PathBuf,
+    history: HistoryWriter,
+    pairs: PairsWriter,
+    probes: ProbesWriter,
+    vtk: Option<(VtkSeries, usize)>,
+    error: Option<OutputError>,
+}
+
+impl std::fmt::Debug for Recorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("directory", &self.directory)
+            .field("probes", &self.probes.probes())
+            .field("vtk", &self.vtk.as_ref().map(|(s, every)| (s.entries().len(), every)))
+            .field("error", &self.error)
+            .finish()
+    }
+}
+
+impl Recorder {
+    /// Create the directory and the files. `vtk`: `Some((name, every))`
+    /// writes a VTK file at every `every`-th step (and the initial state);
+    /// `every = 0` is taken as 1.
+    pub fn new(
+        directory: impl AsRef<Path>,
+        simulation: &Simulation,
+        probes: Vec<Probe>,
+        vtk: Option<(&str, usize)>,
+    ) -> Result<Recorder, OutputError> {
+        let directory = directory.as_ref().to_path_buf();
+        let vtk = match vtk {
+            Some((name, every)) => Some((VtkSeries::new(&directory, name)?, every.max(1))),
+            None => None,
+        };
+        Ok(Recorder {
+            history: HistoryWriter::create(directory.join("history.csv"))?,
+            pairs: PairsWriter::create(directory.join("pairs.csv"))?,
+            probes: ProbesWriter::create(directory.join("probes.csv"), simulation, probes)?,
+            vtk,
+            directory,
+            error: None,
+        })
+    }
+
+    /// The output directory.
+    pub fn directory(&self) -> &Path {
+        &self.directory
+    }
+
+    /// Write the simulation's current state. After a first error nothing
+    /// more is written; the error is returned by [`Recorder::finish`].
+    pub fn record(&mut self, simulation: &Simulation) {
+        if self.error.is_some() {
+            return;
+        }
+        let result = (|| {
+            self.history.write(simulation)?;
+            self.pairs.write(simulation)?;
+            self.probes.write(simulation)?;
+            if let Some((series, every)) = &mut self.vtk {
+                if simulation.step_count() % *every == 0 {
+                    series.write(simulation)?;
+                }
+            }
+            Ok(())
+        })();
+        if let Err(e) = result {
+            self.error = Some(e);
+        }
+    }
+
+    /// Flush everything, write the `.pvd`, and report the first error.
+    pub fn finish(self) -> Result<(), OutputError> {
+        if let Some(e) = self.error {
+            return Err(e);
+        }
+        self.history.finish()?;
+        self.pairs.finish()?;
+        self.probes.finish()?;
+        if let Some((series, _)) = self.vtk {
+            series.finish()?;
+        }
+        Ok(())
+    }
+}
