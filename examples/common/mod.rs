@@ -1,0 +1,11 @@
+//! Code shared by the example programs.
+//!
+//! Each example that needs it declares `mod common;` and then uses, for
+//! instance, `common::plot::line_chart`.
+
+// This module is compiled once per example, and no single example uses every
+// item in it, so the items an example leaves unused would each be reported
+// as dead code in that example.
+#![allow(dead_code)]
+
+pub mod plot;
