@@ -1,0 +1,101 @@
+//! Helpers that turn a simulation's state into figure data, and the
+//! command line shared by the paper examples.
+
+use std::path::PathBuf;
+
+use contact2d::assembly::{element_stress, von_mises};
+use contact2d::prelude::*;
+
+use super::plot::{CellStatus, NodeMark};
+
+/// The root directory for results: `--out DIR` on the command line, or `out`.
+/// Any other argument is an error.
+pub fn output_root() -> Result<PathBuf, String> {
+    let mut args = std::env::args().skip(1);
+    let mut root = PathBuf::from("out");
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--out" => root = PathBuf::from(args.next().ok_or("--out needs a directory")?),
+            "-h" | "--help" => {
+                return Err("usage: [--out DIR]   (results go to DIR/<example>/<run>/, default out/)".into())
+            }
+            other => return Err(format!("unknown argument {other:?}; usage: [--out DIR]")),
+        }
+    }
+    Ok(root)
+}
+
+/// The elements of a body as quadrilaterals, displaced by `displacement`
+/// (two values per node) times `scale`.
+pub fn element_outlines(mesh: &Mesh, displacement: &[f64], scale: f64) -> Vec<[[f64; 2]; 4]> {
+    mesh.elements()
+        .iter()
+        .map(|element| {
+            element.map(|n| {
+                let p = mesh.nodes()[n];
+                [
+                    p[0] + scale * displacement[2 * n],
+                    p[1] + scale * displacement[2 * n + 1],
+                ]
+            })
+        })
+        .collect()
+}
+
+/// Von Mises stress at the centre of every element of a body.
+pub fn von_mises_field(mesh: &Mesh, material: &Material, displacement: &[f64]) -> Vec<f64> {
+    (0..mesh.num_elements())
+        .map(|e| {
+            let coords = mesh.element_coordinates(e).expect("element exists");
+            let element = mesh.elements()[e];
+            let mut local = [0.0; 8];
+            for (a, &n) in element.iter().enumerate() {
+                local[2 * a] = displacement[2 * n];
+                local[2 * a + 1] = displacement[2 * n + 1];
+            }
+            element_stress(&coords, material, &local)
+                .map(|s| von_mises(s, material))
+                .unwrap_or(f64::NAN)
+        })
+        .collect()
+}
+
+/// The figure colour of a pair status.
+pub fn cell_status(status: PairStatus) -> CellStatus {
+    match status {
+        PairStatus::Open => CellStatus::Open,
+        PairStatus::Stick => CellStatus::Stick,
+        PairStatus::Slip => CellStatus::Slip,
+    }
+}
+
+/// Contact nodes of body 0 (the first member of each pair), at their
+/// displaced positions, coloured by the pairs' current status.
+pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
+    let step = simulation.last_step();
+    simulation
+        .contact()
+        .pairs()
+        .iter()
+        .enumerate()
+        .map(|(j, pair)| {
+            let p = simulation.bodies()[pair.node.body].mesh().nodes()[pair.node.node];
+            let u = simulation
+                .node_displacement(pair.node.body, pair.node.node)
+                .expect("pair nodes exist");
+            NodeMark::status(
+                [p[0] + scale * u[0], p[1] + scale * u[1]],
+                cell_status(step.contact.status[j]),
+            )
+        })
+        .collect()
+}
+
+/// The energy balance of a trapezoidal run, relative to the initial
+/// energy: `(kinetic + elastic) - initial - works`, which is zero to
+/// round-off for the trapezoidal rule.
+pub fn energy_imbalance(simulation: &Simulation) -> f64 {
+    let e = simulation.energies();
+    let initial = simulation.initial_energy();
+    (e.total() - initial - e.external_work - e.contact_work - e.impulse_energy_change) / initial
+}

@@ -1,0 +1,240 @@
+//! # Example 2 of Kim & Kwak (1996): oblique impact of a plate on a rigid wall
+//!
+//! ```text
+//! cargo run --release --example oblique_plate [-- --out DIR]
+//! ```
+//!
+//! ## The model
+//!
+//! A soft plate, 8 cm x 4 cm x 1 cm (plane stress, E = 1e4 Pa, nu = 0,
+//! rho = 1e4 kg/m^3, so the wave speed is c = 1 m/s), meshed with 16 x 8
+//! square Q4 elements, falls obliquely at (0.1, -0.1) m/s onto the rigid
+//! wall y = 0, which its bottom edge touches at t = 0. The 17 bottom nodes
+//! are node-to-wall contact pairs (numbered left to right); point A is the
+//! bottom-centre node (0.04, 0). Trapezoidal rule, dt = dx / c = 5 ms, 40
+//! steps to 0.2 s; three runs with mu = 0, 0.1 and 0.4. The set-up is
+//! `contact2d::paper::oblique_plate(mu)`.
+//!
+//! ## The physics, and what to expect
+//!
+//! With mu = 0 and nu = 0 nothing acts horizontally and nothing couples the
+//! directions: every node moves horizontally by exactly 0.1 t, and the
+//! vertical motion is that of a bar of height H = 0.04 m hitting a wall at
+//! 0.1 m/s. Bar theory gives a contact pressure rho c v = 1000 Pa for
+//! 2 H / c = 0.08 s, then separation with the velocity reversed. The
+//! literal scheme's first impact step is perfectly inelastic at the bottom
+//! row, so the rebound is a few per cent slower (about 0.092 m/s).
+//!
+//! With friction the bottom is held back: U_x(A) is smaller the larger mu,
+//! the plate tilts (more with larger mu, the paper's Fig. 9) and, with
+//! mu = 0.4, parts of the contact stick while others slip (Fig. 10). Point A
+//! still separates near t = 0.08 s, when the wave reflected from the top
+//! arrives; the friction work stored as elastic energy comes back as
+//! kinetic energy, so larger mu gives a larger rebound (Fig. 8).
+//!
+//! ## What it writes
+//!
+//! `out/oblique_plate/mu<mu>/`: `history.csv`, `pairs.csv`, `probes.csv`
+//! (probe `A`), `plate.pvd` (every step); and in `out/oblique_plate/`:
+//! `ux_A` and `uy_A` (Figs. 7 and 8), `deformed_t0.05` (Fig. 9, the three
+//! mu at t = 0.05 s on one scale) and `snapshots_mu0.4` (Fig. 10), each as
+//! SVG and PNG.
+
+mod common;
+
+use std::error::Error;
+use std::time::Instant;
+
+use common::model::{contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field};
+use common::plot::{line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series, Wall};
+use contact2d::output::{Probe, Recorder};
+use contact2d::paper::{self, plate};
+use contact2d::prelude::*;
+
+/// Times of the deformed-shape figures.
+const SHAPE_TIME: f64 = 0.05;
+const SNAPSHOT_TIMES: [f64; 6] = [0.0, 0.02, 0.04, 0.06, 0.08, 0.12];
+
+/// A deformed shape kept for the figures.
+struct Snapshot {
+    time: f64,
+    panel: MeshPanel,
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let root = output_root()?.join("oblique_plate");
+    let t_end = plate::STEPS as f64 * plate::TIME_STEP;
+    let mut ux_curves = vec![];
+    let mut uy_curves = vec![];
+    let mut shapes = vec![];
+    let mut snapshots_last = vec![];
+
+    for mu in plate::FRICTIONS {
+        let run = format!("mu{mu:.1}");
+        let directory = root.join(&run);
+        let mut simulation = paper::oblique_plate(mu)?.build()?;
+        let mut recorder = Recorder::new(
+            &directory,
+            &simulation,
+            vec![Probe::new("A", 0, plate::POINT_A)],
+            Some(("plate", 1)),
+        )?;
+
+        let mut ux = vec![];
+        let mut uy = vec![];
+        let mut snapshots: Vec<Snapshot> = vec![];
+        let mut contact_of_a = (None, None);
+        let mut worst_residual: f64 = 0.0;
+        let mut pivots = 0;
+        let mut observe = |s: &Simulation| {
+            recorder.record(s);
+            let a = s.node_displacement(0, plate::POINT_A).expect("A exists");
+            ux.push((s.time(), a[0] * 1e3));
+            uy.push((s.time(), a[1] * 1e3));
+            let a_in_contact = s.last_step().contact.status[plate::POINT_A] != PairStatus::Open;
+            if a_in_contact && contact_of_a.0.is_none() {
+                contact_of_a.0 = Some(s.time() - s.time_step());
+            }
+            if !a_in_contact && contact_of_a.0.is_some() && contact_of_a.1.is_none() {
+                contact_of_a.1 = Some(s.time() - s.time_step());
+            }
+            worst_residual = worst_residual.max(s.last_step().lcp_residual);
+            pivots += s.last_step().lcp_pivots;
+            let wanted = SNAPSHOT_TIMES.iter().chain([&SHAPE_TIME]);
+            if wanted.clone().any(|&t| (s.time() - t).abs() < 1e-9) {
+                let body = &s.bodies()[0];
+                let u = s.body_displacement(0);
+                snapshots.push(Snapshot {
+                    time: s.time(),
+                    panel: MeshPanel {
+                        title: String::new(),
+                        elements: element_outlines(body.mesh(), u, 1.0),
+                        field: von_mises_field(body.mesh(), body.material(), u),
+                        nodes: contact_marks(s, 1.0),
+                        walls: vec![Wall::Floor(0.0)],
+                        ..MeshPanel::default()
+                    },
+                });
+            }
+        };
+        observe(&simulation);
+        let started = Instant::now();
+        simulation.run_until(t_end, &mut observe)?;
+        let wall_time = started.elapsed();
+        recorder.finish()?;
+
+        // The summary for this mu.
+        let a = simulation.node_displacement(0, plate::POINT_A).expect("A exists");
+        let v = simulation.body_velocity(0);
+        let mean_vy = v.iter().skip(1).step_by(2).sum::<f64>() / (v.len() / 2) as f64;
+        println!("oblique_plate / {run}");
+        println!(
+            "  point A: contact from {} to {}  (bar theory: separation at 0.080 s)",
+            fmt_time(contact_of_a.0),
+            fmt_time(contact_of_a.1)
+        );
+        println!(
+            "  U_x(A) at t = {t_end} s: {:.4} mm (rigid sliding without friction: {:.4} mm); U_y(A): {:.4} mm",
+            a[0] * 1e3,
+            0.1 * t_end * 1e3,
+            a[1] * 1e3
+        );
+        println!("  rebound: mean vertical velocity {mean_vy:.4} m/s (continuum without friction: 0.1000)");
+        println!(
+            "  energy: initial {:.4e} J, final kinetic {:.4e} J, elastic {:.4e} J, contact work {:.4e} J, impulses {:.4e} J; balance error {:.1e}",
+            simulation.initial_energy(),
+            simulation.energies().kinetic,
+            simulation.energies().elastic,
+            simulation.energies().contact_work,
+            simulation.energies().impulse_energy_change,
+            energy_imbalance(&simulation)
+        );
+        println!(
+            "  {} steps in {:.2} ms including output, {} Lemke pivots, largest LCP residual {:.1e}",
+            simulation.step_count(),
+            wall_time.as_secs_f64() * 1e3,
+            pivots,
+            worst_residual
+        );
+
+        let style = match mu {
+            m if m == 0.0 => LineStyle::Solid,
+            m if m < 0.2 => LineStyle::Dashed,
+            _ => LineStyle::LineAndMarkers,
+        };
+        let name = format!("mu = {mu}");
+        ux_curves.push((name.clone(), ux, style));
+        uy_curves.push((name.clone(), uy, style));
+        for s in snapshots.iter().filter(|s| (s.time - SHAPE_TIME).abs() < 1e-9) {
+            let mut panel = s.panel.clone();
+            panel.title = format!("mu = {mu}");
+            shapes.push(panel);
+        }
+        if mu == 0.4 {
+            snapshots_last = snapshots
+                .into_iter()
+                .filter(|s| SNAPSHOT_TIMES.iter().any(|&t| (s.time - t).abs() < 1e-9))
+                .map(|mut s| {
+                    s.panel.title = format!("t = {:.2} s", s.time);
+                    s.panel
+                })
+                .collect();
+        }
+    }
+
+    // Figures 7 and 8: displacements of point A.
+    for (stem, title, label, curves) in [
+        ("ux_A", "Horizontal displacement U_x of point A", "U_x(A) (mm)", &ux_curves),
+        ("uy_A", "Vertical displacement U_y of point A", "U_y(A) (mm)", &uy_curves),
+    ] {
+        line_chart(
+            &root.join(stem),
+            &LineChart {
+                title,
+                x_label: "time (s)",
+                y_label: label,
+                series: curves
+                    .iter()
+                    .map(|(name, points, style)| Series::new(name, points.clone()).with_style(*style))
+                    .collect(),
+                ..LineChart::default()
+            },
+        )?;
+    }
+    // Figure 9: deformed shapes at t = 0.05 s, one scale.
+    mesh_panels(
+        &root.join("deformed_t0.05"),
+        &MeshFigure {
+            title: "Deformed shape at t = 0.05 s (true scale)",
+            x_label: "x (m)",
+            y_label: "y (m)",
+            panels: shapes,
+            columns: 3,
+            same_scale: true,
+            field_label: "von Mises stress (Pa)",
+            node_legend: status_legend(),
+            ..MeshFigure::default()
+        },
+    )?;
+    // Figure 10: snapshots for mu = 0.4.
+    mesh_panels(
+        &root.join("snapshots_mu0.4"),
+        &MeshFigure {
+            title: "Transient response for mu = 0.4 (true scale)",
+            x_label: "x (m)",
+            y_label: "y (m)",
+            panels: snapshots_last,
+            columns: 3,
+            same_scale: true,
+            field_label: "von Mises stress (Pa)",
+            node_legend: status_legend(),
+            ..MeshFigure::default()
+        },
+    )?;
+    println!("figures in {}", root.display());
+    Ok(())
+}
+
+fn fmt_time(t: Option<f64>) -> String {
+    t.map_or("never".into(), |t| format!("{t:.3} s"))
+}
