@@ -61,7 +61,17 @@ struct Snapshot {
     panel: MeshPanel,
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn Error>> {
     let root = output_root()?.join("oblique_plate");
     let t_end = plate::STEPS as f64 * plate::TIME_STEP;
     let mut ux_curves = vec![];
@@ -73,6 +83,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         let run = format!("mu{mu:.1}");
         let directory = root.join(&run);
         let mut simulation = paper::oblique_plate(mu)?.build()?;
+        let mass = simulation.momentum()[0] / plate::INITIAL_VELOCITY[0];
         let mut recorder = Recorder::new(
             &directory,
             &simulation,
@@ -125,8 +136,9 @@ fn main() -> Result<(), Box<dyn Error>> {
 
         // The summary for this mu.
         let a = simulation.node_displacement(0, plate::POINT_A).expect("A exists");
-        let v = simulation.body_velocity(0);
-        let mean_vy = v.iter().skip(1).step_by(2).sum::<f64>() / (v.len() / 2) as f64;
+        // The rebound: vertical momentum over mass (the mass: initial
+        // momentum over initial velocity).
+        let rebound = simulation.momentum()[1] / mass;
         println!("oblique_plate / {run}");
         println!(
             "  point A: contact from {} to {}  (bar theory: separation at 0.080 s)",
@@ -139,7 +151,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             0.1 * t_end * 1e3,
             a[1] * 1e3
         );
-        println!("  rebound: mean vertical velocity {mean_vy:.4} m/s (continuum without friction: 0.1000)");
+        println!("  rebound velocity (momentum / mass): {rebound:.4} m/s (continuum without friction: 0.1000)");
         println!(
             "  energy: initial {:.4e} J, final kinetic {:.4e} J, elastic {:.4e} J, contact work {:.4e} J, impulses {:.4e} J; balance error {:.1e}",
             simulation.initial_energy(),

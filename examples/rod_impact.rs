@@ -64,7 +64,17 @@ use contact2d::reference::{two_bars, Bar, TwoBarImpactFacts};
 const EDGE_PAIR: usize = 0;
 const CENTRE_PAIR: usize = 3;
 
-fn main() -> Result<(), Box<dyn Error>> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn Error>> {
     let root = output_root()?.join("rod_impact");
     let runs = [
         ("undamped", KimKwak::trapezoidal()),

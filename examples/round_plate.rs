@@ -46,9 +46,21 @@ use contact2d::prelude::*;
 
 const SHAPE_TIMES_MS: [f64; 8] = [0.0, 0.4, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0];
 
-fn main() -> Result<(), Box<dyn Error>> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn Error>> {
     let directory = output_root()?.join("round_plate").join("mu0.1");
     let mut simulation = paper::round_plate()?.build()?;
+    // The discrete model's mass: initial momentum over initial velocity.
+    let mass = simulation.momentum()[0] / round::INITIAL_VELOCITY[0];
     let probes = (0..9).map(|k| Probe::new(format!("node{}", k + 1), 0, k)).collect();
     let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("round", 5)))?;
 
@@ -204,10 +216,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         e.impulse_energy_change,
         energy_imbalance(&simulation)
     );
-    let v = simulation.body_velocity(0);
-    let n = (v.len() / 2) as f64;
-    let mean = [v.iter().step_by(2).sum::<f64>() / n, v.iter().skip(1).step_by(2).sum::<f64>() / n];
-    println!("  mean velocity at the end: ({:.3}, {:.3}) m/s (initial (3, -5))", mean[0], mean[1]);
+    let p = simulation.momentum();
+    println!(
+        "  velocity of the centre of mass at the end: ({:.3}, {:.3}) m/s (initial (3, -5))",
+        p[0] / mass,
+        p[1] / mass
+    );
     println!(
         "  {} steps in {:.2} ms including output, {} Lemke pivots, largest LCP residual {:.1e}",
         simulation.step_count(),
@@ -218,3 +232,4 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("  results in {}", directory.display());
     Ok(())
 }
+

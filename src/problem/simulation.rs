@@ -11,7 +11,7 @@ use super::{Body, LoadFunction, ProblemError};
 /// A step that failed, with where and when. The simulation stays at the
 /// state before the step.
 #[derive(Debug, thiserror::Error)]
-#[error("step {step} (from t = {time:e}) failed: {failure}")]
+#[error("step {step} (from t = {time:.6e}) failed: {failure}")]
 pub struct StepError {
     /// The number of the step that failed (1 for the first step).
     pub step: usize,
