@@ -1,6 +1,272 @@
-//! Linear complementarity problems (filled in by the LCP work).
+//! Linear complementarity problems (LCPs) and their solvers.
+//!
+//! # The problem
+//!
+//! Given a real `n x n` matrix `A` and a vector `q`, the LCP asks for `z`
+//! such that
+//!
+//! ```text
+//! w = A z + q,    z >= 0,    w >= 0,    z_i w_i = 0 for every i.
+//! ```
+//!
+//! Each pair `(z_i, w_i)` is *complementary*: at most one of the two is
+//! nonzero. [`Lcp`] holds the data (validated: square, matching sizes,
+//! finite) and optional block sizes; [`LcpSolution`] holds `z`, `w`, how
+//! the solution was obtained and what a warm start needs. Every solver
+//! implements [`LcpSolver`], an object-safe trait (a simulation holds a
+//! `Box<dyn LcpSolver>`).
+//!
+//! # The residual, and what "solved" means
+//!
+//! A solver never returns `Ok` for something that is not a solution: before
+//! returning, it recomputes `w = A z + q` from the problem data and checks
+//! the dimensionless [`residual`]
+//!
+//! ```text
+//! s_i = |q_i| + sum_j |A_ij z_j|          t_j = max_{k: s_k > 0} |A_kj| / s_k
+//! residual = max_i max( |min(t_i z_i, w_i / s_i)|, |w_i - (A z + q)_i| / s_i )
+//! ```
+//!
+//! `w_i / s_i` compares `w_i` with the terms that make it up, and `t_i z_i`
+//! is the largest relative contribution of `z_i` to any row; both are at
+//! most about 1 in magnitude. The residual is zero exactly for a solution,
+//! and it does not change when `(A, q)` is multiplied by `s > 0` or
+//! replaced by `(D1 A D2, D1 q)` with positive diagonal `D1, D2` (and `z`
+//! by `D2^-1 z`): it does not depend on units. Contact matrices are about
+//! `1e-8` m/N while gaps are metres; an absolute tolerance would be
+//! meaningless, so none is used anywhere in this module.
+//!
+//! # Lemke's method ([`Lemke`])
+//!
+//! Lemke's complementary pivoting method adds an artificial variable `z0`
+//! and a *covering vector* `d > 0`:
+//!
+//! ```text
+//! w = A z + q + d z0,    z, w, z0 >= 0,    z . w = 0.
+//! ```
+//!
+//! With `z = 0` and `z0 = max_i(-q_i / d_i)`, `w = q + d z0 >= 0` is a
+//! feasible *almost complementary* point: the row `r` attaining the maximum
+//! has `w_r = 0`, so `w_r` leaves the basis and `z0` enters. From then on
+//! the *complement* of the variable that just left enters (`z_i` after
+//! `w_i`, `w_i` after `z_i`), and the ordinary minimum ratio test of the
+//! simplex method picks the basic variable that leaves. The path of
+//! almost complementary bases ends either when `z0` leaves (then `z0 = 0`
+//! and the basis is complementary: a solution) or when the entering column
+//! has no positive entry (*ray termination*: the path goes to infinity).
+//! For the matrix classes of interest (P-matrices, positive semidefinite
+//! matrices with a feasible problem, copositive-plus matrices, and the
+//! frictional contact matrix with small friction) the path ends in a
+//! solution, and for copositive-plus `A` ray termination proves that the
+//! LCP has no solution.
+//!
+//! **The lexicographic ratio test.** When several rows attain the minimum
+//! ratio (degeneracy: `q` has zeros, as every frictional contact LCP has),
+//! a naive choice can revisit a basis and cycle forever. The rule used here
+//! breaks ties by comparing the rows of `[x_B, B^-1] / d_i` lexicographically
+//! (column by column, the smallest leaves). Since `B^-1` is nonsingular no
+//! two rows are equal, the choice is unique, the rows of the tableau stay
+//! lexicographically positive, and no basis can repeat: the method
+//! terminates. If `z0` is among the tied rows it leaves at once.
+//! Tolerances: an entry `d_i` takes part in the ratio test only if
+//! `d_i > 1e-11 max_k |d_k|`, and rows tie when their value after the step
+//! would be within `1e-12` of the largest basic value of zero; both refer
+//! to the equilibrated problem (below), so they are relative.
+//!
+//! **Scaling.** Before pivoting `A` is equilibrated by power-of-two row and
+//! column factors (`D1 A D2`, so the scaling itself is exact) and `q` is
+//! divided by a power of two near its largest entry. The default covering
+//! vector is all ones in this equilibrated problem.
+//!
+//! **Basis representation.** The basis `B` is made of identity columns
+//! (the basic `w_i`) and the columns of `-A` (and `-d`) of the basic `z`.
+//! [`LemkeVariant::Basis`] (the default) stores only the inverse of the
+//! `m x m` block `F = -A[R, S]` (`S` the basic z, `R` the rows whose `w`
+//! is nonbasic) and updates it per pivot in one of four ways (border,
+//! replace a column, replace a row, delete a row and a column), at a cost
+//! of `O(n m + m^2)` per pivot; the residual of `B x = q` is checked every
+//! 32 pivots and `F` refactorized when it has drifted.
+//! [`LemkeVariant::Dense`] keeps the full `n x n` inverse (the classic
+//! tableau, `O(n^2)` per pivot). See `docs/performance.md` for the numbers.
+//!
+//! **Verification and warm start.** When `z0` leaves, the basic set `S`
+//! determines the solution: `A[S,S] z_S = -q_S`, `z_i = 0` elsewhere. It is
+//! recomputed from a fresh LU factorization (with one step of iterative
+//! refinement) and verified with the residual. A warm start does the same
+//! with the basic set of the previous solution: if that verifies, the
+//! solution is returned after one factorization and zero pivots;
+//! otherwise the solver starts cold. `q >= 0` returns `z = 0` without a
+//! pivot.
+//!
+//! # Projected Gauss–Seidel ([`Pgs`])
+//!
+//! PGS sweeps over the unknowns and solves each row for its unknown,
+//! projecting onto `z_i >= 0`, with over- or under-relaxation `omega` in
+//! `(0, 2)`:
+//!
+//! ```text
+//! z_i <- max(0, z_i - omega (A z + q)_i / A_ii).
+//! ```
+//!
+//! It converges for symmetric positive definite `A`, needs `A_ii > 0` (a
+//! non-positive diagonal entry is an error, not a silent failure), and
+//! stops when the residual falls below its tolerance, or fails with
+//! [`LcpError::IterationLimit`] and the residual reached. In *block mode*
+//! (when the problem has block sizes) each diagonal block is solved exactly
+//! as a small LCP, by enumerating its complementary bases in a fixed order
+//! and taking the first whose solution verifies; this is what makes PGS
+//! usable on the frictional LCP, whose scalar diagonal has zeros.
+//!
+//! # The frictional contact LCP ([`FrictionalContactLcp`])
+//!
+//! For `nc` contact pairs with Delassus-type blocks `Qnn, Qnt, Qtt`, right
+//! hand sides `Rn, Rt` and friction coefficients `mu_j` the LCP of
+//! Kim & Kwak's eq. 61 has the unknowns `z = (Pn, Tp, Sm)` and
+//! `w = (gap3, Sp, Tm)`. This module stores it in *block order*, the three
+//! unknowns of a pair together:
+//!
+//! ```text
+//! z[3j..3j+3] = (Pn_j, Tp_j, Sm_j),   w[3j..3j+3] = (gap3_j, Sp_j, Tm_j)
+//!
+//! gap3_j = sum_k (Qnn_jk - Qnt_jk mu_k) Pn_k + 2 Qnt_jk Tp_k            + Rn_j
+//! Sp_j   = sum_k (Qnt_kj - Qtt_jk mu_k) Pn_k + 2 Qtt_jk Tp_k  + Sm_j   + Rt_j
+//! Tm_j   = mu_j Pn_j - Tp_j
+//! ```
+//!
+//! so both solvers (and block PGS with blocks of 3) accept it. A solution
+//! maps back to `Pn`, `Pt = 2 Tp - mu Pn`, `gap3`, `slip3 = Sp - Sm` and
+//! the pair status (open, stick, slip), see [`ContactSolution`].
+//!
+//! # Files
+//!
+//! [`read_lcp_json`] and [`write_lcp_json`] read and write an LCP as
+//! `{"M": [[row], ...], "q": [...]}` (optionally `"blocks": [...]`), so a
+//! failing problem can be saved and replayed.
+
+mod dense;
+mod frictional;
+mod io;
+mod lemke;
+mod pgs;
+mod problem;
+mod solution;
+
+pub use frictional::{ContactSolution, FrictionalContactLcp, PairStatus};
+pub use io::{read_lcp_json, write_lcp_json};
+pub use lemke::{Lemke, LemkeVariant};
+pub use pgs::Pgs;
+pub use problem::Lcp;
+pub use solution::{residual, LcpSolution};
 
 /// Errors from LCP construction and solution.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum LcpError {}
+pub enum LcpError {
+    /// The problem data are invalid (shapes, non-finite entries, blocks).
+    #[error("invalid LCP: {reason}")]
+    InvalidProblem {
+        /// What is wrong.
+        reason: String,
+    },
+    /// A solver option is out of range.
+    #[error("invalid solver parameter: {reason}")]
+    InvalidParameter {
+        /// What is wrong.
+        reason: String,
+    },
+    /// Lemke's method ended on an unbounded ray: no solution is reachable
+    /// (for copositive-plus `A`, the LCP has no solution).
+    #[error("Lemke's method ended on a ray after {pivots} pivots: no solution reachable")]
+    RayTermination {
+        /// Pivots made before the ray was found.
+        pivots: usize,
+    },
+    /// Lemke's method reached its pivot limit.
+    #[error("pivot limit reached after {pivots} pivots (residual {residual:e})")]
+    PivotLimit {
+        /// Pivots made.
+        pivots: usize,
+        /// Residual of the last almost complementary point (ignoring `z0`).
+        residual: f64,
+    },
+    /// Projected Gauss–Seidel did not reach its tolerance.
+    #[error("PGS did not converge in {iterations} sweeps (residual {residual:e})")]
+    IterationLimit {
+        /// Sweeps made.
+        iterations: usize,
+        /// Residual reached.
+        residual: f64,
+    },
+    /// Scalar PGS needs `A_ii > 0`.
+    #[error("PGS needs a positive diagonal, but A[{index}, {index}] = {value:e}")]
+    NonPositiveDiagonal {
+        /// The row.
+        index: usize,
+        /// The diagonal entry.
+        value: f64,
+    },
+    /// Block PGS found no solution of the small LCP of a diagonal block.
+    #[error("block PGS: the diagonal block {block} (rows {start}..{end}) has no solvable complementary basis")]
+    SingularBlock {
+        /// Index of the block.
+        block: usize,
+        /// First row of the block.
+        start: usize,
+        /// One past the last row of the block.
+        end: usize,
+    },
+    /// The solver finished, but its result failed the final check.
+    #[error("unverified solution: residual {residual:e} exceeds {tolerance:e} ({detail})")]
+    Unverified {
+        /// Residual of the best candidate.
+        residual: f64,
+        /// The tolerance it had to meet.
+        tolerance: f64,
+        /// What happened.
+        detail: String,
+    },
+}
+
+/// A solver for linear complementarity problems.
+///
+/// The trait is object safe, so solvers can be chosen at run time and held
+/// as `Box<dyn LcpSolver>`.
+pub trait LcpSolver: std::fmt::Debug + Send {
+    /// A short name (`"lemke"`, `"pgs"`).
+    fn name(&self) -> &'static str;
+
+    /// Solve `lcp`.
+    ///
+    /// If `warm_start` is true, `solution` holds on entry a previous
+    /// solution (possibly of a different dimension: then it is ignored)
+    /// used as a starting point. On `Ok`, `solution` holds the new,
+    /// verified solution. On `Err`, `solution` is left unchanged.
+    ///
+    /// No allocation happens when `lcp.dim()` does not exceed the largest
+    /// dimension this solver and this `solution` have seen before.
+    ///
+    /// # Errors
+    /// See [`LcpError`]: every error means that no verified solution was
+    /// found.
+    fn solve_into(
+        &mut self,
+        lcp: &Lcp,
+        solution: &mut LcpSolution,
+        warm_start: bool,
+    ) -> Result<(), LcpError>;
+
+    /// Solve `lcp` into a new [`LcpSolution`] (allocates), optionally warm
+    /// started from a previous solution.
+    ///
+    /// # Errors
+    /// As [`solve_into`](Self::solve_into).
+    fn solve(
+        &mut self,
+        lcp: &Lcp,
+        warm_start: Option<&LcpSolution>,
+    ) -> Result<LcpSolution, LcpError> {
+        let mut solution = warm_start.cloned().unwrap_or_default();
+        self.solve_into(lcp, &mut solution, warm_start.is_some())?;
+        Ok(solution)
+    }
+}

@@ -1,0 +1,404 @@
+//! The frictional contact LCP of Kim & Kwak (1996), eq. 61, in block order.
+
+use faer::{ColRef, MatRef};
+
+use super::{Lcp, LcpError, LcpSolution};
+
+/// The status of a contact pair after a solve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairStatus {
+    /// No normal force: the pair is open (or just touching).
+    Open,
+    /// In contact without slip.
+    Stick,
+    /// In contact and slipping (always the case for `mu = 0`).
+    Slip,
+}
+
+/// The contact quantities of a solved frictional LCP, one entry per pair.
+#[derive(Clone, Debug, Default)]
+pub struct ContactSolution {
+    /// Normal force `Pn` (compressive positive).
+    pub normal_force: Vec<f64>,
+    /// Tangential force `Pt = Tp - Tm = 2 Tp - mu Pn`.
+    pub tangential_force: Vec<f64>,
+    /// End-of-step gap `gap3` (`w[3j]`).
+    pub gap: Vec<f64>,
+    /// End-of-step slip `slip3 = Sp - Sm` (`w[3j+1] - z[3j+2]`).
+    pub slip: Vec<f64>,
+    /// Open, stick or slip.
+    pub status: Vec<PairStatus>,
+}
+
+/// The frictional contact LCP of `formulation.md` (eq. 61) for `nc` pairs,
+/// stored in *block order*: the unknowns of pair `j` are
+/// `z[3j..3j+3] = (Pn_j, Tp_j, Sm_j)` and `w[3j..3j+3] = (gap3_j, Sp_j, Tm_j)`,
+/// and every block has size 3:
+///
+/// ```text
+/// gap3_j = sum_k (Qnn_jk - Qnt_jk mu_k) Pn_k + 2 Qnt_jk Tp_k          + Rn_j
+/// Sp_j   = sum_k (Qnt_kj - Qtt_jk mu_k) Pn_k + 2 Qtt_jk Tp_k  + Sm_j + Rt_j
+/// Tm_j   = mu_j Pn_j - Tp_j
+/// ```
+///
+/// Scales for residuals and classification: lengths `s_L = max |q|`
+/// (the largest of `|Rn|`, `|Rt|`) and forces `s_F = s_L / max |Q|`
+/// (the largest entry of `Qnn`, `Qnt`, `Qtt`); each falls back to 1 if
+/// its defining maximum is zero.
+#[derive(Clone, Debug)]
+pub struct FrictionalContactLcp {
+    lcp: Lcp,
+    mu: Vec<f64>,
+    qmax: f64,
+    status_tolerance: f64,
+}
+
+fn invalid(reason: String) -> LcpError {
+    LcpError::InvalidProblem { reason }
+}
+
+fn check_rhs(nc: usize, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) -> Result<(), LcpError> {
+    if rn.nrows() != nc || rt.nrows() != nc {
+        return Err(invalid(format!(
+            "Rn and Rt must have length {nc}, got {} and {}",
+            rn.nrows(),
+            rt.nrows()
+        )));
+    }
+    for j in 0..nc {
+        if !rn[j].is_finite() || !rt[j].is_finite() {
+            return Err(invalid(format!("Rn[{j}] or Rt[{j}] is not finite")));
+        }
+    }
+    Ok(())
+}
+
+fn check_inputs(
+    qnn: MatRef<'_, f64>,
+    qnt: MatRef<'_, f64>,
+    qtt: MatRef<'_, f64>,
+    rn: ColRef<'_, f64>,
+    rt: ColRef<'_, f64>,
+    mu: &[f64],
+) -> Result<(usize, f64), LcpError> {
+    let nc = mu.len();
+    let mut qmax: f64 = 0.0;
+    for (name, m) in [("Qnn", qnn), ("Qnt", qnt), ("Qtt", qtt)] {
+        if m.nrows() != nc || m.ncols() != nc {
+            return Err(invalid(format!(
+                "{name} must be {nc} x {nc} (one row per friction coefficient), got {} x {}",
+                m.nrows(),
+                m.ncols()
+            )));
+        }
+        for j in 0..nc {
+            for i in 0..nc {
+                let v = m[(i, j)];
+                if !v.is_finite() {
+                    return Err(invalid(format!("{name}[({i}, {j})] is not finite")));
+                }
+                qmax = qmax.max(v.abs());
+            }
+        }
+    }
+    check_rhs(nc, rn, rt)?;
+    if let Some(j) = mu.iter().position(|m| !(m.is_finite() && *m >= 0.0)) {
+        return Err(invalid(format!(
+            "friction coefficients must be finite and >= 0, mu[{j}] = {}",
+            mu[j]
+        )));
+    }
+    Ok((nc, qmax))
+}
+
+impl FrictionalContactLcp {
+    /// Build the LCP from `Qnn`, `Qnt`, `Qtt` (`nc x nc`), `Rn~`, `Rt~`
+    /// (length `nc`) and one friction coefficient per pair.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidProblem`] on mismatched sizes, non-finite entries
+    /// or a negative friction coefficient.
+    pub fn new(
+        qnn: MatRef<'_, f64>,
+        qnt: MatRef<'_, f64>,
+        qtt: MatRef<'_, f64>,
+        rn: ColRef<'_, f64>,
+        rt: ColRef<'_, f64>,
+        mu: &[f64],
+    ) -> Result<Self, LcpError> {
+        let mut this = FrictionalContactLcp {
+            lcp: Lcp {
+                matrix: faer::Mat::zeros(0, 0),
+                q: faer::Col::zeros(0),
+                blocks: Some(Vec::new()),
+            },
+            mu: Vec::new(),
+            qmax: 0.0,
+            status_tolerance: 1e-9,
+        };
+        this.assemble(qnn, qnt, qtt, rn, rt, mu)?;
+        Ok(this)
+    }
+
+    /// Rebuild in place from new data (no allocation if the number of pairs
+    /// does not exceed the largest seen). On error `self` is unchanged.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn assemble(
+        &mut self,
+        qnn: MatRef<'_, f64>,
+        qnt: MatRef<'_, f64>,
+        qtt: MatRef<'_, f64>,
+        rn: ColRef<'_, f64>,
+        rt: ColRef<'_, f64>,
+        mu: &[f64],
+    ) -> Result<(), LcpError> {
+        let (nc, qmax) = check_inputs(qnn, qnt, qtt, rn, rt, mu)?;
+        let n = 3 * nc;
+        self.lcp.matrix.resize_with(n, n, |_, _| 0.0);
+        self.lcp.q.resize_with(n, |_| 0.0);
+        let a = &mut self.lcp.matrix;
+        for k in 0..nc {
+            let muk = mu[k];
+            for j in 0..nc {
+                // column (k, 0): Pn_k
+                a[(3 * j, 3 * k)] = qnn[(j, k)] - qnt[(j, k)] * muk;
+                a[(3 * j + 1, 3 * k)] = qnt[(k, j)] - qtt[(j, k)] * muk;
+                a[(3 * j + 2, 3 * k)] = 0.0;
+                // column (k, 1): Tp_k
+                a[(3 * j, 3 * k + 1)] = 2.0 * qnt[(j, k)];
+                a[(3 * j + 1, 3 * k + 1)] = 2.0 * qtt[(j, k)];
+                a[(3 * j + 2, 3 * k + 1)] = 0.0;
+                // column (k, 2): Sm_k
+                a[(3 * j, 3 * k + 2)] = 0.0;
+                a[(3 * j + 1, 3 * k + 2)] = 0.0;
+                a[(3 * j + 2, 3 * k + 2)] = 0.0;
+            }
+            a[(3 * k + 2, 3 * k)] = muk;
+            a[(3 * k + 2, 3 * k + 1)] = -1.0;
+            a[(3 * k + 1, 3 * k + 2)] = 1.0;
+        }
+        let blocks = self.lcp.blocks.get_or_insert_with(Vec::new);
+        blocks.clear();
+        blocks.resize(nc, 3);
+        self.mu.clear();
+        self.mu.extend_from_slice(mu);
+        self.qmax = qmax;
+        self.write_rhs(rn, rt);
+        Ok(())
+    }
+
+    /// Replace only `q` (`Rn~`, `Rt~`), e.g. for the second LCP of a step;
+    /// no allocation.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidProblem`] on a length mismatch or non-finite
+    /// entries (then `self` is unchanged).
+    pub fn set_rhs(&mut self, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) -> Result<(), LcpError> {
+        check_rhs(self.pairs(), rn, rt)?;
+        self.write_rhs(rn, rt);
+        Ok(())
+    }
+
+    fn write_rhs(&mut self, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) {
+        for j in 0..self.pairs() {
+            self.lcp.q[3 * j] = rn[j];
+            self.lcp.q[3 * j + 1] = rt[j];
+            self.lcp.q[3 * j + 2] = 0.0;
+        }
+    }
+
+    /// The number of contact pairs.
+    pub fn pairs(&self) -> usize {
+        self.mu.len()
+    }
+
+    /// The LCP (dimension `3 nc`, block sizes all 3).
+    pub fn lcp(&self) -> &Lcp {
+        &self.lcp
+    }
+
+    /// The friction coefficients.
+    pub fn mu(&self) -> &[f64] {
+        &self.mu
+    }
+
+    /// The length scale `s_L = max |q|` (1 if `q = 0`).
+    pub fn length_scale(&self) -> f64 {
+        let q = self.lcp.q();
+        let m = (0..q.nrows()).fold(0.0f64, |m, i| m.max(q[i].abs()));
+        if m > 0.0 {
+            m
+        } else {
+            1.0
+        }
+    }
+
+    /// The force scale `s_F = s_L / max |Q|` (with `max |Q| := 1` if `Q = 0`).
+    pub fn force_scale(&self) -> f64 {
+        let qm = if self.qmax > 0.0 { self.qmax } else { 1.0 };
+        self.length_scale() / qm
+    }
+
+    /// The relative tolerance of the pair classification (default `1e-9`).
+    pub fn status_tolerance(&self) -> f64 {
+        self.status_tolerance
+    }
+
+    /// Set the relative tolerance of the pair classification.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
+    pub fn set_status_tolerance(&mut self, tol: f64) -> Result<(), LcpError> {
+        if !(tol > 0.0 && tol < 1.0) {
+            return Err(LcpError::InvalidParameter {
+                reason: format!("the status tolerance must be in (0, 1), got {tol}"),
+            });
+        }
+        self.status_tolerance = tol;
+        Ok(())
+    }
+
+    /// Map a solution back to contact quantities, written into `out`
+    /// (its vectors are resized, allocating only when too small).
+    ///
+    /// `Pn_j = z[3j]`, `Pt_j = 2 z[3j+1] - mu_j Pn_j`, `gap3_j = w[3j]`,
+    /// `slip3_j = w[3j+1] - z[3j+2]`. A pair is in contact iff
+    /// `Pn_j > tol s_F`; a pair in contact slips iff `|slip3_j| > tol s_L`
+    /// or `mu_j = 0`, and sticks otherwise. A solution of another
+    /// dimension gives empty vectors.
+    pub fn contact_solution(&self, solution: &LcpSolution, out: &mut ContactSolution) {
+        let nc = if solution.dim() == 3 * self.pairs() {
+            self.pairs()
+        } else {
+            0
+        };
+        let (z, w) = (solution.z(), solution.w());
+        out.normal_force.resize(nc, 0.0);
+        out.tangential_force.resize(nc, 0.0);
+        out.gap.resize(nc, 0.0);
+        out.slip.resize(nc, 0.0);
+        out.status.resize(nc, PairStatus::Open);
+        let tol = self.status_tolerance;
+        let (sl, sf) = (self.length_scale(), self.force_scale());
+        for j in 0..nc {
+            let pn = z[3 * j];
+            let slip = w[3 * j + 1] - z[3 * j + 2];
+            out.normal_force[j] = pn;
+            out.tangential_force[j] = 2.0 * z[3 * j + 1] - self.mu[j] * pn;
+            out.gap[j] = w[3 * j];
+            out.slip[j] = slip;
+            out.status[j] = if pn <= tol * sf {
+                PairStatus::Open
+            } else if slip.abs() > tol * sl || self.mu[j] == 0.0 {
+                PairStatus::Slip
+            } else {
+                PairStatus::Stick
+            };
+        }
+    }
+
+    /// The residual of `formulation.md`: with lengths scaled by `s_L` and
+    /// forces by `s_F` (`z = (Pn, Tp, Sm)` is force, force, length;
+    /// `w = (gap3, Sp, Tm)` length, length, force), `max_i |min(z~_i, w~_i)|`.
+    /// Returns `+inf` for a solution of another dimension or with
+    /// non-finite entries.
+    pub fn residual(&self, solution: &LcpSolution) -> f64 {
+        let n = 3 * self.pairs();
+        if solution.dim() != n {
+            return f64::INFINITY;
+        }
+        let (sl, sf) = (self.length_scale(), self.force_scale());
+        let (z, w) = (solution.z(), solution.w());
+        let mut r: f64 = 0.0;
+        for i in 0..n {
+            let (zs, ws) = match i % 3 {
+                0 => (sf, sl),
+                1 => (sf, sl),
+                _ => (sl, sf),
+            };
+            let v = (z[i] / zs).min(w[i] / ws).abs();
+            if !v.is_finite() {
+                return f64::INFINITY;
+            }
+            r = r.max(v);
+        }
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::{Col, Mat};
+
+    #[test]
+    fn layout_of_one_pair() {
+        let qnn = Mat::from_fn(1, 1, |_, _| 2.0);
+        let qnt = Mat::from_fn(1, 1, |_, _| 0.5);
+        let qtt = Mat::from_fn(1, 1, |_, _| 3.0);
+        let rn = Col::from_fn(1, |_| -1.0);
+        let rt = Col::from_fn(1, |_| 0.25);
+        let f = FrictionalContactLcp::new(
+            qnn.as_ref(),
+            qnt.as_ref(),
+            qtt.as_ref(),
+            rn.as_ref(),
+            rt.as_ref(),
+            &[0.1],
+        )
+        .unwrap();
+        let a = f.lcp().matrix();
+        let expect = [
+            [2.0 - 0.05, 1.0, 0.0],
+            [0.5 - 0.3, 6.0, 1.0],
+            [0.1, -1.0, 0.0],
+        ];
+        for (i, row) in expect.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                assert!((a[(i, j)] - v).abs() < 1e-15, "({i},{j})");
+            }
+        }
+        assert_eq!(f.lcp().block_sizes(), Some(&[3usize][..]));
+        assert_eq!(f.length_scale(), 1.0);
+        assert_eq!(f.force_scale(), 1.0 / 3.0);
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        let m = Mat::<f64>::zeros(2, 2);
+        let c = Col::<f64>::zeros(2);
+        let bad = Mat::<f64>::zeros(2, 3);
+        assert!(FrictionalContactLcp::new(
+            m.as_ref(),
+            bad.as_ref(),
+            m.as_ref(),
+            c.as_ref(),
+            c.as_ref(),
+            &[0.1, 0.1]
+        )
+        .is_err());
+        assert!(FrictionalContactLcp::new(
+            m.as_ref(),
+            m.as_ref(),
+            m.as_ref(),
+            c.as_ref(),
+            c.as_ref(),
+            &[0.1, -0.1]
+        )
+        .is_err());
+        let mut f = FrictionalContactLcp::new(
+            m.as_ref(),
+            m.as_ref(),
+            m.as_ref(),
+            c.as_ref(),
+            c.as_ref(),
+            &[0.1, 0.2],
+        )
+        .unwrap();
+        let nan = Col::from_fn(2, |_| f64::NAN);
+        assert!(f.set_rhs(nan.as_ref(), c.as_ref()).is_err());
+        assert!(f.set_status_tolerance(0.0).is_err());
+    }
+}

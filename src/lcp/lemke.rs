@@ -1,0 +1,1171 @@
+//! Lemke's complementary pivoting method with a lexicographic ratio test.
+//!
+//! See the [module documentation](super) for the method. This file holds
+//! the solver object, the problem scaling, the two basis representations
+//! ([`LemkeVariant`]), the lexicographic ratio test and the final
+//! verification.
+
+use std::fmt;
+
+use super::dense::DenseLu;
+use super::problem::compute_w;
+use super::solution::ResidualWork;
+use super::{Lcp, LcpError, LcpSolution, LcpSolver};
+
+const NONE: usize = usize::MAX;
+
+/// How Lemke's method represents the basis inverse.
+///
+/// Both variants make the same pivot choices in exact arithmetic; they
+/// differ in cost per pivot and in how round-off is controlled. Both are
+/// followed by the same verification from a fresh factorization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum LemkeVariant {
+    /// The explicit `n x n` basis inverse `B^-1`, updated by a rank-one
+    /// (Gauss–Jordan) pivot: the classic tableau method, `O(n^2)` per pivot.
+    Dense,
+    /// The basis as identity columns (the basic `w_i`) plus the `m` columns
+    /// of the basic `z_j` (and the artificial `z0`), with the explicit
+    /// inverse of the `m x m` block `F = -A[R, S]` updated per pivot:
+    /// `O(n m + m^2)` per pivot, periodically checked and refactorized.
+    #[default]
+    Basis,
+}
+
+/// Lemke's complementary pivoting method (scheme I, with an artificial
+/// variable `z0` and a covering vector `d > 0`).
+///
+/// Options (builder style): the covering vector (default: all ones after the
+/// solver's internal equilibration, see below), the pivot limit (default
+/// `max(1000, 50 n)`), the verification tolerance on the
+/// [residual](super::residual) (default `1e-9`), the relative pivot and
+/// degeneracy tolerances (defaults `1e-11` and `1e-12`) and the basis
+/// representation ([`LemkeVariant`]).
+///
+/// The solver keeps its workspace between calls; it allocates only when a
+/// problem is larger than every problem it has solved before.
+///
+/// # Scaling
+/// Before pivoting, `A` is equilibrated with power-of-two row and column
+/// factors (`D1 A D2`, Ruiz's iteration) and `q` is divided by a power of
+/// two near its largest entry, so that every tolerance is relative and
+/// the pivot sequence does not depend on units. With the default covering
+/// vector, `d = 1` refers to the equilibrated problem (in the original
+/// units `d_i` is proportional to the scale of row `i`); a covering vector
+/// given with [`with_covering_vector`](Self::with_covering_vector) is in the
+/// original units.
+pub struct Lemke {
+    covering: Option<Vec<f64>>,
+    pivot_limit: Option<usize>,
+    tolerance: f64,
+    pivot_tolerance: f64,
+    degeneracy_tolerance: f64,
+    variant: LemkeVariant,
+    work: Work,
+}
+
+impl Default for Lemke {
+    fn default() -> Self {
+        Lemke {
+            covering: None,
+            pivot_limit: None,
+            tolerance: 1e-9,
+            pivot_tolerance: 1e-11,
+            degeneracy_tolerance: 1e-12,
+            variant: LemkeVariant::default(),
+            work: Work::default(),
+        }
+    }
+}
+
+impl fmt::Debug for Lemke {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Lemke")
+            .field("covering", &self.covering.as_ref().map(Vec::len))
+            .field("pivot_limit", &self.pivot_limit)
+            .field("tolerance", &self.tolerance)
+            .field("pivot_tolerance", &self.pivot_tolerance)
+            .field("degeneracy_tolerance", &self.degeneracy_tolerance)
+            .field("variant", &self.variant)
+            .finish_non_exhaustive()
+    }
+}
+
+fn check_tolerance(name: &str, tol: f64) -> Result<f64, LcpError> {
+    if tol.is_finite() && tol > 0.0 && tol < 1.0 {
+        Ok(tol)
+    } else {
+        Err(LcpError::InvalidParameter {
+            reason: format!("{name} must be in (0, 1), got {tol}"),
+        })
+    }
+}
+
+impl Lemke {
+    /// A solver with the default options.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Use the covering vector `d` (in the units of `q`; every entry finite
+    /// and positive; its length must match the problems solved).
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`] if an entry is not finite and positive.
+    pub fn with_covering_vector(mut self, d: Vec<f64>) -> Result<Self, LcpError> {
+        if let Some(i) = d.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(LcpError::InvalidParameter {
+                reason: format!(
+                    "covering vector entries must be finite and positive, d[{i}] = {}",
+                    d[i]
+                ),
+            });
+        }
+        self.covering = Some(d);
+        Ok(self)
+    }
+
+    /// Use the default covering vector (all ones in the equilibrated problem).
+    pub fn with_default_covering(mut self) -> Self {
+        self.covering = None;
+        self
+    }
+
+    /// Stop with [`LcpError::PivotLimit`] after `limit` pivots (`None`: the
+    /// default `max(1000, 50 n)`).
+    pub fn with_pivot_limit(mut self, limit: Option<usize>) -> Self {
+        self.pivot_limit = limit;
+        self
+    }
+
+    /// The largest [residual](super::residual) accepted as a solution
+    /// (default `1e-9`).
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
+    pub fn with_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
+        self.tolerance = check_tolerance("tolerance", tol)?;
+        Ok(self)
+    }
+
+    /// An entry `d_i` of the entering column takes part in the ratio test
+    /// only if `d_i > tol * max_k |d_k|` (default `1e-11`).
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
+    pub fn with_pivot_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
+        self.pivot_tolerance = check_tolerance("pivot tolerance", tol)?;
+        Ok(self)
+    }
+
+    /// Rows whose value after the step would be within `tol` times the
+    /// largest basic value of zero tie in the ratio test and are separated
+    /// by the lexicographic rule (default `1e-12`).
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
+    pub fn with_degeneracy_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
+        self.degeneracy_tolerance = check_tolerance("degeneracy tolerance", tol)?;
+        Ok(self)
+    }
+
+    /// Choose the basis representation (default [`LemkeVariant::Basis`]).
+    pub fn with_variant(mut self, variant: LemkeVariant) -> Self {
+        self.variant = variant;
+        self
+    }
+
+    /// The covering vector, if one was set (`None`: the default).
+    pub fn covering_vector(&self) -> Option<&[f64]> {
+        self.covering.as_deref()
+    }
+
+    /// The pivot limit for a problem of dimension `n`.
+    pub fn pivot_limit(&self, n: usize) -> usize {
+        self.pivot_limit
+            .unwrap_or_else(|| 1000usize.max(n.saturating_mul(50)))
+    }
+
+    /// The verification tolerance.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The basis representation.
+    pub fn variant(&self) -> LemkeVariant {
+        self.variant
+    }
+}
+
+impl LcpSolver for Lemke {
+    fn name(&self) -> &'static str {
+        "lemke"
+    }
+
+    fn solve_into(
+        &mut self,
+        lcp: &Lcp,
+        solution: &mut LcpSolution,
+        warm_start: bool,
+    ) -> Result<(), LcpError> {
+        let n = lcp.dim();
+        if let Some(c) = &self.covering {
+            if c.len() != n {
+                return Err(LcpError::InvalidProblem {
+                    reason: format!(
+                        "the covering vector has length {} but the problem has dimension {n}",
+                        c.len()
+                    ),
+                });
+            }
+        }
+        let limit = self.pivot_limit(n);
+        let w = &mut self.work;
+        w.reserve(n);
+        let q = lcp.q();
+        // q >= 0: z = 0 solves the problem, no pivot.
+        if (0..n).all(|i| q[i] >= 0.0) {
+            w.z[..n].fill(0.0);
+            w.basic[..n].fill(false);
+            compute_w(lcp.matrix(), q, &w.z[..n], &mut w.w[..n]);
+            let r = w
+                .res
+                .residual(lcp.matrix(), q, &w.z[..n], &w.w[..n]);
+            w.write(solution, n, 0, r, false);
+            return Ok(());
+        }
+        w.scale(lcp, self.covering.as_deref());
+        let tol = self.tolerance;
+        if warm_start && solution.dim() == n {
+            w.sset.clear();
+            w.sset
+                .extend((0..n).filter(|&j| solution.basic[j]));
+            if let Ok(r) = w.polish(lcp, tol) {
+                w.write(solution, n, 0, r, true);
+                return Ok(());
+            }
+        }
+        let opts = Options {
+            limit,
+            piv_tol: self.pivot_tolerance,
+            tie_tol: self.degeneracy_tolerance,
+        };
+        let outcome = match self.variant {
+            LemkeVariant::Dense => w.run_dense(&opts),
+            LemkeVariant::Basis => w.run_basis(&opts),
+        };
+        match outcome {
+            Outcome::Solved { pivots } => {
+                let r = w.finish(lcp, tol)?;
+                w.write(solution, n, pivots, r, false);
+                Ok(())
+            }
+            Outcome::Ray { pivots } => Err(LcpError::RayTermination { pivots }),
+            Outcome::Limit { pivots } => {
+                let residual = w.unpolished_residual(lcp);
+                Err(LcpError::PivotLimit { pivots, residual })
+            }
+            Outcome::Singular { pivots } => Err(LcpError::Unverified {
+                residual: w.unpolished_residual(lcp),
+                tolerance: tol,
+                detail: format!("the basis became numerically singular after {pivots} pivots"),
+            }),
+        }
+    }
+}
+
+struct Options {
+    limit: usize,
+    piv_tol: f64,
+    tie_tol: f64,
+}
+
+enum Outcome {
+    Solved { pivots: usize },
+    Ray { pivots: usize },
+    Limit { pivots: usize },
+    Singular { pivots: usize },
+}
+
+/// The solver's workspace. Vectors grow to the largest dimension seen.
+#[derive(Default)]
+struct Work {
+    n: usize,
+    cap: usize,
+    /// Equilibrated `A` (column-major, leading dimension `n`).
+    a: Vec<f64>,
+    /// Equilibrated, normalised `q`.
+    q: Vec<f64>,
+    /// Equilibrated covering vector (the column of `z0` is `-cover`).
+    cover: Vec<f64>,
+    /// Row and column factors: `a = diag(rs) A diag(cs)`, `q = diag(rs) q / sigma`.
+    rs: Vec<f64>,
+    cs: Vec<f64>,
+    sigma: f64,
+    /// Entering column (dense: by basis row; basis: by `w` row).
+    d: Vec<f64>,
+    acc: Vec<f64>,
+    /// Basic values (dense: by basis row; basis: the basic `w_i` by row).
+    x: Vec<f64>,
+    // dense variant
+    binv: Vec<f64>,
+    head: Vec<usize>,
+    // basis variant
+    finv: Vec<f64>,
+    xs: Vec<f64>,
+    ds: Vec<f64>,
+    ar: Vec<f64>,
+    y: Vec<f64>,
+    g: Vec<f64>,
+    slist: Vec<usize>,
+    rlist: Vec<usize>,
+    pos_r: Vec<usize>,
+    pos_s: Vec<usize>,
+    m: usize,
+    // ratio test
+    tied: Vec<(usize, f64)>,
+    // verification
+    lu: DenseLu,
+    sset: Vec<usize>,
+    sval: Vec<f64>,
+    rhs: Vec<f64>,
+    corr: Vec<f64>,
+    z: Vec<f64>,
+    w: Vec<f64>,
+    basic: Vec<bool>,
+    res: ResidualWork,
+}
+
+fn pow2_near(x: f64) -> f64 {
+    // 2^round(log2 x), exact to represent; clamp the exponent to stay normal.
+    let e = x.log2().round().clamp(-1000.0, 1000.0);
+    (e as i32 as f64).exp2()
+}
+
+impl Work {
+    fn reserve(&mut self, n: usize) {
+        self.n = n;
+        if n <= self.cap && self.cap > 0 {
+            return;
+        }
+        let cap = n.max(self.cap);
+        self.cap = cap;
+        let nn = cap * cap;
+        for v in [&mut self.a, &mut self.binv, &mut self.finv] {
+            v.resize(nn, 0.0);
+        }
+        for v in [
+            &mut self.q,
+            &mut self.cover,
+            &mut self.rs,
+            &mut self.cs,
+            &mut self.d,
+            &mut self.acc,
+            &mut self.x,
+            &mut self.xs,
+            &mut self.ds,
+            &mut self.ar,
+            &mut self.y,
+            &mut self.g,
+            &mut self.sval,
+            &mut self.rhs,
+            &mut self.corr,
+            &mut self.z,
+            &mut self.w,
+        ] {
+            v.resize(cap + 1, 0.0);
+        }
+        for v in [
+            &mut self.head,
+            &mut self.slist,
+            &mut self.rlist,
+            &mut self.pos_r,
+            &mut self.pos_s,
+            &mut self.sset,
+        ] {
+            v.resize(cap + 1, 0);
+        }
+        self.sset.clear();
+        self.basic.resize(cap + 1, false);
+        self.tied.reserve(cap + 1);
+        self.lu.reserve(cap);
+        self.res.reserve(cap);
+    }
+
+    /// Copy and equilibrate the problem.
+    fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
+        let n = self.n;
+        let am = lcp.matrix();
+        for j in 0..n {
+            let col = am.col(j);
+            let dst = &mut self.a[j * n..(j + 1) * n];
+            for (i, v) in dst.iter_mut().enumerate() {
+                *v = col[i];
+            }
+        }
+        let (rs, cs) = (&mut self.rs[..n], &mut self.cs[..n]);
+        rs.fill(1.0);
+        cs.fill(1.0);
+        let (rm, cm) = (&mut self.d[..n], &mut self.acc[..n]);
+        for _ in 0..12 {
+            rm.fill(0.0);
+            for j in 0..n {
+                let col = &self.a[j * n..(j + 1) * n];
+                let mut c: f64 = 0.0;
+                for (r, v) in rm.iter_mut().zip(col) {
+                    let a = v.abs();
+                    c = c.max(a);
+                    *r = r.max(a);
+                }
+                cm[j] = c;
+            }
+            let mut changed = false;
+            for v in rm.iter_mut().chain(cm.iter_mut()) {
+                *v = if *v > 0.0 { pow2_near(1.0 / v.sqrt()) } else { 1.0 };
+                changed |= *v != 1.0;
+            }
+            if !changed {
+                break;
+            }
+            for j in 0..n {
+                let col = &mut self.a[j * n..(j + 1) * n];
+                let fc = cm[j];
+                for (v, fr) in col.iter_mut().zip(rm.iter()) {
+                    *v *= fr * fc;
+                }
+                cs[j] *= fc;
+            }
+            for (r, f) in rs.iter_mut().zip(rm.iter()) {
+                *r *= f;
+            }
+        }
+        let q = lcp.q();
+        let mut qmax: f64 = 0.0;
+        for i in 0..n {
+            self.q[i] = rs[i] * q[i];
+            qmax = qmax.max(self.q[i].abs());
+        }
+        self.sigma = if qmax > 0.0 { pow2_near(qmax) } else { 1.0 };
+        for v in &mut self.q[..n] {
+            *v /= self.sigma;
+        }
+        match covering {
+            Some(c) => {
+                for i in 0..n {
+                    self.cover[i] = rs[i] * c[i] / self.sigma;
+                }
+            }
+            None => self.cover[..n].fill(1.0),
+        }
+    }
+
+    /// Column `j` of the equilibrated matrix, or the covering vector for
+    /// `j == n` (the columns of the constraint matrix are the negatives).
+    #[inline]
+    fn col(&self, j: usize) -> &[f64] {
+        let n = self.n;
+        if j < n {
+            &self.a[j * n..(j + 1) * n]
+        } else {
+            &self.cover[..n]
+        }
+    }
+
+    fn write(&self, sol: &mut LcpSolution, n: usize, pivots: usize, residual: f64, warm: bool) {
+        sol.resize(n);
+        sol.z.copy_from_slice(&self.z[..n]);
+        sol.w.copy_from_slice(&self.w[..n]);
+        sol.basic.copy_from_slice(&self.basic[..n]);
+        sol.pivots = pivots;
+        sol.iterations = 0;
+        sol.residual = residual;
+        sol.warm_started = warm;
+    }
+
+    /// The ratio test. Candidates are `(key, x, d)`; with `first` (the
+    /// entering of `z0`) every row is a candidate with `-d > 0` and `x` may
+    /// be negative. Fills `self.tied` with the keys (and `|d|`) of the rows
+    /// that attain the minimum ratio; returns `false` on ray termination.
+    fn ratio_test<I>(tied: &mut Vec<(usize, f64)>, cands: I, first: bool, o: &Options) -> bool
+    where
+        I: Iterator<Item = (usize, f64, f64)> + Clone,
+    {
+        let s = if first { -1.0 } else { 1.0 };
+        let mut dmax: f64 = 0.0;
+        let mut xmax: f64 = 0.0;
+        for (_, x, d) in cands.clone() {
+            dmax = dmax.max(d.abs());
+            xmax = xmax.max(x.abs());
+        }
+        let thr = o.piv_tol * dmax;
+        let xv = |x: f64| if first { x } else { x.max(0.0) };
+        let mut rmin = f64::INFINITY;
+        for (_, x, d) in cands.clone() {
+            let sd = s * d;
+            if sd > thr {
+                let r = xv(x) / sd;
+                if r < rmin {
+                    rmin = r;
+                }
+            }
+        }
+        tied.clear();
+        if !rmin.is_finite() {
+            return false;
+        }
+        let slack = o.tie_tol * xmax;
+        for (k, x, d) in cands {
+            let sd = s * d;
+            if sd > thr && xv(x) - rmin * sd <= slack {
+                tied.push((k, sd));
+            }
+        }
+        true
+    }
+
+    /// The lexicographic rule among the tied rows: the lexicographically
+    /// smallest row of `B^-1 / d_i`, column by column. `unit(j)` returns the
+    /// key of the one row whose entry in column `j` is nonzero (and equal to
+    /// 1) when column `j` of `B^-1` is a unit vector; `entry(key, j)` is the
+    /// entry of `B^-1` otherwise.
+    fn lex_rule(
+        tied: &mut Vec<(usize, f64)>,
+        n: usize,
+        mut unit: impl FnMut(usize) -> Option<Option<usize>>,
+        mut entry: impl FnMut(usize, usize) -> f64,
+    ) -> usize {
+        const LEX_TOL: f64 = 1e-9;
+        for j in 0..n {
+            if tied.len() <= 1 {
+                break;
+            }
+            if let Some(u) = unit(j) {
+                // Entries are 0 except 1 / d > 0 for row `u`: drop it.
+                if let Some(key) = u {
+                    if let Some(p) = tied.iter().position(|t| t.0 == key) {
+                        tied.swap_remove(p);
+                    }
+                }
+                continue;
+            }
+            let mut vmin = f64::INFINITY;
+            let mut vabs: f64 = 0.0;
+            for t in tied.iter_mut() {
+                // Reuse the slot: keep d in t.1, compute the value on the fly.
+                let v = entry(t.0, j) / t.1;
+                vmin = vmin.min(v);
+                vabs = vabs.max(v.abs());
+            }
+            if vabs == 0.0 {
+                continue;
+            }
+            let cut = vmin + LEX_TOL * vabs;
+            tied.retain(|t| entry(t.0, j) / t.1 <= cut);
+        }
+        // Ties that survive every column (only through round-off): the
+        // largest pivot is the most stable choice.
+        let mut best = tied[0];
+        for &t in tied.iter() {
+            if t.1 > best.1 {
+                best = t;
+            }
+        }
+        best.0
+    }
+
+    // ------------------------------------------------------------------
+    // Dense variant: explicit n x n basis inverse.
+
+    fn run_dense(&mut self, o: &Options) -> Outcome {
+        let n = self.n;
+        let z0 = 2 * n;
+        let binv = &mut self.binv[..n * n];
+        binv.fill(0.0);
+        for i in 0..n {
+            binv[i + i * n] = 1.0;
+            self.head[i] = i;
+            self.x[i] = self.q[i];
+        }
+        let mut entering = z0;
+        let mut pivots = 0usize;
+        loop {
+            let first = pivots == 0;
+            // d = B^-1 a_entering
+            {
+                let d = &mut self.d[..n];
+                if entering < n {
+                    d.copy_from_slice(&self.binv[entering * n..(entering + 1) * n]);
+                } else {
+                    d.fill(0.0);
+                    let col = if entering == z0 {
+                        &self.cover[..n]
+                    } else {
+                        &self.a[(entering - n) * n..(entering - n + 1) * n]
+                    };
+                    for (k, &ak) in col.iter().enumerate() {
+                        if ak != 0.0 {
+                            let bk = &self.binv[k * n..(k + 1) * n];
+                            for (di, b) in d.iter_mut().zip(bk) {
+                                *di -= b * ak;
+                            }
+                        }
+                    }
+                }
+            }
+            let cands = (0..n).map(|i| (i, self.x[i], self.d[i]));
+            if !Self::ratio_test(&mut self.tied, cands, first, o) {
+                return Outcome::Ray { pivots };
+            }
+            let r = if let Some(t) = self.tied.iter().find(|t| self.head[t.0] == z0) {
+                t.0
+            } else if self.tied.len() == 1 {
+                self.tied[0].0
+            } else {
+                let binv = &self.binv;
+                Self::lex_rule(&mut self.tied, n, |_| None, |row, j| binv[row + j * n])
+            };
+            let dr = self.d[r];
+            let theta = self.x[r] / dr;
+            for (xi, di) in self.x[..n].iter_mut().zip(&self.d[..n]) {
+                *xi -= theta * di;
+            }
+            self.x[r] = theta;
+            // Gauss–Jordan update of B^-1 on pivot row r.
+            let d = &self.d[..n];
+            for k in 0..n {
+                let col = &mut self.binv[k * n..(k + 1) * n];
+                let p = col[r];
+                if p != 0.0 {
+                    let p = p / dr;
+                    for (c, di) in col.iter_mut().zip(d) {
+                        *c -= di * p;
+                    }
+                    col[r] = p;
+                }
+            }
+            let leaving = self.head[r];
+            self.head[r] = entering;
+            pivots += 1;
+            if leaving == z0 {
+                // Collect the basic z for verification.
+                self.sset.clear();
+                for i in 0..n {
+                    let h = self.head[i];
+                    if h >= n && h < z0 {
+                        self.sset.push(h - n);
+                        self.sval[h - n] = self.x[i];
+                    }
+                }
+                return Outcome::Solved { pivots };
+            }
+            if pivots >= o.limit {
+                self.collect_dense_current();
+                return Outcome::Limit { pivots };
+            }
+            entering = if leaving < n { leaving + n } else { leaving - n };
+        }
+    }
+
+    fn collect_dense_current(&mut self) {
+        let n = self.n;
+        self.sset.clear();
+        for i in 0..n {
+            let h = self.head[i];
+            if h >= n && h < 2 * n {
+                self.sset.push(h - n);
+                self.sval[h - n] = self.x[i];
+            }
+        }
+    }
+
+    // ------------------------------------------------------------------
+    // Basis variant: identity columns plus an m x m inverse.
+
+    fn run_basis(&mut self, o: &Options) -> Outcome {
+        const CHECK_EVERY: usize = 32;
+        let n = self.n;
+        let ld = n;
+        let z0 = 2 * n;
+        self.m = 0;
+        for i in 0..n {
+            self.pos_r[i] = NONE;
+            self.x[i] = self.q[i];
+        }
+        self.pos_s[..=n].fill(NONE);
+        let mut entering = z0;
+        let mut pivots = 0usize;
+        loop {
+            let first = pivots == 0;
+            let m = self.m;
+            // Entering column: ds (basic z part) and d (basic w part).
+            if entering < n {
+                let p0 = self.pos_r[entering];
+                self.ds[..m].copy_from_slice(&self.finv[p0 * ld..p0 * ld + m]);
+            } else {
+                let e = entering - n; // column index (n = z0)
+                for p in 0..m {
+                    self.ar[p] = -self.col(e)[self.rlist[p]];
+                }
+                let ds = &mut self.ds[..m];
+                ds.fill(0.0);
+                for p in 0..m {
+                    let ap = self.ar[p];
+                    if ap != 0.0 {
+                        let fcol = &self.finv[p * ld..p * ld + m];
+                        for (dk, f) in ds.iter_mut().zip(fcol) {
+                            *dk += f * ap;
+                        }
+                    }
+                }
+            }
+            {
+                let acc = &mut self.acc[..n];
+                acc.fill(0.0);
+                for k in 0..m {
+                    let dk = self.ds[k];
+                    if dk != 0.0 {
+                        let s = self.slist[k] - n;
+                        let col = if s < n {
+                            &self.a[s * n..(s + 1) * n]
+                        } else {
+                            &self.cover[..n]
+                        };
+                        for (ai, c) in acc.iter_mut().zip(col) {
+                            *ai += c * dk;
+                        }
+                    }
+                }
+                let d = &mut self.d[..n];
+                if entering < n {
+                    d.copy_from_slice(acc);
+                } else {
+                    let e = entering - n;
+                    let col = if e < n {
+                        &self.a[e * n..(e + 1) * n]
+                    } else {
+                        &self.cover[..n]
+                    };
+                    for ((di, ai), c) in d.iter_mut().zip(acc.iter()).zip(col) {
+                        *di = ai - c;
+                    }
+                }
+            }
+            // Ratio test over the basic w (key = row i) and basic z (key =
+            // variable id).
+            let ok = {
+                let (x, d, pos_r) = (&self.x[..n], &self.d[..n], &self.pos_r[..n]);
+                let (xs, ds, sl) = (&self.xs[..m], &self.ds[..m], &self.slist[..m]);
+                let cw = (0..n)
+                    .filter(move |&i| pos_r[i] == NONE)
+                    .map(move |i| (i, x[i], d[i]));
+                let cz = (0..m).map(move |k| (sl[k], xs[k], ds[k]));
+                Self::ratio_test(&mut self.tied, cw.chain(cz), first, o)
+            };
+            if !ok {
+                return Outcome::Ray { pivots };
+            }
+            let leaving = if self.tied.iter().any(|t| t.0 == z0) {
+                z0
+            } else if self.tied.len() == 1 {
+                self.tied[0].0
+            } else {
+                let (pos_r, pos_s, sl) = (&self.pos_r, &self.pos_s, &self.slist[..m]);
+                let (finv, a, cover) = (&self.finv, &self.a, &self.cover);
+                Self::lex_rule(
+                    &mut self.tied,
+                    n,
+                    |j| {
+                        if pos_r[j] == NONE {
+                            Some(Some(j))
+                        } else {
+                            None
+                        }
+                    },
+                    |key, j| {
+                        let p = pos_r[j];
+                        if key >= n {
+                            finv[pos_s[key - n] + p * ld]
+                        } else {
+                            let mut s = 0.0;
+                            for (k, &v) in sl.iter().enumerate() {
+                                let c = v - n;
+                                let aik = if c < n { a[key + c * n] } else { cover[key] };
+                                s += aik * finv[k + p * ld];
+                            }
+                            s
+                        }
+                    },
+                )
+            };
+            // Step.
+            let (lx, ld_) = if leaving >= n {
+                let k0 = self.pos_s[leaving - n];
+                (self.xs[k0], self.ds[k0])
+            } else {
+                (self.x[leaving], self.d[leaving])
+            };
+            let theta = lx / ld_;
+            for i in 0..n {
+                self.x[i] -= theta * self.d[i];
+            }
+            for k in 0..m {
+                self.xs[k] -= theta * self.ds[k];
+            }
+            match (entering >= n, leaving >= n) {
+                (true, false) => self.grow(entering, leaving, theta),
+                (true, true) => self.replace_col(entering, leaving, theta),
+                (false, true) => self.shrink(entering, leaving, theta),
+                (false, false) => self.replace_row(entering, leaving, theta),
+            }
+            pivots += 1;
+            if leaving == z0 {
+                self.sset.clear();
+                for k in 0..self.m {
+                    let j = self.slist[k] - n;
+                    self.sset.push(j);
+                    self.sval[j] = self.xs[k];
+                }
+                return Outcome::Solved { pivots };
+            }
+            if pivots >= o.limit {
+                self.collect_basis_current();
+                return Outcome::Limit { pivots };
+            }
+            if pivots % CHECK_EVERY == 0 && self.basis_drift() > 1e-10 && !self.refactor() {
+                self.collect_basis_current();
+                return Outcome::Singular { pivots };
+            }
+            entering = if leaving < n { leaving + n } else { leaving - n };
+        }
+    }
+
+    fn collect_basis_current(&mut self) {
+        let n = self.n;
+        self.sset.clear();
+        for k in 0..self.m {
+            let j = self.slist[k] - n;
+            if j < n {
+                self.sset.push(j);
+                self.sval[j] = self.xs[k];
+            }
+        }
+    }
+
+    /// `y = C[i, S] F^-1` (row `i` of the constraint matrix restricted to
+    /// the basic z columns, times the inverse).
+    fn row_times_finv(&mut self, i: usize) {
+        let (n, m, ld) = (self.n, self.m, self.n);
+        for k in 0..m {
+            let c = self.slist[k] - n;
+            self.g[k] = -(if c < n { self.a[i + c * n] } else { self.cover[i] });
+        }
+        for p in 0..m {
+            let fcol = &self.finv[p * ld..p * ld + m];
+            self.y[p] = fcol.iter().zip(&self.g[..m]).map(|(f, g)| f * g).sum();
+        }
+    }
+
+    /// z-type `e` enters, `w_i` leaves: border the inverse.
+    fn grow(&mut self, e: usize, i: usize, theta: f64) {
+        let (n, m, ld) = (self.n, self.m, self.n);
+        self.row_times_finv(i);
+        let delta = self.d[i];
+        for p in 0..m {
+            let coef = self.y[p] / delta;
+            if coef != 0.0 {
+                let fcol = &mut self.finv[p * ld..p * ld + m];
+                for (f, dk) in fcol.iter_mut().zip(&self.ds[..m]) {
+                    *f += dk * coef;
+                }
+            }
+        }
+        for k in 0..m {
+            self.finv[k + m * ld] = -self.ds[k] / delta;
+        }
+        for p in 0..m {
+            self.finv[m + p * ld] = -self.y[p] / delta;
+        }
+        self.finv[m + m * ld] = 1.0 / delta;
+        self.slist[m] = e;
+        self.pos_s[e - n] = m;
+        self.rlist[m] = i;
+        self.pos_r[i] = m;
+        self.xs[m] = theta;
+        self.m = m + 1;
+    }
+
+    /// z-type `e` enters, z-type `l` leaves: replace a column of F.
+    fn replace_col(&mut self, e: usize, l: usize, theta: f64) {
+        let (n, m, ld) = (self.n, self.m, self.n);
+        let k0 = self.pos_s[l - n];
+        let delta = self.ds[k0];
+        for p in 0..m {
+            let fcol = &mut self.finv[p * ld..p * ld + m];
+            let t = fcol[k0];
+            if t != 0.0 {
+                let t = t / delta;
+                for (f, dk) in fcol.iter_mut().zip(&self.ds[..m]) {
+                    *f -= dk * t;
+                }
+                fcol[k0] = t;
+            }
+        }
+        self.pos_s[l - n] = NONE;
+        self.slist[k0] = e;
+        self.pos_s[e - n] = k0;
+        self.xs[k0] = theta;
+    }
+
+    /// `w_j` enters, z-type `l` leaves: remove a row and a column of F.
+    fn shrink(&mut self, j: usize, l: usize, theta: f64) {
+        let (n, m, ld) = (self.n, self.m, self.n);
+        let k0 = self.pos_s[l - n];
+        let p0 = self.pos_r[j];
+        let delta = self.ds[k0];
+        for p in 0..m {
+            if p == p0 {
+                continue;
+            }
+            let fcol = &mut self.finv[p * ld..p * ld + m];
+            let t = fcol[k0];
+            if t != 0.0 {
+                let t = t / delta;
+                for (f, dk) in fcol.iter_mut().zip(&self.ds[..m]) {
+                    *f -= dk * t;
+                }
+                fcol[k0] = t; // junk row k0, overwritten below
+            }
+        }
+        let last = m - 1;
+        if p0 != last {
+            for k in 0..m {
+                self.finv[k + p0 * ld] = self.finv[k + last * ld];
+            }
+            self.rlist[p0] = self.rlist[last];
+            self.pos_r[self.rlist[p0]] = p0;
+        }
+        if k0 != last {
+            for p in 0..last {
+                self.finv[k0 + p * ld] = self.finv[last + p * ld];
+            }
+            self.slist[k0] = self.slist[last];
+            self.pos_s[self.slist[k0] - n] = k0;
+            self.xs[k0] = self.xs[last];
+        }
+        self.pos_r[j] = NONE;
+        self.pos_s[l - n] = NONE;
+        self.x[j] = theta;
+        self.m = last;
+    }
+
+    /// `w_j` enters, `w_i` leaves: replace a row of F.
+    fn replace_row(&mut self, j: usize, i: usize, theta: f64) {
+        let (m, ld) = (self.m, self.n);
+        let p0 = self.pos_r[j];
+        self.row_times_finv(i);
+        let yp0 = self.y[p0];
+        for p in 0..m {
+            if p == p0 {
+                continue;
+            }
+            let t = self.y[p] / yp0;
+            if t != 0.0 {
+                let fcol = &mut self.finv[p * ld..p * ld + m];
+                for (f, u) in fcol.iter_mut().zip(&self.ds[..m]) {
+                    *f -= u * t;
+                }
+            }
+        }
+        for k in 0..m {
+            self.finv[k + p0 * ld] = self.ds[k] / yp0;
+        }
+        self.rlist[p0] = i;
+        self.pos_r[i] = p0;
+        self.pos_r[j] = NONE;
+        self.x[j] = theta;
+    }
+
+    /// Relative residual of `B x = q` for the current basic values.
+    fn basis_drift(&mut self) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let acc = &mut self.acc[..n];
+        acc.fill(0.0);
+        let mut scale: f64 = 1.0;
+        for k in 0..m {
+            let xk = self.xs[k];
+            scale = scale.max(xk.abs());
+            if xk != 0.0 {
+                let c = self.slist[k] - n;
+                let col = if c < n {
+                    &self.a[c * n..(c + 1) * n]
+                } else {
+                    &self.cover[..n]
+                };
+                for (ai, v) in acc.iter_mut().zip(col) {
+                    *ai += v * xk;
+                }
+            }
+        }
+        let mut err: f64 = 0.0;
+        for i in 0..n {
+            let xi = if self.pos_r[i] == NONE { self.x[i] } else { 0.0 };
+            scale = scale.max(xi.abs());
+            // B x = x_w - sum_k xs_k col_k
+            err = err.max((self.q[i] - xi + acc[i]).abs());
+        }
+        if err.is_finite() {
+            err / scale
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Refactorize F from the problem data and recompute the basic values.
+    fn refactor(&mut self) -> bool {
+        let (n, m, ld) = (self.n, self.m, self.n);
+        let (a, cover, rl, sl) = (&self.a, &self.cover, &self.rlist, &self.slist);
+        let ok = self.lu.factor(m, |p, k| {
+            let c = sl[k] - n;
+            -(if c < n { a[rl[p] + c * n] } else { cover[rl[p]] })
+        });
+        if !ok {
+            return false;
+        }
+        self.lu.inverse_into(&mut self.finv, ld);
+        // xs = F^-1 q_R, x_i = q_i + sum_k xs_k col_k[i]
+        for k in 0..m {
+            let mut s = 0.0;
+            for p in 0..m {
+                s += self.finv[k + p * ld] * self.q[self.rlist[p]];
+            }
+            self.xs[k] = s;
+        }
+        for i in 0..n {
+            self.x[i] = self.q[i];
+        }
+        for k in 0..m {
+            let xk = self.xs[k];
+            let c = self.slist[k] - n;
+            let col = if c < n {
+                &self.a[c * n..(c + 1) * n]
+            } else {
+                &self.cover[..n]
+            };
+            for (xi, v) in self.x[..n].iter_mut().zip(col) {
+                *xi += v * xk;
+            }
+        }
+        true
+    }
+
+    // ------------------------------------------------------------------
+    // Verification.
+
+    /// Unscale the equilibrated basic values `sval[sset]` into `z`, clamp
+    /// negative round-off, and compute `w` and the residual.
+    fn candidate(&mut self, lcp: &Lcp, from_sval: bool) -> f64 {
+        let n = self.n;
+        self.z[..n].fill(0.0);
+        self.basic[..n].fill(false);
+        for &j in &self.sset {
+            let v = if from_sval { self.sval[j] } else { self.corr[j] };
+            self.z[j] = (self.sigma * self.cs[j] * v).max(0.0);
+            self.basic[j] = true;
+        }
+        compute_w(lcp.matrix(), lcp.q(), &self.z[..n], &mut self.w[..n]);
+        self.res
+            .residual(lcp.matrix(), lcp.q(), &self.z[..n], &self.w[..n])
+    }
+
+    /// Solve `A[S,S] z_S = -q_S` for the basic set `sset` from a fresh
+    /// factorization (with one step of iterative refinement), and verify.
+    fn polish(&mut self, lcp: &Lcp, tol: f64) -> Result<f64, f64> {
+        let n = self.n;
+        let m = self.sset.len();
+        let (a, ss) = (&self.a, &self.sset);
+        if !self.lu.factor(m, |p, k| a[ss[p] + ss[k] * n]) {
+            return Err(f64::INFINITY);
+        }
+        for p in 0..m {
+            self.rhs[p] = -self.q[self.sset[p]];
+        }
+        self.lu.solve(&mut self.rhs[..m]);
+        // One step of iterative refinement.
+        for p in 0..m {
+            let i = self.sset[p];
+            let mut r = -self.q[i];
+            for k in 0..m {
+                r -= self.a[i + self.sset[k] * n] * self.rhs[k];
+            }
+            self.ar[p] = r;
+        }
+        self.lu.solve(&mut self.ar[..m]);
+        for p in 0..m {
+            let j = self.sset[p];
+            self.corr[j] = self.rhs[p] + self.ar[p];
+        }
+        let r = self.candidate(lcp, false);
+        if r <= tol {
+            Ok(r)
+        } else {
+            Err(r)
+        }
+    }
+
+    /// After Lemke terminated: the polished solution if it verifies, else
+    /// the values of the last basis if they verify, else an error.
+    fn finish(&mut self, lcp: &Lcp, tol: f64) -> Result<f64, LcpError> {
+        let r1 = match self.polish(lcp, tol) {
+            Ok(r) => return Ok(r),
+            Err(r) => r,
+        };
+        let r2 = self.candidate(lcp, true);
+        if r2 <= tol {
+            return Ok(r2);
+        }
+        Err(LcpError::Unverified {
+            residual: r1.min(r2),
+            tolerance: tol,
+            detail: "Lemke's method terminated but the solution failed verification".into(),
+        })
+    }
+
+    fn unpolished_residual(&mut self, lcp: &Lcp) -> f64 {
+        self.candidate(lcp, true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::{Col, Mat};
+
+    fn solve(a: &[&[f64]], q: &[f64], variant: LemkeVariant) -> Result<LcpSolution, LcpError> {
+        let n = q.len();
+        let lcp = Lcp::new(Mat::from_fn(n, n, |i, j| a[i][j]), Col::from_fn(n, |i| q[i])).unwrap();
+        Lemke::new().with_variant(variant).solve(&lcp, None)
+    }
+
+    #[test]
+    fn pow2() {
+        assert_eq!(pow2_near(1.0), 1.0);
+        assert_eq!(pow2_near(3.0), 4.0);
+        assert_eq!(pow2_near(1e-8), (-27.0f64).exp2());
+    }
+
+    #[test]
+    fn small_problems_both_variants() {
+        for v in [LemkeVariant::Dense, LemkeVariant::Basis] {
+            let s = solve(&[&[2.0, 1.0], &[1.0, 2.0]], &[-5.0, -6.0], v).unwrap();
+            assert!((s.z()[0] - 4.0 / 3.0).abs() < 1e-12, "{:?}", s.z());
+            assert!((s.z()[1] - 7.0 / 3.0).abs() < 1e-12);
+            let s = solve(&[&[2.0, 1.0], &[1.0, 2.0]], &[-1.0, 5.0], v).unwrap();
+            assert!((s.z()[0] - 0.5).abs() < 1e-14 && s.z()[1] == 0.0);
+            assert!(matches!(
+                solve(&[&[-1.0, 0.0], &[0.0, -1.0]], &[-1.0, -1.0], v),
+                Err(LcpError::RayTermination { .. })
+            ));
+        }
+    }
+}

@@ -1,0 +1,274 @@
+//! The solution of an LCP and its dimensionless residual.
+
+use faer::{ColRef, MatRef};
+
+use super::Lcp;
+
+/// The solution of a linear complementarity problem, as returned by an
+/// [`LcpSolver`](super::LcpSolver).
+///
+/// Besides `z` and `w = A z + q` it records how the solution was obtained
+/// (pivots for [`Lemke`](super::Lemke), sweeps for [`Pgs`](super::Pgs)),
+/// the verified [`residual`](Self::residual), and the *active set*
+/// ([`basic_z`](Self::basic_z)), which is what a warm start needs.
+///
+/// A solution object is also the workspace of
+/// [`LcpSolver::solve_into`](super::LcpSolver::solve_into): its vectors grow
+/// to the largest dimension seen and are reused afterwards.
+#[derive(Clone, Debug, Default)]
+pub struct LcpSolution {
+    pub(crate) z: Vec<f64>,
+    pub(crate) w: Vec<f64>,
+    pub(crate) basic: Vec<bool>,
+    pub(crate) pivots: usize,
+    pub(crate) iterations: usize,
+    pub(crate) residual: f64,
+    pub(crate) warm_started: bool,
+}
+
+impl LcpSolution {
+    /// An empty solution of dimension 0 (the same as [`Default`]).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The dimension of the solved problem (0 for an empty solution).
+    pub fn dim(&self) -> usize {
+        self.z.len()
+    }
+
+    /// The unknowns `z`.
+    pub fn z(&self) -> &[f64] {
+        &self.z
+    }
+
+    /// `w = A z + q`, recomputed from the problem data (not taken from a
+    /// tableau).
+    pub fn w(&self) -> &[f64] {
+        &self.w
+    }
+
+    /// The number of complementary pivots Lemke's method made, including
+    /// the first pivot of the artificial variable (0 for [`Pgs`](super::Pgs),
+    /// for `q >= 0` and for a successful warm start).
+    pub fn pivots(&self) -> usize {
+        self.pivots
+    }
+
+    /// The number of Gauss–Seidel sweeps (0 for [`Lemke`](super::Lemke)).
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// The dimensionless residual of `(z, w)`, see [`residual`].
+    pub fn residual(&self) -> f64 {
+        self.residual
+    }
+
+    /// `true` if the solver started from the previous solution and that
+    /// start was used (Lemke: the previous basis solved the new problem;
+    /// PGS: the sweeps started from the previous `z`).
+    pub fn warm_started(&self) -> bool {
+        self.warm_started
+    }
+
+    /// The active set: `basic_z()[i]` is `true` when `z_i` is a basic
+    /// variable of the final basis (so `w_i = 0` is imposed and `z_i` is
+    /// solved for) and `false` when `z_i = 0` is imposed. PGS reports
+    /// `z_i > 0`.
+    pub fn basic_z(&self) -> &[bool] {
+        &self.basic
+    }
+
+    /// Resize the vectors to `n` (allocates only when `n` exceeds the
+    /// capacity).
+    pub(crate) fn resize(&mut self, n: usize) {
+        self.z.resize(n, 0.0);
+        self.w.resize(n, 0.0);
+        self.basic.resize(n, false);
+    }
+}
+
+/// The dimensionless residual of a candidate solution `(z, w)` of `lcp`.
+///
+/// With the row scales and column weights
+///
+/// ```text
+/// s_i = |q_i| + sum_j |A_ij z_j|           (the size of the terms of row i)
+/// t_j = max_{k: s_k > 0} |A_kj| / s_k      (the largest relative weight of z_j in a row)
+/// ```
+///
+/// the scaled quantities are `w~_i = w_i / s_i` and `z~_j = t_j z_j` (a
+/// `z_j` that appears in no row with `s_k > 0` is weighted by its sign
+/// alone; a row with `s_i = 0` likewise), and the residual is
+///
+/// ```text
+/// max_i max( |min(z~_i, w~_i)|,  |w_i - (A z + q)_i| / s_i ).
+/// ```
+///
+/// It is zero exactly when `z >= 0`, `w >= 0`, `z . w = 0` and
+/// `w = A z + q`, and it is invariant under a change of units: multiplying
+/// `(A, q)` by `s > 0`, or replacing them by `(D1 A D2, D1 q)` with positive
+/// diagonal `D1`, `D2` and `z` by `D2^-1 z`, leaves it unchanged. Both scaled
+/// quantities are at most about 1 in magnitude, so a residual of `1e-12`
+/// means "twelve digits of every term cancel". Returns `+inf` if the lengths
+/// do not match or any entry is not finite. Cost: two passes over `A`
+/// (this function allocates three scratch vectors; the solvers keep theirs).
+pub fn residual(lcp: &Lcp, z: &[f64], w: &[f64]) -> f64 {
+    ResidualWork::default().residual(lcp.matrix(), lcp.q(), z, w)
+}
+
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Scratch space for the residual of [`residual`] without allocation.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ResidualWork {
+    s: Vec<f64>,
+    v: Vec<f64>,
+    t: Vec<f64>,
+}
+
+impl ResidualWork {
+    /// Grow the scratch to dimension `n`.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        if self.s.len() < n {
+            self.s.resize(n, 0.0);
+            self.v.resize(n, 0.0);
+            self.t.resize(n, 0.0);
+        }
+    }
+
+    /// The residual of [`residual`] for `(z, w)`; allocation-free once the
+    /// scratch has grown to `n`.
+    pub(crate) fn residual(
+        &mut self,
+        a: MatRef<'_, f64>,
+        q: ColRef<'_, f64>,
+        z: &[f64],
+        w: &[f64],
+    ) -> f64 {
+        let n = q.nrows();
+        if z.len() != n || w.len() != n {
+            return f64::INFINITY;
+        }
+        if z.iter().chain(w.iter()).any(|v| !v.is_finite()) {
+            return f64::INFINITY;
+        }
+        self.reserve(n);
+        let (s, v, t) = (&mut self.s[..n], &mut self.v[..n], &mut self.t[..n]);
+        for i in 0..n {
+            s[i] = q[i].abs();
+            v[i] = q[i];
+        }
+        for (j, &zj) in z.iter().enumerate() {
+            if zj != 0.0 {
+                let col = a.col(j);
+                for i in 0..n {
+                    let term = col[i] * zj;
+                    s[i] += term.abs();
+                    v[i] += term;
+                }
+            }
+        }
+        if s.iter().any(|x| !x.is_finite()) {
+            return f64::INFINITY;
+        }
+        let mut res: f64 = 0.0;
+        for i in 0..n {
+            let mismatch = w[i] - v[i];
+            let e = if s[i] > 0.0 {
+                mismatch.abs() / s[i]
+            } else if mismatch != 0.0 {
+                1.0
+            } else {
+                0.0
+            };
+            res = res.max(e);
+            // reuse v as 1 / s
+            v[i] = if s[i] > 0.0 { 1.0 / s[i] } else { 0.0 };
+        }
+        for (j, tj) in t.iter_mut().enumerate() {
+            let col = a.col(j);
+            let mut m: f64 = 0.0;
+            for k in 0..n {
+                m = m.max(col[k].abs() * v[k]);
+            }
+            *tj = m;
+        }
+        for i in 0..n {
+            let ws = if s[i] > 0.0 { w[i] / s[i] } else { sign(w[i]) };
+            let zs = if t[i] > 0.0 { z[i] * t[i] } else { sign(z[i]) };
+            res = res.max(zs.min(ws).abs());
+        }
+        res
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::{Col, Mat};
+
+    fn lcp2() -> Lcp {
+        let m = Mat::from_fn(2, 2, |i, j| if i == j { 2.0 } else { 1.0 });
+        Lcp::new(m, Col::from_fn(2, |i| if i == 0 { -2.0 } else { 3.0 })).unwrap()
+    }
+
+    #[test]
+    fn zero_for_exact_solution() {
+        let lcp = lcp2();
+        // z = (1, 0): w = (0, 4)
+        assert_eq!(residual(&lcp, &[1.0, 0.0], &[0.0, 4.0]), 0.0);
+        let mut work = ResidualWork::default();
+        assert_eq!(
+            work.residual(lcp.matrix(), lcp.q(), &[1.0, 0.0], &[0.0, 4.0]),
+            0.0
+        );
+    }
+
+    #[test]
+    fn positive_for_non_solutions() {
+        let lcp = lcp2();
+        // z = 0, w = q: w_0 < 0
+        let r = residual(&lcp, &[0.0, 0.0], &[-2.0, 3.0]);
+        assert!((r - 1.0).abs() < 1e-15);
+        // complementarity violated
+        let r = residual(&lcp, &[1.0, 1.0], &[1.0, 6.0]);
+        assert!(r > 0.1);
+        // w inconsistent with z
+        let r = residual(&lcp, &[1.0, 0.0], &[0.0, 5.0]);
+        assert!(r > 0.1);
+        assert_eq!(residual(&lcp, &[f64::NAN, 0.0], &[0.0, 4.0]), f64::INFINITY);
+        assert_eq!(residual(&lcp, &[1.0], &[0.0, 4.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn invariant_under_scalings() {
+        let lcp = lcp2();
+        let z = [0.9, 0.05];
+        let mut w = [0.0; 2];
+        lcp.compute_w(&z, &mut w).unwrap();
+        let r0 = residual(&lcp, &z, &w);
+        let d1 = [1e-6, 3e4];
+        let d2 = [7e3, 2e-5];
+        let m = Mat::from_fn(2, 2, |i, j| d1[i] * lcp.matrix()[(i, j)] * d2[j]);
+        let q = Col::from_fn(2, |i| d1[i] * lcp.q()[i]);
+        let scaled = Lcp::new(m, q).unwrap();
+        let zs = [z[0] / d2[0], z[1] / d2[1]];
+        let mut ws = [0.0; 2];
+        scaled.compute_w(&zs, &mut ws).unwrap();
+        let r1 = residual(&scaled, &zs, &ws);
+        assert!((r0 - r1).abs() <= 1e-12 * r0, "{r0} vs {r1}");
+        let mut work = ResidualWork::default();
+        let r2 = work.residual(scaled.matrix(), scaled.q(), &zs, &ws);
+        assert!((r0 - r2).abs() <= 1e-12 * r0, "{r0} vs {r2}");
+    }
+}
