@@ -40,17 +40,18 @@ pub enum LemkeVariant {
 /// solver's internal equilibration, see below), the pivot limit (default
 /// `max(1000, 50 n)`), the verification tolerance on the
 /// [residual](super::residual) (default `1e-9`), the relative pivot and
-/// degeneracy tolerances (defaults `1e-11` and `1e-12`) and the basis
+/// degeneracy tolerances (both `1e-11` by default) and the basis
 /// representation ([`LemkeVariant`]).
 ///
 /// The solver keeps its workspace between calls; it allocates only when a
 /// problem is larger than every problem it has solved before.
 ///
 /// # Scaling
-/// Before pivoting, `A` is equilibrated with power-of-two row and column
-/// factors (`D1 A D2`, Ruiz's iteration) and `q` is divided by a power of
-/// two near its largest entry, so that every tolerance is relative and
-/// the pivot sequence does not depend on units. With the default covering
+/// Before pivoting, `A` is equilibrated with row and column factors
+/// (`D1 A D2`, Ruiz's iteration: every row and column of the result has
+/// largest entry about 1) and `q` is divided by its largest entry, so that
+/// every tolerance is relative and the pivot sequence does not depend on
+/// units. With the default covering
 /// vector, `d = 1` refers to the equilibrated problem (in the original
 /// units `d_i` is proportional to the scale of row `i`); a covering vector
 /// given with [`with_covering_vector`](Self::with_covering_vector) is in the
@@ -72,7 +73,7 @@ impl Default for Lemke {
             pivot_limit: None,
             tolerance: 1e-9,
             pivot_tolerance: 1e-11,
-            degeneracy_tolerance: 1e-12,
+            degeneracy_tolerance: 1e-11,
             variant: LemkeVariant::default(),
             work: Work::default(),
         }
@@ -150,7 +151,8 @@ impl Lemke {
     }
 
     /// An entry `d_i` of the entering column takes part in the ratio test
-    /// only if `d_i > tol * max_k |d_k|` (default `1e-11`).
+    /// only if `d_i > tol * sum_k |terms of d_i|` (the magnitudes of the
+    /// products that were added up to compute `d_i`; default `1e-11`).
     ///
     /// # Errors
     /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
@@ -159,9 +161,10 @@ impl Lemke {
         Ok(self)
     }
 
-    /// Rows whose value after the step would be within `tol` times the
-    /// largest basic value of zero tie in the ratio test and are separated
-    /// by the lexicographic rule (default `1e-12`).
+    /// Rows whose ratio `x_i / d_i` is within a relative `tol` of the
+    /// minimum tie in the ratio test and are separated by the
+    /// lexicographic rule (default `1e-11`); the tied rows that do not
+    /// leave are set to exactly zero, so the degeneracy stays exact.
     ///
     /// # Errors
     /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
@@ -251,27 +254,75 @@ impl LcpSolver for Lemke {
             piv_tol: self.pivot_tolerance,
             tie_tol: self.degeneracy_tolerance,
         };
-        let outcome = match self.variant {
-            LemkeVariant::Dense => w.run_dense(&opts),
-            LemkeVariant::Basis => w.run_basis(&opts),
+        // Attempts: the configured variant; on failure (a ray, a singular
+        // basis or an unverified end, which for a solvable problem can only
+        // come from round-off or from the covering vector) the other basis
+        // representation; then, with the default covering vector, the
+        // covering vector of ones in the original units.
+        let other = match self.variant {
+            LemkeVariant::Dense => LemkeVariant::Basis,
+            LemkeVariant::Basis => LemkeVariant::Dense,
         };
-        match outcome {
-            Outcome::Solved { pivots } => {
-                let r = w.finish(lcp, tol)?;
-                w.write(solution, n, pivots, r, false);
-                Ok(())
+        let attempts: &[(LemkeVariant, bool)] = if self.covering.is_none() {
+            &[(self.variant, false), (other, false), (self.variant, true)]
+        } else {
+            &[(self.variant, false), (other, false)]
+        };
+        let mut total = 0usize;
+        let mut first_err: Option<LcpError> = None;
+        for &(variant, original_ones) in attempts {
+            if original_ones {
+                w.cover_original_ones();
             }
-            Outcome::Ray { pivots } => Err(LcpError::RayTermination { pivots }),
-            Outcome::Limit { pivots } => {
-                let residual = w.unpolished_residual(lcp);
-                Err(LcpError::PivotLimit { pivots, residual })
-            }
-            Outcome::Singular { pivots } => Err(LcpError::Unverified {
-                residual: w.unpolished_residual(lcp),
-                tolerance: tol,
-                detail: format!("the basis became numerically singular after {pivots} pivots"),
-            }),
+            let outcome = match variant {
+                LemkeVariant::Dense => w.run_dense(&opts),
+                LemkeVariant::Basis => w.run_basis(&opts),
+            };
+            let err = match outcome {
+                Outcome::Solved { pivots } => {
+                    total += pivots;
+                    match w.finish(lcp, tol) {
+                        Ok(r) => {
+                            w.write(solution, n, total, r, false);
+                            return Ok(());
+                        }
+                        Err(e) => e,
+                    }
+                }
+                Outcome::Ray { pivots } => {
+                    total += pivots;
+                    LcpError::RayTermination { pivots: total }
+                }
+                // The pivot limit is final: retrying would exceed it.
+                Outcome::Limit { pivots } => {
+                    total += pivots;
+                    let residual = w.unpolished_residual(lcp);
+                    return Err(LcpError::PivotLimit {
+                        pivots: total,
+                        residual,
+                    });
+                }
+                Outcome::Singular { pivots } => {
+                    total += pivots;
+                    LcpError::Unverified {
+                        residual: w.unpolished_residual(lcp),
+                        tolerance: tol,
+                        detail: format!(
+                            "the basis became numerically singular after {pivots} pivots"
+                        ),
+                    }
+                }
+            };
+            // Report the first failure, with the total pivot count for rays.
+            first_err = Some(match (first_err, err) {
+                (None, e) => e,
+                (Some(LcpError::RayTermination { .. }), LcpError::RayTermination { pivots }) => {
+                    LcpError::RayTermination { pivots }
+                }
+                (Some(e), _) => e,
+            });
         }
+        Err(first_err.expect("at least one attempt"))
     }
 }
 
@@ -305,6 +356,8 @@ struct Work {
     sigma: f64,
     /// Entering column (dense: by basis row; basis: by `w` row).
     d: Vec<f64>,
+    /// Sums of the magnitudes of the terms of `d` (round-off scale).
+    dabs: Vec<f64>,
     acc: Vec<f64>,
     /// Basic values (dense: by basis row; basis: the basic `w_i` by row).
     x: Vec<f64>,
@@ -315,6 +368,7 @@ struct Work {
     finv: Vec<f64>,
     xs: Vec<f64>,
     ds: Vec<f64>,
+    dsabs: Vec<f64>,
     ar: Vec<f64>,
     y: Vec<f64>,
     g: Vec<f64>,
@@ -325,6 +379,8 @@ struct Work {
     m: usize,
     // ratio test
     tied: Vec<(usize, f64)>,
+    lexbuf: Vec<(usize, f64)>,
+    lexval: Vec<f64>,
     // verification
     lu: DenseLu,
     sset: Vec<usize>,
@@ -337,11 +393,10 @@ struct Work {
     res: ResidualWork,
 }
 
-fn pow2_near(x: f64) -> f64 {
-    // 2^round(log2 x), exact to represent; clamp the exponent to stay normal.
-    let e = x.log2().round().clamp(-1000.0, 1000.0);
-    (e as i32 as f64).exp2()
-}
+/// Sweeps of Ruiz's equilibration at most, and the tolerance (on
+/// `|ln factor|`) that ends it earlier.
+const RUIZ_SWEEPS: usize = 20;
+const RUIZ_TOL: f64 = 0.01;
 
 impl Work {
     fn reserve(&mut self, n: usize) {
@@ -361,10 +416,12 @@ impl Work {
             &mut self.rs,
             &mut self.cs,
             &mut self.d,
+            &mut self.dabs,
             &mut self.acc,
             &mut self.x,
             &mut self.xs,
             &mut self.ds,
+            &mut self.dsabs,
             &mut self.ar,
             &mut self.y,
             &mut self.g,
@@ -389,6 +446,8 @@ impl Work {
         self.sset.clear();
         self.basic.resize(cap + 1, false);
         self.tied.reserve(cap + 1);
+        self.lexbuf.reserve(cap + 1);
+        self.lexval.reserve(cap + 1);
         self.lu.reserve(cap);
         self.res.reserve(cap);
     }
@@ -408,7 +467,10 @@ impl Work {
         rs.fill(1.0);
         cs.fill(1.0);
         let (rm, cm) = (&mut self.d[..n], &mut self.acc[..n]);
-        for _ in 0..12 {
+        // Ruiz's iteration with exact (unrounded) factors: after the first
+        // sweep the equilibrated matrix no longer depends on a uniform
+        // scaling of A, so the pivot path does not either.
+        for _ in 0..RUIZ_SWEEPS {
             rm.fill(0.0);
             for j in 0..n {
                 let col = &self.a[j * n..(j + 1) * n];
@@ -420,12 +482,12 @@ impl Work {
                 }
                 cm[j] = c;
             }
-            let mut changed = false;
+            let mut worst: f64 = 0.0;
             for v in rm.iter_mut().chain(cm.iter_mut()) {
-                *v = if *v > 0.0 { pow2_near(1.0 / v.sqrt()) } else { 1.0 };
-                changed |= *v != 1.0;
+                *v = if *v > 0.0 { 1.0 / v.sqrt() } else { 1.0 };
+                worst = worst.max((v.ln()).abs());
             }
-            if !changed {
+            if worst < RUIZ_TOL {
                 break;
             }
             for j in 0..n {
@@ -446,7 +508,7 @@ impl Work {
             self.q[i] = rs[i] * q[i];
             qmax = qmax.max(self.q[i].abs());
         }
-        self.sigma = if qmax > 0.0 { pow2_near(qmax) } else { 1.0 };
+        self.sigma = if qmax > 0.0 { qmax } else { 1.0 };
         for v in &mut self.q[..n] {
             *v /= self.sigma;
         }
@@ -457,6 +519,13 @@ impl Work {
                 }
             }
             None => self.cover[..n].fill(1.0),
+        }
+    }
+
+    /// Replace the covering vector by all ones in the original units.
+    fn cover_original_ones(&mut self) {
+        for i in 0..self.n {
+            self.cover[i] = self.rs[i] / self.sigma;
         }
     }
 
@@ -483,27 +552,24 @@ impl Work {
         sol.warm_started = warm;
     }
 
-    /// The ratio test. Candidates are `(key, x, d)`; with `first` (the
-    /// entering of `z0`) every row is a candidate with `-d > 0` and `x` may
-    /// be negative. Fills `self.tied` with the keys (and `|d|`) of the rows
-    /// that attain the minimum ratio; returns `false` on ray termination.
+    /// The ratio test. Candidates are `(key, x, d, dabs)` where `dabs` is
+    /// the sum of the magnitudes of the terms that were added up to give
+    /// `d` (so `d` is round-off when `|d|` is tiny compared with `dabs`);
+    /// with `first` (the entering of `z0`) every row is a candidate with
+    /// `-d > 0` and `x` may be negative. Fills `self.tied` with the keys (and
+    /// `|d|`) of the rows that attain the minimum ratio within a relative
+    /// tolerance; returns `false` on ray termination. Both tests compare
+    /// quantities of the same units, so they do not depend on scaling.
     fn ratio_test<I>(tied: &mut Vec<(usize, f64)>, cands: I, first: bool, o: &Options) -> bool
     where
-        I: Iterator<Item = (usize, f64, f64)> + Clone,
+        I: Iterator<Item = (usize, f64, f64, f64)> + Clone,
     {
         let s = if first { -1.0 } else { 1.0 };
-        let mut dmax: f64 = 0.0;
-        let mut xmax: f64 = 0.0;
-        for (_, x, d) in cands.clone() {
-            dmax = dmax.max(d.abs());
-            xmax = xmax.max(x.abs());
-        }
-        let thr = o.piv_tol * dmax;
         let xv = |x: f64| if first { x } else { x.max(0.0) };
         let mut rmin = f64::INFINITY;
-        for (_, x, d) in cands.clone() {
+        for (_, x, d, dabs) in cands.clone() {
             let sd = s * d;
-            if sd > thr {
+            if sd > o.piv_tol * dabs {
                 let r = xv(x) / sd;
                 if r < rmin {
                     rmin = r;
@@ -514,10 +580,10 @@ impl Work {
         if !rmin.is_finite() {
             return false;
         }
-        let slack = o.tie_tol * xmax;
-        for (k, x, d) in cands {
+        let cut = rmin + o.tie_tol * rmin.abs();
+        for (k, x, d, dabs) in cands {
             let sd = s * d;
-            if sd > thr && xv(x) - rmin * sd <= slack {
+            if sd > o.piv_tol * dabs && xv(x) / sd <= cut {
                 tied.push((k, sd));
             }
         }
@@ -525,43 +591,55 @@ impl Work {
     }
 
     /// The lexicographic rule among the tied rows: the lexicographically
-    /// smallest row of `B^-1 / d_i`, column by column. `unit(j)` returns the
-    /// key of the one row whose entry in column `j` is nonzero (and equal to
-    /// 1) when column `j` of `B^-1` is a unit vector; `entry(key, j)` is the
-    /// entry of `B^-1` otherwise.
+    /// smallest row of `B^-1 / d_i`, column by column. `unit(j)` returns
+    /// `Some(key)` when column `j` of `B^-1` is the unit vector of the row
+    /// `key` (a basic `w_j`: then that row is not the smallest and drops
+    /// out); otherwise `colscale(j)` is computed once and `entry(key, j,
+    /// colscale)` returns the entry of `B^-1` and the magnitude below which
+    /// it is round-off. Entries that agree within `1e-10` of the largest
+    /// magnitude in the column are equal.
     fn lex_rule(
         tied: &mut Vec<(usize, f64)>,
+        vals: &mut Vec<f64>,
         n: usize,
-        mut unit: impl FnMut(usize) -> Option<Option<usize>>,
-        mut entry: impl FnMut(usize, usize) -> f64,
+        mut unit: impl FnMut(usize) -> Option<usize>,
+        mut colscale: impl FnMut(usize) -> f64,
+        mut entry: impl FnMut(usize, usize, f64) -> (f64, f64),
     ) -> usize {
-        const LEX_TOL: f64 = 1e-9;
+        const LEX_TOL: f64 = 1e-10;
         for j in 0..n {
             if tied.len() <= 1 {
                 break;
             }
-            if let Some(u) = unit(j) {
-                // Entries are 0 except 1 / d > 0 for row `u`: drop it.
-                if let Some(key) = u {
-                    if let Some(p) = tied.iter().position(|t| t.0 == key) {
-                        tied.swap_remove(p);
-                    }
+            if let Some(key) = unit(j) {
+                if let Some(p) = tied.iter().position(|t| t.0 == key) {
+                    tied.swap_remove(p);
                 }
                 continue;
             }
+            let cs = colscale(j);
             let mut vmin = f64::INFINITY;
-            let mut vabs: f64 = 0.0;
-            for t in tied.iter_mut() {
-                // Reuse the slot: keep d in t.1, compute the value on the fly.
-                let v = entry(t.0, j) / t.1;
+            let mut scale: f64 = 0.0;
+            vals.clear();
+            for t in tied.iter() {
+                let (v, mag) = entry(t.0, j, cs);
+                let v = v / t.1;
+                vals.push(v);
                 vmin = vmin.min(v);
-                vabs = vabs.max(v.abs());
+                scale = scale.max(mag / t.1);
             }
-            if vabs == 0.0 {
+            if scale == 0.0 {
                 continue;
             }
-            let cut = vmin + LEX_TOL * vabs;
-            tied.retain(|t| entry(t.0, j) / t.1 <= cut);
+            let cut = vmin + LEX_TOL * scale;
+            let mut keep = 0;
+            for k in 0..tied.len() {
+                if vals[k] <= cut {
+                    tied[keep] = tied[k];
+                    keep += 1;
+                }
+            }
+            tied.truncate(keep);
         }
         // Ties that survive every column (only through round-off): the
         // largest pivot is the most stable choice.
@@ -585,6 +663,7 @@ impl Work {
         for i in 0..n {
             binv[i + i * n] = 1.0;
             self.head[i] = i;
+            self.pos_r[i] = i;
             self.x[i] = self.q[i];
         }
         let mut entering = z0;
@@ -594,10 +673,15 @@ impl Work {
             // d = B^-1 a_entering
             {
                 let d = &mut self.d[..n];
+                let dabs = &mut self.dabs[..n];
                 if entering < n {
                     d.copy_from_slice(&self.binv[entering * n..(entering + 1) * n]);
+                    for (da, di) in dabs.iter_mut().zip(d.iter()) {
+                        *da = di.abs();
+                    }
                 } else {
                     d.fill(0.0);
+                    dabs.fill(0.0);
                     let col = if entering == z0 {
                         &self.cover[..n]
                     } else {
@@ -606,14 +690,16 @@ impl Work {
                     for (k, &ak) in col.iter().enumerate() {
                         if ak != 0.0 {
                             let bk = &self.binv[k * n..(k + 1) * n];
-                            for (di, b) in d.iter_mut().zip(bk) {
-                                *di -= b * ak;
+                            for ((di, da), b) in d.iter_mut().zip(dabs.iter_mut()).zip(bk) {
+                                let t = b * ak;
+                                *di -= t;
+                                *da += t.abs();
                             }
                         }
                     }
                 }
             }
-            let cands = (0..n).map(|i| (i, self.x[i], self.d[i]));
+            let cands = (0..n).map(|i| (i, self.x[i], self.d[i], self.dabs[i]));
             if !Self::ratio_test(&mut self.tied, cands, first, o) {
                 return Outcome::Ray { pivots };
             }
@@ -622,13 +708,26 @@ impl Work {
             } else if self.tied.len() == 1 {
                 self.tied[0].0
             } else {
-                let binv = &self.binv;
-                Self::lex_rule(&mut self.tied, n, |_| None, |row, j| binv[row + j * n])
+                let (binv, posw) = (&self.binv, &self.pos_r);
+                self.lexbuf.clear();
+                self.lexbuf.extend_from_slice(&self.tied);
+                Self::lex_rule(
+                    &mut self.lexbuf,
+                    &mut self.lexval,
+                    n,
+                    |j| (posw[j] != NONE).then(|| posw[j]),
+                    |j| binv[j * n..(j + 1) * n].iter().fold(0.0f64, |m, v| m.max(v.abs())),
+                    |row, j, cs| (binv[row + j * n], cs),
+                )
             };
             let dr = self.d[r];
             let theta = self.x[r] / dr;
             for (xi, di) in self.x[..n].iter_mut().zip(&self.d[..n]) {
                 *xi -= theta * di;
+            }
+            // The other tied rows are degenerate now: make them exactly so.
+            for t in &self.tied {
+                self.x[t.0] = 0.0;
             }
             self.x[r] = theta;
             // Gauss–Jordan update of B^-1 on pivot row r.
@@ -646,6 +745,12 @@ impl Work {
             }
             let leaving = self.head[r];
             self.head[r] = entering;
+            if leaving < n {
+                self.pos_r[leaving] = NONE;
+            }
+            if entering < n {
+                self.pos_r[entering] = r;
+            }
             pivots += 1;
             if leaving == z0 {
                 // Collect the basic z for verification.
@@ -702,37 +807,48 @@ impl Work {
             if entering < n {
                 let p0 = self.pos_r[entering];
                 self.ds[..m].copy_from_slice(&self.finv[p0 * ld..p0 * ld + m]);
+                for k in 0..m {
+                    self.dsabs[k] = self.ds[k].abs();
+                }
             } else {
                 let e = entering - n; // column index (n = z0)
                 for p in 0..m {
                     self.ar[p] = -self.col(e)[self.rlist[p]];
                 }
                 let ds = &mut self.ds[..m];
+                let dsabs = &mut self.dsabs[..m];
                 ds.fill(0.0);
+                dsabs.fill(0.0);
                 for p in 0..m {
                     let ap = self.ar[p];
                     if ap != 0.0 {
                         let fcol = &self.finv[p * ld..p * ld + m];
-                        for (dk, f) in ds.iter_mut().zip(fcol) {
-                            *dk += f * ap;
+                        for ((dk, da), f) in ds.iter_mut().zip(dsabs.iter_mut()).zip(fcol) {
+                            let t = f * ap;
+                            *dk += t;
+                            *da += t.abs();
                         }
                     }
                 }
             }
             {
                 let acc = &mut self.acc[..n];
+                let dabs = &mut self.dabs[..n];
                 acc.fill(0.0);
+                dabs.fill(0.0);
                 for k in 0..m {
                     let dk = self.ds[k];
                     if dk != 0.0 {
+                        let dka = self.dsabs[k];
                         let s = self.slist[k] - n;
                         let col = if s < n {
                             &self.a[s * n..(s + 1) * n]
                         } else {
                             &self.cover[..n]
                         };
-                        for (ai, c) in acc.iter_mut().zip(col) {
+                        for ((ai, da), c) in acc.iter_mut().zip(dabs.iter_mut()).zip(col) {
                             *ai += c * dk;
+                            *da += c.abs() * dka;
                         }
                     }
                 }
@@ -746,8 +862,9 @@ impl Work {
                     } else {
                         &self.cover[..n]
                     };
-                    for ((di, ai), c) in d.iter_mut().zip(acc.iter()).zip(col) {
+                    for (((di, da), ai), c) in d.iter_mut().zip(dabs.iter_mut()).zip(acc.iter()).zip(col) {
                         *di = ai - c;
+                        *da += c.abs();
                     }
                 }
             }
@@ -755,11 +872,13 @@ impl Work {
             // variable id).
             let ok = {
                 let (x, d, pos_r) = (&self.x[..n], &self.d[..n], &self.pos_r[..n]);
+                let dabs = &self.dabs[..n];
                 let (xs, ds, sl) = (&self.xs[..m], &self.ds[..m], &self.slist[..m]);
+                let dsabs = &self.dsabs[..m];
                 let cw = (0..n)
                     .filter(move |&i| pos_r[i] == NONE)
-                    .map(move |i| (i, x[i], d[i]));
-                let cz = (0..m).map(move |k| (sl[k], xs[k], ds[k]));
+                    .map(move |i| (i, x[i], d[i], dabs[i]));
+                let cz = (0..m).map(move |k| (sl[k], xs[k], ds[k], dsabs[k]));
                 Self::ratio_test(&mut self.tied, cw.chain(cz), first, o)
             };
             if !ok {
@@ -772,28 +891,31 @@ impl Work {
             } else {
                 let (pos_r, pos_s, sl) = (&self.pos_r, &self.pos_s, &self.slist[..m]);
                 let (finv, a, cover) = (&self.finv, &self.a, &self.cover);
+                self.lexbuf.clear();
+                self.lexbuf.extend_from_slice(&self.tied);
                 Self::lex_rule(
-                    &mut self.tied,
+                    &mut self.lexbuf,
+                    &mut self.lexval,
                     n,
+                    |j| (pos_r[j] == NONE).then_some(j),
                     |j| {
-                        if pos_r[j] == NONE {
-                            Some(Some(j))
-                        } else {
-                            None
-                        }
+                        let p = pos_r[j];
+                        finv[p * ld..p * ld + m].iter().fold(0.0f64, |mx, v| mx.max(v.abs()))
                     },
-                    |key, j| {
+                    |key, j, cs| {
                         let p = pos_r[j];
                         if key >= n {
-                            finv[pos_s[key - n] + p * ld]
+                            (finv[pos_s[key - n] + p * ld], cs)
                         } else {
-                            let mut s = 0.0;
+                            let (mut s, mut mag) = (0.0, 0.0);
                             for (k, &v) in sl.iter().enumerate() {
                                 let c = v - n;
                                 let aik = if c < n { a[key + c * n] } else { cover[key] };
-                                s += aik * finv[k + p * ld];
+                                let t = aik * finv[k + p * ld];
+                                s += t;
+                                mag += t.abs();
                             }
-                            s
+                            (s, mag)
                         }
                     },
                 )
@@ -811,6 +933,14 @@ impl Work {
             }
             for k in 0..m {
                 self.xs[k] -= theta * self.ds[k];
+            }
+            // The other tied rows are degenerate now: make them exactly so.
+            for t in &self.tied {
+                if t.0 >= n {
+                    self.xs[self.pos_s[t.0 - n]] = 0.0;
+                } else {
+                    self.x[t.0] = 0.0;
+                }
             }
             match (entering >= n, leaving >= n) {
                 (true, false) => self.grow(entering, leaving, theta),
@@ -986,15 +1116,16 @@ impl Work {
         self.x[j] = theta;
     }
 
-    /// Relative residual of `B x = q` for the current basic values.
+    /// Largest relative residual of a row of `B x = q` for the current
+    /// basic values (each row relative to the magnitudes of its terms).
     fn basis_drift(&mut self) -> f64 {
         let (n, m) = (self.n, self.m);
         let acc = &mut self.acc[..n];
+        let mag = &mut self.dabs[..n];
         acc.fill(0.0);
-        let mut scale: f64 = 1.0;
+        mag.fill(0.0);
         for k in 0..m {
             let xk = self.xs[k];
-            scale = scale.max(xk.abs());
             if xk != 0.0 {
                 let c = self.slist[k] - n;
                 let col = if c < n {
@@ -1002,20 +1133,25 @@ impl Work {
                 } else {
                     &self.cover[..n]
                 };
-                for (ai, v) in acc.iter_mut().zip(col) {
-                    *ai += v * xk;
+                for ((ai, mi), v) in acc.iter_mut().zip(mag.iter_mut()).zip(col) {
+                    let t = v * xk;
+                    *ai += t;
+                    *mi += t.abs();
                 }
             }
         }
         let mut err: f64 = 0.0;
         for i in 0..n {
             let xi = if self.pos_r[i] == NONE { self.x[i] } else { 0.0 };
-            scale = scale.max(xi.abs());
             // B x = x_w - sum_k xs_k col_k
-            err = err.max((self.q[i] - xi + acc[i]).abs());
+            let scale = self.q[i].abs() + xi.abs() + mag[i];
+            let e = (self.q[i] - xi + acc[i]).abs();
+            if e > 0.0 {
+                err = err.max(e / scale);
+            }
         }
         if err.is_finite() {
-            err / scale
+            err
         } else {
             f64::INFINITY
         }
@@ -1145,13 +1281,6 @@ mod tests {
         let n = q.len();
         let lcp = Lcp::new(Mat::from_fn(n, n, |i, j| a[i][j]), Col::from_fn(n, |i| q[i])).unwrap();
         Lemke::new().with_variant(variant).solve(&lcp, None)
-    }
-
-    #[test]
-    fn pow2() {
-        assert_eq!(pow2_near(1.0), 1.0);
-        assert_eq!(pow2_near(3.0), 4.0);
-        assert_eq!(pow2_near(1e-8), (-27.0f64).exp2());
     }
 
     #[test]

@@ -68,14 +68,18 @@
 //! two rows are equal, the choice is unique, the rows of the tableau stay
 //! lexicographically positive, and no basis can repeat: the method
 //! terminates. If `z0` is among the tied rows it leaves at once.
-//! Tolerances: an entry `d_i` takes part in the ratio test only if
-//! `d_i > 1e-11 max_k |d_k|`, and rows tie when their value after the step
-//! would be within `1e-12` of the largest basic value of zero; both refer
-//! to the equilibrated problem (below), so they are relative.
+//! Tolerances: an entry `d_i` of the entering column takes part in the
+//! ratio test only if `d_i > 1e-11 sum_k |B^-1_ik a_k|` (it is not
+//! cancellation noise), and rows tie when their ratios agree to a relative
+//! `1e-11`; the tied rows that do not leave are set to exactly zero, so a
+//! degenerate basis stays exactly degenerate. Each test compares numbers of
+//! the same units, so neither depends on the scaling of the problem.
 //!
-//! **Scaling.** Before pivoting `A` is equilibrated by power-of-two row and
-//! column factors (`D1 A D2`, so the scaling itself is exact) and `q` is
-//! divided by a power of two near its largest entry. The default covering
+//! **Scaling.** Before pivoting `A` is equilibrated by row and column
+//! factors (`D1 A D2`, Ruiz's iteration, until every row and column has
+//! largest entry about 1) and `q` is divided by its largest entry. After
+//! the first sweep the equilibrated matrix no longer depends on a uniform
+//! scaling `s A`, so neither does the pivot path. The default covering
 //! vector is all ones in this equilibrated problem.
 //!
 //! **Basis representation.** The basis `B` is made of identity columns
