@@ -1,0 +1,100 @@
+//! The solvers do not allocate once their workspaces have grown: counted
+//! with a global allocator (per thread, so parallel tests do not interfere).
+
+mod lcp_support;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use contact2d::lcp::{
+    ContactSolution, FrictionalContactLcp, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs,
+};
+use faer::{Col, Mat};
+use lcp_support::*;
+
+struct Counting;
+
+thread_local! {
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = COUNT.with(Cell::get);
+    let r = f();
+    (COUNT.with(Cell::get) - before, r)
+}
+
+#[test]
+fn lemke_and_pgs_do_not_allocate_after_warm_up() {
+    // The counter works.
+    let (n, v) = allocations(|| vec![1u8; 10]);
+    assert_eq!((n, v.len()), (1, 10));
+    let mut rng = Rng(5);
+    let big = lcp_with(spd(60, &mut rng, 0.05), &mut rng);
+    let small = lcp_with(spd(25, &mut rng, 0.5), &mut rng);
+    let fr = frictional(15, &mut rng, 0.2);
+    let solvers: Vec<Box<dyn LcpSolver>> = vec![
+        Box::new(Lemke::new()),
+        Box::new(Lemke::new().with_variant(LemkeVariant::Dense)),
+        Box::new(Pgs::new()),
+    ];
+    for mut s in solvers {
+        let mut sol = LcpSolution::new();
+        s.solve_into(&big, &mut sol, false).unwrap();
+        s.solve_into(fr.lcp(), &mut sol, false).unwrap();
+        for (name, lcp) in [("small", &small), ("frictional", fr.lcp()), ("big", &big)] {
+            for warm in [false, true] {
+                let (n, r) = allocations(|| s.solve_into(lcp, &mut sol, warm));
+                r.unwrap();
+                assert_eq!(n, 0, "{} on {name} (warm {warm}) allocated {n} times", s.name());
+            }
+        }
+    }
+}
+
+#[test]
+fn frictional_reassembly_does_not_allocate() {
+    let mut rng = Rng(6);
+    let mut f = frictional(10, &mut rng, 0.2);
+    let other = frictional(7, &mut rng, 0.2);
+    let nc = 7;
+    let a = other.lcp().matrix();
+    let mu = other.mu().to_vec();
+    let qnt = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k + 1)] / 2.0);
+    let qtt = Mat::from_fn(nc, nc, |j, k| a[(3 * j + 1, 3 * k + 1)] / 2.0);
+    let qnn = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k)] + qnt[(j, k)] * mu[k]);
+    let rn = Col::from_fn(nc, |j| -1e-3 * j as f64);
+    let rt = Col::from_fn(nc, |j| 1e-4 * j as f64);
+    let mut lemke = Lemke::new();
+    let mut sol = LcpSolution::new();
+    let mut c = ContactSolution::default();
+    lemke.solve_into(f.lcp(), &mut sol, false).unwrap();
+    f.contact_solution(&sol, &mut c);
+    let (n, r) = allocations(|| {
+        f.assemble(qnn.as_ref(), qnt.as_ref(), qtt.as_ref(), rn.as_ref(), rt.as_ref(), &mu)?;
+        f.set_rhs(rt.as_ref(), rn.as_ref())?;
+        lemke.solve_into(f.lcp(), &mut sol, true)?;
+        f.contact_solution(&sol, &mut c);
+        Ok::<_, contact2d::lcp::LcpError>(f.residual(&sol))
+    });
+    assert!(r.unwrap() < 1e-10);
+    assert_eq!(n, 0, "allocated {n} times");
+    let _ = Lcp::new(Mat::zeros(1, 1), Col::zeros(1));
+}

@@ -1,0 +1,181 @@
+//! The frictional contact LCP: layout, mapping back, classification,
+//! Coulomb's law on solutions, in-place reassembly.
+
+mod lcp_support;
+
+use contact2d::lcp::{
+    ContactSolution, FrictionalContactLcp, LcpSolution, LcpSolver, Lemke, PairStatus, Pgs,
+};
+use faer::{Col, Mat};
+use lcp_support::*;
+use proptest::prelude::*;
+
+fn one_pair(rn: f64, rt: f64, mu: f64) -> FrictionalContactLcp {
+    // Qnn = 2, Qnt = 0.1, Qtt = 3 (times 1e-8 m/N)
+    let s = 1e-8;
+    let qnn = Mat::from_fn(1, 1, |_, _| 2.0 * s);
+    let qnt = Mat::from_fn(1, 1, |_, _| 0.1 * s);
+    let qtt = Mat::from_fn(1, 1, |_, _| 3.0 * s);
+    FrictionalContactLcp::new(
+        qnn.as_ref(),
+        qnt.as_ref(),
+        qtt.as_ref(),
+        Col::from_fn(1, |_| rn).as_ref(),
+        Col::from_fn(1, |_| rt).as_ref(),
+        &[mu],
+    )
+    .unwrap()
+}
+
+fn solve(f: &FrictionalContactLcp) -> ContactSolution {
+    let sol = Lemke::new().solve(f.lcp(), None).unwrap();
+    assert!(f.residual(&sol) < 1e-12, "{}", f.residual(&sol));
+    let mut c = ContactSolution::default();
+    f.contact_solution(&sol, &mut c);
+    c
+}
+
+#[test]
+fn classification_of_one_pair() {
+    // Open: positive gap, no force.
+    let c = solve(&one_pair(1e-3, 1e-4, 0.3));
+    assert_eq!(c.status, vec![PairStatus::Open]);
+    assert_eq!(c.normal_force[0], 0.0);
+    assert!((c.gap[0] - 1e-3).abs() < 1e-15);
+    // Stick: penetration, no tangential load.
+    let c = solve(&one_pair(-1e-3, 0.0, 0.3));
+    assert_eq!(c.status, vec![PairStatus::Stick]);
+    assert!(c.normal_force[0] > 0.0);
+    assert!(c.gap[0].abs() < 1e-15);
+    assert!(c.slip[0].abs() < 1e-15);
+    // Slip: a large tangential load; Pt = -mu Pn sign(slip).
+    let c = solve(&one_pair(-1e-3, 1e-2, 0.3));
+    assert_eq!(c.status, vec![PairStatus::Slip]);
+    assert!(c.slip[0] > 0.0);
+    assert!((c.tangential_force[0] + 0.3 * c.normal_force[0]).abs() < 1e-9 * c.normal_force[0]);
+    let c = solve(&one_pair(-1e-3, -1e-2, 0.3));
+    assert_eq!(c.status, vec![PairStatus::Slip]);
+    assert!(c.slip[0] < 0.0);
+    assert!((c.tangential_force[0] - 0.3 * c.normal_force[0]).abs() < 1e-9 * c.normal_force[0]);
+    // Frictionless contact always slips.
+    let c = solve(&one_pair(-1e-3, 0.0, 0.0));
+    assert_eq!(c.status, vec![PairStatus::Slip]);
+    assert_eq!(c.tangential_force[0], 0.0);
+}
+
+#[test]
+fn tolerance_is_configurable_and_relative() {
+    let mut f = one_pair(-1e-3, 0.0, 0.3);
+    assert_eq!(f.status_tolerance(), 1e-9);
+    f.set_status_tolerance(1e-6).unwrap();
+    assert!(f.set_status_tolerance(1.5).is_err());
+    // Scales: s_L = max |q| = 1e-3 m, s_F = s_L / max |Q| = 1e-3 / 3e-8 N.
+    assert_eq!(f.length_scale(), 1e-3);
+    assert!((f.force_scale() - 1e-3 / 3e-8).abs() < 1e-6);
+}
+
+/// Check Coulomb's law on the contact quantities, with relative tolerances.
+fn assert_coulomb(f: &FrictionalContactLcp, c: &ContactSolution) {
+    let (sl, sf) = (f.length_scale(), f.force_scale());
+    let tol = 1e-9;
+    for j in 0..f.pairs() {
+        let (pn, pt, g, s) = (c.normal_force[j], c.tangential_force[j], c.gap[j], c.slip[j]);
+        let mu = f.mu()[j];
+        assert!(pn >= -tol * sf && g >= -tol * sl);
+        assert!((pn / sf).min(g / sl).abs() <= tol);
+        assert!(pt.abs() <= mu * pn + tol * sf, "|Pt| <= mu Pn");
+        if s.abs() > tol * sl {
+            assert!((pt + mu * pn * s.signum()).abs() <= tol * sf, "slip: Pt = -mu Pn sgn(slip)");
+        }
+        match c.status[j] {
+            PairStatus::Open => assert!(pn <= f.status_tolerance() * sf),
+            PairStatus::Stick => assert!(s.abs() <= f.status_tolerance() * sl),
+            PairStatus::Slip => {}
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn lemke_solutions_obey_coulomb(nc in 1usize..=13, seed in any::<u64>()) {
+        let mut rng = Rng(seed);
+        let f = frictional(nc, &mut rng, 0.5);
+        let sol = Lemke::new().solve(f.lcp(), None).unwrap();
+        let mut c = ContactSolution::default();
+        f.contact_solution(&sol, &mut c);
+        assert_coulomb(&f, &c);
+        prop_assert!(f.residual(&sol) < 1e-10);
+    }
+}
+
+#[test]
+fn reassembly_in_place_and_set_rhs() {
+    let mut rng = Rng(41);
+    let big = frictional(12, &mut rng, 0.2);
+    let small = frictional(5, &mut rng, 0.2);
+    // Reassemble `big` from the data of `small` and compare.
+    let mut f = big.clone();
+    let (qnn, qnt, qtt, rn, rt) = extract(&small);
+    f.assemble(qnn.as_ref(), qnt.as_ref(), qtt.as_ref(), rn.as_ref(), rt.as_ref(), small.mu())
+        .unwrap();
+    assert_eq!(f.pairs(), 5);
+    assert_eq!(f.lcp().dim(), 15);
+    assert_eq!(f.lcp().block_sizes().unwrap(), &[3; 5]);
+    for i in 0..15 {
+        assert_eq!(f.lcp().q()[i], small.lcp().q()[i]);
+        for j in 0..15 {
+            assert_eq!(f.lcp().matrix()[(i, j)], small.lcp().matrix()[(i, j)]);
+        }
+    }
+    // A new right-hand side.
+    let rn2 = Col::from_fn(5, |j| -1e-3 * (j as f64 + 1.0));
+    let rt2 = Col::from_fn(5, |j| 2e-4 * j as f64);
+    f.set_rhs(rn2.as_ref(), rt2.as_ref()).unwrap();
+    for j in 0..5 {
+        assert_eq!(f.lcp().q()[3 * j], rn2[j]);
+        assert_eq!(f.lcp().q()[3 * j + 1], rt2[j]);
+        assert_eq!(f.lcp().q()[3 * j + 2], 0.0);
+    }
+    assert!(f.set_rhs(Col::zeros(4).as_ref(), rt2.as_ref()).is_err());
+    let sol = Lemke::new().solve(f.lcp(), None).unwrap();
+    let mut c = ContactSolution::default();
+    f.contact_solution(&sol, &mut c);
+    assert_coulomb(&f, &c);
+    // Every pair penetrates without tangential load on pair 0: all in contact.
+    assert!(c.status.iter().all(|s| *s != PairStatus::Open));
+    // A solution of another dimension maps to nothing.
+    f.contact_solution(&LcpSolution::new(), &mut c);
+    assert!(c.normal_force.is_empty());
+    assert_eq!(f.residual(&LcpSolution::new()), f64::INFINITY);
+}
+
+/// Recover Qnn, Qnt, Qtt, Rn, Rt from a frictional LCP's matrix.
+fn extract(f: &FrictionalContactLcp) -> (Mat<f64>, Mat<f64>, Mat<f64>, Col<f64>, Col<f64>) {
+    let nc = f.pairs();
+    let a = f.lcp().matrix();
+    let mu = f.mu();
+    let qnt = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k + 1)] / 2.0);
+    let qtt = Mat::from_fn(nc, nc, |j, k| a[(3 * j + 1, 3 * k + 1)] / 2.0);
+    let qnn = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k)] + qnt[(j, k)] * mu[k]);
+    let rn = Col::from_fn(nc, |j| f.lcp().q()[3 * j]);
+    let rt = Col::from_fn(nc, |j| f.lcp().q()[3 * j + 1]);
+    (qnn, qnt, qtt, rn, rt)
+}
+
+#[test]
+fn lemke_and_block_pgs_agree_physically() {
+    let mut rng = Rng(43);
+    let f = frictional(20, &mut rng, 0.15);
+    let l = Lemke::new().solve(f.lcp(), None).unwrap();
+    let p = Pgs::new().solve(f.lcp(), None).unwrap();
+    let (mut cl, mut cp) = (ContactSolution::default(), ContactSolution::default());
+    f.contact_solution(&l, &mut cl);
+    f.contact_solution(&p, &mut cp);
+    assert_coulomb(&f, &cl);
+    assert_coulomb(&f, &cp);
+    assert_eq!(cl.status, cp.status);
+    assert!(rel_diff(&cl.normal_force, &cp.normal_force) < 1e-7);
+    assert!(rel_diff(&cl.tangential_force, &cp.tangential_force) < 1e-7);
+}
