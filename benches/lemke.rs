@@ -1,1 +1,134 @@
-fn main() {}
+//! Lemke (both basis representations) and PGS on random SPD and frictional
+//! contact LCPs from fixed seeds.
+//!
+//! `cargo bench --bench lemke`; the pivot and sweep counts of every case are
+//! printed to stderr once, so that per-pivot times can be derived from the
+//! medians.
+
+use std::time::Duration;
+
+use contact2d::lcp::{FrictionalContactLcp, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use faer::{Col, Mat};
+
+/// splitmix64: deterministic, no dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+/// `B B^T / n + delta I` with `B` uniform in [-1, 1).
+fn spd(n: usize, rng: &mut Rng, delta: f64) -> Mat<f64> {
+    let b = Mat::from_fn(n, n, |_, _| rng.range(-1.0, 1.0));
+    let mut a = &b * b.transpose();
+    for j in 0..n {
+        for i in 0..n {
+            a[(i, j)] /= n as f64;
+        }
+        a[(j, j)] += delta;
+    }
+    a
+}
+
+fn spd_lcp(n: usize, seed: u64) -> Lcp {
+    let mut rng = Rng(seed);
+    let a = spd(n, &mut rng, 0.1);
+    let q = Col::from_fn(n, |_| rng.range(-1.0, 1.0));
+    Lcp::new(a, q).expect("valid")
+}
+
+/// `Q` SPD of size about 1e-8 m/N, `Rn, Rt` about 1e-3 m, `mu` in [0, 0.3].
+fn frictional(nc: usize, seed: u64) -> FrictionalContactLcp {
+    let mut rng = Rng(seed);
+    let q = spd(2 * nc, &mut rng, 0.5);
+    let s = 1e-8;
+    let qnn = Mat::from_fn(nc, nc, |i, j| s * q[(i, j)]);
+    let qnt = Mat::from_fn(nc, nc, |i, j| s * q[(i, nc + j)]);
+    let qtt = Mat::from_fn(nc, nc, |i, j| s * q[(nc + i, nc + j)]);
+    let rn = Col::from_fn(nc, |_| rng.range(-1e-3, 1e-3));
+    let rt = Col::from_fn(nc, |_| rng.range(-1e-3, 1e-3));
+    let mu: Vec<f64> = (0..nc).map(|_| rng.range(0.0, 0.3)).collect();
+    FrictionalContactLcp::new(
+        qnn.as_ref(),
+        qnt.as_ref(),
+        qtt.as_ref(),
+        rn.as_ref(),
+        rt.as_ref(),
+        &mu,
+    )
+    .expect("valid")
+}
+
+fn solvers() -> Vec<(&'static str, Box<dyn LcpSolver>)> {
+    vec![
+        (
+            "lemke_basis",
+            Box::new(Lemke::new().with_variant(LemkeVariant::Basis)),
+        ),
+        (
+            "lemke_dense",
+            Box::new(Lemke::new().with_variant(LemkeVariant::Dense)),
+        ),
+        ("pgs", Box::new(Pgs::new())),
+    ]
+}
+
+fn run(c: &mut Criterion, group: &str, cases: &[(usize, Lcp)]) {
+    let mut g = c.benchmark_group(group);
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for (name, mut solver) in solvers() {
+        for (size, lcp) in cases {
+            let mut sol = LcpSolution::new();
+            match solver.solve_into(lcp, &mut sol, false) {
+                Ok(()) => eprintln!(
+                    "{group}/{name}/{size}: n = {}, pivots = {}, sweeps = {}, basic z = {}, residual = {:.1e}",
+                    lcp.dim(),
+                    sol.pivots(),
+                    sol.iterations(),
+                    sol.basic_z().iter().filter(|b| **b).count(),
+                    sol.residual()
+                ),
+                Err(e) => {
+                    eprintln!("{group}/{name}/{size}: n = {}: {e} (not timed)", lcp.dim());
+                    continue;
+                }
+            }
+            g.bench_with_input(BenchmarkId::new(name, size), lcp, |b, lcp| {
+                b.iter(|| solver.solve_into(lcp, &mut sol, false).is_ok())
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_spd(c: &mut Criterion) {
+    let cases: Vec<(usize, Lcp)> = [30, 90, 300, 900]
+        .iter()
+        .map(|&n| (n, spd_lcp(n, 1000 + n as u64)))
+        .collect();
+    run(c, "spd", &cases);
+}
+
+fn bench_frictional(c: &mut Criterion) {
+    let cases: Vec<(usize, Lcp)> = [10, 30, 100, 300]
+        .iter()
+        .map(|&nc| (nc, frictional(nc, 2000 + nc as u64).lcp().clone()))
+        .collect();
+    run(c, "frictional", &cases);
+}
+
+criterion_group!(benches, bench_spd, bench_frictional);
+criterion_main!(benches);

@@ -74,14 +74,8 @@ fn murty(n: usize) -> Lcp {
 fn murty_exponential_example() {
     for v in VARIANTS {
         let lcp = murty(8);
-        // The default covering vector (ones after equilibration) finds the
-        // solution quickly.
+        // The default covering vector of ones takes the exponential path.
         let sol = Lemke::new().with_variant(v).solve(&lcp, None).unwrap();
-        assert_solves(&lcp, &sol, 1e-12);
-        assert!(sol.pivots() < 256);
-        // The textbook covering vector of ones takes the exponential path.
-        let ones = || Lemke::new().with_covering_vector(vec![1.0; 8]).unwrap();
-        let sol = ones().with_variant(v).solve(&lcp, None).unwrap();
         assert_solves(&lcp, &sol, 1e-12);
         // The unique solution is z = e_1.
         let mut expect = vec![0.0; 8];
@@ -95,13 +89,13 @@ fn murty_exponential_example() {
             Col::from_fn(8, |i| s * lcp.q()[i]),
         )
         .unwrap();
-        let sol = Lemke::new()
-            .with_covering_vector(vec![s; 8])
-            .unwrap()
-            .with_variant(v)
-            .solve(&scaled, None)
-            .unwrap();
+        let sol = Lemke::new().with_variant(v).solve(&scaled, None).unwrap();
         assert_eq!(sol.pivots(), 256, "{v:?}");
+        // Another covering vector finds it at once.
+        let lcp2 = lcp.clone().with_covering_vector(vec![1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 10.0]).unwrap();
+        let sol = Lemke::new().with_variant(v).solve(&lcp2, None).unwrap();
+        assert_solves(&lcp2, &sol, 1e-12);
+        assert!(sol.pivots() < 256);
     }
 }
 
@@ -122,8 +116,6 @@ fn murty_file_matches() {
 #[test]
 fn pivot_limit_reports_residual() {
     let err = Lemke::new()
-        .with_covering_vector(vec![1.0; 8])
-        .unwrap()
         .with_pivot_limit(Some(10))
         .solve(&murty(8), None)
         .unwrap_err();
@@ -274,36 +266,46 @@ fn scale_invariance_diagonal() {
 }
 
 /// A change of units of the frictional LCP: lengths in units of `lambda`
-/// metres and forces in units of `phi` newtons, i.e. `D1 = (1/lambda,
-/// 1/lambda, 1/phi)` and `D2 = (phi, phi, lambda)` per pair.
+/// metres and forces in units of `phi` newtons (`Q` scales by
+/// `phi / lambda`, `Rn, Rt` by `1 / lambda`), so `Pn, Tp` scale by
+/// `1 / phi`.
 #[test]
 fn frictional_lcp_does_not_depend_on_units() {
     let mut rng = Rng(13);
-    for nc in [3, 8, 15] {
-        let f = frictional(nc, &mut rng, 0.2);
-        let lcp = f.lcp().clone().without_blocks();
-        let n = lcp.dim();
+    for nc in [3, 8, 15, 30] {
+        let f = frictional(nc, &mut rng, 0.3);
+        let a = f.lcp().matrix();
+        let mu = f.mu().to_vec();
+        let qnt = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k + 1)] / 2.0);
+        let qtt = Mat::from_fn(nc, nc, |j, k| a[(3 * j + 1, 3 * k + 1)] / 2.0);
+        let qnn = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k)] + qnt[(j, k)] * mu[k]);
+        let rn = Col::from_fn(nc, |j| f.lcp().q()[3 * j]);
+        let rt = Col::from_fn(nc, |j| f.lcp().q()[3 * j + 1]);
         for v in VARIANTS {
-            let base = Lemke::new().with_variant(v).solve(&lcp, None).unwrap();
+            let base = Lemke::new().with_variant(v).with_retry(false).solve(f.lcp(), None).unwrap();
+            let zmax = base.z().iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for e1 in [-6, -3, 0, 3, 6] {
                 for e2 in [-6, 0, 6] {
                     let (lambda, phi) = (10f64.powi(e1) * 1.7, 10f64.powi(e2) * 0.3);
-                    let d1: Vec<f64> = (0..n)
-                        .map(|i| if i % 3 == 2 { 1.0 / phi } else { 1.0 / lambda })
-                        .collect();
-                    let d2: Vec<f64> =
-                        (0..n).map(|i| if i % 3 == 2 { lambda } else { phi }).collect();
-                    let sl = scaled(&lcp, &d1, &d2);
-                    let sol = Lemke::new().with_variant(v).solve(&sl, None).unwrap();
-                    assert_solves(&sl, &sol, 1e-10);
+                    let k = phi / lambda;
+                    let g = contact2d::lcp::FrictionalContactLcp::new(
+                        (&qnn * k).as_ref(),
+                        (&qnt * k).as_ref(),
+                        (&qtt * k).as_ref(),
+                        (&rn / lambda).as_ref(),
+                        (&rt / lambda).as_ref(),
+                        &mu,
+                    )
+                    .unwrap();
+                    let sol = Lemke::new().with_variant(v).with_retry(false).solve(g.lcp(), None).unwrap();
+                    assert_solves(g.lcp(), &sol, 1e-10);
+                    assert_eq!(sol.pivots(), base.pivots(), "nc {nc} {v:?} lambda {lambda:e} phi {phi:e}");
                     // Compare Pn and Tp (Sm is not unique).
-                    let back: Vec<f64> = sol.z().iter().zip(&d2).map(|(z, d)| z * d).collect();
                     for j in 0..nc {
-                        let scale = base.z().iter().fold(0.0f64, |m, x| m.max(x.abs()));
                         for c in 0..2 {
                             let i = 3 * j + c;
                             assert!(
-                                (back[i] - base.z()[i]).abs() <= 1e-8 * scale,
+                                (sol.z()[i] * phi - base.z()[i]).abs() <= 1e-9 * zmax,
                                 "nc {nc} {v:?} lambda {lambda:e} phi {phi:e}"
                             );
                         }

@@ -44,7 +44,10 @@ pub struct ContactSolution {
 /// Scales for residuals and classification: lengths `s_L = max |q|`
 /// (the largest of `|Rn|`, `|Rt|`) and forces `s_F = s_L / max |Q|`
 /// (the largest entry of `Qnn`, `Qnt`, `Qtt`); each falls back to 1 if
-/// its defining maximum is zero.
+/// its defining maximum is zero. The LCP carries the covering vector
+/// `(s_L, s_L, s_F)` per pair for Lemke's method (see
+/// [`Lcp::covering_vector`]), so that the solution path does not depend on
+/// the units of lengths and forces.
 #[derive(Clone, Debug)]
 pub struct FrictionalContactLcp {
     lcp: Lcp,
@@ -131,6 +134,7 @@ impl FrictionalContactLcp {
                 matrix: faer::Mat::zeros(0, 0),
                 q: faer::Col::zeros(0),
                 blocks: Some(Vec::new()),
+                covering: Some(Vec::new()),
             },
             mu: Vec::new(),
             qmax: 0.0,
@@ -202,10 +206,18 @@ impl FrictionalContactLcp {
     }
 
     fn write_rhs(&mut self, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) {
-        for j in 0..self.pairs() {
+        let nc = self.pairs();
+        for j in 0..nc {
             self.lcp.q[3 * j] = rn[j];
             self.lcp.q[3 * j + 1] = rt[j];
             self.lcp.q[3 * j + 2] = 0.0;
+        }
+        // The covering vector in natural units: lengths s_L, forces s_F.
+        let (sl, sf) = (self.length_scale(), self.force_scale());
+        let c = self.lcp.covering.get_or_insert_with(Vec::new);
+        c.clear();
+        for _ in 0..nc {
+            c.extend_from_slice(&[sl, sl, sf]);
         }
     }
 

@@ -1,7 +1,9 @@
 //! Reading and writing LCPs as JSON.
 //!
 //! The format is `{"M": [[row 0], [row 1], ...], "q": [...]}` with `M`
-//! row-major, plus an optional `"blocks": [sizes]`; other keys are ignored.
+//! row-major, plus an optional `"blocks": [sizes]` and an optional
+//! `"covering": [...]` (a covering vector for Lemke's method); other keys
+//! are ignored.
 
 use faer::{Col, Mat};
 use serde_json::Value;
@@ -66,7 +68,17 @@ pub fn read_lcp_json(reader: impl std::io::Read) -> Result<Lcp, LcpError> {
     for (i, x) in q.iter().enumerate() {
         qc[i] = number(x, &format!("q[{i}]"))?;
     }
-    let lcp = Lcp::new(m, qc)?;
+    let mut lcp = Lcp::new(m, qc)?;
+    if let Some(c) = obj.get("covering").filter(|v| !v.is_null()) {
+        let c = c
+            .as_array()
+            .ok_or_else(|| invalid("\"covering\" is not an array"))?
+            .iter()
+            .enumerate()
+            .map(|(i, x)| number(x, &format!("covering[{i}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        lcp = lcp.with_covering_vector(c)?;
+    }
     match obj.get("blocks") {
         None | Some(Value::Null) => Ok(lcp),
         Some(Value::Array(b)) => {
@@ -99,6 +111,9 @@ pub fn write_lcp_json(lcp: &Lcp, writer: impl std::io::Write) -> std::io::Result
     let mut map = serde_json::Map::new();
     map.insert("M".into(), Value::Array(rows));
     map.insert("q".into(), Value::Array((0..n).map(|i| num(q[i])).collect()));
+    if let Some(c) = lcp.covering_vector() {
+        map.insert("covering".into(), Value::Array(c.iter().map(|&x| num(x)).collect()));
+    }
     if let Some(b) = lcp.block_sizes() {
         map.insert(
             "blocks".into(),
@@ -123,7 +138,12 @@ mod tests {
     fn round_trip_is_exact() {
         let m = Mat::from_fn(3, 3, |i, j| (i as f64 + 0.1) / (j as f64 + 3.0) * 1e-8);
         let q = Col::from_fn(3, |i| -(i as f64 + 1.0) / 7.0);
-        let lcp = Lcp::new(m, q).unwrap().with_blocks(vec![1, 2]).unwrap();
+        let lcp = Lcp::new(m, q)
+            .unwrap()
+            .with_blocks(vec![1, 2])
+            .unwrap()
+            .with_covering_vector(vec![1.0, 0.1, 3e-7])
+            .unwrap();
         let mut buf = Vec::new();
         write_lcp_json(&lcp, &mut buf).unwrap();
         let back = read_lcp_json(&buf[..]).unwrap();
@@ -135,6 +155,7 @@ mod tests {
             }
         }
         assert_eq!(back.block_sizes(), Some(&[1usize, 2][..]));
+        assert_eq!(back.covering_vector(), lcp.covering_vector());
     }
 
     #[test]

@@ -36,26 +36,34 @@ pub enum LemkeVariant {
 /// Lemke's complementary pivoting method (scheme I, with an artificial
 /// variable `z0` and a covering vector `d > 0`).
 ///
-/// Options (builder style): the covering vector (default: all ones after the
-/// solver's internal equilibration, see below), the pivot limit (default
+/// Options (builder style): the covering vector, the pivot limit (default
 /// `max(1000, 50 n)`), the verification tolerance on the
 /// [residual](super::residual) (default `1e-9`), the relative pivot and
-/// degeneracy tolerances (both `1e-11` by default) and the basis
-/// representation ([`LemkeVariant`]).
+/// degeneracy tolerances (both `1e-11` by default), the basis
+/// representation ([`LemkeVariant`]) and whether failed runs are retried
+/// ([`with_retry`](Self::with_retry)).
 ///
 /// The solver keeps its workspace between calls; it allocates only when a
 /// problem is larger than every problem it has solved before.
 ///
+/// # The covering vector
+/// The solver's own ([`with_covering_vector`](Self::with_covering_vector)),
+/// else the problem's ([`Lcp::with_covering_vector`]; the frictional
+/// contact LCP sets one in its natural length and force scales), else all
+/// ones, as in the textbook method. All three are in the units of `q`.
+/// Lemke's method terminates for any positive covering vector on the
+/// problems of interest (P-matrices, copositive-plus), but on the
+/// frictional contact LCP the choice matters: ones in physically
+/// consistent units work, while ones after an arbitrary equilibration
+/// often end on a ray.
+///
 /// # Scaling
 /// Before pivoting, `A` is equilibrated with row and column factors
 /// (`D1 A D2`, Ruiz's iteration: every row and column of the result has
-/// largest entry about 1) and `q` is divided by its largest entry, so that
-/// every tolerance is relative and the pivot sequence does not depend on
-/// units. With the default covering
-/// vector, `d = 1` refers to the equilibrated problem (in the original
-/// units `d_i` is proportional to the scale of row `i`); a covering vector
-/// given with [`with_covering_vector`](Self::with_covering_vector) is in the
-/// original units.
+/// largest entry about 1) and `q` is divided by its largest entry. Every
+/// tolerance compares quantities of the same units, so none depends on the
+/// scaling of the problem; multiplying `(A, q)` by any `s > 0` does not
+/// change the pivot sequence.
 pub struct Lemke {
     covering: Option<Vec<f64>>,
     pivot_limit: Option<usize>,
@@ -63,6 +71,7 @@ pub struct Lemke {
     pivot_tolerance: f64,
     degeneracy_tolerance: f64,
     variant: LemkeVariant,
+    retry: bool,
     work: Work,
 }
 
@@ -75,6 +84,7 @@ impl Default for Lemke {
             pivot_tolerance: 1e-11,
             degeneracy_tolerance: 1e-11,
             variant: LemkeVariant::default(),
+            retry: true,
             work: Work::default(),
         }
     }
@@ -89,6 +99,7 @@ impl fmt::Debug for Lemke {
             .field("pivot_tolerance", &self.pivot_tolerance)
             .field("degeneracy_tolerance", &self.degeneracy_tolerance)
             .field("variant", &self.variant)
+            .field("retry", &self.retry)
             .finish_non_exhaustive()
     }
 }
@@ -179,6 +190,17 @@ impl Lemke {
         self
     }
 
+    /// Whether a failed run (a ray, a numerically singular basis or a
+    /// result that fails verification) is retried with the other basis
+    /// representation and then, unless the solver has its own covering
+    /// vector, with both representations and all ones in the equilibrated
+    /// problem (default `true`).
+    /// The reported pivot count is the total over all runs.
+    pub fn with_retry(mut self, retry: bool) -> Self {
+        self.retry = retry;
+        self
+    }
+
     /// The covering vector, if one was set (`None`: the default).
     pub fn covering_vector(&self) -> Option<&[f64]> {
         self.covering.as_deref()
@@ -257,22 +279,30 @@ impl LcpSolver for Lemke {
         // Attempts: the configured variant; on failure (a ray, a singular
         // basis or an unverified end, which for a solvable problem can only
         // come from round-off or from the covering vector) the other basis
-        // representation; then, with the default covering vector, the
-        // covering vector of ones in the original units.
+        // representation; then, unless the solver has its own covering
+        // vector, both again with the unit-free covering vector of ones in
+        // the equilibrated problem.
         let other = match self.variant {
             LemkeVariant::Dense => LemkeVariant::Basis,
             LemkeVariant::Basis => LemkeVariant::Dense,
         };
-        let attempts: &[(LemkeVariant, bool)] = if self.covering.is_none() {
-            &[(self.variant, false), (other, false), (self.variant, true)]
+        let attempts: &[(LemkeVariant, bool)] = if !self.retry {
+            &[(self.variant, false)]
+        } else if self.covering.is_none() {
+            &[
+                (self.variant, false),
+                (other, false),
+                (self.variant, true),
+                (other, true),
+            ]
         } else {
             &[(self.variant, false), (other, false)]
         };
         let mut total = 0usize;
         let mut first_err: Option<LcpError> = None;
-        for &(variant, original_ones) in attempts {
-            if original_ones {
-                w.cover_original_ones();
+        for &(variant, fallback_cover) in attempts {
+            if fallback_cover {
+                w.cover_equilibrated_ones();
             }
             let outcome = match variant {
                 LemkeVariant::Dense => w.run_dense(&opts),
@@ -512,21 +542,26 @@ impl Work {
         for v in &mut self.q[..n] {
             *v /= self.sigma;
         }
-        match covering {
+        // The covering vector: the solver's, else the problem's, else all
+        // ones in the original units.
+        match covering.or(lcp.covering_vector()) {
             Some(c) => {
                 for i in 0..n {
                     self.cover[i] = rs[i] * c[i] / self.sigma;
                 }
             }
-            None => self.cover[..n].fill(1.0),
+            None => {
+                for i in 0..n {
+                    self.cover[i] = rs[i] / self.sigma;
+                }
+            }
         }
     }
 
-    /// Replace the covering vector by all ones in the original units.
-    fn cover_original_ones(&mut self) {
-        for i in 0..self.n {
-            self.cover[i] = self.rs[i] / self.sigma;
-        }
+    /// Replace the covering vector by all ones in the equilibrated problem
+    /// (the unit-free fallback).
+    fn cover_equilibrated_ones(&mut self) {
+        self.cover[..self.n].fill(1.0);
     }
 
     /// Column `j` of the equilibrated matrix, or the covering vector for
@@ -1169,17 +1204,20 @@ impl Work {
             return false;
         }
         self.lu.inverse_into(&mut self.finv, ld);
-        // xs = F^-1 q_R, x_i = q_i + sum_k xs_k col_k[i]
+        // xs = F^-1 q_R, x_i = q_i + sum_k xs_k col_k[i]. Basic values that
+        // are exactly zero (degenerate) stay exactly zero, so that the
+        // lexicographic rule keeps seeing the degeneracy.
         for k in 0..m {
             let mut s = 0.0;
             for p in 0..m {
                 s += self.finv[k + p * ld] * self.q[self.rlist[p]];
             }
-            self.xs[k] = s;
+            if self.xs[k] != 0.0 {
+                self.xs[k] = s;
+            }
         }
-        for i in 0..n {
-            self.x[i] = self.q[i];
-        }
+        let acc = &mut self.acc[..n];
+        acc.copy_from_slice(&self.q[..n]);
         for k in 0..m {
             let xk = self.xs[k];
             let c = self.slist[k] - n;
@@ -1188,8 +1226,13 @@ impl Work {
             } else {
                 &self.cover[..n]
             };
-            for (xi, v) in self.x[..n].iter_mut().zip(col) {
+            for (xi, v) in acc.iter_mut().zip(col) {
                 *xi += v * xk;
+            }
+        }
+        for i in 0..n {
+            if self.pos_r[i] == NONE && self.x[i] != 0.0 {
+                self.x[i] = acc[i];
             }
         }
         true

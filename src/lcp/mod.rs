@@ -77,10 +77,18 @@
 //!
 //! **Scaling.** Before pivoting `A` is equilibrated by row and column
 //! factors (`D1 A D2`, Ruiz's iteration, until every row and column has
-//! largest entry about 1) and `q` is divided by its largest entry. After
-//! the first sweep the equilibrated matrix no longer depends on a uniform
-//! scaling `s A`, so neither does the pivot path. The default covering
-//! vector is all ones in this equilibrated problem.
+//! largest entry about 1) and `q` is divided by its largest entry; this
+//! conditions the factorizations, while the tolerances above are relative
+//! by construction.
+//!
+//! **Covering vector.** The solver's, else the problem's
+//! ([`Lcp::with_covering_vector`]), else all ones. The frictional contact
+//! LCP sets `d = (s_L, s_L, s_F)` per pair (its natural length and force
+//! scales), which makes the method independent of the units chosen for
+//! lengths and forces. On a ray (or a numerical failure) the solver retries
+//! with the other basis representation and then with ones in the
+//! equilibrated problem; for copositive-plus `A` a ray with any `d > 0`
+//! proves that no solution exists.
 //!
 //! **Basis representation.** The basis `B` is made of identity columns
 //! (the basic `w_i`) and the columns of `-A` (and `-d`) of the basic `z`.

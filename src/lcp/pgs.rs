@@ -277,6 +277,7 @@ fn block_step(
                     matrix: Mat::zeros(k, k),
                     q: Col::zeros(k),
                     blocks: None,
+                    covering: None,
                 },
                 lemke: Lemke::default(),
                 sol: LcpSolution::default(),

@@ -20,6 +20,7 @@ pub struct Lcp {
     pub(crate) matrix: Mat<f64>,
     pub(crate) q: Col<f64>,
     pub(crate) blocks: Option<Vec<usize>>,
+    pub(crate) covering: Option<Vec<f64>>,
 }
 
 impl Lcp {
@@ -34,6 +35,7 @@ impl Lcp {
             matrix,
             q,
             blocks: None,
+            covering: None,
         })
     }
 
@@ -53,6 +55,24 @@ impl Lcp {
     pub fn without_blocks(mut self) -> Lcp {
         self.blocks = None;
         self
+    }
+
+    /// The same problem with a recommended covering vector for Lemke's
+    /// method (used when the solver has none of its own), in the units of
+    /// `q`.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidProblem`] if the length differs from `n` or an
+    /// entry is not finite and positive.
+    pub fn with_covering_vector(mut self, covering: Vec<f64>) -> Result<Lcp, LcpError> {
+        validate_covering(&covering, self.dim())?;
+        self.covering = Some(covering);
+        Ok(self)
+    }
+
+    /// The recommended covering vector, if any.
+    pub fn covering_vector(&self) -> Option<&[f64]> {
+        self.covering.as_deref()
     }
 
     /// The dimension `n`.
@@ -146,6 +166,26 @@ pub(crate) fn validate(matrix: MatRef<'_, f64>, q: ColRef<'_, f64>) -> Result<()
     Ok(())
 }
 
+pub(crate) fn validate_covering(c: &[f64], n: usize) -> Result<(), LcpError> {
+    if c.len() != n {
+        return Err(LcpError::InvalidProblem {
+            reason: format!(
+                "the covering vector has length {} but the problem has dimension {n}",
+                c.len()
+            ),
+        });
+    }
+    if let Some(i) = c.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(LcpError::InvalidProblem {
+            reason: format!(
+                "covering vector entries must be finite and positive, d[{i}] = {}",
+                c[i]
+            ),
+        });
+    }
+    Ok(())
+}
+
 pub(crate) fn validate_blocks(block_sizes: &[usize], n: usize) -> Result<(), LcpError> {
     if let Some(k) = block_sizes.iter().position(|&b| b == 0) {
         return Err(LcpError::InvalidProblem {
@@ -191,6 +231,10 @@ mod tests {
         assert!(lcp.clone().with_blocks(vec![usize::MAX, 5]).is_err());
         let b = lcp.with_blocks(vec![3, 1]).unwrap();
         assert_eq!(b.block_sizes(), Some(&[3usize, 1][..]));
+        assert!(b.clone().with_covering_vector(vec![1.0; 3]).is_err());
+        assert!(b.clone().with_covering_vector(vec![1.0, 0.0, 1.0, 1.0]).is_err());
+        let c = b.with_covering_vector(vec![2.0; 4]).unwrap();
+        assert_eq!(c.covering_vector(), Some(&[2.0; 4][..]));
     }
 
     #[test]
