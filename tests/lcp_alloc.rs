@@ -6,9 +6,7 @@ mod lcp_support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use contact2d::lcp::{
-    ContactSolution, FrictionalContactLcp, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs,
-};
+use contact2d::lcp::{ContactSolution, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
 use faer::{Col, Mat};
 use lcp_support::*;
 
@@ -63,7 +61,12 @@ fn lemke_and_pgs_do_not_allocate_after_warm_up() {
             for warm in [false, true] {
                 let (n, r) = allocations(|| s.solve_into(lcp, &mut sol, warm));
                 r.unwrap();
-                assert_eq!(n, 0, "{} on {name} (warm {warm}) allocated {n} times", s.name());
+                assert_eq!(
+                    n,
+                    0,
+                    "{} on {name} (warm {warm}) allocated {n} times",
+                    s.name()
+                );
             }
         }
     }
@@ -88,7 +91,14 @@ fn frictional_reassembly_does_not_allocate() {
     lemke.solve_into(f.lcp(), &mut sol, false).unwrap();
     f.contact_solution(&sol, &mut c);
     let (n, r) = allocations(|| {
-        f.assemble(qnn.as_ref(), qnt.as_ref(), qtt.as_ref(), rn.as_ref(), rt.as_ref(), &mu)?;
+        f.assemble(
+            qnn.as_ref(),
+            qnt.as_ref(),
+            qtt.as_ref(),
+            rn.as_ref(),
+            rt.as_ref(),
+            &mu,
+        )?;
         f.set_rhs(rt.as_ref(), rn.as_ref())?;
         lemke.solve_into(f.lcp(), &mut sol, true)?;
         f.contact_solution(&sol, &mut c);

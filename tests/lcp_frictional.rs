@@ -79,13 +79,21 @@ fn assert_coulomb(f: &FrictionalContactLcp, c: &ContactSolution) {
     let (sl, sf) = (f.length_scale(), f.force_scale());
     let tol = 1e-9;
     for j in 0..f.pairs() {
-        let (pn, pt, g, s) = (c.normal_force[j], c.tangential_force[j], c.gap[j], c.slip[j]);
+        let (pn, pt, g, s) = (
+            c.normal_force[j],
+            c.tangential_force[j],
+            c.gap[j],
+            c.slip[j],
+        );
         let mu = f.mu()[j];
         assert!(pn >= -tol * sf && g >= -tol * sl);
         assert!((pn / sf).min(g / sl).abs() <= tol);
         assert!(pt.abs() <= mu * pn + tol * sf, "|Pt| <= mu Pn");
         if s.abs() > tol * sl {
-            assert!((pt + mu * pn * s.signum()).abs() <= tol * sf, "slip: Pt = -mu Pn sgn(slip)");
+            assert!(
+                (pt + mu * pn * s.signum()).abs() <= tol * sf,
+                "slip: Pt = -mu Pn sgn(slip)"
+            );
         }
         match c.status[j] {
             PairStatus::Open => assert!(pn <= f.status_tolerance() * sf),
@@ -118,8 +126,15 @@ fn reassembly_in_place_and_set_rhs() {
     // Reassemble `big` from the data of `small` and compare.
     let mut f = big.clone();
     let (qnn, qnt, qtt, rn, rt) = extract(&small);
-    f.assemble(qnn.as_ref(), qnt.as_ref(), qtt.as_ref(), rn.as_ref(), rt.as_ref(), small.mu())
-        .unwrap();
+    f.assemble(
+        qnn.as_ref(),
+        qnt.as_ref(),
+        qtt.as_ref(),
+        rn.as_ref(),
+        rt.as_ref(),
+        small.mu(),
+    )
+    .unwrap();
     assert_eq!(f.pairs(), 5);
     assert_eq!(f.lcp().dim(), 15);
     assert_eq!(f.lcp().block_sizes().unwrap(), &[3; 5]);
@@ -152,7 +167,10 @@ fn reassembly_in_place_and_set_rhs() {
 }
 
 /// Recover Qnn, Qnt, Qtt, Rn, Rt from a frictional LCP's matrix.
-fn extract(f: &FrictionalContactLcp) -> (Mat<f64>, Mat<f64>, Mat<f64>, Col<f64>, Col<f64>) {
+/// `(Qnn, Qnt, Qtt, Rn, Rt)`.
+type Parts = (Mat<f64>, Mat<f64>, Mat<f64>, Col<f64>, Col<f64>);
+
+fn extract(f: &FrictionalContactLcp) -> Parts {
     let nc = f.pairs();
     let a = f.lcp().matrix();
     let mu = f.mu();

@@ -12,7 +12,11 @@ const VARIANTS: [LemkeVariant; 2] = [LemkeVariant::Dense, LemkeVariant::Basis];
 
 fn lcp_from(a: &[&[f64]], q: &[f64]) -> Lcp {
     let n = q.len();
-    Lcp::new(Mat::from_fn(n, n, |i, j| a[i][j]), Col::from_fn(n, |i| q[i])).unwrap()
+    Lcp::new(
+        Mat::from_fn(n, n, |i, j| a[i][j]),
+        Col::from_fn(n, |i| q[i]),
+    )
+    .unwrap()
 }
 
 proptest! {
@@ -92,7 +96,10 @@ fn murty_exponential_example() {
         let sol = Lemke::new().with_variant(v).solve(&scaled, None).unwrap();
         assert_eq!(sol.pivots(), 256, "{v:?}");
         // Another covering vector finds it at once.
-        let lcp2 = lcp.clone().with_covering_vector(vec![1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 10.0]).unwrap();
+        let lcp2 = lcp
+            .clone()
+            .with_covering_vector(vec![1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 10.0])
+            .unwrap();
         let sol = Lemke::new().with_variant(v).solve(&lcp2, None).unwrap();
         assert_solves(&lcp2, &sol, 1e-12);
         assert!(sol.pivots() < 256);
@@ -282,7 +289,11 @@ fn frictional_lcp_does_not_depend_on_units() {
         let rn = Col::from_fn(nc, |j| f.lcp().q()[3 * j]);
         let rt = Col::from_fn(nc, |j| f.lcp().q()[3 * j + 1]);
         for v in VARIANTS {
-            let base = Lemke::new().with_variant(v).with_retry(false).solve(f.lcp(), None).unwrap();
+            let base = Lemke::new()
+                .with_variant(v)
+                .with_retry(false)
+                .solve(f.lcp(), None)
+                .unwrap();
             let zmax = base.z().iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for e1 in [-6, -3, 0, 3, 6] {
                 for e2 in [-6, 0, 6] {
@@ -297,9 +308,17 @@ fn frictional_lcp_does_not_depend_on_units() {
                         &mu,
                     )
                     .unwrap();
-                    let sol = Lemke::new().with_variant(v).with_retry(false).solve(g.lcp(), None).unwrap();
+                    let sol = Lemke::new()
+                        .with_variant(v)
+                        .with_retry(false)
+                        .solve(g.lcp(), None)
+                        .unwrap();
                     assert_solves(g.lcp(), &sol, 1e-10);
-                    assert_eq!(sol.pivots(), base.pivots(), "nc {nc} {v:?} lambda {lambda:e} phi {phi:e}");
+                    assert_eq!(
+                        sol.pivots(),
+                        base.pivots(),
+                        "nc {nc} {v:?} lambda {lambda:e} phi {phi:e}"
+                    );
                     // Compare Pn and Tp (Sm is not unique).
                     for j in 0..nc {
                         for c in 0..2 {
@@ -333,8 +352,13 @@ fn custom_covering_vector() {
         assert!(rel_diff(sol.z(), base.z()) < 1e-10);
     }
     assert!(Lemke::new().with_covering_vector(vec![1.0, 0.0]).is_err());
-    assert!(Lemke::new().with_covering_vector(vec![1.0, f64::NAN]).is_err());
-    let wrong = Lemke::new().with_covering_vector(vec![1.0; 3]).unwrap().solve(&lcp, None);
+    assert!(Lemke::new()
+        .with_covering_vector(vec![1.0, f64::NAN])
+        .is_err());
+    let wrong = Lemke::new()
+        .with_covering_vector(vec![1.0; 3])
+        .unwrap()
+        .solve(&lcp, None);
     assert!(matches!(wrong, Err(LcpError::InvalidProblem { .. })));
 }
 
@@ -387,7 +411,12 @@ fn error_leaves_solution_unchanged() {
     let mut rng = Rng(9);
     let good = lcp_with(spd(4, &mut rng, 0.1), &mut rng);
     let bad = lcp_from(
-        &[&[-1.0, 0.0, 0.0, 0.0], &[0.0, -1.0, 0.0, 0.0], &[0.0, 0.0, -1.0, 0.0], &[0.0, 0.0, 0.0, -1.0]],
+        &[
+            &[-1.0, 0.0, 0.0, 0.0],
+            &[0.0, -1.0, 0.0, 0.0],
+            &[0.0, 0.0, -1.0, 0.0],
+            &[0.0, 0.0, 0.0, -1.0],
+        ],
         &[-1.0, -1.0, -1.0, -1.0],
     );
     let mut s = Lemke::new();

@@ -87,7 +87,9 @@ pub fn read_lcp_json(reader: impl std::io::Read) -> Result<Lcp, LcpError> {
                 .map(|x| {
                     x.as_u64()
                         .and_then(|s| usize::try_from(s).ok())
-                        .ok_or_else(|| invalid(format!("block size {x} is not a non-negative integer")))
+                        .ok_or_else(|| {
+                            invalid(format!("block size {x} is not a non-negative integer"))
+                        })
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             lcp.with_blocks(sizes)
@@ -110,9 +112,15 @@ pub fn write_lcp_json(lcp: &Lcp, writer: impl std::io::Write) -> std::io::Result
         .collect();
     let mut map = serde_json::Map::new();
     map.insert("M".into(), Value::Array(rows));
-    map.insert("q".into(), Value::Array((0..n).map(|i| num(q[i])).collect()));
+    map.insert(
+        "q".into(),
+        Value::Array((0..n).map(|i| num(q[i])).collect()),
+    );
     if let Some(c) = lcp.covering_vector() {
-        map.insert("covering".into(), Value::Array(c.iter().map(|&x| num(x)).collect()));
+        map.insert(
+            "covering".into(),
+            Value::Array(c.iter().map(|&x| num(x)).collect()),
+        );
     }
     if let Some(b) = lcp.block_sizes() {
         map.insert(
@@ -151,7 +159,10 @@ mod tests {
         for i in 0..3 {
             assert_eq!(back.q()[i].to_bits(), lcp.q()[i].to_bits());
             for j in 0..3 {
-                assert_eq!(back.matrix()[(i, j)].to_bits(), lcp.matrix()[(i, j)].to_bits());
+                assert_eq!(
+                    back.matrix()[(i, j)].to_bits(),
+                    lcp.matrix()[(i, j)].to_bits()
+                );
             }
         }
         assert_eq!(back.block_sizes(), Some(&[1usize, 2][..]));

@@ -5,6 +5,9 @@
 //! ([`LemkeVariant`]), the lexicographic ratio test and the final
 //! verification.
 
+// Index loops mirror the formulas of dense linear algebra.
+#![allow(clippy::needless_range_loop)]
+
 use std::fmt;
 
 use super::dense::DenseLu;
@@ -254,9 +257,7 @@ impl LcpSolver for Lemke {
             w.z[..n].fill(0.0);
             w.basic[..n].fill(false);
             compute_w(lcp.matrix(), q, &w.z[..n], &mut w.w[..n]);
-            let r = w
-                .res
-                .residual(lcp.matrix(), q, &w.z[..n], &w.w[..n]);
+            let r = w.res.residual(lcp.matrix(), q, &w.z[..n], &w.w[..n]);
             w.write(solution, n, 0, r, false);
             return Ok(());
         }
@@ -264,8 +265,7 @@ impl LcpSolver for Lemke {
         let tol = self.tolerance;
         if warm_start && solution.dim() == n {
             w.sset.clear();
-            w.sset
-                .extend((0..n).filter(|&j| solution.basic[j]));
+            w.sset.extend((0..n).filter(|&j| solution.basic[j]));
             if let Ok(r) = w.polish(lcp, tol) {
                 w.write(solution, n, 0, r, true);
                 return Ok(());
@@ -400,7 +400,6 @@ struct Work {
     ds: Vec<f64>,
     dsabs: Vec<f64>,
     ar: Vec<f64>,
-    y: Vec<f64>,
     g: Vec<f64>,
     slist: Vec<usize>,
     rlist: Vec<usize>,
@@ -424,9 +423,11 @@ struct Work {
 }
 
 /// Sweeps of Ruiz's equilibration at most, and the tolerance (on
-/// `|ln factor|`) that ends it earlier.
-const RUIZ_SWEEPS: usize = 20;
-const RUIZ_TOL: f64 = 0.01;
+/// `|ln factor|`) that ends it earlier. A few sweeps remove gross scaling
+/// (measured: more sweeps change neither robustness nor pivot counts,
+/// but cost `2 n^2` each).
+const RUIZ_SWEEPS: usize = 4;
+const RUIZ_TOL: f64 = 0.1;
 
 impl Work {
     fn reserve(&mut self, n: usize) {
@@ -453,7 +454,6 @@ impl Work {
             &mut self.ds,
             &mut self.dsabs,
             &mut self.ar,
-            &mut self.y,
             &mut self.g,
             &mut self.sval,
             &mut self.rhs,
@@ -751,7 +751,11 @@ impl Work {
                     &mut self.lexval,
                     n,
                     |j| (posw[j] != NONE).then(|| posw[j]),
-                    |j| binv[j * n..(j + 1) * n].iter().fold(0.0f64, |m, v| m.max(v.abs())),
+                    |j| {
+                        binv[j * n..(j + 1) * n]
+                            .iter()
+                            .fold(0.0f64, |m, v| m.max(v.abs()))
+                    },
                     |row, j, cs| (binv[row + j * n], cs),
                 )
             };
@@ -803,7 +807,11 @@ impl Work {
                 self.collect_dense_current();
                 return Outcome::Limit { pivots };
             }
-            entering = if leaving < n { leaving + n } else { leaving - n };
+            entering = if leaving < n {
+                leaving + n
+            } else {
+                leaving - n
+            };
         }
     }
 
@@ -897,7 +905,9 @@ impl Work {
                     } else {
                         &self.cover[..n]
                     };
-                    for (((di, da), ai), c) in d.iter_mut().zip(dabs.iter_mut()).zip(acc.iter()).zip(col) {
+                    for (((di, da), ai), c) in
+                        d.iter_mut().zip(dabs.iter_mut()).zip(acc.iter()).zip(col)
+                    {
                         *di = ai - c;
                         *da += c.abs();
                     }
@@ -935,7 +945,9 @@ impl Work {
                     |j| (pos_r[j] == NONE).then_some(j),
                     |j| {
                         let p = pos_r[j];
-                        finv[p * ld..p * ld + m].iter().fold(0.0f64, |mx, v| mx.max(v.abs()))
+                        finv[p * ld..p * ld + m]
+                            .iter()
+                            .fold(0.0f64, |mx, v| mx.max(v.abs()))
                     },
                     |key, j, cs| {
                         let p = pos_r[j];
@@ -1001,7 +1013,11 @@ impl Work {
                 self.collect_basis_current();
                 return Outcome::Singular { pivots };
             }
-            entering = if leaving < n { leaving + n } else { leaving - n };
+            entering = if leaving < n {
+                leaving + n
+            } else {
+                leaving - n
+            };
         }
     }
 
@@ -1017,39 +1033,40 @@ impl Work {
         }
     }
 
-    /// `y = C[i, S] F^-1` (row `i` of the constraint matrix restricted to
-    /// the basic z columns, times the inverse).
-    fn row_times_finv(&mut self, i: usize) {
-        let (n, m, ld) = (self.n, self.m, self.n);
+    /// `g = -C[i, S]`: row `i` of the columns of the basic z (so that
+    /// `y = C[i, S] F^-1` has entries `-g . F^-1[:, p]`).
+    fn gather_row(&mut self, i: usize) {
+        let (n, m) = (self.n, self.m);
         for k in 0..m {
             let c = self.slist[k] - n;
-            self.g[k] = -(if c < n { self.a[i + c * n] } else { self.cover[i] });
-        }
-        for p in 0..m {
-            let fcol = &self.finv[p * ld..p * ld + m];
-            self.y[p] = fcol.iter().zip(&self.g[..m]).map(|(f, g)| f * g).sum();
+            self.g[k] = if c < n {
+                self.a[i + c * n]
+            } else {
+                self.cover[i]
+            };
         }
     }
 
-    /// z-type `e` enters, `w_i` leaves: border the inverse.
+    /// z-type `e` enters, `w_i` leaves: border the inverse. One pass over
+    /// `F^-1`: for each column, `y_p = C[i, S] F^-1[:, p]` and the update.
     fn grow(&mut self, e: usize, i: usize, theta: f64) {
         let (n, m, ld) = (self.n, self.m, self.n);
-        self.row_times_finv(i);
+        self.gather_row(i);
         let delta = self.d[i];
+        let (g, ds) = (&self.g[..m], &self.ds[..m]);
         for p in 0..m {
-            let coef = self.y[p] / delta;
+            let fcol = &mut self.finv[p * ld..p * ld + m + 1];
+            let y: f64 = -fcol[..m].iter().zip(g).map(|(f, g)| f * g).sum::<f64>();
+            let coef = y / delta;
             if coef != 0.0 {
-                let fcol = &mut self.finv[p * ld..p * ld + m];
-                for (f, dk) in fcol.iter_mut().zip(&self.ds[..m]) {
+                for (f, dk) in fcol[..m].iter_mut().zip(ds) {
                     *f += dk * coef;
                 }
             }
+            fcol[m] = -coef;
         }
         for k in 0..m {
             self.finv[k + m * ld] = -self.ds[k] / delta;
-        }
-        for p in 0..m {
-            self.finv[m + p * ld] = -self.y[p] / delta;
         }
         self.finv[m + m * ld] = 1.0 / delta;
         self.slist[m] = e;
@@ -1124,21 +1141,25 @@ impl Work {
         self.m = last;
     }
 
-    /// `w_j` enters, `w_i` leaves: replace a row of F.
+    /// `w_j` enters, `w_i` leaves: replace a row of F (one pass over
+    /// `F^-1` after the pivot column).
     fn replace_row(&mut self, j: usize, i: usize, theta: f64) {
         let (m, ld) = (self.m, self.n);
         let p0 = self.pos_r[j];
-        self.row_times_finv(i);
-        let yp0 = self.y[p0];
+        self.gather_row(i);
+        let (g, u) = (&self.g[..m], &self.ds[..m]);
+        // u = F^-1[:, p0] (the entering column), y_p0 = -g . u = -d_i.
+        let yp0: f64 = -u.iter().zip(g).map(|(a, b)| a * b).sum::<f64>();
         for p in 0..m {
             if p == p0 {
                 continue;
             }
-            let t = self.y[p] / yp0;
+            let fcol = &mut self.finv[p * ld..p * ld + m];
+            let y: f64 = -fcol.iter().zip(g).map(|(f, g)| f * g).sum::<f64>();
+            let t = y / yp0;
             if t != 0.0 {
-                let fcol = &mut self.finv[p * ld..p * ld + m];
-                for (f, u) in fcol.iter_mut().zip(&self.ds[..m]) {
-                    *f -= u * t;
+                for (f, uk) in fcol.iter_mut().zip(u) {
+                    *f -= uk * t;
                 }
             }
         }
@@ -1177,7 +1198,11 @@ impl Work {
         }
         let mut err: f64 = 0.0;
         for i in 0..n {
-            let xi = if self.pos_r[i] == NONE { self.x[i] } else { 0.0 };
+            let xi = if self.pos_r[i] == NONE {
+                self.x[i]
+            } else {
+                0.0
+            };
             // B x = x_w - sum_k xs_k col_k
             let scale = self.q[i].abs() + xi.abs() + mag[i];
             let e = (self.q[i] - xi + acc[i]).abs();
@@ -1198,7 +1223,11 @@ impl Work {
         let (a, cover, rl, sl) = (&self.a, &self.cover, &self.rlist, &self.slist);
         let ok = self.lu.factor(m, |p, k| {
             let c = sl[k] - n;
-            -(if c < n { a[rl[p] + c * n] } else { cover[rl[p]] })
+            -(if c < n {
+                a[rl[p] + c * n]
+            } else {
+                cover[rl[p]]
+            })
         });
         if !ok {
             return false;
@@ -1248,7 +1277,11 @@ impl Work {
         self.z[..n].fill(0.0);
         self.basic[..n].fill(false);
         for &j in &self.sset {
-            let v = if from_sval { self.sval[j] } else { self.corr[j] };
+            let v = if from_sval {
+                self.sval[j]
+            } else {
+                self.corr[j]
+            };
             self.z[j] = (self.sigma * self.cs[j] * v).max(0.0);
             self.basic[j] = true;
         }
@@ -1322,7 +1355,11 @@ mod tests {
 
     fn solve(a: &[&[f64]], q: &[f64], variant: LemkeVariant) -> Result<LcpSolution, LcpError> {
         let n = q.len();
-        let lcp = Lcp::new(Mat::from_fn(n, n, |i, j| a[i][j]), Col::from_fn(n, |i| q[i])).unwrap();
+        let lcp = Lcp::new(
+            Mat::from_fn(n, n, |i, j| a[i][j]),
+            Col::from_fn(n, |i| q[i]),
+        )
+        .unwrap();
         Lemke::new().with_variant(variant).solve(&lcp, None)
     }
 

@@ -1,5 +1,8 @@
 //! Projected Gauss–Seidel (SOR), scalar and block.
 
+// Index loops mirror the formulas of dense linear algebra.
+#![allow(clippy::needless_range_loop)]
+
 use faer::{Col, Mat};
 
 use super::problem::compute_w;
@@ -175,10 +178,8 @@ impl LcpSolver for Pgs {
         let omega = self.relaxation;
         let work = &mut self.work;
         work.reserve(n);
-        let warm = warm_start
-            && solution.dim() == n
-            && n > 0
-            && solution.z.iter().all(|v| v.is_finite());
+        let warm =
+            warm_start && solution.dim() == n && n > 0 && solution.z.iter().all(|v| v.is_finite());
         {
             let z = &mut work.z[..n];
             if warm {
@@ -461,11 +462,7 @@ fn small_residual(k: usize, a: &[f64], q: &[f64], z: &[f64; ENUM_MAX]) -> f64 {
         } else {
             0.0
         };
-        let ws = if s[j] > 0.0 {
-            w[j] / s[j]
-        } else {
-            0.0
-        };
+        let ws = if s[j] > 0.0 { w[j] / s[j] } else { 0.0 };
         res = res.max(zs.min(ws).abs());
     }
     res

@@ -1,5 +1,8 @@
 //! The problem data of a linear complementarity problem.
 
+// Index loops mirror the formulas of dense linear algebra.
+#![allow(clippy::needless_range_loop)]
+
 use faer::{Col, ColRef, Mat, MatRef};
 
 use super::LcpError;
@@ -140,10 +143,7 @@ pub(crate) fn validate(matrix: MatRef<'_, f64>, q: ColRef<'_, f64>) -> Result<()
     }
     if q.nrows() != r {
         return Err(LcpError::InvalidProblem {
-            reason: format!(
-                "the matrix is {r} x {r} but q has length {}",
-                q.nrows()
-            ),
+            reason: format!("the matrix is {r} x {r} but q has length {}", q.nrows()),
         });
     }
     for j in 0..c {
@@ -232,7 +232,10 @@ mod tests {
         let b = lcp.with_blocks(vec![3, 1]).unwrap();
         assert_eq!(b.block_sizes(), Some(&[3usize, 1][..]));
         assert!(b.clone().with_covering_vector(vec![1.0; 3]).is_err());
-        assert!(b.clone().with_covering_vector(vec![1.0, 0.0, 1.0, 1.0]).is_err());
+        assert!(b
+            .clone()
+            .with_covering_vector(vec![1.0, 0.0, 1.0, 1.0])
+            .is_err());
         let c = b.with_covering_vector(vec![2.0; 4]).unwrap();
         assert_eq!(c.covering_vector(), Some(&[2.0; 4][..]));
     }
