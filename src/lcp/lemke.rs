@@ -11,6 +11,7 @@
 use std::fmt;
 
 use super::dense::DenseLu;
+use super::kernels;
 use super::problem::compute_w;
 use super::solution::ResidualWork;
 use super::{Lcp, LcpError, LcpSolution, LcpSolver};
@@ -426,7 +427,7 @@ struct Work {
 /// `|ln factor|`) that ends it earlier. A few sweeps remove gross scaling
 /// (measured: more sweeps change neither robustness nor pivot counts,
 /// but cost `2 n^2` each).
-const RUIZ_SWEEPS: usize = 4;
+const RUIZ_SWEEPS: usize = 2;
 const RUIZ_TOL: f64 = 0.1;
 
 impl Work {
@@ -486,49 +487,61 @@ impl Work {
     fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
         let n = self.n;
         let am = lcp.matrix();
-        for j in 0..n {
-            let col = am.col(j);
-            let dst = &mut self.a[j * n..(j + 1) * n];
-            for (i, v) in dst.iter_mut().enumerate() {
-                *v = col[i];
-            }
-        }
         let (rs, cs) = (&mut self.rs[..n], &mut self.cs[..n]);
         rs.fill(1.0);
         cs.fill(1.0);
-        let (rm, cm) = (&mut self.d[..n], &mut self.acc[..n]);
-        // Ruiz's iteration with exact (unrounded) factors: after the first
-        // sweep the equilibrated matrix no longer depends on a uniform
-        // scaling of A, so the pivot path does not either.
-        for _ in 0..RUIZ_SWEEPS {
-            rm.fill(0.0);
-            for j in 0..n {
-                let col = &self.a[j * n..(j + 1) * n];
-                let mut c: f64 = 0.0;
-                for (r, v) in rm.iter_mut().zip(col) {
-                    let a = v.abs();
-                    c = c.max(a);
-                    *r = r.max(a);
+        let (rm, cm, fr) = (&mut self.d[..n], &mut self.acc[..n], &mut self.dabs[..n]);
+        // Copy A and take its row and column maxima in one pass.
+        rm.fill(0.0);
+        for j in 0..n {
+            let dst = &mut self.a[j * n..(j + 1) * n];
+            match am.col(j).try_as_col_major() {
+                Some(src) => dst.copy_from_slice(src.as_slice()),
+                None => {
+                    let src = am.col(j);
+                    for (i, v) in dst.iter_mut().enumerate() {
+                        *v = src[i];
+                    }
                 }
-                cm[j] = c;
             }
+            let mut c: f64 = 0.0;
+            for (v, r) in dst.iter().zip(rm.iter_mut()) {
+                let x = v.abs();
+                c = c.max(x);
+                *r = r.max(x);
+            }
+            cm[j] = c;
+        }
+        // Ruiz's iteration with exact (unrounded) factors; each sweep
+        // applies the factors and takes the new maxima in one pass.
+        for _ in 0..RUIZ_SWEEPS {
             let mut worst: f64 = 0.0;
-            for v in rm.iter_mut().chain(cm.iter_mut()) {
-                *v = if *v > 0.0 { 1.0 / v.sqrt() } else { 1.0 };
-                worst = worst.max((v.ln()).abs());
+            for (f, r) in fr.iter_mut().zip(rm.iter()) {
+                *f = if *r > 0.0 { 1.0 / r.sqrt() } else { 1.0 };
+                worst = worst.max(f.ln().abs());
+            }
+            for c in cm.iter_mut() {
+                *c = if *c > 0.0 { 1.0 / c.sqrt() } else { 1.0 };
+                worst = worst.max(c.ln().abs());
             }
             if worst < RUIZ_TOL {
                 break;
             }
+            rm.fill(0.0);
             for j in 0..n {
                 let col = &mut self.a[j * n..(j + 1) * n];
                 let fc = cm[j];
-                for (v, fr) in col.iter_mut().zip(rm.iter()) {
-                    *v *= fr * fc;
+                let mut c: f64 = 0.0;
+                for ((v, f), r) in col.iter_mut().zip(fr.iter()).zip(rm.iter_mut()) {
+                    *v *= f * fc;
+                    let x = v.abs();
+                    c = c.max(x);
+                    *r = r.max(x);
                 }
                 cs[j] *= fc;
+                cm[j] = c;
             }
-            for (r, f) in rs.iter_mut().zip(rm.iter()) {
+            for (r, f) in rs.iter_mut().zip(fr.iter()) {
                 *r *= f;
             }
         }
@@ -725,11 +738,7 @@ impl Work {
                     for (k, &ak) in col.iter().enumerate() {
                         if ak != 0.0 {
                             let bk = &self.binv[k * n..(k + 1) * n];
-                            for ((di, da), b) in d.iter_mut().zip(dabs.iter_mut()).zip(bk) {
-                                let t = b * ak;
-                                *di -= t;
-                                *da += t.abs();
-                            }
+                            kernels::axpy_abs(d, dabs, bk, -ak, ak.abs());
                         }
                     }
                 }
@@ -761,9 +770,7 @@ impl Work {
             };
             let dr = self.d[r];
             let theta = self.x[r] / dr;
-            for (xi, di) in self.x[..n].iter_mut().zip(&self.d[..n]) {
-                *xi -= theta * di;
-            }
+            kernels::axpy(&mut self.x[..n], &self.d[..n], -theta);
             // The other tied rows are degenerate now: make them exactly so.
             for t in &self.tied {
                 self.x[t.0] = 0.0;
@@ -776,9 +783,7 @@ impl Work {
                 let p = col[r];
                 if p != 0.0 {
                     let p = p / dr;
-                    for (c, di) in col.iter_mut().zip(d) {
-                        *c -= di * p;
-                    }
+                    kernels::axpy(col, d, -p);
                     col[r] = p;
                 }
             }
@@ -866,11 +871,7 @@ impl Work {
                     let ap = self.ar[p];
                     if ap != 0.0 {
                         let fcol = &self.finv[p * ld..p * ld + m];
-                        for ((dk, da), f) in ds.iter_mut().zip(dsabs.iter_mut()).zip(fcol) {
-                            let t = f * ap;
-                            *dk += t;
-                            *da += t.abs();
-                        }
+                        kernels::axpy_abs(ds, dsabs, fcol, ap, ap.abs());
                     }
                 }
             }
@@ -889,10 +890,7 @@ impl Work {
                         } else {
                             &self.cover[..n]
                         };
-                        for ((ai, da), c) in acc.iter_mut().zip(dabs.iter_mut()).zip(col) {
-                            *ai += c * dk;
-                            *da += c.abs() * dka;
-                        }
+                        kernels::axpy_abs(acc, dabs, col, dk, dka);
                     }
                 }
                 let d = &mut self.d[..n];
@@ -975,12 +973,8 @@ impl Work {
                 (self.x[leaving], self.d[leaving])
             };
             let theta = lx / ld_;
-            for i in 0..n {
-                self.x[i] -= theta * self.d[i];
-            }
-            for k in 0..m {
-                self.xs[k] -= theta * self.ds[k];
-            }
+            kernels::axpy(&mut self.x[..n], &self.d[..n], -theta);
+            kernels::axpy(&mut self.xs[..m], &self.ds[..m], -theta);
             // The other tied rows are degenerate now: make them exactly so.
             for t in &self.tied {
                 if t.0 >= n {
@@ -1056,12 +1050,10 @@ impl Work {
         let (g, ds) = (&self.g[..m], &self.ds[..m]);
         for p in 0..m {
             let fcol = &mut self.finv[p * ld..p * ld + m + 1];
-            let y: f64 = -fcol[..m].iter().zip(g).map(|(f, g)| f * g).sum::<f64>();
+            let y = -kernels::dot(&fcol[..m], g);
             let coef = y / delta;
             if coef != 0.0 {
-                for (f, dk) in fcol[..m].iter_mut().zip(ds) {
-                    *f += dk * coef;
-                }
+                kernels::axpy(&mut fcol[..m], ds, coef);
             }
             fcol[m] = -coef;
         }
@@ -1087,9 +1079,7 @@ impl Work {
             let t = fcol[k0];
             if t != 0.0 {
                 let t = t / delta;
-                for (f, dk) in fcol.iter_mut().zip(&self.ds[..m]) {
-                    *f -= dk * t;
-                }
+                kernels::axpy(fcol, &self.ds[..m], -t);
                 fcol[k0] = t;
             }
         }
@@ -1113,9 +1103,7 @@ impl Work {
             let t = fcol[k0];
             if t != 0.0 {
                 let t = t / delta;
-                for (f, dk) in fcol.iter_mut().zip(&self.ds[..m]) {
-                    *f -= dk * t;
-                }
+                kernels::axpy(fcol, &self.ds[..m], -t);
                 fcol[k0] = t; // junk row k0, overwritten below
             }
         }
@@ -1149,18 +1137,16 @@ impl Work {
         self.gather_row(i);
         let (g, u) = (&self.g[..m], &self.ds[..m]);
         // u = F^-1[:, p0] (the entering column), y_p0 = -g . u = -d_i.
-        let yp0: f64 = -u.iter().zip(g).map(|(a, b)| a * b).sum::<f64>();
+        let yp0 = -kernels::dot(u, g);
         for p in 0..m {
             if p == p0 {
                 continue;
             }
             let fcol = &mut self.finv[p * ld..p * ld + m];
-            let y: f64 = -fcol.iter().zip(g).map(|(f, g)| f * g).sum::<f64>();
+            let y = -kernels::dot(fcol, g);
             let t = y / yp0;
             if t != 0.0 {
-                for (f, uk) in fcol.iter_mut().zip(u) {
-                    *f -= uk * t;
-                }
+                kernels::axpy(fcol, u, -t);
             }
         }
         for k in 0..m {

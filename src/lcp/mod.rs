@@ -158,6 +158,7 @@
 mod dense;
 mod frictional;
 mod io;
+mod kernels;
 mod lemke;
 mod pgs;
 mod problem;

@@ -210,10 +210,7 @@ impl LcpSolver for Pgs {
                         let delta = znew - zi;
                         if delta != 0.0 {
                             z[i] = znew;
-                            let col = a.col(i);
-                            for (k, wk) in w.iter_mut().enumerate() {
-                                *wk += col[k] * delta;
-                            }
+                            add_column(a, i, delta, w);
                         }
                     }
                 }
@@ -242,6 +239,19 @@ impl LcpSolver for Pgs {
         solution.residual = residual;
         solution.warm_started = warm;
         Ok(())
+    }
+}
+
+/// `w += delta A[:, j]`.
+fn add_column(a: faer::MatRef<'_, f64>, j: usize, delta: f64, w: &mut [f64]) {
+    match a.col(j).try_as_col_major() {
+        Some(col) => super::kernels::axpy(w, col.as_slice(), delta),
+        None => {
+            let col = a.col(j);
+            for (k, wk) in w.iter_mut().enumerate() {
+                *wk += col[k] * delta;
+            }
+        }
     }
 }
 
@@ -304,10 +314,7 @@ fn block_step(
                 let delta = zr - zi;
                 if delta != 0.0 {
                     work.z[start + i] = zr;
-                    let col = a.col(start + i);
-                    for (r, wr) in work.w[..n].iter_mut().enumerate() {
-                        *wr += col[r] * delta;
-                    }
+                    add_column(a, start + i, delta, &mut work.w[..n]);
                 }
             }
             return Ok(());
@@ -327,10 +334,7 @@ fn block_step(
         let delta = zr - zi;
         if delta != 0.0 {
             work.z[start + i] = zr;
-            let col = a.col(start + i);
-            for (r, wr) in work.w[..n].iter_mut().enumerate() {
-                *wr += col[r] * delta;
-            }
+            add_column(a, start + i, delta, &mut work.w[..n]);
         }
     }
     Ok(())

@@ -173,11 +173,16 @@ impl ResidualWork {
         }
         for (j, &zj) in z.iter().enumerate() {
             if zj != 0.0 {
-                let col = a.col(j);
-                for i in 0..n {
-                    let term = col[i] * zj;
-                    s[i] += term.abs();
-                    v[i] += term;
+                match a.col(j).try_as_col_major() {
+                    Some(col) => super::kernels::axpy_abs(v, s, col.as_slice(), zj, zj.abs()),
+                    None => {
+                        let col = a.col(j);
+                        for i in 0..n {
+                            let term = col[i] * zj;
+                            s[i] += term.abs();
+                            v[i] += term;
+                        }
+                    }
                 }
             }
         }
