@@ -109,6 +109,14 @@ fn run(c: &mut Criterion, group: &str, cases: &[(usize, Lcp)]) {
             g.bench_with_input(BenchmarkId::new(name, size), lcp, |b, lcp| {
                 b.iter(|| solver.solve_into(lcp, &mut sol, false).is_ok())
             });
+            if name == "lemke_basis" {
+                // A warm start from the solution itself: equilibration, one
+                // factorization and the verification, no pivot. The
+                // difference to the cold solve is the cost of the pivots.
+                g.bench_with_input(BenchmarkId::new("lemke_warm", size), lcp, |b, lcp| {
+                    b.iter(|| solver.solve_into(lcp, &mut sol, true).is_ok())
+                });
+            }
         }
     }
     g.finish();
