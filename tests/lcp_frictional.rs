@@ -104,7 +104,7 @@ fn assert_coulomb(f: &FrictionalContactLcp, c: &ContactSolution) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
     fn lemke_solutions_obey_coulomb(nc in 1usize..=13, seed in any::<u64>()) {

@@ -20,7 +20,7 @@ fn lcp_from(a: &[&[f64]], q: &[f64]) -> Lcp {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
 
     #[test]
     fn lemke_solves_random_spd(n in 1usize..=40, seed in any::<u64>()) {

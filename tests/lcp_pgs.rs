@@ -9,7 +9,7 @@ use lcp_support::*;
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
     fn pgs_agrees_with_lemke_on_spd(n in 1usize..=40, seed in any::<u64>()) {

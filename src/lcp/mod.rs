@@ -16,6 +16,23 @@
 //! implements [`LcpSolver`], an object-safe trait (a simulation holds a
 //! `Box<dyn LcpSolver>`).
 //!
+//! ```
+//! use contact2d::lcp::{Lcp, LcpSolution, LcpSolver, Lemke, Pgs};
+//! use faer::{Col, Mat};
+//!
+//! // A = [[2, 1], [1, 2]], q = (-5, -6): z = (4/3, 7/3), w = 0.
+//! let a = Mat::from_fn(2, 2, |i, j| if i == j { 2.0 } else { 1.0 });
+//! let lcp = Lcp::new(a, Col::from_fn(2, |i| [-5.0, -6.0][i]))?;
+//! let mut solvers: Vec<Box<dyn LcpSolver>> = vec![Box::new(Lemke::new()), Box::new(Pgs::new())];
+//! let mut sol = LcpSolution::new();
+//! for s in &mut solvers {
+//!     s.solve_into(&lcp, &mut sol, false)?;
+//!     assert!((sol.z()[0] - 4.0 / 3.0).abs() < 1e-9 && (sol.z()[1] - 7.0 / 3.0).abs() < 1e-9);
+//!     assert!(sol.residual() < 1e-9);
+//! }
+//! # Ok::<(), contact2d::lcp::LcpError>(())
+//! ```
+//!
 //! # The residual, and what "solved" means
 //!
 //! A solver never returns `Ok` for something that is not a solution: before
