@@ -48,7 +48,9 @@ pub enum LemkeVariant {
 /// ([`with_retry`](Self::with_retry)).
 ///
 /// The solver keeps its workspace between calls; it allocates only when a
-/// problem is larger than every problem it has solved before.
+/// problem is larger than every problem it has solved before, or when a
+/// basis representation runs for the first time (the other one is used
+/// only on a retry; each holds one `n x n` array).
 ///
 /// # The covering vector
 /// The solver's own ([`with_covering_vector`](Self::with_covering_vector)),
@@ -430,6 +432,13 @@ struct Work {
 const RUIZ_SWEEPS: usize = 2;
 const RUIZ_TOL: f64 = 0.1;
 
+/// Grow a square workspace to `cap x cap` (never shrinks).
+fn grow_square(v: &mut Vec<f64>, cap: usize) {
+    if v.len() < cap * cap {
+        v.resize(cap * cap, 0.0);
+    }
+}
+
 impl Work {
     fn reserve(&mut self, n: usize) {
         self.n = n;
@@ -439,9 +448,9 @@ impl Work {
         let cap = n.max(self.cap);
         self.cap = cap;
         let nn = cap * cap;
-        for v in [&mut self.a, &mut self.binv, &mut self.finv] {
-            v.resize(nn, 0.0);
-        }
+        // The inverse of the variant in use is grown when it first runs
+        // (`grow_square`), so that only one n x n inverse is held.
+        self.a.resize(nn, 0.0);
         for v in [
             &mut self.q,
             &mut self.cover,
@@ -705,6 +714,7 @@ impl Work {
 
     fn run_dense(&mut self, o: &Options) -> Outcome {
         let n = self.n;
+        grow_square(&mut self.binv, self.cap);
         let z0 = 2 * n;
         let binv = &mut self.binv[..n * n];
         binv.fill(0.0);
@@ -838,6 +848,7 @@ impl Work {
     fn run_basis(&mut self, o: &Options) -> Outcome {
         const CHECK_EVERY: usize = 32;
         let n = self.n;
+        grow_square(&mut self.finv, self.cap);
         let ld = n;
         let z0 = 2 * n;
         self.m = 0;
