@@ -442,3 +442,82 @@ fn boxed_trait_object() {
     assert!(Lemke::new().with_tolerance(0.0).is_err());
     assert!(Lemke::new().with_pivot_tolerance(2.0).is_err());
 }
+
+/// Positive semidefinite (rank-deficient, plus a skew part) problems with a
+/// solution by construction (`q = w0 - A z0`, `z0 . w0 = 0`): Lemke must
+/// find one (a ray would prove infeasibility for such matrices).
+#[test]
+fn feasible_semidefinite_problems_are_solved() {
+    for seed in 0..80u64 {
+        let mut rng = Rng(seed);
+        let n = [5usize, 20, 60, 120][seed as usize % 4];
+        let r = 1 + (rng.next_u64() as usize % n);
+        let b = Mat::from_fn(n, r, |_, _| rng.range(-1.0, 1.0));
+        let mut a = Mat::from_fn(n, n, |i, j| {
+            (0..r).map(|k| b[(i, k)] * b[(j, k)]).sum::<f64>()
+        });
+        if seed % 3 == 0 {
+            let k = Mat::from_fn(n, n, |_, _| rng.range(-1.0, 1.0));
+            a = Mat::from_fn(n, n, |i, j| a[(i, j)] + k[(i, j)] - k[(j, i)]);
+        }
+        let z0: Vec<f64> = (0..n)
+            .map(|_| {
+                if rng.uniform() < 0.4 {
+                    rng.range(0.0, 2.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let w0: Vec<f64> = (0..n)
+            .map(|i| {
+                if z0[i] == 0.0 && rng.uniform() < 0.5 {
+                    rng.range(0.0, 1.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let q = Col::from_fn(n, |i| {
+            w0[i] - (0..n).map(|j| a[(i, j)] * z0[j]).sum::<f64>()
+        });
+        let lcp = Lcp::new(a, q).unwrap();
+        for v in VARIANTS {
+            let sol = Lemke::new().with_variant(v).solve(&lcp, None).unwrap();
+            assert_solves(&lcp, &sol, 1e-9);
+        }
+    }
+}
+
+/// Semidefinite problems with a zero row and `q_i < 0` there have no
+/// solution: every one must be reported as a ray, never as solved.
+#[test]
+fn infeasible_semidefinite_problems_are_rays() {
+    for seed in 0..60u64 {
+        let mut rng = Rng(seed);
+        let n = [5usize, 20, 60][seed as usize % 3];
+        let mut a = Mat::<f64>::zeros(n, n);
+        for i in 0..n / 2 {
+            let (x, y) = (2 * i, 2 * i + 1);
+            let s = rng.range(0.5, 2.0);
+            a[(x, y)] = s;
+            a[(y, x)] = -s;
+        }
+        for j in 0..n {
+            a[(n - 1, j)] = 0.0;
+        }
+        let q = Col::from_fn(n, |i| {
+            if i == n - 1 {
+                -1.0
+            } else {
+                rng.range(-1.0, 1.0)
+            }
+        });
+        let lcp = Lcp::new(a, q).unwrap();
+        let r = Lemke::new().solve(&lcp, None);
+        assert!(
+            matches!(r, Err(LcpError::RayTermination { .. })),
+            "seed {seed}: {r:?}"
+        );
+    }
+}
