@@ -5,6 +5,17 @@
 //! versions use fused multiply-adds, so results can differ in the last bit
 //! between machines (every solution is verified anyway).
 
+/// `max(a, b)` for non-NaN inputs, written as a select so that loops over
+/// it vectorize (`f64::max` has NaN semantics that get in the way).
+#[inline(always)]
+pub(crate) fn fmax(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 /// `y += a x`.
 #[inline]
 pub(crate) fn axpy(y: &mut [f64], x: &[f64], a: f64) {

@@ -516,8 +516,8 @@ impl Work {
             let mut c: f64 = 0.0;
             for (v, r) in dst.iter().zip(rm.iter_mut()) {
                 let x = v.abs();
-                c = c.max(x);
-                *r = r.max(x);
+                c = kernels::fmax(c, x);
+                *r = kernels::fmax(*r, x);
             }
             cm[j] = c;
         }
@@ -544,8 +544,8 @@ impl Work {
                 for ((v, f), r) in col.iter_mut().zip(fr.iter()).zip(rm.iter_mut()) {
                     *v *= f * fc;
                     let x = v.abs();
-                    c = c.max(x);
-                    *r = r.max(x);
+                    c = kernels::fmax(c, x);
+                    *r = kernels::fmax(*r, x);
                 }
                 cs[j] *= fc;
                 cm[j] = c;

@@ -204,10 +204,19 @@ impl ResidualWork {
             v[i] = if s[i] > 0.0 { 1.0 / s[i] } else { 0.0 };
         }
         for (j, tj) in t.iter_mut().enumerate() {
-            let col = a.col(j);
             let mut m: f64 = 0.0;
-            for k in 0..n {
-                m = m.max(col[k].abs() * v[k]);
+            match a.col(j).try_as_col_major() {
+                Some(col) => {
+                    for (c, vk) in col.as_slice().iter().zip(v.iter()) {
+                        m = super::kernels::fmax(m, c.abs() * vk);
+                    }
+                }
+                None => {
+                    let col = a.col(j);
+                    for k in 0..n {
+                        m = super::kernels::fmax(m, col[k].abs() * v[k]);
+                    }
+                }
             }
             *tj = m;
         }
