@@ -235,8 +235,8 @@ pub enum LcpError {
         /// The diagonal entry.
         value: f64,
     },
-    /// Block PGS found no solution of the small LCP of a diagonal block.
-    #[error("block PGS: the diagonal block {block} (rows {start}..{end}) has no solvable complementary basis")]
+    /// Block PGS: every complementary basis of a diagonal block is singular.
+    #[error("block PGS: every complementary basis of the diagonal block {block} (rows {start}..{end}) is singular")]
     SingularBlock {
         /// Index of the block.
         block: usize,

@@ -13,6 +13,9 @@ use super::{Lcp, LcpError, LcpSolution, LcpSolver, Lemke};
 /// blocks are solved by a nested [`Lemke`].
 const ENUM_MAX: usize = 4;
 
+/// Relative size below which a computed block right-hand side is round-off.
+const SNAP: f64 = 1e-13;
+
 /// Projected Gauss–Seidel with relaxation (PSOR), in scalar or block mode.
 ///
 /// * Scalar mode (the problem has no block sizes): one unknown at a time,
@@ -24,7 +27,8 @@ const ENUM_MAX: usize = 4;
 ///   solution, `z_b <- max(0, (1 - omega) z_b + omega z_b*)`. Blocks of up
 ///   to 4 unknowns are solved by enumerating their complementary bases in a
 ///   fixed order (by number of basic unknowns, then binary order) and
-///   taking the first whose solution verifies; larger blocks by Lemke.
+///   taking the first whose solution verifies (else the best one: the
+///   final check decides); larger blocks by Lemke.
 ///
 /// The iteration stops when the [residual](super::residual) is at most the
 /// tolerance (checked on a freshly recomputed `w = A z + q`), or fails with
@@ -272,13 +276,20 @@ fn block_step(
         let mut ab = [0.0f64; ENUM_MAX * ENUM_MAX];
         let mut qb = [0.0f64; ENUM_MAX];
         for i in 0..k {
-            let mut s = work.w[start + i];
+            let wi = work.w[start + i];
+            let (mut s, mut mag) = (wi, wi.abs());
             for j in 0..k {
                 let v = a[(start + i, start + j)];
                 ab[i + j * k] = v;
-                s -= v * work.z[start + j];
+                let t = v * work.z[start + j];
+                s -= t;
+                mag += t.abs();
             }
-            qb[i] = s;
+            // q_b = w_b - A_bb z_b cancels: a value within round-off of
+            // zero is zero (the Tm rows of a frictional block are exactly
+            // zero, and a negative round-off there makes the block
+            // infeasible).
+            qb[i] = if s.abs() <= SNAP * mag { 0.0 } else { s };
         }
         solve_small(k, &ab[..k * k], &qb[..k], &mut znew[..k])
     } else {
@@ -343,7 +354,8 @@ fn block_step(
 /// Solve the LCP `(A, q)` of dimension `k <= 4` exactly by enumerating
 /// complementary bases: by number of basic `z`, then in binary order; the
 /// first basis whose solution has a dimensionless residual below `1e-12`
-/// wins; failing that, the best one below `1e-8`. `A` is column-major.
+/// wins; failing that, the one with the smallest residual. Returns `false`
+/// only if every basis is singular. `A` is column-major.
 pub(crate) fn solve_small(k: usize, a: &[f64], q: &[f64], z: &mut [f64]) -> bool {
     debug_assert!(k <= ENUM_MAX);
     if q[..k].iter().all(|&v| v >= 0.0) {
@@ -372,7 +384,10 @@ pub(crate) fn solve_small(k: usize, a: &[f64], q: &[f64], z: &mut [f64]) -> bool
             }
         }
     }
-    if best <= 1e-8 {
+    // No basis verifies (possible only through round-off, or for a block
+    // whose LCP has no solution): take the best candidate and let the sweeps
+    // and the final verification decide.
+    if best.is_finite() {
         z[..k].copy_from_slice(&best_z[..k]);
         return true;
     }
@@ -485,8 +500,8 @@ mod tests {
         assert!((z[0] - 4.0 / 3.0).abs() < 1e-14 && (z[1] - 7.0 / 3.0).abs() < 1e-14);
         assert!(solve_small(2, &a, &[-1.0, 5.0], &mut z));
         assert!((z[0] - 0.5).abs() < 1e-15 && z[1] == 0.0);
-        // infeasible: A = -I, q = -1
-        let a = [-1.0, 0.0, 0.0, -1.0];
+        // every basis singular: A = 0, q = -1
+        let a = [0.0, 0.0, 0.0, 0.0];
         assert!(!solve_small(2, &a, &[-1.0, -1.0], &mut z));
     }
 
