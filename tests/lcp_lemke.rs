@@ -370,27 +370,63 @@ fn warm_start_same_solution_fewer_pivots() {
     let q0 = vector(n, &mut rng, -1.0, 1.0);
     let dq = vector(n, &mut rng, -1.0, 1.0);
     for v in VARIANTS {
-        let mut warm = Lemke::new().with_variant(v);
-        let mut cold = Lemke::new().with_variant(v);
-        let mut ws = LcpSolution::new();
-        let (mut pw, mut pc, mut reused) = (0, 0, 0);
-        for step in 0..40 {
-            let t = step as f64 * 0.004;
-            let q = Col::from_fn(n, |i| q0[i] + t * dq[i]);
-            let lcp = Lcp::new(a.clone(), q).unwrap();
-            warm.solve_into(&lcp, &mut ws, step > 0).unwrap();
-            let cs = cold.solve(&lcp, None).unwrap();
-            assert_solves(&lcp, &ws, 1e-10);
-            assert!(rel_diff(ws.z(), cs.z()) < 1e-10, "step {step}");
-            pw += ws.pivots();
-            pc += cs.pivots();
-            if ws.warm_started() {
-                assert_eq!(ws.pivots(), 0);
-                reused += 1;
+        for pivoting in [false, true] {
+            let mut warm = Lemke::new().with_variant(v).with_warm_pivoting(pivoting);
+            let mut cold = Lemke::new().with_variant(v);
+            let mut ws = LcpSolution::new();
+            let (mut pw, mut pc, mut reused, mut changed) = (0, 0, 0, 0);
+            for step in 0..40 {
+                let t = step as f64 * 0.004;
+                let q = Col::from_fn(n, |i| q0[i] + t * dq[i]);
+                let lcp = Lcp::new(a.clone(), q).unwrap();
+                let before = ws.basic_z().to_vec();
+                warm.solve_into(&lcp, &mut ws, step > 0).unwrap();
+                let cs = cold.solve(&lcp, None).unwrap();
+                assert_solves(&lcp, &ws, 1e-10);
+                assert!(rel_diff(ws.z(), cs.z()) < 1e-10, "step {step}");
+                pw += ws.pivots();
+                pc += cs.pivots();
+                if step > 0 && before != ws.basic_z() {
+                    changed += 1;
+                }
+                if ws.warm_started() {
+                    reused += 1;
+                    if !pivoting {
+                        assert_eq!(ws.pivots(), 0);
+                    }
+                }
+            }
+            assert!(changed > 0, "the active set must change along the sequence");
+            assert!(pw < pc, "{v:?} {pivoting}: warm {pw} vs cold {pc} pivots");
+            assert!(reused >= 20, "{v:?}: warm start used {reused} times");
+            if pivoting {
+                // Every step after the first is warm: the active set changes
+                // by a few unknowns, which takes a few pivots.
+                assert_eq!(reused, 39);
+                assert!(pw * 5 < pc, "{v:?}: warm {pw} vs cold {pc} pivots");
             }
         }
-        assert!(pw < pc, "{v:?}: warm {pw} vs cold {pc} pivots");
-        assert!(reused >= 20, "{v:?}: warm start used {reused} times");
+    }
+}
+
+/// A warm start from a basis far from the new solution still returns the
+/// verified solution (pivoting from it, or cold).
+#[test]
+fn warm_start_from_a_distant_basis() {
+    let mut rng = Rng(22);
+    for n in [10, 40] {
+        for v in VARIANTS {
+            let a = spd(n, &mut rng, 0.05);
+            let lcp1 = Lcp::new(a.clone(), vector(n, &mut rng, -1.0, 1.0)).unwrap();
+            let lcp2 = Lcp::new(a, vector(n, &mut rng, -1.0, 1.0)).unwrap();
+            let mut s = Lemke::new().with_variant(v);
+            let mut sol = LcpSolution::new();
+            s.solve_into(&lcp1, &mut sol, false).unwrap();
+            s.solve_into(&lcp2, &mut sol, true).unwrap();
+            assert_solves(&lcp2, &sol, 1e-10);
+            let cold = Lemke::new().solve(&lcp2, None).unwrap();
+            assert!(rel_diff(sol.z(), cold.z()) < 1e-10);
+        }
     }
 }
 

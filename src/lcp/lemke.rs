@@ -78,6 +78,7 @@ pub struct Lemke {
     degeneracy_tolerance: f64,
     variant: LemkeVariant,
     retry: bool,
+    warm_pivoting: bool,
     work: Work,
 }
 
@@ -91,6 +92,7 @@ impl Default for Lemke {
             degeneracy_tolerance: 1e-11,
             variant: LemkeVariant::default(),
             retry: true,
+            warm_pivoting: true,
             work: Work::default(),
         }
     }
@@ -106,6 +108,7 @@ impl fmt::Debug for Lemke {
             .field("degeneracy_tolerance", &self.degeneracy_tolerance)
             .field("variant", &self.variant)
             .field("retry", &self.retry)
+            .field("warm_pivoting", &self.warm_pivoting)
             .finish_non_exhaustive()
     }
 }
@@ -207,6 +210,17 @@ impl Lemke {
         self
     }
 
+    /// On a warm start whose previous basis does not solve the new problem,
+    /// pivot from that basis (with the covering vector `d = B 1`, which
+    /// makes `B^-1 d = 1`) before falling back to a cold start (default
+    /// `true`). With `false` the solver starts cold at once. A result of
+    /// such pivoting is verified like any other and reported with
+    /// [`warm_started`](LcpSolution::warm_started) `true` and its pivots.
+    pub fn with_warm_pivoting(mut self, warm_pivoting: bool) -> Self {
+        self.warm_pivoting = warm_pivoting;
+        self
+    }
+
     /// The covering vector, if one was set (`None`: the default).
     pub fn covering_vector(&self) -> Option<&[f64]> {
         self.covering.as_deref()
@@ -266,19 +280,38 @@ impl LcpSolver for Lemke {
         }
         w.scale(lcp, self.covering.as_deref());
         let tol = self.tolerance;
+        let opts = Options {
+            limit,
+            piv_tol: self.pivot_tolerance,
+            tie_tol: self.degeneracy_tolerance,
+        };
+        let mut total = 0usize;
         if warm_start && solution.dim() == n {
+            // The previous basis: one factorization, and done if it solves
+            // the new problem.
             w.sset.clear();
             w.sset.extend((0..n).filter(|&j| solution.basic[j]));
             if let Ok(r) = w.polish(lcp, tol) {
                 w.write(solution, n, 0, r, true);
                 return Ok(());
             }
+            // Otherwise pivot from it (then, if that fails, start cold).
+            if self.warm_pivoting {
+                w.sset.clear();
+                w.sset.extend((0..n).filter(|&j| solution.basic[j]));
+                let outcome = w.run_basis_warm(&opts);
+                if let Outcome::Solved { pivots } = outcome {
+                    total = pivots;
+                    if let Ok(r) = w.finish(lcp, tol) {
+                        w.write(solution, n, pivots, r, true);
+                        return Ok(());
+                    }
+                } else {
+                    total = outcome.pivots();
+                }
+                w.set_cover(lcp, self.covering.as_deref());
+            }
         }
-        let opts = Options {
-            limit,
-            piv_tol: self.pivot_tolerance,
-            tie_tol: self.degeneracy_tolerance,
-        };
         // Attempts: the configured variant; on failure (a ray, a singular
         // basis or an unverified end, which for a solvable problem can only
         // come from round-off or from the covering vector) the other basis
@@ -301,7 +334,6 @@ impl LcpSolver for Lemke {
         } else {
             &[(self.variant, false), (other, false)]
         };
-        let mut total = 0usize;
         let mut first_err: Option<LcpError> = None;
         for &(variant, fallback_cover) in attempts {
             if fallback_cover {
@@ -370,6 +402,17 @@ enum Outcome {
     Ray { pivots: usize },
     Limit { pivots: usize },
     Singular { pivots: usize },
+}
+
+impl Outcome {
+    fn pivots(&self) -> usize {
+        match *self {
+            Outcome::Solved { pivots }
+            | Outcome::Ray { pivots }
+            | Outcome::Limit { pivots }
+            | Outcome::Singular { pivots } => pivots,
+        }
+    }
 }
 
 /// The solver's workspace. Vectors grow to the largest dimension seen.
@@ -564,17 +607,22 @@ impl Work {
         for v in &mut self.q[..n] {
             *v /= self.sigma;
         }
-        // The covering vector: the solver's, else the problem's, else all
-        // ones in the original units.
+        self.set_cover(lcp, covering);
+    }
+
+    /// The covering vector: the solver's, else the problem's, else all ones
+    /// in the original units (equilibrated like `q`).
+    fn set_cover(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
+        let n = self.n;
         match covering.or(lcp.covering_vector()) {
             Some(c) => {
                 for i in 0..n {
-                    self.cover[i] = rs[i] * c[i] / self.sigma;
+                    self.cover[i] = self.rs[i] * c[i] / self.sigma;
                 }
             }
             None => {
                 for i in 0..n {
-                    self.cover[i] = rs[i] / self.sigma;
+                    self.cover[i] = self.rs[i] / self.sigma;
                 }
             }
         }
@@ -846,17 +894,65 @@ impl Work {
     // Basis variant: identity columns plus an m x m inverse.
 
     fn run_basis(&mut self, o: &Options) -> Outcome {
-        const CHECK_EVERY: usize = 32;
         let n = self.n;
         grow_square(&mut self.finv, self.cap);
-        let ld = n;
-        let z0 = 2 * n;
         self.m = 0;
         for i in 0..n {
             self.pos_r[i] = NONE;
             self.x[i] = self.q[i];
         }
         self.pos_s[..=n].fill(NONE);
+        self.pivot_basis(o)
+    }
+
+    /// Start from the complementary basis of `sset` (a previous solution)
+    /// with the covering vector `d = B 1`, so that `B^-1 d = 1` and
+    /// `z0 = max_i(-x_i)` makes every basic value nonnegative: Lemke's
+    /// method from there usually needs a few pivots where the cold start
+    /// needs about `m`. `d` may have entries of any sign, so a ray proves
+    /// nothing here (the caller then starts cold).
+    fn run_basis_warm(&mut self, o: &Options) -> Outcome {
+        let n = self.n;
+        grow_square(&mut self.finv, self.cap);
+        self.pos_r[..n].fill(NONE);
+        self.pos_s[..=n].fill(NONE);
+        let m = self.sset.len();
+        for k in 0..m {
+            let j = self.sset[k];
+            self.slist[k] = n + j;
+            self.pos_s[j] = k;
+            self.rlist[k] = j;
+            self.pos_r[j] = k;
+        }
+        self.m = m;
+        for i in 0..n {
+            self.cover[i] = if self.pos_r[i] == NONE { 1.0 } else { 0.0 };
+        }
+        for k in 0..m {
+            let j = self.sset[k];
+            kernels::axpy(&mut self.cover[..n], &self.a[j * n..(j + 1) * n], -1.0);
+        }
+        if !self.refactor(false) {
+            return Outcome::Singular { pivots: 0 };
+        }
+        self.pivot_basis(o)
+    }
+
+    /// The pivoting loop of the basis variant from the current basis, with
+    /// `z0` entering first.
+    fn pivot_basis(&mut self, o: &Options) -> Outcome {
+        const CHECK_EVERY: usize = 32;
+        let n = self.n;
+        let ld = n;
+        let z0 = 2 * n;
+        // A basis that is already feasible (possible on a warm start) is a
+        // solution: nothing to pivot.
+        let feasible = (0..n).all(|i| self.pos_r[i] != NONE || self.x[i] >= 0.0)
+            && self.xs[..self.m].iter().all(|&v| v >= 0.0);
+        if feasible {
+            self.collect_basis_current();
+            return Outcome::Solved { pivots: 0 };
+        }
         let mut entering = z0;
         let mut pivots = 0usize;
         loop {
@@ -1014,7 +1110,7 @@ impl Work {
                 self.collect_basis_current();
                 return Outcome::Limit { pivots };
             }
-            if pivots % CHECK_EVERY == 0 && self.basis_drift() > 1e-10 && !self.refactor() {
+            if pivots % CHECK_EVERY == 0 && self.basis_drift() > 1e-10 && !self.refactor(true) {
                 self.collect_basis_current();
                 return Outcome::Singular { pivots };
             }
@@ -1214,8 +1310,9 @@ impl Work {
         }
     }
 
-    /// Refactorize F from the problem data and recompute the basic values.
-    fn refactor(&mut self) -> bool {
+    /// Refactorize F from the problem data and recompute the basic values
+    /// (with `keep_zeros`, exactly zero basic values stay exactly zero).
+    fn refactor(&mut self, keep_zeros: bool) -> bool {
         let (n, m, ld) = (self.n, self.m, self.n);
         let (a, cover, rl, sl) = (&self.a, &self.cover, &self.rlist, &self.slist);
         let ok = self.lu.factor(m, |p, k| {
@@ -1238,7 +1335,7 @@ impl Work {
             for p in 0..m {
                 s += self.finv[k + p * ld] * self.q[self.rlist[p]];
             }
-            if self.xs[k] != 0.0 {
+            if !keep_zeros || self.xs[k] != 0.0 {
                 self.xs[k] = s;
             }
         }
@@ -1257,7 +1354,7 @@ impl Work {
             }
         }
         for i in 0..n {
-            if self.pos_r[i] == NONE && self.x[i] != 0.0 {
+            if self.pos_r[i] == NONE && (!keep_zeros || self.x[i] != 0.0) {
                 self.x[i] = acc[i];
             }
         }

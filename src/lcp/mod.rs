@@ -124,8 +124,11 @@
 //! refinement) and verified with the residual. A warm start does the same
 //! with the basic set of the previous solution: if that verifies, the
 //! solution is returned after one factorization and zero pivots;
-//! otherwise the solver starts cold. `q >= 0` returns `z = 0` without a
-//! pivot.
+//! otherwise Lemke's method pivots from the previous basis, with the
+//! covering vector `d = B 1` (so `B^-1 d = 1` and the first pivot makes
+//! every basic value nonnegative), which takes a few pivots when the active
+//! set changes a little; if that fails the solver starts cold. `q >= 0`
+//! returns `z = 0` without a pivot.
 //!
 //! # Projected Gauss–Seidel ([`Pgs`])
 //!
