@@ -226,7 +226,11 @@ impl LcpSolver for Pgs {
                     }
                 }
             }
-            let check = iterations < 8 || iterations % 4 == 0 || iterations == self.max_iterations;
+            // The residual is checked after sweeps 1, 2, 4, 8, 12, ... (and
+            // the last) on a freshly recomputed w = A z + q (the running w
+            // drifts, and an exact zero such as Tm of an open frictional
+            // pair must be seen as zero).
+            let check = iterations <= 2 || iterations % 4 == 0 || iterations == self.max_iterations;
             if check {
                 compute_w(a, q, &work.z[..n], &mut work.w[..n]);
                 residual = work.res.residual(a, q, &work.z[..n], &work.w[..n]);
