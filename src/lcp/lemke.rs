@@ -452,6 +452,14 @@ struct Work {
     pos_r: Vec<usize>,
     pos_s: Vec<usize>,
     m: usize,
+    /// `G = A[R^c, S]` compact (column-major, leading dimension `n`): the
+    /// rows of the basic `w` (`gl`, positions `pos_g`, `nw` of them) and
+    /// the columns of the basic z in the order of `slist`. The entering
+    /// column is needed on these rows only.
+    gmat: Vec<f64>,
+    gl: Vec<usize>,
+    pos_g: Vec<usize>,
+    nw: usize,
     // ratio test
     tied: Vec<(usize, f64)>,
     lexbuf: Vec<(usize, f64)>,
@@ -523,6 +531,8 @@ impl Work {
             &mut self.pos_r,
             &mut self.pos_s,
             &mut self.sset,
+            &mut self.gl,
+            &mut self.pos_g,
         ] {
             v.resize(cap + 1, 0);
         }
@@ -896,11 +906,15 @@ impl Work {
     fn run_basis(&mut self, o: &Options) -> Outcome {
         let n = self.n;
         grow_square(&mut self.finv, self.cap);
+        grow_square(&mut self.gmat, self.cap);
         self.m = 0;
         for i in 0..n {
             self.pos_r[i] = NONE;
             self.x[i] = self.q[i];
+            self.gl[i] = i;
+            self.pos_g[i] = i;
         }
+        self.nw = n;
         self.pos_s[..=n].fill(NONE);
         self.pivot_basis(o)
     }
@@ -931,6 +945,20 @@ impl Work {
         for k in 0..m {
             let j = self.sset[k];
             kernels::axpy(&mut self.cover[..n], &self.a[j * n..(j + 1) * n], -1.0);
+        }
+        grow_square(&mut self.gmat, self.cap);
+        self.nw = 0;
+        for i in 0..n {
+            if self.pos_r[i] == NONE {
+                self.gl[self.nw] = i;
+                self.pos_g[i] = self.nw;
+                self.nw += 1;
+            } else {
+                self.pos_g[i] = NONE;
+            }
+        }
+        for k in 0..m {
+            self.g_set_col(k, self.sset[k]);
         }
         if !self.refactor(false) {
             return Outcome::Singular { pivots: 0 };
@@ -983,26 +1011,26 @@ impl Work {
                 }
             }
             {
-                let acc = &mut self.acc[..n];
-                let dabs = &mut self.dabs[..n];
+                // The basic-w part on the rows of G only, then scattered to
+                // d and dabs (indexed by row; rows in R are not used).
+                let nw = self.nw;
+                let acc = &mut self.acc[..nw];
+                let accabs = &mut self.ar[..nw];
                 acc.fill(0.0);
-                dabs.fill(0.0);
+                accabs.fill(0.0);
                 for k in 0..m {
                     let dk = self.ds[k];
                     if dk != 0.0 {
-                        let dka = self.dsabs[k];
-                        let s = self.slist[k] - n;
-                        let col = if s < n {
-                            &self.a[s * n..(s + 1) * n]
-                        } else {
-                            &self.cover[..n]
-                        };
-                        kernels::axpy_abs(acc, dabs, col, dk, dka);
+                        let gcol = &self.gmat[k * ld..k * ld + nw];
+                        kernels::axpy_abs(acc, accabs, gcol, dk, self.dsabs[k]);
                     }
                 }
-                let d = &mut self.d[..n];
+                let (d, dabs, gl) = (&mut self.d[..n], &mut self.dabs[..n], &self.gl[..nw]);
                 if entering < n {
-                    d.copy_from_slice(acc);
+                    for (pg, &i) in gl.iter().enumerate() {
+                        d[i] = acc[pg];
+                        dabs[i] = accabs[pg];
+                    }
                 } else {
                     let e = entering - n;
                     let col = if e < n {
@@ -1010,24 +1038,20 @@ impl Work {
                     } else {
                         &self.cover[..n]
                     };
-                    for (((di, da), ai), c) in
-                        d.iter_mut().zip(dabs.iter_mut()).zip(acc.iter()).zip(col)
-                    {
-                        *di = ai - c;
-                        *da += c.abs();
+                    for (pg, &i) in gl.iter().enumerate() {
+                        d[i] = acc[pg] - col[i];
+                        dabs[i] = accabs[pg] + col[i].abs();
                     }
                 }
             }
             // Ratio test over the basic w (key = row i) and basic z (key =
             // variable id).
             let ok = {
-                let (x, d, pos_r) = (&self.x[..n], &self.d[..n], &self.pos_r[..n]);
+                let (x, d, gl) = (&self.x[..n], &self.d[..n], &self.gl[..self.nw]);
                 let dabs = &self.dabs[..n];
                 let (xs, ds, sl) = (&self.xs[..m], &self.ds[..m], &self.slist[..m]);
                 let dsabs = &self.dsabs[..m];
-                let cw = (0..n)
-                    .filter(move |&i| pos_r[i] == NONE)
-                    .map(move |i| (i, x[i], d[i], dabs[i]));
+                let cw = gl.iter().map(move |&i| (i, x[i], d[i], dabs[i]));
                 let cz = (0..m).map(move |k| (sl[k], xs[k], ds[k], dsabs[k]));
                 Self::ratio_test(&mut self.tied, cw.chain(cz), first, o)
             };
@@ -1080,7 +1104,9 @@ impl Work {
                 (self.x[leaving], self.d[leaving])
             };
             let theta = lx / ld_;
-            kernels::axpy(&mut self.x[..n], &self.d[..n], -theta);
+            for &i in &self.gl[..self.nw] {
+                self.x[i] -= theta * self.d[i];
+            }
             kernels::axpy(&mut self.xs[..m], &self.ds[..m], -theta);
             // The other tied rows are degenerate now: make them exactly so.
             for t in &self.tied {
@@ -1148,6 +1174,52 @@ impl Work {
         }
     }
 
+    /// `G[:, k] = A[rows of G, c]` (`c = n`: the covering vector).
+    fn g_set_col(&mut self, k: usize, c: usize) {
+        let (n, ld, nw) = (self.n, self.n, self.nw);
+        let col = if c < n {
+            &self.a[c * n..(c + 1) * n]
+        } else {
+            &self.cover[..n]
+        };
+        let gcol = &mut self.gmat[k * ld..k * ld + nw];
+        for (g, &i) in gcol.iter_mut().zip(&self.gl[..nw]) {
+            *g = col[i];
+        }
+    }
+
+    /// Row `i` leaves G (its `w` leaves the basis); `ncols` columns.
+    fn g_remove_row(&mut self, i: usize, ncols: usize) {
+        let ld = self.n;
+        let pi = self.pos_g[i];
+        let last = self.nw - 1;
+        if pi != last {
+            for k in 0..ncols {
+                self.gmat[pi + k * ld] = self.gmat[last + k * ld];
+            }
+            self.gl[pi] = self.gl[last];
+            self.pos_g[self.gl[pi]] = pi;
+        }
+        self.pos_g[i] = NONE;
+        self.nw = last;
+    }
+
+    /// Write row `j` of A (on the columns of `slist[..ncols]`) into row
+    /// position `pg` of G.
+    fn g_write_row(&mut self, pg: usize, j: usize, ncols: usize) {
+        let (n, ld) = (self.n, self.n);
+        for k in 0..ncols {
+            let c = self.slist[k] - n;
+            self.gmat[pg + k * ld] = if c < n {
+                self.a[j + c * n]
+            } else {
+                self.cover[j]
+            };
+        }
+        self.gl[pg] = j;
+        self.pos_g[j] = pg;
+    }
+
     /// z-type `e` enters, `w_i` leaves: border the inverse. One pass over
     /// `F^-1`: for each column, `y_p = C[i, S] F^-1[:, p]` and the update.
     fn grow(&mut self, e: usize, i: usize, theta: f64) {
@@ -1174,6 +1246,8 @@ impl Work {
         self.pos_r[i] = m;
         self.xs[m] = theta;
         self.m = m + 1;
+        self.g_set_col(m, e - n);
+        self.g_remove_row(i, m + 1);
     }
 
     /// z-type `e` enters, z-type `l` leaves: replace a column of F.
@@ -1194,6 +1268,7 @@ impl Work {
         self.slist[k0] = e;
         self.pos_s[e - n] = k0;
         self.xs[k0] = theta;
+        self.g_set_col(k0, e - n);
     }
 
     /// `w_j` enters, z-type `l` leaves: remove a row and a column of F.
@@ -1229,11 +1304,16 @@ impl Work {
             self.slist[k0] = self.slist[last];
             self.pos_s[self.slist[k0] - n] = k0;
             self.xs[k0] = self.xs[last];
+            let nw = self.nw;
+            self.gmat.copy_within(last * ld..last * ld + nw, k0 * ld);
         }
         self.pos_r[j] = NONE;
         self.pos_s[l - n] = NONE;
         self.x[j] = theta;
         self.m = last;
+        let pg = self.nw;
+        self.nw += 1;
+        self.g_write_row(pg, j, last);
     }
 
     /// `w_j` enters, `w_i` leaves: replace a row of F (one pass over
@@ -1263,6 +1343,9 @@ impl Work {
         self.pos_r[i] = p0;
         self.pos_r[j] = NONE;
         self.x[j] = theta;
+        let pg = self.pos_g[i];
+        self.pos_g[i] = NONE;
+        self.g_write_row(pg, j, m);
     }
 
     /// Largest relative residual of a row of `B x = q` for the current
