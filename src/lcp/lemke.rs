@@ -31,8 +31,9 @@ pub enum LemkeVariant {
     Dense,
     /// The basis as identity columns (the basic `w_i`) plus the `m` columns
     /// of the basic `z_j` (and the artificial `z0`), with the explicit
-    /// inverse of the `m x m` block `F = -A[R, S]` updated per pivot:
-    /// `O(n m + m^2)` per pivot, periodically checked and refactorized.
+    /// inverse of the `m x m` block `F = -A[R, S]` updated per pivot and a
+    /// compact copy of `G = A[R^c, S]`: `O((n - m) m + m^2)` per pivot,
+    /// periodically checked and refactorized.
     #[default]
     Basis,
 }

@@ -112,8 +112,9 @@
 //! [`LemkeVariant::Basis`] (the default) stores only the inverse of the
 //! `m x m` block `F = -A[R, S]` (`S` the basic z, `R` the rows whose `w`
 //! is nonbasic) and updates it per pivot in one of four ways (border,
-//! replace a column, replace a row, delete a row and a column), at a cost
-//! of `O(n m + m^2)` per pivot; the residual of `B x = q` is checked every
+//! replace a column, replace a row, delete a row and a column), keeps
+//! `G = A[R^c, S]` compact, and costs `O((n - m) m + m^2)` per pivot; the
+//! residual of `B x = q` is checked every
 //! 32 pivots and `F` refactorized when it has drifted.
 //! [`LemkeVariant::Dense`] keeps the full `n x n` inverse (the classic
 //! tableau, `O(n^2)` per pivot). See `docs/performance.md` for the numbers.
