@@ -197,3 +197,24 @@ fn lemke_and_block_pgs_agree_physically() {
     assert!(rel_diff(&cl.normal_force, &cp.normal_force) < 1e-7);
     assert!(rel_diff(&cl.tangential_force, &cp.tangential_force) < 1e-7);
 }
+
+/// `tests/data/frictional10.json` (10 pairs, written by `write_lcp_json`
+/// with its blocks and covering vector) replays with both solvers.
+#[test]
+fn frictional_file_replays() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/frictional10.json");
+    let lcp = contact2d::lcp::read_lcp_json(std::fs::File::open(path).unwrap()).unwrap();
+    assert_eq!(lcp.dim(), 30);
+    assert_eq!(lcp.block_sizes(), Some(&[3usize; 10][..]));
+    assert!(lcp.covering_vector().is_some());
+    let l = Lemke::new().solve(&lcp, None).unwrap();
+    let p = Pgs::new().solve(&lcp, None).unwrap();
+    assert_solves(&lcp, &l, 1e-10);
+    assert_solves(&lcp, &p, 1e-10);
+    for j in 0..10 {
+        assert!(
+            (l.z()[3 * j] - p.z()[3 * j]).abs()
+                <= 1e-8 * l.z().iter().fold(0.0f64, |m, v| m.max(*v))
+        );
+    }
+}
