@@ -748,6 +748,11 @@ impl Work {
                 continue;
             }
             let cut = vmin + LEX_TOL * scale;
+            if !cut.is_finite() {
+                // Non-finite entries (a basis gone bad; the verification
+                // will reject the result): keep the candidates as they are.
+                break;
+            }
             let mut keep = 0;
             for k in 0..tied.len() {
                 if vals[k] <= cut {
@@ -755,7 +760,7 @@ impl Work {
                     keep += 1;
                 }
             }
-            tied.truncate(keep);
+            tied.truncate(keep.max(1));
         }
         // Ties that survive every column (only through round-off): the
         // largest pivot is the most stable choice.
