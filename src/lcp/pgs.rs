@@ -478,13 +478,7 @@ fn small_residual(k: usize, a: &[f64], q: &[f64], z: &[f64; ENUM_MAX]) -> f64 {
                 t = t.max(a[i + j * k].abs() / s[i]);
             }
         }
-        let zs = if t > 0.0 {
-            z[j] * t
-        } else if z[j] > 0.0 {
-            1.0
-        } else {
-            0.0
-        };
+        let zs = super::solution::scaled_z(z[j], t);
         let ws = if s[j] > 0.0 { w[j] / s[j] } else { 0.0 };
         res = res.max(zs.min(ws).abs());
     }

@@ -101,9 +101,10 @@ impl LcpSolution {
 /// t_j = max_{k: s_k > 0} |A_kj| / s_k      (the largest relative weight of z_j in a row)
 /// ```
 ///
-/// the scaled quantities are `w~_i = w_i / s_i` and `z~_j = t_j z_j` (a
-/// `z_j` that appears in no row with `s_k > 0` is weighted by its sign
-/// alone; a row with `s_i = 0` likewise), and the residual is
+/// the scaled quantities are `w~_i = w_i / s_i` and `z~_j = t_j z_j`
+/// (bounded to `[-1, 1]`, its range when `w = A z + q`; a `z_j` that appears
+/// in no row with `s_k > 0` is weighted by its sign alone; a row with
+/// `s_i = 0` likewise), and the residual is
 ///
 /// ```text
 /// max_i max( |min(z~_i, w~_i)|,  |w_i - (A z + q)_i| / s_i ).
@@ -121,7 +122,19 @@ pub fn residual(lcp: &Lcp, z: &[f64], w: &[f64]) -> f64 {
     ResidualWork::default().residual(lcp.matrix(), lcp.q(), z, w)
 }
 
-fn sign(x: f64) -> f64 {
+/// `t z` bounded to `[-1, 1]` (its range for an exact `w`; the bound also
+/// keeps `0 * inf` and overflow out), or the sign of `z` if `t = 0`.
+pub(crate) fn scaled_z(z: f64, t: f64) -> f64 {
+    if z == 0.0 {
+        0.0
+    } else if t > 0.0 {
+        (z * t).clamp(-1.0, 1.0)
+    } else {
+        sign(z)
+    }
+}
+
+pub(crate) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
@@ -222,7 +235,7 @@ impl ResidualWork {
         }
         for i in 0..n {
             let ws = if s[i] > 0.0 { w[i] / s[i] } else { sign(w[i]) };
-            let zs = if t[i] > 0.0 { z[i] * t[i] } else { sign(z[i]) };
+            let zs = scaled_z(z[i], t[i]);
             res = res.max(zs.min(ws).abs());
         }
         res
@@ -265,6 +278,16 @@ mod tests {
         assert!(r > 0.1);
         assert_eq!(residual(&lcp, &[f64::NAN, 0.0], &[0.0, 4.0]), f64::INFINITY);
         assert_eq!(residual(&lcp, &[1.0], &[0.0, 4.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn no_overflow_for_extreme_entries() {
+        // z = 0, w = q >= 0 solves it, although |A_kj| / s_k overflows.
+        let m = Mat::from_fn(1, 1, |_, _| 1e300);
+        let lcp = Lcp::new(m, Col::from_fn(1, |_| 1e-300)).unwrap();
+        assert_eq!(residual(&lcp, &[0.0], &[1e-300]), 0.0);
+        assert_eq!(scaled_z(2.0, f64::INFINITY), 1.0);
+        assert_eq!(scaled_z(-2.0, 0.0), -1.0);
     }
 
     #[test]
