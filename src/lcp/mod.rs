@@ -45,8 +45,8 @@
 //! ```
 //!
 //! `w_i / s_i` compares `w_i` with the terms that make it up, and `t_i z_i`
-//! is the largest relative contribution of `z_i` to any row; both are at
-//! most about 1 in magnitude. The residual is zero exactly for a solution,
+//! is the largest relative contribution of `z_i` to any row (bounded to
+//! `[-1, 1]`); both are at most about 1 in magnitude. The residual is zero exactly for a solution,
 //! and it does not change when `(A, q)` is multiplied by `s > 0` or
 //! replaced by `(D1 A D2, D1 q)` with positive diagonal `D1, D2` (and `z`
 //! by `D2^-1 z`): it does not depend on units. Contact matrices are about
