@@ -557,3 +557,38 @@ fn infeasible_semidefinite_problems_are_rays() {
         );
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1024, ..ProptestConfig::default() })]
+
+    /// Arbitrary matrices (most are not P-matrices; entries include 0 and
+    /// values near 1e-300 and 1e300): whatever happens, no panic, and an
+    /// `Ok` is a verified solution.
+    #[test]
+    fn never_ok_for_a_non_solution(n in 1usize..=10, seed in any::<u64>()) {
+        let mut rng = lcp_support::Rng(seed);
+        let special = [0.0, 1.0, -1.0, 1e-300, -1e-300, 1e300, -1e300, 1e-8, -2.0];
+        let pick = |rng: &mut lcp_support::Rng| {
+            if rng.uniform() < 0.3 {
+                special[(rng.next_u64() % special.len() as u64) as usize]
+            } else {
+                rng.range(-2.0, 2.0)
+            }
+        };
+        let a = Mat::from_fn(n, n, |_, _| pick(&mut rng));
+        let q = Col::from_fn(n, |_| pick(&mut rng));
+        let lcp = Lcp::new(a, q).unwrap();
+        let solvers: Vec<Box<dyn LcpSolver>> = vec![
+            Box::new(Lemke::new()),
+            Box::new(Lemke::new().with_variant(LemkeVariant::Dense)),
+            Box::new(contact2d::lcp::Pgs::new().with_max_iterations(100).unwrap()),
+        ];
+        for mut s in solvers {
+            if let Ok(sol) = s.solve(&lcp, None) {
+                let r = contact2d::lcp::residual(&lcp, sol.z(), sol.w());
+                prop_assert!(r <= 1e-9, "{}: residual {r}", s.name());
+                prop_assert!(sol.z().iter().all(|&z| z >= 0.0));
+            }
+        }
+    }
+}
