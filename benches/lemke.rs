@@ -87,8 +87,8 @@ fn solvers() -> Vec<(&'static str, Box<dyn LcpSolver>)> {
 fn run(c: &mut Criterion, group: &str, cases: &[(usize, Lcp)]) {
     let mut g = c.benchmark_group(group);
     g.sample_size(10)
-        .warm_up_time(Duration::from_millis(500))
-        .measurement_time(Duration::from_secs(3));
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
     for (name, mut solver) in solvers() {
         for (size, lcp) in cases {
             let mut sol = LcpSolution::new();
