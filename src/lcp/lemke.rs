@@ -66,8 +66,9 @@ pub enum LemkeVariant {
 ///
 /// # Scaling
 /// Before pivoting, `A` is equilibrated with row and column factors
-/// (`D1 A D2`, Ruiz's iteration: every row and column of the result has
-/// largest entry about 1) and `q` is divided by its largest entry. Every
+/// (`D1 A D2`, at most two sweeps of Ruiz's iteration, which bring the
+/// largest entry of every row and column close to 1) and `q` is divided by
+/// its largest entry. Every
 /// tolerance compares quantities of the same units, so none depends on the
 /// scaling of the problem; multiplying `(A, q)` by any `s > 0` does not
 /// change the pivot sequence.

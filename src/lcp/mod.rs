@@ -93,8 +93,9 @@
 //! the same units, so neither depends on the scaling of the problem.
 //!
 //! **Scaling.** Before pivoting `A` is equilibrated by row and column
-//! factors (`D1 A D2`, Ruiz's iteration, until every row and column has
-//! largest entry about 1) and `q` is divided by its largest entry; this
+//! factors (`D1 A D2`, at most two sweeps of Ruiz's iteration, which bring
+//! the largest entry of every row and column close to 1) and `q` is divided
+//! by its largest entry; this
 //! conditions the factorizations, while the tolerances above are relative
 //! by construction.
 //!
