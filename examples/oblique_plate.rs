@@ -45,8 +45,13 @@ mod common;
 use std::error::Error;
 use std::time::Instant;
 
-use common::model::{contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field};
-use common::plot::{line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series, Wall};
+use common::model::{
+    contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field,
+};
+use common::plot::{
+    line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series,
+    Wall,
+};
 use contact2d::output::{Probe, Recorder};
 use contact2d::paper::{self, plate};
 use contact2d::prelude::*;
@@ -135,7 +140,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         recorder.finish()?;
 
         // The summary for this mu.
-        let a = simulation.node_displacement(0, plate::POINT_A).expect("A exists");
+        let a = simulation
+            .node_displacement(0, plate::POINT_A)
+            .expect("A exists");
         // The rebound: vertical momentum over mass (the mass: initial
         // momentum over initial velocity).
         let rebound = simulation.momentum()[1] / mass;
@@ -169,15 +176,20 @@ fn run() -> Result<(), Box<dyn Error>> {
             worst_residual
         );
 
-        let style = match mu {
-            m if m == 0.0 => LineStyle::Solid,
-            m if m < 0.2 => LineStyle::Dashed,
-            _ => LineStyle::LineAndMarkers,
+        let style = if mu == 0.0 {
+            LineStyle::Solid
+        } else if mu < 0.2 {
+            LineStyle::Dashed
+        } else {
+            LineStyle::LineAndMarkers
         };
         let name = format!("mu = {mu}");
         ux_curves.push((name.clone(), ux, style));
         uy_curves.push((name.clone(), uy, style));
-        for s in snapshots.iter().filter(|s| (s.time - SHAPE_TIME).abs() < 1e-9) {
+        for s in snapshots
+            .iter()
+            .filter(|s| (s.time - SHAPE_TIME).abs() < 1e-9)
+        {
             let mut panel = s.panel.clone();
             panel.title = format!("mu = {mu}");
             shapes.push(panel);
@@ -196,8 +208,18 @@ fn run() -> Result<(), Box<dyn Error>> {
 
     // Figures 7 and 8: displacements of point A.
     for (stem, title, label, curves) in [
-        ("ux_A", "Horizontal displacement U_x of point A", "U_x(A) (mm)", &ux_curves),
-        ("uy_A", "Vertical displacement U_y of point A", "U_y(A) (mm)", &uy_curves),
+        (
+            "ux_A",
+            "Horizontal displacement U_x of point A",
+            "U_x(A) (mm)",
+            &ux_curves,
+        ),
+        (
+            "uy_A",
+            "Vertical displacement U_y of point A",
+            "U_y(A) (mm)",
+            &uy_curves,
+        ),
     ] {
         line_chart(
             &root.join(stem),
@@ -207,7 +229,9 @@ fn run() -> Result<(), Box<dyn Error>> {
                 y_label: label,
                 series: curves
                     .iter()
-                    .map(|(name, points, style)| Series::new(name, points.clone()).with_style(*style))
+                    .map(|(name, points, style)| {
+                        Series::new(name, points.clone()).with_style(*style)
+                    })
                     .collect(),
                 ..LineChart::default()
             },

@@ -78,12 +78,20 @@ fn run() -> Result<(), Box<dyn Error>> {
     let root = output_root()?.join("rod_impact");
     let runs = [
         ("undamped", KimKwak::trapezoidal()),
-        ("damped", KimKwak::with_numerical_damping(0.6)?),
+        (
+            "damped",
+            KimKwak::new(rods::DAMPED_BETA, rods::DAMPED_GAMMA)?,
+        ),
     ];
 
     // The exact bar solution (60 characteristic cells in rod 1, 30 in rod 2:
     // the same resolution as the mesh, and exact at every sample time).
-    let long = Bar::new(rods::LENGTH_1, rods::YOUNGS_MODULUS, rods::DENSITY, rods::INITIAL_VELOCITY)?;
+    let long = Bar::new(
+        rods::LENGTH_1,
+        rods::YOUNGS_MODULUS,
+        rods::DENSITY,
+        rods::INITIAL_VELOCITY,
+    )?;
     let short = Bar::new(rods::LENGTH_2, rods::YOUNGS_MODULUS, rods::DENSITY, 0.0)?;
     let facts = TwoBarImpactFacts::of(&long, &short).ok_or("bar theory applies to these rods")?;
     let t_end = rods::STEPS as f64 * rods::TIME_STEP;
@@ -127,7 +135,13 @@ fn run() -> Result<(), Box<dyn Error>> {
             times.push(t);
             centre_stress.push(pn[CENTRE_PAIR] / (face_height * rods::THICKNESS));
             edge_stress.push(pn[EDGE_PAIR] / (0.5 * face_height * rods::THICKNESS));
-            statuses.push(step.contact.status.iter().map(|&p| cell_status(p)).collect());
+            statuses.push(
+                step.contact
+                    .status
+                    .iter()
+                    .map(|&p| cell_status(p))
+                    .collect(),
+            );
 
             // Mean stress over the plateau [0, 2 L2 / c0]: forces over the
             // step plus the impact impulses applied at its start.
@@ -205,7 +219,11 @@ fn run() -> Result<(), Box<dyn Error>> {
         // The summary.
         let theory = facts.contact_stress;
         let plateau = plateau_impulse / facts.release_time;
-        println!("rod_impact / {run} (gamma = {}, beta = {})", integrator.gamma(), integrator.beta());
+        println!(
+            "rod_impact / {run} (gamma = {}, beta = {})",
+            integrator.gamma(),
+            integrator.beta()
+        );
         println!(
             "  mean contact stress over [0, 2 L2/c0]: {:.3} MPa   bar theory {:.3} MPa   ({:+.2} %)",
             plateau * 1e-6,
@@ -223,7 +241,10 @@ fn run() -> Result<(), Box<dyn Error>> {
             us(gap_opening),
             facts.separation_time * 1e6
         );
-        println!("  contact closes again:           {}   bar theory: never", us(reclosure));
+        println!(
+            "  contact closes again:           {}   bar theory: never",
+            us(reclosure)
+        );
         println!(
             "  energy: initial {:.6e} J, final kinetic {:.6e} J + elastic {:.6e} J; balance error {:.1e} (relative)",
             simulation.initial_energy(),
@@ -232,7 +253,11 @@ fn run() -> Result<(), Box<dyn Error>> {
             energy_imbalance(&simulation)
         );
         let p = simulation.momentum();
-        println!("  momentum x: {:.12e} kg m/s (initial {:.12e})", p[0], rods::DENSITY * rods::LENGTH_1 * area);
+        println!(
+            "  momentum x: {:.12e} kg m/s (initial {:.12e})",
+            p[0],
+            rods::DENSITY * rods::LENGTH_1 * area
+        );
         println!(
             "  {} steps in {:.1} ms ({:.1} us/step), {} Lemke pivots, largest LCP residual {:.1e}",
             simulation.step_count(),

@@ -38,8 +38,13 @@ mod common;
 use std::error::Error;
 use std::time::Instant;
 
-use common::model::{contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field};
-use common::plot::{line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series, Wall};
+use common::model::{
+    contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field,
+};
+use common::plot::{
+    line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series,
+    Wall,
+};
 use contact2d::output::{Probe, Recorder};
 use contact2d::paper::{self, round};
 use contact2d::prelude::*;
@@ -61,7 +66,9 @@ fn run() -> Result<(), Box<dyn Error>> {
     let mut simulation = paper::round_plate()?.build()?;
     // The discrete model's mass: initial momentum over initial velocity.
     let mass = simulation.momentum()[0] / round::INITIAL_VELOCITY[0];
-    let probes = (0..9).map(|k| Probe::new(format!("node{}", k + 1), 0, k)).collect();
+    let probes = (0..9)
+        .map(|k| Probe::new(format!("node{}", k + 1), 0, k))
+        .collect();
     let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("round", 5)))?;
 
     let mut normal: Vec<Vec<(f64, f64)>> = vec![vec![]; 9];
@@ -114,8 +121,18 @@ fn run() -> Result<(), Box<dyn Error>> {
     // Figures 12 and 13: forces at nodes 2 to 8.
     let styles = [LineStyle::Solid, LineStyle::Dashed, LineStyle::Dotted];
     for (stem, title, label, data) in [
-        ("normal_forces", "Contact normal force at nodes 2 to 8", "normal force Pn (N)", &normal),
-        ("tangential_forces", "Contact tangential force at nodes 2 to 8", "tangential force Pt (N)", &tangential),
+        (
+            "normal_forces",
+            "Contact normal force at nodes 2 to 8",
+            "normal force Pn (N)",
+            &normal,
+        ),
+        (
+            "tangential_forces",
+            "Contact tangential force at nodes 2 to 8",
+            "tangential force Pt (N)",
+            &tangential,
+        ),
     ] {
         let names: Vec<String> = (2..=8).map(|k| format!("node {k}")).collect();
         line_chart(
@@ -125,7 +142,9 @@ fn run() -> Result<(), Box<dyn Error>> {
                 x_label: "time (ms)",
                 y_label: label,
                 series: (1..=7)
-                    .map(|j| Series::new(&names[j - 1], data[j].clone()).with_style(styles[(j - 1) % 3]))
+                    .map(|j| {
+                        Series::new(&names[j - 1], data[j].clone()).with_style(styles[(j - 1) % 3])
+                    })
                     .collect(),
                 ..LineChart::default()
             },
@@ -164,7 +183,9 @@ fn run() -> Result<(), Box<dyn Error>> {
 
     // The summary.
     let order = |steps: &[Option<usize>; 9], descending: bool| -> String {
-        let mut nodes: Vec<(usize, usize)> = (0..9).filter_map(|j| steps[j].map(|s| (s, j + 1))).collect();
+        let mut nodes: Vec<(usize, usize)> = (0..9)
+            .filter_map(|j| steps[j].map(|s| (s, j + 1)))
+            .collect();
         nodes.sort();
         if descending {
             nodes.reverse();
@@ -180,7 +201,13 @@ fn run() -> Result<(), Box<dyn Error>> {
             .iter()
             .map(|(_, g)| match g.as_slice() {
                 [one] => one.to_string(),
-                many => format!("({})", many.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")),
+                many => format!(
+                    "({})",
+                    many.iter()
+                        .map(|n| n.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
             })
             .collect::<Vec<_>>()
             .join(", ")
@@ -188,15 +215,34 @@ fn run() -> Result<(), Box<dyn Error>> {
     // Release order: by the step after the last contact, earliest first.
     let release: [Option<usize>; 9] = last_contact.map(|s| s.map(|s| s + 1));
     println!("round_plate / mu0.1");
-    println!("  contact order (nodes 1-9): {}   (paper: 5, 6, 4, (7, 3), (8, 2))", order(&first_contact, false));
-    println!("  release order:             {}   (paper: 2, 3, 8, 4, 7, 5, 6)", order(&release, false));
-    let never: Vec<String> = (0..9).filter(|&j| first_contact[j].is_none()).map(|j| (j + 1).to_string()).collect();
-    println!("  never in contact: {}", if never.is_empty() { "none".into() } else { never.join(", ") });
+    println!(
+        "  contact order (nodes 1-9): {}   (paper: 5, 6, 4, (7, 3), (8, 2))",
+        order(&first_contact, false)
+    );
+    println!(
+        "  release order:             {}   (paper: 2, 3, 8, 4, 7, 5, 6)",
+        order(&release, false)
+    );
+    let never: Vec<String> = (0..9)
+        .filter(|&j| first_contact[j].is_none())
+        .map(|j| (j + 1).to_string())
+        .collect();
+    println!(
+        "  never in contact: {}",
+        if never.is_empty() {
+            "none".into()
+        } else {
+            never.join(", ")
+        }
+    );
     let slip_only: Vec<String> = (0..9)
         .filter(|&j| first_contact[j].is_some() && slipped_throughout[j])
         .map(|j| (j + 1).to_string())
         .collect();
-    println!("  nodes slipping throughout their contact: {}   (paper: node 2)", slip_only.join(", "));
+    println!(
+        "  nodes slipping throughout their contact: {}   (paper: node 2)",
+        slip_only.join(", ")
+    );
     let contact_ms = |j: usize| -> String {
         match (first_contact[j], last_contact[j]) {
             (Some(a), Some(b)) => format!("{:.2}-{:.2} ms", (a - 1) as f64 * 1e-2, b as f64 * 1e-2),
@@ -205,7 +251,10 @@ fn run() -> Result<(), Box<dyn Error>> {
     };
     println!(
         "  contact intervals: {}",
-        (0..9).map(|j| format!("{}: {}", j + 1, contact_ms(j))).collect::<Vec<_>>().join(", ")
+        (0..9)
+            .map(|j| format!("{}: {}", j + 1, contact_ms(j)))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let e = simulation.energies();
     println!(
@@ -232,4 +281,3 @@ fn run() -> Result<(), Box<dyn Error>> {
     println!("  results in {}", directory.display());
     Ok(())
 }
-

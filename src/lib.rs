@@ -19,10 +19,12 @@
 //! | [`problem`] | the builder and the running [`Simulation`](problem::Simulation) |
 //! | [`output`] | CSV time histories and VTK series for ParaView |
 //! | [`paper`] | the paper's three benchmark problems, exactly as specified |
-//! | [`reference`] | exact one-dimensional solutions (bars in unilateral contact) |
+//! | [`reference`](mod@reference) | exact one-dimensional solutions (bars in unilateral contact) |
 //!
 //! Equation numbers in the documentation, "(eq. N)", refer to the paper;
 //! the corrected formulation lives in `docs/theory.md`.
+
+#![deny(missing_docs)]
 
 pub mod assembly;
 pub mod contact;
@@ -45,7 +47,7 @@ pub mod prelude {
     pub use crate::assembly::MassMatrix;
     pub use crate::contact::{Friction, Obstacle, PairStatus};
     pub use crate::integrator::{ImpactCorrection, KimKwak};
-    pub use crate::lcp::{Lemke, LcpSolver, Pgs};
+    pub use crate::lcp::{LcpSolver, Lemke, Pgs};
     pub use crate::material::Material;
     pub use crate::mesh::{Edge, Mesh};
     pub use crate::problem::{Body, DynamicContactProblem, Energies, Simulation};

@@ -44,6 +44,10 @@ pub mod rods {
     pub const FRICTION: f64 = 0.1;
     /// Time step, s (the paper's rounded `dx / c`).
     pub const TIME_STEP: f64 = 0.621e-6;
+    /// `gamma` of the paper's damped run.
+    pub const DAMPED_GAMMA: f64 = 0.6;
+    /// `beta` of the paper's damped run.
+    pub const DAMPED_BETA: f64 = 0.3025;
     /// Number of steps (to t = 150.282 us).
     pub const STEPS: usize = 242;
     /// Elements of rod 1 along x and y.
@@ -125,7 +129,11 @@ pub mod round {
 
 /// A structured mesh of `nx x ny` Q4 elements with node `(i, j)` (number
 /// `j (nx + 1) + i`) at `position(i, j)`.
-fn structured(nx: usize, ny: usize, position: impl Fn(usize, usize) -> [f64; 2]) -> Result<Mesh, Error> {
+fn structured(
+    nx: usize,
+    ny: usize,
+    position: impl Fn(usize, usize) -> [f64; 2],
+) -> Result<Mesh, Error> {
     let nodes = (0..=ny)
         .flat_map(|j| (0..=nx).map(move |i| (i, j)))
         .map(|(i, j)| position(i, j))
@@ -133,7 +141,14 @@ fn structured(nx: usize, ny: usize, position: impl Fn(usize, usize) -> [f64; 2])
     let node = |i: usize, j: usize| j * (nx + 1) + i;
     let elements = (0..ny)
         .flat_map(|j| (0..nx).map(move |i| (i, j)))
-        .map(|(i, j)| [node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)])
+        .map(|(i, j)| {
+            [
+                node(i, j),
+                node(i + 1, j),
+                node(i + 1, j + 1),
+                node(i, j + 1),
+            ]
+        })
         .collect();
     Ok(Mesh::new(nodes, elements)?)
 }
@@ -155,7 +170,9 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
     let rod1 = structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy])?;
     let rod2 = structured(n2x, ny, |i, j| [i as f64 * h, j as f64 * dy])?;
     let steel = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
-    let pairs = (0..=ny).map(|j| (j * (n1x + 1) + n1x, j * (n2x + 1))).collect();
+    let pairs = (0..=ny)
+        .map(|j| (j * (n1x + 1) + n1x, j * (n2x + 1)))
+        .collect();
     Ok(DynamicContactProblem::builder()
         .body(Body::new(rod1, steel).with_initial_velocity([INITIAL_VELOCITY, 0.0]))
         .body(Body::new(rod2, steel))

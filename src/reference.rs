@@ -264,7 +264,7 @@ impl ContactHistory {
     /// Mean contact pressure over `[t0, t1]`, integrating the piecewise
     /// constant history exactly.
     pub fn mean_pressure(&self, t0: f64, t1: f64) -> f64 {
-        if !(t1 > t0) {
+        if t1.is_nan() || t0.is_nan() || t1 <= t0 {
             return 0.0;
         }
         let tau = self.time_step;

@@ -52,7 +52,7 @@ fn trapezoidal_rule_conserves_energy_over_1000_steps() {
 
 #[test]
 fn numerical_damping_decreases_energy() {
-    let mut sim = tumbling_plate(KimKwak::with_numerical_damping(0.6).unwrap());
+    let mut sim = tumbling_plate(KimKwak::new(0.3025, 0.6).unwrap());
     let initial = sim.energies().total();
     let mut previous = initial;
     for _ in 0..1000 {

@@ -9,18 +9,26 @@ use contact2d::problem::ProblemError;
 
 fn plate_body() -> Body {
     let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 4, 2).unwrap();
-    Body::new(mesh, Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01).unwrap())
+    Body::new(
+        mesh,
+        Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01).unwrap(),
+    )
 }
 
 fn build(
-    f: impl FnOnce(contact2d::problem::DynamicContactProblemBuilder) -> contact2d::problem::DynamicContactProblemBuilder,
+    f: impl FnOnce(
+        contact2d::problem::DynamicContactProblemBuilder,
+    ) -> contact2d::problem::DynamicContactProblemBuilder,
 ) -> Result<Simulation, Error> {
     f(DynamicContactProblem::builder().time_step(1e-3)).build()
 }
 
 #[test]
 fn invalid_descriptions_are_errors() {
-    assert!(matches!(build(|b| b), Err(Error::Problem(ProblemError::NoBodies))));
+    assert!(matches!(
+        build(|b| b),
+        Err(Error::Problem(ProblemError::NoBodies))
+    ));
     // A body with no elements cannot even be meshed.
     assert!(Mesh::new(vec![[0.0, 0.0]], vec![]).is_err());
     assert!(matches!(
@@ -34,47 +42,126 @@ fn invalid_descriptions_are_errors() {
         ));
     }
     // A candidate node that does not exist (the 4 x 2 mesh has 15 nodes).
-    let err = build(|b| b.body(plate_body()).rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, [0, 99], 0.1));
-    assert!(matches!(err, Err(Error::Contact(contact2d::contact::ContactError::UnknownNode { node: 99, .. }))));
+    let err = build(|b| {
+        b.body(plate_body())
+            .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, [0, 99], 0.1)
+    });
+    assert!(matches!(
+        err,
+        Err(Error::Contact(
+            contact2d::contact::ContactError::UnknownNode { node: 99, .. }
+        ))
+    ));
     // A candidate on a body that does not exist.
-    let err = build(|b| b.body(plate_body()).rigid_obstacle(Obstacle::floor(0.0).unwrap(), 3, [0], 0.1));
-    assert!(matches!(err, Err(Error::Contact(contact2d::contact::ContactError::UnknownBody { body: 3, .. }))));
+    let err = build(|b| {
+        b.body(plate_body())
+            .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 3, [0], 0.1)
+    });
+    assert!(matches!(
+        err,
+        Err(Error::Contact(
+            contact2d::contact::ContactError::UnknownBody { body: 3, .. }
+        ))
+    ));
     // Negative or non-finite friction.
     for mu in [-0.1, f64::NAN] {
-        let err = build(|b| b.body(plate_body()).rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, [0], mu));
-        assert!(matches!(err, Err(Error::Problem(ProblemError::InvalidFriction(_)))));
+        let err = build(|b| {
+            b.body(plate_body())
+                .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, [0], mu)
+        });
+        assert!(matches!(
+            err,
+            Err(Error::Problem(ProblemError::InvalidFriction(_)))
+        ));
     }
     // A pair between two nodes of the same body.
-    let err = build(|b| b.body(plate_body()).node_to_node(0, 0, vec![(0, 1)], [0.0, 1.0], 0.0));
-    assert!(matches!(err, Err(Error::Contact(contact2d::contact::ContactError::SameBody { .. }))));
+    let err = build(|b| {
+        b.body(plate_body())
+            .node_to_node(0, 0, vec![(0, 1)], [0.0, 1.0], 0.0)
+    });
+    assert!(matches!(
+        err,
+        Err(Error::Contact(
+            contact2d::contact::ContactError::SameBody { .. }
+        ))
+    ));
     // A zero normal.
-    let err = build(|b| b.body(plate_body()).body(plate_body()).node_to_node(0, 1, vec![(0, 1)], [0.0, 0.0], 0.0));
-    assert!(matches!(err, Err(Error::Contact(contact2d::contact::ContactError::ZeroNormal { .. }))));
+    let err = build(|b| {
+        b.body(plate_body())
+            .body(plate_body())
+            .node_to_node(0, 1, vec![(0, 1)], [0.0, 0.0], 0.0)
+    });
+    assert!(matches!(
+        err,
+        Err(Error::Contact(
+            contact2d::contact::ContactError::ZeroNormal { .. }
+        ))
+    ));
     // Mismatched and non-finite initial fields.
     let err = build(|b| b.body(plate_body().with_initial_velocity_field(vec![0.0; 7])));
-    assert!(matches!(err, Err(Error::Problem(ProblemError::FieldLength { found: 7, expected: 30, .. }))));
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::FieldLength {
+            found: 7,
+            expected: 30,
+            ..
+        }))
+    ));
     let err = build(|b| b.body(plate_body().with_initial_velocity([f64::NAN, 0.0])));
-    assert!(matches!(err, Err(Error::Problem(ProblemError::NonFinite { .. }))));
-    let err = build(|b| b.body(plate_body().with_initial_displacement_field(vec![f64::INFINITY; 30])));
-    assert!(matches!(err, Err(Error::Problem(ProblemError::NonFinite { .. }))));
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::NonFinite { .. }))
+    ));
+    let err =
+        build(|b| b.body(plate_body().with_initial_displacement_field(vec![f64::INFINITY; 30])));
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::NonFinite { .. }))
+    ));
     // A prescribed displacement of a node that does not exist, or of a third component.
     let err = build(|b| b.body(plate_body().with_prescribed_displacement(15, 0, 0.0)));
-    assert!(matches!(err, Err(Error::Problem(ProblemError::InvalidPrescription { node: 15, .. }))));
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::InvalidPrescription {
+            node: 15,
+            ..
+        }))
+    ));
     let err = build(|b| b.body(plate_body().with_prescribed_displacement(0, 2, 0.0)));
-    assert!(matches!(err, Err(Error::Problem(ProblemError::InvalidPrescription { component: 2, .. }))));
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::InvalidPrescription {
+            component: 2,
+            ..
+        }))
+    ));
     // No coincident nodes between two bodies far apart.
     let far = Body::new(
         Mesh::rectangle([1.0, 1.0], [0.08, 0.04], 4, 2).unwrap(),
         Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01).unwrap(),
     );
-    let err = build(|b| b.body(plate_body()).body(far).coincident_nodes(0, 1, [1.0, 0.0], 0.0));
-    assert!(matches!(err, Err(Error::Problem(ProblemError::NoCoincidentNodes { .. }))));
+    let err = build(|b| {
+        b.body(plate_body())
+            .body(far)
+            .coincident_nodes(0, 1, [1.0, 0.0], 0.0)
+    });
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::NoCoincidentNodes { .. }))
+    ));
     // Unstable integrator parameters are refused where they are made.
     assert!(KimKwak::new(0.2, 0.5).is_err());
     assert!(KimKwak::new(0.25, 0.4).is_err());
     // Loads that return non-finite values are refused at the step that sees them.
-    let mut sim = build(|b| b.body(plate_body()).load(|t, f| f[1] = if t > 0.0 { f64::NAN } else { 0.0 })).unwrap();
-    assert!(matches!(sim.step(), Err(Error::Problem(ProblemError::NonFinite { .. }))));
+    let mut sim = build(|b| {
+        b.body(plate_body())
+            .load(|t, f| f[1] = if t > 0.0 { f64::NAN } else { 0.0 })
+    })
+    .unwrap();
+    assert!(matches!(
+        sim.step(),
+        Err(Error::Problem(ProblemError::NonFinite { .. }))
+    ));
     assert_eq!(sim.step_count(), 0);
 }
 
@@ -82,12 +169,18 @@ fn invalid_descriptions_are_errors() {
 fn a_failed_step_carries_its_lcp_and_keeps_the_last_good_state() {
     // PGS with one sweep cannot solve the frictional LCP of the impact.
     let solver = Pgs::default().with_max_iterations(1).unwrap();
-    let mut sim = paper::oblique_plate(0.4).unwrap().solver(solver).build().unwrap();
+    let mut sim = paper::oblique_plate(0.4)
+        .unwrap()
+        .solver(solver)
+        .build()
+        .unwrap();
     let before = sim.displacement().to_vec();
     let velocity_before = sim.velocity().to_vec();
     let energies_before = sim.energies();
     let err = sim.step().unwrap_err();
-    let Error::Step(step_error) = err else { panic!("expected a step error, got {err:?}") };
+    let Error::Step(step_error) = err else {
+        panic!("expected a step error, got {err:?}")
+    };
     assert_eq!(step_error.step, 1);
     assert_eq!(step_error.time, 0.0);
     let message = step_error.to_string();

@@ -48,11 +48,15 @@ fn frictionless_plate_is_one_dimensional() {
         assert!(step.lcp_residual < 1e-9, "residual {:e}", step.lcp_residual);
     });
     let end = contact_end.expect("A separates");
-    assert!((end - 0.08).abs() <= 2.0 * plate::TIME_STEP + 1e-12, "contact at A ends at {end}");
+    assert!(
+        (end - 0.08).abs() <= 2.0 * plate::TIME_STEP + 1e-12,
+        "contact at A ends at {end}"
+    );
     // Continuum impulse: rho c v * width * thickness * 2H/c = 0.8 N x 0.08 s.
     let bar = Bar::new(plate::HEIGHT, plate::YOUNGS_MODULUS, plate::DENSITY, -0.1).unwrap();
     let facts = WallImpactFacts::of(&bar);
-    let continuum = facts.contact_pressure * plate::WIDTH * plate::THICKNESS * facts.contact_duration;
+    let continuum =
+        facts.contact_pressure * plate::WIDTH * plate::THICKNESS * facts.contact_duration;
     assert!((continuum - 0.064).abs() < 1e-12);
     let relative = (impulse - continuum) / continuum;
     eprintln!("total normal impulse {impulse:.6e} N s, continuum {continuum:.6e}, relative {relative:+.4}");
@@ -73,7 +77,8 @@ fn frictionless_plate_follows_bar_theory_on_average() {
         if s.step_count() > 0 && s.time() <= facts.contact_duration + 1e-12 {
             let force: f64 = s.last_step().contact.normal_force.iter().sum::<f64>();
             let impulse: f64 = s.last_step().normal_impulse.iter().sum::<f64>();
-            pressure_integral += (force * s.time_step() + impulse) / (plate::WIDTH * plate::THICKNESS);
+            pressure_integral +=
+                (force * s.time_step() + impulse) / (plate::WIDTH * plate::THICKNESS);
         }
     });
     let mean = pressure_integral / facts.contact_duration;
@@ -109,10 +114,16 @@ fn friction_obeys_coulomb_at_every_pair_and_step() {
                             mu * pn
                         );
                         // Pt opposes the slip.
-                        assert!(pt * c.slip[j] <= 0.0, "pair {j}: Pt {pt:e} slip {:e}", c.slip[j]);
+                        assert!(
+                            pt * c.slip[j] <= 0.0,
+                            "pair {j}: Pt {pt:e} slip {:e}",
+                            c.slip[j]
+                        );
                     }
                     PairStatus::Stick => sticking_seen += 1,
-                    PairStatus::Open => assert!(pn.abs() <= 1e-9 * force_scale.max(f64::MIN_POSITIVE)),
+                    PairStatus::Open => {
+                        assert!(pn.abs() <= 1e-9 * force_scale.max(f64::MIN_POSITIVE))
+                    }
                 }
             }
             assert!(s.last_step().lcp_residual < 1e-9);
@@ -122,7 +133,11 @@ fn friction_obeys_coulomb_at_every_pair_and_step() {
         // mu = 0.4 parts of the contact stick (the paper's Fig. 10).
         eprintln!("mu = {mu}: {slipping_seen} slipping and {sticking_seen} sticking pair-steps");
         assert!(slipping_seen > 0);
-        assert_eq!(sticking_seen > 0, mu > 0.2, "mu = {mu}: {sticking_seen} sticking pair-steps");
+        assert_eq!(
+            sticking_seen > 0,
+            mu > 0.2,
+            "mu = {mu}: {sticking_seen} sticking pair-steps"
+        );
         // Friction slows the horizontal motion of A.
         let ux = sim.node_displacement(0, plate::POINT_A).unwrap()[0];
         assert!(ux < 0.1 * 0.2, "mu = {mu}: U_x(A) = {ux}");
@@ -138,8 +153,13 @@ fn energy_balance_holds_at_every_step() {
         run(mu, |s| {
             let e = s.energies();
             let e0 = *initial.get_or_insert(e.total());
-            let balance = e.total() - e0 - e.contact_work - e.impulse_energy_change - e.external_work;
-            assert!(balance.abs() < 1e-10 * e0, "mu = {mu}, t = {}: imbalance {balance:e}", s.time());
+            let balance =
+                e.total() - e0 - e.contact_work - e.impulse_energy_change - e.external_work;
+            assert!(
+                balance.abs() < 1e-10 * e0,
+                "mu = {mu}, t = {}: imbalance {balance:e}",
+                s.time()
+            );
         });
     }
 }

@@ -9,10 +9,14 @@ fn contact_stress(s: &Simulation) -> f64 {
 
 #[test]
 fn momentum_is_conserved_and_the_plateau_matches_bar_theory() {
-    for integrator in [KimKwak::trapezoidal(), KimKwak::with_numerical_damping(0.6).unwrap()] {
+    for integrator in [
+        KimKwak::trapezoidal(),
+        KimKwak::new(rods::DAMPED_BETA, rods::DAMPED_GAMMA).unwrap(),
+    ] {
         let mut sim = paper::rod_impact(integrator).unwrap().build().unwrap();
         let p0 = sim.momentum();
-        let expected = rods::DENSITY * rods::LENGTH_1 * rods::WIDTH * rods::THICKNESS * rods::INITIAL_VELOCITY;
+        let expected =
+            rods::DENSITY * rods::LENGTH_1 * rods::WIDTH * rods::THICKNESS * rods::INITIAL_VELOCITY;
         assert!((p0[0] - expected).abs() < 1e-12 * expected);
         let release = rods::bar_theory_release();
         let mut impulse_over_plateau = 0.0;
@@ -28,7 +32,8 @@ fn momentum_is_conserved_and_the_plateau_matches_bar_theory() {
             let phi: f64 = s.last_step().normal_impulse.iter().sum();
             let area = rods::WIDTH * rods::THICKNESS;
             if overlap > 0.0 {
-                impulse_over_plateau += contact_stress(s) * overlap + phi / area * (overlap / s.time_step());
+                impulse_over_plateau +=
+                    contact_stress(s) * overlap + phi / area * (overlap / s.time_step());
             }
         })
         .unwrap();

@@ -15,8 +15,15 @@ fn round_plate_contact_sequence_and_residuals() {
             if *status != PairStatus::Open && first_contact[j].is_none() {
                 first_contact[j] = Some(s.step_count());
             }
-            let (pn, pt) = (step.contact.normal_force[j], step.contact.tangential_force[j]);
-            let scale = step.contact.normal_force.iter().fold(0.0_f64, |m, p| m.max(*p));
+            let (pn, pt) = (
+                step.contact.normal_force[j],
+                step.contact.tangential_force[j],
+            );
+            let scale = step
+                .contact
+                .normal_force
+                .iter()
+                .fold(0.0_f64, |m, p| m.max(*p));
             assert!(pt.abs() <= round::FRICTION * pn + 1e-9 * scale.max(f64::MIN_POSITIVE));
         }
     })

@@ -70,8 +70,8 @@ fn solve(ny: usize) -> Result {
         dofs.prescribe(0, n, 0, u[0]).unwrap();
         dofs.prescribe(0, n, 1, u[1]).unwrap();
     }
-    let sys =
-        SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
+    let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)
+        .unwrap();
     let mut load = vec![0.0; 2 * mesh.num_nodes()];
     let shear = |p: [f64; 2]| [0.0, P / (2.0 * inertia()) * (D * D / 4.0 - p[1] * p[1])];
     add_edge_traction_field(

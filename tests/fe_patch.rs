@@ -61,8 +61,8 @@ fn displacement_patch(
         dofs.prescribe(0, n, 0, u[0]).unwrap();
         dofs.prescribe(0, n, 1, u[1]).unwrap();
     }
-    let sys =
-        SystemMatrices::assemble(&[BodyRef::new(mesh, mat)], &dofs, MassMatrix::Consistent).unwrap();
+    let sys = SystemMatrices::assemble(&[BodyRef::new(mesh, mat)], &dofs, MassMatrix::Consistent)
+        .unwrap();
     let u_free = solve_static(&sys, sys.prescribed_load());
     let mut u = vec![0.0; dofs.num_dofs()];
     dofs.scatter(&u_free, &mut u);
@@ -131,8 +131,8 @@ fn macneal_harder_traction_patch() {
     dofs.prescribe(0, 0, 0, 0.0).unwrap();
     dofs.prescribe(0, 0, 1, 0.0).unwrap();
     dofs.prescribe(0, 3, 0, 0.0).unwrap();
-    let sys =
-        SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
+    let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)
+        .unwrap();
     let mut load = vec![0.0; 2 * mesh.num_nodes()];
     add_edge_traction(&mesh, &mat, &[1, 2], [s, 0.0], &mut load).unwrap();
     let mut f = vec![0.0; sys.num_free()];

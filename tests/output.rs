@@ -7,7 +7,9 @@ fn csv_rows(bytes: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let text = String::from_utf8(bytes.to_vec()).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
     (header, rows)
 }
 
@@ -16,7 +18,8 @@ fn csv_tables_read_back_exactly() {
     let mut sim = paper::oblique_plate(0.4).unwrap().build().unwrap();
     let mut history = HistoryWriter::new(Vec::new()).unwrap();
     let mut pairs = PairsWriter::new(Vec::new()).unwrap();
-    let mut probes = ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("A", 0, plate::POINT_A)]).unwrap();
+    let mut probes =
+        ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("A", 0, plate::POINT_A)]).unwrap();
     assert!(ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("B", 0, 999)]).is_err());
     assert!(ProbesWriter::new(Vec::new(), &sim, vec![Probe::new("a,b", 0, 1)]).is_err());
     let mut expected_uy = vec![];
@@ -50,20 +53,28 @@ total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual
     for (k, row) in rows.iter().filter(|r| r[1] == "8").enumerate() {
         assert_eq!(row[2], "8");
         assert_eq!(row[3], "", "a rigid obstacle has no second node");
-        assert_eq!(row[5].parse::<f64>().unwrap().to_bits(), expected_pn8[k].to_bits());
+        assert_eq!(
+            row[5].parse::<f64>().unwrap().to_bits(),
+            expected_pn8[k].to_bits()
+        );
         assert!(["open", "stick", "slip"].contains(&row[4].as_str()));
     }
     let (header, rows) = csv_rows(&probes.finish().unwrap());
     assert_eq!(header.join(","), "t,probe,ux,uy,vx,vy");
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(row[1], "A");
-        assert_eq!(row[3].parse::<f64>().unwrap().to_bits(), expected_uy[k].to_bits());
+        assert_eq!(
+            row[3].parse::<f64>().unwrap().to_bits(),
+            expected_uy[k].to_bits()
+        );
     }
 }
 
 /// The `k`-th DataArray named `name` of a `.vtu` file, as numbers.
 fn vtu_array(text: &str, name: &str) -> Vec<f64> {
-    let start = text.find(&format!("Name=\"{name}\"")).unwrap_or_else(|| panic!("no array {name}"));
+    let start = text
+        .find(&format!("Name=\"{name}\""))
+        .unwrap_or_else(|| panic!("no array {name}"));
     let body_start = start + text[start..].find('>').unwrap() + 1;
     let body_end = body_start + text[body_start..].find("</DataArray>").unwrap();
     text[body_start..body_end]
@@ -88,7 +99,9 @@ fn vtk_series_reads_back() {
     let text = std::fs::read_to_string(&path).unwrap();
     let nodes = 61 * 7 + 31 * 7;
     let cells = 60 * 6 + 30 * 6;
-    assert!(text.contains(&format!("NumberOfPoints=\"{nodes}\" NumberOfCells=\"{cells}\"")));
+    assert!(text.contains(&format!(
+        "NumberOfPoints=\"{nodes}\" NumberOfCells=\"{cells}\""
+    )));
     let displacement = vtu_array(&text, "displacement");
     assert_eq!(displacement.len(), 3 * nodes);
     for (k, pair) in sim.displacement().chunks_exact(2).enumerate() {
@@ -97,7 +110,11 @@ fn vtk_series_reads_back() {
         assert_eq!(displacement[3 * k + 2], 0.0);
     }
     let status = vtu_array(&text, "contact_status");
-    assert_eq!(status.iter().filter(|&&s| s >= 0.0).count(), 14, "7 pairs, two nodes each");
+    assert_eq!(
+        status.iter().filter(|&&s| s >= 0.0).count(),
+        14,
+        "7 pairs, two nodes each"
+    );
     let normal = vtu_array(&text, "normal_force");
     let total: f64 = sim.last_step().contact.normal_force.iter().sum();
     // Each pair's force is written on both of its nodes.
@@ -105,7 +122,10 @@ fn vtk_series_reads_back() {
     assert!(total > 0.0, "the rods are pressed together");
     let sxx = vtu_array(&text, "sigma_xx");
     assert_eq!(sxx.len(), cells);
-    assert!(sxx.iter().any(|&s| s < 0.0), "compressive stress near the interface");
+    assert!(
+        sxx.iter().any(|&s| s < 0.0),
+        "compressive stress near the interface"
+    );
     let connectivity = vtu_array(&text, "connectivity");
     assert_eq!(connectivity.len(), 4 * cells);
     assert!(connectivity.iter().all(|&n| (n as usize) < nodes));

@@ -17,7 +17,10 @@ pub fn output_root() -> Result<PathBuf, String> {
         match arg.as_str() {
             "--out" => root = PathBuf::from(args.next().ok_or("--out needs a directory")?),
             "-h" | "--help" => {
-                return Err("usage: [--out DIR]   (results go to DIR/<example>/<run>/, default out/)".into())
+                return Err(
+                    "usage: [--out DIR]   (results go to DIR/<example>/<run>/, default out/)"
+                        .into(),
+                )
             }
             other => return Err(format!("unknown argument {other:?}; usage: [--out DIR]")),
         }

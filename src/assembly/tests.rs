@@ -237,8 +237,9 @@ fn everything_prescribed_gives_empty_matrices() {
         dofs.prescribe(0, n, 0, small.nodes()[n][0]).unwrap();
         dofs.prescribe(0, n, 1, 0.0).unwrap();
     }
-    let sys = SystemMatrices::assemble(&[BodyRef::new(&small, &mat)], &dofs, MassMatrix::Consistent)
-        .unwrap();
+    let sys =
+        SystemMatrices::assemble(&[BodyRef::new(&small, &mat)], &dofs, MassMatrix::Consistent)
+            .unwrap();
     assert_eq!(sys.num_free(), 0);
     assert_eq!(sys.stiffness().compute_nnz(), 0);
     // u_x = x: uniform strain eps_xx = 1, energy = D11 / 2 * area * t = 0.5

@@ -496,7 +496,13 @@ mod tests {
             pairs,
             vec![Obstacle::floor(0.0).unwrap()],
             |b| (b < 2).then_some(1),
-            |n| if n.body == 0 { dofs(n, &coords0, 0) } else { dofs(n, &coords1, 1) },
+            |n| {
+                if n.body == 0 {
+                    dofs(n, &coords0, 0)
+                } else {
+                    dofs(n, &coords1, 1)
+                }
+            },
         )
         .unwrap();
         assert_eq!(set.contact_dofs(), &[0, 1, 2, 3]);
@@ -504,7 +510,8 @@ mod tests {
         assert!(set.update(&u));
         assert_eq!(set.gap0(), &[0.1, 0.1]);
         assert_eq!(set.normal_row(0).entries(), &[(1, 1.0)]);
-        assert_eq!(set.tangent_row(0).entries(), &[(0, -1.0)]);
+        // t = (n_y, -n_x) = (1, 0): +1 on the node's x DOF.
+        assert_eq!(set.tangent_row(0).entries(), &[(0, 1.0)]);
         assert_eq!(set.normal_row(1).entries(), &[(1, 1.0), (3, -1.0)]);
         // Moving the node down by 0.04 reduces both gaps; rows unchanged.
         u[1] = -0.04;
@@ -535,17 +542,30 @@ mod tests {
             node: BodyNode { body: 0, node: 5 },
             ..base
         };
-        assert!(matches!(make(bad_node), Err(ContactError::UnknownNode { node: 5, .. })));
+        assert!(matches!(
+            make(bad_node),
+            Err(ContactError::UnknownNode { node: 5, .. })
+        ));
         let bad_body = ContactPair {
             node: BodyNode { body: 7, node: 0 },
             ..base
         };
-        assert!(matches!(make(bad_body), Err(ContactError::UnknownBody { body: 7, bodies: 2, .. })));
+        assert!(matches!(
+            make(bad_body),
+            Err(ContactError::UnknownBody {
+                body: 7,
+                bodies: 2,
+                ..
+            })
+        ));
         let bad_obstacle = ContactPair {
             counterpart: Counterpart::Obstacle(3),
             ..base
         };
-        assert!(matches!(make(bad_obstacle), Err(ContactError::UnknownObstacle { .. })));
+        assert!(matches!(
+            make(bad_obstacle),
+            Err(ContactError::UnknownObstacle { .. })
+        ));
         let same_body = ContactPair {
             counterpart: Counterpart::Node {
                 node: BodyNode { body: 0, node: 1 },
@@ -553,7 +573,10 @@ mod tests {
             },
             ..base
         };
-        assert!(matches!(make(same_body), Err(ContactError::SameBody { .. })));
+        assert!(matches!(
+            make(same_body),
+            Err(ContactError::SameBody { .. })
+        ));
         assert!(Friction::coulomb(-0.1).is_err());
         assert!(Friction::coulomb(f64::NAN).is_err());
     }

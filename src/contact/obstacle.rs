@@ -113,7 +113,11 @@ fn project_polyline(points: &[[f64; 2]], x: [f64; 2]) -> Projection {
         let mut s = dot(sub(x, a), d) / dot(d, d);
         // The end segments extend beyond the polyline's end points.
         let lower = if k == 0 { f64::NEG_INFINITY } else { 0.0 };
-        let upper = if k + 1 == segments { f64::INFINITY } else { 1.0 };
+        let upper = if k + 1 == segments {
+            f64::INFINITY
+        } else {
+            1.0
+        };
         s = s.clamp(lower, upper);
         let p = [a[0] + s * d[0], a[1] + s * d[1]];
         let distance = norm(sub(x, p));
@@ -208,12 +212,19 @@ mod tests {
         assert_relative_eq!(p.normal[0], -s, max_relative = 1e-14);
         assert_relative_eq!(p.normal[1], s, max_relative = 1e-14);
         assert_relative_eq!(p.gap, 0.5 * s, max_relative = 1e-14);
-        // Straight above the concave vertex: the bisector, pointing up.
+        // Straight above the concave vertex the flanks are nearer than the
+        // vertex (0.3 / sqrt 2 < 0.3): the left flank, chosen first.
         let p = valley.project([0.0, 0.3]);
+        assert_relative_eq!(p.normal[0], s, max_relative = 1e-14);
+        assert_relative_eq!(p.gap, 0.3 * s, max_relative = 1e-14);
+        // Below the vertex (penetrating) the vertex is nearest and inside
+        // both flanks: the bisector of their normals, pointing up.
+        let p = valley.project([0.0, -0.3]);
         assert_relative_eq!(p.normal[1], 1.0, max_relative = 1e-14);
-        assert_relative_eq!(p.gap, 0.3, max_relative = 1e-14);
+        assert!(p.normal[0].abs() < 1e-15);
+        assert_relative_eq!(p.gap, -0.3, max_relative = 1e-14);
         // Beyond the last point, the last segment's line is used.
-        let p = valley.project([3.0, 2.0]);
+        let p = valley.project([2.0, 3.0]);
         assert_relative_eq!(p.gap, s, max_relative = 1e-14);
 
         // A ridge (convex corner) seen from above-right of its apex.

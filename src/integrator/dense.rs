@@ -17,10 +17,15 @@ pub(crate) fn solve_in_place(matrix: &mut [f64], rhs: &mut [f64]) -> Result<(), 
     }
     for k in 0..n {
         // Pivot: the largest entry of column k at or below the diagonal.
-        let (p, pivot) = (k..n)
-            .map(|i| (i, matrix[i + n * k].abs()))
-            .fold((k, -1.0), |best, cur| if cur.1 > best.1 { cur } else { best });
-        if !(pivot > threshold) {
+        let (p, pivot) =
+            (k..n)
+                .map(|i| (i, matrix[i + n * k].abs()))
+                .fold(
+                    (k, -1.0),
+                    |best, cur| if cur.1 > best.1 { cur } else { best },
+                );
+        // Also catches a NaN pivot.
+        if pivot.is_nan() || pivot <= threshold {
             return Err(k);
         }
         if p != k {

@@ -29,7 +29,7 @@ use super::KimKwak;
 #[derive(Debug)]
 pub(crate) enum MassInverse {
     /// Consistent mass: a sparse Cholesky factor of `M`.
-    Factor(SparseCholesky),
+    Factor(Box<SparseCholesky>),
     /// Lumped mass: the inverse of the diagonal.
     Diagonal(Vec<f64>),
 }
@@ -65,9 +65,8 @@ impl ContactDofOperators {
             }
             columns
         };
-        let restrict = |columns: &Mat<f64>| {
-            Mat::<f64>::from_fn(m, m, |k, l| columns[(contact_dofs[k], l)])
-        };
+        let restrict =
+            |columns: &Mat<f64>| Mat::<f64>::from_fn(m, m, |k, l| columns[(contact_dofs[k], l)]);
         let mut effective_columns = unit_columns();
         if m > 0 {
             effective.solve_columns_in_place(effective_columns.as_mut());

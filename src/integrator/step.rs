@@ -144,17 +144,16 @@ impl Integrator {
         let n = matrices.num_free();
         assert_eq!(displacement.len(), n, "displacement length");
         assert_eq!(velocity.len(), n, "velocity length");
-        let effective_matrix =
-            matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
+        let effective_matrix = matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
         let effective = SparseCholesky::new(effective_matrix.as_ref(), "effective (M*)")?;
         let mass_inverse = match matrices.lumped_mass_diagonal() {
             Some(diagonal) => {
-                if diagonal.iter().any(|&m| !(m > 0.0)) {
+                if diagonal.iter().any(|&m| m.is_nan() || m <= 0.0) {
                     return Err(FactorizationError::NotPositiveDefinite { matrix: "mass" }.into());
                 }
                 MassInverse::Diagonal(diagonal.iter().map(|m| 1.0 / m).collect())
             }
-            None => MassInverse::Factor(SparseCholesky::new(matrices.mass(), "mass")?),
+            None => MassInverse::Factor(Box::new(SparseCholesky::new(matrices.mass(), "mass")?)),
         };
         let dofs = ContactDofOperators::new(contact.contact_dofs(), &effective, &mass_inverse);
         let nc = contact.len();
@@ -198,9 +197,10 @@ impl Integrator {
             impulse_rhs: Vec::with_capacity(2 * nc),
             matrices,
         };
-        integrator
-            .matrices
-            .stiffness_times(&integrator.displacement, &mut integrator.stiffness_displacement);
+        integrator.matrices.stiffness_times(
+            &integrator.displacement,
+            &mut integrator.stiffness_displacement,
+        );
         integrator
             .matrices
             .mass_times(&integrator.velocity, &mut integrator.mass_velocity);
@@ -324,9 +324,8 @@ impl Integrator {
                 self.contact_free[l] = self.rhs[d];
                 self.contact_velocity[l] = self.velocity[d];
             }
-            let gap0 = contact.gap0();
-            for j in 0..nc {
-                self.rn[j] = contact.normal_row(j).dot(&self.contact_free) + gap0[j];
+            for (j, &gap0) in contact.gap0().iter().enumerate() {
+                self.rn[j] = contact.normal_row(j).dot(&self.contact_free) + gap0;
                 self.rt[j] = contact.tangent_row(j).dot(&self.contact_free);
                 self.normal_velocity[j] = contact.normal_row(j).dot(&self.contact_velocity);
                 self.tangential_velocity[j] = contact.tangent_row(j).dot(&self.contact_velocity);
@@ -375,8 +374,12 @@ impl Integrator {
             contact
                 .tangent_row(j)
                 .add_transpose_to(pt + impulse_effective * psi, &mut self.contact_forces);
-            contact.normal_row(j).add_transpose_to(phi, &mut self.contact_impulses);
-            contact.tangent_row(j).add_transpose_to(psi, &mut self.contact_impulses);
+            contact
+                .normal_row(j)
+                .add_transpose_to(phi, &mut self.contact_impulses);
+            contact
+                .tangent_row(j)
+                .add_transpose_to(psi, &mut self.contact_impulses);
         }
         for i in 0..n {
             self.next_displacement[i] = self.displacement[i] + self.rhs[i];
@@ -402,8 +405,10 @@ impl Integrator {
         }
 
         // Energies and works.
-        self.matrices
-            .stiffness_times(&self.next_displacement, &mut self.next_stiffness_displacement);
+        self.matrices.stiffness_times(
+            &self.next_displacement,
+            &mut self.next_stiffness_displacement,
+        );
         self.matrices
             .mass_times(&self.next_velocity, &mut self.next_mass_velocity);
         outcome.kinetic_energy = 0.5 * dot(&self.next_velocity, &self.next_mass_velocity);

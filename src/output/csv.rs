@@ -168,7 +168,8 @@ pub struct PairsWriter<W: Write = BufWriter<File>> {
     table: Table<W>,
 }
 
-const PAIRS_HEADER: &str = "t,pair,body1_node,body2_node,status,normal_force,tangential_force,gap,slip";
+const PAIRS_HEADER: &str =
+    "t,pair,body1_node,body2_node,status,normal_force,tangential_force,gap,slip";
 
 impl PairsWriter {
     /// Create (or truncate) the file, creating its directory, and write the header.
@@ -281,7 +282,11 @@ impl ProbesWriter {
 
 impl<W: Write> ProbesWriter<W> {
     /// Write to any destination.
-    pub fn new(writer: W, simulation: &Simulation, probes: Vec<Probe>) -> Result<Self, OutputError> {
+    pub fn new(
+        writer: W,
+        simulation: &Simulation,
+        probes: Vec<Probe>,
+    ) -> Result<Self, OutputError> {
         check_probes(simulation, &probes)?;
         Ok(ProbesWriter {
             table: Table::new(writer, "probes".into(), PROBES_HEADER)?,

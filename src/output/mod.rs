@@ -108,7 +108,11 @@ mod tests {
         ] {
             let mut s = String::new();
             push_number(&mut s, x);
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{x} -> {s}");
+            assert_eq!(
+                s.parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{x} -> {s}"
+            );
             assert!(s.len() < 30, "{s}");
         }
     }

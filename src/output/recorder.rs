@@ -38,7 +38,13 @@ impl std::fmt::Debug for Recorder {
         f.debug_struct("Recorder")
             .field("directory", &self.directory)
             .field("probes", &self.probes.probes())
-            .field("vtk", &self.vtk.as_ref().map(|(s, every)| (s.entries().len(), every)))
+            .field(
+                "vtk",
+                &self
+                    .vtk
+                    .as_ref()
+                    .map(|(s, every)| (s.entries().len(), every)),
+            )
             .field("error", &self.error)
             .finish()
     }

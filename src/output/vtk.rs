@@ -91,7 +91,13 @@ impl VtkSeries {
     }
 }
 
-fn data_array(out: &mut String, kind: &str, name: &str, components: usize, values: impl Iterator<Item = String>) {
+fn data_array(
+    out: &mut String,
+    kind: &str,
+    name: &str,
+    components: usize,
+    values: impl Iterator<Item = String>,
+) {
     let _ = write!(
         out,
         "        <DataArray type=\"{kind}\" Name=\"{name}\" NumberOfComponents=\"{components}\" format=\"ascii\">\n          "
@@ -162,11 +168,41 @@ fn write_vtu(out: &mut String, simulation: &Simulation) {
             })
             .map(number)
     };
-    data_array(out, "Float64", "displacement", 3, nodal(|s, b| s.body_displacement(b)));
-    data_array(out, "Float64", "velocity", 3, nodal(|s, b| s.body_velocity(b)));
-    data_array(out, "Int32", "contact_status", 1, status.iter().map(|s| s.to_string()));
-    data_array(out, "Float64", "normal_force", 1, normal.iter().map(|&x| number(x)));
-    data_array(out, "Float64", "tangential_force", 1, tangential.iter().map(|&x| number(x)));
+    data_array(
+        out,
+        "Float64",
+        "displacement",
+        3,
+        nodal(|s, b| s.body_displacement(b)),
+    );
+    data_array(
+        out,
+        "Float64",
+        "velocity",
+        3,
+        nodal(|s, b| s.body_velocity(b)),
+    );
+    data_array(
+        out,
+        "Int32",
+        "contact_status",
+        1,
+        status.iter().map(|s| s.to_string()),
+    );
+    data_array(
+        out,
+        "Float64",
+        "normal_force",
+        1,
+        normal.iter().map(|&x| number(x)),
+    );
+    data_array(
+        out,
+        "Float64",
+        "tangential_force",
+        1,
+        tangential.iter().map(|&x| number(x)),
+    );
     out.push_str("      </PointData>\n      <CellData Scalars=\"von_mises\">\n");
 
     let mut stresses = Vec::with_capacity(cells);
@@ -185,11 +221,41 @@ fn write_vtu(out: &mut String, simulation: &Simulation) {
             stresses.push((s, von_mises(s, body.material()), b));
         }
     }
-    data_array(out, "Float64", "sigma_xx", 1, stresses.iter().map(|s| number(s.0[0])));
-    data_array(out, "Float64", "sigma_yy", 1, stresses.iter().map(|s| number(s.0[1])));
-    data_array(out, "Float64", "sigma_xy", 1, stresses.iter().map(|s| number(s.0[2])));
-    data_array(out, "Float64", "von_mises", 1, stresses.iter().map(|s| number(s.1)));
-    data_array(out, "Int32", "body", 1, stresses.iter().map(|s| s.2.to_string()));
+    data_array(
+        out,
+        "Float64",
+        "sigma_xx",
+        1,
+        stresses.iter().map(|s| number(s.0[0])),
+    );
+    data_array(
+        out,
+        "Float64",
+        "sigma_yy",
+        1,
+        stresses.iter().map(|s| number(s.0[1])),
+    );
+    data_array(
+        out,
+        "Float64",
+        "sigma_xy",
+        1,
+        stresses.iter().map(|s| number(s.0[2])),
+    );
+    data_array(
+        out,
+        "Float64",
+        "von_mises",
+        1,
+        stresses.iter().map(|s| number(s.1)),
+    );
+    data_array(
+        out,
+        "Int32",
+        "body",
+        1,
+        stresses.iter().map(|s| s.2.to_string()),
+    );
     out.push_str("      </CellData>\n      <Points>\n");
     data_array(
         out,
@@ -210,10 +276,27 @@ fn write_vtu(out: &mut String, simulation: &Simulation) {
         bodies
             .iter()
             .zip(&node_offsets)
-            .flat_map(|(b, &offset)| b.mesh().elements().iter().flat_map(move |e| e.map(|n| n + offset)))
+            .flat_map(|(b, &offset)| {
+                b.mesh()
+                    .elements()
+                    .iter()
+                    .flat_map(move |e| e.map(|n| n + offset))
+            })
             .map(|n| n.to_string()),
     );
-    data_array(out, "Int64", "offsets", 1, (1..=cells).map(|k| (4 * k).to_string()));
-    data_array(out, "UInt8", "types", 1, (0..cells).map(|_| "9".to_string()));
+    data_array(
+        out,
+        "Int64",
+        "offsets",
+        1,
+        (1..=cells).map(|k| (4 * k).to_string()),
+    );
+    data_array(
+        out,
+        "UInt8",
+        "types",
+        1,
+        (0..cells).map(|_| "9".to_string()),
+    );
     out.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
 }

@@ -100,7 +100,12 @@ impl Body {
     /// Prescribe component `component` (0 = x, 1 = y) of the displacement
     /// of `node` to `value`, constant in time (zero to fix it). The node's
     /// velocity in that direction is zero.
-    pub fn with_prescribed_displacement(mut self, node: usize, component: usize, value: f64) -> Body {
+    pub fn with_prescribed_displacement(
+        mut self,
+        node: usize,
+        component: usize,
+        value: f64,
+    ) -> Body {
         self.prescribed.push((node, component, value));
         self
     }

@@ -33,9 +33,11 @@ pub use body::Body;
 pub use simulation::{Energies, Simulation, StepError};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
-use crate::contact::{BodyNode, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle};
+use crate::contact::{
+    BodyNode, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
+};
 use crate::integrator::{Integrator, KimKwak};
-use crate::lcp::{Lemke, LcpSolver};
+use crate::lcp::{LcpSolver, Lemke};
 use crate::mesh::coincident_boundary_nodes;
 use crate::Error;
 
@@ -228,7 +230,13 @@ impl DynamicContactProblemBuilder {
     /// Node-to-node pairs between all coincident boundary nodes of two
     /// bodies (found at build time, within a relative tolerance of 1e-6 of
     /// the element size), numbered in the order of the first body's nodes.
-    pub fn coincident_nodes(mut self, first: usize, second: usize, normal: [f64; 2], friction: f64) -> Self {
+    pub fn coincident_nodes(
+        mut self,
+        first: usize,
+        second: usize,
+        normal: [f64; 2],
+        friction: f64,
+    ) -> Self {
         self.pairs.push(PairRequest::Coincident {
             first,
             second,
@@ -361,7 +369,8 @@ impl DynamicContactProblemBuilder {
         // Geometry at t = 0; the integrator builds its operators from it, so
         // whether the rows "changed" is irrelevant here.
         contact.update(&displacement_all);
-        let mut stepper = Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
+        let mut stepper =
+            Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
         stepper.set_warm_start(warm_start);
         let solver = solver.unwrap_or_else(|| Box::new(Lemke::default()));
         Simulation::new(
@@ -378,7 +387,8 @@ impl DynamicContactProblemBuilder {
 }
 
 fn resolve_pairs(bodies: &[Body], requests: &[PairRequest]) -> Result<Vec<ContactPair>, Error> {
-    let friction_of = |mu: f64| Friction::coulomb(mu).map_err(|_| ProblemError::InvalidFriction(mu));
+    let friction_of =
+        |mu: f64| Friction::coulomb(mu).map_err(|_| ProblemError::InvalidFriction(mu));
     let check_body = |b: usize| -> Result<&Body, Error> {
         bodies.get(b).ok_or_else(|| {
             crate::contact::ContactError::UnknownBody {

@@ -25,9 +25,12 @@ pub struct StepError {
 ///
 /// With the trapezoidal rule (`gamma = 1/2`, `beta = 1/4`) the scheme
 /// satisfies, at every step and to round-off,
-/// `kinetic + elastic = initial + external_work + contact_work
-/// + impulse_energy_change`; with `gamma > 1/2` the difference is the
-/// numerical dissipation.
+///
+/// ```text
+/// kinetic + elastic = initial + external_work + contact_work + impulse_energy_change
+/// ```
+///
+/// and with `gamma > 1/2` the difference is the numerical dissipation.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energies {
     /// `V^T M V / 2`.
@@ -200,7 +203,11 @@ impl Simulation {
     /// Step until `t_end` (the last step ends at the first multiple of the
     /// time step not before `t_end`, within round-off), calling `observer`
     /// after every completed step.
-    pub fn run_until(&mut self, t_end: f64, mut observer: impl FnMut(&Simulation)) -> Result<(), Error> {
+    pub fn run_until(
+        &mut self,
+        t_end: f64,
+        mut observer: impl FnMut(&Simulation),
+    ) -> Result<(), Error> {
         let dt = self.integrator.time_step();
         if !t_end.is_finite() {
             return Err(ProblemError::NonFinite {
