@@ -199,6 +199,28 @@ pub fn oblique_plate(mu: f64) -> Result<DynamicContactProblemBuilder, Error> {
         .time_step(TIME_STEP))
 }
 
+/// Example 2 refined `refinement` times in each direction: `16 r x 8 r`
+/// elements, `dt = 5 ms / r` (the same Courant number), `16 r + 1` bottom
+/// pairs; `refinement = 1` is [`oblique_plate`]. Used by the scaling
+/// benchmarks: 306 DOFs at `r = 1`, 1122 at 2, 4290 at 4, 16 770 at 8,
+/// 66 306 at 16, 263 682 at 32.
+pub fn oblique_plate_refined(
+    mu: f64,
+    refinement: usize,
+) -> Result<DynamicContactProblemBuilder, Error> {
+    use plate::*;
+    let r = refinement.max(1);
+    let (nx, ny) = ELEMENTS;
+    let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx * r, ny * r)?;
+    let bottom = mesh.edge_nodes(Edge::Bottom)?;
+    let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    Ok(DynamicContactProblem::builder()
+        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
+        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
+        .integrator(KimKwak::trapezoidal())
+        .time_step(TIME_STEP / r as f64))
+}
+
 /// Example 3.
 ///
 /// An 8 x 8 mapped mesh: node `(i, j)` at `x = -0.05 + 0.0125 i`,

@@ -237,6 +237,20 @@ impl Integrator {
         &self.velocity
     }
 
+    /// Replace the state (free degrees of freedom); recomputes the two
+    /// products `K U` and `M V` the next step needs.
+    ///
+    /// # Panics
+    /// If the lengths differ from the number of free degrees of freedom.
+    pub fn set_state(&mut self, displacement: &[f64], velocity: &[f64]) {
+        self.displacement.copy_from_slice(displacement);
+        self.velocity.copy_from_slice(velocity);
+        self.matrices
+            .stiffness_times(&self.displacement, &mut self.stiffness_displacement);
+        self.matrices
+            .mass_times(&self.velocity, &mut self.mass_velocity);
+    }
+
     /// `M V` of the current state (free degrees of freedom).
     pub fn mass_velocity(&self) -> &[f64] {
         &self.mass_velocity

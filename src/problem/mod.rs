@@ -30,7 +30,7 @@ mod body;
 mod simulation;
 
 pub use body::Body;
-pub use simulation::{Energies, Simulation, StepError};
+pub use simulation::{Checkpoint, Energies, Simulation, StepError};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{

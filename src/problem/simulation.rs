@@ -54,6 +54,29 @@ impl Energies {
     }
 }
 
+/// A saved state of a [`Simulation`], to go back to with
+/// [`Simulation::restore`]: the step count, displacement and velocity, the
+/// loads at the current time, the energies and works, and the last step's
+/// report.
+#[derive(Clone, Debug)]
+pub struct Checkpoint {
+    step_index: usize,
+    displacement: Vec<f64>,
+    velocity: Vec<f64>,
+    free_displacement: Vec<f64>,
+    free_velocity: Vec<f64>,
+    load_start: Vec<f64>,
+    outcome: StepOutcome,
+    energies: Energies,
+}
+
+impl Checkpoint {
+    /// The time of the saved state.
+    pub fn step_count(&self) -> usize {
+        self.step_index
+    }
+}
+
 /// A simulation built by [`DynamicContactProblem::builder`](super::DynamicContactProblem::builder).
 pub struct Simulation {
     bodies: Vec<Body>,
@@ -222,6 +245,38 @@ impl Simulation {
             observer(self);
         }
         Ok(())
+    }
+
+    /// Save the current state.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            step_index: self.step_index,
+            displacement: self.displacement.clone(),
+            velocity: self.velocity.clone(),
+            free_displacement: self.integrator.displacement().to_vec(),
+            free_velocity: self.integrator.velocity().to_vec(),
+            load_start: self.load_start.clone(),
+            outcome: self.outcome.clone(),
+            energies: self.energies,
+        }
+    }
+
+    /// Go back to a saved state of this simulation (the loads are
+    /// re-evaluated from their functions at later times, so a load with
+    /// internal state of its own is not rewound).
+    ///
+    /// # Panics
+    /// If the checkpoint comes from a simulation with a different number
+    /// of degrees of freedom.
+    pub fn restore(&mut self, checkpoint: &Checkpoint) {
+        self.step_index = checkpoint.step_index;
+        self.displacement.copy_from_slice(&checkpoint.displacement);
+        self.velocity.copy_from_slice(&checkpoint.velocity);
+        self.integrator
+            .set_state(&checkpoint.free_displacement, &checkpoint.free_velocity);
+        self.load_start.copy_from_slice(&checkpoint.load_start);
+        self.outcome.clone_from(&checkpoint.outcome);
+        self.energies = checkpoint.energies;
     }
 
     /// Number of completed steps.

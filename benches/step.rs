@@ -1,0 +1,107 @@
+//! One time step of Example 2 (refined), with contact active, against one
+//! plain step of the same mesh without any contact pair: the ratio of the
+//! two is the cost of the contact machinery.
+//!
+//! `step/contact/<DOFs>`: the plate with mu = 0.4 at t = 0.02 s, (nearly)
+//! all 16 r + 1 bottom pairs in contact (an LCP, the impulses and a second LCP each
+//! step). `step/plain/<DOFs>`: the same plate and time step in free flight
+//! (no pairs), so the step is the plain Kim–Kwak/Newmark update: two sparse
+//! products and one solve with the same `M*`.
+//!
+//! Each iteration restores a checkpoint taken at t = 0.02 s and times the
+//! `step()` call alone. Refinements are chosen with the environment variable
+//! `CONTACT2D_BENCH_REFINEMENTS` (comma separated, default `1,2,4,8`).
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use contact2d::paper;
+use contact2d::prelude::*;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+
+fn refinements() -> Vec<usize> {
+    std::env::var("CONTACT2D_BENCH_REFINEMENTS")
+        .ok()
+        .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![1, 2, 4, 8])
+}
+
+/// The refined plate in free flight: the same mesh, material, velocity
+/// and time step, no contact pair.
+fn free_plate(refinement: usize) -> Simulation {
+    use contact2d::paper::plate::*;
+    let (nx, ny) = ELEMENTS;
+    let mesh = Mesh::rectangle(
+        [0.0, 0.0],
+        [WIDTH, HEIGHT],
+        nx * refinement,
+        ny * refinement,
+    )
+    .unwrap();
+    let material =
+        Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS).unwrap();
+    DynamicContactProblem::builder()
+        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
+        .time_step(TIME_STEP / refinement as f64)
+        .build()
+        .unwrap()
+}
+
+fn time_steps(simulation: &mut Simulation, iterations: u64) -> Duration {
+    let checkpoint = simulation.checkpoint();
+    let mut total = Duration::ZERO;
+    for _ in 0..iterations {
+        simulation.restore(&checkpoint);
+        let started = Instant::now();
+        black_box(simulation.step().unwrap());
+        total += started.elapsed();
+    }
+    simulation.restore(&checkpoint);
+    total
+}
+
+fn step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(3));
+    for r in refinements() {
+        let mut contact = paper::oblique_plate_refined(0.4, r)
+            .unwrap()
+            .build()
+            .unwrap();
+        let t_active = 0.02;
+        contact.run_until(t_active, |_| {}).unwrap();
+        let pairs = contact.contact().len();
+        let active = contact
+            .last_step()
+            .contact
+            .status
+            .iter()
+            .filter(|s| **s != PairStatus::Open)
+            .count();
+        // Nearly all bottom pairs are in contact at this time (on fine meshes
+        // a few corner nodes may lift off).
+        assert!(
+            10 * active >= 9 * pairs,
+            "{active} of {pairs} pairs in contact at t = {t_active}"
+        );
+        eprintln!(
+            "refinement {r}: {} DOFs, {active} of {pairs} pairs in contact",
+            contact.displacement().len()
+        );
+        let dofs = contact.displacement().len();
+        group.bench_function(BenchmarkId::new("contact", dofs), |b| {
+            b.iter_custom(|iterations| time_steps(&mut contact, iterations))
+        });
+        let mut plain = free_plate(r);
+        plain.run_until(t_active, |_| {}).unwrap();
+        group.bench_function(BenchmarkId::new("plain", dofs), |b| {
+            b.iter_custom(|iterations| time_steps(&mut plain, iterations))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);
