@@ -6,10 +6,10 @@ use faer::ColRef;
 use crate::assembly::SystemMatrices;
 use crate::contact::{ContactSet, PairStatus};
 use crate::lcp::{ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution, LcpSolver};
-use crate::linalg::{FactorizationError, SparseCholesky};
+use crate::linalg::{ContactOrderedCholesky, FactorizationError};
 
-use super::dense;
-use super::operators::{ContactDofOperators, MassInverse, PairOperators};
+use super::dense::DenseLu;
+use super::operators::{ContactDofBlocks, MassInverse, PairOperators};
 use super::{ImpactCorrection, IntegratorError, KimKwak};
 
 /// Why a step failed. The integrator's state is the one before the step.
@@ -88,8 +88,12 @@ pub struct Integrator {
     params: KimKwak,
     dt: f64,
     matrices: SystemMatrices,
-    effective: SparseCholesky,
-    dofs: ContactDofOperators,
+    /// `M*`, factored with the contact DOFs last.
+    effective: ContactOrderedCholesky,
+    /// `M^-1` (a factor of `M` with the contact DOFs last, or a lumped inverse).
+    mass_inverse: MassInverse,
+    contact_dofs: Vec<usize>,
+    blocks: ContactDofBlocks,
     pair_operators: PairOperators,
     lcp: Option<FrictionalContactLcp>,
     lcp_matrix_current: bool,
@@ -112,6 +116,8 @@ pub struct Integrator {
     next_stiffness_displacement: Vec<f64>,
     next_mass_velocity: Vec<f64>,
     stiffness_velocity: Vec<f64>,
+    /// `M^-1 D^T I`, the velocity jump of the impulses.
+    impulse_velocity: Vec<f64>,
     contact_free: Vec<f64>,
     contact_velocity: Vec<f64>,
     contact_forces: Vec<f64>,
@@ -121,7 +127,14 @@ pub struct Integrator {
     normal_velocity: Vec<f64>,
     tangential_velocity: Vec<f64>,
     in_contact: Vec<usize>,
-    impulse_matrix: Vec<f64>,
+    /// What the impulse system's matrix depends on besides `W`: per pair in
+    /// contact, its index, whether it sticks, and the sign of its force.
+    impulse_key: Vec<(usize, bool, i8)>,
+    previous_impulse_key: Vec<(usize, bool, i8)>,
+    /// Whether `impulse_lu` holds the factor for `previous_impulse_key` and
+    /// the current `W`.
+    impulse_factor_current: bool,
+    impulse_lu: DenseLu,
     impulse_rhs: Vec<f64>,
 }
 
@@ -145,7 +158,12 @@ impl Integrator {
         assert_eq!(displacement.len(), n, "displacement length");
         assert_eq!(velocity.len(), n, "velocity length");
         let effective_matrix = matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
-        let effective = SparseCholesky::new(effective_matrix.as_ref(), "effective (M*)")?;
+        let contact_dofs = contact.contact_dofs().to_vec();
+        let effective = ContactOrderedCholesky::new(
+            effective_matrix.as_ref(),
+            &contact_dofs,
+            "effective (M*)",
+        )?;
         let mass_inverse = match matrices.lumped_mass_diagonal() {
             Some(diagonal) => {
                 if diagonal.iter().any(|&m| m.is_nan() || m <= 0.0) {
@@ -153,20 +171,29 @@ impl Integrator {
                 }
                 MassInverse::Diagonal(diagonal.iter().map(|m| 1.0 / m).collect())
             }
-            None => MassInverse::Factor(Box::new(SparseCholesky::new(matrices.mass(), "mass")?)),
+            None => MassInverse::Factor(Box::new(ContactOrderedCholesky::new(
+                matrices.mass(),
+                &contact_dofs,
+                "mass",
+            )?)),
         };
-        let dofs = ContactDofOperators::new(contact.contact_dofs(), &effective, &mass_inverse);
+        let blocks = ContactDofBlocks {
+            effective: effective.contact_block_of_inverse(),
+            mass: mass_inverse.contact_block(&contact_dofs),
+        };
         let nc = contact.len();
         let mut pair_operators = PairOperators::new(nc);
-        pair_operators.recompute(contact, &dofs, &params, dt);
+        pair_operators.recompute(contact, &blocks, &params, dt);
         let zeros = vec![0.0; n];
         let prescribed_energy = matrices.elastic_energy(&zeros);
-        let m = dofs.len();
+        let m = contact_dofs.len();
         let mut integrator = Integrator {
             params,
             dt,
             effective,
-            dofs,
+            mass_inverse,
+            contact_dofs,
+            blocks,
             pair_operators,
             lcp: None,
             lcp_matrix_current: false,
@@ -183,7 +210,8 @@ impl Integrator {
             next_velocity: zeros.clone(),
             next_stiffness_displacement: zeros.clone(),
             next_mass_velocity: zeros.clone(),
-            stiffness_velocity: zeros,
+            stiffness_velocity: zeros.clone(),
+            impulse_velocity: zeros,
             contact_free: vec![0.0; m],
             contact_velocity: vec![0.0; m],
             contact_forces: vec![0.0; m],
@@ -193,7 +221,10 @@ impl Integrator {
             normal_velocity: vec![0.0; nc],
             tangential_velocity: vec![0.0; nc],
             in_contact: Vec::with_capacity(nc),
-            impulse_matrix: Vec::with_capacity(4 * nc * nc),
+            impulse_key: Vec::with_capacity(nc),
+            previous_impulse_key: Vec::with_capacity(nc),
+            impulse_factor_current: false,
+            impulse_lu: DenseLu::with_capacity(2 * nc),
             impulse_rhs: Vec::with_capacity(2 * nc),
             matrices,
         };
@@ -272,7 +303,7 @@ impl Integrator {
         0.5 * dot(u, ku) - dot(u, self.matrices.prescribed_load()) + self.prescribed_energy
     }
 
-    /// Number of nonzeros of the Cholesky factor of `M*`.
+    /// Number of stored entries of the Cholesky factor of `M*`.
     pub fn effective_factor_nnz(&self) -> usize {
         self.effective.factor_nnz()
     }
@@ -299,12 +330,14 @@ impl Integrator {
         outcome.operators_rebuilt = false;
         if rows_changed {
             self.pair_operators
-                .recompute(contact, &self.dofs, &self.params, dt);
+                .recompute(contact, &self.blocks, &self.params, dt);
             self.lcp_matrix_current = false;
+            self.impulse_factor_current = false;
             outcome.operators_rebuilt = true;
         }
 
-        // Step 1: the free solution x = M*^-1 r with
+        // Step 1: the free solution x = M*^-1 r (its forward half now, the
+        // backward half once the contact forces are known), with
         // r = F* - K U1 + (2/dt) M V1 + dt (2 beta - gamma) K V1,
         // which is r = -K U1 + F* + dt (M* - gamma K) V1 written with the
         // products already at hand.
@@ -323,7 +356,7 @@ impl Integrator {
             }
             self.rhs[i] = r;
         }
-        self.effective.solve_in_place(&mut self.rhs);
+        self.effective.forward(&self.rhs);
 
         outcome.lcp_solves = 0;
         outcome.lcp_pivots = 0;
@@ -334,8 +367,9 @@ impl Integrator {
         outcome.tangential_impulse.iter_mut().for_each(|x| *x = 0.0);
 
         if nc > 0 {
-            for (l, &d) in contact.contact_dofs().iter().enumerate() {
-                self.contact_free[l] = self.rhs[d];
+            // x_c = (M*^-1 r)_c from the trailing block of the factor.
+            self.effective.contact_solution(&mut self.contact_free);
+            for (l, &d) in self.contact_dofs.iter().enumerate() {
                 self.contact_velocity[l] = self.velocity[d];
             }
             for (j, &gap0) in contact.gap0().iter().enumerate() {
@@ -395,22 +429,26 @@ impl Integrator {
                 .tangent_row(j)
                 .add_transpose_to(psi, &mut self.contact_impulses);
         }
+        // U3 = U1 + M*^-1 (r + D^T (P + (gamma/(beta dt)) I)) + dt (1 - gamma/(2 beta)) M^-1 D^T I:
+        // the correction enters between the two halves of the solve.
+        if nc > 0 {
+            self.effective.add_contact_rhs(&self.contact_forces);
+        }
+        self.effective.backward(&mut self.next_displacement);
         for i in 0..n {
-            self.next_displacement[i] = self.displacement[i] + self.rhs[i];
+            self.next_displacement[i] += self.displacement[i];
             self.next_velocity[i] = -self.velocity[i];
         }
-        if nc > 0 {
-            self.dofs
-                .add_effective_inverse(1.0, &self.contact_forces, &mut self.next_displacement);
-            if any_impulse {
-                self.dofs.add_mass_inverse(
-                    impulse_mass,
-                    &self.contact_impulses,
-                    &mut self.next_displacement,
-                );
-                // V1+ - V1 = M^-1 D^T I enters V3 with a minus sign.
-                self.dofs
-                    .add_mass_inverse(-1.0, &self.contact_impulses, &mut self.next_velocity);
+        if any_impulse {
+            // V1+ - V1 = M^-1 D^T I enters V3 with a minus sign.
+            self.mass_inverse.apply_to_contact(
+                &self.contact_dofs,
+                &self.contact_impulses,
+                &mut self.impulse_velocity,
+            );
+            for i in 0..n {
+                self.next_displacement[i] += impulse_mass * self.impulse_velocity[i];
+                self.next_velocity[i] -= self.impulse_velocity[i];
             }
         }
         for i in 0..n {
@@ -436,7 +474,7 @@ impl Integrator {
         outcome.external_work = external_work;
         let mut contact_work = 0.0;
         if nc > 0 {
-            for (l, &d) in contact.contact_dofs().iter().enumerate() {
+            for (l, &d) in self.contact_dofs.iter().enumerate() {
                 self.contact_free[l] = self.next_displacement[d] - self.displacement[d];
             }
             for j in 0..nc {
@@ -526,40 +564,69 @@ impl Integrator {
             return Ok(false);
         }
         let size = 2 * p;
-        self.impulse_matrix.clear();
-        self.impulse_matrix.resize(size * size, 0.0);
-        self.impulse_rhs.clear();
-        self.impulse_rhs.resize(size, 0.0);
         let w = &self.pair_operators.w;
         let gap0 = contact.gap0();
-        let a = &mut self.impulse_matrix;
-        // Unknowns: Phi of the pairs in contact, then their Psi.
+        self.impulse_rhs.clear();
+        self.impulse_rhs.resize(size, 0.0);
         for (row, &j) in self.in_contact.iter().enumerate() {
-            for (col, &k) in self.in_contact.iter().enumerate() {
-                a[row + size * col] = w[(j, k)];
-                a[row + size * (p + col)] = w[(j, nc + k)];
-            }
             self.impulse_rhs[row] = -self.normal_velocity[j] - (2.0 / self.dt) * gap0[j];
-            let tangential_row = p + row;
-            match first.status[j] {
-                PairStatus::Stick => {
-                    for (col, &k) in self.in_contact.iter().enumerate() {
-                        a[tangential_row + size * col] = w[(nc + j, k)];
-                        a[tangential_row + size * (p + col)] = w[(nc + j, nc + k)];
-                    }
-                    self.impulse_rhs[tangential_row] = -self.tangential_velocity[j];
-                }
-                _ => {
-                    let mu = contact.friction()[j];
-                    let sign = signum(first.tangential_force[j]);
-                    a[tangential_row + size * (p + row)] = 1.0;
-                    a[tangential_row + size * row] = -mu * sign;
-                    self.impulse_rhs[tangential_row] = 0.0;
-                }
+            if first.status[j] == PairStatus::Stick {
+                self.impulse_rhs[p + row] = -self.tangential_velocity[j];
             }
         }
-        dense::solve_in_place(&mut self.impulse_matrix, &mut self.impulse_rhs)
-            .map_err(|_| StepFailure::SingularImpulseSystem { pairs: p })?;
+        // Step 2 of the paper: "if Phi = Psi = 0, go to step 4". The
+        // right-hand side is a velocity; in persistent contact it is zero up
+        // to the round-off of the state (the previous step made the normal
+        // velocity of the pairs in contact vanish), and then so are the
+        // impulses.
+        let mut state_scale: f64 = 0.0;
+        for (l, &d) in self.contact_dofs.iter().enumerate() {
+            state_scale = state_scale
+                .max(self.contact_velocity[l].abs())
+                .max(self.displacement[d].abs() / self.dt);
+        }
+        let negligible = 1e3 * f64::EPSILON * state_scale;
+        if self.impulse_rhs.iter().all(|r| r.abs() <= negligible) {
+            return Ok(false);
+        }
+        // Unknowns: Phi of the pairs in contact, then their Psi. The matrix
+        // depends only on W and on which pairs are in contact, stick or slip
+        // (and in which direction): keep its factor while those stay.
+        self.impulse_key.clear();
+        self.impulse_key.extend(self.in_contact.iter().map(|&j| {
+            let stick = first.status[j] == PairStatus::Stick;
+            let sign = if stick {
+                0
+            } else {
+                signum(first.tangential_force[j]) as i8
+            };
+            (j, stick, sign)
+        }));
+        if !(self.impulse_factor_current && self.impulse_key == self.previous_impulse_key) {
+            let mut a = self.impulse_lu.matrix_mut(size);
+            for (row, &(j, stick, sign)) in self.impulse_key.iter().enumerate() {
+                for (col, &k) in self.in_contact.iter().enumerate() {
+                    a[(row, col)] = w[(j, k)];
+                    a[(row, p + col)] = w[(j, nc + k)];
+                }
+                if stick {
+                    for (col, &k) in self.in_contact.iter().enumerate() {
+                        a[(p + row, col)] = w[(nc + j, k)];
+                        a[(p + row, p + col)] = w[(nc + j, nc + k)];
+                    }
+                } else {
+                    a[(p + row, p + row)] = 1.0;
+                    a[(p + row, row)] = -contact.friction()[j] * f64::from(sign);
+                }
+            }
+            self.impulse_factor_current = false;
+            self.impulse_lu
+                .factor()
+                .map_err(|_| StepFailure::SingularImpulseSystem { pairs: p })?;
+            std::mem::swap(&mut self.impulse_key, &mut self.previous_impulse_key);
+            self.impulse_factor_current = true;
+        }
+        self.impulse_lu.solve_in_place(&mut self.impulse_rhs);
         let mut any = false;
         for (row, &j) in self.in_contact.iter().enumerate() {
             let (phi, psi) = (self.impulse_rhs[row], self.impulse_rhs[p + row]);
