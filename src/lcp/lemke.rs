@@ -18,6 +18,10 @@ use super::{Lcp, LcpError, LcpSolution, LcpSolver};
 
 const NONE: usize = usize::MAX;
 
+/// Rounds of repair of a terminal basis that fails verification (see
+/// `Work::finish_or_repair`); one usually suffices.
+const REPAIR_ROUNDS: usize = 3;
+
 /// How Lemke's method represents the basis inverse.
 ///
 /// Both variants make the same pivot choices in exact arithmetic; they
@@ -301,17 +305,14 @@ impl LcpSolver for Lemke {
             if self.warm_pivoting {
                 w.sset.clear();
                 w.sset.extend((0..n).filter(|&j| solution.basic[j]));
-                let outcome = w.run_basis_warm(&opts);
+                let outcome = w.run_basis_warm(&opts, WarmCover::All);
+                total = outcome.pivots();
                 if let Outcome::Solved { pivots } = outcome {
-                    total = pivots;
-                    if let Ok(r) = w.finish(lcp, tol) {
-                        w.write(solution, n, pivots, r, true);
+                    if let Ok(r) = w.finish_or_repair(lcp, tol, &opts, pivots, &mut total) {
+                        w.write(solution, n, total, r, true);
                         return Ok(());
                     }
-                } else {
-                    total = outcome.pivots();
                 }
-                w.set_cover(lcp, self.covering.as_deref());
             }
         }
         // Attempts: the configured variant; on failure (a ray, a singular
@@ -319,7 +320,10 @@ impl LcpSolver for Lemke {
         // come from round-off or from the covering vector) the other basis
         // representation; then, unless the solver has its own covering
         // vector, both again with the unit-free covering vector of ones in
-        // the equilibrated problem.
+        // the equilibrated problem. An attempt that ends in a basis that
+        // fails verification first repairs it (`finish_or_repair`); one
+        // that ends on a ray first tries the bases next to the ray's start
+        // (`finish_at_ray`).
         let other = match self.variant {
             LemkeVariant::Dense => LemkeVariant::Basis,
             LemkeVariant::Basis => LemkeVariant::Dense,
@@ -338,8 +342,12 @@ impl LcpSolver for Lemke {
         };
         let mut first_err: Option<LcpError> = None;
         for &(variant, fallback_cover) in attempts {
+            // (Warm pivoting and the repair of a terminal basis replace the
+            // covering vector: set it for every attempt.)
             if fallback_cover {
                 w.cover_equilibrated_ones();
+            } else {
+                w.set_cover(lcp, self.covering.as_deref());
             }
             let outcome = match variant {
                 LemkeVariant::Dense => w.run_dense(&opts),
@@ -348,7 +356,7 @@ impl LcpSolver for Lemke {
             let err = match outcome {
                 Outcome::Solved { pivots } => {
                     total += pivots;
-                    match w.finish(lcp, tol) {
+                    match w.finish_or_repair(lcp, tol, &opts, pivots, &mut total) {
                         Ok(r) => {
                             w.write(solution, n, total, r, false);
                             return Ok(());
@@ -358,6 +366,12 @@ impl LcpSolver for Lemke {
                 }
                 Outcome::Ray { pivots } => {
                     total += pivots;
+                    if pivots > 0 {
+                        if let Ok(r) = w.finish_at_ray(lcp, tol, &opts, pivots, &mut total) {
+                            w.write(solution, n, total, r, false);
+                            return Ok(());
+                        }
+                    }
                     LcpError::RayTermination { pivots: total }
                 }
                 // The pivot limit is final: retrying would exceed it.
@@ -393,6 +407,17 @@ impl LcpSolver for Lemke {
     }
 }
 
+/// The covering vector of a run from a given basis `B`
+/// ([`Work::run_basis_warm`]).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum WarmCover {
+    /// `d = B 1`: every basic value is lifted by `z0` (the warm start).
+    All,
+    /// `d = B e_V`: only the negative basic values `V` are (the repair).
+    Negative,
+}
+
+#[derive(Clone, Copy)]
 struct Options {
     limit: usize,
     piv_tol: f64,
@@ -426,6 +451,9 @@ struct Work {
     a: Vec<f64>,
     /// Equilibrated, normalised `q`.
     q: Vec<f64>,
+    /// After a ray: the pair whose two members are both nonbasic (the
+    /// entering variable's), or `n` for the first pivot.
+    ray_pair: usize,
     /// Equilibrated covering vector (the column of `z0` is `-cover`).
     cover: Vec<f64>,
     /// Row and column factors: `a = diag(rs) A diag(cs)`, `q = diag(rs) q / sigma`.
@@ -469,6 +497,7 @@ struct Work {
     // verification
     lu: DenseLu,
     sset: Vec<usize>,
+    sbackup: Vec<usize>,
     sval: Vec<f64>,
     rhs: Vec<f64>,
     corr: Vec<f64>,
@@ -533,12 +562,14 @@ impl Work {
             &mut self.pos_r,
             &mut self.pos_s,
             &mut self.sset,
+            &mut self.sbackup,
             &mut self.gl,
             &mut self.pos_g,
         ] {
             v.resize(cap + 1, 0);
         }
         self.sset.clear();
+        self.sbackup.clear();
         self.basic.resize(cap + 1, false);
         self.tied.reserve(cap + 1);
         self.lexbuf.reserve(cap + 1);
@@ -820,6 +851,8 @@ impl Work {
             }
             let cands = (0..n).map(|i| (i, self.x[i], self.d[i], self.dabs[i]));
             if !Self::ratio_test(&mut self.tied, cands, first, o) {
+                self.collect_dense_current();
+                self.ray_pair = if entering < n { entering } else { entering - n };
                 return Outcome::Ray { pivots };
             }
             let r = if let Some(t) = self.tied.iter().find(|t| self.head[t.0] == z0) {
@@ -932,7 +965,13 @@ impl Work {
     /// method from there usually needs a few pivots where the cold start
     /// needs about `m`. `d` may have entries of any sign, so a ray proves
     /// nothing here (the caller then starts cold).
-    fn run_basis_warm(&mut self, o: &Options) -> Outcome {
+    ///
+    /// With `cover` [`WarmCover::Negative`], `d = B e_V` instead, where `V`
+    /// are the basic variables whose values (computed afresh) are negative:
+    /// `z0` then enters only those rows, and the basic values that are
+    /// right are left exactly as they are (the repair of a terminal basis,
+    /// see [`finish_or_repair`](Self::finish_or_repair)).
+    fn run_basis_warm(&mut self, o: &Options, cover: WarmCover) -> Outcome {
         let n = self.n;
         grow_square(&mut self.finv, self.cap);
         self.pos_r[..n].fill(NONE);
@@ -946,13 +985,6 @@ impl Work {
             self.pos_r[j] = k;
         }
         self.m = m;
-        for i in 0..n {
-            self.cover[i] = if self.pos_r[i] == NONE { 1.0 } else { 0.0 };
-        }
-        for k in 0..m {
-            let j = self.sset[k];
-            kernels::axpy(&mut self.cover[..n], &self.a[j * n..(j + 1) * n], -1.0);
-        }
         grow_square(&mut self.gmat, self.cap);
         self.nw = 0;
         for i in 0..n {
@@ -967,8 +999,26 @@ impl Work {
         for k in 0..m {
             self.g_set_col(k, self.sset[k]);
         }
+        // (The factorization does not involve the covering vector: `z0` is
+        // not basic yet.)
         if !self.refactor(false) {
             return Outcome::Singular { pivots: 0 };
+        }
+        // d = B u: the columns of B are e_i for a basic w_i and -A[:, j] for
+        // a basic z_j; u = 1, or the indicator of the negative basic values.
+        let all = cover == WarmCover::All;
+        for i in 0..n {
+            self.cover[i] = if self.pos_r[i] == NONE && (all || self.x[i] < 0.0) {
+                1.0
+            } else {
+                0.0
+            };
+        }
+        for k in 0..m {
+            if all || self.xs[k] < 0.0 {
+                let j = self.sset[k];
+                kernels::axpy(&mut self.cover[..n], &self.a[j * n..(j + 1) * n], -1.0);
+            }
         }
         self.pivot_basis(o)
     }
@@ -1063,6 +1113,8 @@ impl Work {
                 Self::ratio_test(&mut self.tied, cw.chain(cz), first, o)
             };
             if !ok {
+                self.collect_basis_current();
+                self.ray_pair = if entering < n { entering } else { entering - n };
                 return Outcome::Ray { pivots };
             }
             let leaving = if self.tied.iter().any(|t| t.0 == z0) {
@@ -1525,6 +1577,96 @@ impl Work {
             tolerance: tol,
             detail: "Lemke's method terminated but the solution failed verification".into(),
         })
+    }
+
+    /// [`finish`](Self::finish), and if the terminal basis fails
+    /// verification, repair it: continue Lemke's method from that
+    /// complementary basis ([`run_basis_warm`] with `z0` entering only the
+    /// rows of its negative basic values) and verify again, at most
+    /// [`REPAIR_ROUNDS`] times. `used` is the number of pivots of the run
+    /// that ended in this basis: the repairs share the rest of its pivot
+    /// limit, and add theirs to `total`.
+    ///
+    /// Why: every tolerance of the pivoting is relative to the quantities
+    /// of the current pivot (the degeneracy tolerance to the step `theta`,
+    /// so a tied row that does not leave may be off by `1e-11 theta d_i`,
+    /// and is set to zero), while the verification measures each row
+    /// against the terms of that row *at the solution*, which are known
+    /// only at the end and can be arbitrarily smaller. A row whose whole
+    /// content is below the resolution of the path (a round-off `Rt` of
+    /// `-1e-20` next to lengths of `1e-8`) can thus end with the wrong
+    /// member of its pair basic. The fresh factorization of the terminal
+    /// basis resolves such rows at their own scale, and a warm run from
+    /// the terminal basis starts with `z0` of that scale, so its ties are
+    /// relative to it: each round resolves about eleven more digits.
+    /// Whatever a repair returns is verified like any other result.
+    ///
+    /// [`run_basis_warm`]: Self::run_basis_warm
+    fn finish_or_repair(
+        &mut self,
+        lcp: &Lcp,
+        tol: f64,
+        o: &Options,
+        used: usize,
+        total: &mut usize,
+    ) -> Result<f64, LcpError> {
+        let err = match self.finish(lcp, tol) {
+            Ok(r) => return Ok(r),
+            Err(e) => e,
+        };
+        let mut used = used;
+        for _ in 0..REPAIR_ROUNDS {
+            let limit = o.limit.saturating_sub(used);
+            if limit == 0 {
+                break;
+            }
+            let opts = Options { limit, ..*o };
+            let outcome = self.run_basis_warm(&opts, WarmCover::Negative);
+            used += outcome.pivots();
+            *total += outcome.pivots();
+            match outcome {
+                // Zero pivots: the basis is feasible as computed, and the
+                // same basis would fail verification again.
+                Outcome::Solved { pivots } if pivots > 0 => {
+                    if let Ok(r) = self.finish(lcp, tol) {
+                        return Ok(r);
+                    }
+                }
+                _ => break,
+            }
+        }
+        Err(err)
+    }
+
+    /// After a ray: the two complementary bases next to the point where the
+    /// ray starts (without `z0`; the pair of the entering variable with
+    /// either member basic), each verified or repaired like a terminal
+    /// basis. If `z0` had come down to round-off, one of them is usually a
+    /// solution; otherwise neither verifies, and the ray stands.
+    fn finish_at_ray(
+        &mut self,
+        lcp: &Lcp,
+        tol: f64,
+        o: &Options,
+        used: usize,
+        total: &mut usize,
+    ) -> Result<f64, LcpError> {
+        let r = self.ray_pair;
+        let n = self.n;
+        if r >= n {
+            return Err(LcpError::RayTermination { pivots: *total });
+        }
+        // (`sset` holds the basic z without z0, so neither z_r nor w_r.)
+        self.sbackup.clear();
+        self.sbackup.extend_from_slice(&self.sset);
+        if let Ok(v) = self.finish_or_repair(lcp, tol, o, used, total) {
+            return Ok(v);
+        }
+        self.sset.clear();
+        self.sset.extend_from_slice(&self.sbackup);
+        self.sset.push(r);
+        self.sval[r] = 0.0;
+        self.finish_or_repair(lcp, tol, o, used, total)
     }
 
     fn unpolished_residual(&mut self, lcp: &Lcp) -> f64 {
