@@ -76,6 +76,19 @@ pub enum LemkeVariant {
 /// tolerance compares quantities of the same units, so none depends on the
 /// scaling of the problem; multiplying `(A, q)` by any `s > 0` does not
 /// change the pivot sequence.
+///
+/// # Verification and repair
+/// Every result is verified with the [residual](super::residual) before it
+/// is returned. The pivoting tolerances are relative to the quantities of
+/// each pivot, the residual to the terms of each row at the solution, so a
+/// row whose whole content is below the resolution of the path (a
+/// round-off entry of `q`) can end with the wrong member of its pair in
+/// the basis. A terminal basis that fails verification is therefore
+/// repaired first: Lemke's method continues from it, with `z0` entering
+/// only the rows of its negative basic values (recomputed from a fresh
+/// factorization), and the result is verified again; on a ray, the two
+/// complementary bases next to its start are tried the same way. Only then
+/// do the retries run (`docs/lcp.md` has the details).
 pub struct Lemke {
     covering: Option<Vec<f64>>,
     pivot_limit: Option<usize>,
