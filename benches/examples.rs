@@ -23,10 +23,15 @@ fn run(builder: contact2d::problem::DynamicContactProblemBuilder, steps: usize) 
 
 fn examples(c: &mut Criterion) {
     let mut group = c.benchmark_group("examples");
-    group.sample_size(20).measurement_time(Duration::from_secs(4));
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(4));
     group.bench_function("rod_impact", |b| {
         b.iter(|| {
-            let undamped = run(paper::rod_impact(KimKwak::trapezoidal()).unwrap(), rods::STEPS);
+            let undamped = run(
+                paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
+                rods::STEPS,
+            );
             let damped = KimKwak::new(rods::DAMPED_BETA, rods::DAMPED_GAMMA).unwrap();
             black_box(undamped + run(paper::rod_impact(damped).unwrap(), rods::STEPS))
         })

@@ -159,18 +159,14 @@ impl ContactOrderedCholesky {
         let n = matrix.nrows();
         let (forward, inverse) =
             contact_last_ordering(matrix.symbolic(), contact).map_err(failed)?;
-        let params = faer::sparse::linalg::cholesky::CholeskySymbolicParams {
-            // The split solve needs the supernodal factor's separate
-            // forward and backward substitutions.
-            supernodal_flop_ratio_threshold:
-                faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
+        // faer chooses between its simplicial (small problems) and
+        // supernodal (large ones) factorizations; both have separate
+        // forward and backward substitutions.
         let symbolic = factorize_symbolic_cholesky(
             matrix.symbolic(),
             Side::Lower,
             SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&forward, &inverse, n)),
-            params,
+            Default::default(),
         )
         .map_err(|e| failed(format!("{e:?}")))?;
         let scratch = MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
@@ -221,49 +217,52 @@ impl ContactOrderedCholesky {
         Ok(())
     }
 
-    fn supernodal(
-        &self,
-    ) -> faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef<'_, usize, f64> {
-        match self.symbolic.raw() {
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(s) => {
-                faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef::new(s, &self.values)
-            }
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Simplicial(_) => {
-                unreachable!("the supernodal factorization is forced")
-            }
-        }
-    }
-
     /// Copy the trailing `m x m` block of `L` into a dense matrix.
     fn extract_trailing(&mut self) {
+        use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
         let n = self.work.len();
         let m = self.contact;
         let first = n - m;
         let mut trailing = faer::Mat::<f64>::zeros(m, m);
-        {
-            let factor = self.supernodal();
-            let symbolic = factor.symbolic();
-            for s in (0..symbolic.n_supernodes()).rev() {
-                let node = factor.supernode(s);
-                let start = node.start();
-                let block = node.val();
-                let width = block.ncols();
-                if start + width <= first {
-                    break;
-                }
-                for k in 0..width {
-                    let column = start + k;
-                    if column < first {
-                        continue;
-                    }
-                    for r in 0..block.nrows() {
-                        let row = if r < width {
-                            start + r
-                        } else {
-                            node.pattern()[r - width]
-                        };
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(symbolic) => {
+                let l = SparseColMatRef::new(symbolic.factor(), &self.values);
+                for column in first..n {
+                    for (&row, &value) in l
+                        .row_idx_of_col_raw(column)
+                        .iter()
+                        .zip(l.val_of_col(column))
+                    {
                         if row >= column {
-                            trailing[(row - first, column - first)] = block[(r, k)];
+                            trailing[(row - first, column - first)] = value;
+                        }
+                    }
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(symbolic) => {
+                let factor = SupernodalLltRef::new(symbolic, &self.values);
+                for s in (0..symbolic.n_supernodes()).rev() {
+                    let node = factor.supernode(s);
+                    let start = node.start();
+                    let block = node.val();
+                    let width = block.ncols();
+                    if start + width <= first {
+                        break;
+                    }
+                    for k in 0..width {
+                        let column = start + k;
+                        if column < first {
+                            continue;
+                        }
+                        for r in 0..block.nrows() {
+                            let row = if r < width {
+                                start + r
+                            } else {
+                                node.pattern()[r - width]
+                            };
+                            if row >= column {
+                                trailing[(row - first, column - first)] = block[(r, k)];
+                            }
                         }
                     }
                 }
@@ -293,6 +292,15 @@ impl ContactOrderedCholesky {
         block
     }
 
+    /// Whether faer chose its supernodal factorization (else simplicial).
+    #[cfg(test)]
+    fn is_supernodal(&self) -> bool {
+        matches!(
+            self.symbolic.raw(),
+            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
+        )
+    }
+
     /// Number of stored entries of `L`.
     pub(crate) fn factor_nnz(&self) -> usize {
         self.symbolic.len_val()
@@ -300,22 +308,31 @@ impl ContactOrderedCholesky {
 
     /// Forward substitution: `y = L^-1 P b`, kept inside.
     pub(crate) fn forward(&mut self, rhs: &[f64]) {
+        use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
         let n = self.work.len();
         for (k, &i) in self.forward.iter().enumerate() {
             self.work[k] = rhs[i];
         }
-        let factor = match self.symbolic.raw() {
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(s) => {
-                faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef::new(s, &self.values)
+        let work = MatMut::from_column_major_slice_mut(&mut self.work, n, 1);
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(symbolic) => {
+                let l = SparseColMatRef::new(symbolic.factor(), &self.values);
+                faer::sparse::linalg::triangular_solve::solve_lower_triangular_in_place(
+                    l,
+                    Conj::No,
+                    work,
+                    Par::Seq,
+                );
             }
-            _ => unreachable!("the supernodal factorization is forced"),
-        };
-        factor.l_solve_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut self.work, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-        );
+            SymbolicCholeskyRaw::Supernodal(symbolic) => {
+                SupernodalLltRef::new(symbolic, &self.values).l_solve_with_conj(
+                    Conj::No,
+                    work,
+                    Par::Seq,
+                    MemStack::new(&mut self.scratch),
+                );
+            }
+        }
     }
 
     /// After [`forward`](Self::forward): the contact unknowns of the
@@ -359,19 +376,28 @@ impl ContactOrderedCholesky {
 
     /// Backward substitution: `out = P^T L^-T y`.
     pub(crate) fn backward(&mut self, out: &mut [f64]) {
+        use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
         let n = self.work.len();
-        let factor = match self.symbolic.raw() {
-            faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(s) => {
-                faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef::new(s, &self.values)
+        let work = MatMut::from_column_major_slice_mut(&mut self.work, n, 1);
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(symbolic) => {
+                let l = SparseColMatRef::new(symbolic.factor(), &self.values);
+                faer::sparse::linalg::triangular_solve::solve_lower_triangular_transpose_in_place(
+                    l,
+                    Conj::No,
+                    work,
+                    Par::Seq,
+                );
             }
-            _ => unreachable!("the supernodal factorization is forced"),
-        };
-        factor.l_transpose_solve_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut self.work, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-        );
+            SymbolicCholeskyRaw::Supernodal(symbolic) => {
+                SupernodalLltRef::new(symbolic, &self.values).l_transpose_solve_with_conj(
+                    Conj::No,
+                    work,
+                    Par::Seq,
+                    MemStack::new(&mut self.scratch),
+                );
+            }
+        }
         for (k, &i) in self.forward.iter().enumerate() {
             out[i] = self.work[k];
         }
@@ -408,15 +434,45 @@ mod tests {
         }
     }
 
+    /// The 2D grid Laplacian (k x k nodes) plus a diagonal shift.
+    fn grid_laplacian(k: usize) -> SparseColMat<usize, f64> {
+        let mut t = vec![];
+        let id = |i: usize, j: usize| i + k * j;
+        for j in 0..k {
+            for i in 0..k {
+                t.push(Triplet::new(id(i, j), id(i, j), 4.5));
+                for (di, dj) in [(1, 0), (0, 1)] {
+                    if i + di < k && j + dj < k {
+                        t.push(Triplet::new(id(i, j), id(i + di, j + dj), -1.0));
+                        t.push(Triplet::new(id(i + di, j + dj), id(i, j), -1.0));
+                    }
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(k * k, k * k, &t).unwrap()
+    }
+
     #[test]
-    fn split_solve_matches_a_plain_solve() {
-        let n = 40;
-        let a = laplacian(n);
-        let contact = [3, 17, 39, 0, 22];
+    fn split_solve_matches_a_plain_solve_simplicial() {
+        check_split_solve(laplacian(40), &[3, 17, 39, 0, 22], false);
+    }
+
+    #[test]
+    fn split_solve_matches_a_plain_solve_supernodal() {
+        // The bottom row of a 150 x 150 grid, plus two interior nodes
+        // (large enough for faer to choose its supernodal factorization).
+        let contact: Vec<usize> = (0..150).chain([11_325, 12_000]).collect();
+        check_split_solve(grid_laplacian(150), &contact, true);
+    }
+
+    fn check_split_solve(a: SparseColMat<usize, f64>, contact: &[usize], supernodal: bool) {
+        let n = a.nrows();
+        let m = contact.len();
         let mut plain = Plain(a.as_ref().sp_cholesky(Side::Lower).unwrap());
-        let mut split = ContactOrderedCholesky::new(a.as_ref(), &contact, "test").unwrap();
+        let mut split = ContactOrderedCholesky::new(a.as_ref(), contact, "test").unwrap();
+        assert_eq!(split.is_supernodal(), supernodal);
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
-        let f = [1.0, -2.0, 0.5, 3.0, -1.5];
+        let f: Vec<f64> = (0..m).map(|l| (l as f64 * 1.3).cos() * 2.0).collect();
         // Reference: solve with b + E_c f.
         let mut full = b.clone();
         for (&c, &fc) in contact.iter().zip(&f) {
@@ -427,7 +483,7 @@ mod tests {
         let mut no_correction = b.clone();
         plain.solve_in_place(&mut no_correction);
         split.forward(&b);
-        let mut xc = [0.0; 5];
+        let mut xc = vec![0.0; m];
         split.contact_solution(&mut xc);
         for (l, &c) in contact.iter().enumerate() {
             assert!((xc[l] - no_correction[c]).abs() < 1e-13);
