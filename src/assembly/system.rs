@@ -500,9 +500,10 @@ impl SystemMatrices {
         let row_idx = self.symbolic.row_idx();
         // The matrix is symmetric, so row j is column j: y_j = column_j . x
         for (j, yj) in y.iter_mut().enumerate() {
+            let range = col_ptr[j]..col_ptr[j + 1];
             let mut s = 0.0;
-            for k in col_ptr[j]..col_ptr[j + 1] {
-                s += values[k] * x[row_idx[k]];
+            for (&row, &value) in row_idx[range.clone()].iter().zip(&values[range]) {
+                s += value * x[row];
             }
             *yj = s;
         }
@@ -514,6 +515,41 @@ impl SystemMatrices {
     /// If `x` or `y` does not have length `num_free()`.
     pub fn stiffness_times(&self, x: &[f64], y: &mut [f64]) {
         self.symmetric_times(&self.stiffness, x, y);
+    }
+
+    /// `ku = K u` and `mv = M v` in one pass over the shared sparsity
+    /// pattern (the integrator needs both at every step), into
+    /// preallocated vectors.
+    ///
+    /// # Panics
+    /// If a vector does not have length `num_free()`.
+    pub fn stiffness_and_mass_times(&self, u: &[f64], ku: &mut [f64], v: &[f64], mv: &mut [f64]) {
+        if self.lumped.is_some() {
+            self.stiffness_times(u, ku);
+            self.mass_times(v, mv);
+            return;
+        }
+        let n = self.num_free();
+        assert!(
+            u.len() == n && ku.len() == n && v.len() == n && mv.len() == n,
+            "matrix-vector product: wrong vector length"
+        );
+        let col_ptr = self.symbolic.col_ptr();
+        let row_idx = self.symbolic.row_idx();
+        // The matrices are symmetric, so row j is column j.
+        for j in 0..n {
+            let range = col_ptr[j]..col_ptr[j + 1];
+            let rows = &row_idx[range.clone()];
+            let k_values = &self.stiffness[range.clone()];
+            let m_values = &self.mass[range];
+            let (mut sk, mut sm) = (0.0, 0.0);
+            for ((&row, &k), &m) in rows.iter().zip(k_values).zip(m_values) {
+                sk += k * u[row];
+                sm += m * v[row];
+            }
+            ku[j] = sk;
+            mv[j] = sm;
+        }
     }
 
     /// `y = M x` on the free DOFs, into a preallocated `y` (a diagonal

@@ -457,12 +457,12 @@ impl Integrator {
         }
 
         // Energies and works.
-        self.matrices.stiffness_times(
+        self.matrices.stiffness_and_mass_times(
             &self.next_displacement,
             &mut self.next_stiffness_displacement,
+            &self.next_velocity,
+            &mut self.next_mass_velocity,
         );
-        self.matrices
-            .mass_times(&self.next_velocity, &mut self.next_mass_velocity);
         outcome.kinetic_energy = 0.5 * dot(&self.next_velocity, &self.next_mass_velocity);
         outcome.elastic_energy =
             self.elastic_energy_of(&self.next_displacement, &self.next_stiffness_displacement);
