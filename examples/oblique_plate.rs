@@ -102,8 +102,11 @@ fn run() -> Result<(), Box<dyn Error>> {
         let mut contact_of_a = (None, None);
         let mut worst_residual: f64 = 0.0;
         let mut pivots = 0;
+        let mut output_time = std::time::Duration::ZERO;
         let mut observe = |s: &Simulation| {
+            let writing = Instant::now();
             recorder.record(s);
+            output_time += writing.elapsed();
             let a = s.node_displacement(0, plate::POINT_A).expect("A exists");
             ux.push((s.time(), a[0] * 1e3));
             uy.push((s.time(), a[1] * 1e3));
@@ -137,6 +140,8 @@ fn run() -> Result<(), Box<dyn Error>> {
         let started = Instant::now();
         simulation.run_until(t_end, &mut observe)?;
         let wall_time = started.elapsed();
+        drop(observe);
+        let wall_time = wall_time - output_time;
         recorder.finish()?;
 
         // The summary for this mu.
@@ -169,9 +174,10 @@ fn run() -> Result<(), Box<dyn Error>> {
             energy_imbalance(&simulation)
         );
         println!(
-            "  {} steps in {:.2} ms including output, {} Lemke pivots, largest LCP residual {:.1e}",
+            "  {} steps in {:.2} ms (writing results took {:.1} ms more), {} Lemke pivots, largest LCP residual {:.1e}",
             simulation.step_count(),
             wall_time.as_secs_f64() * 1e3,
+            output_time.as_secs_f64() * 1e3,
             pivots,
             worst_residual
         );

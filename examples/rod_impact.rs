@@ -119,14 +119,19 @@ fn run() -> Result<(), Box<dyn Error>> {
         let mut plateau_impulse = 0.0;
         let mut first_release = None;
         let mut gap_opening = None;
+        let mut separation = None;
+        let mut previous_gap = 0.0;
         let mut reclosure = None;
         let mut worst_residual: f64 = 0.0;
         let mut pivots = 0;
         let opening_threshold = 1e-3 * rods::INITIAL_VELOCITY * rods::TIME_STEP;
+        let mut output_time = std::time::Duration::ZERO;
 
         let started = Instant::now();
         simulation.run_until(t_end, |s| {
+            let writing = Instant::now();
             recorder.record(s);
+            output_time += writing.elapsed();
             let step = s.last_step();
             let (t, dt) = (s.time(), s.time_step());
             let pn = &step.contact.normal_force;
@@ -161,10 +166,17 @@ fn run() -> Result<(), Box<dyn Error>> {
             if gap_opening.is_some() && reclosure.is_none() && in_contact {
                 reclosure = Some(t - dt);
             }
+            // The faces separate for good when they move apart at more than
+            // half the impact speed (before that they creep apart slowly).
+            let gap = step.contact.gap[CENTRE_PAIR];
+            if separation.is_none() && (gap - previous_gap) / dt > 0.5 * rods::INITIAL_VELOCITY {
+                separation = Some(t - dt);
+            }
+            previous_gap = gap;
             worst_residual = worst_residual.max(step.lcp_residual);
             pivots += step.lcp_pivots;
         })?;
-        let wall_time = started.elapsed();
+        let wall_time = started.elapsed() - output_time;
         recorder.finish()?;
 
         // Figures 3 and 4: contact stress of rod 2 at the centre and at the edge.
@@ -203,14 +215,15 @@ fn run() -> Result<(), Box<dyn Error>> {
         )?;
         // Figure 5: status of every contact pair over time.
         let map_title = format!("Contact status of the 7 face pairs ({run})");
+        let times_us: Vec<f64> = times.iter().map(|&t| micro(t)).collect();
         status_map(
             &directory.join("status_map"),
             &StatusMap {
                 title: &map_title,
-                x_label: "time (s)",
+                x_label: "time (us)",
                 y_label: "contact pair (0: y = 0 ... 6: y = 0.02 m)",
                 start_time: 0.0,
-                times: &times,
+                times: &times_us,
                 status: &statuses,
                 ..StatusMap::default()
             },
@@ -236,17 +249,25 @@ fn run() -> Result<(), Box<dyn Error>> {
             us(first_release),
             facts.release_time * 1e6
         );
+        println!("  gap starts to grow:             {}", us(gap_opening));
         println!(
-            "  gap opens:                      {}   bar theory {:.2} us",
-            us(gap_opening),
+            "  faces separate (> v0/2 apart):  {}   bar theory {:.2} us",
+            us(separation),
             facts.separation_time * 1e6
         );
         println!(
             "  contact closes again:           {}   bar theory: never",
             us(reclosure)
         );
+        // With the trapezoidal rule the energy balance closes to round-off;
+        // with gamma > 1/2 the difference is the integrator's dissipation.
+        let balance = if integrator.gamma() == 0.5 {
+            "balance error"
+        } else {
+            "numerical dissipation"
+        };
         println!(
-            "  energy: initial {:.6e} J, final kinetic {:.6e} J + elastic {:.6e} J; balance error {:.1e} (relative)",
+            "  energy: initial {:.6e} J, final kinetic {:.6e} J + elastic {:.6e} J; {balance} {:.1e} (relative)",
             simulation.initial_energy(),
             simulation.energies().kinetic,
             simulation.energies().elastic,
@@ -259,10 +280,11 @@ fn run() -> Result<(), Box<dyn Error>> {
             rods::DENSITY * rods::LENGTH_1 * area
         );
         println!(
-            "  {} steps in {:.1} ms ({:.1} us/step), {} Lemke pivots, largest LCP residual {:.1e}",
+            "  {} steps in {:.1} ms ({:.1} us/step; writing results took {:.1} ms more), {} Lemke pivots, largest LCP residual {:.1e}",
             simulation.step_count(),
             wall_time.as_secs_f64() * 1e3,
             wall_time.as_secs_f64() * 1e6 / simulation.step_count() as f64,
+            output_time.as_secs_f64() * 1e3,
             pivots,
             worst_residual
         );

@@ -80,8 +80,11 @@ fn run() -> Result<(), Box<dyn Error>> {
     let mut shapes = vec![];
     let mut worst_residual: f64 = 0.0;
     let mut pivots = 0;
+    let mut output_time = std::time::Duration::ZERO;
     let mut observe = |s: &Simulation| {
+        let writing = Instant::now();
         recorder.record(s);
+        output_time += writing.elapsed();
         let t_ms = s.time() * 1e3;
         let c = &s.last_step().contact;
         for j in 0..9 {
@@ -116,6 +119,8 @@ fn run() -> Result<(), Box<dyn Error>> {
     let started = Instant::now();
     simulation.run_until(round::STEPS as f64 * round::TIME_STEP, &mut observe)?;
     let wall_time = started.elapsed();
+    drop(observe);
+    let wall_time = wall_time - output_time;
     recorder.finish()?;
 
     // Figures 12 and 13: forces at nodes 2 to 8.
@@ -272,9 +277,10 @@ fn run() -> Result<(), Box<dyn Error>> {
         p[1] / mass
     );
     println!(
-        "  {} steps in {:.2} ms including output, {} Lemke pivots, largest LCP residual {:.1e}",
+        "  {} steps in {:.2} ms (writing results took {:.1} ms more), {} Lemke pivots, largest LCP residual {:.1e}",
         simulation.step_count(),
         wall_time.as_secs_f64() * 1e3,
+        output_time.as_secs_f64() * 1e3,
         pivots,
         worst_residual
     );
