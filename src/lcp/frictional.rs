@@ -138,6 +138,7 @@ impl FrictionalContactLcp {
                 q: faer::Col::zeros(0),
                 blocks: Some(Vec::new()),
                 covering: Some(Vec::new()),
+                matrix_version: super::problem::next_matrix_version(),
             },
             mu: Vec::new(),
             qmax: 0.0,
@@ -164,6 +165,7 @@ impl FrictionalContactLcp {
         let (nc, qmax) = check_inputs(qnn, qnt, qtt, rn, rt, mu)?;
         let n = 3 * nc;
         self.lcp.matrix.resize_with(n, n, |_, _| 0.0);
+        self.lcp.matrix_version = super::problem::next_matrix_version();
         self.lcp.q.resize_with(n, |_| 0.0);
         let a = &mut self.lcp.matrix;
         for k in 0..nc {

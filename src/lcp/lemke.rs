@@ -509,6 +509,15 @@ struct Work {
     lexval: Vec<f64>,
     // verification
     lu: DenseLu,
+    /// The problem (matrix version and dimension) whose equilibrated `A`,
+    /// `rs` and `cs` are in `a`: while it is the problem being solved only
+    /// `q` is rescaled.
+    scaled: Option<(u64, usize)>,
+    /// The basis whose block `lu` holds (factored by `polish`), with the
+    /// matrix version: a warm start from the same basis of the same matrix
+    /// reuses the factor. Reset by anything else that factors into `lu`.
+    polished: Option<u64>,
+    polished_basis: Vec<usize>,
     sset: Vec<usize>,
     sbackup: Vec<usize>,
     sval: Vec<f64>,
@@ -583,6 +592,10 @@ impl Work {
         }
         self.sset.clear();
         self.sbackup.clear();
+        // Room for any basis, so that remembering one never allocates.
+        self.polished = None;
+        self.polished_basis.clear();
+        self.polished_basis.reserve(cap + 1);
         self.basic.resize(cap + 1, false);
         self.tied.reserve(cap + 1);
         self.lexbuf.reserve(cap + 1);
@@ -594,6 +607,13 @@ impl Work {
     /// Copy and equilibrate the problem.
     fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
         let n = self.n;
+        if self.scaled == Some((lcp.matrix_version, n)) {
+            // The same matrix as last time: its equilibration stands.
+            self.scale_q(lcp, covering);
+            return;
+        }
+        self.scaled = None;
+        self.polished = None;
         let am = lcp.matrix();
         let (rs, cs) = (&mut self.rs[..n], &mut self.cs[..n]);
         rs.fill(1.0);
@@ -653,6 +673,14 @@ impl Work {
                 *r *= f;
             }
         }
+        self.scaled = Some((lcp.matrix_version, n));
+        self.scale_q(lcp, covering);
+    }
+
+    /// `q` in the equilibrated problem, normalised, and the covering vector.
+    fn scale_q(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
+        let n = self.n;
+        let rs = &self.rs[..n];
         let q = lcp.q();
         let mut qmax: f64 = 0.0;
         for i in 0..n {
@@ -1468,6 +1496,8 @@ impl Work {
     /// Refactorize F from the problem data and recompute the basic values
     /// (with `keep_zeros`, exactly zero basic values stay exactly zero).
     fn refactor(&mut self, keep_zeros: bool) -> bool {
+        // `lu` is about to hold another matrix than the polished basis.
+        self.polished = None;
         let (n, m, ld) = (self.n, self.m, self.n);
         let (a, cover, rl, sl) = (&self.a, &self.cover, &self.rlist, &self.slist);
         let ok = self.lu.factor(m, |p, k| {
@@ -1544,9 +1574,19 @@ impl Work {
     fn polish(&mut self, lcp: &Lcp, tol: f64) -> Result<f64, f64> {
         let n = self.n;
         let m = self.sset.len();
-        let (a, ss) = (&self.a, &self.sset);
-        if !self.lu.factor(m, |p, k| a[ss[p] + ss[k] * n]) {
-            return Err(f64::INFINITY);
+        // A warm start from the basis polished last time, of the same
+        // matrix (only q changed): its factor is still in `lu`.
+        let reuse = self.polished == Some(lcp.matrix_version)
+            && self.scaled == Some((lcp.matrix_version, n))
+            && self.polished_basis == self.sset;
+        if !reuse {
+            self.polished = None;
+            let (a, ss) = (&self.a, &self.sset);
+            if !self.lu.factor(m, |p, k| a[ss[p] + ss[k] * n]) {
+                return Err(f64::INFINITY);
+            }
+            self.polished = Some(lcp.matrix_version);
+            self.polished_basis.clone_from(&self.sset);
         }
         for p in 0..m {
             self.rhs[p] = -self.q[self.sset[p]];

@@ -304,12 +304,14 @@ fn block_step(
                     q: Col::zeros(k),
                     blocks: None,
                     covering: None,
+                    matrix_version: super::problem::next_matrix_version(),
                 },
                 lemke: Lemke::default(),
                 sol: LcpSolution::default(),
             })
         });
         sub.lcp.matrix.resize_with(k, k, |_, _| 0.0);
+        sub.lcp.matrix_version = super::problem::next_matrix_version();
         sub.lcp.q.resize_with(k, |_| 0.0);
         for i in 0..k {
             let mut s = work.w[start + i];

@@ -24,6 +24,18 @@ pub struct Lcp {
     pub(crate) q: Col<f64>,
     pub(crate) blocks: Option<Vec<usize>>,
     pub(crate) covering: Option<Vec<f64>>,
+    /// Identifies the content of `matrix`: a fresh value whenever the
+    /// matrix is built or changed (a clone shares it, having the same
+    /// matrix), so a solver can keep what it derived from the matrix while
+    /// only `q` changes. See [`next_matrix_version`].
+    pub(crate) matrix_version: u64,
+}
+
+/// A value never handed out before, for [`Lcp::matrix_version`].
+pub(crate) fn next_matrix_version() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 impl Lcp {
@@ -39,6 +51,7 @@ impl Lcp {
             q,
             blocks: None,
             covering: None,
+            matrix_version: next_matrix_version(),
         })
     }
 
