@@ -5,6 +5,7 @@
 //! printed to stderr once, so that per-pivot times can be derived from the
 //! medians.
 
+use std::hint::black_box;
 use std::time::Duration;
 
 use contact2d::lcp::{FrictionalContactLcp, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
@@ -138,5 +139,70 @@ fn bench_frictional(c: &mut Criterion) {
     run(c, "frictional", &cases);
 }
 
-criterion_group!(benches, bench_spd, bench_frictional);
+/// The LCP of every step of Example 3 (the last one solved in each step),
+/// from a run with the default solver.
+fn round_plate_sequence() -> Vec<Lcp> {
+    let mut simulation = contact2d::paper::round_plate().unwrap().build().unwrap();
+    let mut sequence = Vec::new();
+    let t_end = contact2d::paper::round::STEPS as f64 * contact2d::paper::round::TIME_STEP;
+    simulation
+        .run_until(t_end, |s| {
+            if let Some(lcp) = s.last_lcp() {
+                sequence.push(lcp.clone());
+            }
+        })
+        .unwrap();
+    sequence
+}
+
+/// The whole sequence solved cold (each LCP from scratch) and warm (each
+/// from the previous solution), by Lemke and by block PGS.
+fn bench_round_plate_sequence(c: &mut Criterion) {
+    let sequence = round_plate_sequence();
+    let mut g = c.benchmark_group("sequence/round_plate");
+    g.sample_size(20);
+    for (name, mut solver) in [
+        ("lemke", Box::new(Lemke::default()) as Box<dyn LcpSolver>),
+        ("pgs", Box::new(Pgs::default())),
+    ] {
+        for warm in [false, true] {
+            let label = format!("{name}_{}", if warm { "warm" } else { "cold" });
+            let mut solution = LcpSolution::new();
+            g.bench_function(label.as_str(), |b| {
+                b.iter(|| {
+                    let mut work = 0;
+                    for lcp in &sequence {
+                        solver.solve_into(lcp, &mut solution, warm).unwrap();
+                        work += solution.pivots() + solution.iterations();
+                    }
+                    black_box(work)
+                })
+            });
+            // Report the work per LCP once (criterion prints the times).
+            let mut counts: Vec<usize> = sequence
+                .iter()
+                .map(|lcp| {
+                    solver.solve_into(lcp, &mut solution, warm).unwrap();
+                    solution.pivots() + solution.iterations()
+                })
+                .collect();
+            counts.sort_unstable();
+            eprintln!(
+                "sequence/round_plate/{label}: {} LCPs, pivots or sweeps per LCP: median {}, max {}, total {}",
+                counts.len(),
+                counts[counts.len() / 2],
+                counts[counts.len() - 1],
+                counts.iter().sum::<usize>()
+            );
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_spd,
+    bench_frictional,
+    bench_round_plate_sequence
+);
 criterion_main!(benches);

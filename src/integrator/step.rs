@@ -282,6 +282,13 @@ impl Integrator {
             .mass_times(&self.velocity, &mut self.mass_velocity);
     }
 
+    /// The last LCP solved (after a step with impulses, the second one),
+    /// for example to record the sequence of a run or to replay one with
+    /// another solver; `None` before the first LCP.
+    pub fn last_lcp(&self) -> Option<&Lcp> {
+        self.lcp.as_ref().map(|l| l.lcp())
+    }
+
     /// `M V` of the current state (free degrees of freedom).
     pub fn mass_velocity(&self) -> &[f64] {
         &self.mass_velocity

@@ -375,6 +375,11 @@ impl Simulation {
         p
     }
 
+    /// The last LCP the simulation solved (see [`Integrator::last_lcp`]).
+    pub fn last_lcp(&self) -> Option<&crate::lcp::Lcp> {
+        self.integrator.last_lcp()
+    }
+
     /// The integrator (its parameters and factor statistics).
     pub fn integrator(&self) -> &Integrator {
         &self.integrator
