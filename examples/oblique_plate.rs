@@ -140,7 +140,6 @@ fn run() -> Result<(), Box<dyn Error>> {
         let started = Instant::now();
         simulation.run_until(t_end, &mut observe)?;
         let wall_time = started.elapsed();
-        drop(observe);
         let wall_time = wall_time - output_time;
         recorder.finish()?;
 

@@ -119,7 +119,6 @@ fn run() -> Result<(), Box<dyn Error>> {
     let started = Instant::now();
     simulation.run_until(round::STEPS as f64 * round::TIME_STEP, &mut observe)?;
     let wall_time = started.elapsed();
-    drop(observe);
     let wall_time = wall_time - output_time;
     recorder.finish()?;
 

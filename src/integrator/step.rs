@@ -1,7 +1,7 @@
 //! One time step of the Kim–Kwak scheme: the solution procedure's steps 1
 //! to 4, in preallocated storage.
 
-use faer::ColRef;
+use faer::{ColRef, Mat};
 
 use crate::assembly::SystemMatrices;
 use crate::contact::{ContactSet, PairStatus};
@@ -69,6 +69,9 @@ pub struct StepOutcome {
     pub lcp_iterations: usize,
     /// Largest dimensionless residual of the step's LCPs (formulation.md).
     pub lcp_residual: f64,
+    /// Unknowns of the step's last LCP (three per pair that entered it; 0
+    /// if no pair could close and no LCP was solved).
+    pub lcp_dimension: usize,
     /// Whether `Q`, `W`, `H` were rebuilt because the rows changed.
     pub operators_rebuilt: bool,
 }
@@ -96,10 +99,26 @@ pub struct Integrator {
     blocks: ContactDofBlocks,
     pair_operators: PairOperators,
     lcp: Option<FrictionalContactLcp>,
+    /// Whether `lcp`'s matrix is that of the current rows and of
+    /// `assembled`, the pairs it was assembled for.
     lcp_matrix_current: bool,
+    assembled: Vec<usize>,
     solution: LcpSolution,
     first: ContactSolution,
     warm_start: bool,
+    /// Only pairs that can close enter the LCP (see [`Integrator::set_pair_filter`]).
+    pair_filter: bool,
+    /// The pairs of the LCP being solved, ascending, and a mask of them.
+    active: Vec<usize>,
+    in_active: Vec<bool>,
+    /// Pairs closed at the end of the previous step.
+    was_closed: Vec<bool>,
+    /// The LCP data restricted to the active pairs.
+    active_q: Mat<f64>,
+    active_rn: Vec<f64>,
+    active_rt: Vec<f64>,
+    active_mu: Vec<f64>,
+    active_solution: ContactSolution,
     /// Energy of the prescribed displacements alone, `u_p^T K_pp u_p / 2`.
     prescribed_energy: f64,
 
@@ -197,9 +216,19 @@ impl Integrator {
             pair_operators,
             lcp: None,
             lcp_matrix_current: false,
+            assembled: Vec::with_capacity(nc),
             solution: LcpSolution::new(),
             first: ContactSolution::default(),
             warm_start: true,
+            pair_filter: true,
+            active: Vec::with_capacity(nc),
+            in_active: vec![false; nc],
+            was_closed: vec![false; nc],
+            active_q: Mat::zeros(2 * nc, 2 * nc),
+            active_rn: Vec::with_capacity(nc),
+            active_rt: Vec::with_capacity(nc),
+            active_mu: Vec::with_capacity(nc),
+            active_solution: ContactSolution::default(),
             prescribed_energy,
             displacement,
             velocity,
@@ -235,12 +264,67 @@ impl Integrator {
         integrator
             .matrices
             .mass_times(&integrator.velocity, &mut integrator.mass_velocity);
+        integrator.reserve_contact_storage(nc)?;
         Ok(integrator)
+    }
+
+    /// Size every buffer the contact LCP can need (all `nc` pairs active), so
+    /// that steps never allocate.
+    fn reserve_contact_storage(&mut self, nc: usize) -> Result<(), IntegratorFailure> {
+        if nc == 0 {
+            return Ok(());
+        }
+        let q = &self.pair_operators.q;
+        let zeros = vec![0.0; nc];
+        let lcp = FrictionalContactLcp::new(
+            q.as_ref().submatrix(0, 0, nc, nc),
+            q.as_ref().submatrix(0, nc, nc, nc),
+            q.as_ref().submatrix(nc, nc, nc, nc),
+            ColRef::from_slice(&zeros),
+            ColRef::from_slice(&zeros),
+            &vec![0.0; nc],
+        )
+        .map_err(|e| FactorizationError::Failed {
+            matrix: "contact operators",
+            reason: e.to_string(),
+        })?;
+        self.lcp = Some(lcp);
+        self.lcp_matrix_current = false;
+        self.solution.reserve(3 * nc);
+        for v in [
+            &mut self.active_solution.normal_force,
+            &mut self.active_solution.tangential_force,
+            &mut self.active_solution.gap,
+            &mut self.active_solution.slip,
+            &mut self.first.normal_force,
+            &mut self.first.tangential_force,
+            &mut self.first.gap,
+            &mut self.first.slip,
+        ] {
+            v.reserve(nc);
+        }
+        self.active_solution.status.reserve(nc);
+        self.first.status.reserve(nc);
+        Ok(())
     }
 
     /// Warm-start each LCP from the previous solution (default `true`).
     pub fn set_warm_start(&mut self, warm_start: bool) {
         self.warm_start = warm_start;
+    }
+
+    /// Solve the LCP only for the pairs that can close (default `true`).
+    ///
+    /// A pair enters the LCP if its gap at the end of the step without any
+    /// contact force, `Rn_j`, is not positive, or if it was closed at the
+    /// end of the previous step. After the solve, every other pair's
+    /// end-of-step gap under the computed forces is checked; a pair that
+    /// would penetrate is added and the LCP solved again. The result is
+    /// therefore a solution of the LCP over all pairs (the excluded pairs
+    /// get `Pn = Pt = 0` and their true `gap3`, `slip3`): the filter
+    /// changes the cost, not the results.
+    pub fn set_pair_filter(&mut self, pair_filter: bool) {
+        self.pair_filter = pair_filter;
     }
 
     /// The parameters.
@@ -366,6 +450,7 @@ impl Integrator {
         self.effective.forward(&self.rhs);
 
         outcome.lcp_solves = 0;
+        outcome.lcp_dimension = 0;
         outcome.lcp_pivots = 0;
         outcome.lcp_iterations = 0;
         outcome.lcp_residual = 0.0;
@@ -385,8 +470,10 @@ impl Integrator {
                 self.normal_velocity[j] = contact.normal_row(j).dot(&self.contact_velocity);
                 self.tangential_velocity[j] = contact.tangent_row(j).dot(&self.contact_velocity);
             }
-            self.solve_lcp(contact, solver, outcome, false)?;
-            contact_solution(&self.lcp, &self.solution, &mut self.first);
+            let mut first = std::mem::take(&mut self.first);
+            let solved = self.solve_lcp(contact, solver, outcome, false, &mut first);
+            self.first = first;
+            solved?;
 
             // Steps 2-3: impulses and the second LCP.
             let impulses = self.params.correction() == ImpactCorrection::Paper
@@ -403,8 +490,10 @@ impl Integrator {
                     self.rn[j] += dn;
                     self.rt[j] += dt_;
                 }
-                self.solve_lcp(contact, solver, outcome, true)?;
-                contact_solution(&self.lcp, &self.solution, &mut outcome.contact);
+                let mut contact_out = std::mem::take(&mut outcome.contact);
+                let solved = self.solve_lcp(contact, solver, outcome, true, &mut contact_out);
+                outcome.contact = contact_out;
+                solved?;
             } else {
                 copy_contact_solution(&self.first, &mut outcome.contact);
             }
@@ -500,11 +589,105 @@ impl Integrator {
             &mut self.next_stiffness_displacement,
         );
         std::mem::swap(&mut self.mass_velocity, &mut self.next_mass_velocity);
+        for (closed, status) in self.was_closed.iter_mut().zip(&outcome.contact.status) {
+            *closed = *status != PairStatus::Open;
+        }
         Ok(())
     }
 
-    /// Assemble (or update the right-hand side of) the LCP and solve it.
+    /// Solve the contact LCP for the current `rn`, `rt` and write the
+    /// result for all pairs into `out`. With the pair filter, the LCP is
+    /// solved for the pairs that can close and extended (and checked) as
+    /// described at [`Integrator::set_pair_filter`]; the second LCP of a
+    /// step starts from the first one's pairs.
     fn solve_lcp(
+        &mut self,
+        contact: &ContactSet,
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+        second: bool,
+        out: &mut ContactSolution,
+    ) -> Result<(), StepFailure> {
+        let nc = contact.len();
+        if !second {
+            self.active.clear();
+            for j in 0..nc {
+                if !self.pair_filter || self.rn[j] <= 0.0 || self.was_closed[j] {
+                    self.active.push(j);
+                }
+            }
+        }
+        out.normal_force.resize(nc, 0.0);
+        out.tangential_force.resize(nc, 0.0);
+        out.gap.resize(nc, 0.0);
+        out.slip.resize(nc, 0.0);
+        out.status.resize(nc, PairStatus::Open);
+        loop {
+            self.in_active.iter_mut().for_each(|a| *a = false);
+            for &j in &self.active {
+                self.in_active[j] = true;
+            }
+            if self.active.is_empty() {
+                // No pair can close: nothing to solve.
+                for j in 0..nc {
+                    out.normal_force[j] = 0.0;
+                    out.tangential_force[j] = 0.0;
+                    out.gap[j] = self.rn[j];
+                    out.slip[j] = self.rt[j];
+                    out.status[j] = PairStatus::Open;
+                }
+                return Ok(());
+            }
+            self.solve_active_lcp(contact, solver, outcome, second)?;
+            let lcp = self.lcp.as_ref().expect("solved above");
+            lcp.contact_solution(&self.solution, &mut self.active_solution);
+            let reduced = &self.active_solution;
+            for (k, &j) in self.active.iter().enumerate() {
+                out.normal_force[j] = reduced.normal_force[k];
+                out.tangential_force[j] = reduced.tangential_force[k];
+                out.gap[j] = reduced.gap[k];
+                out.slip[j] = reduced.slip[k];
+                out.status[j] = reduced.status[k];
+            }
+            if self.active.len() == nc {
+                return Ok(());
+            }
+            // The excluded pairs under the forces of the active ones.
+            let q = &self.pair_operators.q;
+            let tolerance = 1e-12 * lcp.length_scale();
+            let mut violated = false;
+            for j in 0..nc {
+                if self.in_active[j] {
+                    continue;
+                }
+                let (mut gap, mut slip) = (self.rn[j], self.rt[j]);
+                for &i in &self.active {
+                    let (pn, pt) = (out.normal_force[i], out.tangential_force[i]);
+                    gap += q[(j, i)] * pn + q[(j, nc + i)] * pt;
+                    slip += q[(nc + j, i)] * pn + q[(nc + j, nc + i)] * pt;
+                }
+                out.normal_force[j] = 0.0;
+                out.tangential_force[j] = 0.0;
+                out.gap[j] = gap;
+                out.slip[j] = slip;
+                out.status[j] = PairStatus::Open;
+                if gap < -tolerance {
+                    violated = true;
+                    self.in_active[j] = true;
+                }
+            }
+            if !violated {
+                return Ok(());
+            }
+            // Solve again with the pairs that would penetrate.
+            self.active.clear();
+            self.active.extend((0..nc).filter(|&j| self.in_active[j]));
+        }
+    }
+
+    /// Assemble (or update the right-hand side of) the LCP of the active
+    /// pairs and solve it.
+    fn solve_active_lcp(
         &mut self,
         contact: &ContactSet,
         solver: &mut dyn LcpSolver,
@@ -512,10 +695,17 @@ impl Integrator {
         second: bool,
     ) -> Result<(), StepFailure> {
         let nc = contact.len();
-        let rn = ColRef::from_slice(&self.rn);
-        let rt = ColRef::from_slice(&self.rt);
+        let na = self.active.len();
+        self.active_rn.clear();
+        self.active_rt.clear();
+        for &j in &self.active {
+            self.active_rn.push(self.rn[j]);
+            self.active_rt.push(self.rt[j]);
+        }
+        let rn = ColRef::from_slice(&self.active_rn);
+        let rt = ColRef::from_slice(&self.active_rt);
         let invalid = |source: LcpError| StepFailure::InvalidLcp { source };
-        if self.lcp_matrix_current {
+        if self.lcp_matrix_current && self.assembled == self.active {
             self.lcp
                 .as_mut()
                 .expect("assembled before")
@@ -523,20 +713,31 @@ impl Integrator {
                 .map_err(invalid)?;
         } else {
             let q = &self.pair_operators.q;
-            let qnn = q.as_ref().submatrix(0, 0, nc, nc);
-            let qnt = q.as_ref().submatrix(0, nc, nc, nc);
-            let qtt = q.as_ref().submatrix(nc, nc, nc, nc);
+            let a = &mut self.active_q;
+            self.active_mu.clear();
+            for (k, &j) in self.active.iter().enumerate() {
+                self.active_mu.push(contact.friction()[j]);
+                for (l, &i) in self.active.iter().enumerate() {
+                    a[(k, l)] = q[(j, i)];
+                    a[(k, na + l)] = q[(j, nc + i)];
+                    a[(na + k, na + l)] = q[(nc + j, nc + i)];
+                }
+            }
+            let qnn = a.as_ref().submatrix(0, 0, na, na);
+            let qnt = a.as_ref().submatrix(0, na, na, na);
+            let qtt = a.as_ref().submatrix(na, na, na, na);
             match self.lcp.as_mut() {
                 Some(lcp) => lcp
-                    .assemble(qnn, qnt, qtt, rn, rt, contact.friction())
+                    .assemble(qnn, qnt, qtt, rn, rt, &self.active_mu)
                     .map_err(invalid)?,
                 None => {
                     self.lcp = Some(
-                        FrictionalContactLcp::new(qnn, qnt, qtt, rn, rt, contact.friction())
+                        FrictionalContactLcp::new(qnn, qnt, qtt, rn, rt, &self.active_mu)
                             .map_err(invalid)?,
                     )
                 }
             }
+            self.assembled.clone_from(&self.active);
             self.lcp_matrix_current = true;
         }
         let lcp = self.lcp.as_ref().expect("assembled above");
@@ -548,6 +749,7 @@ impl Integrator {
                 lcp: Box::new(lcp.lcp().clone()),
             })?;
         outcome.lcp_solves += 1;
+        outcome.lcp_dimension = lcp.lcp().dim();
         outcome.lcp_pivots += self.solution.pivots();
         outcome.lcp_iterations += self.solution.iterations();
         outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
@@ -669,16 +871,6 @@ pub enum IntegratorFailure {
     /// A matrix could not be factored.
     #[error(transparent)]
     Factorization(#[from] FactorizationError),
-}
-
-fn contact_solution(
-    lcp: &Option<FrictionalContactLcp>,
-    solution: &LcpSolution,
-    out: &mut ContactSolution,
-) {
-    lcp.as_ref()
-        .expect("an LCP was solved")
-        .contact_solution(solution, out);
 }
 
 fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {

@@ -263,6 +263,12 @@ impl Lemke {
 }
 
 impl LcpSolver for Lemke {
+    fn reserve(&mut self, dim: usize) {
+        // Sets the workspace's current dimension too; every solve sets it
+        // again before use.
+        self.work.reserve(dim);
+    }
+
     fn name(&self) -> &'static str {
         "lemke"
     }

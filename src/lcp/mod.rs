@@ -290,6 +290,14 @@ pub trait LcpSolver: std::fmt::Debug + Send {
         warm_start: bool,
     ) -> Result<(), LcpError>;
 
+    /// Grow the solver's workspaces for problems of dimension up to `dim`,
+    /// so that later solves of such problems do not allocate (a time
+    /// integrator calls this once, for the largest LCP it can form). The
+    /// default does nothing.
+    fn reserve(&mut self, dim: usize) {
+        let _ = dim;
+    }
+
     /// Solve `lcp` into a new [`LcpSolution`] (allocates), optionally warm
     /// started from a previous solution.
     ///

@@ -157,6 +157,10 @@ impl PgsWork {
 }
 
 impl LcpSolver for Pgs {
+    fn reserve(&mut self, dim: usize) {
+        self.work.reserve(dim);
+    }
+
     fn name(&self) -> &'static str {
         "pgs"
     }

@@ -83,6 +83,14 @@ impl LcpSolution {
         &self.basic
     }
 
+    /// Make room for solutions of dimension up to `n` without changing
+    /// this one.
+    pub(crate) fn reserve(&mut self, n: usize) {
+        self.z.reserve(n.saturating_sub(self.z.len()));
+        self.w.reserve(n.saturating_sub(self.w.len()));
+        self.basic.reserve(n.saturating_sub(self.basic.len()));
+    }
+
     /// Resize the vectors to `n` (allocates only when `n` exceeds the
     /// capacity).
     pub(crate) fn resize(&mut self, n: usize) {

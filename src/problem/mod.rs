@@ -147,6 +147,7 @@ pub struct DynamicContactProblemBuilder {
     time_step: Option<f64>,
     solver: Option<Box<dyn LcpSolver>>,
     warm_start: bool,
+    pair_filter: bool,
 }
 
 impl Default for DynamicContactProblemBuilder {
@@ -160,6 +161,7 @@ impl Default for DynamicContactProblemBuilder {
             time_step: None,
             solver: None,
             warm_start: true,
+            pair_filter: true,
         }
     }
 }
@@ -284,6 +286,15 @@ impl DynamicContactProblemBuilder {
         self
     }
 
+    /// Solve each step's LCP only for the pairs that can close (default
+    /// `true`); the other pairs are checked after the solve and added if
+    /// they would penetrate, so the results are those of the full LCP. See
+    /// [`Integrator::set_pair_filter`](crate::integrator::Integrator::set_pair_filter).
+    pub fn pair_filter(mut self, pair_filter: bool) -> Self {
+        self.pair_filter = pair_filter;
+        self
+    }
+
     /// Validate the description, assemble and factor the matrices, and
     /// return the simulation at `t = 0`.
     pub fn build(self) -> Result<Simulation, Error> {
@@ -296,6 +307,7 @@ impl DynamicContactProblemBuilder {
             time_step,
             solver,
             warm_start,
+            pair_filter,
         } = self;
         if bodies.is_empty() {
             return Err(ProblemError::NoBodies.into());
@@ -372,6 +384,7 @@ impl DynamicContactProblemBuilder {
         let mut stepper =
             Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
         stepper.set_warm_start(warm_start);
+        stepper.set_pair_filter(pair_filter);
         let solver = solver.unwrap_or_else(|| Box::new(Lemke::default()));
         Simulation::new(
             bodies,

@@ -121,6 +121,9 @@ impl Simulation {
         displacement: Vec<f64>,
         velocity: Vec<f64>,
     ) -> Result<Simulation, Error> {
+        let mut solver = solver;
+        // The largest LCP: three unknowns per pair.
+        solver.reserve(3 * contact.len());
         let n_all = dof_map.num_dofs();
         let n_free = dof_map.num_free();
         let pairs = contact.len();
