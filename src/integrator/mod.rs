@@ -55,12 +55,15 @@
 //! U3 = U1 + M*^-1 r + M*^-1 D^T (P + (gamma/(beta dt)) I) + dt (1 - gamma/(2 beta)) M^-1 D^T I
 //! ```
 //!
-//! with `D = [Dn; Dt]`, `P = (Pn, Pt)` and `I = (Phi, Psi)`. The operators
-//! `M*^-1 D^T` and `M^-1 D^T` are computed once, on the contact degrees of
-//! freedom, and reused for as long as the pairs' rows do not change; when
-//! the rows change (a body sliding on a curved obstacle) only the small
-//! dense `Q`, `W`, `H` are recomputed from the cached blocks of `M*^-1`
-//! and `M^-1`, without any new solve.
+//! with `D = [Dn; Dt]`, `P = (Pn, Pt)` and `I = (Phi, Psi)`. `M*` and `M`
+//! are factored with the contact degrees of freedom ordered last, so the
+//! `m x m` blocks of `M*^-1` and `M^-1` on them come from the dense
+//! trailing blocks of the factors, `D M*^-1 r` is known halfway through
+//! the solve of `M* x = r`, and the contact term enters before its second
+//! half: one sparse solve per step. While the pairs' rows do not change the
+//! blocks and `Q`, `W`, `H` are reused; when the rows change (a body
+//! sliding on a curved obstacle) only `Q`, `W`, `H` are rebuilt, without
+//! any solve.
 //!
 //! # The impact correction (eqs. 62-67)
 //!
@@ -75,7 +78,11 @@
 //!
 //! (zero for the other pairs); then the LCP is solved again with the new
 //! right-hand side, and `U3`, `V3` follow. As in the paper this is done
-//! once per step. Known properties of this literal scheme, kept because it
+//! once per step. The paper's step 2 ("if Phi = Psi = 0, go to step 4") is
+//! taken when the right-hand side of eqs. 65-67 is zero to the round-off of
+//! the state, `1e3 eps (max |V1| + max |U1| / dt)` over the contact degrees
+//! of freedom: in persistent contact the previous step made the normal
+//! velocity of the pairs in contact vanish, and only round-off remains. Known properties of this literal scheme, kept because it
 //! is the paper's method: eq. 65 has no sign condition on `Phi`, so when a
 //! pair closes during a step (`gap0 > 0`) it may need a tensile impulse and
 //! add energy; eq. 66 has no Coulomb bound on `Psi` when a slipping pair

@@ -317,7 +317,10 @@ impl Integrator {
     ///
     /// A pair enters the LCP if its gap at the end of the step without any
     /// contact force, `Rn_j`, is not positive, or if it was closed at the
-    /// end of the previous step. After the solve, every other pair's
+    /// end of the previous step; while some pair can close, the pairs of the
+    /// previous step's LCP stay in it, so that its matrix (and the solver's
+    /// factorization) does not change as pairs at the edge of the contact
+    /// open and close. After the solve, every other pair's
     /// end-of-step gap under the computed forces is checked; a pair that
     /// would penetrate is added and the LCP solved again. The result is
     /// therefore a solution of the LCP over all pairs (the excluded pairs
@@ -610,12 +613,18 @@ impl Integrator {
     ) -> Result<(), StepFailure> {
         let nc = contact.len();
         if !second {
-            self.active.clear();
+            // The pairs that can close; within a contact episode the set only
+            // grows (it keeps the previous step's pairs), so that the LCP's
+            // matrix, and what the solver derived from it, stays the same
+            // while pairs open and close at its edge.
+            let can_close = |j: usize| self.rn[j] <= 0.0 || self.was_closed[j];
+            let any = (0..nc).any(can_close);
             for j in 0..nc {
-                if !self.pair_filter || self.rn[j] <= 0.0 || self.was_closed[j] {
-                    self.active.push(j);
-                }
+                let keep = self.pair_filter && any && self.in_active[j];
+                self.in_active[j] = !self.pair_filter || can_close(j) || keep;
             }
+            self.active.clear();
+            self.active.extend((0..nc).filter(|&j| self.in_active[j]));
         }
         out.normal_force.resize(nc, 0.0);
         out.tangential_force.resize(nc, 0.0);
