@@ -67,13 +67,7 @@ struct Snapshot {
 }
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    common::model::exit_code(run())
 }
 
 fn run() -> Result<(), Box<dyn Error>> {

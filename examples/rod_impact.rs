@@ -65,13 +65,7 @@ const EDGE_PAIR: usize = 0;
 const CENTRE_PAIR: usize = 3;
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    common::model::exit_code(run())
 }
 
 fn run() -> Result<(), Box<dyn Error>> {

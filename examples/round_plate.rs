@@ -52,13 +52,7 @@ use contact2d::prelude::*;
 const SHAPE_TIMES_MS: [f64; 8] = [0.0, 0.4, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0];
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    common::model::exit_code(run())
 }
 
 fn run() -> Result<(), Box<dyn Error>> {

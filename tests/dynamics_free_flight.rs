@@ -46,6 +46,7 @@ fn trapezoidal_rule_conserves_energy_over_1000_steps() {
         max_elastic = max_elastic.max(e.elastic);
         worst = worst.max(((e.total() - initial) / initial).abs());
     }
+    eprintln!("trapezoidal, 1000 steps: largest relative energy drift {worst:.2e}");
     assert!(max_elastic > 1e-3 * initial, "the body does vibrate");
     assert!(worst < 1e-10, "relative energy drift {worst:e}");
 }
@@ -61,6 +62,7 @@ fn numerical_damping_decreases_energy() {
         assert!(total <= previous * (1.0 + 1e-12), "energy must not grow");
         previous = total;
     }
+    eprintln!("gamma = 0.6, 1000 steps: energy {previous:.6e} of {initial:.6e}");
     // The vibration is damped out, the rigid motion stays.
     assert!(previous < initial * (1.0 - 1e-3), "{previous} vs {initial}");
 }

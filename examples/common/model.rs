@@ -8,6 +8,18 @@ use contact2d::prelude::*;
 
 use super::plot::{CellStatus, NodeMark};
 
+/// The exit status of an example: success, or the error printed (by its
+/// message, not its debug form) and failure.
+pub fn exit_code(result: Result<(), Box<dyn std::error::Error>>) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
 /// The root directory for results: `--out DIR` on the command line, or `out`.
 /// Any other argument is an error.
 pub fn output_root() -> Result<PathBuf, String> {

@@ -816,7 +816,7 @@ impl Integrator {
             let sign = if stick {
                 0
             } else {
-                signum(first.tangential_force[j]) as i8
+                sign_of(first.tangential_force[j])
             };
             (j, stick, sign)
         }));
@@ -890,13 +890,14 @@ fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {
     to.status.clone_from(&from.status);
 }
 
-fn signum(x: f64) -> f64 {
+/// -1, 0 or +1 (the sign in eq. 67; zero for a zero force).
+fn sign_of(x: f64) -> i8 {
     if x > 0.0 {
-        1.0
+        1
     } else if x < 0.0 {
-        -1.0
+        -1
     } else {
-        0.0
+        0
     }
 }
 
