@@ -342,6 +342,10 @@ impl ContactSet {
     /// configuration `X + u`, `u` being the displacement of all degrees of
     /// freedom (global numbering, prescribed ones included). Returns `true`
     /// if any row differs from the previous call (always on the first).
+    ///
+    /// # Panics
+    /// If `displacement` is shorter than the global numbering of the pairs'
+    /// nodes.
     pub fn update(&mut self, displacement: &[f64]) -> bool {
         let position = |d: &NodeDofs| {
             [

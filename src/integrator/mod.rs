@@ -114,6 +114,19 @@ pub enum IntegratorError {
     /// The time step is not a finite positive number.
     #[error("time step must be finite and positive, got {0}")]
     InvalidTimeStep(f64),
+    /// An initial displacement or velocity whose length is not the number
+    /// of free degrees of freedom.
+    #[error(
+        "the initial {what} has {found} values, the system has {expected} free degrees of freedom"
+    )]
+    StateLength {
+        /// Which vector.
+        what: &'static str,
+        /// Its length.
+        found: usize,
+        /// The number of free degrees of freedom.
+        expected: usize,
+    },
 }
 
 /// Whether and how the velocity jumps of an impact are computed.

@@ -174,8 +174,19 @@ impl Integrator {
             return Err(IntegratorError::InvalidTimeStep(dt).into());
         }
         let n = matrices.num_free();
-        assert_eq!(displacement.len(), n, "displacement length");
-        assert_eq!(velocity.len(), n, "velocity length");
+        for (what, found) in [
+            ("displacement", displacement.len()),
+            ("velocity", velocity.len()),
+        ] {
+            if found != n {
+                return Err(IntegratorError::StateLength {
+                    what,
+                    found,
+                    expected: n,
+                }
+                .into());
+            }
+        }
         let effective_matrix = matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
         let contact_dofs = contact.contact_dofs().to_vec();
         let effective = ContactOrderedCholesky::new(
@@ -406,6 +417,10 @@ impl Integrator {
     /// step (`rows_changed` as returned by its `update`); `load_start` and
     /// `load_end` are the external loads `F(t_n)`, `F(t_n + dt)` on the
     /// free degrees of freedom. On error the state is unchanged.
+    ///
+    /// # Panics
+    /// If a load vector's length is not the number of free degrees of
+    /// freedom, or `contact` is not the set the integrator was built with.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,

@@ -308,11 +308,17 @@ impl Simulation {
     }
 
     /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`.
+    ///
+    /// # Panics
+    /// If `body` is not the index of a body of the problem.
     pub fn body_displacement(&self, body: usize) -> &[f64] {
         &self.displacement[self.dof_map.body_dof_range(body)]
     }
 
     /// Velocity of one body's nodes.
+    ///
+    /// # Panics
+    /// If `body` is not the index of a body of the problem.
     pub fn body_velocity(&self, body: usize) -> &[f64] {
         &self.velocity[self.dof_map.body_dof_range(body)]
     }
