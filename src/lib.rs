@@ -53,3 +53,9 @@ pub mod prelude {
     pub use crate::problem::{Body, DynamicContactProblem, Energies, Simulation};
     pub use crate::Error;
 }
+
+/// The README's Rust example, compiled and run as a doctest so that it
+/// stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
