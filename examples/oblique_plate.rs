@@ -45,12 +45,9 @@ mod common;
 use std::error::Error;
 use std::time::Instant;
 
-use common::model::{
-    contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field,
-};
+use common::model::{energy_imbalance, floor_panel, output_root};
 use common::plot::{
     line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series,
-    Wall,
 };
 use contact2d::output::{Probe, Recorder};
 use contact2d::paper::{self, plate};
@@ -115,18 +112,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             pivots += s.last_step().lcp_pivots;
             let wanted = SNAPSHOT_TIMES.iter().chain([&SHAPE_TIME]);
             if wanted.clone().any(|&t| (s.time() - t).abs() < 1e-9) {
-                let body = &s.bodies()[0];
-                let u = s.body_displacement(0);
                 snapshots.push(Snapshot {
                     time: s.time(),
-                    panel: MeshPanel {
-                        title: String::new(),
-                        elements: element_outlines(body.mesh(), u, 1.0),
-                        field: von_mises_field(body.mesh(), body.material(), u),
-                        nodes: contact_marks(s, 1.0),
-                        walls: vec![Wall::Floor(0.0)],
-                        ..MeshPanel::default()
-                    },
+                    panel: floor_panel(s, String::new()),
                 });
             }
         };

@@ -38,12 +38,9 @@ mod common;
 use std::error::Error;
 use std::time::Instant;
 
-use common::model::{
-    contact_marks, element_outlines, energy_imbalance, output_root, von_mises_field,
-};
+use common::model::{energy_imbalance, floor_panel, output_root};
 use common::plot::{
-    line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series,
-    Wall,
+    line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, Series,
 };
 use contact2d::output::{Probe, Recorder};
 use contact2d::paper::{self, round};
@@ -97,16 +94,7 @@ fn run() -> Result<(), Box<dyn Error>> {
         worst_residual = worst_residual.max(s.last_step().lcp_residual);
         pivots += s.last_step().lcp_pivots;
         if SHAPE_TIMES_MS.iter().any(|&t| (t_ms - t).abs() < 1e-6) {
-            let body = &s.bodies()[0];
-            let u = s.body_displacement(0);
-            shapes.push(MeshPanel {
-                title: format!("t = {t_ms:.1} ms"),
-                elements: element_outlines(body.mesh(), u, 1.0),
-                field: von_mises_field(body.mesh(), body.material(), u),
-                nodes: contact_marks(s, 1.0),
-                walls: vec![Wall::Floor(0.0)],
-                ..MeshPanel::default()
-            });
+            shapes.push(floor_panel(s, format!("t = {t_ms:.1} ms")));
         }
     };
     observe(&simulation);

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use contact2d::assembly::{element_stress, von_mises};
 use contact2d::prelude::*;
 
-use super::plot::{CellStatus, NodeMark};
+use super::plot::{CellStatus, MeshPanel, NodeMark, Wall};
 
 /// The exit status of an example: success, or the error printed (by its
 /// message, not its debug form) and failure.
@@ -73,6 +73,22 @@ pub fn von_mises_field(mesh: &Mesh, material: &Material, displacement: &[f64]) -
                 .unwrap_or(f64::NAN)
         })
         .collect()
+}
+
+/// The panel of a deformed-shape figure for body 0 of `simulation` on the
+/// floor `y = 0`: the mesh at true scale, coloured by von Mises stress,
+/// its contact nodes coloured by status.
+pub fn floor_panel(simulation: &Simulation, title: String) -> MeshPanel {
+    let body = &simulation.bodies()[0];
+    let u = simulation.body_displacement(0);
+    MeshPanel {
+        title,
+        elements: element_outlines(body.mesh(), u, 1.0),
+        field: von_mises_field(body.mesh(), body.material(), u),
+        nodes: contact_marks(simulation, 1.0),
+        walls: vec![Wall::Floor(0.0)],
+        ..MeshPanel::default()
+    }
 }
 
 /// The figure colour of a pair status.
