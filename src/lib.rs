@@ -30,6 +30,7 @@ pub mod assembly;
 pub mod contact;
 pub mod error;
 pub mod integrator;
+mod kernels;
 pub mod lcp;
 mod linalg;
 pub mod material;
@@ -46,7 +47,7 @@ pub use linalg::FactorizationError;
 pub mod prelude {
     pub use crate::assembly::MassMatrix;
     pub use crate::contact::{Friction, Obstacle, PairStatus};
-    pub use crate::integrator::{ImpactCorrection, KimKwak};
+    pub use crate::integrator::{Factorization, ImpactCorrection, KimKwak};
     pub use crate::lcp::{LcpSolver, Lemke, Pgs};
     pub use crate::material::Material;
     pub use crate::mesh::{Edge, Mesh};

@@ -476,11 +476,9 @@ impl SystemMatrices {
         let row_idx = self.symbolic.row_idx();
         let mut quadratic = 0.0;
         for j in 0..n {
-            let mut s = 0.0;
-            for k in col_ptr[j]..col_ptr[j + 1] {
-                s += self.stiffness[k] * u_free[row_idx[k]];
-            }
-            quadratic += u_free[j] * s;
+            let range = col_ptr[j]..col_ptr[j + 1];
+            quadratic +=
+                u_free[j] * column_dot(&row_idx[range.clone()], &self.stiffness[range], u_free);
         }
         let linear: f64 = u_free
             .iter()
@@ -501,11 +499,7 @@ impl SystemMatrices {
         // The matrix is symmetric, so row j is column j: y_j = column_j . x
         for (j, yj) in y.iter_mut().enumerate() {
             let range = col_ptr[j]..col_ptr[j + 1];
-            let mut s = 0.0;
-            for (&row, &value) in row_idx[range.clone()].iter().zip(&values[range]) {
-                s += value * x[row];
-            }
-            *yj = s;
+            *yj = column_dot(&row_idx[range.clone()], &values[range], x);
         }
     }
 
@@ -542,11 +536,7 @@ impl SystemMatrices {
             let rows = &row_idx[range.clone()];
             let k_values = &self.stiffness[range.clone()];
             let m_values = &self.mass[range];
-            let (mut sk, mut sm) = (0.0, 0.0);
-            for ((&row, &k), &m) in rows.iter().zip(k_values).zip(m_values) {
-                sk += k * u[row];
-                sm += m * v[row];
-            }
+            let (sk, sm) = column_dot_pair(rows, k_values, u, m_values, v);
             ku[j] = sk;
             mv[j] = sm;
         }
@@ -572,4 +562,46 @@ impl SystemMatrices {
             None => self.symmetric_times(&self.mass, x, y),
         }
     }
+}
+
+/// `sum_k values[k] x[rows[k]]` with four partial sums: a column of a Q4
+/// matrix has 8 to 18 entries, and one running sum would make the product
+/// wait on the latency of every addition.
+#[inline(always)]
+fn column_dot(rows: &[usize], values: &[f64], x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (rc, vc) = (rows.chunks_exact(4), values.chunks_exact(4));
+    let (rr, vr) = (rc.remainder(), vc.remainder());
+    for (r, v) in rc.zip(vc) {
+        for k in 0..4 {
+            acc[k] += v[k] * x[r[k]];
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (&r, &v) in rr.iter().zip(vr) {
+        s += v * x[r];
+    }
+    s
+}
+
+/// [`column_dot`] of two matrices on the same pattern at once (the row
+/// indices are read once).
+#[inline(always)]
+fn column_dot_pair(rows: &[usize], a: &[f64], x: &[f64], b: &[f64], y: &[f64]) -> (f64, f64) {
+    let (mut sa, mut sb) = ([0.0f64; 4], [0.0f64; 4]);
+    let (rc, ac, bc) = (rows.chunks_exact(4), a.chunks_exact(4), b.chunks_exact(4));
+    let (rr, ar, br) = (rc.remainder(), ac.remainder(), bc.remainder());
+    for ((r, av), bv) in rc.zip(ac).zip(bc) {
+        for k in 0..4 {
+            sa[k] += av[k] * x[r[k]];
+            sb[k] += bv[k] * y[r[k]];
+        }
+    }
+    let mut ta = (sa[0] + sa[2]) + (sa[1] + sa[3]);
+    let mut tb = (sb[0] + sb[2]) + (sb[1] + sb[3]);
+    for ((&r, &av), &bv) in rr.iter().zip(ar).zip(br) {
+        ta += av * x[r];
+        tb += bv * y[r];
+    }
+    (ta, tb)
 }

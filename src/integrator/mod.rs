@@ -129,6 +129,27 @@ pub enum IntegratorError {
     },
 }
 
+/// How the integrator factors `M*` and `M`. Both ways order the contact
+/// degrees of freedom last (see `docs/architecture.md`); they agree to
+/// round-off and differ only in cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Factorization {
+    /// The envelope factorization where the mesh is small or slender
+    /// enough for it to be the faster (its rows short, or at most 1.5 times
+    /// the entries of the sparse factor), the sparse one otherwise.
+    #[default]
+    Auto,
+    /// faer's sparse Cholesky factorization with an AMD ordering
+    /// (simplicial or supernodal): the choice for large meshes.
+    Sparse,
+    /// An envelope (profile) Cholesky factorization with a reverse
+    /// Cuthill–McKee ordering, whose substitutions are one short dense dot
+    /// product per row: the choice for small and slender meshes such as the
+    /// paper's.
+    Envelope,
+}
+
 /// Whether and how the velocity jumps of an impact are computed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
@@ -158,6 +179,7 @@ pub struct KimKwak {
     gamma: f64,
     impact_correction: ImpactCorrection,
     mass: MassMatrix,
+    factorization: Factorization,
 }
 
 impl KimKwak {
@@ -173,6 +195,7 @@ impl KimKwak {
             gamma,
             impact_correction: ImpactCorrection::default(),
             mass: MassMatrix::default(),
+            factorization: Factorization::default(),
         })
     }
 
@@ -201,6 +224,14 @@ impl KimKwak {
         self
     }
 
+    /// Choose how `M*` and `M` are factored (default:
+    /// [`Factorization::Auto`]). The results agree to round-off whatever
+    /// the choice; only the cost differs.
+    pub fn factorization(mut self, factorization: Factorization) -> KimKwak {
+        self.factorization = factorization;
+        self
+    }
+
     /// `beta`.
     pub fn beta(&self) -> f64 {
         self.beta
@@ -219,6 +250,12 @@ impl KimKwak {
     /// The mass matrix in use.
     pub fn mass(&self) -> MassMatrix {
         self.mass
+    }
+
+    /// The factorization asked for (the one chosen is
+    /// [`Integrator::factorization`]).
+    pub fn requested_factorization(&self) -> Factorization {
+        self.factorization
     }
 
     /// Coefficient of `M^-1 D^T I` in the displacement update,

@@ -10,7 +10,13 @@ use crate::linalg::{ContactOrderedCholesky, FactorizationError};
 
 use super::dense::DenseLu;
 use super::operators::{ContactDofBlocks, MassInverse, PairOperators};
-use super::{ImpactCorrection, IntegratorError, KimKwak};
+use super::{Factorization, ImpactCorrection, IntegratorError, KimKwak};
+
+/// How often (in steps) `K U`, `M V` and `K V` are recomputed as products
+/// instead of updated from the increment (see `Integrator::step`): the
+/// updates save one of the two or three sparse products per step, and the
+/// recomputation keeps their round-off from accumulating over long runs.
+const EXACT_PRODUCTS_INTERVAL: usize = 64;
 
 /// Why a step failed. The integrator's state is the one before the step.
 #[derive(Debug, thiserror::Error)]
@@ -130,11 +136,20 @@ pub struct Integrator {
 
     // Workspaces.
     rhs: Vec<f64>,
+    /// `F* = (1 - gamma) F(t_n) + gamma F(t_n + dt)`.
+    load_star: Vec<f64>,
+    /// `U3 - U1`.
+    increment: Vec<f64>,
     next_displacement: Vec<f64>,
     next_velocity: Vec<f64>,
     next_stiffness_displacement: Vec<f64>,
     next_mass_velocity: Vec<f64>,
+    /// `K V1`, kept only when the scheme needs it (`2 beta != gamma`).
     stiffness_velocity: Vec<f64>,
+    next_stiffness_velocity: Vec<f64>,
+    /// Steps since `K U`, `M V` (and `K V`) were last computed as products
+    /// rather than updated (see [`EXACT_PRODUCTS_INTERVAL`]).
+    steps_since_exact_products: usize,
     /// `M^-1 D^T I`, the velocity jump of the impulses.
     impulse_velocity: Vec<f64>,
     contact_free: Vec<f64>,
@@ -189,10 +204,11 @@ impl Integrator {
         }
         let effective_matrix = matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
         let contact_dofs = contact.contact_dofs().to_vec();
-        let effective = ContactOrderedCholesky::new(
+        let effective = ContactOrderedCholesky::with_kind(
             effective_matrix.as_ref(),
             &contact_dofs,
             "effective (M*)",
+            params.requested_factorization(),
         )?;
         let mass_inverse = match matrices.lumped_mass_diagonal() {
             Some(diagonal) => {
@@ -201,9 +217,10 @@ impl Integrator {
                 }
                 MassInverse::Diagonal(diagonal.iter().map(|m| 1.0 / m).collect())
             }
-            None => MassInverse::Factor(Box::new(ContactOrderedCholesky::new(
+            // The same pattern: the ordering and symbolic analysis of M*.
+            None => MassInverse::Factor(Box::new(ContactOrderedCholesky::with_structure_of(
+                &effective,
                 matrices.mass(),
-                &contact_dofs,
                 "mass",
             )?)),
         };
@@ -246,11 +263,15 @@ impl Integrator {
             stiffness_displacement: zeros.clone(),
             mass_velocity: zeros.clone(),
             rhs: zeros.clone(),
+            load_star: zeros.clone(),
+            increment: zeros.clone(),
             next_displacement: zeros.clone(),
             next_velocity: zeros.clone(),
             next_stiffness_displacement: zeros.clone(),
             next_mass_velocity: zeros.clone(),
             stiffness_velocity: zeros.clone(),
+            next_stiffness_velocity: zeros.clone(),
+            steps_since_exact_products: 0,
             impulse_velocity: zeros,
             contact_free: vec![0.0; m],
             contact_velocity: vec![0.0; m],
@@ -268,13 +289,7 @@ impl Integrator {
             impulse_rhs: Vec::with_capacity(2 * nc),
             matrices,
         };
-        integrator.matrices.stiffness_times(
-            &integrator.displacement,
-            &mut integrator.stiffness_displacement,
-        );
-        integrator
-            .matrices
-            .mass_times(&integrator.velocity, &mut integrator.mass_velocity);
+        integrator.exact_products();
         integrator.reserve_contact_storage(nc)?;
         Ok(integrator)
     }
@@ -366,18 +381,36 @@ impl Integrator {
         &self.velocity
     }
 
-    /// Replace the state (free degrees of freedom); recomputes the two
-    /// products `K U` and `M V` the next step needs.
+    /// Replace the state (free degrees of freedom); recomputes the
+    /// products `K U` and `M V` (and `K V`) the next step needs.
     ///
     /// # Panics
     /// If the lengths differ from the number of free degrees of freedom.
     pub fn set_state(&mut self, displacement: &[f64], velocity: &[f64]) {
         self.displacement.copy_from_slice(displacement);
         self.velocity.copy_from_slice(velocity);
-        self.matrices
-            .stiffness_times(&self.displacement, &mut self.stiffness_displacement);
-        self.matrices
-            .mass_times(&self.velocity, &mut self.mass_velocity);
+        self.exact_products();
+    }
+
+    /// `K U`, `M V` and, if the scheme needs it, `K V` of the current state,
+    /// as matrix-vector products.
+    fn exact_products(&mut self) {
+        self.matrices.stiffness_and_mass_times(
+            &self.displacement,
+            &mut self.stiffness_displacement,
+            &self.velocity,
+            &mut self.mass_velocity,
+        );
+        if self.needs_stiffness_velocity() {
+            self.matrices
+                .stiffness_times(&self.velocity, &mut self.stiffness_velocity);
+        }
+        self.steps_since_exact_products = 0;
+    }
+
+    /// Whether the right-hand side has a `K V1` term, `dt (2 beta - gamma)`.
+    fn needs_stiffness_velocity(&self) -> bool {
+        2.0 * self.params.beta() != self.params.gamma()
     }
 
     /// The last LCP solved (after a step with impulses, the second one),
@@ -406,6 +439,16 @@ impl Integrator {
         // 0.5 U^T K U over all DOFs = 0.5 u K_ff u + u K_fp u_p + 0.5 u_p K_pp u_p,
         // and the prescribed load is -K_fp u_p.
         0.5 * dot(u, ku) - dot(u, self.matrices.prescribed_load()) + self.prescribed_energy
+    }
+
+    /// The factorization in use for `M*` and `M` (`Sparse` or `Envelope`;
+    /// see [`KimKwak::factorization`]).
+    pub fn factorization(&self) -> Factorization {
+        if self.effective.is_envelope() {
+            Factorization::Envelope
+        } else {
+            Factorization::Sparse
+        }
     }
 
     /// Number of stored entries of the Cholesky factor of `M*`.
@@ -451,13 +494,14 @@ impl Integrator {
         // which is r = -K U1 + F* + dt (M* - gamma K) V1 written with the
         // products already at hand.
         let velocity_stiffness = dt * (2.0 * beta - gamma);
-        if velocity_stiffness != 0.0 {
-            self.matrices
-                .stiffness_times(&self.velocity, &mut self.stiffness_velocity);
-        }
         let prescribed = self.matrices.prescribed_load();
+        assert!(
+            load_start.len() == n && load_end.len() == n,
+            "Integrator::step: load vectors must have one entry per free degree of freedom"
+        );
         for i in 0..n {
             let load = (1.0 - gamma) * load_start[i] + gamma * load_end[i];
+            self.load_star[i] = load;
             let mut r = load + prescribed[i] - self.stiffness_displacement[i]
                 + (2.0 / dt) * self.mass_velocity[i];
             if velocity_stiffness != 0.0 {
@@ -548,48 +592,83 @@ impl Integrator {
         if nc > 0 {
             self.effective.add_contact_rhs(&self.contact_forces);
         }
-        self.effective.backward(&mut self.next_displacement);
-        for i in 0..n {
-            self.next_displacement[i] += self.displacement[i];
-            self.next_velocity[i] = -self.velocity[i];
-        }
+        // The backward half gives U3 - U1 (without the impulses' M^-1 term).
+        self.effective.backward(&mut self.increment);
         if any_impulse {
-            // V1+ - V1 = M^-1 D^T I enters V3 with a minus sign.
+            // V1+ - V1 = M^-1 D^T I: it moves U3 and enters V3 with a minus sign.
             self.mass_inverse.apply_to_contact(
                 &self.contact_dofs,
                 &self.contact_impulses,
                 &mut self.impulse_velocity,
             );
             for i in 0..n {
-                self.next_displacement[i] += impulse_mass * self.impulse_velocity[i];
-                self.next_velocity[i] -= self.impulse_velocity[i];
+                self.increment[i] += impulse_mass * self.impulse_velocity[i];
+                self.next_velocity[i] =
+                    (2.0 / dt) * self.increment[i] - self.velocity[i] - self.impulse_velocity[i];
+                self.next_displacement[i] = self.displacement[i] + self.increment[i];
+            }
+        } else {
+            for i in 0..n {
+                self.next_velocity[i] = (2.0 / dt) * self.increment[i] - self.velocity[i];
+                self.next_displacement[i] = self.displacement[i] + self.increment[i];
             }
         }
-        for i in 0..n {
-            self.next_velocity[i] +=
-                (2.0 / dt) * (self.next_displacement[i] - self.displacement[i]);
+
+        // The products the next step and the energies need: K U3, M V3 and,
+        // if 2 beta != gamma, K V3. Without impulses and with a consistent
+        // mass, one product q = K x0 of the increment x0 = U3 - U1 gives all
+        // three: M* x0 = r + E_c f (f = contact_forces) and
+        // M* = (2/dt^2) M + 2 beta K give M x0 = (dt^2/2) (r + E_c f - 2 beta q),
+        // so with V3 = (2/dt) x0 - V1 (eq. 43)
+        //   K U3 = K U1 + q,   M V3 = dt (r + E_c f - 2 beta q) - M V1,
+        //   K V3 = (2/dt) q - K V1.
+        // Every EXACT_PRODUCTS_INTERVAL steps (and on impulse steps) the
+        // products are recomputed, which bounds the drift of the updates.
+        let lumped = self.matrices.lumped_mass_diagonal().is_some();
+        let needs_stiffness_velocity = self.needs_stiffness_velocity();
+        if any_impulse || lumped || self.steps_since_exact_products + 1 >= EXACT_PRODUCTS_INTERVAL {
+            self.matrices.stiffness_and_mass_times(
+                &self.next_displacement,
+                &mut self.next_stiffness_displacement,
+                &self.next_velocity,
+                &mut self.next_mass_velocity,
+            );
+            if needs_stiffness_velocity {
+                self.matrices
+                    .stiffness_times(&self.next_velocity, &mut self.next_stiffness_velocity);
+            }
+            self.steps_since_exact_products = 0;
+        } else {
+            // q goes into next_stiffness_displacement, then becomes K U3.
+            self.matrices
+                .stiffness_times(&self.increment, &mut self.next_stiffness_displacement);
+            for i in 0..n {
+                let q = self.next_stiffness_displacement[i];
+                self.next_mass_velocity[i] =
+                    dt * (self.rhs[i] - 2.0 * beta * q) - self.mass_velocity[i];
+                self.next_stiffness_displacement[i] = self.stiffness_displacement[i] + q;
+            }
+            for (&d, &f) in self.contact_dofs.iter().zip(&self.contact_forces) {
+                self.next_mass_velocity[d] += dt * f;
+            }
+            if needs_stiffness_velocity {
+                for i in 0..n {
+                    let q = self.next_stiffness_displacement[i] - self.stiffness_displacement[i];
+                    self.next_stiffness_velocity[i] = (2.0 / dt) * q - self.stiffness_velocity[i];
+                }
+            }
+            self.steps_since_exact_products += 1;
         }
 
         // Energies and works.
-        self.matrices.stiffness_and_mass_times(
-            &self.next_displacement,
-            &mut self.next_stiffness_displacement,
-            &self.next_velocity,
-            &mut self.next_mass_velocity,
-        );
         outcome.kinetic_energy = 0.5 * dot(&self.next_velocity, &self.next_mass_velocity);
         outcome.elastic_energy =
             self.elastic_energy_of(&self.next_displacement, &self.next_stiffness_displacement);
-        let mut external_work = 0.0;
-        for i in 0..n {
-            let load = (1.0 - gamma) * load_start[i] + gamma * load_end[i];
-            external_work += load * (self.next_displacement[i] - self.displacement[i]);
-        }
-        outcome.external_work = external_work;
+        outcome.external_work = dot(&self.load_star, &self.increment);
         let mut contact_work = 0.0;
         if nc > 0 {
             for (l, &d) in self.contact_dofs.iter().enumerate() {
-                self.contact_free[l] = self.next_displacement[d] - self.displacement[d];
+                self.contact_free[l] = self.increment[d];
             }
             for j in 0..nc {
                 contact_work += outcome.contact.normal_force[j]
@@ -607,6 +686,12 @@ impl Integrator {
             &mut self.next_stiffness_displacement,
         );
         std::mem::swap(&mut self.mass_velocity, &mut self.next_mass_velocity);
+        if needs_stiffness_velocity {
+            std::mem::swap(
+                &mut self.stiffness_velocity,
+                &mut self.next_stiffness_velocity,
+            );
+        }
         for (closed, status) in self.was_closed.iter_mut().zip(&outcome.contact.status) {
             *closed = *status != PairStatus::Open;
         }
@@ -916,6 +1001,7 @@ fn sign_of(x: f64) -> i8 {
     }
 }
 
+/// `a . b` with the vectorized kernel (eight partial sums).
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    crate::kernels::dot(a, b)
 }

@@ -11,10 +11,10 @@
 use std::fmt;
 
 use super::dense::DenseLu;
-use super::kernels;
 use super::problem::compute_w;
 use super::solution::ResidualWork;
 use super::{Lcp, LcpError, LcpSolution, LcpSolver};
+use crate::kernels;
 
 const NONE: usize = usize::MAX;
 

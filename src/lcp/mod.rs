@@ -180,7 +180,6 @@
 mod dense;
 mod frictional;
 mod io;
-mod kernels;
 mod lemke;
 mod pgs;
 mod problem;

@@ -257,7 +257,7 @@ impl LcpSolver for Pgs {
 /// `w += delta A[:, j]`.
 fn add_column(a: faer::MatRef<'_, f64>, j: usize, delta: f64, w: &mut [f64]) {
     match a.col(j).try_as_col_major() {
-        Some(col) => super::kernels::axpy(w, col.as_slice(), delta),
+        Some(col) => crate::kernels::axpy(w, col.as_slice(), delta),
         None => {
             let col = a.col(j);
             for (k, wk) in w.iter_mut().enumerate() {

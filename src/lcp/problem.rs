@@ -140,7 +140,7 @@ pub(crate) fn compute_w(a: MatRef<'_, f64>, q: ColRef<'_, f64>, z: &[f64], w: &m
     for (j, &zj) in z.iter().enumerate().take(n) {
         if zj != 0.0 {
             match a.col(j).try_as_col_major() {
-                Some(col) => super::kernels::axpy(&mut w[..n], col.as_slice(), zj),
+                Some(col) => crate::kernels::axpy(&mut w[..n], col.as_slice(), zj),
                 None => {
                     let col = a.col(j);
                     for (i, wi) in w.iter_mut().enumerate().take(n) {

@@ -195,7 +195,7 @@ impl ResidualWork {
         for (j, &zj) in z.iter().enumerate() {
             if zj != 0.0 {
                 match a.col(j).try_as_col_major() {
-                    Some(col) => super::kernels::axpy_abs(v, s, col.as_slice(), zj, zj.abs()),
+                    Some(col) => crate::kernels::axpy_abs(v, s, col.as_slice(), zj, zj.abs()),
                     None => {
                         let col = a.col(j);
                         for i in 0..n {
@@ -229,13 +229,13 @@ impl ResidualWork {
             match a.col(j).try_as_col_major() {
                 Some(col) => {
                     for (c, vk) in col.as_slice().iter().zip(v.iter()) {
-                        m = super::kernels::fmax(m, c.abs() * vk);
+                        m = crate::kernels::fmax(m, c.abs() * vk);
                     }
                 }
                 None => {
                     let col = a.col(j);
                     for k in 0..n {
-                        m = super::kernels::fmax(m, col[k].abs() * v[k]);
+                        m = crate::kernels::fmax(m, col[k].abs() * v[k]);
                     }
                 }
             }

@@ -36,7 +36,7 @@ use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{
     BodyNode, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
 };
-use crate::integrator::{Integrator, KimKwak};
+use crate::integrator::{Factorization, Integrator, KimKwak};
 use crate::lcp::{LcpSolver, Lemke};
 use crate::mesh::coincident_boundary_nodes;
 use crate::Error;
@@ -148,6 +148,7 @@ pub struct DynamicContactProblemBuilder {
     solver: Option<Box<dyn LcpSolver>>,
     warm_start: bool,
     pair_filter: bool,
+    factorization: Option<Factorization>,
 }
 
 impl Default for DynamicContactProblemBuilder {
@@ -162,6 +163,7 @@ impl Default for DynamicContactProblemBuilder {
             solver: None,
             warm_start: true,
             pair_filter: true,
+            factorization: None,
         }
     }
 }
@@ -295,6 +297,14 @@ impl DynamicContactProblemBuilder {
         self
     }
 
+    /// How `M*` and `M` are factored; overrides the integrator's
+    /// [`KimKwak::factorization`] whatever the order of the calls (default:
+    /// the integrator's, [`Factorization::Auto`] unless set).
+    pub fn factorization(mut self, factorization: Factorization) -> Self {
+        self.factorization = Some(factorization);
+        self
+    }
+
     /// Validate the description, assemble and factor the matrices, and
     /// return the simulation at `t = 0`.
     pub fn build(self) -> Result<Simulation, Error> {
@@ -308,7 +318,12 @@ impl DynamicContactProblemBuilder {
             solver,
             warm_start,
             pair_filter,
+            factorization,
         } = self;
+        let integrator = match factorization {
+            Some(factorization) => integrator.factorization(factorization),
+            None => integrator,
+        };
         if bodies.is_empty() {
             return Err(ProblemError::NoBodies.into());
         }

@@ -1,4 +1,5 @@
-//! The dense vector kernels of the pivoting loops, compiled twice: for the
+//! The dense vector kernels of the pivoting loops and of the envelope
+//! factorization (`linalg::envelope`), compiled twice: for the
 //! baseline target and, on x86-64, for AVX2 with FMA, chosen at run time.
 //!
 //! Every kernel is a plain loop that the compiler vectorizes; the AVX2
@@ -57,9 +58,10 @@ pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
     dot_lanes(x, y, |a, b, c| a * b + c)
 }
 
-/// A dot product with eight independent partial sums (vectorizable).
+/// A dot product with eight independent partial sums (vectorizable);
+/// `fma(a, b, c)` is `a * b + c`, fused or not.
 #[inline(always)]
-fn dot_lanes(x: &[f64], y: &[f64], fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
+pub(crate) fn dot_lanes(x: &[f64], y: &[f64], fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     let n = x.len().min(y.len());
     let (x, y) = (&x[..n], &y[..n]);
     let mut acc = [0.0f64; 8];
@@ -78,9 +80,11 @@ fn dot_lanes(x: &[f64], y: &[f64], fma: impl Fn(f64, f64, f64) -> f64) -> f64 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + s
 }
 
+/// Whether the CPU has AVX2 and FMA (the result is cached by the standard
+/// library).
 #[cfg(target_arch = "x86_64")]
 #[inline]
-fn avx2() -> bool {
+pub(crate) fn avx2() -> bool {
     std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 

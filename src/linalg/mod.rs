@@ -1,0 +1,886 @@
+//! Sparse Cholesky factorization with the contact unknowns ordered last,
+//! the symbolic analysis kept and the solve workspace preallocated.
+//!
+//! The integrator factors `M* = (2 / dt^2) M + 2 beta K` once (and the mass
+//! matrix `M` once) and then solves with it at every step. faer's
+//! high-level `solve_in_place` allocates its scratch space on every call;
+//! this wrapper keeps its buffer, so a step does not allocate. The
+//! fill-reducing ordering is faer's AMD on the unknowns that no contact pair
+//! touches, followed by the contact unknowns; everything runs sequentially
+//! (`Par::Seq`), which measures faster than faer's rayon backend on two
+//! cores (see `docs/performance.md`).
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::SparseColMatRef;
+use faer::{Conj, MatMut, Par, Side};
+
+mod envelope;
+
+use std::sync::Arc;
+
+use crate::integrator::Factorization;
+
+use envelope::{EnvelopeFactor, EnvelopeLayout};
+
+/// Why a factorization failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FactorizationError {
+    /// The matrix is not symmetric positive definite (a pivot was not
+    /// positive): typically a body that is not a valid elastic body, or a
+    /// mass matrix that is singular.
+    #[error("the {matrix} matrix is not positive definite")]
+    NotPositiveDefinite {
+        /// Which matrix (for the message).
+        matrix: &'static str,
+    },
+    /// faer reported an out-of-memory or index-overflow condition.
+    #[error("factorization of the {matrix} matrix failed: {reason}")]
+    Failed {
+        /// Which matrix.
+        matrix: &'static str,
+        /// faer's description.
+        reason: String,
+    },
+}
+
+/// A sparse Cholesky factor with a chosen set of "contact" unknowns
+/// ordered last, so that the solve can be split around them.
+///
+/// With the ordering `P` (the other unknowns by AMD, then the contact
+/// unknowns `c` in the order given), `P A P^T = L L^T` with
+///
+/// ```text
+/// L = | L11   0  |        (A^-1)_cc = L22^-T L22^-1
+///     | L21  L22 |
+/// ```
+///
+/// so the contact block of the inverse comes from the dense `m x m`
+/// trailing factor alone, and a solve `A x = b + E_c f` with a right-hand
+/// side correction `f` on the contact unknowns splits into a forward
+/// substitution `y = L^-1 P b`, whose trailing part gives
+/// `x_c = L22^-T y_c` before `f` is known, the update `y_c += L22^-1 f`,
+/// and one backward substitution `x = P^T L^-T y`: the cost of one solve.
+pub(crate) struct ContactOrderedCholesky {
+    backend: Backend,
+    /// `forward[k]`: the original index at position `k`.
+    forward: Vec<usize>,
+    /// The dense lower-triangular `L22` (`m x m`).
+    trailing: faer::Mat<f64>,
+    /// The permuted work vector `y`.
+    work: Vec<f64>,
+    /// A small work vector of the contact size.
+    small: Vec<f64>,
+    contact: usize,
+    name: &'static str,
+}
+
+/// Which factorization holds `L11` and `L21`.
+enum Backend {
+    /// faer's general sparse Cholesky (simplicial or supernodal), AMD
+    /// ordering on the interior.
+    Sparse {
+        /// Shared by the factors of `M*` and `M` (same pattern).
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        values: Vec<f64>,
+        scratch: MemBuffer,
+    },
+    /// The envelope factor of [`envelope`] (reverse Cuthill–McKee).
+    Envelope(EnvelopeFactor),
+}
+
+impl std::fmt::Debug for ContactOrderedCholesky {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ContactOrderedCholesky")
+            .field("matrix", &self.name)
+            .field("dim", &self.work.len())
+            .field("contact", &self.contact)
+            .field("envelope", &self.is_envelope())
+            .field("factor_nnz", &self.factor_nnz())
+            .finish()
+    }
+}
+
+/// The ordering of [`ContactOrderedCholesky`]: AMD on the pattern of the
+/// unknowns not in `contact`, then `contact`. Returns (forward, inverse).
+fn contact_last_ordering(
+    pattern: faer::sparse::SymbolicSparseColMatRef<'_, usize>,
+    contact: &[usize],
+) -> Result<(Vec<usize>, Vec<usize>), String> {
+    let n = pattern.nrows();
+    let mut is_contact = vec![false; n];
+    for &c in contact {
+        is_contact[c] = true;
+    }
+    let interior: Vec<usize> = (0..n).filter(|&i| !is_contact[i]).collect();
+    let mut interior_index = vec![usize::MAX; n];
+    for (k, &i) in interior.iter().enumerate() {
+        interior_index[i] = k;
+    }
+    // The pattern restricted to the interior unknowns.
+    let mut col_ptr = Vec::with_capacity(interior.len() + 1);
+    let mut row_idx = Vec::with_capacity(pattern.compute_nnz());
+    col_ptr.push(0);
+    for &j in &interior {
+        for &i in pattern.row_idx_of_col_raw(j) {
+            if interior_index[i] != usize::MAX {
+                row_idx.push(interior_index[i]);
+            }
+        }
+        row_idx[*col_ptr.last().unwrap()..].sort_unstable();
+        col_ptr.push(row_idx.len());
+    }
+    let ni = interior.len();
+    let sub = faer::sparse::SymbolicSparseColMatRef::new_checked(ni, ni, &col_ptr, None, &row_idx);
+    let mut perm = vec![0usize; ni];
+    let mut perm_inv = vec![0usize; ni];
+    if ni > 0 {
+        let mut mem = MemBuffer::try_new(faer::sparse::linalg::amd::order_scratch::<usize>(
+            ni,
+            row_idx.len(),
+        ))
+        .map_err(|_| "out of memory for the ordering".to_string())?;
+        faer::sparse::linalg::amd::order(
+            &mut perm,
+            &mut perm_inv,
+            sub,
+            Default::default(),
+            MemStack::new(&mut mem),
+        )
+        .map_err(|e| format!("{e:?}"))?;
+    }
+    let forward: Vec<usize> = perm
+        .iter()
+        .map(|&k| interior[k])
+        .chain(contact.iter().copied())
+        .collect();
+    let mut inverse = vec![0usize; n];
+    for (k, &i) in forward.iter().enumerate() {
+        inverse[i] = k;
+    }
+    Ok((forward, inverse))
+}
+
+/// The envelope factor is chosen when it stores at most this many times
+/// the entries of the sparse (AMD) factor: its contiguous rows are about
+/// twice as fast per entry (measured in `docs/performance.md`).
+const ENVELOPE_ENTRY_RATIO: f64 = 1.7;
+
+/// Below this average row length of the envelope the sparse factor cannot
+/// win and is not even analysed.
+const ENVELOPE_CERTAIN_ROW: usize = 40;
+
+/// Above this average row length the envelope factor cannot win (and its
+/// size grows like `n^1.5` on a 2D mesh): not even laid out in full.
+const ENVELOPE_HOPELESS_ROW: usize = 160;
+
+impl ContactOrderedCholesky {
+    /// Analyse and factor `matrix` (symmetric, both triangles stored) with
+    /// the unknowns `contact` (distinct, in range) ordered last, in that
+    /// order, choosing the factorization ([`Factorization::Auto`]).
+    #[cfg(test)]
+    pub(crate) fn new(
+        matrix: SparseColMatRef<'_, usize, f64>,
+        contact: &[usize],
+        name: &'static str,
+    ) -> Result<ContactOrderedCholesky, FactorizationError> {
+        Self::with_kind(matrix, contact, name, Factorization::Auto)
+    }
+
+    /// [`new`](Self::new) with the factorization chosen by the caller.
+    ///
+    /// `Auto` lays out the envelope of the reverse Cuthill–McKee ordering
+    /// (linear time). If its rows are short on average it is taken at once;
+    /// if they are long the sparse factor is taken; in between, faer's
+    /// symbolic analysis is run too and the envelope is taken if it stores
+    /// at most `ENVELOPE_ENTRY_RATIO` times the sparse factor's entries.
+    pub(crate) fn with_kind(
+        matrix: SparseColMatRef<'_, usize, f64>,
+        contact: &[usize],
+        name: &'static str,
+        kind: Factorization,
+    ) -> Result<ContactOrderedCholesky, FactorizationError> {
+        let n = matrix.nrows();
+        let envelope = match kind {
+            Factorization::Sparse => None,
+            Factorization::Envelope => Some(EnvelopeLayout::new(matrix.symbolic(), contact)),
+            Factorization::Auto => {
+                let layout = EnvelopeLayout::new(matrix.symbolic(), contact);
+                let per_row = layout.entries() / n.max(1);
+                if per_row <= ENVELOPE_CERTAIN_ROW {
+                    Some(layout)
+                } else if per_row > ENVELOPE_HOPELESS_ROW {
+                    None
+                } else {
+                    let symbolic = sparse_symbolic(matrix, contact, name)?;
+                    if layout.entries() as f64 <= ENVELOPE_ENTRY_RATIO * symbolic.0.len_val() as f64
+                    {
+                        Some(layout)
+                    } else {
+                        return Self::from_parts(
+                            Structure::Sparse(Arc::new(symbolic.0), symbolic.1),
+                            matrix,
+                            contact.len(),
+                            name,
+                        );
+                    }
+                }
+            }
+        };
+        let structure = match envelope {
+            Some(layout) => Structure::Envelope(layout),
+            None => {
+                let (symbolic, forward) = sparse_symbolic(matrix, contact, name)?;
+                Structure::Sparse(Arc::new(symbolic), forward)
+            }
+        };
+        Self::from_parts(structure, matrix, contact.len(), name)
+    }
+
+    /// Factor another matrix with the same pattern and contact unknowns,
+    /// reusing this factor's ordering and symbolic analysis.
+    pub(crate) fn with_structure_of(
+        other: &ContactOrderedCholesky,
+        matrix: SparseColMatRef<'_, usize, f64>,
+        name: &'static str,
+    ) -> Result<ContactOrderedCholesky, FactorizationError> {
+        let structure = match &other.backend {
+            Backend::Sparse { symbolic, .. } => {
+                Structure::Sparse(Arc::clone(symbolic), other.forward.clone())
+            }
+            Backend::Envelope(factor) => Structure::Envelope(factor.layout().clone()),
+        };
+        Self::from_parts(structure, matrix, other.contact, name)
+    }
+
+    fn from_parts(
+        structure: Structure,
+        matrix: SparseColMatRef<'_, usize, f64>,
+        m: usize,
+        name: &'static str,
+    ) -> Result<ContactOrderedCholesky, FactorizationError> {
+        let failed = |reason: String| FactorizationError::Failed {
+            matrix: name,
+            reason,
+        };
+        let n = matrix.nrows();
+        let (backend, forward) = match structure {
+            Structure::Sparse(symbolic, forward) => {
+                let scratch =
+                    MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
+                        .map_err(|_| failed("out of memory for the solve workspace".into()))?;
+                (
+                    Backend::Sparse {
+                        values: vec![0.0; symbolic.len_val()],
+                        symbolic,
+                        scratch,
+                    },
+                    forward,
+                )
+            }
+            Structure::Envelope(layout) => {
+                let forward = layout.forward.clone();
+                (Backend::Envelope(EnvelopeFactor::new(layout)), forward)
+            }
+        };
+        let mut factor = ContactOrderedCholesky {
+            backend,
+            forward,
+            trailing: faer::Mat::zeros(m, m),
+            work: vec![0.0; n],
+            small: vec![0.0; m],
+            contact: m,
+            name,
+        };
+        factor.refactor(matrix)?;
+        Ok(factor)
+    }
+
+    /// Numeric factorization (same pattern), and the trailing block.
+    pub(crate) fn refactor(
+        &mut self,
+        matrix: SparseColMatRef<'_, usize, f64>,
+    ) -> Result<(), FactorizationError> {
+        let name = self.name;
+        match &mut self.backend {
+            Backend::Sparse {
+                symbolic, values, ..
+            } => {
+                let mut scratch = MemBuffer::try_new(
+                    symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+                )
+                .map_err(|_| FactorizationError::Failed {
+                    matrix: name,
+                    reason: "out of memory for the factorization workspace".into(),
+                })?;
+                symbolic
+                    .factorize_numeric_llt::<f64>(
+                        values,
+                        matrix,
+                        Side::Lower,
+                        LltRegularization::default(),
+                        Par::Seq,
+                        MemStack::new(&mut scratch),
+                        Default::default(),
+                    )
+                    .map(|_| ())
+                    .map_err(|_| FactorizationError::NotPositiveDefinite { matrix: name })?;
+                self.extract_trailing();
+            }
+            Backend::Envelope(factor) => factor
+                .factor(matrix, &mut self.trailing)
+                .map_err(|_| FactorizationError::NotPositiveDefinite { matrix: name })?,
+        }
+        Ok(())
+    }
+
+    /// Copy the trailing `m x m` block of faer's `L` into a dense matrix.
+    fn extract_trailing(&mut self) {
+        use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
+        let Backend::Sparse {
+            symbolic, values, ..
+        } = &self.backend
+        else {
+            return;
+        };
+        let n = self.work.len();
+        let m = self.contact;
+        let first = n - m;
+        let mut trailing = faer::Mat::<f64>::zeros(m, m);
+        match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(symbolic) => {
+                let l = SparseColMatRef::new(symbolic.factor(), values);
+                for column in first..n {
+                    for (&row, &value) in l
+                        .row_idx_of_col_raw(column)
+                        .iter()
+                        .zip(l.val_of_col(column))
+                    {
+                        if row >= column {
+                            trailing[(row - first, column - first)] = value;
+                        }
+                    }
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(symbolic) => {
+                let factor = SupernodalLltRef::new(symbolic, values);
+                for s in (0..symbolic.n_supernodes()).rev() {
+                    let node = factor.supernode(s);
+                    let start = node.start();
+                    let block = node.val();
+                    let width = block.ncols();
+                    if start + width <= first {
+                        break;
+                    }
+                    for k in 0..width {
+                        let column = start + k;
+                        if column < first {
+                            continue;
+                        }
+                        for r in 0..block.nrows() {
+                            let row = if r < width {
+                                start + r
+                            } else {
+                                node.pattern()[r - width]
+                            };
+                            if row >= column {
+                                trailing[(row - first, column - first)] = block[(r, k)];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        self.trailing = trailing;
+    }
+
+    /// `(A^-1)_cc = L22^-T L22^-1` (allocates: set-up only).
+    pub(crate) fn contact_block_of_inverse(&self) -> faer::Mat<f64> {
+        let m = self.contact;
+        let mut x = faer::Mat::<f64>::identity(m, m);
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            self.trailing.as_ref(),
+            x.as_mut(),
+            Par::Seq,
+        );
+        let mut block = faer::Mat::<f64>::zeros(m, m);
+        faer::linalg::matmul::matmul(
+            block.as_mut(),
+            faer::Accum::Replace,
+            x.transpose(),
+            x.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        block
+    }
+
+    /// Whether faer chose its supernodal factorization.
+    #[cfg(test)]
+    fn is_supernodal(&self) -> bool {
+        matches!(
+            &self.backend,
+            Backend::Sparse { symbolic, .. } if matches!(
+                symbolic.raw(),
+                faer::sparse::linalg::cholesky::SymbolicCholeskyRaw::Supernodal(_)
+            )
+        )
+    }
+
+    /// Whether this is the envelope factor.
+    pub(crate) fn is_envelope(&self) -> bool {
+        matches!(self.backend, Backend::Envelope(_))
+    }
+
+    /// Number of stored entries of `L`.
+    pub(crate) fn factor_nnz(&self) -> usize {
+        match &self.backend {
+            Backend::Sparse { symbolic, .. } => symbolic.len_val(),
+            Backend::Envelope(factor) => factor.layout().entries(),
+        }
+    }
+
+    /// Forward substitution: `y = L^-1 P b`, kept inside.
+    pub(crate) fn forward(&mut self, rhs: &[f64]) {
+        use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
+        let n = self.work.len();
+        for (k, &i) in self.forward.iter().enumerate() {
+            self.work[k] = rhs[i];
+        }
+        match &mut self.backend {
+            Backend::Sparse {
+                symbolic,
+                values,
+                scratch,
+            } => {
+                let work = MatMut::from_column_major_slice_mut(&mut self.work, n, 1);
+                match symbolic.raw() {
+                    SymbolicCholeskyRaw::Simplicial(symbolic) => {
+                        let l = SparseColMatRef::new(symbolic.factor(), values);
+                        faer::sparse::linalg::triangular_solve::solve_lower_triangular_in_place(
+                            l,
+                            Conj::No,
+                            work,
+                            Par::Seq,
+                        );
+                    }
+                    SymbolicCholeskyRaw::Supernodal(symbolic) => {
+                        SupernodalLltRef::new(symbolic, values).l_solve_with_conj(
+                            Conj::No,
+                            work,
+                            Par::Seq,
+                            MemStack::new(scratch),
+                        );
+                    }
+                }
+            }
+            Backend::Envelope(factor) => {
+                factor.forward(&mut self.work);
+                let m = self.contact;
+                if m > 0 {
+                    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                        self.trailing.as_ref(),
+                        MatMut::from_column_major_slice_mut(&mut self.work[n - m..], m, 1),
+                        Par::Seq,
+                    );
+                }
+            }
+        }
+    }
+
+    /// After [`forward`](Self::forward): the contact unknowns of the
+    /// solution without correction, `x_c = L22^-T y_c`, into `out`.
+    pub(crate) fn contact_solution(&self, out: &mut [f64]) {
+        let m = self.contact;
+        let first = self.work.len() - m;
+        out.copy_from_slice(&self.work[first..]);
+        faer::linalg::triangular_solve::solve_upper_triangular_in_place(
+            self.trailing.transpose(),
+            MatMut::from_column_major_slice_mut(out, m, 1),
+            Par::Seq,
+        );
+    }
+
+    /// After [`forward`](Self::forward): add a right-hand-side correction
+    /// `E_c f` (`f` on the contact unknowns): `y_c += L22^-1 f`.
+    pub(crate) fn add_contact_rhs(&mut self, f: &[f64]) {
+        let m = self.contact;
+        let first = self.work.len() - m;
+        self.small.copy_from_slice(f);
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            self.trailing.as_ref(),
+            MatMut::from_column_major_slice_mut(&mut self.small, m, 1),
+            Par::Seq,
+        );
+        for (y, s) in self.work[first..].iter_mut().zip(&self.small) {
+            *y += s;
+        }
+    }
+
+    /// Start from a right-hand side that is zero except for `E_c f` (no
+    /// forward substitution needed: `y = (0, L22^-1 f)`).
+    pub(crate) fn start_contact_only(&mut self, f: &[f64]) {
+        let m = self.contact;
+        let first = self.work.len() - m;
+        self.work[..first].iter_mut().for_each(|y| *y = 0.0);
+        self.work[first..].iter_mut().for_each(|y| *y = 0.0);
+        self.add_contact_rhs(f);
+    }
+
+    /// Backward substitution: `out = P^T L^-T y`.
+    pub(crate) fn backward(&mut self, out: &mut [f64]) {
+        use faer::sparse::linalg::cholesky::{supernodal::SupernodalLltRef, SymbolicCholeskyRaw};
+        let n = self.work.len();
+        match &mut self.backend {
+            Backend::Sparse {
+                symbolic,
+                values,
+                scratch,
+            } => {
+                let work = MatMut::from_column_major_slice_mut(&mut self.work, n, 1);
+                match symbolic.raw() {
+                    SymbolicCholeskyRaw::Simplicial(symbolic) => {
+                        let l = SparseColMatRef::new(symbolic.factor(), values);
+                        faer::sparse::linalg::triangular_solve::solve_lower_triangular_transpose_in_place(
+                            l,
+                            Conj::No,
+                            work,
+                            Par::Seq,
+                        );
+                    }
+                    SymbolicCholeskyRaw::Supernodal(symbolic) => {
+                        SupernodalLltRef::new(symbolic, values).l_transpose_solve_with_conj(
+                            Conj::No,
+                            work,
+                            Par::Seq,
+                            MemStack::new(scratch),
+                        );
+                    }
+                }
+            }
+            Backend::Envelope(factor) => {
+                let m = self.contact;
+                if m > 0 {
+                    faer::linalg::triangular_solve::solve_upper_triangular_in_place(
+                        self.trailing.transpose(),
+                        MatMut::from_column_major_slice_mut(&mut self.work[n - m..], m, 1),
+                        Par::Seq,
+                    );
+                }
+                factor.backward(&mut self.work);
+            }
+        }
+        for (k, &i) in self.forward.iter().enumerate() {
+            out[i] = self.work[k];
+        }
+    }
+}
+
+/// An ordering and symbolic analysis, before the numeric factorization.
+enum Structure {
+    Sparse(Arc<SymbolicCholesky<usize>>, Vec<usize>),
+    Envelope(EnvelopeLayout),
+}
+
+/// faer's symbolic analysis with the contact-last AMD ordering; returns
+/// the analysis and the ordering (`forward`).
+fn sparse_symbolic(
+    matrix: SparseColMatRef<'_, usize, f64>,
+    contact: &[usize],
+    name: &'static str,
+) -> Result<(SymbolicCholesky<usize>, Vec<usize>), FactorizationError> {
+    let failed = |reason: String| FactorizationError::Failed {
+        matrix: name,
+        reason,
+    };
+    let n = matrix.nrows();
+    let (forward, inverse) = contact_last_ordering(matrix.symbolic(), contact).map_err(failed)?;
+    // faer chooses between its simplicial (small problems) and supernodal
+    // (large ones) factorizations; both have separate forward and backward
+    // substitutions.
+    let symbolic = factorize_symbolic_cholesky(
+        matrix.symbolic(),
+        Side::Lower,
+        SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&forward, &inverse, n)),
+        Default::default(),
+    )
+    .map_err(|e| failed(format!("{e:?}")))?;
+    Ok((symbolic, forward))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::{SparseColMat, Triplet};
+
+    /// The 1D Laplacian plus a diagonal shift, n x n.
+    fn laplacian(n: usize) -> SparseColMat<usize, f64> {
+        let mut t = vec![];
+        for i in 0..n {
+            t.push(Triplet::new(i, i, 2.5));
+            if i + 1 < n {
+                t.push(Triplet::new(i, i + 1, -1.0));
+                t.push(Triplet::new(i + 1, i, -1.0));
+            }
+        }
+        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
+    }
+
+    /// A plain solve by faer's high-level API, the reference.
+    struct Plain(faer::sparse::linalg::solvers::Llt<usize, f64>);
+
+    impl Plain {
+        fn solve_in_place(&mut self, x: &mut [f64]) {
+            use faer::linalg::solvers::SolveCore;
+            let n = x.len();
+            self.0
+                .solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(x, n, 1));
+        }
+    }
+
+    /// The 2D grid Laplacian (k x k nodes) plus a diagonal shift.
+    fn grid_laplacian(k: usize) -> SparseColMat<usize, f64> {
+        strip_laplacian(k, k)
+    }
+
+    /// The grid Laplacian of `kx x ky` nodes (node `i + kx j`) plus a shift.
+    fn strip_laplacian(kx: usize, ky: usize) -> SparseColMat<usize, f64> {
+        let mut t = vec![];
+        let id = |i: usize, j: usize| i + kx * j;
+        for j in 0..ky {
+            for i in 0..kx {
+                t.push(Triplet::new(id(i, j), id(i, j), 4.5));
+                for (di, dj) in [(1, 0), (0, 1)] {
+                    if i + di < kx && j + dj < ky {
+                        t.push(Triplet::new(id(i, j), id(i + di, j + dj), -1.0));
+                        t.push(Triplet::new(id(i + di, j + dj), id(i, j), -1.0));
+                    }
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(kx * ky, kx * ky, &t).unwrap()
+    }
+
+    /// Two copies of `a` side by side (two bodies), block diagonal.
+    fn two_bodies(
+        a: &SparseColMat<usize, f64>,
+        b: &SparseColMat<usize, f64>,
+    ) -> SparseColMat<usize, f64> {
+        let na = a.nrows();
+        let mut t = vec![];
+        for (m, shift) in [(a, 0), (b, na)] {
+            for j in 0..m.ncols() {
+                for (&i, &v) in m.row_idx_of_col_raw(j).iter().zip(m.val_of_col(j)) {
+                    t.push(Triplet::new(i + shift, j + shift, v));
+                }
+            }
+        }
+        let n = na + b.nrows();
+        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
+    }
+
+    #[test]
+    fn split_solve_matches_a_plain_solve_simplicial() {
+        let split = check_split_solve(laplacian(40), &[3, 17, 39, 0, 22], Factorization::Sparse);
+        assert!(!split.is_supernodal() && !split.is_envelope());
+    }
+
+    #[test]
+    fn split_solve_matches_a_plain_solve_supernodal() {
+        // The bottom row of a 150 x 150 grid, plus two interior nodes
+        // (large enough for faer to choose its supernodal factorization,
+        // and for the envelope to lose).
+        let contact: Vec<usize> = (0..150).chain([11_325, 12_000]).collect();
+        let split = check_split_solve(grid_laplacian(150), &contact, Factorization::Auto);
+        assert!(split.is_supernodal());
+    }
+
+    #[test]
+    fn envelope_split_solve_on_a_chain_cut_into_pieces() {
+        // The contact unknowns cut the chain into four pieces, and 17
+        // touches two of them: its window spans both.
+        let split = check_split_solve(laplacian(40), &[3, 17, 39, 0, 22], Factorization::Envelope);
+        assert!(split.is_envelope());
+    }
+
+    #[test]
+    fn envelope_split_solve_on_grids() {
+        // A contact face plus two interior nodes; then two bodies with
+        // contact and a third without (a pseudo-peripheral start).
+        let contact: Vec<usize> = (0..30).chain([400, 612]).collect();
+        check_split_solve(grid_laplacian(30), &contact, Factorization::Envelope);
+        // A strip 6 nodes wide and 80 long with contact at one end (a rod):
+        // Auto takes the envelope.
+        let contact: Vec<usize> = (0..6).collect();
+        let split = check_split_solve(strip_laplacian(6, 80), &contact, Factorization::Auto);
+        assert!(split.is_envelope(), "Auto takes the envelope on a strip");
+        let two = two_bodies(&grid_laplacian(12), &grid_laplacian(9));
+        let three = two_bodies(&two, &grid_laplacian(7));
+        let contact: Vec<usize> = (132..144).chain(144..147).chain([200]).collect();
+        check_split_solve(three, &contact, Factorization::Envelope);
+        // No contact unknowns at all.
+        check_split_solve(grid_laplacian(10), &[], Factorization::Envelope);
+    }
+
+    #[test]
+    fn envelope_and_sparse_factors_agree_and_share_structure() {
+        let a = grid_laplacian(20);
+        let contact: Vec<usize> = (0..20).collect();
+        let envelope =
+            ContactOrderedCholesky::with_kind(a.as_ref(), &contact, "a", Factorization::Envelope)
+                .unwrap();
+        let sparse =
+            ContactOrderedCholesky::with_kind(a.as_ref(), &contact, "a", Factorization::Sparse)
+                .unwrap();
+        let (be, bs) = (
+            envelope.contact_block_of_inverse(),
+            sparse.contact_block_of_inverse(),
+        );
+        for k in 0..20 {
+            for l in 0..20 {
+                assert!((be[(k, l)] - bs[(k, l)]).abs() <= 1e-14 * bs[(k, k)].abs());
+            }
+        }
+        // Another matrix on the same pattern, through each shared structure.
+        let mut b = a.clone();
+        for (k, v) in b.val_mut().iter_mut().enumerate() {
+            *v *= 1.0 + 0.25 * ((k % 7) as f64 / 7.0);
+        }
+        let b = faer::sparse::SparseColMat::<usize, f64>::try_new_from_triplets(
+            400,
+            400,
+            &(0..400)
+                .flat_map(|j| {
+                    let b = &b;
+                    b.row_idx_of_col_raw(j)
+                        .iter()
+                        .zip(b.val_of_col(j))
+                        .map(move |(&i, &v)| (i, j, v))
+                })
+                .map(|(i, j, v)| {
+                    // Symmetrize: (b + b^T) / 2 has the same pattern.
+                    Triplet::new(i, j, 0.5 * v)
+                })
+                .chain((0..400).flat_map(|j| {
+                    let b = &b;
+                    b.row_idx_of_col_raw(j)
+                        .iter()
+                        .zip(b.val_of_col(j))
+                        .map(move |(&i, &v)| Triplet::new(j, i, 0.5 * v))
+                }))
+                .collect::<Vec<_>>(),
+        )
+        .unwrap();
+        let fresh =
+            ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "b", Factorization::Sparse)
+                .unwrap()
+                .contact_block_of_inverse();
+        for shared in [
+            ContactOrderedCholesky::with_structure_of(&envelope, b.as_ref(), "b").unwrap(),
+            ContactOrderedCholesky::with_structure_of(&sparse, b.as_ref(), "b").unwrap(),
+        ] {
+            let block = shared.contact_block_of_inverse();
+            for k in 0..20 {
+                for l in 0..20 {
+                    assert!((block[(k, l)] - fresh[(k, l)]).abs() <= 1e-14 * fresh[(k, k)].abs());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn envelope_factor_rejects_an_indefinite_matrix() {
+        let mut a = laplacian(30);
+        // A negative diagonal entry in the interior, then on a contact
+        // unknown (caught in the dense trailing block).
+        for (bad, contact) in [(12usize, vec![0usize, 29]), (29, vec![0, 29])] {
+            let mut t = vec![];
+            for j in 0..30 {
+                for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+                    t.push(Triplet::new(i, j, if i == j && i == bad { -v } else { v }));
+                }
+            }
+            let b = SparseColMat::try_new_from_triplets(30, 30, &t).unwrap();
+            for kind in [Factorization::Envelope, Factorization::Sparse] {
+                let e = ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "test", kind)
+                    .unwrap_err();
+                assert_eq!(
+                    e,
+                    FactorizationError::NotPositiveDefinite { matrix: "test" }
+                );
+            }
+        }
+        a = laplacian(3);
+        assert!(ContactOrderedCholesky::new(a.as_ref(), &[1], "ok").is_ok());
+    }
+
+    fn check_split_solve(
+        a: SparseColMat<usize, f64>,
+        contact: &[usize],
+        kind: Factorization,
+    ) -> ContactOrderedCholesky {
+        let n = a.nrows();
+        let m = contact.len();
+        let mut plain = Plain(a.as_ref().sp_cholesky(Side::Lower).unwrap());
+        let mut split =
+            ContactOrderedCholesky::with_kind(a.as_ref(), contact, "test", kind).unwrap();
+        assert_eq!(
+            split.is_envelope(),
+            kind == Factorization::Envelope || (kind == Factorization::Auto && split.is_envelope())
+        );
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let f: Vec<f64> = (0..m).map(|l| (l as f64 * 1.3).cos() * 2.0).collect();
+        // Reference: solve with b + E_c f.
+        let mut full = b.clone();
+        for (&c, &fc) in contact.iter().zip(&f) {
+            full[c] += fc;
+        }
+        plain.solve_in_place(&mut full);
+        // Without the correction, at the contact unknowns.
+        let mut no_correction = b.clone();
+        plain.solve_in_place(&mut no_correction);
+        split.forward(&b);
+        let mut xc = vec![0.0; m];
+        split.contact_solution(&mut xc);
+        for (l, &c) in contact.iter().enumerate() {
+            assert!((xc[l] - no_correction[c]).abs() < 1e-13);
+        }
+        split.add_contact_rhs(&f);
+        let mut x = vec![0.0; n];
+        split.backward(&mut x);
+        for i in 0..n {
+            assert!(
+                (x[i] - full[i]).abs() < 1e-13,
+                "{i}: {} vs {}",
+                x[i],
+                full[i]
+            );
+        }
+        // The contact block of the inverse.
+        let block = split.contact_block_of_inverse();
+        for (l, &c) in contact.iter().enumerate() {
+            let mut e = vec![0.0; n];
+            e[c] = 1.0;
+            plain.solve_in_place(&mut e);
+            for (k, &d) in contact.iter().enumerate() {
+                assert!((block[(k, l)] - e[d]).abs() < 1e-13);
+            }
+        }
+        // A right-hand side on the contact unknowns only.
+        split.start_contact_only(&f);
+        split.backward(&mut x);
+        let mut only = vec![0.0; n];
+        for (&c, &fc) in contact.iter().zip(&f) {
+            only[c] = fc;
+        }
+        plain.solve_in_place(&mut only);
+        for i in 0..n {
+            assert!((x[i] - only[i]).abs() < 1e-13);
+        }
+        split
+    }
+}
