@@ -72,6 +72,7 @@
 //! # Ok(()) }
 //! ```
 
+mod blocks;
 mod dof_map;
 mod element;
 mod error;

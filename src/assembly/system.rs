@@ -2,6 +2,7 @@
 
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 
+use super::blocks::PairedBlocks;
 use super::element::stiffness_and_mass;
 use super::shape::{check_geometry, GeometryDefect};
 use super::{AssemblyError, DofMap};
@@ -100,6 +101,8 @@ pub struct SystemMatrices {
     connectivity: Vec<Vec<[usize; 4]>>,
     prescribed_load: Vec<f64>,
     prescribed_energy: f64,
+    /// `K` by 2 x 2 node blocks when the pattern allows (every node free).
+    stiffness_blocks: Option<PairedBlocks>,
 }
 
 fn check_bodies(bodies: &[BodyRef<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
@@ -262,7 +265,9 @@ impl SystemMatrices {
             connectivity: bodies.iter().map(|b| b.mesh.elements().to_vec()).collect(),
             prescribed_load: vec![0.0; n],
             prescribed_energy: 0.0,
+            stiffness_blocks: None,
         };
+        this.stiffness_blocks = PairedBlocks::detect(&this.symbolic);
         this.fill(bodies)?;
         Ok(this)
     }
@@ -358,7 +363,17 @@ impl SystemMatrices {
             }
             offset += body.mesh.num_nodes();
         }
+        if let Some(blocks) = self.stiffness_blocks.as_mut() {
+            blocks.refill(&self.symbolic, &self.stiffness);
+        }
         Ok(())
+    }
+
+    /// Whether `K` is also stored by 2 x 2 node blocks (every node free),
+    /// which [`stiffness_times`](Self::stiffness_times) then uses.
+    #[cfg(test)]
+    pub(crate) fn has_node_blocks(&self) -> bool {
+        self.stiffness_blocks.is_some()
     }
 
     /// Number of free DOFs `N`, the order of the matrices.
@@ -508,7 +523,17 @@ impl SystemMatrices {
     /// # Panics
     /// If `x` or `y` does not have length `num_free()`.
     pub fn stiffness_times(&self, x: &[f64], y: &mut [f64]) {
-        self.symmetric_times(&self.stiffness, x, y);
+        match &self.stiffness_blocks {
+            Some(blocks) => {
+                let n = self.num_free();
+                assert!(
+                    x.len() == n && y.len() == n,
+                    "matrix-vector product: wrong vector length"
+                );
+                blocks.times(x, y);
+            }
+            None => self.symmetric_times(&self.stiffness, x, y),
+        }
     }
 
     /// `ku = K u` and `mv = M v` in one pass over the shared sparsity

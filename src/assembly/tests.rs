@@ -245,3 +245,42 @@ fn everything_prescribed_gives_empty_matrices() {
     // u_x = x: uniform strain eps_xx = 1, energy = D11 / 2 * area * t = 0.5
     assert!((sys.elastic_energy(&[]) - 0.5).abs() < 1e-15);
 }
+
+#[test]
+fn node_block_product_matches_the_dense_product() {
+    // Every node free: K is also stored by 2 x 2 node blocks, and the
+    // product uses them; with a support it cannot (checked above).
+    let (a, b, ma, mb) = fixture();
+    let stiffer = Material::plane_stress(25.0, 0.1, 2.0, 0.5).unwrap();
+    let dofs = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
+    let mut sys = SystemMatrices::assemble(
+        &[BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)],
+        &dofs,
+        MassMatrix::Consistent,
+    )
+    .unwrap();
+    assert!(sys.has_node_blocks());
+    for material in [&ma, &stiffer] {
+        let bodies = [BodyRef::new(&a, material), BodyRef::new(&b, &mb)];
+        sys.reassemble(&bodies).unwrap();
+        let (kd, _) = dense(&bodies);
+        let n = dofs.num_free();
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
+        let mut y = vec![0.0; n];
+        sys.stiffness_times(&x, &mut y);
+        let scale = max_abs(&kd);
+        for i in 0..n {
+            let expected: f64 = (0..n).map(|j| kd[i][j] * x[j]).sum();
+            assert!((y[i] - expected).abs() <= 1e-13 * scale, "{i}");
+        }
+    }
+    let mut supported = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
+    supported.prescribe(1, 5, 0, 0.0).unwrap();
+    let sys = SystemMatrices::assemble(
+        &[BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)],
+        &supported,
+        MassMatrix::Consistent,
+    )
+    .unwrap();
+    assert!(!sys.has_node_blocks());
+}

@@ -499,15 +499,23 @@ impl Integrator {
             load_start.len() == n && load_end.len() == n,
             "Integrator::step: load vectors must have one entry per free degree of freedom"
         );
+        // Loops over slices taken first (here and below): indexing `self.x[i]`
+        // makes the compiler reload every vector's address at each entry.
+        let (rhs, load_star) = (&mut self.rhs[..n], &mut self.load_star[..n]);
+        let (ku, mv, kv) = (
+            &self.stiffness_displacement[..n],
+            &self.mass_velocity[..n],
+            &self.stiffness_velocity[..n],
+        );
+        let prescribed = &prescribed[..n];
         for i in 0..n {
             let load = (1.0 - gamma) * load_start[i] + gamma * load_end[i];
-            self.load_star[i] = load;
-            let mut r = load + prescribed[i] - self.stiffness_displacement[i]
-                + (2.0 / dt) * self.mass_velocity[i];
+            load_star[i] = load;
+            let mut r = load + prescribed[i] - ku[i] + (2.0 / dt) * mv[i];
             if velocity_stiffness != 0.0 {
-                r += velocity_stiffness * self.stiffness_velocity[i];
+                r += velocity_stiffness * kv[i];
             }
-            self.rhs[i] = r;
+            rhs[i] = r;
         }
         self.effective.forward(&self.rhs);
 
@@ -601,16 +609,27 @@ impl Integrator {
                 &self.contact_impulses,
                 &mut self.impulse_velocity,
             );
+            let (increment, jump) = (&mut self.increment[..n], &self.impulse_velocity[..n]);
+            let (u3, v3) = (
+                &mut self.next_displacement[..n],
+                &mut self.next_velocity[..n],
+            );
+            let (u1, v1) = (&self.displacement[..n], &self.velocity[..n]);
             for i in 0..n {
-                self.increment[i] += impulse_mass * self.impulse_velocity[i];
-                self.next_velocity[i] =
-                    (2.0 / dt) * self.increment[i] - self.velocity[i] - self.impulse_velocity[i];
-                self.next_displacement[i] = self.displacement[i] + self.increment[i];
+                increment[i] += impulse_mass * jump[i];
+                v3[i] = (2.0 / dt) * increment[i] - v1[i] - jump[i];
+                u3[i] = u1[i] + increment[i];
             }
         } else {
+            let increment = &self.increment[..n];
+            let (u3, v3) = (
+                &mut self.next_displacement[..n],
+                &mut self.next_velocity[..n],
+            );
+            let (u1, v1) = (&self.displacement[..n], &self.velocity[..n]);
             for i in 0..n {
-                self.next_velocity[i] = (2.0 / dt) * self.increment[i] - self.velocity[i];
-                self.next_displacement[i] = self.displacement[i] + self.increment[i];
+                v3[i] = (2.0 / dt) * increment[i] - v1[i];
+                u3[i] = u1[i] + increment[i];
             }
         }
 
@@ -642,20 +661,27 @@ impl Integrator {
             // q goes into next_stiffness_displacement, then becomes K U3.
             self.matrices
                 .stiffness_times(&self.increment, &mut self.next_stiffness_displacement);
+            let (ku3, mv3, kv3) = (
+                &mut self.next_stiffness_displacement[..n],
+                &mut self.next_mass_velocity[..n],
+                &mut self.next_stiffness_velocity[..n],
+            );
+            let (ku1, mv1, kv1) = (
+                &self.stiffness_displacement[..n],
+                &self.mass_velocity[..n],
+                &self.stiffness_velocity[..n],
+            );
+            let rhs = &self.rhs[..n];
             for i in 0..n {
-                let q = self.next_stiffness_displacement[i];
-                self.next_mass_velocity[i] =
-                    dt * (self.rhs[i] - 2.0 * beta * q) - self.mass_velocity[i];
-                self.next_stiffness_displacement[i] = self.stiffness_displacement[i] + q;
+                let q = ku3[i];
+                mv3[i] = dt * (rhs[i] - 2.0 * beta * q) - mv1[i];
+                ku3[i] = ku1[i] + q;
+                if needs_stiffness_velocity {
+                    kv3[i] = (2.0 / dt) * q - kv1[i];
+                }
             }
             for (&d, &f) in self.contact_dofs.iter().zip(&self.contact_forces) {
-                self.next_mass_velocity[d] += dt * f;
-            }
-            if needs_stiffness_velocity {
-                for i in 0..n {
-                    let q = self.next_stiffness_displacement[i] - self.stiffness_displacement[i];
-                    self.next_stiffness_velocity[i] = (2.0 / dt) * q - self.stiffness_velocity[i];
-                }
+                mv3[d] += dt * f;
             }
             self.steps_since_exact_products += 1;
         }

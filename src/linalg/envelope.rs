@@ -7,11 +7,13 @@
 //! columns `first[i]..=i` and nothing else, because the Cholesky
 //! factorization never fills outside the envelope of the matrix (George &
 //! Liu, *Computer Solution of Large Sparse Positive Definite Systems*,
-//! 1981, ch. 4). Each substitution is then one short dense dot product (or
-//! `axpy`) per row, which vectorizes, where a general sparse factor does an
-//! indexed scatter per entry. On these meshes that is about twice as fast
-//! per solve, and the ordering and factorization cost a fraction of AMD's
-//! (measured in `docs/performance.md`).
+//! 1981, ch. 4). `L11` is kept by rows (for the factorization and the
+//! backward substitution) and by columns (for the forward one), so each
+//! substitution is one short contiguous `axpy` per unknown, which
+//! vectorizes, where a general sparse factor does an indexed scatter per
+//! entry. On these meshes that is about twice as fast per solve, and the
+//! ordering and factorization cost a fraction of AMD's (measured in
+//! `docs/performance.md`).
 //!
 //! With the unknowns that no contact pair touches (the interior, `n1` of
 //! them) ordered first and the `m` contact unknowns last,
@@ -45,6 +47,10 @@ pub(crate) struct EnvelopeLayout {
     first: Vec<usize>,
     /// `offset[i]..offset[i + 1]`: row `i`'s off-diagonal entries.
     offset: Vec<usize>,
+    /// `column_offset[j]..column_offset[j + 1]`: column `j`'s entries below
+    /// the diagonal, rows `j + 1..=last_j` with `last_j` the last interior
+    /// row whose envelope reaches column `j`.
+    column_offset: Vec<usize>,
     /// Window `window[r].0..window[r].1` of contact row `r` in `L21`.
     window: Vec<(usize, usize)>,
     /// `border_offset[r]..border_offset[r + 1]`: row `r`'s `L21` entries.
@@ -198,6 +204,20 @@ impl EnvelopeLayout {
             first.push(f);
             offset.push(offset[i] + (i - f));
         }
+        // The column profile of L11: the same entries by columns (with the
+        // zeros of rows whose envelope starts later, if any), for a forward
+        // substitution by columns.
+        let mut last: Vec<usize> = (0..interior).collect();
+        for (i, &f) in first.iter().enumerate() {
+            for l in &mut last[f..i] {
+                *l = (*l).max(i);
+            }
+        }
+        let mut column_offset = Vec::with_capacity(interior + 1);
+        column_offset.push(0);
+        for (j, &l) in last.iter().enumerate() {
+            column_offset.push(column_offset[j] + (l - j));
+        }
         // The windows of L21.
         let mut window = Vec::with_capacity(m);
         let mut border_offset = Vec::with_capacity(m + 1);
@@ -226,6 +246,7 @@ impl EnvelopeLayout {
             interior,
             first,
             offset,
+            column_offset,
             window,
             border_offset,
         }
@@ -299,6 +320,8 @@ pub(crate) struct EnvelopeFactor {
     layout: EnvelopeLayout,
     /// Off-diagonal entries of the rows of `L11`.
     values: Vec<f64>,
+    /// The same entries by columns (see `EnvelopeLayout::last`).
+    columns: Vec<f64>,
     /// `1 / L_ii` of `L11`.
     inverse_diagonal: Vec<f64>,
     /// The windows of `L21`.
@@ -315,6 +338,7 @@ impl EnvelopeFactor {
         let m = layout.window.len();
         EnvelopeFactor {
             values: vec![0.0; layout.offset[layout.interior]],
+            columns: vec![0.0; layout.column_offset[layout.interior]],
             inverse_diagonal: vec![0.0; layout.interior],
             border: vec![0.0; layout.border_offset[m]],
             layout,
@@ -369,6 +393,15 @@ impl EnvelopeFactor {
                 return Err(NotPositiveDefinite);
             }
             self.inverse_diagonal[i] = 1.0 / pivot.sqrt();
+        }
+        // The column copy.
+        self.columns.iter_mut().for_each(|x| *x = 0.0);
+        for i in 0..n1 {
+            let f = layout.first[i];
+            let row = &self.values[layout.offset[i]..layout.offset[i + 1]];
+            for (j, &v) in (f..i).zip(row) {
+                self.columns[layout.column_offset[j] + (i - j - 1)] = v;
+            }
         }
         // L21, row by row over its window, and A22 into `trailing`.
         *trailing = faer::Mat::zeros(m, m);
@@ -472,12 +505,18 @@ impl EnvelopeFactor {
 fn forward_impl(factor: &EnvelopeFactor, y: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64 + Copy) {
     let layout = &factor.layout;
     let n1 = layout.interior;
-    for i in 0..n1 {
-        let f = layout.first[i];
-        let row = &factor.values[layout.offset[i]..layout.offset[i + 1]];
-        let (before, rest) = y.split_at_mut(i);
-        let s = kernels::dot_lanes(row, &before[f..], fma);
-        rest[0] = (rest[0] - s) * factor.inverse_diagonal[i];
+    // By columns: each new y_j updates the rows below it at once, so the
+    // next unknown waits on one multiply-add, not on a whole dot product
+    // (measured: a few per cent faster on Example 1's rods).
+    for j in 0..n1 {
+        let column = &factor.columns[layout.column_offset[j]..layout.column_offset[j + 1]];
+        let (done, rest) = y.split_at_mut(j + 1);
+        let yj = done[j] * factor.inverse_diagonal[j];
+        done[j] = yj;
+        let a = -yj;
+        for (yi, l) in rest[..column.len()].iter_mut().zip(column) {
+            *yi = fma(a, *l, *yi);
+        }
     }
     let (y1, y2) = y.split_at_mut(n1);
     for (r, &(s, e)) in layout.window.iter().enumerate() {

@@ -90,7 +90,7 @@ enum Backend {
         scratch: MemBuffer,
     },
     /// The envelope factor of [`envelope`] (reverse Cuthill–McKee).
-    Envelope(EnvelopeFactor),
+    Envelope(Box<EnvelopeFactor>),
 }
 
 impl std::fmt::Debug for ContactOrderedCholesky {
@@ -284,7 +284,10 @@ impl ContactOrderedCholesky {
             }
             Structure::Envelope(layout) => {
                 let forward = layout.forward.clone();
-                (Backend::Envelope(EnvelopeFactor::new(layout)), forward)
+                (
+                    Backend::Envelope(Box::new(EnvelopeFactor::new(layout))),
+                    forward,
+                )
             }
         };
         let mut factor = ContactOrderedCholesky {
