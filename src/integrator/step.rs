@@ -1,6 +1,8 @@
 //! One time step of the Kim–Kwak scheme: the solution procedure's steps 1
 //! to 4, in preallocated storage.
 
+use std::cell::{Cell, OnceCell, RefCell};
+
 use faer::{ColRef, Mat};
 
 use crate::assembly::SystemMatrices;
@@ -99,8 +101,10 @@ pub struct Integrator {
     matrices: SystemMatrices,
     /// `M*`, factored with the contact DOFs last.
     effective: ContactOrderedCholesky,
-    /// `M^-1` (a factor of `M` with the contact DOFs last, or a lumped inverse).
-    mass_inverse: MassInverse,
+    /// `M^-1` (a factor of `M` with the contact DOFs last, or a lumped
+    /// inverse); in a cell, because the velocity is computed from it on
+    /// request ([`Integrator::velocity`] takes `&self`).
+    mass_inverse: RefCell<MassInverse>,
     contact_dofs: Vec<usize>,
     blocks: ContactDofBlocks,
     pair_operators: PairOperators,
@@ -130,7 +134,24 @@ pub struct Integrator {
 
     // State at the start of the next step, and products with it.
     displacement: Vec<f64>,
+    /// The velocity `V`, or with `lazy_velocity` its part `W` in
+    /// `V = W - M^-1 E_c p` (see [`Integrator::velocity`]).
     velocity: Vec<f64>,
+    /// Whether the velocity is kept as `W` and `p` (the trapezoidal rule
+    /// with a consistent mass: then nothing else in a step needs the full
+    /// velocity jump `M^-1 D^T I` of the impulses).
+    lazy_velocity: bool,
+    /// `p`, on the contact DOFs.
+    pending_impulse: Vec<f64>,
+    /// Whether `p` is nonzero (else `V = W`).
+    pending: bool,
+    /// `V` computed from `W` and `p` on request, until the state changes.
+    materialized: OnceCell<Vec<f64>>,
+    /// The storage of `materialized` between uses (so that it is not
+    /// allocated again).
+    spare_velocity: SpareVector,
+    /// `V3` on the contact DOFs (lazy velocity), for the kinetic energy.
+    end_contact_velocity: Vec<f64>,
     stiffness_displacement: Vec<f64>,
     mass_velocity: Vec<f64>,
 
@@ -238,7 +259,7 @@ impl Integrator {
             params,
             dt,
             effective,
-            mass_inverse,
+            mass_inverse: RefCell::new(mass_inverse),
             contact_dofs,
             blocks,
             pair_operators,
@@ -260,6 +281,13 @@ impl Integrator {
             prescribed_energy,
             displacement,
             velocity,
+            lazy_velocity: 2.0 * params.beta() == params.gamma()
+                && matrices.lumped_mass_diagonal().is_none(),
+            pending_impulse: vec![0.0; m],
+            pending: false,
+            materialized: OnceCell::new(),
+            spare_velocity: SpareVector(Cell::new(Vec::with_capacity(n))),
+            end_contact_velocity: vec![0.0; m],
             stiffness_displacement: zeros.clone(),
             mass_velocity: zeros.clone(),
             rhs: zeros.clone(),
@@ -377,8 +405,49 @@ impl Integrator {
     }
 
     /// Velocity of the free degrees of freedom.
+    ///
+    /// With the trapezoidal rule (`2 beta = gamma`) and a consistent mass,
+    /// the integrator keeps the velocity as `V = W - M^-1 E_c p`, where `p`
+    /// (on the contact DOFs) collects the impulses since the last time `V`
+    /// was formed: a step with impulses then costs no solve with `M`, since
+    /// `M V`, the contact velocities and the kinetic energy follow from `W`,
+    /// `p` and the block `(M^-1)_cc` (see `Integrator::step`). `V` itself is
+    /// formed here, on the first call after such a step (one backward
+    /// substitution with the factor of `M`, into storage kept for it), and
+    /// kept until the next step.
     pub fn velocity(&self) -> &[f64] {
-        &self.velocity
+        if !self.pending {
+            return &self.velocity;
+        }
+        self.materialized.get_or_init(|| {
+            let mut v = self.spare_velocity.0.take();
+            v.resize(self.velocity.len(), 0.0);
+            self.mass_inverse.borrow_mut().apply_to_contact(
+                &self.contact_dofs,
+                &self.pending_impulse,
+                &mut v,
+            );
+            for (vi, wi) in v.iter_mut().zip(&self.velocity) {
+                *vi = wi - *vi;
+            }
+            v
+        })
+    }
+
+    /// Keep the velocity as `W`, `p` or form it at every step (for tests
+    /// comparing the two; only before the first step).
+    #[cfg(test)]
+    pub(crate) fn set_lazy_velocity(&mut self, lazy: bool) {
+        assert!(!self.pending);
+        self.lazy_velocity = lazy && self.lazy_velocity;
+    }
+
+    /// Forget the velocity formed by [`velocity`](Self::velocity) (the state
+    /// changed), keeping its storage.
+    fn invalidate_velocity(&mut self) {
+        if let Some(v) = self.materialized.take() {
+            self.spare_velocity.0.set(v);
+        }
     }
 
     /// Replace the state (free degrees of freedom); recomputes the
@@ -389,11 +458,14 @@ impl Integrator {
     pub fn set_state(&mut self, displacement: &[f64], velocity: &[f64]) {
         self.displacement.copy_from_slice(displacement);
         self.velocity.copy_from_slice(velocity);
+        self.pending_impulse.iter_mut().for_each(|p| *p = 0.0);
+        self.pending = false;
+        self.invalidate_velocity();
         self.exact_products();
     }
 
     /// `K U`, `M V` and, if the scheme needs it, `K V` of the current state,
-    /// as matrix-vector products.
+    /// as matrix-vector products (with no pending impulse: `V = W`).
     fn exact_products(&mut self) {
         self.matrices.stiffness_and_mass_times(
             &self.displacement,
@@ -427,7 +499,24 @@ impl Integrator {
 
     /// Kinetic energy of the current state.
     pub fn kinetic_energy(&self) -> f64 {
-        0.5 * dot(&self.velocity, &self.mass_velocity)
+        let mut energy = dot(&self.velocity, &self.mass_velocity);
+        if self.pending {
+            // - p . V_c with V_c = W_c - (M^-1)_cc p, as in `step`.
+            let mcc = &self.blocks.mass;
+            for (l, (&d, &pl)) in self
+                .contact_dofs
+                .iter()
+                .zip(&self.pending_impulse)
+                .enumerate()
+            {
+                let mut vc = self.velocity[d];
+                for (k, &pk) in self.pending_impulse.iter().enumerate() {
+                    vc -= mcc[(l, k)] * pk;
+                }
+                energy -= pl * vc;
+            }
+        }
+        0.5 * energy
     }
 
     /// Elastic energy of the current state (all degrees of freedom).
@@ -480,6 +569,15 @@ impl Integrator {
         let (beta, gamma) = (self.params.beta(), self.params.gamma());
         outcome.resize(nc);
         outcome.operators_rebuilt = false;
+        if let Some(v) = self.materialized.take() {
+            // The velocity was formed on request: continue from it, with no
+            // pending impulse (the same state; it also keeps W and p from
+            // growing apart over many impacts).
+            let base = std::mem::replace(&mut self.velocity, v);
+            self.spare_velocity.0.set(base);
+            self.pending_impulse.iter_mut().for_each(|p| *p = 0.0);
+            self.pending = false;
+        }
         if rows_changed {
             self.pair_operators
                 .recompute(contact, &self.blocks, &self.params, dt);
@@ -531,9 +629,17 @@ impl Integrator {
         if nc > 0 {
             // x_c = (M*^-1 r)_c from the trailing block of the factor.
             self.effective.contact_solution(&mut self.contact_free);
-            for (l, &d) in self.contact_dofs.iter().enumerate() {
-                self.contact_velocity[l] = self.velocity[d];
-            }
+            contact_velocity_of(
+                &self.velocity,
+                &self.contact_dofs,
+                &self.blocks.mass,
+                if self.pending {
+                    &self.pending_impulse
+                } else {
+                    &[]
+                },
+                &mut self.contact_velocity,
+            );
             for (j, &gap0) in contact.gap0().iter().enumerate() {
                 self.rn[j] = contact.normal_row(j).dot(&self.contact_free) + gap0;
                 self.rt[j] = contact.tangent_row(j).dot(&self.contact_free);
@@ -602,9 +708,10 @@ impl Integrator {
         }
         // The backward half gives U3 - U1 (without the impulses' M^-1 term).
         self.effective.backward(&mut self.increment);
-        if any_impulse {
+        let lazy = self.lazy_velocity;
+        if any_impulse && !lazy {
             // V1+ - V1 = M^-1 D^T I: it moves U3 and enters V3 with a minus sign.
-            self.mass_inverse.apply_to_contact(
+            self.mass_inverse.get_mut().apply_to_contact(
                 &self.contact_dofs,
                 &self.contact_impulses,
                 &mut self.impulse_velocity,
@@ -621,6 +728,10 @@ impl Integrator {
                 u3[i] = u1[i] + increment[i];
             }
         } else {
+            // No impulse, or the lazy velocity: V3 = (2/dt) x - V1 - M^-1 E_c g
+            // is kept as W3 = (2/dt) x - W1 and p3 = g - p1 (g =
+            // contact_impulses), since V1 = W1 - M^-1 E_c p1; U3 has no
+            // M^-1 term (its coefficient dt (1 - gamma/(2 beta)) is zero).
             let increment = &self.increment[..n];
             let (u3, v3) = (
                 &mut self.next_displacement[..n],
@@ -632,26 +743,43 @@ impl Integrator {
                 u3[i] = u1[i] + increment[i];
             }
         }
+        let mut pending = false;
+        if lazy {
+            for (p, &g) in self.pending_impulse.iter_mut().zip(&self.contact_impulses) {
+                *p = g - *p;
+                pending |= *p != 0.0;
+            }
+        }
 
         // The products the next step and the energies need: K U3, M V3 and,
-        // if 2 beta != gamma, K V3. Without impulses and with a consistent
-        // mass, one product q = K x0 of the increment x0 = U3 - U1 gives all
-        // three: M* x0 = r + E_c f (f = contact_forces) and
-        // M* = (2/dt^2) M + 2 beta K give M x0 = (dt^2/2) (r + E_c f - 2 beta q),
-        // so with V3 = (2/dt) x0 - V1 (eq. 43)
-        //   K U3 = K U1 + q,   M V3 = dt (r + E_c f - 2 beta q) - M V1,
+        // if 2 beta != gamma, K V3. With a consistent mass, one product
+        // q = K x of the increment x = U3 - U1 gives all three (unless
+        // impulses move U3 through M^-1): M* x = r + E_c f
+        // (f = contact_forces) and M* = (2/dt^2) M + 2 beta K give
+        // M x = (dt^2/2) (r + E_c f - 2 beta q), so with
+        // V3 = (2/dt) x - V1 - M^-1 E_c g (eq. 43)
+        //   K U3 = K U1 + q,   M V3 = dt (r + E_c f - 2 beta q) - M V1 - E_c g,
         //   K V3 = (2/dt) q - K V1.
-        // Every EXACT_PRODUCTS_INTERVAL steps (and on impulse steps) the
-        // products are recomputed, which bounds the drift of the updates.
+        // Every EXACT_PRODUCTS_INTERVAL steps the products are recomputed
+        // (M V3 = M W3 - E_c p3 for the lazy velocity), which bounds the
+        // drift of the updates.
         let lumped = self.matrices.lumped_mass_diagonal().is_some();
         let needs_stiffness_velocity = self.needs_stiffness_velocity();
-        if any_impulse || lumped || self.steps_since_exact_products + 1 >= EXACT_PRODUCTS_INTERVAL {
+        if (any_impulse && !lazy)
+            || lumped
+            || self.steps_since_exact_products + 1 >= EXACT_PRODUCTS_INTERVAL
+        {
             self.matrices.stiffness_and_mass_times(
                 &self.next_displacement,
                 &mut self.next_stiffness_displacement,
                 &self.next_velocity,
                 &mut self.next_mass_velocity,
             );
+            if pending {
+                for (&d, &p) in self.contact_dofs.iter().zip(&self.pending_impulse) {
+                    self.next_mass_velocity[d] -= p;
+                }
+            }
             if needs_stiffness_velocity {
                 self.matrices
                     .stiffness_times(&self.next_velocity, &mut self.next_stiffness_velocity);
@@ -680,14 +808,32 @@ impl Integrator {
                     kv3[i] = (2.0 / dt) * q - kv1[i];
                 }
             }
-            for (&d, &f) in self.contact_dofs.iter().zip(&self.contact_forces) {
-                mv3[d] += dt * f;
+            for ((&d, &f), &g) in self
+                .contact_dofs
+                .iter()
+                .zip(&self.contact_forces)
+                .zip(&self.contact_impulses)
+            {
+                mv3[d] += dt * f - g;
             }
             self.steps_since_exact_products += 1;
         }
 
-        // Energies and works.
-        outcome.kinetic_energy = 0.5 * dot(&self.next_velocity, &self.next_mass_velocity);
+        // Energies and works. With a pending p3, V3 . M V3 = W3 . M V3 - p3 . V3_c
+        // (M symmetric), V3_c = W3_c - (M^-1)_cc p3.
+        outcome.kinetic_energy = if pending {
+            contact_velocity_of(
+                &self.next_velocity,
+                &self.contact_dofs,
+                &self.blocks.mass,
+                &self.pending_impulse,
+                &mut self.end_contact_velocity,
+            );
+            0.5 * (dot(&self.next_velocity, &self.next_mass_velocity)
+                - dot(&self.pending_impulse, &self.end_contact_velocity))
+        } else {
+            0.5 * dot(&self.next_velocity, &self.next_mass_velocity)
+        };
         outcome.elastic_energy =
             self.elastic_energy_of(&self.next_displacement, &self.next_stiffness_displacement);
         outcome.external_work = dot(&self.load_star, &self.increment);
@@ -718,6 +864,8 @@ impl Integrator {
                 &mut self.next_stiffness_velocity,
             );
         }
+        self.pending = pending;
+        self.invalidate_velocity();
         for (closed, status) in self.was_closed.iter_mut().zip(&outcome.contact.status) {
             *closed = *status != PairStatus::Open;
         }
@@ -1024,6 +1172,35 @@ fn sign_of(x: f64) -> i8 {
         -1
     } else {
         0
+    }
+}
+
+/// Storage kept for a vector between uses (`Cell` has no `Debug` for
+/// non-`Copy` contents).
+struct SpareVector(Cell<Vec<f64>>);
+
+impl std::fmt::Debug for SpareVector {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SpareVector")
+    }
+}
+
+/// `out = W_c - (M^-1)_cc p`: the velocity on the contact DOFs of the lazy
+/// representation `V = W - M^-1 E_c p` (`p` empty: `out = W_c`).
+fn contact_velocity_of(
+    w: &[f64],
+    contact_dofs: &[usize],
+    mass_block: &Mat<f64>,
+    p: &[f64],
+    out: &mut [f64],
+) {
+    for (o, &d) in out.iter_mut().zip(contact_dofs) {
+        *o = w[d];
+    }
+    for (k, &pk) in p.iter().enumerate() {
+        if pk != 0.0 {
+            crate::kernels::axpy(out, mass_block.col_as_slice(k), -pk);
+        }
     }
 }
 

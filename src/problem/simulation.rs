@@ -1,5 +1,7 @@
 //! A running simulation: state, stepping, energies.
 
+use std::cell::{Cell, OnceCell};
+
 use crate::assembly::DofMap;
 use crate::contact::ContactSet;
 use crate::integrator::{Integrator, StepFailure, StepOutcome};
@@ -87,7 +89,12 @@ pub struct Simulation {
     loads: Vec<LoadFunction>,
     step_index: usize,
     displacement: Vec<f64>,
-    velocity: Vec<f64>,
+    /// The velocity of all DOFs, formed from the integrator's on the first
+    /// request after a step (it may cost a solve with `M`; see
+    /// [`Integrator::velocity`]).
+    velocity: OnceCell<Vec<f64>>,
+    /// The storage of `velocity` between steps.
+    velocity_spare: Cell<Vec<f64>>,
     load_all: Vec<f64>,
     load_start: Vec<f64>,
     load_end: Vec<f64>,
@@ -136,7 +143,8 @@ impl Simulation {
             loads,
             step_index: 0,
             displacement,
-            velocity,
+            velocity: OnceCell::from(velocity),
+            velocity_spare: Cell::new(Vec::new()),
             load_all: vec![0.0; n_all],
             load_start: vec![0.0; n_free],
             load_end: vec![0.0; n_free],
@@ -215,8 +223,7 @@ impl Simulation {
         std::mem::swap(&mut self.load_start, &mut self.load_end);
         self.dof_map
             .scatter(self.integrator.displacement(), &mut self.displacement);
-        self.dof_map
-            .scatter_homogeneous(self.integrator.velocity(), &mut self.velocity);
+        self.forget_velocity();
         let o = &self.outcome;
         self.energies.kinetic = o.kinetic_energy;
         self.energies.elastic = o.elastic_energy;
@@ -255,7 +262,7 @@ impl Simulation {
         Checkpoint {
             step_index: self.step_index,
             displacement: self.displacement.clone(),
-            velocity: self.velocity.clone(),
+            velocity: self.velocity().to_vec(),
             free_displacement: self.integrator.displacement().to_vec(),
             free_velocity: self.integrator.velocity().to_vec(),
             load_start: self.load_start.clone(),
@@ -274,12 +281,22 @@ impl Simulation {
     pub fn restore(&mut self, checkpoint: &Checkpoint) {
         self.step_index = checkpoint.step_index;
         self.displacement.copy_from_slice(&checkpoint.displacement);
-        self.velocity.copy_from_slice(&checkpoint.velocity);
+        self.forget_velocity();
+        let mut velocity = self.velocity_spare.take();
+        velocity.clear();
+        velocity.extend_from_slice(&checkpoint.velocity);
+        self.velocity = OnceCell::from(velocity);
         self.integrator
             .set_state(&checkpoint.free_displacement, &checkpoint.free_velocity);
         self.load_start.copy_from_slice(&checkpoint.load_start);
         self.outcome.clone_from(&checkpoint.outcome);
         self.energies = checkpoint.energies;
+    }
+
+    /// The integrator, mutably (for tests).
+    #[cfg(test)]
+    pub(crate) fn integrator_mut(&mut self) -> &mut Integrator {
+        &mut self.integrator
     }
 
     /// Number of completed steps.
@@ -303,8 +320,26 @@ impl Simulation {
     }
 
     /// Velocity of all degrees of freedom (global numbering).
+    ///
+    /// After a step with impact impulses this costs one backward
+    /// substitution with the factor of `M` on the first call (see
+    /// [`Integrator::velocity`]); it is free otherwise, and steps never
+    /// form it unless asked.
     pub fn velocity(&self) -> &[f64] {
-        &self.velocity
+        self.velocity.get_or_init(|| {
+            let mut velocity = self.velocity_spare.take();
+            velocity.resize(self.dof_map.num_dofs(), 0.0);
+            self.dof_map
+                .scatter_homogeneous(self.integrator.velocity(), &mut velocity);
+            velocity
+        })
+    }
+
+    /// The state changed: the velocity will be formed again when asked for.
+    fn forget_velocity(&mut self) {
+        if let Some(velocity) = self.velocity.take() {
+            self.velocity_spare.set(velocity);
+        }
     }
 
     /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`.
@@ -320,7 +355,7 @@ impl Simulation {
     /// # Panics
     /// If `body` is not the index of a body of the problem.
     pub fn body_velocity(&self, body: usize) -> &[f64] {
-        &self.velocity[self.dof_map.body_dof_range(body)]
+        &self.velocity()[self.dof_map.body_dof_range(body)]
     }
 
     /// Displacement of a node, or `None` if it does not exist.
@@ -332,7 +367,8 @@ impl Simulation {
     /// Velocity of a node, or `None` if it does not exist.
     pub fn node_velocity(&self, body: usize, node: usize) -> Option<[f64; 2]> {
         let x = self.global_dof(body, node, 0)?;
-        Some([self.velocity[x], self.velocity[x + 1]])
+        let velocity = self.velocity();
+        Some([velocity[x], velocity[x + 1]])
     }
 
     /// Global degree-of-freedom number of a node's component (0 = x, 1 = y).
@@ -397,5 +433,91 @@ impl Simulation {
     /// The LCP solver.
     pub fn solver(&self) -> &dyn LcpSolver {
         self.solver.as_ref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::paper;
+    use crate::prelude::*;
+
+    fn max_abs(x: &[f64]) -> f64 {
+        x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    }
+
+    /// The velocity kept as `W - M^-1 E_c p` (trapezoidal rule) against the
+    /// velocity formed at every step, over runs with impacts and friction:
+    /// the same displacements, velocities, `M V` and energies to round-off,
+    /// whether or not the lazy velocity is read in between.
+    #[test]
+    fn lazy_velocity_matches_the_velocity_formed_at_every_step() {
+        let cases = [
+            ("oblique plate", paper::oblique_plate(0.4).unwrap(), 40),
+            (
+                "rods",
+                paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
+                120,
+            ),
+            ("round plate", paper::round_plate().unwrap(), 300),
+        ];
+        for (name, builder, steps) in cases {
+            let mut eager = builder.build().unwrap();
+            eager.integrator_mut().set_lazy_velocity(false);
+            // Rebuilt: the builder is consumed.
+            let builder = match name {
+                "oblique plate" => paper::oblique_plate(0.4).unwrap(),
+                "rods" => paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
+                _ => paper::round_plate().unwrap(),
+            };
+            let mut read_every_step = builder.build().unwrap();
+            let builder = match name {
+                "oblique plate" => paper::oblique_plate(0.4).unwrap(),
+                "rods" => paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
+                _ => paper::round_plate().unwrap(),
+            };
+            let mut read_sometimes = builder.build().unwrap();
+            let mut impulse_steps = 0;
+            for step in 1..=steps {
+                let o = eager.step().unwrap();
+                impulse_steps += o.normal_impulse.iter().any(|&x| x != 0.0) as usize;
+                read_every_step.step().unwrap();
+                read_sometimes.step().unwrap();
+                let (u, v) = (eager.displacement(), eager.velocity());
+                let (us, vs) = (max_abs(u).max(1e-300), max_abs(v).max(1e-300));
+                let mut lazies = vec![&read_every_step];
+                if step % 7 == 0 {
+                    lazies.push(&read_sometimes);
+                }
+                for lazy in lazies {
+                    for (a, b) in lazy.displacement().iter().zip(u) {
+                        assert!((a - b).abs() <= 1e-11 * us, "{name}, step {step}: U");
+                    }
+                    for (a, b) in lazy.velocity().iter().zip(v) {
+                        assert!((a - b).abs() <= 1e-11 * vs, "{name}, step {step}: V");
+                    }
+                    let (e, l) = (eager.energies(), lazy.energies());
+                    let scale = e.kinetic.abs() + e.elastic.abs();
+                    assert!((e.kinetic - l.kinetic).abs() <= 1e-11 * scale, "{name}: KE");
+                    assert!((e.elastic - l.elastic).abs() <= 1e-11 * scale, "{name}: EE");
+                    // M V as kept by the integrator is M times the velocity formed.
+                    let integrator = lazy.integrator();
+                    let mut mv = vec![0.0; integrator.velocity().len()];
+                    integrator
+                        .matrices()
+                        .mass_times(integrator.velocity(), &mut mv);
+                    let ms = max_abs(&mv);
+                    for (a, b) in mv.iter().zip(integrator.mass_velocity()) {
+                        assert!((a - b).abs() <= 1e-11 * ms, "{name}, step {step}: M V");
+                    }
+                    let ke = 0.5
+                        * mv.iter()
+                            .zip(integrator.velocity())
+                            .map(|(a, b)| a * b)
+                            .sum::<f64>();
+                    assert!((ke - integrator.kinetic_energy()).abs() <= 1e-11 * scale);
+                }
+            }
+            assert!(impulse_steps > 0, "{name}: the run has impulses");
+        }
     }
 }
