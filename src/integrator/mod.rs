@@ -63,7 +63,37 @@
 //! half: one sparse solve per step. While the pairs' rows do not change the
 //! blocks and `Q`, `W`, `H` are reused; when the rows change (a body
 //! sliding on a curved obstacle) only `Q`, `W`, `H` are rebuilt, without
-//! any solve.
+//! any solve. Two factorizations are available ([`Factorization`]): faer's
+//! sparse Cholesky with AMD for large meshes, and an envelope Cholesky with
+//! reverse Cuthill–McKee, faster on small and slender meshes such as the
+//! paper's; `Auto` chooses.
+//!
+//! # One product per step
+//!
+//! The next step needs `K U3` and `M V3` (and `K V3` when `2 beta != gamma`).
+//! With `x = U3 - U1`, `f` the contact term of the solve, `M* x = r + E_c f`,
+//! so `M x = (dt^2/2) (r + E_c f - 2 beta K x)`, and with eq. 43 one product
+//! `q = K x` gives all three:
+//!
+//! ```text
+//! K U3 = K U1 + q      M V3 = dt (r + E_c f - 2 beta q) - M V1 - E_c g      K V3 = (2/dt) q - K V1
+//! ```
+//!
+//! (`g = D_c^T I` the impulses on the contact DOFs, `M M^-1 E_c g = E_c g`).
+//! The products are recomputed every 64 steps, which bounds the round-off
+//! of the updates.
+//!
+//! # The velocity jump, kept implicit
+//!
+//! For the trapezoidal rule (`2 beta = gamma`) with a consistent mass the
+//! impulses' velocity jump `M^-1 D^T I` enters only `V3` (its coefficient
+//! in `U3`, `dt (1 - gamma/(2 beta))`, is zero), and everything else a step
+//! needs from the velocity is either `M V` (above) or its contact part. So
+//! the velocity is kept as `V = W - M^-1 E_c p` with `p` on the contact
+//! DOFs: `W3 = (2/dt) x - W1`, `p3 = g - p1`, the contact velocity is
+//! `W_c - (M^-1)_cc p` and the kinetic energy `(W . M V - p . V_c) / 2`.
+//! A step with impulses then needs no solve with `M`; `V` is formed only
+//! when asked for ([`Integrator::velocity`]).
 //!
 //! # The impact correction (eqs. 62-67)
 //!

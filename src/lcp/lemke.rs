@@ -461,6 +461,10 @@ impl Outcome {
     }
 }
 
+/// At most this many rank-one updates of the basis inverse before a warm
+/// start computes it afresh from a factorization.
+const FINV_UPDATE_LIMIT: usize = 64;
+
 /// The solver's workspace. Vectors grow to the largest dimension seen.
 #[derive(Default)]
 struct Work {
@@ -524,6 +528,13 @@ struct Work {
     /// reuses the factor. Reset by anything else that factors into `lu`.
     polished: Option<u64>,
     polished_basis: Vec<usize>,
+    /// Whether `finv` is the inverse of the basis variant's `F` for the
+    /// current `rlist`, `slist` (kept through every pivot; not by the dense
+    /// variant).
+    basis_inverse_current: bool,
+    /// Rank-one updates of `finv` since it was last computed from a
+    /// factorization (a warm start re-factors beyond `FINV_UPDATE_LIMIT`).
+    finv_updates: usize,
     sset: Vec<usize>,
     sbackup: Vec<usize>,
     sval: Vec<f64>,
@@ -614,10 +625,13 @@ impl Work {
     fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
         let n = self.n;
         if self.scaled == Some((lcp.matrix_version, n)) {
-            // The same matrix as last time: its equilibration stands.
+            // The same matrix as last time: its equilibration stands, and
+            // so does `finv`, the inverse of the last basis.
             self.scale_q(lcp, covering);
             return;
         }
+        // Another matrix: `finv` belongs to the previous one.
+        self.basis_inverse_current = false;
         self.scaled = None;
         self.polished = None;
         let am = lcp.matrix();
@@ -857,6 +871,7 @@ impl Work {
 
     fn run_dense(&mut self, o: &Options) -> Outcome {
         let n = self.n;
+        self.basis_inverse_current = false;
         grow_square(&mut self.binv, self.cap);
         let z0 = 2 * n;
         let binv = &mut self.binv[..n * n];
@@ -1003,6 +1018,9 @@ impl Work {
         }
         self.nw = n;
         self.pos_s[..=n].fill(NONE);
+        // F is empty: its inverse is current, and every pivot keeps it so.
+        self.basis_inverse_current = true;
+        self.finv_updates = 0;
         self.pivot_basis(o)
     }
 
@@ -1020,16 +1038,29 @@ impl Work {
     /// see [`finish_or_repair`](Self::finish_or_repair)).
     fn run_basis_warm(&mut self, o: &Options, cover: WarmCover) -> Outcome {
         let n = self.n;
-        grow_square(&mut self.finv, self.cap);
-        self.pos_r[..n].fill(NONE);
-        self.pos_s[..=n].fill(NONE);
         let m = self.sset.len();
-        for k in 0..m {
-            let j = self.sset[k];
-            self.slist[k] = n + j;
-            self.pos_s[j] = k;
-            self.rlist[k] = j;
-            self.pos_r[j] = k;
+        // `finv` already inverts this basis (the last one of the previous
+        // solve of the same matrix, or the one just polished with it): keep
+        // it and its order, unless many updates have worn its accuracy.
+        let keep = self.basis_inverse_current
+            && self.finv_updates <= FINV_UPDATE_LIMIT
+            && m == self.m
+            && self.slist[..m].iter().all(|&s| s - n < n)
+            && self
+                .sset
+                .iter()
+                .all(|&j| self.pos_s[j] != NONE && self.pos_r[j] != NONE);
+        if !keep {
+            grow_square(&mut self.finv, self.cap);
+            self.pos_r[..n].fill(NONE);
+            self.pos_s[..=n].fill(NONE);
+            for k in 0..m {
+                let j = self.sset[k];
+                self.slist[k] = n + j;
+                self.pos_s[j] = k;
+                self.rlist[k] = j;
+                self.pos_r[j] = k;
+            }
         }
         self.m = m;
         grow_square(&mut self.gmat, self.cap);
@@ -1044,12 +1075,18 @@ impl Work {
             }
         }
         for k in 0..m {
-            self.g_set_col(k, self.sset[k]);
+            self.g_set_col(k, self.slist[k] - n);
         }
         // (The factorization does not involve the covering vector: `z0` is
         // not basic yet.)
-        if !self.refactor(false) {
-            return Outcome::Singular { pivots: 0 };
+        if keep {
+            self.basic_values(false);
+        } else {
+            self.basis_inverse_current = false;
+            if !self.refactor(false) {
+                return Outcome::Singular { pivots: 0 };
+            }
+            self.basis_inverse_current = true;
         }
         // d = B u: the columns of B are e_i for a basic w_i and -A[:, j] for
         // a basic z_j; u = 1, or the indicator of the negative basic values.
@@ -1063,7 +1100,7 @@ impl Work {
         }
         for k in 0..m {
             if all || self.xs[k] < 0.0 {
-                let j = self.sset[k];
+                let j = self.slist[k] - n;
                 kernels::axpy(&mut self.cover[..n], &self.a[j * n..(j + 1) * n], -1.0);
             }
         }
@@ -1329,6 +1366,7 @@ impl Work {
     /// z-type `e` enters, `w_i` leaves: border the inverse. One pass over
     /// `F^-1`: for each column, `y_p = C[i, S] F^-1[:, p]` and the update.
     fn grow(&mut self, e: usize, i: usize, theta: f64) {
+        self.finv_updates += 1;
         let (n, m, ld) = (self.n, self.m, self.n);
         self.gather_row(i);
         let delta = self.d[i];
@@ -1358,6 +1396,7 @@ impl Work {
 
     /// z-type `e` enters, z-type `l` leaves: replace a column of F.
     fn replace_col(&mut self, e: usize, l: usize, theta: f64) {
+        self.finv_updates += 1;
         let (n, m, ld) = (self.n, self.m, self.n);
         let k0 = self.pos_s[l - n];
         let delta = self.ds[k0];
@@ -1379,6 +1418,7 @@ impl Work {
 
     /// `w_j` enters, z-type `l` leaves: remove a row and a column of F.
     fn shrink(&mut self, j: usize, l: usize, theta: f64) {
+        self.finv_updates += 1;
         let (n, m, ld) = (self.n, self.m, self.n);
         let k0 = self.pos_s[l - n];
         let p0 = self.pos_r[j];
@@ -1425,6 +1465,7 @@ impl Work {
     /// `w_j` enters, `w_i` leaves: replace a row of F (one pass over
     /// `F^-1` after the pivot column).
     fn replace_row(&mut self, j: usize, i: usize, theta: f64) {
+        self.finv_updates += 1;
         let (m, ld) = (self.m, self.n);
         let p0 = self.pos_r[j];
         self.gather_row(i);
@@ -1504,6 +1545,7 @@ impl Work {
     fn refactor(&mut self, keep_zeros: bool) -> bool {
         // `lu` is about to hold another matrix than the polished basis.
         self.polished = None;
+        self.finv_updates = 0;
         let (n, m, ld) = (self.n, self.m, self.n);
         let (a, cover, rl, sl) = (&self.a, &self.cover, &self.rlist, &self.slist);
         let ok = self.lu.factor(m, |p, k| {
@@ -1518,6 +1560,13 @@ impl Work {
             return false;
         }
         self.lu.inverse_into(&mut self.finv, ld);
+        self.basic_values(keep_zeros);
+        true
+    }
+
+    /// The basic values from `finv`: `xs = F^-1 q_R` and the basic `w`.
+    fn basic_values(&mut self, keep_zeros: bool) {
+        let (n, m, ld) = (self.n, self.m, self.n);
         // xs = F^-1 q_R, x_i = q_i + sum_k xs_k col_k[i]. Basic values that
         // are exactly zero (degenerate) stay exactly zero, so that the
         // lexicographic rule keeps seeing the degeneracy.
@@ -1549,7 +1598,6 @@ impl Work {
                 self.x[i] = acc[i];
             }
         }
-        true
     }
 
     // ------------------------------------------------------------------
@@ -1586,6 +1634,14 @@ impl Work {
             && self.scaled == Some((lcp.matrix_version, n))
             && self.polished_basis == self.sset;
         if !reuse {
+            // After pivoting, the inverse the pivots kept up to date gives
+            // the same polished values for O(m^2) instead of a fresh O(m^3)
+            // factorization, when iterative refinement converges with it and
+            // the result verifies (otherwise the fresh factorization decides,
+            // as it always did).
+            if let Some(Ok(r)) = self.polish_with_basis_inverse(lcp, tol) {
+                return Ok(r);
+            }
             self.polished = None;
             let (a, ss) = (&self.a, &self.sset);
             if !self.lu.factor(m, |p, k| a[ss[p] + ss[k] * n]) {
@@ -1618,6 +1674,80 @@ impl Work {
         } else {
             Err(r)
         }
+    }
+
+    /// [`polish`](Self::polish) with the inverse `finv` kept by the pivots of
+    /// the basis variant instead of a fresh factorization: `z_S = F^-1 q_R`
+    /// (`F = -A[R, S]`, `R = S` for the complementary basis) refined with the
+    /// residual `q_R + A[R, S] z_S` until the correction is at round-off
+    /// (at most `REFINEMENT_STEPS` times). `None` if `finv` is not that of
+    /// the basis `sset` or the refinement does not converge (then `polish`
+    /// factors afresh).
+    fn polish_with_basis_inverse(&mut self, lcp: &Lcp, tol: f64) -> Option<Result<f64, f64>> {
+        const REFINEMENT_STEPS: usize = 3;
+        let (n, m, ld) = (self.n, self.m, self.n);
+        if !self.basis_inverse_current || m != self.sset.len() {
+            return None;
+        }
+        // The same set of basic z (no z0) and of nonbasic w as `sset`.
+        if self
+            .sset
+            .iter()
+            .any(|&j| self.pos_s[j] == NONE || self.pos_r[j] == NONE)
+            || self.slist[..m].iter().any(|&s| s - n >= n)
+        {
+            return None;
+        }
+        let (finv, a, q) = (&self.finv, &self.a, &self.q);
+        let (rlist, slist) = (&self.rlist[..m], &self.slist[..m]);
+        let z = &mut self.rhs[..m];
+        let residual = &mut self.ar[..m];
+        // z = F^-1 q_R (column p of finv holds F^-1[:, p]).
+        z.fill(0.0);
+        for (p, &row) in rlist.iter().enumerate() {
+            kernels::axpy(z, &finv[p * ld..p * ld + m], q[row]);
+        }
+        let terms = rlist.iter().fold(0.0f64, |t, &row| t.max(q[row].abs()));
+        let mut converged = false;
+        for step in 0..=REFINEMENT_STEPS {
+            // residual = q_R + A[R, S] z: zero to the round-off of its terms
+            // (A is equilibrated: its entries are at most 1) when converged.
+            for (p, &row) in rlist.iter().enumerate() {
+                residual[p] = q[row];
+            }
+            let mut size = 0.0f64;
+            for (k, &s) in slist.iter().enumerate() {
+                let column = &a[(s - n) * n..(s - n + 1) * n];
+                for (p, &row) in rlist.iter().enumerate() {
+                    residual[p] += column[row] * z[k];
+                }
+                size = size.max(z[k].abs());
+            }
+            let largest = residual.iter().fold(0.0f64, |t, r| t.max(r.abs()));
+            if largest <= 64.0 * f64::EPSILON * (terms + size) {
+                converged = true;
+                break;
+            }
+            if step == REFINEMENT_STEPS {
+                break;
+            }
+            // z += F^-1 residual.
+            for (p, &rp) in residual.iter().enumerate() {
+                if rp != 0.0 {
+                    kernels::axpy(z, &finv[p * ld..p * ld + m], rp);
+                }
+            }
+        }
+        if !converged {
+            // Worn by its updates: re-factor at the next warm start.
+            self.basis_inverse_current = false;
+            return None;
+        }
+        for (k, &s) in slist.iter().enumerate() {
+            self.corr[s - n] = z[k];
+        }
+        let r = self.candidate(lcp, false);
+        Some(if r <= tol { Ok(r) } else { Err(r) })
     }
 
     /// After Lemke terminated: the polished solution if it verifies, else
