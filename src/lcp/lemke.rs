@@ -26,7 +26,7 @@ const REPAIR_ROUNDS: usize = 3;
 ///
 /// Both variants make the same pivot choices in exact arithmetic; they
 /// differ in cost per pivot and in how round-off is controlled. Both are
-/// followed by the same verification from a fresh factorization.
+/// followed by the same verification (see `docs/lcp.md`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum LemkeVariant {
