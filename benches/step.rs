@@ -5,8 +5,8 @@
 //! `step/contact/<DOFs>`: the plate with mu = 0.4 at t = 0.02 s, (nearly)
 //! all 16 r + 1 bottom pairs in contact (an LCP, the impulses and a second LCP each
 //! step). `step/plain/<DOFs>`: the same plate and time step in free flight
-//! (no pairs), so the step is the plain Kim–Kwak/Newmark update: two sparse
-//! products and one solve with the same `M*`.
+//! (no pairs), so the step is the plain Kim–Kwak/Newmark update: one sparse
+//! product and one solve with the same kind of `M*` factor.
 //!
 //! Each iteration restores a checkpoint taken at t = 0.02 s and times the
 //! `step()` call alone. Refinements are chosen with the environment variable

@@ -328,21 +328,30 @@ pub(crate) struct EnvelopeFactor {
     border: Vec<f64>,
 }
 
+/// `len` zeros, or `None` if the allocation fails.
+fn zeros(len: usize) -> Option<Vec<f64>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).ok()?;
+    v.resize(len, 0.0);
+    Some(v)
+}
+
 /// A pivot was not positive: the matrix is not positive definite.
 #[derive(Debug)]
 pub(crate) struct NotPositiveDefinite;
 
 impl EnvelopeFactor {
-    /// Storage for a factor with `layout`.
-    pub(crate) fn new(layout: EnvelopeLayout) -> EnvelopeFactor {
+    /// Storage for a factor with `layout`; `None` if the memory cannot be
+    /// had (an envelope forced on a mesh far too large for it).
+    pub(crate) fn new(layout: EnvelopeLayout) -> Option<EnvelopeFactor> {
         let m = layout.window.len();
-        EnvelopeFactor {
-            values: vec![0.0; layout.offset[layout.interior]],
-            columns: vec![0.0; layout.column_offset[layout.interior]],
-            inverse_diagonal: vec![0.0; layout.interior],
-            border: vec![0.0; layout.border_offset[m]],
+        Some(EnvelopeFactor {
+            values: zeros(layout.offset[layout.interior])?,
+            columns: zeros(layout.column_offset[layout.interior])?,
+            inverse_diagonal: zeros(layout.interior)?,
+            border: zeros(layout.border_offset[m])?,
             layout,
-        }
+        })
     }
 
     /// The layout.

@@ -1,14 +1,21 @@
-//! Sparse Cholesky factorization with the contact unknowns ordered last,
-//! the symbolic analysis kept and the solve workspace preallocated.
+//! Cholesky factorizations with the contact unknowns ordered last, the
+//! symbolic analysis kept and the solve workspace preallocated.
 //!
 //! The integrator factors `M* = (2 / dt^2) M + 2 beta K` once (and the mass
-//! matrix `M` once) and then solves with it at every step. faer's
-//! high-level `solve_in_place` allocates its scratch space on every call;
-//! this wrapper keeps its buffer, so a step does not allocate. The
-//! fill-reducing ordering is faer's AMD on the unknowns that no contact pair
-//! touches, followed by the contact unknowns; everything runs sequentially
-//! (`Par::Seq`), which measures faster than faer's rayon backend on two
-//! cores (see `docs/performance.md`).
+//! matrix `M` once, with the same ordering) and then solves with it at
+//! every step. Two factorizations hold the part before the contact
+//! unknowns ([`Factorization`]):
+//!
+//! - faer's sparse Cholesky (simplicial or supernodal) with its AMD
+//!   ordering on the unknowns that no contact pair touches: the choice for
+//!   large meshes. faer's high-level `solve_in_place` allocates its scratch
+//!   space on every call; this wrapper keeps its buffer, so a step does not
+//!   allocate.
+//! - the envelope factorization of [`envelope`] (reverse Cuthill–McKee):
+//!   the choice for small and slender meshes.
+//!
+//! Everything runs sequentially (`Par::Seq`), which measures faster than
+//! faer's rayon backend on two cores (see `docs/performance.md`).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -48,11 +55,12 @@ pub enum FactorizationError {
     },
 }
 
-/// A sparse Cholesky factor with a chosen set of "contact" unknowns
+/// A Cholesky factor with a chosen set of "contact" unknowns
 /// ordered last, so that the solve can be split around them.
 ///
-/// With the ordering `P` (the other unknowns by AMD, then the contact
-/// unknowns `c` in the order given), `P A P^T = L L^T` with
+/// With the ordering `P` (the other unknowns by AMD or reverse
+/// Cuthill–McKee, then the contact unknowns `c` in the order given),
+/// `P A P^T = L L^T` with
 ///
 /// ```text
 /// L = | L11   0  |        (A^-1)_cc = L22^-T L22^-1
@@ -191,7 +199,9 @@ impl ContactOrderedCholesky {
         Self::with_kind(matrix, contact, name, Factorization::Auto)
     }
 
-    /// [`new`](Self::new) with the factorization chosen by the caller.
+    /// Analyse and factor `matrix` (symmetric, both triangles stored) with
+    /// the unknowns `contact` (distinct, in range) ordered last, in that
+    /// order, with the factorization `kind`.
     ///
     /// `Auto` lays out the envelope of the reverse Cuthill–McKee ordering
     /// (linear time). If its rows are short on average it is taken at once;
@@ -284,10 +294,12 @@ impl ContactOrderedCholesky {
             }
             Structure::Envelope(layout) => {
                 let forward = layout.forward.clone();
-                (
-                    Backend::Envelope(Box::new(EnvelopeFactor::new(layout))),
-                    forward,
-                )
+                let factor = EnvelopeFactor::new(layout).ok_or_else(|| {
+                    failed(
+                        "out of memory for the envelope factor (use Factorization::Sparse)".into(),
+                    )
+                })?;
+                (Backend::Envelope(Box::new(factor)), forward)
             }
         };
         let mut factor = ContactOrderedCholesky {
