@@ -1,10 +1,5 @@
 //! A dense LU factorization in preallocated storage, for the impulse
-//! system of eqs. 65-67 (two unknowns per pair in contact).
-//!
-//! The system changes only when the set of pairs in contact, their
-//! stick/slip status or the sign of a slipping pair's force changes, or
-//! when the pair operators are rebuilt; the integrator keeps the factor
-//! across steps and re-factors only then.
+//! system of eqs. 65-67 and its low-rank corrections (`impulse.rs`).
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};

@@ -107,7 +107,9 @@
 //! ```
 //!
 //! (zero for the other pairs); then the LCP is solved again with the new
-//! right-hand side, and `U3`, `V3` follow. As in the paper this is done
+//! right-hand side, and `U3`, `V3` follow. The system's factor is kept
+//! across steps and corrected by low-rank updates when a few pairs change
+//! class. As in the paper this is done
 //! once per step. The paper's step 2 ("if Phi = Psi = 0, go to step 4") is
 //! taken when the right-hand side of eqs. 65-67 is zero to the round-off of
 //! the state, `1e3 eps (max |V1| + max |U1| / dt)` over the contact degrees
@@ -121,6 +123,7 @@
 //! 0.1). The energy the impulses change is reported at every step.
 
 mod dense;
+mod impulse;
 mod operators;
 mod step;
 

@@ -10,7 +10,7 @@ use crate::contact::{ContactSet, PairStatus};
 use crate::lcp::{ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution, LcpSolver};
 use crate::linalg::{ContactOrderedCholesky, FactorizationError};
 
-use super::dense::DenseLu;
+use super::impulse::{ImpulseSystem, PairClass};
 use super::operators::{ContactDofBlocks, MassInverse, PairOperators};
 use super::{Factorization, ImpactCorrection, IntegratorError, KimKwak};
 
@@ -182,14 +182,11 @@ pub struct Integrator {
     normal_velocity: Vec<f64>,
     tangential_velocity: Vec<f64>,
     in_contact: Vec<usize>,
-    /// What the impulse system's matrix depends on besides `W`: per pair in
-    /// contact, its index, whether it sticks, and the sign of its force.
-    impulse_key: Vec<(usize, bool, i8)>,
-    previous_impulse_key: Vec<(usize, bool, i8)>,
-    /// Whether `impulse_lu` holds the factor for `previous_impulse_key` and
-    /// the current `W`.
-    impulse_factor_current: bool,
-    impulse_lu: DenseLu,
+    /// What the impulse system's matrix depends on besides `W`: per pair,
+    /// open, sticking, or slipping (with the sign of its force).
+    impulse_classes: Vec<PairClass>,
+    /// The impulse system, factored and updated across steps.
+    impulse_system: ImpulseSystem,
     impulse_rhs: Vec<f64>,
 }
 
@@ -310,10 +307,8 @@ impl Integrator {
             normal_velocity: vec![0.0; nc],
             tangential_velocity: vec![0.0; nc],
             in_contact: Vec::with_capacity(nc),
-            impulse_key: Vec::with_capacity(nc),
-            previous_impulse_key: Vec::with_capacity(nc),
-            impulse_factor_current: false,
-            impulse_lu: DenseLu::with_capacity(2 * nc),
+            impulse_classes: Vec::with_capacity(nc),
+            impulse_system: ImpulseSystem::new(nc),
             impulse_rhs: Vec::with_capacity(2 * nc),
             matrices,
         };
@@ -582,7 +577,7 @@ impl Integrator {
             self.pair_operators
                 .recompute(contact, &self.blocks, &self.params, dt);
             self.lcp_matrix_current = false;
-            self.impulse_factor_current = false;
+            self.impulse_system.invalidate();
             outcome.operators_rebuilt = true;
         }
 
@@ -1055,15 +1050,16 @@ impl Integrator {
         if p == 0 {
             return Ok(false);
         }
-        let size = 2 * p;
+        // The system for all pairs (see `impulse.rs`): rows of open and
+        // slipping pairs have a zero right-hand side.
         let w = &self.pair_operators.w;
         let gap0 = contact.gap0();
         self.impulse_rhs.clear();
-        self.impulse_rhs.resize(size, 0.0);
-        for (row, &j) in self.in_contact.iter().enumerate() {
-            self.impulse_rhs[row] = -self.normal_velocity[j] - (2.0 / self.dt) * gap0[j];
+        self.impulse_rhs.resize(2 * nc, 0.0);
+        for &j in &self.in_contact {
+            self.impulse_rhs[j] = -self.normal_velocity[j] - (2.0 / self.dt) * gap0[j];
             if first.status[j] == PairStatus::Stick {
-                self.impulse_rhs[p + row] = -self.tangential_velocity[j];
+                self.impulse_rhs[nc + j] = -self.tangential_velocity[j];
             }
         }
         // Step 2 of the paper: "if Phi = Psi = 0, go to step 4". The
@@ -1081,47 +1077,29 @@ impl Integrator {
         if self.impulse_rhs.iter().all(|r| r.abs() <= negligible) {
             return Ok(false);
         }
-        // Unknowns: Phi of the pairs in contact, then their Psi. The matrix
-        // depends only on W and on which pairs are in contact, stick or slip
-        // (and in which direction): keep its factor while those stay.
-        self.impulse_key.clear();
-        self.impulse_key.extend(self.in_contact.iter().map(|&j| {
-            let stick = first.status[j] == PairStatus::Stick;
-            let sign = if stick {
-                0
-            } else {
-                sign_of(first.tangential_force[j])
-            };
-            (j, stick, sign)
-        }));
-        if !(self.impulse_factor_current && self.impulse_key == self.previous_impulse_key) {
-            let mut a = self.impulse_lu.matrix_mut(size);
-            for (row, &(j, stick, sign)) in self.impulse_key.iter().enumerate() {
-                for (col, &k) in self.in_contact.iter().enumerate() {
-                    a[(row, col)] = w[(j, k)];
-                    a[(row, p + col)] = w[(j, nc + k)];
-                }
-                if stick {
-                    for (col, &k) in self.in_contact.iter().enumerate() {
-                        a[(p + row, col)] = w[(nc + j, k)];
-                        a[(p + row, p + col)] = w[(nc + j, nc + k)];
-                    }
-                } else {
-                    a[(p + row, p + row)] = 1.0;
-                    a[(p + row, row)] = -contact.friction()[j] * f64::from(sign);
-                }
-            }
-            self.impulse_factor_current = false;
-            self.impulse_lu
-                .factor()
-                .map_err(|_| StepFailure::SingularImpulseSystem { pairs: p })?;
-            std::mem::swap(&mut self.impulse_key, &mut self.previous_impulse_key);
-            self.impulse_factor_current = true;
-        }
-        self.impulse_lu.solve_in_place(&mut self.impulse_rhs);
+        // The matrix depends only on W and on which pairs are in contact,
+        // stick or slip (and in which direction): its factor is kept, and
+        // updated when a few pairs change class.
+        self.impulse_classes.clear();
+        self.impulse_classes
+            .extend((0..nc).map(|j| match first.status[j] {
+                PairStatus::Open => PairClass::Open,
+                PairStatus::Stick => PairClass::Stick,
+                _ => PairClass::Slip(sign_of(first.tangential_force[j])),
+            }));
+        self.impulse_system
+            .solve(
+                w,
+                contact.friction(),
+                &self.impulse_classes,
+                &mut self.impulse_rhs,
+            )
+            .map_err(|_| StepFailure::SingularImpulseSystem { pairs: p })?;
+        outcome.normal_impulse.iter_mut().for_each(|x| *x = 0.0);
+        outcome.tangential_impulse.iter_mut().for_each(|x| *x = 0.0);
         let mut any = false;
-        for (row, &j) in self.in_contact.iter().enumerate() {
-            let (phi, psi) = (self.impulse_rhs[row], self.impulse_rhs[p + row]);
+        for &j in &self.in_contact {
+            let (phi, psi) = (self.impulse_rhs[j], self.impulse_rhs[nc + j]);
             outcome.normal_impulse[j] = phi;
             outcome.tangential_impulse[j] = psi;
             any |= phi != 0.0 || psi != 0.0;

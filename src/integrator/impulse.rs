@@ -1,0 +1,386 @@
+//! The impulse system of eqs. 65-67, kept factored across changes of the
+//! pairs' classification by low-rank updates.
+//!
+//! The system is written for all `nc` pairs, unknowns `(Phi, Psi)`, one
+//! row per unknown:
+//!
+//! ```text
+//! pair in contact:   (Wnn Phi + Wnt Psi)_j = rhs_j                (eq. 65)
+//! sticking:          (Wtn Phi + Wtt Psi)_j = rhs_(nc+j)           (eq. 66)
+//! slipping:          w_jj (Psi_j - mu_j s_j Phi_j) = 0            (eq. 67)
+//! open:              w_jj Phi_j = 0,  w_jj Psi_j = 0
+//! ```
+//!
+//! (the constant rows scaled by the diagonal of `W`, to the size of the
+//! others). The equations of the open pairs force their unknowns to zero,
+//! so the solution is that of the paper's system on the pairs in contact.
+//! A change of classification (a pair closes or opens, sticks or slips,
+//! or its slip changes direction) replaces a few rows: with `A0` the
+//! factored matrix and `A1 = A0 + E_R dR` (`R` the `k` changed rows,
+//! `dR` their differences), the Sherman–Morrison–Woodbury formula
+//!
+//! ```text
+//! A1^-1 b = x0 - Y (I + dR Y)^-1 dR x0,    x0 = A0^-1 b,   Y = A0^-1 E_R
+//! ```
+//!
+//! costs `k` solves with `A0` and a `k x k` factorization instead of a new
+//! `O(nc^3)` one. Beyond `k = 2 nc / 16` changed rows, or when the updated
+//! solution's residual is not at round-off, `A1` is factored afresh and
+//! becomes the new `A0`.
+
+// Rows and columns of the system are index arithmetic (row `r`, pair
+// `r % nc`); explicit index loops say that more plainly than iterators.
+#![allow(clippy::needless_range_loop)]
+
+use faer::Mat;
+
+use super::dense::DenseLu;
+
+/// How a pair enters the impulse system.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum PairClass {
+    /// Not in contact: no impulse.
+    Open,
+    /// In contact and sticking (eqs. 65, 66).
+    Stick,
+    /// In contact and slipping, with the sign of its tangential force
+    /// (eqs. 65, 67).
+    Slip(i8),
+}
+
+/// The factored impulse system and its low-rank correction.
+#[derive(Debug)]
+pub(crate) struct ImpulseSystem {
+    nc: usize,
+    /// The factor of `A0`, valid for `base` when `factored`.
+    lu: DenseLu,
+    base: Vec<PairClass>,
+    factored: bool,
+    /// The correction for the classification `corrected` (rows `changed`).
+    corrected: Vec<PairClass>,
+    correction_valid: bool,
+    changed: Vec<usize>,
+    /// `Y = A0^-1 E_R` (`2 nc x limit`, the first `k` columns used).
+    y: Mat<f64>,
+    /// `dR`, one changed row per row (`limit x 2 nc`).
+    delta: Mat<f64>,
+    /// `I + dR Y`.
+    small: DenseLu,
+    limit: usize,
+    /// Fresh factorizations so far (for tests and diagnostics).
+    factorizations: usize,
+    row: Vec<f64>,
+    other: Vec<f64>,
+    x: Vec<f64>,
+    t: Vec<f64>,
+}
+
+impl ImpulseSystem {
+    /// Storage for `nc` pairs (allocated once).
+    pub(crate) fn new(nc: usize) -> ImpulseSystem {
+        let size = 2 * nc;
+        let limit = (size / 16).max(4).min(size.max(1));
+        ImpulseSystem {
+            nc,
+            lu: DenseLu::with_capacity(size),
+            base: vec![PairClass::Open; nc],
+            factored: false,
+            corrected: vec![PairClass::Open; nc],
+            correction_valid: false,
+            changed: Vec::with_capacity(limit),
+            y: Mat::zeros(size, limit),
+            delta: Mat::zeros(limit, size),
+            small: DenseLu::with_capacity(limit),
+            limit,
+            factorizations: 0,
+            row: vec![0.0; size],
+            other: vec![0.0; size],
+            x: vec![0.0; size],
+            t: vec![0.0; limit],
+        }
+    }
+
+    /// `W` changed: factor afresh at the next solve.
+    pub(crate) fn invalidate(&mut self) {
+        self.factored = false;
+        self.correction_valid = false;
+    }
+
+    /// Solve the system of the classification `classes` for `rhs` (length
+    /// `2 nc`, zero on the rows of open and slipping pairs), in place.
+    /// `Err(())` if the system is singular.
+    pub(crate) fn solve(
+        &mut self,
+        w: &Mat<f64>,
+        mu: &[f64],
+        classes: &[PairClass],
+        rhs: &mut [f64],
+    ) -> Result<(), ()> {
+        let size = 2 * self.nc;
+        if !self.factored {
+            return self.factor_and_solve(w, mu, classes, rhs);
+        }
+        // The rows that differ from the factored matrix's.
+        self.changed.clear();
+        let mut too_many = false;
+        for r in 0..size {
+            if row_kind(classes, r, self.nc) != row_kind(&self.base, r, self.nc) {
+                if self.changed.len() == self.limit {
+                    too_many = true;
+                    break;
+                }
+                self.changed.push(r);
+            }
+        }
+        if too_many {
+            return self.factor_and_solve(w, mu, classes, rhs);
+        }
+        if self.changed.is_empty() {
+            self.lu.solve_in_place(rhs);
+            return Ok(());
+        }
+        let k = self.changed.len();
+        if !(self.correction_valid && self.corrected == classes) {
+            self.correction_valid = false;
+            for (i, &r) in self.changed.iter().enumerate() {
+                fill_row(w, mu, classes, r, self.nc, &mut self.row);
+                fill_row(w, mu, &self.base, r, self.nc, &mut self.other);
+                for c in 0..size {
+                    self.delta[(i, c)] = self.row[c] - self.other[c];
+                }
+                let column = self
+                    .y
+                    .col_mut(i)
+                    .try_as_col_major_mut()
+                    .expect("contiguous");
+                let column = column.as_slice_mut();
+                column.iter_mut().for_each(|v| *v = 0.0);
+                column[r] = 1.0;
+                self.lu.solve_in_place(column);
+            }
+            let mut s = self.small.matrix_mut(k);
+            for a in 0..k {
+                for b in 0..k {
+                    let mut v = if a == b { 1.0 } else { 0.0 };
+                    for c in 0..size {
+                        v += self.delta[(a, c)] * self.y[(c, b)];
+                    }
+                    s[(a, b)] = v;
+                }
+            }
+            if self.small.factor().is_err() {
+                return self.factor_and_solve(w, mu, classes, rhs);
+            }
+            self.corrected.copy_from_slice(classes);
+            self.correction_valid = true;
+        }
+        // x = A0^-1 b - Y (I + dR Y)^-1 dR A0^-1 b.
+        self.x.copy_from_slice(rhs);
+        self.lu.solve_in_place(&mut self.x);
+        for a in 0..k {
+            let mut v = 0.0;
+            for c in 0..size {
+                v += self.delta[(a, c)] * self.x[c];
+            }
+            self.t[a] = v;
+        }
+        self.small.solve_in_place(&mut self.t[..k]);
+        for b in 0..k {
+            let tb = self.t[b];
+            for c in 0..size {
+                self.x[c] -= self.y[(c, b)] * tb;
+            }
+        }
+        // The updated solution must solve A1 x = b to round-off (norm-wise:
+        // the largest residual against the largest row of terms); else
+        // factor afresh.
+        let (mut residual, mut terms): (f64, f64) = (0.0, 0.0);
+        for r in 0..size {
+            fill_row(w, mu, classes, r, self.nc, &mut self.row);
+            let (mut v, mut scale) = (rhs[r], rhs[r].abs());
+            for c in 0..size {
+                let term = self.row[c] * self.x[c];
+                v -= term;
+                scale += term.abs();
+            }
+            residual = residual.max(v.abs());
+            terms = terms.max(scale);
+        }
+        if residual.is_nan() || residual > 1e-12 * terms {
+            return self.factor_and_solve(w, mu, classes, rhs);
+        }
+        rhs.copy_from_slice(&self.x);
+        Ok(())
+    }
+
+    fn factor_and_solve(
+        &mut self,
+        w: &Mat<f64>,
+        mu: &[f64],
+        classes: &[PairClass],
+        rhs: &mut [f64],
+    ) -> Result<(), ()> {
+        let (nc, size) = (self.nc, 2 * self.nc);
+        self.factored = false;
+        self.correction_valid = false;
+        let mut a = self.lu.matrix_mut(size);
+        for r in 0..size {
+            fill_row(w, mu, classes, r, nc, &mut self.row);
+            for c in 0..size {
+                a[(r, c)] = self.row[c];
+            }
+        }
+        self.factorizations += 1;
+        self.lu.factor().map_err(|_| ())?;
+        self.base.copy_from_slice(classes);
+        self.factored = true;
+        self.lu.solve_in_place(rhs);
+        Ok(())
+    }
+}
+
+/// What row `r` of the system is, for comparing two classifications: the
+/// normal row depends only on whether the pair is open, the tangential
+/// row on the whole class.
+fn row_kind(classes: &[PairClass], r: usize, nc: usize) -> PairClass {
+    if r < nc {
+        match classes[r] {
+            PairClass::Open => PairClass::Open,
+            _ => PairClass::Stick,
+        }
+    } else {
+        classes[r - nc]
+    }
+}
+
+/// Row `r` of the system for `classes`, into `out` (length `2 nc`).
+fn fill_row(w: &Mat<f64>, mu: &[f64], classes: &[PairClass], r: usize, nc: usize, out: &mut [f64]) {
+    let j = if r < nc { r } else { r - nc };
+    // The scale of the constant rows: the diagonal of W (positive for a
+    // pair with a nonzero row of D), else 1.
+    let scale = if w[(r, r)] > 0.0 { w[(r, r)] } else { 1.0 };
+    let full = match (r < nc, classes[j]) {
+        (_, PairClass::Open) => false,
+        (true, _) => true,
+        (false, PairClass::Stick) => true,
+        (false, PairClass::Slip(_)) => false,
+    };
+    if full {
+        for (c, o) in out.iter_mut().enumerate() {
+            *o = w[(r, c)];
+        }
+        return;
+    }
+    out.iter_mut().for_each(|o| *o = 0.0);
+    out[r] = scale;
+    if let (false, PairClass::Slip(sign)) = (r < nc, classes[j]) {
+        out[j] = -mu[j] * f64::from(sign) * scale;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric positive definite "W" for `nc` pairs.
+    fn w_matrix(nc: usize) -> Mat<f64> {
+        let size = 2 * nc;
+        Mat::from_fn(size, size, |i, j| {
+            let d = (i as f64 - j as f64).abs();
+            if i == j {
+                4.0 + (i % 3) as f64
+            } else {
+                (-(d)).exp() * if (i + j) % 2 == 0 { 1.0 } else { -0.5 }
+            }
+        })
+    }
+
+    /// The paper's system on the pairs in contact, solved densely.
+    fn reference(w: &Mat<f64>, mu: &[f64], classes: &[PairClass], rhs: &[f64]) -> Vec<f64> {
+        let nc = classes.len();
+        let size = 2 * nc;
+        let mut lu = DenseLu::with_capacity(size);
+        let mut a = lu.matrix_mut(size);
+        for r in 0..size {
+            let mut row = vec![0.0; size];
+            fill_row(w, mu, classes, r, nc, &mut row);
+            for c in 0..size {
+                a[(r, c)] = row[c];
+            }
+        }
+        lu.factor().unwrap();
+        let mut x = rhs.to_vec();
+        lu.solve_in_place(&mut x);
+        x
+    }
+
+    #[test]
+    fn updated_solutions_match_fresh_factorizations() {
+        let nc = 40;
+        let w = w_matrix(nc);
+        let mu: Vec<f64> = (0..nc).map(|j| 0.1 + 0.01 * j as f64).collect();
+        let mut system = ImpulseSystem::new(nc);
+        let mut classes: Vec<PairClass> = (0..nc)
+            .map(|j| match j % 4 {
+                0 => PairClass::Open,
+                1 => PairClass::Stick,
+                2 => PairClass::Slip(1),
+                _ => PairClass::Slip(-1),
+            })
+            .collect();
+        // A sequence of classifications, each a few pairs away from the
+        // last, then one far away (a fresh factorization).
+        for step in 0..12 {
+            if step > 0 {
+                let j = (7 * step) % nc;
+                classes[j] = match classes[j] {
+                    PairClass::Open => PairClass::Stick,
+                    PairClass::Stick => PairClass::Slip(1),
+                    PairClass::Slip(1) => PairClass::Slip(-1),
+                    _ => PairClass::Open,
+                };
+            }
+            if step == 8 {
+                for c in classes.iter_mut().take(30) {
+                    *c = PairClass::Stick;
+                }
+            }
+            let rhs: Vec<f64> = (0..2 * nc)
+                .map(|r| {
+                    let j = r % nc;
+                    let zero = classes[j] == PairClass::Open
+                        || (r >= nc && matches!(classes[j], PairClass::Slip(_)));
+                    if zero {
+                        0.0
+                    } else {
+                        ((r + step) as f64 * 0.7).sin()
+                    }
+                })
+                .collect();
+            let expected = reference(&w, &mu, &classes, &rhs);
+            let mut x = rhs.clone();
+            system.solve(&w, &mu, &classes, &mut x).unwrap();
+            let scale = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (a, b) in x.iter().zip(&expected) {
+                assert!((a - b).abs() <= 1e-12 * scale, "step {step}: {a} vs {b}");
+            }
+            // An update, not a factorization, for one changed pair.
+            if step <= 2 {
+                assert_eq!(system.factorizations, 1, "step {step}");
+            }
+            // Open pairs get no impulse.
+            for j in 0..nc {
+                if classes[j] == PairClass::Open {
+                    assert!(x[j].abs() <= 1e-14 * scale && x[nc + j].abs() <= 1e-14 * scale);
+                }
+            }
+        }
+        // Re-factored only when the changes pile up beyond the limit (5
+        // rows here) and at the jump of step 8.
+        assert!(
+            system.factorizations <= 6,
+            "{} factorizations",
+            system.factorizations
+        );
+    }
+}
