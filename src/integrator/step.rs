@@ -150,7 +150,8 @@ pub struct Integrator {
     /// The storage of `materialized` between uses (so that it is not
     /// allocated again).
     spare_velocity: SpareVector,
-    /// `V3` on the contact DOFs (lazy velocity), for the kinetic energy.
+    /// `V3` on the contact DOFs (lazy velocity), for the kinetic energy;
+    /// that of the current state whenever `pending`.
     end_contact_velocity: Vec<f64>,
     stiffness_displacement: Vec<f64>,
     mass_velocity: Vec<f64>,
@@ -496,20 +497,8 @@ impl Integrator {
     pub fn kinetic_energy(&self) -> f64 {
         let mut energy = dot(&self.velocity, &self.mass_velocity);
         if self.pending {
-            // - p . V_c with V_c = W_c - (M^-1)_cc p, as in `step`.
-            let mcc = &self.blocks.mass;
-            for (l, (&d, &pl)) in self
-                .contact_dofs
-                .iter()
-                .zip(&self.pending_impulse)
-                .enumerate()
-            {
-                let mut vc = self.velocity[d];
-                for (k, &pk) in self.pending_impulse.iter().enumerate() {
-                    vc -= mcc[(l, k)] * pk;
-                }
-                energy -= pl * vc;
-            }
+            // - p . V_c, with V_c as the step that left `p` computed it.
+            energy -= dot(&self.pending_impulse, &self.end_contact_velocity);
         }
         0.5 * energy
     }
@@ -1095,8 +1084,7 @@ impl Integrator {
                 &mut self.impulse_rhs,
             )
             .map_err(|_| StepFailure::SingularImpulseSystem { pairs: p })?;
-        outcome.normal_impulse.iter_mut().for_each(|x| *x = 0.0);
-        outcome.tangential_impulse.iter_mut().for_each(|x| *x = 0.0);
+        // (The impulses of the open pairs stay zero, as `step` set them.)
         let mut any = false;
         for &j in &self.in_contact {
             let (phi, psi) = (self.impulse_rhs[j], self.impulse_rhs[nc + j]);

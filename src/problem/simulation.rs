@@ -451,31 +451,21 @@ mod tests {
     /// whether or not the lazy velocity is read in between.
     #[test]
     fn lazy_velocity_matches_the_velocity_formed_at_every_step() {
-        let cases = [
-            ("oblique plate", paper::oblique_plate(0.4).unwrap(), 40),
+        type Build = fn() -> crate::problem::DynamicContactProblemBuilder;
+        let cases: [(&str, Build, usize); 3] = [
+            ("oblique plate", || paper::oblique_plate(0.4).unwrap(), 40),
             (
                 "rods",
-                paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
+                || paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
                 120,
             ),
-            ("round plate", paper::round_plate().unwrap(), 300),
+            ("round plate", || paper::round_plate().unwrap(), 300),
         ];
-        for (name, builder, steps) in cases {
-            let mut eager = builder.build().unwrap();
+        for (name, build, steps) in cases {
+            let mut eager = build().build().unwrap();
             eager.integrator_mut().set_lazy_velocity(false);
-            // Rebuilt: the builder is consumed.
-            let builder = match name {
-                "oblique plate" => paper::oblique_plate(0.4).unwrap(),
-                "rods" => paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
-                _ => paper::round_plate().unwrap(),
-            };
-            let mut read_every_step = builder.build().unwrap();
-            let builder = match name {
-                "oblique plate" => paper::oblique_plate(0.4).unwrap(),
-                "rods" => paper::rod_impact(KimKwak::trapezoidal()).unwrap(),
-                _ => paper::round_plate().unwrap(),
-            };
-            let mut read_sometimes = builder.build().unwrap();
+            let mut read_every_step = build().build().unwrap();
+            let mut read_sometimes = build().build().unwrap();
             let mut impulse_steps = 0;
             for step in 1..=steps {
                 let o = eager.step().unwrap();
