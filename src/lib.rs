@@ -10,6 +10,7 @@
 //!
 //! | module | job |
 //! |---|---|
+//! | [`element`] | the Q4 reference element: shape functions, Jacobian, Gauss rules, validity check |
 //! | [`mesh`] | nodes, bilinear quadrilaterals, generators, node sets |
 //! | [`material`] | linear elastic isotropic material (plane stress / strain) |
 //! | [`assembly`] | element matrices and global sparse `K`, `M`, loads, DOF map |
@@ -25,9 +26,16 @@
 //! the corrected formulation lives in `docs/theory.md`.
 
 #![deny(missing_docs)]
+// Finite-element and LCP code is index arithmetic on several arrays at once
+// (entry `2a + i` of an element matrix couples to `2b + j`; row `i` of a
+// tableau against column `j` of the basis). Explicit index loops say that
+// more plainly than zipped iterator chains, so the lint is off crate-wide
+// rather than in each such file.
+#![allow(clippy::needless_range_loop)]
 
 pub mod assembly;
 pub mod contact;
+pub mod element;
 pub mod error;
 pub mod integrator;
 mod kernels;

@@ -4,12 +4,11 @@
 //! Element degrees of freedom are ordered node by node, x before y:
 //! `u_e = (u_0x, u_0y, u_1x, u_1y, u_2x, u_2y, u_3x, u_3y)`.
 
-// Element matrices are index arithmetic (entry 2a + i couples to 2b + j);
-// explicit index loops say that more plainly than iterator chains.
-#![allow(clippy::needless_range_loop)]
-
-use super::shape::{check_geometry, physical_gradients, shape_functions, GeometryDefect};
-use super::{AssemblyError, GAUSS_2X2};
+use super::AssemblyError;
+use crate::element::{
+    check_geometry, jacobian_determinant, physical_gradients, shape_functions, GeometryDefect,
+    GAUSS_2X2,
+};
 use crate::material::{Material, PlaneCondition};
 
 /// Map an element geometry defect to the public error.
@@ -139,7 +138,7 @@ fn scalar_mass(
     let mut m = [[0.0; 4]; 4];
     let f0 = material.density() * material.thickness();
     for &([xi, eta], w) in &GAUSS_2X2 {
-        let det = super::shape::jacobian_determinant(coords, xi, eta);
+        let det = jacobian_determinant(coords, xi, eta);
         let n = shape_functions(xi, eta);
         let f = f0 * det * w;
         for a in 0..4 {

@@ -6,7 +6,7 @@
 #[non_exhaustive]
 pub enum AssemblyError {
     /// The element's Jacobian determinant is not positive (relative to its
-    /// size, see [`crate::assembly::JACOBIAN_TOLERANCE`]) at one of the 2x2
+    /// size, see [`crate::element::JACOBIAN_TOLERANCE`]) at one of the 2x2
     /// Gauss points: the corners are clockwise, collapsed or too distorted.
     #[error("invalid element: Jacobian determinant {jacobian} at a Gauss point")]
     InvalidElement {

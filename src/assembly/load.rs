@@ -14,8 +14,8 @@
 //! gives `t t_s L / 2` at each end, and Timoshenko's parabolic shear is
 //! integrated exactly).
 
-use super::shape::{jacobian_determinant, shape_functions};
-use super::{AssemblyError, GAUSS_2X2, GAUSS_LINE_2};
+use super::AssemblyError;
+use crate::element::{jacobian_determinant, shape_functions, GAUSS_2X2, GAUSS_LINE_2};
 use crate::material::Material;
 use crate::mesh::Mesh;
 

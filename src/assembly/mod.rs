@@ -12,8 +12,8 @@
 //!
 //! | piece | items |
 //! |---|---|
-//! | reference element | [`shape_functions`], [`shape_function_derivatives`], [`jacobian`], [`jacobian_determinant`] |
-//! | quadrature | [`GAUSS_2X2`], [`GAUSS_LINE_2`] |
+//! | reference element (from [`crate::element`]) | [`shape_functions`], [`shape_function_derivatives`], [`jacobian`], [`jacobian_determinant`] |
+//! | quadrature (from [`crate::element`]) | [`GAUSS_2X2`], [`GAUSS_LINE_2`] |
 //! | element matrices | [`element_stiffness`], [`element_consistent_mass`], [`element_lumped_mass`], [`element_stress`], [`von_mises`] |
 //! | loads | [`add_body_force`], [`add_edge_traction`], [`add_edge_traction_field`] |
 //! | numbering | [`DofMap`]: several bodies, prescribed displacements, free numbering |
@@ -77,8 +77,6 @@ mod dof_map;
 mod element;
 mod error;
 mod load;
-mod quadrature;
-pub(crate) mod shape;
 mod system;
 
 pub use dof_map::DofMap;
@@ -87,10 +85,12 @@ pub use element::{
 };
 pub use error::AssemblyError;
 pub use load::{add_body_force, add_edge_traction, add_edge_traction_field};
-pub use quadrature::{GAUSS_2X2, GAUSS_ABSCISSA, GAUSS_LINE_2};
-pub use shape::{
+// The reference element lives in `crate::element` (below `mesh`, which
+// checks element validity with it); re-exported here so that the element
+// matrices and their ingredients are found in one place.
+pub use crate::element::{
     jacobian, jacobian_determinant, shape_function_derivatives, shape_functions, CORNERS,
-    JACOBIAN_TOLERANCE,
+    GAUSS_2X2, GAUSS_ABSCISSA, GAUSS_LINE_2, JACOBIAN_TOLERANCE,
 };
 pub use system::{BodyRef, MassMatrix, SystemMatrices};
 

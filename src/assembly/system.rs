@@ -4,8 +4,8 @@ use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Symbolic
 
 use super::blocks::PairedBlocks;
 use super::element::stiffness_and_mass;
-use super::shape::{check_geometry, GeometryDefect};
 use super::{AssemblyError, DofMap};
+use crate::element::{check_geometry, GeometryDefect};
 use crate::material::Material;
 use crate::mesh::Mesh;
 

@@ -1,9 +1,5 @@
 //! Unit tests of global assembly against a dense reference.
 
-// Element matrices are index arithmetic (entry 2a + i couples to 2b + j);
-// explicit index loops say that more plainly than iterator chains.
-#![allow(clippy::needless_range_loop)]
-
 use super::*;
 use crate::material::Material;
 use crate::mesh::Mesh;

@@ -28,10 +28,6 @@
 //! solution's residual is not at round-off, `A1` is factored afresh and
 //! becomes the new `A0`.
 
-// Rows and columns of the system are index arithmetic (row `r`, pair
-// `r % nc`); explicit index loops say that more plainly than iterators.
-#![allow(clippy::needless_range_loop)]
-
 use faer::Mat;
 
 use super::dense::DenseLu;

@@ -1,9 +1,6 @@
 //! A small dense LU factorization with partial pivoting that keeps its
 //! storage between uses (faer's in-place kernels on a reusable buffer).
 
-// Index loops mirror the formulas of dense linear algebra.
-#![allow(clippy::needless_range_loop)]
-
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, inverse, solve};
 use faer::{Conj, MatMut, MatRef, Par};

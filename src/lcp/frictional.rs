@@ -1,8 +1,5 @@
 //! The frictional contact LCP of Kim & Kwak (1996), eq. 61, in block order.
 
-// Index loops mirror the formulas of dense linear algebra.
-#![allow(clippy::needless_range_loop)]
-
 use faer::{ColRef, MatRef};
 
 use super::{Lcp, LcpError, LcpSolution};

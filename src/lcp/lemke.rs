@@ -5,9 +5,6 @@
 //! ([`LemkeVariant`]), the lexicographic ratio test and the final
 //! verification.
 
-// Index loops mirror the formulas of dense linear algebra.
-#![allow(clippy::needless_range_loop)]
-
 use std::fmt;
 
 use super::dense::DenseLu;

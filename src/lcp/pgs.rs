@@ -1,8 +1,5 @@
 //! Projected Gauss–Seidel (SOR), scalar and block.
 
-// Index loops mirror the formulas of dense linear algebra.
-#![allow(clippy::needless_range_loop)]
-
 use faer::{Col, Mat};
 
 use super::problem::compute_w;

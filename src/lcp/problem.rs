@@ -1,8 +1,5 @@
 //! The problem data of a linear complementarity problem.
 
-// Index loops mirror the formulas of dense linear algebra.
-#![allow(clippy::needless_range_loop)]
-
 use faer::{Col, ColRef, Mat, MatRef};
 
 use super::LcpError;

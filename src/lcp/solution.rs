@@ -1,8 +1,5 @@
 //! The solution of an LCP and its dimensionless residual.
 
-// Index loops mirror the formulas of dense linear algebra.
-#![allow(clippy::needless_range_loop)]
-
 use faer::{ColRef, MatRef};
 
 use super::Lcp;

@@ -33,7 +33,7 @@ pub enum MeshError {
         node: usize,
     },
     /// The Jacobian determinant of an element is not positive (relative to
-    /// its size, see [`crate::assembly::JACOBIAN_TOLERANCE`]) at one of its
+    /// its size, see [`crate::element::JACOBIAN_TOLERANCE`]) at one of its
     /// 2x2 Gauss points: the element is inverted, numbered clockwise,
     /// collapsed, or too distorted.
     #[error(

@@ -35,7 +35,7 @@
 //! node numbers out of range, a node repeated within an element, a node used
 //! by no element, and an element whose Jacobian determinant is not positive
 //! at one of the 2x2 Gauss points (relative to the element's size; see
-//! [`crate::assembly::JACOBIAN_TOLERANCE`]). An element numbered clockwise has
+//! [`crate::element::JACOBIAN_TOLERANCE`]). An element numbered clockwise has
 //! a negative Jacobian and is rejected: there is no silent reordering. A
 //! `Mesh` that exists is valid, so assembly never meets a bad element.
 //!
@@ -68,7 +68,7 @@ use std::collections::BTreeMap;
 pub use error::MeshError;
 pub use query::coincident_boundary_nodes;
 
-use crate::assembly::shape::{check_geometry, GeometryDefect};
+use crate::element::{check_geometry, GeometryDefect};
 
 /// One of the four edges of a structured mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

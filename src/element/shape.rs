@@ -58,7 +58,7 @@ pub const JACOBIAN_TOLERANCE: f64 = 1.0e-12;
 /// reference square, in the corner order of [`CORNERS`].
 ///
 /// ```
-/// use contact2d::assembly::shape_functions;
+/// use contact2d::element::shape_functions;
 /// let n = shape_functions(0.0, 0.0);
 /// assert_eq!(n, [0.25; 4]);
 /// assert_eq!(shape_functions(1.0, -1.0), [0.0, 1.0, 0.0, 0.0]);
@@ -79,7 +79,7 @@ pub fn shape_functions(xi: f64, eta: f64) -> [f64; 4] {
 /// coordinates: row 0 holds `dN_a/dxi`, row 1 holds `dN_a/deta`.
 ///
 /// ```
-/// use contact2d::assembly::shape_function_derivatives;
+/// use contact2d::element::shape_function_derivatives;
 /// let d = shape_function_derivatives(0.0, 0.0);
 /// assert_eq!(d[0], [-0.25, 0.25, 0.25, -0.25]);
 /// assert_eq!(d[1], [-0.25, -0.25, 0.25, 0.25]);
