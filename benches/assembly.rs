@@ -21,7 +21,7 @@ use std::time::Duration;
 use contact2d::assembly::{
     element_consistent_mass, element_stiffness, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
-use contact2d::material::Material;
+use contact2d::material::{Isotropic, Material};
 use contact2d::mesh::Mesh;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -38,7 +38,15 @@ use faer::{Conj, Par, Side};
 const SIZES: [usize; 3] = [21, 70, 223];
 
 fn steel() -> Material {
-    Material::plane_stress(2.058e11, 0.3, 7850.0, 0.001).unwrap()
+    Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 2.058e11,
+            poissons_ratio: 0.3,
+            density: 7850.0,
+        },
+        0.001,
+    )
+    .unwrap()
 }
 
 fn mesh(n: usize) -> Mesh {

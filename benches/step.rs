@@ -38,8 +38,15 @@ fn free_plate(refinement: usize) -> Simulation {
         ny * refinement,
     )
     .unwrap();
-    let material =
-        Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: YOUNGS_MODULUS,
+            poissons_ratio: POISSONS_RATIO,
+            density: DENSITY,
+        },
+        THICKNESS,
+    )
+    .unwrap();
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
         .time_step(TIME_STEP / refinement as f64)

@@ -59,9 +59,11 @@ fn free_plate(refinement: usize) -> Result<Simulation, Error> {
         ny * refinement,
     )?;
     let material = Material::plane_stress(
-        plate::YOUNGS_MODULUS,
-        plate::POISSONS_RATIO,
-        plate::DENSITY,
+        Isotropic {
+            youngs_modulus: plate::YOUNGS_MODULUS,
+            poissons_ratio: plate::POISSONS_RATIO,
+            density: plate::DENSITY,
+        },
         plate::THICKNESS,
     )?;
     DynamicContactProblem::builder()

@@ -57,7 +57,7 @@ pub mod prelude {
     pub use crate::contact::{Friction, Obstacle, PairStatus};
     pub use crate::integrator::{Factorization, ImpactCorrection, KimKwak};
     pub use crate::lcp::{LcpSolver, Lemke, Pgs};
-    pub use crate::material::Material;
+    pub use crate::material::{Isotropic, Material};
     pub use crate::mesh::{Edge, Mesh};
     pub use crate::problem::{Body, DynamicContactProblem, Energies, Simulation};
     pub use crate::Error;

@@ -1,8 +1,8 @@
 //! Linear elastic isotropic materials in plane stress or plane strain.
 //!
 //! A [`Material`] holds Young's modulus `E`, Poisson's ratio `nu`, the
-//! density `rho` and the out-of-plane thickness `t` of a two-dimensional
-//! body. Stresses and strains use Voigt notation with the *engineering*
+//! density `rho` (given together, by name, as [`Isotropic`]) and the
+//! out-of-plane thickness `t` of a two-dimensional body. Stresses and strains use Voigt notation with the *engineering*
 //! shear strain,
 //!
 //! ```text
@@ -41,12 +41,41 @@ pub enum PlaneCondition {
     PlaneStrain,
 }
 
+/// The three bulk parameters of a linear elastic isotropic solid, by name,
+/// so that a call site cannot swap two of them silently (Young's modulus
+/// and the density are often numbers of similar size).
+///
+/// This is plain data; [`Material::plane_stress`] and
+/// [`Material::plane_strain`] validate it together with the thickness.
+///
+/// ```
+/// use contact2d::material::{Isotropic, Material};
+/// # fn main() -> Result<(), contact2d::material::MaterialError> {
+/// let steel = Isotropic { youngs_modulus: 2.058e11, poissons_ratio: 0.3, density: 7850.0 };
+/// let plate = Material::plane_stress(steel, 0.001)?;
+/// let slice = Material::plane_strain(steel, 1.0)?;
+/// assert_eq!(plate.isotropic(), slice.isotropic());
+/// # Ok(()) }
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Isotropic {
+    /// Young's modulus `E` (force / area); finite and positive.
+    pub youngs_modulus: f64,
+    /// Poisson's ratio `nu`; finite and in the open interval `(-1, 0.5)`.
+    pub poissons_ratio: f64,
+    /// Density `rho`, mass per unit *volume*; finite and positive.
+    pub density: f64,
+}
+
 /// A validated linear elastic isotropic material with density and thickness.
 ///
 /// ```
-/// use contact2d::material::Material;
+/// use contact2d::material::{Isotropic, Material};
 /// # fn main() -> Result<(), contact2d::material::MaterialError> {
-/// let steel = Material::plane_stress(2.058e11, 0.3, 7850.0, 0.001)?;
+/// let steel = Material::plane_stress(
+///     Isotropic { youngs_modulus: 2.058e11, poissons_ratio: 0.3, density: 7850.0 },
+///     0.001,
+/// )?;
 /// assert!((steel.bar_wave_speed() - 5120.2).abs() < 0.1);
 /// assert!((steel.dilatational_wave_speed() - 5367.4).abs() < 0.1);
 /// # Ok(()) }
@@ -96,12 +125,15 @@ fn positive(value: f64) -> bool {
 
 impl Material {
     fn new(
-        youngs_modulus: f64,
-        poissons_ratio: f64,
-        density: f64,
+        parameters: Isotropic,
         thickness: f64,
         condition: PlaneCondition,
     ) -> Result<Material, MaterialError> {
+        let Isotropic {
+            youngs_modulus,
+            poissons_ratio,
+            density,
+        } = parameters;
         if !positive(youngs_modulus) {
             return Err(MaterialError::InvalidYoungsModulus {
                 value: youngs_modulus,
@@ -127,24 +159,14 @@ impl Material {
         })
     }
 
-    /// A plane-stress material (thin plate of the given thickness).
+    /// A plane-stress material: a thin plate of the given out-of-plane
+    /// `thickness`.
     ///
     /// # Errors
     /// [`MaterialError`] naming the first invalid parameter: `E > 0`,
     /// `-1 < nu < 0.5`, `density > 0`, `thickness > 0`, all finite.
-    pub fn plane_stress(
-        youngs_modulus: f64,
-        poissons_ratio: f64,
-        density: f64,
-        thickness: f64,
-    ) -> Result<Material, MaterialError> {
-        Material::new(
-            youngs_modulus,
-            poissons_ratio,
-            density,
-            thickness,
-            PlaneCondition::PlaneStress,
-        )
+    pub fn plane_stress(parameters: Isotropic, thickness: f64) -> Result<Material, MaterialError> {
+        Material::new(parameters, thickness, PlaneCondition::PlaneStress)
     }
 
     /// A plane-strain material; `thickness` is the length of the slice
@@ -152,19 +174,17 @@ impl Material {
     ///
     /// # Errors
     /// As [`Material::plane_stress`].
-    pub fn plane_strain(
-        youngs_modulus: f64,
-        poissons_ratio: f64,
-        density: f64,
-        thickness: f64,
-    ) -> Result<Material, MaterialError> {
-        Material::new(
-            youngs_modulus,
-            poissons_ratio,
-            density,
-            thickness,
-            PlaneCondition::PlaneStrain,
-        )
+    pub fn plane_strain(parameters: Isotropic, thickness: f64) -> Result<Material, MaterialError> {
+        Material::new(parameters, thickness, PlaneCondition::PlaneStrain)
+    }
+
+    /// The bulk parameters `E`, `nu`, `rho` this material was built from.
+    pub fn isotropic(&self) -> Isotropic {
+        Isotropic {
+            youngs_modulus: self.youngs_modulus,
+            poissons_ratio: self.poissons_ratio,
+            density: self.density,
+        }
     }
 
     /// Young's modulus `E`.
@@ -238,9 +258,17 @@ impl Material {
 mod tests {
     use super::*;
 
+    fn iso(youngs_modulus: f64, poissons_ratio: f64, density: f64) -> Isotropic {
+        Isotropic {
+            youngs_modulus,
+            poissons_ratio,
+            density,
+        }
+    }
+
     #[test]
     fn plane_stress_matrix() {
-        let m = Material::plane_stress(1.0, 0.25, 1.0, 1.0).unwrap();
+        let m = Material::plane_stress(iso(1.0, 0.25, 1.0), 1.0).unwrap();
         let d = m.constitutive_matrix();
         let c = 1.0 / (1.0 - 0.0625);
         assert!((d[0][0] - c).abs() < 1e-15 && (d[0][1] - 0.25 * c).abs() < 1e-15);
@@ -250,7 +278,7 @@ mod tests {
 
     #[test]
     fn plane_strain_matrix_and_wave_speeds() {
-        let m = Material::plane_strain(2.0, 0.3, 4.0, 1.0).unwrap();
+        let m = Material::plane_strain(iso(2.0, 0.3, 4.0), 1.0).unwrap();
         let d = m.constitutive_matrix();
         let lambda = 2.0 * 0.3 / (1.3 * 0.4);
         let mu = 2.0 / 2.6;
@@ -263,9 +291,25 @@ mod tests {
     }
 
     #[test]
+    fn parameters_are_kept_by_name() {
+        let p = iso(2.0, 0.3, 4.0);
+        let m = Material::plane_strain(p, 0.5).unwrap();
+        assert_eq!(m.isotropic(), p);
+        assert_eq!(
+            (
+                m.youngs_modulus(),
+                m.poissons_ratio(),
+                m.density(),
+                m.thickness()
+            ),
+            (2.0, 0.3, 4.0, 0.5)
+        );
+    }
+
+    #[test]
     fn invalid_parameters_are_named() {
         use MaterialError::*;
-        let ps = Material::plane_stress;
+        let ps = |e, nu, rho, t| Material::plane_stress(iso(e, nu, rho), t);
         assert_eq!(
             ps(0.0, 0.3, 1.0, 1.0),
             Err(InvalidYoungsModulus { value: 0.0 })
@@ -293,7 +337,7 @@ mod tests {
         assert_eq!(ps(1.0, 0.3, -1.0, 1.0), Err(InvalidDensity { value: -1.0 }));
         assert_eq!(ps(1.0, 0.3, 1.0, 0.0), Err(InvalidThickness { value: 0.0 }));
         assert!(matches!(
-            Material::plane_strain(1.0, 0.3, 1.0, f64::NAN),
+            Material::plane_strain(iso(1.0, 0.3, 1.0), f64::NAN),
             Err(InvalidThickness { .. })
         ));
     }

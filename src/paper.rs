@@ -14,7 +14,7 @@
 //! | [`round_plate`] | one plate with an arc bottom, 8x8 Q4 | 9 node-to-wall, mu = 0.1 | 162 | 10 us | 300 |
 
 use crate::integrator::KimKwak;
-use crate::material::Material;
+use crate::material::{Isotropic, Material};
 use crate::mesh::{Edge, Mesh};
 use crate::prelude::Obstacle;
 use crate::problem::{Body, DynamicContactProblem, DynamicContactProblemBuilder};
@@ -169,7 +169,14 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
     let dy = WIDTH / ny as f64;
     let rod1 = structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy])?;
     let rod2 = structured(n2x, ny, |i, j| [i as f64 * h, j as f64 * dy])?;
-    let steel = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    let steel = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: YOUNGS_MODULUS,
+            poissons_ratio: POISSONS_RATIO,
+            density: DENSITY,
+        },
+        THICKNESS,
+    )?;
     let pairs = (0..=ny)
         .map(|j| (j * (n1x + 1) + n1x, j * (n2x + 1)))
         .collect();
@@ -191,7 +198,14 @@ pub fn oblique_plate(mu: f64) -> Result<DynamicContactProblemBuilder, Error> {
     let (nx, ny) = ELEMENTS;
     let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx, ny)?;
     let bottom = mesh.edge_nodes(Edge::Bottom)?;
-    let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: YOUNGS_MODULUS,
+            poissons_ratio: POISSONS_RATIO,
+            density: DENSITY,
+        },
+        THICKNESS,
+    )?;
     Ok(DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
@@ -213,7 +227,14 @@ pub fn oblique_plate_refined(
     let (nx, ny) = ELEMENTS;
     let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx * r, ny * r)?;
     let bottom = mesh.edge_nodes(Edge::Bottom)?;
-    let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: YOUNGS_MODULUS,
+            poissons_ratio: POISSONS_RATIO,
+            density: DENSITY,
+        },
+        THICKNESS,
+    )?;
     Ok(DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
@@ -236,7 +257,14 @@ pub fn round_plate() -> Result<DynamicContactProblemBuilder, Error> {
         [x, (1.0 - s) * arc(x) + s * HEIGHT]
     })?;
     let bottom: Vec<usize> = (0..=nx).collect();
-    let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: YOUNGS_MODULUS,
+            poissons_ratio: POISSONS_RATIO,
+            density: DENSITY,
+        },
+        THICKNESS,
+    )?;
     Ok(DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, FRICTION)

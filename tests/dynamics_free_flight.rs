@@ -22,7 +22,15 @@ fn tumbling_plate(integrator: KimKwak) -> Simulation {
             [0.1 - omega * dy + 2.0 * dx, 0.05 + omega * dx - 1.0 * dy]
         })
         .collect();
-    let material = Material::plane_stress(1.0e4, 0.25, 1.0e4, 0.01).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0e4,
+            poissons_ratio: 0.25,
+            density: 1.0e4,
+        },
+        0.01,
+    )
+    .unwrap();
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity_field(velocity))
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.3)

@@ -11,7 +11,15 @@ fn plate_body() -> Body {
     let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 4, 2).unwrap();
     Body::new(
         mesh,
-        Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01).unwrap(),
+        Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0e4,
+                poissons_ratio: 0.0,
+                density: 1.0e4,
+            },
+            0.01,
+        )
+        .unwrap(),
     )
 }
 
@@ -138,7 +146,15 @@ fn invalid_descriptions_are_errors() {
     // No coincident nodes between two bodies far apart.
     let far = Body::new(
         Mesh::rectangle([1.0, 1.0], [0.08, 0.04], 4, 2).unwrap(),
-        Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01).unwrap(),
+        Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0e4,
+                poissons_ratio: 0.0,
+                density: 1.0e4,
+            },
+            0.01,
+        )
+        .unwrap(),
     );
     let err = build(|b| {
         b.body(plate_body())

@@ -9,7 +9,15 @@ const GRAVITY: f64 = -9.81;
 
 fn plate(y0: f64) -> (Mesh, Material) {
     let mesh = Mesh::rectangle([0.0, y0], [0.08, 0.04], 8, 4).unwrap();
-    let material = Material::plane_stress(1.0e4, 0.2, 1.0e3, 0.01).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0e4,
+            poissons_ratio: 0.2,
+            density: 1.0e3,
+        },
+        0.01,
+    )
+    .unwrap();
     (mesh, material)
 }
 
@@ -115,7 +123,15 @@ fn a_prestretched_bar_at_its_static_solution_stays_at_rest() {
     // (bilinear elements reproduce it), so nothing may move.
     let (length, delta) = (0.08, 1e-3);
     let mesh = Mesh::rectangle([0.0, 0.0], [length, 0.02], 8, 2).unwrap();
-    let material = Material::plane_stress(1.0e4, 0.0, 1.0e3, 0.01).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0e4,
+            poissons_ratio: 0.0,
+            density: 1.0e3,
+        },
+        0.01,
+    )
+    .unwrap();
     let left = mesh.edge_nodes(Edge::Left).unwrap();
     let right = mesh.edge_nodes(Edge::Right).unwrap();
     let initial: Vec<f64> = mesh
@@ -155,7 +171,15 @@ fn sliding_down_a_polyline_valley_rebuilds_operators_and_keeps_the_energy_balanc
     // valley slides down under gravity: its contact normals rotate where
     // the nodes pass the vertex, so the rows of Dn and Dt change.
     let mesh = Mesh::rectangle([-0.08, 0.0801], [0.04, 0.02], 4, 2).unwrap();
-    let material = Material::plane_stress(1.0e5, 0.2, 1.0e3, 0.01).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0e5,
+            poissons_ratio: 0.2,
+            density: 1.0e3,
+        },
+        0.01,
+    )
+    .unwrap();
     let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
     let weight = weight_vector(&mesh, &material);
     let valley = Obstacle::polyline(vec![[-2.0, 2.0], [0.0, 0.0], [2.0, 2.0]]).unwrap();

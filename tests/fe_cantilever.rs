@@ -26,7 +26,7 @@
 mod fe_common;
 
 use contact2d::assembly::{add_edge_traction_field, BodyRef, DofMap, MassMatrix, SystemMatrices};
-use contact2d::material::Material;
+use contact2d::material::{Isotropic, Material};
 use contact2d::mesh::{Edge, Mesh};
 use fe_common::{max_abs, solve_static};
 
@@ -63,7 +63,15 @@ struct Result {
 fn solve(ny: usize) -> Result {
     let nx = 4 * ny;
     let mesh = Mesh::rectangle([0.0, -D / 2.0], [L, D], nx, ny).unwrap();
-    let mat = Material::plane_stress(E, NU, 1.0, 1.0).unwrap();
+    let mat = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: E,
+            poissons_ratio: NU,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap();
     let mut dofs = DofMap::new(&[mesh.num_nodes()]);
     for n in mesh.edge_nodes(Edge::Left).unwrap() {
         let u = exact(mesh.nodes()[n]);

@@ -7,7 +7,7 @@ use contact2d::assembly::{
     element_lumped_mass, element_stiffness, element_stress, AssemblyError, BodyRef, DofMap,
     MassMatrix, SystemMatrices,
 };
-use contact2d::material::{Material, MaterialError};
+use contact2d::material::{Isotropic, Material, MaterialError};
 use contact2d::mesh::{Edge, Mesh, MeshError};
 
 fn square() -> Vec<[f64; 2]> {
@@ -149,7 +149,15 @@ fn invalid_meshes() {
 #[test]
 fn invalid_materials() {
     use MaterialError::*;
-    for f in [Material::plane_stress, Material::plane_strain] {
+    for condition in [Material::plane_stress, Material::plane_strain] {
+        let f = |youngs_modulus, poissons_ratio, density, thickness| {
+            let parameters = Isotropic {
+                youngs_modulus,
+                poissons_ratio,
+                density,
+            };
+            condition(parameters, thickness)
+        };
         for e in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             assert!(matches!(
                 f(e, 0.3, 1.0, 1.0),
@@ -171,15 +179,30 @@ fn invalid_materials() {
         // the limits inside the open interval are accepted
         assert!(f(1.0, 0.4999, 1.0, 1.0).is_ok() && f(1.0, -0.999, 1.0, 1.0).is_ok());
     }
-    let msg = Material::plane_stress(1.0, 0.6, 1.0, 1.0)
-        .unwrap_err()
-        .to_string();
+    let msg = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0,
+            poissons_ratio: 0.6,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(msg.contains("Poisson") && msg.contains("0.6"), "{msg}");
 }
 
 #[test]
 fn invalid_elements_and_loads() {
-    let mat = Material::plane_stress(1.0, 0.3, 1.0, 1.0).unwrap();
+    let mat = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0,
+            poissons_ratio: 0.3,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap();
     let cw = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]];
     let nan = [[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0], [0.0, 1.0]];
     let ok = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
@@ -260,7 +283,15 @@ fn invalid_elements_and_loads() {
 fn invalid_dofs_and_assembly() {
     let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 2, 1).unwrap();
     let other = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 1, 2).unwrap();
-    let mat = Material::plane_stress(1.0, 0.3, 1.0, 1.0).unwrap();
+    let mat = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0,
+            poissons_ratio: 0.3,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap();
     let mut dofs = DofMap::new(&[mesh.num_nodes()]);
     assert_eq!(
         dofs.prescribe(1, 0, 0, 0.0),
@@ -319,7 +350,14 @@ fn invalid_dofs_and_assembly() {
 fn errors_convert_into_the_crate_error() {
     fn build() -> Result<SystemMatrices, contact2d::Error> {
         let mesh = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 2, 2)?;
-        let mat = Material::plane_stress(1.0, 0.3, 1.0, 1.0)?;
+        let mat = Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0,
+                poissons_ratio: 0.3,
+                density: 1.0,
+            },
+            1.0,
+        )?;
         let mut dofs = DofMap::new(&[mesh.num_nodes()]);
         dofs.prescribe(0, 99, 0, 0.0)?;
         Ok(SystemMatrices::assemble(

@@ -11,7 +11,7 @@ mod fe_common;
 use contact2d::assembly::{
     add_edge_traction, element_stress, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
-use contact2d::material::Material;
+use contact2d::material::{Isotropic, Material};
 use contact2d::mesh::Mesh;
 use fe_common::{max_abs, solve_static};
 use proptest::prelude::*;
@@ -108,8 +108,24 @@ fn macneal_harder_displacement_patch() {
     // and the same in SI steel at millimetre size, to exercise relative tolerances.
     for (scale, e, nu) in [(1.0, 1.0e6, 0.25), (1.0e-3, 2.1e11, 0.3)] {
         for mat in [
-            Material::plane_stress(e, nu, 7850.0, 0.001).unwrap(),
-            Material::plane_strain(e, nu, 7850.0, 1.0).unwrap(),
+            Material::plane_stress(
+                Isotropic {
+                    youngs_modulus: e,
+                    poissons_ratio: nu,
+                    density: 7850.0,
+                },
+                0.001,
+            )
+            .unwrap(),
+            Material::plane_strain(
+                Isotropic {
+                    youngs_modulus: e,
+                    poissons_ratio: nu,
+                    density: 7850.0,
+                },
+                1.0,
+            )
+            .unwrap(),
         ] {
             let mesh = macneal_harder(scale);
             let g = [[1e-3, 0.5e-3], [0.5e-3, 1e-3]];
@@ -126,7 +142,15 @@ fn macneal_harder_traction_patch() {
     // right edge carries the traction (s, 0). Exact: u = s/E x, v = -nu s/E y.
     let mesh = macneal_harder(1.0);
     let (e, nu, s) = (1.0e6, 0.25, 1.0e3);
-    let mat = Material::plane_stress(e, nu, 1.0, 0.01).unwrap();
+    let mat = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: e,
+            poissons_ratio: nu,
+            density: 1.0,
+        },
+        0.01,
+    )
+    .unwrap();
     let mut dofs = DofMap::new(&[mesh.num_nodes()]);
     dofs.prescribe(0, 0, 0, 0.0).unwrap();
     dofs.prescribe(0, 0, 1, 0.0).unwrap();
@@ -177,7 +201,7 @@ proptest! {
             }
         }
         let mesh = Mesh::new(nodes, base.elements().to_vec()).unwrap();
-        let mat = Material::plane_stress(5.0e3, nu, 1.0, 0.2).unwrap();
+        let mat = Material::plane_stress(Isotropic { youngs_modulus: 5.0e3, poissons_ratio: nu, density: 1.0 }, 0.2).unwrap();
         let g = [[grad[0], grad[1]], [grad[2], grad[3]]];
         let (err, stresses) = displacement_patch(&mesh, &mat, u0, g);
         prop_assert!(err <= 1e-11, "relative nodal error {:e}", err);

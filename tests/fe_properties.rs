@@ -10,7 +10,7 @@ use contact2d::assembly::{
     element_consistent_mass, element_lumped_mass, element_stiffness, shape_function_derivatives,
     shape_functions, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
-use contact2d::material::Material;
+use contact2d::material::{Isotropic, Material};
 use contact2d::mesh::Mesh;
 use fe_common::{eigenvalues8, max_abs, quad_area};
 use proptest::prelude::*;
@@ -60,9 +60,25 @@ fn material() -> impl Strategy<Value = Material> {
         .prop_map(|(log_e, nu, log_rho, log_t, stress)| {
             let (e, rho, t) = (10f64.powf(log_e), 10f64.powf(log_rho), 10f64.powf(log_t));
             if stress {
-                Material::plane_stress(e, nu, rho, t).unwrap()
+                Material::plane_stress(
+                    Isotropic {
+                        youngs_modulus: e,
+                        poissons_ratio: nu,
+                        density: rho,
+                    },
+                    t,
+                )
+                .unwrap()
             } else {
-                Material::plane_strain(e, nu, rho, t).unwrap()
+                Material::plane_strain(
+                    Isotropic {
+                        youngs_modulus: e,
+                        poissons_ratio: nu,
+                        density: rho,
+                    },
+                    t,
+                )
+                .unwrap()
             }
         })
 }

@@ -252,9 +252,18 @@ pub fn von_mises(stress: [f64; 3], material: &Material) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::material::Isotropic;
 
     fn steel() -> Material {
-        Material::plane_stress(200.0, 0.3, 2.0, 0.5).unwrap()
+        Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 200.0,
+                poissons_ratio: 0.3,
+                density: 2.0,
+            },
+            0.5,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -285,7 +294,15 @@ mod tests {
     #[test]
     fn square_stiffness_matches_the_closed_form() {
         // Unit square, E = 1, nu = 0, t = 1: k_00 = (D11 + D33) / 3 = 1/3 + 1/6 = 1/2
-        let mat = Material::plane_stress(1.0, 0.0, 1.0, 1.0).unwrap();
+        let mat = Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0,
+                poissons_ratio: 0.0,
+                density: 1.0,
+            },
+            1.0,
+        )
+        .unwrap();
         let coords = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         let k = element_stiffness(&coords, &mat).unwrap();
         assert!((k[0][0] - 0.5).abs() < 1e-15);
@@ -339,7 +356,15 @@ mod tests {
         let ps = steel();
         assert!((von_mises([1.0, 0.0, 0.0], &ps) - 1.0).abs() < 1e-15);
         assert!((von_mises([0.0, 0.0, 1.0], &ps) - 3f64.sqrt()).abs() < 1e-15);
-        let pe = Material::plane_strain(200.0, 0.25, 2.0, 1.0).unwrap();
+        let pe = Material::plane_strain(
+            Isotropic {
+                youngs_modulus: 200.0,
+                poissons_ratio: 0.25,
+                density: 2.0,
+            },
+            1.0,
+        )
+        .unwrap();
         // sxx = syy = 1, szz = 0.5: sqrt((0 + 0.25 + 0.25)/2) = 0.5
         assert!((von_mises([1.0, 1.0, 0.0], &pe) - 0.5).abs() < 1e-15);
     }

@@ -78,11 +78,12 @@ pub fn add_body_force(
 ///
 /// ```
 /// use contact2d::assembly::add_edge_traction;
-/// use contact2d::material::Material;
+/// use contact2d::material::{Isotropic, Material};
 /// use contact2d::mesh::{Edge, Mesh};
 /// # fn main() -> Result<(), contact2d::Error> {
 /// let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 4, 2)?;
-/// let mat = Material::plane_stress(1.0, 0.3, 1.0, 0.1)?;
+/// let parameters = Isotropic { youngs_modulus: 1.0, poissons_ratio: 0.3, density: 1.0 };
+/// let mat = Material::plane_stress(parameters, 0.1)?;
 /// let mut load = vec![0.0; 2 * mesh.num_nodes()];
 /// add_edge_traction(&mesh, &mat, &mesh.edge_nodes(Edge::Top)?, [0.0, -5.0], &mut load)?;
 /// let total: f64 = load.iter().skip(1).step_by(2).sum();
@@ -185,6 +186,7 @@ pub fn add_edge_traction_field(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::material::Isotropic;
     use crate::mesh::Edge;
 
     fn setup() -> (Mesh, Material) {
@@ -195,7 +197,18 @@ mod tests {
             |s| [2.0 * s, 1.0 + 0.1 * s],
         )
         .unwrap();
-        (mesh, Material::plane_stress(1.0, 0.3, 1.0, 0.5).unwrap())
+        (
+            mesh,
+            Material::plane_stress(
+                Isotropic {
+                    youngs_modulus: 1.0,
+                    poissons_ratio: 0.3,
+                    density: 1.0,
+                },
+                0.5,
+            )
+            .unwrap(),
+        )
     }
 
     #[test]

@@ -53,11 +53,12 @@
 //!
 //! ```
 //! use contact2d::assembly::{add_body_force, BodyRef, DofMap, MassMatrix, SystemMatrices};
-//! use contact2d::material::Material;
+//! use contact2d::material::{Isotropic, Material};
 //! use contact2d::mesh::{Edge, Mesh};
 //! # fn main() -> Result<(), contact2d::Error> {
 //! let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 8, 4)?;
-//! let steel = Material::plane_stress(2.0e11, 0.3, 7850.0, 0.01)?;
+//! let steel = Isotropic { youngs_modulus: 2.0e11, poissons_ratio: 0.3, density: 7850.0 };
+//! let steel = Material::plane_stress(steel, 0.01)?;
 //! let mut dofs = DofMap::new(&[mesh.num_nodes()]);
 //! for node in mesh.edge_nodes(Edge::Left)? {
 //!     dofs.prescribe(0, node, 0, 0.0)?;

@@ -72,11 +72,12 @@ const NOT_FREE: u32 = u32::MAX;
 ///
 /// ```
 /// use contact2d::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
-/// use contact2d::material::Material;
+/// use contact2d::material::{Isotropic, Material};
 /// use contact2d::mesh::Mesh;
 /// # fn main() -> Result<(), contact2d::Error> {
 /// let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?;
-/// let mat = Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01)?;
+/// let parameters = Isotropic { youngs_modulus: 1.0e4, poissons_ratio: 0.0, density: 1.0e4 };
+/// let mat = Material::plane_stress(parameters, 0.01)?;
 /// let dofs = DofMap::new(&[mesh.num_nodes()]);
 /// let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)?;
 /// assert_eq!(sys.num_free(), 306);

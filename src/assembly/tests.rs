@@ -1,7 +1,7 @@
 //! Unit tests of global assembly against a dense reference.
 
 use super::*;
-use crate::material::Material;
+use crate::material::{Isotropic, Material};
 use crate::mesh::Mesh;
 
 /// Dense K and M (consistent) over all DOFs of several bodies.
@@ -52,8 +52,24 @@ fn fixture() -> (Mesh, Mesh, Material, Material) {
     )
     .unwrap();
     let b = Mesh::rectangle([4.0, 0.0], [1.0, 1.0], 1, 2).unwrap();
-    let ma = Material::plane_stress(10.0, 0.3, 2.0, 0.5).unwrap();
-    let mb = Material::plane_strain(3.0, 0.2, 1.0, 1.5).unwrap();
+    let ma = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 10.0,
+            poissons_ratio: 0.3,
+            density: 2.0,
+        },
+        0.5,
+    )
+    .unwrap();
+    let mb = Material::plane_strain(
+        Isotropic {
+            youngs_modulus: 3.0,
+            poissons_ratio: 0.2,
+            density: 1.0,
+        },
+        1.5,
+    )
+    .unwrap();
     (a, b, ma, mb)
 }
 
@@ -164,7 +180,15 @@ fn reassemble_and_combinations() {
         SystemMatrices::assemble(&[BodyRef::new(&a, &ma)], &dofs, MassMatrix::Consistent).unwrap();
     let k0 = sys.stiffness_values().to_vec();
     let m0 = sys.mass_values().to_vec();
-    let stiffer = Material::plane_stress(30.0, 0.3, 4.0, 0.5).unwrap();
+    let stiffer = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 30.0,
+            poissons_ratio: 0.3,
+            density: 4.0,
+        },
+        0.5,
+    )
+    .unwrap();
     sys.reassemble(&[BodyRef::new(&a, &stiffer)]).unwrap();
     for (k, k0) in sys.stiffness_values().iter().zip(&k0) {
         assert!((k - 3.0 * k0).abs() <= 1e-14 * k0.abs().max(1.0));
@@ -227,7 +251,15 @@ fn reassemble_and_combinations() {
 #[test]
 fn everything_prescribed_gives_empty_matrices() {
     let small = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 1, 1).unwrap();
-    let mat = Material::plane_stress(1.0, 0.0, 1.0, 1.0).unwrap();
+    let mat = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0,
+            poissons_ratio: 0.0,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap();
     let mut dofs = DofMap::new(&[4]);
     for n in 0..4 {
         dofs.prescribe(0, n, 0, small.nodes()[n][0]).unwrap();
@@ -247,7 +279,15 @@ fn node_block_product_matches_the_dense_product() {
     // Every node free: K is also stored by 2 x 2 node blocks, and the
     // product uses them; with a support it cannot (checked above).
     let (a, b, ma, mb) = fixture();
-    let stiffer = Material::plane_stress(25.0, 0.1, 2.0, 0.5).unwrap();
+    let stiffer = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 25.0,
+            poissons_ratio: 0.1,
+            density: 2.0,
+        },
+        0.5,
+    )
+    .unwrap();
     let dofs = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
     let mut sys = SystemMatrices::assemble(
         &[BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)],

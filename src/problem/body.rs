@@ -54,7 +54,8 @@ impl NodalField {
 /// use contact2d::prelude::*;
 /// # fn main() -> Result<(), contact2d::Error> {
 /// let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.02], 60, 6)?;
-/// let rod = Body::new(mesh, Material::plane_stress(2.058e11, 0.3, 7850.0, 0.001)?)
+/// let steel = Isotropic { youngs_modulus: 2.058e11, poissons_ratio: 0.3, density: 7850.0 };
+/// let rod = Body::new(mesh, Material::plane_stress(steel, 0.001)?) // 1 mm thick
 ///     .with_initial_velocity([1.0, 0.0]);
 /// # let _ = rod; Ok(()) }
 /// ```

@@ -9,7 +9,8 @@
 //! // Example 2 of the paper: a plate falling obliquely on a rigid wall.
 //! let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?;
 //! let bottom = mesh.edge_nodes(Edge::Bottom)?;
-//! let plate = Body::new(mesh, Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01)?)
+//! let material = Isotropic { youngs_modulus: 1.0e4, poissons_ratio: 0.0, density: 1.0e4 };
+//! let plate = Body::new(mesh, Material::plane_stress(material, 0.01)?) // 1 cm thick
 //!     .with_initial_velocity([0.1, -0.1]);
 //!
 //! let mut simulation = DynamicContactProblem::builder()
