@@ -95,10 +95,15 @@ fn run() -> Result<(), Box<dyn Error>> {
         let directory = root.join(run);
         let mut simulation = paper::rod_impact(integrator)?.build()?;
 
-        // Rod 2 (body 1) is 30 x 6 elements: its face node (0, j) is number 31 j.
+        // Rod 2's (body 1) face node (0, j) is the partner of pair j.
+        let rod2 = simulation.bodies()[1].mesh();
+        let face_node = |j| {
+            rod2.structured_node(0, j)
+                .ok_or("rod 2 is a structured mesh")
+        };
         let probes = vec![
-            Probe::new("b2_centre", 1, 31 * CENTRE_PAIR),
-            Probe::new("b2_edge", 1, 31 * EDGE_PAIR),
+            Probe::new("b2_centre", 1, face_node(CENTRE_PAIR)?),
+            Probe::new("b2_edge", 1, face_node(EDGE_PAIR)?),
         ];
         let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("rods", 4)))?;
         recorder.record(&simulation);

@@ -1,5 +1,5 @@
-//! The paper's three benchmark problems, exactly as `examples.md` of this
-//! project fixes them (SI units).
+//! The paper's three benchmark problems, exactly as `docs/validation.md`
+//! fixes them (SI units).
 //!
 //! Each function returns a [`DynamicContactProblemBuilder`] with the
 //! bodies, pairs, friction, integrator and time step set, so a test, a
@@ -127,32 +127,6 @@ pub mod round {
     }
 }
 
-/// A structured mesh of `nx x ny` Q4 elements with node `(i, j)` (number
-/// `j (nx + 1) + i`) at `position(i, j)`.
-fn structured(
-    nx: usize,
-    ny: usize,
-    position: impl Fn(usize, usize) -> [f64; 2],
-) -> Result<Mesh, Error> {
-    let nodes = (0..=ny)
-        .flat_map(|j| (0..=nx).map(move |i| (i, j)))
-        .map(|(i, j)| position(i, j))
-        .collect();
-    let node = |i: usize, j: usize| j * (nx + 1) + i;
-    let elements = (0..ny)
-        .flat_map(|j| (0..nx).map(move |i| (i, j)))
-        .map(|(i, j)| {
-            [
-                node(i, j),
-                node(i + 1, j),
-                node(i + 1, j + 1),
-                node(i, j + 1),
-            ]
-        })
-        .collect();
-    Ok(Mesh::new(nodes, elements)?)
-}
-
 /// Example 1 with the given integrator (the paper's runs: `(gamma, beta)
 /// = (0.5, 0.25)` and `(0.6, 0.3025)`).
 ///
@@ -167,8 +141,10 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
     let (n1x, ny) = ELEMENTS_1;
     let (n2x, _) = ELEMENTS_2;
     let dy = WIDTH / ny as f64;
-    let rod1 = structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy])?;
-    let rod2 = structured(n2x, ny, |i, j| [i as f64 * h, j as f64 * dy])?;
+    // Node positions as multiples of h (not an interpolation between the
+    // rods' ends), so that rod 1's face nodes sit at x = 0 exactly.
+    let rod1 = Mesh::structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy])?;
+    let rod2 = Mesh::structured(n2x, ny, |i, j| [i as f64 * h, j as f64 * dy])?;
     let steel = Material::plane_stress(
         Isotropic {
             youngs_modulus: YOUNGS_MODULUS,
@@ -177,8 +153,11 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
         },
         THICKNESS,
     )?;
-    let pairs = (0..=ny)
-        .map(|j| (j * (n1x + 1) + n1x, j * (n2x + 1)))
+    // Face node (n1x, j) of rod 1 against (0, j) of rod 2, from y = 0 up.
+    let pairs = rod1
+        .edge_nodes(Edge::Right)?
+        .into_iter()
+        .zip(rod2.edge_nodes(Edge::Left)?)
         .collect();
     Ok(DynamicContactProblem::builder()
         .body(Body::new(rod1, steel).with_initial_velocity([INITIAL_VELOCITY, 0.0]))
@@ -194,30 +173,14 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
 /// (0.1, -0.1) m/s and touches the rigid wall `y = 0` with its 17 bottom
 /// nodes (pairs numbered left to right); trapezoidal rule, `dt = 5 ms`.
 pub fn oblique_plate(mu: f64) -> Result<DynamicContactProblemBuilder, Error> {
-    use plate::*;
-    let (nx, ny) = ELEMENTS;
-    let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx, ny)?;
-    let bottom = mesh.edge_nodes(Edge::Bottom)?;
-    let material = Material::plane_stress(
-        Isotropic {
-            youngs_modulus: YOUNGS_MODULUS,
-            poissons_ratio: POISSONS_RATIO,
-            density: DENSITY,
-        },
-        THICKNESS,
-    )?;
-    Ok(DynamicContactProblem::builder()
-        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
-        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
-        .integrator(KimKwak::trapezoidal())
-        .time_step(TIME_STEP))
+    oblique_plate_refined(mu, 1)
 }
 
 /// Example 2 refined `refinement` times in each direction: `16 r x 8 r`
 /// elements, `dt = 5 ms / r` (the same Courant number), `16 r + 1` bottom
-/// pairs; `refinement = 1` is [`oblique_plate`]. Used by the scaling
-/// benchmarks: 306 DOFs at `r = 1`, 1122 at 2, 4290 at 4, 16 770 at 8,
-/// 66 306 at 16, 263 682 at 32.
+/// pairs; `refinement = 1` is [`oblique_plate`] (and `0` is taken as 1).
+/// Used by the scaling benchmarks: 306 DOFs at `r = 1`, 1122 at 2, 4290 at
+/// 4, 16 770 at 8, 66 306 at 16, 263 682 at 32.
 pub fn oblique_plate_refined(
     mu: f64,
     refinement: usize,
@@ -251,12 +214,14 @@ pub fn oblique_plate_refined(
 pub fn round_plate() -> Result<DynamicContactProblemBuilder, Error> {
     use round::*;
     let (nx, ny) = ELEMENTS;
-    let mesh = structured(nx, ny, |i, j| {
+    // Written out rather than `Mesh::mapped`, which interpolates x too and
+    // would round the columns' abscissae differently.
+    let mesh = Mesh::structured(nx, ny, |i, j| {
         let x = -0.5 * WIDTH + (WIDTH / nx as f64) * i as f64;
         let s = j as f64 / ny as f64;
         [x, (1.0 - s) * arc(x) + s * HEIGHT]
     })?;
-    let bottom: Vec<usize> = (0..=nx).collect();
+    let bottom = mesh.edge_nodes(Edge::Bottom)?;
     let material = Material::plane_stress(
         Isotropic {
             youngs_modulus: YOUNGS_MODULUS,
@@ -270,4 +235,47 @@ pub fn round_plate() -> Result<DynamicContactProblemBuilder, Error> {
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, FRICTION)
         .integrator(KimKwak::trapezoidal())
         .time_step(TIME_STEP))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's meshes are the mesh module's structured grids, with the
+    /// node numbering and the coordinates (bit for bit) of the formulas in
+    /// the documentation above.
+    #[test]
+    fn paper_meshes_are_structured_with_the_documented_nodes() {
+        let rods = rod_impact(KimKwak::trapezoidal()).unwrap().build().unwrap();
+        let (rod1, rod2) = (rods.bodies()[0].mesh(), rods.bodies()[1].mesh());
+        assert_eq!(rod1.structured_size(), Some(rods::ELEMENTS_1));
+        assert_eq!(rod2.structured_size(), Some(rods::ELEMENTS_2));
+        let (h, dy) = (rods::ELEMENT_SIZE, rods::WIDTH / 6.0);
+        for j in 0..=6 {
+            for i in 0..=60 {
+                let p = rod1.nodes()[j * 61 + i];
+                assert_eq!(p, [(i as f64 - 60.0) * h, j as f64 * dy]);
+            }
+            for i in 0..=30 {
+                assert_eq!(rod2.nodes()[j * 31 + i], [i as f64 * h, j as f64 * dy]);
+            }
+        }
+        // The pairs are these two edges, zipped.
+        let face1: Vec<_> = (0..=6).map(|j| j * 61 + 60).collect();
+        let face2: Vec<_> = (0..=6).map(|j| j * 31).collect();
+        assert_eq!(rod1.edge_nodes(Edge::Right).unwrap(), face1);
+        assert_eq!(rod2.edge_nodes(Edge::Left).unwrap(), face2);
+
+        let round = round_plate().unwrap().build().unwrap();
+        let mesh = round.bodies()[0].mesh();
+        assert_eq!(mesh.structured_size(), Some(round::ELEMENTS));
+        for j in 0..=8 {
+            for i in 0..=8 {
+                let x = -0.05 + (0.1 / 8.0) * i as f64;
+                let s = j as f64 / 8.0;
+                let y = (1.0 - s) * round::arc(x) + s * round::HEIGHT;
+                assert_eq!(mesh.nodes()[j * 9 + i], [x, y]);
+            }
+        }
+    }
 }

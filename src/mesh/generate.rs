@@ -28,8 +28,8 @@ fn reserve<T>(n: usize, nx: usize, ny: usize) -> Result<Vec<T>, MeshError> {
     Ok(v)
 }
 
-/// Node and element lists of a structured `nx x ny` grid whose node `(i, j)`
-/// is at `position(i, j)`.
+/// The structured `nx x ny` grid whose node `(i, j)` is at `position(i, j)`
+/// (see [`Mesh::structured`]).
 fn structured(
     nx: usize,
     ny: usize,
@@ -59,6 +59,44 @@ fn fraction(k: usize, n: usize) -> f64 {
 }
 
 impl Mesh {
+    /// A structured `nx x ny` mesh whose node `(i, j)`, `0 <= i <= nx`,
+    /// `0 <= j <= ny`, sits at `position(i, j)` and is number
+    /// `j (nx + 1) + i`; element `(i, j)` is number `j nx + i` with corners
+    /// `(i, j), (i+1, j), (i+1, j+1), (i, j+1)`.
+    ///
+    /// This is the generator behind [`Mesh::rectangle`] and [`Mesh::mapped`],
+    /// for grids whose node positions are best written directly (a formula
+    /// in `i` and `j` gives exactly the coordinates it computes, where an
+    /// interpolation between curves would round differently). `position` is
+    /// called once per node, row by row from `j = 0`; `i` must increase to
+    /// the right and `j` upwards so that the elements are counter-clockwise.
+    /// The mesh is structured: [`Mesh::structured_node`], [`Mesh::edge_nodes`]
+    /// and the four edge node sets are available.
+    ///
+    /// ```
+    /// use contact2d::mesh::{Edge, Mesh};
+    /// # fn main() -> Result<(), contact2d::mesh::MeshError> {
+    /// let h = 0.1 / 30.0;
+    /// // Rod 2 of Example 1: square elements of side h, nodes at multiples of h.
+    /// let rod = Mesh::structured(30, 6, |i, j| [i as f64 * h, j as f64 * h])?;
+    /// assert_eq!(rod.nodes()[rod.structured_node(3, 2).unwrap()], [3.0 * h, 2.0 * h]);
+    /// assert_eq!(rod.edge_nodes(Edge::Left)?, (0..7).map(|j| 31 * j).collect::<Vec<_>>());
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// # Errors
+    /// [`MeshError::InvalidDivisions`] if `nx` or `ny` is zero (or the mesh
+    /// is too large to count or allocate), [`MeshError::NonFiniteCoordinate`]
+    /// if a position is NaN or infinite, [`MeshError::InvertedElement`] if
+    /// the positions make an element clockwise or degenerate.
+    pub fn structured(
+        nx: usize,
+        ny: usize,
+        position: impl FnMut(usize, usize) -> [f64; 2],
+    ) -> Result<Mesh, MeshError> {
+        structured(nx, ny, position)
+    }
+
     /// A structured `nx x ny` mesh of the rectangle
     /// `[x0, x0 + width] x [y0, y0 + height]`, `origin = (x0, y0)`,
     /// `size = (width, height)`. Node `(i, j)` sits at

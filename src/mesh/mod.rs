@@ -19,9 +19,12 @@
 //!
 //!   (a transfinite map linear in the second direction). Example 3's plate
 //!   with a circular-arc bottom is such a mesh.
+//! - [`Mesh::structured`]: a structured `nx x ny` grid with node `(i, j)`
+//!   wherever a given function of `i` and `j` puts it (the two generators
+//!   above are special cases).
 //! - [`Mesh::new`]: any nodes and connectivity.
 //!
-//! In both structured generators node `(i, j)`, `0 <= i <= nx`,
+//! In the structured generators node `(i, j)`, `0 <= i <= nx`,
 //! `0 <= j <= ny`, is number `j (nx + 1) + i` and element `(i, j)`,
 //! `0 <= i < nx`, `0 <= j < ny`, is number `j nx + i` with corners
 //! `(i, j), (i+1, j), (i+1, j+1), (i, j+1)`. The four edges are available
