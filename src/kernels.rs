@@ -1,10 +1,34 @@
 //! The dense vector kernels of the pivoting loops and of the envelope
 //! factorization (`linalg::envelope`), compiled twice: for the
-//! baseline target and, on x86-64, for AVX2 with FMA, chosen at run time.
+//! baseline target and, on x86-64, for AVX2 with FMA (x86-64-v3), chosen at
+//! run time.
 //!
-//! Every kernel is a plain loop that the compiler vectorizes; the AVX2
-//! versions use fused multiply-adds, so results can differ in the last bit
-//! between machines (every solution is verified anyway).
+//! Every kernel is a plain loop that the compiler vectorizes, written once
+//! and generic over its multiply-add: `a * b + c` in the baseline version,
+//! the fused `f64::mul_add` in the AVX2 one, so results can differ in the
+//! last bit between machines (every solution is verified anyway). The
+//! run-time choice and the compilation for AVX2 are `pulp`'s (already in
+//! the build through faer): [`fused`] returns its token for the CPU's
+//! features (detected once, cached), and the token's `vectorize` runs a
+//! closure compiled with those features enabled, with no `unsafe` here.
+//!
+//! The loops are deliberately not written with pulp's portable SIMD types:
+//! their operation order (in [`dot_lanes`], eight partial sums combined
+//! pairwise) fixes the results bit for bit, whatever the vector width, so
+//! a change of machine or of pulp's preferred width (AVX-512) does not
+//! change the numbers beyond the fused-or-not rounding above. Measured
+//! against the hand-written `#[target_feature]` functions they replace:
+//! identical results on every length tried, and the same inner loops in
+//! the generated code (so the same speed at n = 1e3 and 1e5).
+
+/// The token of the CPU's AVX2 + FMA instruction set (x86-64-v3), if it
+/// has one: code run through [`pulp::x86::V3::vectorize`] is compiled for
+/// those features. The detection runs once; later calls read a cached byte.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn fused() -> Option<pulp::x86::V3> {
+    pulp::x86::V3::try_new()
+}
 
 /// `max(a, b)` for non-NaN inputs, written as a select so that loops over
 /// it vectorize (`f64::max` has NaN semantics that get in the way).
@@ -20,40 +44,58 @@ pub(crate) fn fmax(a: f64, b: f64) -> f64 {
 /// `y += a x`.
 #[inline]
 pub(crate) fn axpy(y: &mut [f64], x: &[f64], a: f64) {
+    #[inline(always)]
+    fn kernel(y: &mut [f64], x: &[f64], a: f64, fma: impl Fn(f64, f64, f64) -> f64) {
+        for (yi, xi) in y.iter_mut().zip(x) {
+            *yi = fma(a, *xi, *yi);
+        }
+    }
     #[cfg(target_arch = "x86_64")]
-    if avx2() {
-        // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
-        unsafe { avx::axpy(y, x, a) };
-        return;
+    if let Some(simd) = fused() {
+        return simd.vectorize(
+            #[inline(always)]
+            move || kernel(y, x, a, f64::mul_add),
+        );
     }
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
-    }
+    kernel(y, x, a, |a, b, c| a * b + c);
 }
 
 /// `y += a x` and `ya += aa |x|` (with `aa >= |a|`: the magnitudes of the
 /// terms).
 #[inline]
 pub(crate) fn axpy_abs(y: &mut [f64], ya: &mut [f64], x: &[f64], a: f64, aa: f64) {
+    #[inline(always)]
+    fn kernel(
+        y: &mut [f64],
+        ya: &mut [f64],
+        x: &[f64],
+        (a, aa): (f64, f64),
+        fma: impl Fn(f64, f64, f64) -> f64,
+    ) {
+        for ((yi, ai), xi) in y.iter_mut().zip(ya.iter_mut()).zip(x) {
+            *yi = fma(a, *xi, *yi);
+            *ai = fma(aa, xi.abs(), *ai);
+        }
+    }
     #[cfg(target_arch = "x86_64")]
-    if avx2() {
-        // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
-        unsafe { avx::axpy_abs(y, ya, x, a, aa) };
-        return;
+    if let Some(simd) = fused() {
+        return simd.vectorize(
+            #[inline(always)]
+            move || kernel(y, ya, x, (a, aa), f64::mul_add),
+        );
     }
-    for ((yi, ai), xi) in y.iter_mut().zip(ya.iter_mut()).zip(x) {
-        *yi += a * xi;
-        *ai += aa * xi.abs();
-    }
+    kernel(y, ya, x, (a, aa), |a, b, c| a * b + c);
 }
 
 /// `x . y`.
 #[inline]
 pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if avx2() {
-        // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
-        return unsafe { avx::dot(x, y) };
+    if let Some(simd) = fused() {
+        return simd.vectorize(
+            #[inline(always)]
+            move || dot_lanes(x, y, f64::mul_add),
+        );
     }
     dot_lanes(x, y, |a, b, c| a * b + c)
 }
@@ -78,37 +120,6 @@ pub(crate) fn dot_lanes(x: &[f64], y: &[f64], fma: impl Fn(f64, f64, f64) -> f64
         s = fma(*a, *b, s);
     }
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + s
-}
-
-/// Whether the CPU has AVX2 and FMA (the result is cached by the standard
-/// library).
-#[cfg(target_arch = "x86_64")]
-#[inline]
-pub(crate) fn avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-}
-
-#[cfg(target_arch = "x86_64")]
-mod avx {
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn axpy(y: &mut [f64], x: &[f64], a: f64) {
-        for (yi, xi) in y.iter_mut().zip(x) {
-            *yi = a.mul_add(*xi, *yi);
-        }
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn axpy_abs(y: &mut [f64], ya: &mut [f64], x: &[f64], a: f64, aa: f64) {
-        for ((yi, ai), xi) in y.iter_mut().zip(ya.iter_mut()).zip(x) {
-            *yi = a.mul_add(*xi, *yi);
-            *ai = aa.mul_add(xi.abs(), *ai);
-        }
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn dot(x: &[f64], y: &[f64]) -> f64 {
-        super::dot_lanes(x, y, f64::mul_add)
-    }
 }
 
 #[cfg(test)]

@@ -75,10 +75,11 @@ impl PairedBlocks {
     /// `y = K x`.
     pub(crate) fn times(&self, x: &[f64], y: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if crate::kernels::avx2() {
-            // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
-            unsafe { avx::times(self, x, y) };
-            return;
+        if let Some(simd) = crate::kernels::fused() {
+            return simd.vectorize(
+                #[inline(always)]
+                move || times_impl(self, x, y, f64::mul_add),
+            );
         }
         times_impl(self, x, y, |a, b, c| a * b + c);
     }
@@ -121,15 +122,5 @@ fn times_impl(
         }
         out[0] = (acc[0] + acc[4]) + (acc[1] + acc[5]);
         out[1] = (acc[2] + acc[6]) + (acc[3] + acc[7]);
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-mod avx {
-    use super::PairedBlocks;
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn times(matrix: &PairedBlocks, x: &[f64], y: &mut [f64]) {
-        super::times_impl(matrix, x, y, f64::mul_add)
     }
 }

@@ -488,10 +488,11 @@ impl EnvelopeFactor {
     /// `y2 = b2 - L21 y1` (the caller finishes with `L22^-1`).
     pub(crate) fn forward(&self, y: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if kernels::avx2() {
-            // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
-            unsafe { avx::forward(self, y) };
-            return;
+        if let Some(simd) = kernels::fused() {
+            return simd.vectorize(
+                #[inline(always)]
+                move || forward_impl(self, y, f64::mul_add),
+            );
         }
         forward_impl(self, y, |a, b, c| a * b + c);
     }
@@ -501,10 +502,11 @@ impl EnvelopeFactor {
     /// `(x1, x2)`.
     pub(crate) fn backward(&self, y: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if kernels::avx2() {
-            // SAFETY: the CPU supports AVX2 and FMA (checked at run time).
-            unsafe { avx::backward(self, y) };
-            return;
+        if let Some(simd) = kernels::fused() {
+            return simd.vectorize(
+                #[inline(always)]
+                move || backward_impl(self, y, f64::mul_add),
+            );
         }
         backward_impl(self, y, |a, b, c| a * b + c);
     }
@@ -560,20 +562,5 @@ fn backward_impl(
         for (yi, l) in before[f..].iter_mut().zip(row) {
             *yi = fma(a, *l, *yi);
         }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-mod avx {
-    use super::EnvelopeFactor;
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn forward(factor: &EnvelopeFactor, y: &mut [f64]) {
-        super::forward_impl(factor, y, f64::mul_add)
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn backward(factor: &EnvelopeFactor, y: &mut [f64]) {
-        super::backward_impl(factor, y, f64::mul_add)
     }
 }

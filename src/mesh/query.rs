@@ -120,7 +120,7 @@ pub fn coincident_boundary_nodes(
                 break;
             }
             let d = distance_sq(p, b.nodes[nb]);
-            if d <= tol_sq && best.map_or(true, |(_, bd)| d < bd) {
+            if d <= tol_sq && best.is_none_or(|(_, bd)| d < bd) {
                 best = Some((nb, d));
             }
         }
