@@ -89,7 +89,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let short = Bar::new(rods::LENGTH_2, rods::YOUNGS_MODULUS, rods::DENSITY, 0.0)?;
     let facts = TwoBarImpactFacts::of(&long, &short).ok_or("bar theory applies to these rods")?;
     let t_end = rods::STEPS as f64 * rods::TIME_STEP;
-    let bar = two_bars(&long, &short, 60, t_end)?;
+    let bar = two_bars(&long, &short, rods::ELEMENTS_1.0, t_end)?;
 
     for (run, integrator) in runs {
         let directory = root.join(run);
