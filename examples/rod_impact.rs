@@ -89,16 +89,21 @@ fn run() -> Result<(), Box<dyn Error>> {
     let short = Bar::new(rods::LENGTH_2, rods::YOUNGS_MODULUS, rods::DENSITY, 0.0)?;
     let facts = TwoBarImpactFacts::of(&long, &short).ok_or("bar theory applies to these rods")?;
     let t_end = rods::STEPS as f64 * rods::TIME_STEP;
-    let bar = two_bars(&long, &short, 60, t_end)?;
+    let bar = two_bars(&long, &short, rods::ELEMENTS_1.0, t_end)?;
 
     for (run, integrator) in runs {
         let directory = root.join(run);
         let mut simulation = paper::rod_impact(integrator)?.build()?;
 
-        // Rod 2 (body 1) is 30 x 6 elements: its face node (0, j) is number 31 j.
+        // Rod 2's (body 1) face node (0, j) is the partner of pair j.
+        let rod2 = simulation.bodies()[1].mesh();
+        let face_node = |j| {
+            rod2.structured_node(0, j)
+                .ok_or("rod 2 is a structured mesh")
+        };
         let probes = vec![
-            Probe::new("b2_centre", 1, 31 * CENTRE_PAIR),
-            Probe::new("b2_edge", 1, 31 * EDGE_PAIR),
+            Probe::new("b2_centre", 1, face_node(CENTRE_PAIR)?),
+            Probe::new("b2_edge", 1, face_node(EDGE_PAIR)?),
         ];
         let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("rods", 4)))?;
         recorder.record(&simulation);

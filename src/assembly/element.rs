@@ -4,12 +4,11 @@
 //! Element degrees of freedom are ordered node by node, x before y:
 //! `u_e = (u_0x, u_0y, u_1x, u_1y, u_2x, u_2y, u_3x, u_3y)`.
 
-// Element matrices are index arithmetic (entry 2a + i couples to 2b + j);
-// explicit index loops say that more plainly than iterator chains.
-#![allow(clippy::needless_range_loop)]
-
-use super::shape::{check_geometry, physical_gradients, shape_functions, GeometryDefect};
-use super::{AssemblyError, GAUSS_2X2};
+use super::AssemblyError;
+use crate::element::{
+    check_geometry, jacobian_determinant, physical_gradients, shape_functions, GeometryDefect,
+    GAUSS_2X2,
+};
 use crate::material::{Material, PlaneCondition};
 
 /// Map an element geometry defect to the public error.
@@ -139,7 +138,7 @@ fn scalar_mass(
     let mut m = [[0.0; 4]; 4];
     let f0 = material.density() * material.thickness();
     for &([xi, eta], w) in &GAUSS_2X2 {
-        let det = super::shape::jacobian_determinant(coords, xi, eta);
+        let det = jacobian_determinant(coords, xi, eta);
         let n = shape_functions(xi, eta);
         let f = f0 * det * w;
         for a in 0..4 {
@@ -253,9 +252,18 @@ pub fn von_mises(stress: [f64; 3], material: &Material) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::material::Isotropic;
 
     fn steel() -> Material {
-        Material::plane_stress(200.0, 0.3, 2.0, 0.5).unwrap()
+        Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 200.0,
+                poissons_ratio: 0.3,
+                density: 2.0,
+            },
+            0.5,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -286,7 +294,15 @@ mod tests {
     #[test]
     fn square_stiffness_matches_the_closed_form() {
         // Unit square, E = 1, nu = 0, t = 1: k_00 = (D11 + D33) / 3 = 1/3 + 1/6 = 1/2
-        let mat = Material::plane_stress(1.0, 0.0, 1.0, 1.0).unwrap();
+        let mat = Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0,
+                poissons_ratio: 0.0,
+                density: 1.0,
+            },
+            1.0,
+        )
+        .unwrap();
         let coords = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         let k = element_stiffness(&coords, &mat).unwrap();
         assert!((k[0][0] - 0.5).abs() < 1e-15);
@@ -340,7 +356,15 @@ mod tests {
         let ps = steel();
         assert!((von_mises([1.0, 0.0, 0.0], &ps) - 1.0).abs() < 1e-15);
         assert!((von_mises([0.0, 0.0, 1.0], &ps) - 3f64.sqrt()).abs() < 1e-15);
-        let pe = Material::plane_strain(200.0, 0.25, 2.0, 1.0).unwrap();
+        let pe = Material::plane_strain(
+            Isotropic {
+                youngs_modulus: 200.0,
+                poissons_ratio: 0.25,
+                density: 2.0,
+            },
+            1.0,
+        )
+        .unwrap();
         // sxx = syy = 1, szz = 0.5: sqrt((0 + 0.25 + 0.25)/2) = 0.5
         assert!((von_mises([1.0, 1.0, 0.0], &pe) - 0.5).abs() < 1e-15);
     }

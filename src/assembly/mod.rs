@@ -12,8 +12,8 @@
 //!
 //! | piece | items |
 //! |---|---|
-//! | reference element | [`shape_functions`], [`shape_function_derivatives`], [`jacobian`], [`jacobian_determinant`] |
-//! | quadrature | [`GAUSS_2X2`], [`GAUSS_LINE_2`] |
+//! | reference element (from [`crate::element`]) | [`shape_functions`], [`shape_function_derivatives`], [`jacobian`], [`jacobian_determinant`] |
+//! | quadrature (from [`crate::element`]) | [`GAUSS_2X2`], [`GAUSS_LINE_2`] |
 //! | element matrices | [`element_stiffness`], [`element_consistent_mass`], [`element_lumped_mass`], [`element_stress`], [`von_mises`] |
 //! | loads | [`add_body_force`], [`add_edge_traction`], [`add_edge_traction_field`] |
 //! | numbering | [`DofMap`]: several bodies, prescribed displacements, free numbering |
@@ -53,11 +53,12 @@
 //!
 //! ```
 //! use contact2d::assembly::{add_body_force, BodyRef, DofMap, MassMatrix, SystemMatrices};
-//! use contact2d::material::Material;
+//! use contact2d::material::{Isotropic, Material};
 //! use contact2d::mesh::{Edge, Mesh};
 //! # fn main() -> Result<(), contact2d::Error> {
 //! let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 8, 4)?;
-//! let steel = Material::plane_stress(2.0e11, 0.3, 7850.0, 0.01)?;
+//! let steel = Isotropic { youngs_modulus: 2.0e11, poissons_ratio: 0.3, density: 7850.0 };
+//! let steel = Material::plane_stress(steel, 0.01)?;
 //! let mut dofs = DofMap::new(&[mesh.num_nodes()]);
 //! for node in mesh.edge_nodes(Edge::Left)? {
 //!     dofs.prescribe(0, node, 0, 0.0)?;
@@ -77,8 +78,6 @@ mod dof_map;
 mod element;
 mod error;
 mod load;
-mod quadrature;
-pub(crate) mod shape;
 mod system;
 
 pub use dof_map::DofMap;
@@ -87,10 +86,12 @@ pub use element::{
 };
 pub use error::AssemblyError;
 pub use load::{add_body_force, add_edge_traction, add_edge_traction_field};
-pub use quadrature::{GAUSS_2X2, GAUSS_ABSCISSA, GAUSS_LINE_2};
-pub use shape::{
+// The reference element lives in `crate::element` (below `mesh`, which
+// checks element validity with it); re-exported here so that the element
+// matrices and their ingredients are found in one place.
+pub use crate::element::{
     jacobian, jacobian_determinant, shape_function_derivatives, shape_functions, CORNERS,
-    JACOBIAN_TOLERANCE,
+    GAUSS_2X2, GAUSS_ABSCISSA, GAUSS_LINE_2, JACOBIAN_TOLERANCE,
 };
 pub use system::{BodyRef, MassMatrix, SystemMatrices};
 

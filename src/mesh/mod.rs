@@ -19,9 +19,12 @@
 //!
 //!   (a transfinite map linear in the second direction). Example 3's plate
 //!   with a circular-arc bottom is such a mesh.
+//! - [`Mesh::structured`]: a structured `nx x ny` grid with node `(i, j)`
+//!   wherever a given function of `i` and `j` puts it (the two generators
+//!   above are special cases).
 //! - [`Mesh::new`]: any nodes and connectivity.
 //!
-//! In both structured generators node `(i, j)`, `0 <= i <= nx`,
+//! In the structured generators node `(i, j)`, `0 <= i <= nx`,
 //! `0 <= j <= ny`, is number `j (nx + 1) + i` and element `(i, j)`,
 //! `0 <= i < nx`, `0 <= j < ny`, is number `j nx + i` with corners
 //! `(i, j), (i+1, j), (i+1, j+1), (i, j+1)`. The four edges are available
@@ -35,7 +38,7 @@
 //! node numbers out of range, a node repeated within an element, a node used
 //! by no element, and an element whose Jacobian determinant is not positive
 //! at one of the 2x2 Gauss points (relative to the element's size; see
-//! [`crate::assembly::JACOBIAN_TOLERANCE`]). An element numbered clockwise has
+//! [`crate::element::JACOBIAN_TOLERANCE`]). An element numbered clockwise has
 //! a negative Jacobian and is rejected: there is no silent reordering. A
 //! `Mesh` that exists is valid, so assembly never meets a bad element.
 //!
@@ -68,7 +71,7 @@ use std::collections::BTreeMap;
 pub use error::MeshError;
 pub use query::coincident_boundary_nodes;
 
-use crate::assembly::shape::{check_geometry, GeometryDefect};
+use crate::element::{check_geometry, GeometryDefect};
 
 /// One of the four edges of a structured mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
