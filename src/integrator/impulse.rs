@@ -34,7 +34,7 @@
 
 use faer::Mat;
 
-use super::dense::DenseLu;
+use crate::linalg::DenseLu;
 
 /// How a pair enters the impulse system.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -122,7 +122,6 @@
 //! at the contact row (Example 2's rebound velocity is about 0.092 m/s, not
 //! 0.1). The energy the impulses change is reported at every step.
 
-mod dense;
 mod impulse;
 mod operators;
 mod step;
@@ -130,6 +129,9 @@ mod step;
 pub use step::{Integrator, IntegratorFailure, StepFailure, StepOutcome};
 
 use crate::assembly::MassMatrix;
+
+/// Re-exported from the numerics layer, where the factorizations live.
+pub use crate::linalg::Factorization;
 
 /// Errors in the integrator's parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -160,27 +162,6 @@ pub enum IntegratorError {
         /// The number of free degrees of freedom.
         expected: usize,
     },
-}
-
-/// How the integrator factors `M*` and `M`. Both ways order the contact
-/// degrees of freedom last (see `docs/architecture.md`); they agree to
-/// round-off and differ only in cost.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Factorization {
-    /// The envelope factorization where the mesh is small or slender
-    /// enough for it to be the faster (its rows short, or at most 1.5 times
-    /// the entries of the sparse factor), the sparse one otherwise.
-    #[default]
-    Auto,
-    /// faer's sparse Cholesky factorization with an AMD ordering
-    /// (simplicial or supernodal): the choice for large meshes.
-    Sparse,
-    /// An envelope (profile) Cholesky factorization with a reverse
-    /// Cuthill–McKee ordering, whose substitutions are one short dense dot
-    /// product per row: the choice for small and slender meshes such as the
-    /// paper's.
-    Envelope,
 }
 
 /// Whether and how the velocity jumps of an impact are computed.

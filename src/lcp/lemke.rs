@@ -10,7 +10,7 @@
 
 use std::fmt;
 
-use super::dense::DenseLu;
+use crate::linalg::DenseLu;
 use super::problem::compute_w;
 use super::solution::ResidualWork;
 use super::{Lcp, LcpError, LcpSolution, LcpSolver};
@@ -1548,7 +1548,7 @@ impl Work {
         self.finv_updates = 0;
         let (n, m, ld) = (self.n, self.m, self.n);
         let (a, cover, rl, sl) = (&self.a, &self.cover, &self.rlist, &self.slist);
-        let ok = self.lu.factor(m, |p, k| {
+        let factored = self.lu.factor_from(m, |p, k| {
             let c = sl[k] - n;
             -(if c < n {
                 a[rl[p] + c * n]
@@ -1556,7 +1556,7 @@ impl Work {
                 cover[rl[p]]
             })
         });
-        if !ok {
+        if factored.is_err() {
             return false;
         }
         self.lu.inverse_into(&mut self.finv, ld);
@@ -1644,7 +1644,7 @@ impl Work {
             }
             self.polished = None;
             let (a, ss) = (&self.a, &self.sset);
-            if !self.lu.factor(m, |p, k| a[ss[p] + ss[k] * n]) {
+            if self.lu.factor_from(m, |p, k| a[ss[p] + ss[k] * n]).is_err() {
                 return Err(f64::INFINITY);
             }
             self.polished = Some(lcp.matrix_version);
@@ -1653,7 +1653,7 @@ impl Work {
         for p in 0..m {
             self.rhs[p] = -self.q[self.sset[p]];
         }
-        self.lu.solve(&mut self.rhs[..m]);
+        self.lu.solve_in_place(&mut self.rhs[..m]);
         // One step of iterative refinement.
         for p in 0..m {
             let i = self.sset[p];
@@ -1663,7 +1663,7 @@ impl Work {
             }
             self.ar[p] = r;
         }
-        self.lu.solve(&mut self.ar[..m]);
+        self.lu.solve_in_place(&mut self.ar[..m]);
         for p in 0..m {
             let j = self.sset[p];
             self.corr[j] = self.rhs[p] + self.ar[p];

@@ -177,7 +177,6 @@
 //! `{"M": [[row], ...], "q": [...]}` (optionally `"blocks": [...]`), so a
 //! failing problem can be saved and replayed.
 
-mod dense;
 mod frictional;
 mod io;
 mod lemke;
