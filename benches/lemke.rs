@@ -8,43 +8,19 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use contact2d::lcp::{FrictionalContactLcp, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
+use contact2d::contact::FrictionalContactLcp;
+use contact2d::lcp::{Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use faer::{Col, Mat};
+use faer::Col;
 
-/// splitmix64: deterministic, no dependency.
-struct Rng(u64);
+#[path = "../tests/support/random_lcp.rs"]
+mod random_lcp;
 
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
-/// `B B^T / n + delta I` with `B` uniform in [-1, 1).
-fn spd(n: usize, rng: &mut Rng, delta: f64) -> Mat<f64> {
-    let b = Mat::from_fn(n, n, |_, _| rng.range(-1.0, 1.0));
-    let mut a = &b * b.transpose();
-    for j in 0..n {
-        for i in 0..n {
-            a[(i, j)] /= n as f64;
-        }
-        a[(j, j)] += delta;
-    }
-    a
-}
+use random_lcp::{frictional_data_from, spd_by_product, Gaps, Rng};
 
 fn spd_lcp(n: usize, seed: u64) -> Lcp {
     let mut rng = Rng(seed);
-    let a = spd(n, &mut rng, 0.1);
+    let a = spd_by_product(n, &mut rng, 0.1);
     let q = Col::from_fn(n, |_| rng.range(-1.0, 1.0));
     Lcp::new(a, q).expect("valid")
 }
@@ -52,23 +28,8 @@ fn spd_lcp(n: usize, seed: u64) -> Lcp {
 /// `Q` SPD of size about 1e-8 m/N, `Rn, Rt` about 1e-3 m, `mu` in [0, 0.3].
 fn frictional(nc: usize, seed: u64) -> FrictionalContactLcp {
     let mut rng = Rng(seed);
-    let q = spd(2 * nc, &mut rng, 0.5);
-    let s = 1e-8;
-    let qnn = Mat::from_fn(nc, nc, |i, j| s * q[(i, j)]);
-    let qnt = Mat::from_fn(nc, nc, |i, j| s * q[(i, nc + j)]);
-    let qtt = Mat::from_fn(nc, nc, |i, j| s * q[(nc + i, nc + j)]);
-    let rn = Col::from_fn(nc, |_| rng.range(-1e-3, 1e-3));
-    let rt = Col::from_fn(nc, |_| rng.range(-1e-3, 1e-3));
-    let mu: Vec<f64> = (0..nc).map(|_| rng.range(0.0, 0.3)).collect();
-    FrictionalContactLcp::new(
-        qnn.as_ref(),
-        qnt.as_ref(),
-        qtt.as_ref(),
-        rn.as_ref(),
-        rt.as_ref(),
-        &mu,
-    )
-    .expect("valid")
+    let q = spd_by_product(2 * nc, &mut rng, 0.5);
+    frictional_data_from(q, &mut rng, 0.3, Gaps::Mixed, 0).lcp()
 }
 
 fn solvers() -> Vec<(&'static str, Box<dyn LcpSolver>)> {

@@ -6,7 +6,8 @@ mod lcp_support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use contact2d::lcp::{ContactSolution, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
+use contact2d::contact::ContactSolution;
+use contact2d::lcp::{Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
 use faer::{Col, Mat};
 use lcp_support::*;
 
@@ -76,30 +77,26 @@ fn lemke_and_pgs_do_not_allocate_after_warm_up() {
 fn frictional_reassembly_does_not_allocate() {
     let mut rng = Rng(6);
     let mut f = frictional(10, &mut rng, 0.2);
-    let other = frictional(7, &mut rng, 0.2);
+    let other = frictional_data(7, &mut rng, 0.2);
     let nc = 7;
-    let a = other.lcp().matrix();
-    let mu = other.mu().to_vec();
-    let qnt = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k + 1)] / 2.0);
-    let qtt = Mat::from_fn(nc, nc, |j, k| a[(3 * j + 1, 3 * k + 1)] / 2.0);
-    let qnn = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k)] + qnt[(j, k)] * mu[k]);
-    let rn = Col::from_fn(nc, |j| -1e-3 * j as f64);
-    let rt = Col::from_fn(nc, |j| 1e-4 * j as f64);
+    let mu = other.mu.clone();
+    let r = Col::from_fn(2 * nc, |i| {
+        if i < nc {
+            -1e-3 * i as f64
+        } else {
+            1e-4 * (i - nc) as f64
+        }
+    });
+    // The same values with Rn and Rt swapped.
+    let swapped = Col::from_fn(2 * nc, |i| r[(i + nc) % (2 * nc)]);
     let mut lemke = Lemke::new();
     let mut sol = LcpSolution::new();
     let mut c = ContactSolution::default();
     lemke.solve_into(f.lcp(), &mut sol, false).unwrap();
     f.contact_solution(&sol, &mut c);
     let (n, r) = allocations(|| {
-        f.assemble(
-            qnn.as_ref(),
-            qnt.as_ref(),
-            qtt.as_ref(),
-            rn.as_ref(),
-            rt.as_ref(),
-            &mu,
-        )?;
-        f.set_rhs(rt.as_ref(), rn.as_ref())?;
+        f.assemble(other.q.as_ref(), r.as_ref(), &mu)?;
+        f.set_rhs(swapped.as_ref())?;
         lemke.solve_into(f.lcp(), &mut sol, true)?;
         f.contact_solution(&sol, &mut c);
         Ok::<_, contact2d::lcp::LcpError>(f.residual(&sol))

@@ -3,9 +3,8 @@
 
 mod lcp_support;
 
-use contact2d::lcp::{
-    ContactSolution, FrictionalContactLcp, LcpSolution, LcpSolver, Lemke, PairStatus, Pgs,
-};
+use contact2d::contact::{ContactSolution, FrictionalContactLcp, PairStatus};
+use contact2d::lcp::{LcpSolution, LcpSolver, Lemke, Pgs};
 use faer::{Col, Mat};
 use lcp_support::*;
 use proptest::prelude::*;
@@ -13,18 +12,9 @@ use proptest::prelude::*;
 fn one_pair(rn: f64, rt: f64, mu: f64) -> FrictionalContactLcp {
     // Qnn = 2, Qnt = 0.1, Qtt = 3 (times 1e-8 m/N)
     let s = 1e-8;
-    let qnn = Mat::from_fn(1, 1, |_, _| 2.0 * s);
-    let qnt = Mat::from_fn(1, 1, |_, _| 0.1 * s);
-    let qtt = Mat::from_fn(1, 1, |_, _| 3.0 * s);
-    FrictionalContactLcp::new(
-        qnn.as_ref(),
-        qnt.as_ref(),
-        qtt.as_ref(),
-        Col::from_fn(1, |_| rn).as_ref(),
-        Col::from_fn(1, |_| rt).as_ref(),
-        &[mu],
-    )
-    .unwrap()
+    let q = Mat::from_fn(2, 2, |i, j| s * [[2.0, 0.1], [0.1, 3.0]][i][j]);
+    FrictionalContactLcp::new(q.as_ref(), Col::from_fn(2, |i| [rn, rt][i]).as_ref(), &[mu])
+        .unwrap()
 }
 
 fn solve(f: &FrictionalContactLcp) -> ContactSolution {
@@ -122,19 +112,12 @@ proptest! {
 fn reassembly_in_place_and_set_rhs() {
     let mut rng = Rng(41);
     let big = frictional(12, &mut rng, 0.2);
-    let small = frictional(5, &mut rng, 0.2);
+    let small_data = frictional_data(5, &mut rng, 0.2);
+    let small = small_data.lcp();
     // Reassemble `big` from the data of `small` and compare.
     let mut f = big.clone();
-    let (qnn, qnt, qtt, rn, rt) = extract(&small);
-    f.assemble(
-        qnn.as_ref(),
-        qnt.as_ref(),
-        qtt.as_ref(),
-        rn.as_ref(),
-        rt.as_ref(),
-        small.mu(),
-    )
-    .unwrap();
+    f.assemble(small_data.q.as_ref(), small_data.r.as_ref(), small.mu())
+        .unwrap();
     assert_eq!(f.pairs(), 5);
     assert_eq!(f.lcp().dim(), 15);
     assert_eq!(f.lcp().block_sizes().unwrap(), &[3; 5]);
@@ -147,13 +130,14 @@ fn reassembly_in_place_and_set_rhs() {
     // A new right-hand side.
     let rn2 = Col::from_fn(5, |j| -1e-3 * (j as f64 + 1.0));
     let rt2 = Col::from_fn(5, |j| 2e-4 * j as f64);
-    f.set_rhs(rn2.as_ref(), rt2.as_ref()).unwrap();
+    let r2 = Col::from_fn(10, |i| if i < 5 { rn2[i] } else { rt2[i - 5] });
+    f.set_rhs(r2.as_ref()).unwrap();
     for j in 0..5 {
         assert_eq!(f.lcp().q()[3 * j], rn2[j]);
         assert_eq!(f.lcp().q()[3 * j + 1], rt2[j]);
         assert_eq!(f.lcp().q()[3 * j + 2], 0.0);
     }
-    assert!(f.set_rhs(Col::zeros(4).as_ref(), rt2.as_ref()).is_err());
+    assert!(f.set_rhs(Col::zeros(4).as_ref()).is_err());
     let sol = Lemke::new().solve(f.lcp(), None).unwrap();
     let mut c = ContactSolution::default();
     f.contact_solution(&sol, &mut c);
@@ -164,22 +148,6 @@ fn reassembly_in_place_and_set_rhs() {
     f.contact_solution(&LcpSolution::new(), &mut c);
     assert!(c.normal_force.is_empty());
     assert_eq!(f.residual(&LcpSolution::new()), f64::INFINITY);
-}
-
-/// Recover Qnn, Qnt, Qtt, Rn, Rt from a frictional LCP's matrix.
-/// `(Qnn, Qnt, Qtt, Rn, Rt)`.
-type Parts = (Mat<f64>, Mat<f64>, Mat<f64>, Col<f64>, Col<f64>);
-
-fn extract(f: &FrictionalContactLcp) -> Parts {
-    let nc = f.pairs();
-    let a = f.lcp().matrix();
-    let mu = f.mu();
-    let qnt = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k + 1)] / 2.0);
-    let qtt = Mat::from_fn(nc, nc, |j, k| a[(3 * j + 1, 3 * k + 1)] / 2.0);
-    let qnn = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k)] + qnt[(j, k)] * mu[k]);
-    let rn = Col::from_fn(nc, |j| f.lcp().q()[3 * j]);
-    let rt = Col::from_fn(nc, |j| f.lcp().q()[3 * j + 1]);
-    (qnn, qnt, qtt, rn, rt)
 }
 
 #[test]

@@ -280,14 +280,9 @@ fn scale_invariance_diagonal() {
 fn frictional_lcp_does_not_depend_on_units() {
     let mut rng = Rng(13);
     for nc in [3, 8, 15, 30] {
-        let f = frictional(nc, &mut rng, 0.3);
-        let a = f.lcp().matrix();
-        let mu = f.mu().to_vec();
-        let qnt = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k + 1)] / 2.0);
-        let qtt = Mat::from_fn(nc, nc, |j, k| a[(3 * j + 1, 3 * k + 1)] / 2.0);
-        let qnn = Mat::from_fn(nc, nc, |j, k| a[(3 * j, 3 * k)] + qnt[(j, k)] * mu[k]);
-        let rn = Col::from_fn(nc, |j| f.lcp().q()[3 * j]);
-        let rt = Col::from_fn(nc, |j| f.lcp().q()[3 * j + 1]);
+        let data = frictional_data(nc, &mut rng, 0.3);
+        let f = data.lcp();
+        let mu = &data.mu;
         for v in VARIANTS {
             let base = Lemke::new()
                 .with_variant(v)
@@ -299,13 +294,10 @@ fn frictional_lcp_does_not_depend_on_units() {
                 for e2 in [-6, 0, 6] {
                     let (lambda, phi) = (10f64.powi(e1) * 1.7, 10f64.powi(e2) * 0.3);
                     let k = phi / lambda;
-                    let g = contact2d::lcp::FrictionalContactLcp::new(
-                        (&qnn * k).as_ref(),
-                        (&qnt * k).as_ref(),
-                        (&qtt * k).as_ref(),
-                        (&rn / lambda).as_ref(),
-                        (&rt / lambda).as_ref(),
-                        &mu,
+                    let g = contact2d::contact::FrictionalContactLcp::new(
+                        (&data.q * k).as_ref(),
+                        (&data.r / lambda).as_ref(),
+                        mu,
                     )
                     .unwrap();
                     let sol = Lemke::new()

@@ -3,7 +3,8 @@
 
 mod lcp_support;
 
-use contact2d::lcp::{ContactSolution, Lcp, LcpError, LcpSolution, LcpSolver, Lemke, Pgs};
+use contact2d::contact::ContactSolution;
+use contact2d::lcp::{Lcp, LcpError, LcpSolution, LcpSolver, Lemke, Pgs};
 use faer::{Col, Mat};
 use lcp_support::*;
 use proptest::prelude::*;

@@ -11,9 +11,9 @@
 
 mod lcp_support;
 
+use contact2d::contact::{ContactSolution, FrictionalContactLcp};
 use contact2d::lcp::{
-    read_lcp_json, residual, ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution,
-    LcpSolver, Lemke, LemkeVariant, Pgs,
+    read_lcp_json, residual, Lcp, LcpError, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs,
 };
 use faer::{Col, Mat};
 use lcp_support::*;
@@ -220,33 +220,9 @@ fn frictional_with_roundoff(
     open: bool,
     k: usize,
 ) -> FrictionalContactLcp {
+    let gaps = if open { Gaps::Open } else { Gaps::Mixed };
     let q = spd(2 * nc, rng, 0.5);
-    let s = 1e-8;
-    let qnn = Mat::from_fn(nc, nc, |i, j| s * q[(i, j)]);
-    let qnt = Mat::from_fn(nc, nc, |i, j| s * q[(i, nc + j)]);
-    let qtt = Mat::from_fn(nc, nc, |i, j| s * q[(nc + i, nc + j)]);
-    let rn = if open {
-        vector(nc, rng, 1e-4, 1e-3)
-    } else {
-        vector(nc, rng, -1e-3, 1e-3)
-    };
-    let mut rt = vector(nc, rng, -1e-3, 1e-3);
-    let qmax = (0..nc).fold(0.0f64, |m, j| m.max(rn[j].abs()).max(rt[j].abs()));
-    for _ in 0..k {
-        let j = (rng.next_u64() % nc as u64) as usize;
-        let sign = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
-        rt[j] = sign * 10f64.powf(-rng.range(14.0, 20.0)) * qmax;
-    }
-    let mu: Vec<f64> = (0..nc).map(|_| rng.range(0.0, mu_max)).collect();
-    FrictionalContactLcp::new(
-        qnn.as_ref(),
-        qnt.as_ref(),
-        qtt.as_ref(),
-        rn.as_ref(),
-        rt.as_ref(),
-        &mu,
-    )
-    .unwrap()
+    frictional_data_from(q, rng, mu_max, gaps, k).lcp()
 }
 
 #[test]

@@ -23,12 +23,25 @@
 //! whether any row changed since the previous step: against a flat wall, or
 //! between matched nodes with a given normal, the rows never change, and
 //! the integrator keeps every operator it derived from them.
+//!
+//! # The frictional contact LCP ([`FrictionalContactLcp`])
+//!
+//! With the contact matrix `Q` (blocks `Qnn`, `Qnt`, `Qtt`), the right-hand
+//! sides `Rn`, `Rt` (eqs. 52-54) and friction coefficients `mu_j`, the LCP
+//! of eq. 61 has the unknowns `z = (Pn, Tp, Sm)` and `w = (gap3, Sp, Tm)`.
+//! [`FrictionalContactLcp`] stores it as an [`Lcp`](crate::lcp::Lcp) in
+//! *block order*, the three unknowns of a pair together, so that every
+//! [`LcpSolver`](crate::lcp::LcpSolver) (and block PGS with blocks of 3)
+//! accepts it. A solution maps back to `Pn`, `Pt = 2 Tp - mu Pn`, `gap3`,
+//! `slip3 = Sp - Sm` and the pair status (open, stick, slip), see
+//! [`ContactSolution`].
 
+mod frictional_lcp;
 mod obstacle;
 
 pub use obstacle::{Obstacle, Projection};
 
-pub use crate::lcp::PairStatus;
+pub use frictional_lcp::{ContactSolution, FrictionalContactLcp, PairStatus};
 
 use obstacle::{dot, sub, unit};
 

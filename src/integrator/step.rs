@@ -6,8 +6,8 @@ use std::cell::{Cell, OnceCell, RefCell};
 use faer::{ColRef, Mat};
 
 use crate::assembly::SystemMatrices;
-use crate::contact::{ContactSet, PairStatus};
-use crate::lcp::{ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution, LcpSolver};
+use crate::contact::{ContactSet, ContactSolution, FrictionalContactLcp, PairStatus};
+use crate::lcp::{Lcp, LcpError, LcpSolution, LcpSolver};
 use crate::linalg::{ContactOrderedCholesky, FactorizationError};
 
 use super::impulse::{ImpulseSystem, PairClass};
@@ -125,8 +125,8 @@ pub struct Integrator {
     was_closed: Vec<bool>,
     /// The LCP data restricted to the active pairs.
     active_q: Mat<f64>,
-    active_rn: Vec<f64>,
-    active_rt: Vec<f64>,
+    /// `r = (Rn, Rt)` of the active pairs.
+    active_r: Vec<f64>,
     active_mu: Vec<f64>,
     active_solution: ContactSolution,
     /// Energy of the prescribed displacements alone, `u_p^T K_pp u_p / 2`.
@@ -272,8 +272,7 @@ impl Integrator {
             in_active: vec![false; nc],
             was_closed: vec![false; nc],
             active_q: Mat::zeros(2 * nc, 2 * nc),
-            active_rn: Vec::with_capacity(nc),
-            active_rt: Vec::with_capacity(nc),
+            active_r: Vec::with_capacity(2 * nc),
             active_mu: Vec::with_capacity(nc),
             active_solution: ContactSolution::default(),
             prescribed_energy,
@@ -325,14 +324,11 @@ impl Integrator {
             return Ok(());
         }
         let q = &self.pair_operators.q;
-        let zeros = vec![0.0; nc];
+        let zeros = vec![0.0; 2 * nc];
         let lcp = FrictionalContactLcp::new(
-            q.as_ref().submatrix(0, 0, nc, nc),
-            q.as_ref().submatrix(0, nc, nc, nc),
-            q.as_ref().submatrix(nc, nc, nc, nc),
+            q.as_ref().submatrix(0, 0, 2 * nc, 2 * nc),
             ColRef::from_slice(&zeros),
-            ColRef::from_slice(&zeros),
-            &vec![0.0; nc],
+            &zeros[..nc],
         )
         .map_err(|e| FactorizationError::Failed {
             matrix: "contact operators",
@@ -963,20 +959,16 @@ impl Integrator {
     ) -> Result<(), StepFailure> {
         let nc = contact.len();
         let na = self.active.len();
-        self.active_rn.clear();
-        self.active_rt.clear();
-        for &j in &self.active {
-            self.active_rn.push(self.rn[j]);
-            self.active_rt.push(self.rt[j]);
-        }
-        let rn = ColRef::from_slice(&self.active_rn);
-        let rt = ColRef::from_slice(&self.active_rt);
+        self.active_r.clear();
+        self.active_r.extend(self.active.iter().map(|&j| self.rn[j]));
+        self.active_r.extend(self.active.iter().map(|&j| self.rt[j]));
+        let r = ColRef::from_slice(&self.active_r);
         let invalid = |source: LcpError| StepFailure::InvalidLcp { source };
         if self.lcp_matrix_current && self.assembled == self.active {
             self.lcp
                 .as_mut()
                 .expect("assembled before")
-                .set_rhs(rn, rt)
+                .set_rhs(r)
                 .map_err(invalid)?;
         } else {
             let q = &self.pair_operators.q;
@@ -990,16 +982,15 @@ impl Integrator {
                     a[(na + k, na + l)] = q[(nc + j, nc + i)];
                 }
             }
-            let qnn = a.as_ref().submatrix(0, 0, na, na);
-            let qnt = a.as_ref().submatrix(0, na, na, na);
-            let qtt = a.as_ref().submatrix(na, na, na, na);
+            // (The lower-left block Qtn = Qnt^T is not read.)
+            let active_q = a.as_ref().submatrix(0, 0, 2 * na, 2 * na);
             match self.lcp.as_mut() {
                 Some(lcp) => lcp
-                    .assemble(qnn, qnt, qtt, rn, rt, &self.active_mu)
+                    .assemble(active_q, r, &self.active_mu)
                     .map_err(invalid)?,
                 None => {
                     self.lcp = Some(
-                        FrictionalContactLcp::new(qnn, qnt, qtt, rn, rt, &self.active_mu)
+                        FrictionalContactLcp::new(active_q, r, &self.active_mu)
                             .map_err(invalid)?,
                     )
                 }

@@ -151,43 +151,22 @@
 //! and taking the first whose solution verifies; this is what makes PGS
 //! usable on the frictional LCP, whose scalar diagonal has zeros.
 //!
-//! # The frictional contact LCP ([`FrictionalContactLcp`])
-//!
-//! For `nc` contact pairs with Delassus-type blocks `Qnn, Qnt, Qtt`, right
-//! hand sides `Rn, Rt` and friction coefficients `mu_j` the LCP of
-//! Kim & Kwak's eq. 61 has the unknowns `z = (Pn, Tp, Sm)` and
-//! `w = (gap3, Sp, Tm)`. This module stores it in *block order*, the three
-//! unknowns of a pair together:
-//!
-//! ```text
-//! z[3j..3j+3] = (Pn_j, Tp_j, Sm_j),   w[3j..3j+3] = (gap3_j, Sp_j, Tm_j)
-//!
-//! gap3_j = sum_k (Qnn_jk - Qnt_jk mu_k) Pn_k + 2 Qnt_jk Tp_k            + Rn_j
-//! Sp_j   = sum_k (Qnt_kj - Qtt_jk mu_k) Pn_k + 2 Qtt_jk Tp_k  + Sm_j   + Rt_j
-//! Tm_j   = mu_j Pn_j - Tp_j
-//! ```
-//!
-//! so both solvers (and block PGS with blocks of 3) accept it. A solution
-//! maps back to `Pn`, `Pt = 2 Tp - mu Pn`, `gap3`, `slip3 = Sp - Sm` and
-//! the pair status (open, stick, slip), see [`ContactSolution`].
-//!
 //! # Files
 //!
 //! [`read_lcp_json`] and [`write_lcp_json`] read and write an LCP as
 //! `{"M": [[row], ...], "q": [...]}` (optionally `"blocks": [...]`), so a
 //! failing problem can be saved and replayed.
 
-mod frictional;
 mod io;
 mod lemke;
 mod pgs;
 mod problem;
 mod solution;
 
-pub use frictional::{ContactSolution, FrictionalContactLcp, PairStatus};
 pub use io::{read_lcp_json, write_lcp_json};
 pub use lemke::{Lemke, LemkeVariant};
 pub use pgs::Pgs;
+pub(crate) use problem::next_matrix_version;
 pub use problem::Lcp;
 pub use solution::{residual, LcpSolution};
 

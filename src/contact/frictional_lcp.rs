@@ -5,7 +5,7 @@
 
 use faer::{ColRef, MatRef};
 
-use super::{Lcp, LcpError, LcpSolution};
+use crate::lcp::{next_matrix_version, Lcp, LcpError, LcpSolution};
 
 /// The status of a contact pair after a solve.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,10 +33,27 @@ pub struct ContactSolution {
     pub status: Vec<PairStatus>,
 }
 
-/// The frictional contact LCP of `formulation.md` (eq. 61) for `nc` pairs,
-/// stored in *block order*: the unknowns of pair `j` are
+/// The frictional contact LCP of eq. 61 (`docs/theory.md`) for `nc` pairs.
+///
+/// # The data
+/// It is built from the contact matrix `Q` (`2nc x 2nc`), the right-hand
+/// side `r` (length `2nc`) and one friction coefficient per pair. `Q` and
+/// `r` are laid out as in eqs. 52-54, normal rows and columns first, then
+/// tangential ones:
+///
+/// ```text
+/// Q = | Qnn  Qnt |      r = | Rn |      gap3  = Qnn Pn + Qnt Pt + Rn   (eq. 53)
+///     | Qtn  Qtt |          | Rt |      slip3 = Qtn Pn + Qtt Pt + Rt   (eq. 54)
+/// ```
+///
+/// `Q = D M*^-1 D^T` is symmetric, so `Qtn = Qnt^T`: only the blocks
+/// `Qnn`, `Qnt` and `Qtt` are read (and checked), the lower-left block
+/// `Qtn` is not.
+///
+/// # The LCP
+/// It is stored in *block order*: the unknowns of pair `j` are
 /// `z[3j..3j+3] = (Pn_j, Tp_j, Sm_j)` and `w[3j..3j+3] = (gap3_j, Sp_j, Tm_j)`,
-/// and every block has size 3:
+/// and every block has size 3 (eq. 61, with `Pt = 2 Tp - mu Pn`):
 ///
 /// ```text
 /// gap3_j = sum_k (Qnn_jk - Qnt_jk mu_k) Pn_k + 2 Qnt_jk Tp_k          + Rn_j
@@ -44,13 +61,31 @@ pub struct ContactSolution {
 /// Tm_j   = mu_j Pn_j - Tp_j
 /// ```
 ///
-/// Scales for residuals and classification: lengths `s_L = max |q|`
-/// (the largest of `|Rn|`, `|Rt|`) and forces `s_F = s_L / max |Q|`
-/// (the largest entry of `Qnn`, `Qnt`, `Qtt`); each falls back to 1 if
-/// its defining maximum is zero. The LCP carries the covering vector
-/// `(s_L, s_L, s_F)` per pair for Lemke's method (see
-/// [`Lcp::covering_vector`]), so that the solution path does not depend on
-/// the units of lengths and forces.
+/// Scales for residuals and classification: lengths `s_L = max |r|`
+/// and forces `s_F = s_L / max |Q|` (the largest entry of `Qnn`, `Qnt`,
+/// `Qtt`); each falls back to 1 if its defining maximum is zero. The LCP
+/// carries the covering vector `(s_L, s_L, s_F)` per pair for Lemke's
+/// method (see [`Lcp::covering_vector`]), so that the solution path does
+/// not depend on the units of lengths and forces.
+///
+/// ```
+/// use contact2d::contact::{ContactSolution, FrictionalContactLcp, PairStatus};
+/// use contact2d::lcp::{LcpSolution, LcpSolver, Lemke};
+/// use faer::{Col, Mat};
+///
+/// // One pair pressed into its obstacle (Rn < 0) and pushed sideways a
+/// // little: with mu = 0.5 it sticks.
+/// let q = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 0.0 });
+/// let r = Col::from_fn(2, |i| [-1.0, 0.1][i]);
+/// let contact = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[0.5])?;
+/// let mut solution = LcpSolution::new();
+/// Lemke::new().solve_into(contact.lcp(), &mut solution, false)?;
+/// let mut pairs = ContactSolution::default();
+/// contact.contact_solution(&solution, &mut pairs);
+/// assert_eq!(pairs.status, vec![PairStatus::Stick]);
+/// assert!((pairs.normal_force[0] - 1.0).abs() < 1e-12);
+/// # Ok::<(), contact2d::lcp::LcpError>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct FrictionalContactLcp {
     lcp: Lcp,
@@ -63,40 +98,42 @@ fn invalid(reason: String) -> LcpError {
     LcpError::InvalidProblem { reason }
 }
 
-fn check_rhs(nc: usize, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) -> Result<(), LcpError> {
-    if rn.nrows() != nc || rt.nrows() != nc {
+fn check_rhs(nc: usize, r: ColRef<'_, f64>) -> Result<(), LcpError> {
+    if r.nrows() != 2 * nc {
         return Err(invalid(format!(
-            "Rn and Rt must have length {nc}, got {} and {}",
-            rn.nrows(),
-            rt.nrows()
+            "r must have length 2 nc = {} (Rn then Rt), got {}",
+            2 * nc,
+            r.nrows()
         )));
     }
-    for j in 0..nc {
-        if !rn[j].is_finite() || !rt[j].is_finite() {
-            return Err(invalid(format!("Rn[{j}] or Rt[{j}] is not finite")));
+    for i in 0..2 * nc {
+        if !r[i].is_finite() {
+            let (name, j) = if i < nc { ("Rn", i) } else { ("Rt", i - nc) };
+            return Err(invalid(format!("r[{i}] ({name}[{j}]) is not finite")));
         }
     }
     Ok(())
 }
 
-fn check_inputs(
-    qnn: MatRef<'_, f64>,
-    qnt: MatRef<'_, f64>,
-    qtt: MatRef<'_, f64>,
-    rn: ColRef<'_, f64>,
-    rt: ColRef<'_, f64>,
-    mu: &[f64],
-) -> Result<(usize, f64), LcpError> {
+/// Check the data and return the number of pairs and the largest entry of
+/// `Qnn`, `Qnt`, `Qtt`.
+fn check_inputs(q: MatRef<'_, f64>, r: ColRef<'_, f64>, mu: &[f64]) -> Result<(usize, f64), LcpError> {
     let nc = mu.len();
+    if q.nrows() != 2 * nc || q.ncols() != 2 * nc {
+        return Err(invalid(format!(
+            "Q must be 2 nc x 2 nc = {0} x {0} (nc = {nc} friction coefficients), got {1} x {2}",
+            2 * nc,
+            q.nrows(),
+            q.ncols()
+        )));
+    }
     let mut qmax: f64 = 0.0;
-    for (name, m) in [("Qnn", qnn), ("Qnt", qnt), ("Qtt", qtt)] {
-        if m.nrows() != nc || m.ncols() != nc {
-            return Err(invalid(format!(
-                "{name} must be {nc} x {nc} (one row per friction coefficient), got {} x {}",
-                m.nrows(),
-                m.ncols()
-            )));
-        }
+    let blocks = [
+        ("Qnn", q.submatrix(0, 0, nc, nc)),
+        ("Qnt", q.submatrix(0, nc, nc, nc)),
+        ("Qtt", q.submatrix(nc, nc, nc, nc)),
+    ];
+    for (name, m) in blocks {
         for j in 0..nc {
             for i in 0..nc {
                 let v = m[(i, j)];
@@ -107,7 +144,7 @@ fn check_inputs(
             }
         }
     }
-    check_rhs(nc, rn, rt)?;
+    check_rhs(nc, r)?;
     if let Some(j) = mu.iter().position(|m| !(m.is_finite() && *m >= 0.0)) {
         return Err(invalid(format!(
             "friction coefficients must be finite and >= 0, mu[{j}] = {}",
@@ -118,33 +155,28 @@ fn check_inputs(
 }
 
 impl FrictionalContactLcp {
-    /// Build the LCP from `Qnn`, `Qnt`, `Qtt` (`nc x nc`), `Rn~`, `Rt~`
-    /// (length `nc`) and one friction coefficient per pair.
+    /// Build the LCP from the contact matrix `Q` (`2nc x 2nc`), the
+    /// right-hand side `r = (Rn, Rt)` (length `2nc`) and one friction
+    /// coefficient per pair (`nc = mu.len()`); see the type's documentation
+    /// for the layout.
     ///
     /// # Errors
     /// [`LcpError::InvalidProblem`] on mismatched sizes, non-finite entries
     /// or a negative friction coefficient.
-    pub fn new(
-        qnn: MatRef<'_, f64>,
-        qnt: MatRef<'_, f64>,
-        qtt: MatRef<'_, f64>,
-        rn: ColRef<'_, f64>,
-        rt: ColRef<'_, f64>,
-        mu: &[f64],
-    ) -> Result<Self, LcpError> {
+    pub fn new(q: MatRef<'_, f64>, r: ColRef<'_, f64>, mu: &[f64]) -> Result<Self, LcpError> {
         let mut this = FrictionalContactLcp {
             lcp: Lcp {
                 matrix: faer::Mat::zeros(0, 0),
                 q: faer::Col::zeros(0),
                 blocks: Some(Vec::new()),
                 covering: Some(Vec::new()),
-                matrix_version: super::problem::next_matrix_version(),
+                matrix_version: next_matrix_version(),
             },
             mu: Vec::new(),
             qmax: 0.0,
             status_tolerance: 1e-9,
         };
-        this.assemble(qnn, qnt, qtt, rn, rt, mu)?;
+        this.assemble(q, r, mu)?;
         Ok(this)
     }
 
@@ -155,17 +187,17 @@ impl FrictionalContactLcp {
     /// As [`new`](Self::new).
     pub fn assemble(
         &mut self,
-        qnn: MatRef<'_, f64>,
-        qnt: MatRef<'_, f64>,
-        qtt: MatRef<'_, f64>,
-        rn: ColRef<'_, f64>,
-        rt: ColRef<'_, f64>,
+        q: MatRef<'_, f64>,
+        r: ColRef<'_, f64>,
         mu: &[f64],
     ) -> Result<(), LcpError> {
-        let (nc, qmax) = check_inputs(qnn, qnt, qtt, rn, rt, mu)?;
+        let (nc, qmax) = check_inputs(q, r, mu)?;
+        let qnn = q.submatrix(0, 0, nc, nc);
+        let qnt = q.submatrix(0, nc, nc, nc);
+        let qtt = q.submatrix(nc, nc, nc, nc);
         let n = 3 * nc;
         self.lcp.matrix.resize_with(n, n, |_, _| 0.0);
-        self.lcp.matrix_version = super::problem::next_matrix_version();
+        self.lcp.matrix_version = next_matrix_version();
         self.lcp.q.resize_with(n, |_| 0.0);
         let a = &mut self.lcp.matrix;
         for k in 0..nc {
@@ -194,27 +226,27 @@ impl FrictionalContactLcp {
         self.mu.clear();
         self.mu.extend_from_slice(mu);
         self.qmax = qmax;
-        self.write_rhs(rn, rt);
+        self.write_rhs(r);
         Ok(())
     }
 
-    /// Replace only `q` (`Rn~`, `Rt~`), e.g. for the second LCP of a step;
-    /// no allocation.
+    /// Replace only the right-hand side `r = (Rn, Rt)` (length `2nc`),
+    /// e.g. for the second LCP of a step; no allocation.
     ///
     /// # Errors
     /// [`LcpError::InvalidProblem`] on a length mismatch or non-finite
     /// entries (then `self` is unchanged).
-    pub fn set_rhs(&mut self, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) -> Result<(), LcpError> {
-        check_rhs(self.pairs(), rn, rt)?;
-        self.write_rhs(rn, rt);
+    pub fn set_rhs(&mut self, r: ColRef<'_, f64>) -> Result<(), LcpError> {
+        check_rhs(self.pairs(), r)?;
+        self.write_rhs(r);
         Ok(())
     }
 
-    fn write_rhs(&mut self, rn: ColRef<'_, f64>, rt: ColRef<'_, f64>) {
+    fn write_rhs(&mut self, r: ColRef<'_, f64>) {
         let nc = self.pairs();
         for j in 0..nc {
-            self.lcp.q[3 * j] = rn[j];
-            self.lcp.q[3 * j + 1] = rt[j];
+            self.lcp.q[3 * j] = r[j];
+            self.lcp.q[3 * j + 1] = r[nc + j];
             self.lcp.q[3 * j + 2] = 0.0;
         }
         // The covering vector in natural units: lengths s_L, forces s_F.
@@ -241,7 +273,7 @@ impl FrictionalContactLcp {
         &self.mu
     }
 
-    /// The length scale `s_L = max |q|` (1 if `q = 0`).
+    /// The length scale `s_L = max |r|` (1 if `r = 0`).
     pub fn length_scale(&self) -> f64 {
         let q = self.lcp.q();
         let m = (0..q.nrows()).fold(0.0f64, |m, i| m.max(q[i].abs()));
@@ -316,7 +348,7 @@ impl FrictionalContactLcp {
         }
     }
 
-    /// The residual of `formulation.md`: with lengths scaled by `s_L` and
+    /// The residual of `docs/theory.md`: with lengths scaled by `s_L` and
     /// forces by `s_F` (`z = (Pn, Tp, Sm)` is force, force, length;
     /// `w = (gap3, Sp, Tm)` length, length, force), `max_i |min(z~_i, w~_i)|`.
     /// Returns `+inf` for a solution of another dimension or with
@@ -352,20 +384,10 @@ mod tests {
 
     #[test]
     fn layout_of_one_pair() {
-        let qnn = Mat::from_fn(1, 1, |_, _| 2.0);
-        let qnt = Mat::from_fn(1, 1, |_, _| 0.5);
-        let qtt = Mat::from_fn(1, 1, |_, _| 3.0);
-        let rn = Col::from_fn(1, |_| -1.0);
-        let rt = Col::from_fn(1, |_| 0.25);
-        let f = FrictionalContactLcp::new(
-            qnn.as_ref(),
-            qnt.as_ref(),
-            qtt.as_ref(),
-            rn.as_ref(),
-            rt.as_ref(),
-            &[0.1],
-        )
-        .unwrap();
+        // Qnn = 2, Qnt = 0.5, Qtt = 3; the lower-left block is not read.
+        let q = Mat::from_fn(2, 2, |i, j| [[2.0, 0.5], [f64::NAN, 3.0]][i][j]);
+        let r = Col::from_fn(2, |i| [-1.0, 0.25][i]);
+        let f = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[0.1]).unwrap();
         let a = f.lcp().matrix();
         let expect = [
             [2.0 - 0.05, 1.0, 0.0],
@@ -384,38 +406,16 @@ mod tests {
 
     #[test]
     fn rejects_bad_input() {
-        let m = Mat::<f64>::zeros(2, 2);
-        let c = Col::<f64>::zeros(2);
-        let bad = Mat::<f64>::zeros(2, 3);
-        assert!(FrictionalContactLcp::new(
-            m.as_ref(),
-            bad.as_ref(),
-            m.as_ref(),
-            c.as_ref(),
-            c.as_ref(),
-            &[0.1, 0.1]
-        )
-        .is_err());
-        assert!(FrictionalContactLcp::new(
-            m.as_ref(),
-            m.as_ref(),
-            m.as_ref(),
-            c.as_ref(),
-            c.as_ref(),
-            &[0.1, -0.1]
-        )
-        .is_err());
-        let mut f = FrictionalContactLcp::new(
-            m.as_ref(),
-            m.as_ref(),
-            m.as_ref(),
-            c.as_ref(),
-            c.as_ref(),
-            &[0.1, 0.2],
-        )
-        .unwrap();
-        let nan = Col::from_fn(2, |_| f64::NAN);
-        assert!(f.set_rhs(nan.as_ref(), c.as_ref()).is_err());
+        let m = Mat::<f64>::zeros(4, 4);
+        let c = Col::<f64>::zeros(4);
+        let bad = Mat::<f64>::zeros(4, 3);
+        assert!(FrictionalContactLcp::new(bad.as_ref(), c.as_ref(), &[0.1, 0.1]).is_err());
+        assert!(FrictionalContactLcp::new(m.as_ref(), c.as_ref(), &[0.1, -0.1]).is_err());
+        let short = Col::<f64>::zeros(2);
+        assert!(FrictionalContactLcp::new(m.as_ref(), short.as_ref(), &[0.1, 0.1]).is_err());
+        let mut f = FrictionalContactLcp::new(m.as_ref(), c.as_ref(), &[0.1, 0.2]).unwrap();
+        let nan = Col::from_fn(4, |i| if i == 3 { f64::NAN } else { 0.0 });
+        assert!(f.set_rhs(nan.as_ref()).is_err());
         assert!(f.set_status_tolerance(0.0).is_err());
     }
 }
