@@ -13,8 +13,7 @@ fn one_pair(rn: f64, rt: f64, mu: f64) -> FrictionalContactLcp {
     // Qnn = 2, Qnt = 0.1, Qtt = 3 (times 1e-8 m/N)
     let s = 1e-8;
     let q = Mat::from_fn(2, 2, |i, j| s * [[2.0, 0.1], [0.1, 3.0]][i][j]);
-    FrictionalContactLcp::new(q.as_ref(), Col::from_fn(2, |i| [rn, rt][i]).as_ref(), &[mu])
-        .unwrap()
+    FrictionalContactLcp::new(q.as_ref(), Col::from_fn(2, |i| [rn, rt][i]).as_ref(), &[mu]).unwrap()
 }
 
 fn solve(f: &FrictionalContactLcp) -> ContactSolution {

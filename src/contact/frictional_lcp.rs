@@ -117,7 +117,11 @@ fn check_rhs(nc: usize, r: ColRef<'_, f64>) -> Result<(), LcpError> {
 
 /// Check the data and return the number of pairs and the largest entry of
 /// `Qnn`, `Qnt`, `Qtt`.
-fn check_inputs(q: MatRef<'_, f64>, r: ColRef<'_, f64>, mu: &[f64]) -> Result<(usize, f64), LcpError> {
+fn check_inputs(
+    q: MatRef<'_, f64>,
+    r: ColRef<'_, f64>,
+    mu: &[f64],
+) -> Result<(usize, f64), LcpError> {
     let nc = mu.len();
     if q.nrows() != 2 * nc || q.ncols() != 2 * nc {
         return Err(invalid(format!(

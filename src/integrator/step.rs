@@ -960,8 +960,10 @@ impl Integrator {
         let nc = contact.len();
         let na = self.active.len();
         self.active_r.clear();
-        self.active_r.extend(self.active.iter().map(|&j| self.rn[j]));
-        self.active_r.extend(self.active.iter().map(|&j| self.rt[j]));
+        self.active_r
+            .extend(self.active.iter().map(|&j| self.rn[j]));
+        self.active_r
+            .extend(self.active.iter().map(|&j| self.rt[j]));
         let r = ColRef::from_slice(&self.active_r);
         let invalid = |source: LcpError| StepFailure::InvalidLcp { source };
         if self.lcp_matrix_current && self.assembled == self.active {
@@ -990,8 +992,7 @@ impl Integrator {
                     .map_err(invalid)?,
                 None => {
                     self.lcp = Some(
-                        FrictionalContactLcp::new(active_q, r, &self.active_mu)
-                            .map_err(invalid)?,
+                        FrictionalContactLcp::new(active_q, r, &self.active_mu).map_err(invalid)?,
                     )
                 }
             }

@@ -132,7 +132,15 @@ impl DenseLu {
         // inverses of each other.
         let perm = PermRef::new_checked(&self.perm[..m], &self.perm_inv[..m], m);
         let b = MatMut::from_column_major_slice_mut(&mut rhs[..m], m, 1);
-        solve::solve_in_place_with_conj(lu, lu, perm, Conj::No, b, Par::Seq, MemStack::new(scratch));
+        solve::solve_in_place_with_conj(
+            lu,
+            lu,
+            perm,
+            Conj::No,
+            b,
+            Par::Seq,
+            MemStack::new(scratch),
+        );
     }
 
     /// Write `A^-1` into the leading `m x m` block of `out` (column-major,
@@ -183,9 +191,9 @@ mod tests {
         }
         let mut inv = vec![0.0; 4 * 3];
         lu.inverse_into(&mut inv, 4);
-        for i in 0..3 {
+        for (i, row) in a.iter().enumerate() {
             for j in 0..3 {
-                let p: f64 = (0..3).map(|k| a[i][k] * inv[k + j * 4]).sum();
+                let p: f64 = (0..3).map(|k| row[k] * inv[k + j * 4]).sum();
                 assert!((p - f64::from(u8::from(i == j))).abs() < 1e-13);
             }
         }
@@ -201,7 +209,9 @@ mod tests {
     #[test]
     fn detects_singular() {
         let mut lu = DenseLu::default();
-        assert!(lu.factor_from(2, |i, _| if i == 0 { 1.0 } else { 2.0 }).is_err());
+        assert!(lu
+            .factor_from(2, |i, _| if i == 0 { 1.0 } else { 2.0 })
+            .is_err());
         assert!(lu.factor_from(2, |_, _| 0.0).is_err());
         assert!(lu.factor_from(0, |_, _| 0.0).is_ok());
     }

@@ -568,12 +568,9 @@ fn sparse_substitution(
         SymbolicCholeskyRaw::Simplicial(symbolic) => {
             let l = SparseColMatRef::new(symbolic.factor(), values);
             match substitution {
-                Substitution::Forward => triangular_solve::solve_lower_triangular_in_place(
-                    l,
-                    Conj::No,
-                    work,
-                    Par::Seq,
-                ),
+                Substitution::Forward => {
+                    triangular_solve::solve_lower_triangular_in_place(l, Conj::No, work, Par::Seq)
+                }
                 Substitution::Backward => {
                     triangular_solve::solve_lower_triangular_transpose_in_place(
                         l,

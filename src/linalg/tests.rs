@@ -161,10 +161,9 @@ fn envelope_and_sparse_factors_agree_and_share_structure() {
             .collect::<Vec<_>>(),
     )
     .unwrap();
-    let fresh =
-        ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "b", Factorization::Sparse)
-            .unwrap()
-            .contact_block_of_inverse();
+    let fresh = ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "b", Factorization::Sparse)
+        .unwrap()
+        .contact_block_of_inverse();
     for shared in [
         ContactOrderedCholesky::with_structure_of(&envelope, b.as_ref(), "b").unwrap(),
         ContactOrderedCholesky::with_structure_of(&sparse, b.as_ref(), "b").unwrap(),
@@ -192,8 +191,8 @@ fn envelope_factor_rejects_an_indefinite_matrix() {
         }
         let b = SparseColMat::try_new_from_triplets(30, 30, &t).unwrap();
         for kind in [Factorization::Envelope, Factorization::Sparse] {
-            let e = ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "test", kind)
-                .unwrap_err();
+            let e =
+                ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "test", kind).unwrap_err();
             assert_eq!(
                 e,
                 FactorizationError::NotPositiveDefinite { matrix: "test" }
@@ -212,8 +211,7 @@ fn check_split_solve(
     let n = a.nrows();
     let m = contact.len();
     let mut plain = Plain(a.as_ref().sp_cholesky(Side::Lower).unwrap());
-    let mut split =
-        ContactOrderedCholesky::with_kind(a.as_ref(), contact, "test", kind).unwrap();
+    let mut split = ContactOrderedCholesky::with_kind(a.as_ref(), contact, "test", kind).unwrap();
     assert_eq!(
         split.is_envelope(),
         kind == Factorization::Envelope || (kind == Factorization::Auto && split.is_envelope())
