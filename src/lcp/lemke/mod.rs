@@ -35,7 +35,7 @@ const NONE: usize = usize::MAX;
 ///
 /// Both variants make the same pivot choices in exact arithmetic; they
 /// differ in cost per pivot and in how round-off is controlled. Both are
-/// followed by the same verification (see `docs/theory.md`).
+/// followed by the same verification (see `docs/lcp.md`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum LemkeVariant {
@@ -97,7 +97,7 @@ pub enum LemkeVariant {
 /// only the rows of its negative basic values (recomputed from a fresh
 /// factorization), and the result is verified again; on a ray, the two
 /// complementary bases next to its start are tried the same way. Only then
-/// do the retries run (`docs/theory.md` has the details).
+/// do the retries run (`docs/lcp.md` has the details).
 pub struct Lemke {
     covering: Option<Vec<f64>>,
     pivot_limit: Option<usize>,
