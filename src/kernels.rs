@@ -18,8 +18,9 @@
 //! a change of machine or of pulp's preferred width (AVX-512) does not
 //! change the numbers beyond the fused-or-not rounding above. Measured
 //! against the hand-written `#[target_feature]` functions they replace:
-//! identical results on every length tried, and the same inner loops in
-//! the generated code (so the same speed at n = 1e3 and 1e5).
+//! bit-identical results for every length from 0 to 300, the same inner
+//! loops in the generated code, and the same speed at n = 1e3 and 1e5
+//! (within the noise of a shared machine).
 
 /// The token of the CPU's AVX2 + FMA instruction set (x86-64-v3), if it
 /// has one: code run through [`pulp::x86::V3::vectorize`] is compiled for
