@@ -19,7 +19,8 @@ fn pivots(
     steps: usize,
     warm: bool,
 ) -> Result<(Vec<usize>, Vec<f64>), Error> {
-    let mut simulation = builder.warm_start(warm).build()?;
+    let settings = builder.integrator_settings().with_warm_start(warm);
+    let mut simulation = builder.integrator(settings).build()?;
     let t_end = steps as f64 * simulation.time_step();
     let mut per_step = Vec::with_capacity(steps);
     let mut forces = Vec::new();

@@ -25,9 +25,11 @@ pub enum Error {
     /// An invalid contact pair or obstacle.
     #[error(transparent)]
     Contact(#[from] crate::contact::ContactError),
-    /// Invalid integrator parameters or time step.
+    /// Invalid integrator parameters, time step or initial state (a
+    /// factorization failure of the integrator is reported as
+    /// [`Error::Factorization`]).
     #[error(transparent)]
-    Integrator(#[from] crate::integrator::IntegratorError),
+    Integrator(crate::integrator::IntegratorError),
     /// A matrix that could not be factored.
     #[error(transparent)]
     Factorization(#[from] crate::linalg::FactorizationError),
@@ -39,14 +41,20 @@ pub enum Error {
     Output(#[from] crate::output::OutputError),
     /// A time step that failed; the simulation is still at its last good state.
     #[error(transparent)]
-    Step(Box<crate::problem::StepError>),
+    Step(Box<crate::integrator::StepError>),
 }
 
-impl From<crate::integrator::IntegratorFailure> for Error {
-    fn from(failure: crate::integrator::IntegratorFailure) -> Self {
-        match failure {
-            crate::integrator::IntegratorFailure::Parameters(e) => Error::Integrator(e),
-            crate::integrator::IntegratorFailure::Factorization(e) => Error::Factorization(e),
+impl From<crate::integrator::IntegratorError> for Error {
+    fn from(error: crate::integrator::IntegratorError) -> Self {
+        match error {
+            crate::integrator::IntegratorError::Factorization(e) => Error::Factorization(e),
+            e => Error::Integrator(e),
         }
+    }
+}
+
+impl From<crate::integrator::StepError> for Error {
+    fn from(error: crate::integrator::StepError) -> Self {
+        Error::Step(Box::new(error))
     }
 }

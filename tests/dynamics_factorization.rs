@@ -14,22 +14,21 @@ fn compare(
     build: impl Fn() -> contact2d::problem::DynamicContactProblemBuilder,
     steps: usize,
 ) {
-    let mut envelope = build()
-        .factorization(Factorization::Envelope)
-        .build()
-        .unwrap();
-    let mut sparse = build()
-        .factorization(Factorization::Sparse)
-        .build()
-        .unwrap();
+    let with_factorization = |factorization| {
+        let builder = build();
+        let settings = builder.integrator_settings().with_factorization(factorization);
+        builder.integrator(settings).build().unwrap()
+    };
+    let mut envelope = with_factorization(Factorization::Envelope);
+    let mut sparse = with_factorization(Factorization::Sparse);
     assert_eq!(
-        envelope.integrator().factorization(),
+        envelope.integrator().factorization_used(),
         Factorization::Envelope
     );
-    assert_eq!(sparse.integrator().factorization(), Factorization::Sparse);
+    assert_eq!(sparse.integrator().factorization_used(), Factorization::Sparse);
     let auto = build().build().unwrap();
     assert_eq!(
-        auto.integrator().factorization(),
+        auto.integrator().factorization_used(),
         Factorization::Envelope,
         "{name}: Auto takes the envelope factorization"
     );
@@ -90,7 +89,7 @@ fn auto_takes_the_sparse_factorization_on_a_large_mesh() {
         .build()
         .unwrap();
     assert_eq!(
-        simulation.integrator().factorization(),
+        simulation.integrator().factorization_used(),
         Factorization::Sparse
     );
 }

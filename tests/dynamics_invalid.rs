@@ -2,7 +2,7 @@
 //! a failed step names the step and carries the LCP, and the simulation
 //! stays at its last good state.
 
-use contact2d::integrator::{IntegratorError, StepFailure};
+use contact2d::integrator::{IntegratorError, StepError};
 use contact2d::paper;
 use contact2d::prelude::*;
 use contact2d::problem::ProblemError;
@@ -181,12 +181,12 @@ fn a_failed_step_carries_its_lcp_and_keeps_the_last_good_state() {
     let Error::Step(step_error) = err else {
         panic!("expected a step error, got {err:?}")
     };
-    assert_eq!(step_error.step, 1);
-    assert_eq!(step_error.time, 0.0);
+    assert_eq!(step_error.step(), 1);
+    assert_eq!(step_error.time(), 0.0);
     let message = step_error.to_string();
     assert!(message.contains("step 1"), "{message}");
-    let StepFailure::Lcp { lcp, .. } = &step_error.failure else {
-        panic!("expected an LCP failure, got {:?}", step_error.failure)
+    let StepError::Lcp { lcp, .. } = &*step_error else {
+        panic!("expected an LCP failure, got {step_error:?}")
     };
     assert_eq!(lcp.dim(), 3 * 17);
     // The LCP can be written and read back, and a better solver solves it.

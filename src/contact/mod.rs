@@ -230,6 +230,17 @@ pub struct ContactSet {
     normal_rows: Vec<ContactRow>,
     tangent_rows: Vec<ContactRow>,
     updated_once: bool,
+    /// Identifies the rows of `Dn`, `Dt`: a fresh value whenever `update`
+    /// changes them (a clone shares it, having the same rows), so that the
+    /// operators derived from the rows know when to be rebuilt.
+    rows_version: u64,
+}
+
+/// A value never handed out before, for [`ContactSet::rows_version`].
+fn next_rows_version() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 impl ContactSet {
@@ -335,13 +346,15 @@ impl ContactSet {
             normal_rows: vec![ContactRow::default(); n],
             tangent_rows: vec![ContactRow::default(); n],
             updated_once: false,
+            rows_version: next_rows_version(),
         })
     }
 
     /// Evaluate normals, tangents, `gap0` and the rows of `Dn`, `Dt` on the
     /// configuration `X + u`, `u` being the displacement of all degrees of
     /// freedom (global numbering, prescribed ones included). Returns `true`
-    /// if any row differs from the previous call (always on the first).
+    /// if any row differs from the previous call (always on the first); then
+    /// [`rows_version`](Self::rows_version) changes too.
     ///
     /// # Panics
     /// If `displacement` is shorter than the global numbering of the pairs'
@@ -391,7 +404,18 @@ impl ContactSet {
             }
         }
         self.updated_once = true;
+        if changed {
+            self.rows_version = next_rows_version();
+        }
         changed
+    }
+
+    /// Identifies the current rows of `Dn` and `Dt`: it changes whenever
+    /// [`update`](Self::update) changes a row, and only then, so whatever
+    /// was derived from the rows (the integrator's `Q`, `W`, `H`) is
+    /// current while the version it was built for is.
+    pub fn rows_version(&self) -> u64 {
+        self.rows_version
     }
 
     /// Number of pairs.
@@ -511,7 +535,10 @@ mod tests {
         .unwrap();
         assert_eq!(set.contact_dofs(), &[0, 1, 2, 3]);
         let mut u = vec![0.0; 4];
+        let before = set.rows_version();
         assert!(set.update(&u));
+        let version = set.rows_version();
+        assert_ne!(version, before);
         assert_eq!(set.gap0(), &[0.1, 0.1]);
         assert_eq!(set.normal_row(0).entries(), &[(1, 1.0)]);
         // t = (n_y, -n_x) = (1, 0): +1 on the node's x DOF.
@@ -520,6 +547,7 @@ mod tests {
         // Moving the node down by 0.04 reduces both gaps; rows unchanged.
         u[1] = -0.04;
         assert!(!set.update(&u));
+        assert_eq!(set.rows_version(), version);
         assert!((set.gap0()[0] - 0.06).abs() < 1e-15);
         assert!((set.gap0()[1] - 0.06).abs() < 1e-15);
     }

@@ -1,5 +1,9 @@
-//! The impulse system of eqs. 65-67, kept factored across changes of the
-//! pairs' classification by low-rank updates.
+//! The impact correction (eqs. 62-67, the solution procedure's steps 2
+//! and 3): the impulses `Phi`, `Psi` of the pairs in contact after the
+//! first LCP, the kinetic energy they change, and their effect `H I` on the
+//! second LCP's right-hand side ([`Impulses`]), from the impulse system,
+//! kept factored across changes of the pairs' classification by low-rank
+//! updates ([`ImpulseSystem`]).
 //!
 //! The system is written for all `nc` pairs, unknowns `(Phi, Psi)`, one
 //! row per unknown:
@@ -34,7 +38,180 @@
 
 use faer::Mat;
 
+use crate::contact::{ContactSet, PairStatus};
+// Helper B moves `ContactSolution` to `contact`.
+use crate::lcp::ContactSolution;
+
 use super::dense::DenseLu;
+use super::error::Failure;
+use super::StepOutcome;
+
+/// What the impulses of a step are computed from: the first LCP's
+/// solution, the pairs' velocities and the state's size on the contact
+/// DOFs.
+pub(crate) struct ImpulseInputs<'a> {
+    /// The first LCP's solution.
+    pub(crate) first: &'a ContactSolution,
+    /// `W = D M^-1 D^T`.
+    pub(crate) w: &'a Mat<f64>,
+    /// `Dn V1`, `Dt V1`.
+    pub(crate) normal_velocity: &'a [f64],
+    pub(crate) tangential_velocity: &'a [f64],
+    /// `V1` on the contact DOFs.
+    pub(crate) contact_velocity: &'a [f64],
+    /// The contact DOFs and `U1`.
+    pub(crate) contact_dofs: &'a [usize],
+    pub(crate) displacement: &'a [f64],
+    pub(crate) dt: f64,
+}
+
+/// The impact correction of a step: eqs. 65-67 for the pairs in contact,
+/// solved with the kept [`ImpulseSystem`].
+#[derive(Debug)]
+pub(crate) struct Impulses {
+    /// The pairs in contact after the first LCP.
+    in_contact: Vec<usize>,
+    /// What the system's matrix depends on besides `W`: per pair, open,
+    /// sticking, or slipping (with the sign of its force).
+    classes: Vec<PairClass>,
+    /// The impulse system, factored and updated across steps.
+    system: ImpulseSystem,
+    /// The right-hand side of eqs. 65-67, then the impulses.
+    rhs: Vec<f64>,
+}
+
+impl Impulses {
+    /// Storage for `nc` pairs (allocated once).
+    pub(crate) fn new(nc: usize) -> Impulses {
+        Impulses {
+            in_contact: Vec::with_capacity(nc),
+            classes: Vec::with_capacity(nc),
+            system: ImpulseSystem::new(nc),
+            rhs: Vec::with_capacity(2 * nc),
+        }
+    }
+
+    /// `W` changed: the system is factored afresh at the next solve.
+    pub(crate) fn matrix_changed(&mut self) {
+        self.system.invalidate();
+    }
+
+    /// Step 2: solve eqs. 65-67 for the impulses of the pairs in contact
+    /// after the first LCP, into `outcome` (whose impulses are zero on
+    /// entry) with the kinetic energy they change. Returns whether any
+    /// impulse is nonzero.
+    pub(crate) fn solve(
+        &mut self,
+        contact: &ContactSet,
+        inputs: &ImpulseInputs<'_>,
+        outcome: &mut StepOutcome,
+    ) -> Result<bool, Failure> {
+        let nc = contact.len();
+        let first = inputs.first;
+        self.in_contact.clear();
+        self.in_contact
+            .extend((0..nc).filter(|&j| first.status[j] != PairStatus::Open));
+        let p = self.in_contact.len();
+        if p == 0 {
+            return Ok(false);
+        }
+        // The system for all pairs (see `ImpulseSystem`): rows of open and
+        // slipping pairs have a zero right-hand side.
+        let w = inputs.w;
+        let gap0 = contact.gap0();
+        let dt = inputs.dt;
+        self.rhs.clear();
+        self.rhs.resize(2 * nc, 0.0);
+        for &j in &self.in_contact {
+            self.rhs[j] = -inputs.normal_velocity[j] - (2.0 / dt) * gap0[j];
+            if first.status[j] == PairStatus::Stick {
+                self.rhs[nc + j] = -inputs.tangential_velocity[j];
+            }
+        }
+        // Step 2 of the paper: "if Phi = Psi = 0, go to step 4". The
+        // right-hand side is a velocity; in persistent contact it is zero up
+        // to the round-off of the state (the previous step made the normal
+        // velocity of the pairs in contact vanish), and then so are the
+        // impulses.
+        let mut state_scale: f64 = 0.0;
+        for (l, &d) in inputs.contact_dofs.iter().enumerate() {
+            state_scale = state_scale
+                .max(inputs.contact_velocity[l].abs())
+                .max(inputs.displacement[d].abs() / dt);
+        }
+        let negligible = 1e3 * f64::EPSILON * state_scale;
+        if self.rhs.iter().all(|r| r.abs() <= negligible) {
+            return Ok(false);
+        }
+        // The matrix depends only on W and on which pairs are in contact,
+        // stick or slip (and in which direction): its factor is kept, and
+        // updated when a few pairs change class.
+        self.classes.clear();
+        self.classes.extend((0..nc).map(|j| match first.status[j] {
+            PairStatus::Open => PairClass::Open,
+            PairStatus::Stick => PairClass::Stick,
+            _ => PairClass::Slip(sign_of(first.tangential_force[j])),
+        }));
+        self.system
+            .solve(w, contact.friction(), &self.classes, &mut self.rhs)
+            .map_err(|_| Failure::SingularImpulseSystem { pairs: p })?;
+        // (The impulses of the open pairs stay zero, as `step` set them.)
+        let mut any = false;
+        for &j in &self.in_contact {
+            let (phi, psi) = (self.rhs[j], self.rhs[nc + j]);
+            outcome.normal_impulse[j] = phi;
+            outcome.tangential_impulse[j] = psi;
+            any |= phi != 0.0 || psi != 0.0;
+        }
+        // Kinetic energy change of the jump: V1^T D^T I + I^T W I / 2.
+        let mut change = 0.0;
+        for &j in &self.in_contact {
+            let (phi, psi) = (outcome.normal_impulse[j], outcome.tangential_impulse[j]);
+            change += inputs.normal_velocity[j] * phi + inputs.tangential_velocity[j] * psi;
+            let mut w_times = (0.0, 0.0);
+            for &k in &self.in_contact {
+                let (phik, psik) = (outcome.normal_impulse[k], outcome.tangential_impulse[k]);
+                w_times.0 += w[(j, k)] * phik + w[(j, nc + k)] * psik;
+                w_times.1 += w[(nc + j, k)] * phik + w[(nc + j, nc + k)] * psik;
+            }
+            change += 0.5 * (phi * w_times.0 + psi * w_times.1);
+        }
+        outcome.impulse_energy_change = change;
+        Ok(any)
+    }
+
+    /// Step 3's right-hand side: `Rn += Hnn Phi + Hnt Psi`,
+    /// `Rt += Htn Phi + Htt Psi` with the impulses of `outcome`.
+    pub(crate) fn shift_lcp_rhs(
+        h: &Mat<f64>,
+        outcome: &StepOutcome,
+        rn: &mut [f64],
+        rt: &mut [f64],
+    ) {
+        let nc = rn.len();
+        for j in 0..nc {
+            let (mut dn, mut dt_) = (0.0, 0.0);
+            for k in 0..nc {
+                let (phi, psi) = (outcome.normal_impulse[k], outcome.tangential_impulse[k]);
+                dn += h[(j, k)] * phi + h[(j, nc + k)] * psi;
+                dt_ += h[(nc + j, k)] * phi + h[(nc + j, nc + k)] * psi;
+            }
+            rn[j] += dn;
+            rt[j] += dt_;
+        }
+    }
+}
+
+/// -1, 0 or +1 (the sign in eq. 67; zero for a zero force).
+fn sign_of(x: f64) -> i8 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
 
 /// How a pair enters the impulse system.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

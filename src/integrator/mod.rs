@@ -62,8 +62,9 @@
 //! the solve of `M* x = r`, and the contact term enters before its second
 //! half: one sparse solve per step. While the pairs' rows do not change the
 //! blocks and `Q`, `W`, `H` are reused; when the rows change (a body
-//! sliding on a curved obstacle) only `Q`, `W`, `H` are rebuilt, without
-//! any solve. Two factorizations are available ([`Factorization`]): faer's
+//! sliding on a curved obstacle; the contact set's
+//! [`rows_version`](crate::contact::ContactSet::rows_version) tells) only
+//! `Q`, `W`, `H` are rebuilt, without any solve. Two factorizations are available ([`Factorization`]): faer's
 //! sparse Cholesky with AMD for large meshes, and an envelope Cholesky with
 //! reverse Cuthill–McKee, faster on small and slender meshes such as the
 //! paper's; `Auto` chooses.
@@ -93,7 +94,9 @@
 //! DOFs: `W3 = (2/dt) x - W1`, `p3 = g - p1`, the contact velocity is
 //! `W_c - (M^-1)_cc p` and the kinetic energy `(W . M V - p . V_c) / 2`.
 //! A step with impulses then needs no solve with `M`; `V` is formed only
-//! when asked for ([`Integrator::velocity`]).
+//! when asked for ([`Integrator::velocity`]); the same pattern, a vector
+//! formed on request in storage kept for it, gives the velocity of all
+//! degrees of freedom in [`Simulation`](crate::problem::Simulation).
 //!
 //! # The impact correction (eqs. 62-67)
 //!
@@ -114,7 +117,8 @@
 //! taken when the right-hand side of eqs. 65-67 is zero to the round-off of
 //! the state, `1e3 eps (max |V1| + max |U1| / dt)` over the contact degrees
 //! of freedom: in persistent contact the previous step made the normal
-//! velocity of the pairs in contact vanish, and only round-off remains. Known properties of this literal scheme, kept because it
+//! velocity of the pairs in contact vanish, and only round-off remains.
+//! Known properties of this literal scheme, kept because it
 //! is the paper's method: eq. 65 has no sign condition on `Phi`, so when a
 //! pair closes during a step (`gap0 > 0`) it may need a tensile impulse and
 //! add energy; eq. 66 has no Coulomb bound on `Psi` when a slipping pair
@@ -122,213 +126,21 @@
 //! at the contact row (Example 2's rebound velocity is about 0.092 m/s, not
 //! 0.1). The energy the impulses change is reported at every step.
 
+// The parts of the integrator, each owning its data: the settings
+// (`parameters`), the state (`state`), the factored matrices and contact
+// operators (`operators`), the free motion (`free_motion`), the contact LCP
+// over the pairs that can close (`active_set`), the impact correction
+// (`impulse`), and the step that puts them together (`step`).
+mod active_set;
 mod dense;
+mod error;
+mod free_motion;
 mod impulse;
 mod operators;
+mod parameters;
+pub(crate) mod state;
 mod step;
 
-pub use step::{Integrator, IntegratorFailure, StepFailure, StepOutcome};
-
-use crate::assembly::MassMatrix;
-
-/// Errors in the integrator's parameters.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum IntegratorError {
-    /// `beta` or `gamma` outside the unconditionally stable range
-    /// `2 beta >= gamma >= 1/2`, or not finite.
-    #[error("integrator parameters beta = {beta}, gamma = {gamma} are outside the stable range 2 beta >= gamma >= 1/2")]
-    UnstableParameters {
-        /// The `beta` given.
-        beta: f64,
-        /// The `gamma` given.
-        gamma: f64,
-    },
-    /// The time step is not a finite positive number.
-    #[error("time step must be finite and positive, got {0}")]
-    InvalidTimeStep(f64),
-    /// An initial displacement or velocity whose length is not the number
-    /// of free degrees of freedom.
-    #[error(
-        "the initial {what} has {found} values, the system has {expected} free degrees of freedom"
-    )]
-    StateLength {
-        /// Which vector.
-        what: &'static str,
-        /// Its length.
-        found: usize,
-        /// The number of free degrees of freedom.
-        expected: usize,
-    },
-}
-
-/// How the integrator factors `M*` and `M`. Both ways order the contact
-/// degrees of freedom last (see `docs/architecture.md`); they agree to
-/// round-off and differ only in cost.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Factorization {
-    /// The envelope factorization where the mesh is small or slender
-    /// enough for it to be the faster (its rows short, or at most 1.5 times
-    /// the entries of the sparse factor), the sparse one otherwise.
-    #[default]
-    Auto,
-    /// faer's sparse Cholesky factorization with an AMD ordering
-    /// (simplicial or supernodal): the choice for large meshes.
-    Sparse,
-    /// An envelope (profile) Cholesky factorization with a reverse
-    /// Cuthill–McKee ordering, whose substitutions are one short dense dot
-    /// product per row: the choice for small and slender meshes such as the
-    /// paper's.
-    Envelope,
-}
-
-/// Whether and how the velocity jumps of an impact are computed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum ImpactCorrection {
-    /// The paper's procedure: impulses from eqs. 65-67 after the first LCP,
-    /// then one more LCP (solution procedure, steps 2-3).
-    #[default]
-    Paper,
-    /// No impulses: one LCP per step (for comparison).
-    None,
-}
-
-/// Parameters of the Kim–Kwak integrator.
-///
-/// ```
-/// use contact2d::integrator::KimKwak;
-/// let undamped = KimKwak::trapezoidal();
-/// let damped = KimKwak::with_numerical_damping(0.6).unwrap();
-/// assert!((damped.beta() - 0.3025).abs() < 1e-15); // (0.6 + 0.5)^2 / 4, rounded
-/// let paper = KimKwak::new(0.3025, 0.6).unwrap();  // the paper's numbers, exactly
-/// assert!(KimKwak::new(0.2, 0.5).is_err()); // 2 beta < gamma
-/// # let _ = undamped;
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KimKwak {
-    beta: f64,
-    gamma: f64,
-    impact_correction: ImpactCorrection,
-    mass: MassMatrix,
-    factorization: Factorization,
-}
-
-impl KimKwak {
-    /// The scheme with the given `beta` and `gamma`; an error unless
-    /// `2 beta >= gamma >= 1/2` (unconditional stability).
-    pub fn new(beta: f64, gamma: f64) -> Result<KimKwak, IntegratorError> {
-        let stable = beta.is_finite() && gamma.is_finite() && gamma >= 0.5 && 2.0 * beta >= gamma;
-        if !stable {
-            return Err(IntegratorError::UnstableParameters { beta, gamma });
-        }
-        Ok(KimKwak {
-            beta,
-            gamma,
-            impact_correction: ImpactCorrection::default(),
-            mass: MassMatrix::default(),
-            factorization: Factorization::default(),
-        })
-    }
-
-    /// `beta = 1/4`, `gamma = 1/2`: the trapezoidal rule, energy conserving
-    /// without contact, no numerical damping.
-    pub fn trapezoidal() -> KimKwak {
-        KimKwak::new(0.25, 0.5).expect("the trapezoidal rule is stable")
-    }
-
-    /// Numerical damping `gamma > 1/2` with `beta = (gamma + 1/2)^2 / 4`
-    /// (for `gamma = 0.6`: `beta = 0.3025`, the paper's damped run).
-    pub fn with_numerical_damping(gamma: f64) -> Result<KimKwak, IntegratorError> {
-        let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
-        KimKwak::new(beta, gamma)
-    }
-
-    /// Choose the impact correction (default: [`ImpactCorrection::Paper`]).
-    pub fn impact_correction(mut self, correction: ImpactCorrection) -> KimKwak {
-        self.impact_correction = correction;
-        self
-    }
-
-    /// Choose consistent (default) or lumped mass.
-    pub fn mass_matrix(mut self, mass: MassMatrix) -> KimKwak {
-        self.mass = mass;
-        self
-    }
-
-    /// Choose how `M*` and `M` are factored (default:
-    /// [`Factorization::Auto`]). The results agree to round-off whatever
-    /// the choice; only the cost differs.
-    pub fn factorization(mut self, factorization: Factorization) -> KimKwak {
-        self.factorization = factorization;
-        self
-    }
-
-    /// `beta`.
-    pub fn beta(&self) -> f64 {
-        self.beta
-    }
-
-    /// `gamma`.
-    pub fn gamma(&self) -> f64 {
-        self.gamma
-    }
-
-    /// The impact correction in use.
-    pub fn correction(&self) -> ImpactCorrection {
-        self.impact_correction
-    }
-
-    /// The mass matrix in use.
-    pub fn mass(&self) -> MassMatrix {
-        self.mass
-    }
-
-    /// The factorization asked for (the one chosen is
-    /// [`Integrator::factorization`]).
-    pub fn requested_factorization(&self) -> Factorization {
-        self.factorization
-    }
-
-    /// Coefficient of `M^-1 D^T I` in the displacement update,
-    /// `dt (1 - gamma / (2 beta))`.
-    pub(crate) fn impulse_mass_coefficient(&self, dt: f64) -> f64 {
-        dt * (1.0 - self.gamma / (2.0 * self.beta))
-    }
-
-    /// Coefficient of `M*^-1 D^T I` in the displacement update,
-    /// `gamma / (beta dt)`.
-    pub(crate) fn impulse_effective_coefficient(&self, dt: f64) -> f64 {
-        self.gamma / (self.beta * dt)
-    }
-}
-
-impl Default for KimKwak {
-    fn default() -> Self {
-        KimKwak::trapezoidal()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn stable_range() {
-        assert!(KimKwak::new(0.25, 0.5).is_ok());
-        assert!(KimKwak::new(0.3025, 0.6).is_ok());
-        assert!(KimKwak::new(0.25, 0.49).is_err());
-        assert!(KimKwak::new(0.24, 0.5).is_err());
-        assert!(KimKwak::new(f64::NAN, 0.5).is_err());
-        assert!(KimKwak::new(0.25, f64::INFINITY).is_err());
-        assert!(KimKwak::with_numerical_damping(0.4).is_err());
-    }
-
-    #[test]
-    fn impulse_coefficients_reduce_for_trapezoidal() {
-        let k = KimKwak::trapezoidal();
-        assert_eq!(k.impulse_mass_coefficient(0.1), 0.0);
-        assert_eq!(k.impulse_effective_coefficient(0.1), 20.0);
-    }
-}
+pub use error::{IntegratorError, StepError};
+pub use parameters::{Factorization, ImpactCorrection, KimKwak};
+pub use step::{Integrator, StepOutcome};

@@ -16,13 +16,97 @@
 //! `E_c^T M*^-1 E_c` and `E_c^T M^-1 E_c` come from the dense trailing
 //! blocks of the factors, without any solve. They do not depend on the
 //! pairs' normals: when the rows change, only `Q`, `W` and `H` are rebuilt.
+//! The operators remember the [`ContactSet::rows_version`] they were built
+//! for, and rebuild themselves when it changes.
+
+use std::cell::RefCell;
 
 use faer::Mat;
 
+use crate::assembly::SystemMatrices;
 use crate::contact::ContactSet;
-use crate::linalg::ContactOrderedCholesky;
+use crate::linalg::{ContactOrderedCholesky, FactorizationError};
 
-use super::KimKwak;
+use super::{IntegratorError, KimKwak};
+
+/// The factored `M*` and `M^-1` (numeric work done once, at set-up), the
+/// blocks of their inverses on the contact DOFs, and the pair operators
+/// `Q`, `W`, `H` for the current rows of the contact set.
+#[derive(Debug)]
+pub(crate) struct Operators {
+    /// `M*`, factored with the contact DOFs last.
+    pub(crate) effective: ContactOrderedCholesky,
+    /// `M^-1` (a factor of `M` with the contact DOFs last, or a lumped
+    /// inverse); in a cell, because the velocity is formed from it on
+    /// request ([`Integrator::velocity`](super::Integrator::velocity)
+    /// takes `&self`).
+    pub(crate) mass_inverse: RefCell<MassInverse>,
+    /// The free DOFs any pair touches, sorted (`E_c`).
+    pub(crate) contact_dofs: Vec<usize>,
+    pub(crate) blocks: ContactDofBlocks,
+    pub(crate) pairs: PairOperators,
+    /// The [`ContactSet::rows_version`] `pairs` were built for.
+    rows_version: u64,
+}
+
+impl Operators {
+    /// Factor `M*` (and `M` for a consistent mass) with the contact DOFs of
+    /// `contact` last, and build the pair operators for its current rows.
+    pub(crate) fn new(
+        params: &KimKwak,
+        dt: f64,
+        matrices: &SystemMatrices,
+        contact: &ContactSet,
+    ) -> Result<Operators, IntegratorError> {
+        let effective_matrix = matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
+        let contact_dofs = contact.contact_dofs().to_vec();
+        let effective = ContactOrderedCholesky::with_kind(
+            effective_matrix.as_ref(),
+            &contact_dofs,
+            "effective (M*)",
+            params.factorization(),
+        )?;
+        let mass_inverse = match matrices.lumped_mass_diagonal() {
+            Some(diagonal) => {
+                if diagonal.iter().any(|&m| m.is_nan() || m <= 0.0) {
+                    return Err(FactorizationError::NotPositiveDefinite { matrix: "mass" }.into());
+                }
+                MassInverse::Diagonal(diagonal.iter().map(|m| 1.0 / m).collect())
+            }
+            // The same pattern: the ordering and symbolic analysis of M*.
+            None => MassInverse::Factor(Box::new(ContactOrderedCholesky::with_structure_of(
+                &effective,
+                matrices.mass(),
+                "mass",
+            )?)),
+        };
+        let blocks = ContactDofBlocks {
+            effective: effective.contact_block_of_inverse(),
+            mass: mass_inverse.contact_block(&contact_dofs),
+        };
+        let mut pairs = PairOperators::new(contact.len());
+        pairs.recompute(contact, &blocks, params, dt);
+        Ok(Operators {
+            effective,
+            mass_inverse: RefCell::new(mass_inverse),
+            contact_dofs,
+            blocks,
+            pairs,
+            rows_version: contact.rows_version(),
+        })
+    }
+
+    /// Rebuild `Q`, `W`, `H` if the rows of `contact` changed since they
+    /// were built (no solve, no allocation). Returns whether they were.
+    pub(crate) fn update(&mut self, contact: &ContactSet, params: &KimKwak, dt: f64) -> bool {
+        if contact.rows_version() == self.rows_version {
+            return false;
+        }
+        self.pairs.recompute(contact, &self.blocks, params, dt);
+        self.rows_version = contact.rows_version();
+        true
+    }
+}
 
 /// How `M^-1` is applied.
 #[derive(Debug)]

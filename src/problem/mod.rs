@@ -30,13 +30,13 @@ mod body;
 mod simulation;
 
 pub use body::Body;
-pub use simulation::{Checkpoint, Energies, Simulation, StepError};
+pub use simulation::{Checkpoint, Energies, Simulation};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{
     BodyNode, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
 };
-use crate::integrator::{Factorization, Integrator, KimKwak};
+use crate::integrator::{Integrator, KimKwak};
 use crate::lcp::{LcpSolver, Lemke};
 use crate::mesh::coincident_boundary_nodes;
 use crate::Error;
@@ -146,9 +146,6 @@ pub struct DynamicContactProblemBuilder {
     integrator: KimKwak,
     time_step: Option<f64>,
     solver: Option<Box<dyn LcpSolver>>,
-    warm_start: bool,
-    pair_filter: bool,
-    factorization: Option<Factorization>,
 }
 
 impl Default for DynamicContactProblemBuilder {
@@ -161,9 +158,6 @@ impl Default for DynamicContactProblemBuilder {
             integrator: KimKwak::default(),
             time_step: None,
             solver: None,
-            warm_start: true,
-            pair_filter: true,
-            factorization: None,
         }
     }
 }
@@ -256,10 +250,18 @@ impl DynamicContactProblemBuilder {
         self
     }
 
-    /// The integrator (default: [`KimKwak::trapezoidal`]).
+    /// The integrator and its settings (default: [`KimKwak::trapezoidal`]):
+    /// the scheme, the mass matrix, the factorization, warm starts and the
+    /// pair filter.
     pub fn integrator(mut self, integrator: KimKwak) -> Self {
         self.integrator = integrator;
         self
+    }
+
+    /// The integrator settings given so far, for example to change one of
+    /// them: `builder.integrator(builder.integrator_settings().with_warm_start(false))`.
+    pub fn integrator_settings(&self) -> KimKwak {
+        self.integrator
     }
 
     /// The time step (required).
@@ -280,31 +282,6 @@ impl DynamicContactProblemBuilder {
         self
     }
 
-    /// Warm-start each step's LCP from the previous step's solution
-    /// (default `true`). Where the LCP has a unique solution this changes
-    /// nothing but the cost.
-    pub fn warm_start(mut self, warm_start: bool) -> Self {
-        self.warm_start = warm_start;
-        self
-    }
-
-    /// Solve each step's LCP only for the pairs that can close (default
-    /// `true`); the other pairs are checked after the solve and added if
-    /// they would penetrate, so the results are those of the full LCP. See
-    /// [`Integrator::set_pair_filter`](crate::integrator::Integrator::set_pair_filter).
-    pub fn pair_filter(mut self, pair_filter: bool) -> Self {
-        self.pair_filter = pair_filter;
-        self
-    }
-
-    /// How `M*` and `M` are factored; overrides the integrator's
-    /// [`KimKwak::factorization`] whatever the order of the calls (default:
-    /// the integrator's, [`Factorization::Auto`] unless set).
-    pub fn factorization(mut self, factorization: Factorization) -> Self {
-        self.factorization = Some(factorization);
-        self
-    }
-
     /// Validate the description, assemble and factor the matrices, and
     /// return the simulation at `t = 0`.
     pub fn build(self) -> Result<Simulation, Error> {
@@ -316,14 +293,7 @@ impl DynamicContactProblemBuilder {
             integrator,
             time_step,
             solver,
-            warm_start,
-            pair_filter,
-            factorization,
         } = self;
-        let integrator = match factorization {
-            Some(factorization) => integrator.factorization(factorization),
-            None => integrator,
-        };
         if bodies.is_empty() {
             return Err(ProblemError::NoBodies.into());
         }
@@ -391,15 +361,12 @@ impl DynamicContactProblemBuilder {
                 material: b.material(),
             })
             .collect();
-        let mass: MassMatrix = integrator.mass();
+        let mass: MassMatrix = integrator.mass_matrix();
         let matrices = SystemMatrices::assemble(&body_refs, &dof_map, mass)?;
-        // Geometry at t = 0; the integrator builds its operators from it, so
-        // whether the rows "changed" is irrelevant here.
+        // Geometry at t = 0; the integrator builds its operators from it (and
+        // remembers the rows' version they are for).
         contact.update(&displacement_all);
-        let mut stepper =
-            Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
-        stepper.set_warm_start(warm_start);
-        stepper.set_pair_filter(pair_filter);
+        let stepper = Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
         let solver = solver.unwrap_or_else(|| Box::new(Lemke::default()));
         Simulation::new(
             bodies,

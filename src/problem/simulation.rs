@@ -1,27 +1,13 @@
 //! A running simulation: state, stepping, energies.
 
-use std::cell::{Cell, OnceCell};
-
 use crate::assembly::DofMap;
 use crate::contact::ContactSet;
-use crate::integrator::{Integrator, StepFailure, StepOutcome};
+use crate::integrator::state::FormedOnRequest;
+use crate::integrator::{Integrator, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
 use super::{Body, LoadFunction, ProblemError};
-
-/// A step that failed, with where and when. The simulation stays at the
-/// state before the step.
-#[derive(Debug, thiserror::Error)]
-#[error("step {step} (from t = {time:.6e}) failed: {failure}")]
-pub struct StepError {
-    /// The number of the step that failed (1 for the first step).
-    pub step: usize,
-    /// The time at the start of the failed step.
-    pub time: f64,
-    /// What went wrong; for an LCP failure it carries the LCP.
-    pub failure: StepFailure,
-}
 
 /// Energies of the current state and the works accumulated since `t = 0`.
 ///
@@ -87,14 +73,11 @@ pub struct Simulation {
     integrator: Integrator,
     solver: Box<dyn LcpSolver>,
     loads: Vec<LoadFunction>,
-    step_index: usize,
     displacement: Vec<f64>,
     /// The velocity of all DOFs, formed from the integrator's on the first
     /// request after a step (it may cost a solve with `M`; see
     /// [`Integrator::velocity`]).
-    velocity: OnceCell<Vec<f64>>,
-    /// The storage of `velocity` between steps.
-    velocity_spare: Cell<Vec<f64>>,
+    velocity: FormedOnRequest,
     load_all: Vec<f64>,
     load_start: Vec<f64>,
     load_end: Vec<f64>,
@@ -106,7 +89,7 @@ pub struct Simulation {
 impl std::fmt::Debug for Simulation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Simulation")
-            .field("step", &self.step_index)
+            .field("step", &self.step_count())
             .field("time", &self.time())
             .field("bodies", &self.bodies.len())
             .field("pairs", &self.contact.len())
@@ -141,10 +124,8 @@ impl Simulation {
             integrator,
             solver,
             loads,
-            step_index: 0,
             displacement,
-            velocity: OnceCell::from(velocity),
-            velocity_spare: Cell::new(Vec::new()),
+            velocity: FormedOnRequest::formed(velocity),
             load_all: vec![0.0; n_all],
             load_start: vec![0.0; n_free],
             load_end: vec![0.0; n_free],
@@ -198,32 +179,25 @@ impl Simulation {
     /// Advance one time step. On error the simulation stays where it was
     /// (the error says which step failed and carries a failed LCP).
     pub fn step(&mut self) -> Result<&StepOutcome, Error> {
-        let t_start = self.time();
-        let t_end = (self.step_index + 1) as f64 * self.integrator.time_step();
+        let t_end = (self.step_count() + 1) as f64 * self.integrator.time_step();
         self.evaluate_loads(t_end, false)?;
-        let rows_changed = self.contact.update(&self.displacement);
-        let result = self.integrator.step(
+        // The integrator rebuilds its contact operators if the rows changed
+        // (it compares their version).
+        self.contact.update(&self.displacement);
+        // On error nothing was committed: the contact geometry is that of
+        // the current state, and the integrator kept its state.
+        self.integrator.step(
             &self.contact,
-            rows_changed,
             &self.load_start,
             &self.load_end,
             self.solver.as_mut(),
             &mut self.outcome,
-        );
-        if let Err(failure) = result {
-            // Nothing was committed: the contact geometry is that of the
-            // current state, and the integrator kept its state.
-            return Err(Error::Step(Box::new(StepError {
-                step: self.step_index + 1,
-                time: t_start,
-                failure,
-            })));
-        }
-        self.step_index += 1;
+        )?;
         std::mem::swap(&mut self.load_start, &mut self.load_end);
         self.dof_map
             .scatter(self.integrator.displacement(), &mut self.displacement);
-        self.forget_velocity();
+        // The state changed: the velocity is formed again when asked for.
+        self.velocity.forget();
         let o = &self.outcome;
         self.energies.kinetic = o.kinetic_energy;
         self.energies.elastic = o.elastic_energy;
@@ -250,7 +224,7 @@ impl Simulation {
             .into());
         }
         let last = (t_end / dt - 1e-9).ceil().max(0.0) as usize;
-        while self.step_index < last {
+        while self.step_count() < last {
             self.step()?;
             observer(self);
         }
@@ -260,7 +234,7 @@ impl Simulation {
     /// Save the current state.
     pub fn checkpoint(&self) -> Checkpoint {
         Checkpoint {
-            step_index: self.step_index,
+            step_index: self.step_count(),
             displacement: self.displacement.clone(),
             velocity: self.velocity().to_vec(),
             free_displacement: self.integrator.displacement().to_vec(),
@@ -279,15 +253,13 @@ impl Simulation {
     /// If the checkpoint comes from a simulation with a different number
     /// of degrees of freedom.
     pub fn restore(&mut self, checkpoint: &Checkpoint) {
-        self.step_index = checkpoint.step_index;
         self.displacement.copy_from_slice(&checkpoint.displacement);
-        self.forget_velocity();
-        let mut velocity = self.velocity_spare.take();
-        velocity.clear();
-        velocity.extend_from_slice(&checkpoint.velocity);
-        self.velocity = OnceCell::from(velocity);
-        self.integrator
-            .set_state(&checkpoint.free_displacement, &checkpoint.free_velocity);
+        self.velocity.set(&checkpoint.velocity);
+        self.integrator.set_state(
+            checkpoint.step_index,
+            &checkpoint.free_displacement,
+            &checkpoint.free_velocity,
+        );
         self.load_start.copy_from_slice(&checkpoint.load_start);
         self.outcome.clone_from(&checkpoint.outcome);
         self.energies = checkpoint.energies;
@@ -301,12 +273,12 @@ impl Simulation {
 
     /// Number of completed steps.
     pub fn step_count(&self) -> usize {
-        self.step_index
+        self.integrator.step_count()
     }
 
     /// Current time `n dt` (computed as a product, never accumulated).
     pub fn time(&self) -> f64 {
-        self.step_index as f64 * self.integrator.time_step()
+        self.integrator.time()
     }
 
     /// The time step.
@@ -326,20 +298,11 @@ impl Simulation {
     /// [`Integrator::velocity`]); it is free otherwise, and steps never
     /// form it unless asked.
     pub fn velocity(&self) -> &[f64] {
-        self.velocity.get_or_init(|| {
-            let mut velocity = self.velocity_spare.take();
+        self.velocity.get_or_form(|velocity| {
             velocity.resize(self.dof_map.num_dofs(), 0.0);
             self.dof_map
-                .scatter_homogeneous(self.integrator.velocity(), &mut velocity);
-            velocity
+                .scatter_homogeneous(self.integrator.velocity(), velocity);
         })
-    }
-
-    /// The state changed: the velocity will be formed again when asked for.
-    fn forget_velocity(&mut self) {
-        if let Some(velocity) = self.velocity.take() {
-            self.velocity_spare.set(velocity);
-        }
     }
 
     /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`.

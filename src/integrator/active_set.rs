@@ -1,0 +1,371 @@
+//! The contact LCP of a step (eq. 61) restricted to the pairs that can
+//! close (the pair filter, [`KimKwak::with_pair_filter`]), extended and
+//! solved again while an excluded pair would penetrate, so that the result
+//! is a solution of the LCP over all pairs.
+
+use faer::{ColRef, Mat};
+
+use crate::contact::{ContactSet, PairStatus};
+// Helper B moves `FrictionalContactLcp` and `ContactSolution` to `contact`
+// and gives `FrictionalContactLcp` one `Q`; they are used in this file only
+// (here and in `ActiveSet::reserve`, `ActiveSet::solve_active`).
+use crate::lcp::{ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution, LcpSolver};
+use crate::linalg::FactorizationError;
+
+use super::error::Failure;
+use super::{IntegratorError, KimKwak, StepOutcome};
+
+/// Which of a step's two LCPs is solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Solve {
+    /// The LCP of the free motion (step 1).
+    First,
+    /// The LCP after the impulses (step 3): it starts from the first one's
+    /// pairs and solution.
+    Second,
+}
+
+/// The pairs of the LCP being solved, the LCP restricted to them, and its
+/// solution.
+#[derive(Debug)]
+pub(crate) struct ActiveSet {
+    /// The pairs of the LCP being solved, ascending, and a mask of them.
+    active: Vec<usize>,
+    in_active: Vec<bool>,
+    /// Pairs closed at the end of the previous step.
+    was_closed: Vec<bool>,
+    /// The LCP data restricted to the active pairs.
+    active_q: Mat<f64>,
+    active_rn: Vec<f64>,
+    active_rt: Vec<f64>,
+    active_mu: Vec<f64>,
+    active_solution: ContactSolution,
+    lcp: Option<FrictionalContactLcp>,
+    /// Whether `lcp`'s matrix is that of the current rows and of
+    /// `assembled`, the pairs it was assembled for.
+    lcp_matrix_current: bool,
+    assembled: Vec<usize>,
+    solution: LcpSolution,
+    /// The first LCP's solution for all pairs.
+    first: ContactSolution,
+}
+
+impl ActiveSet {
+    /// Storage for `nc` pairs (all of them active), so that steps never
+    /// allocate; `q` is the operator `Q` of the pairs.
+    pub(crate) fn new(nc: usize, q: &Mat<f64>) -> Result<ActiveSet, IntegratorError> {
+        let mut set = ActiveSet {
+            active: Vec::with_capacity(nc),
+            in_active: vec![false; nc],
+            was_closed: vec![false; nc],
+            active_q: Mat::zeros(2 * nc, 2 * nc),
+            active_rn: Vec::with_capacity(nc),
+            active_rt: Vec::with_capacity(nc),
+            active_mu: Vec::with_capacity(nc),
+            active_solution: ContactSolution::default(),
+            lcp: None,
+            lcp_matrix_current: false,
+            assembled: Vec::with_capacity(nc),
+            solution: LcpSolution::new(),
+            first: ContactSolution::default(),
+        };
+        set.reserve(nc, q)?;
+        Ok(set)
+    }
+
+    fn reserve(&mut self, nc: usize, q: &Mat<f64>) -> Result<(), IntegratorError> {
+        if nc == 0 {
+            return Ok(());
+        }
+        let zeros = vec![0.0; nc];
+        let lcp = FrictionalContactLcp::new(
+            q.as_ref().submatrix(0, 0, nc, nc),
+            q.as_ref().submatrix(0, nc, nc, nc),
+            q.as_ref().submatrix(nc, nc, nc, nc),
+            ColRef::from_slice(&zeros),
+            ColRef::from_slice(&zeros),
+            &vec![0.0; nc],
+        )
+        .map_err(|e| FactorizationError::Failed {
+            matrix: "contact operators",
+            reason: e.to_string(),
+        })?;
+        self.lcp = Some(lcp);
+        self.lcp_matrix_current = false;
+        self.solution.reserve(3 * nc);
+        for v in [
+            &mut self.active_solution.normal_force,
+            &mut self.active_solution.tangential_force,
+            &mut self.active_solution.gap,
+            &mut self.active_solution.slip,
+            &mut self.first.normal_force,
+            &mut self.first.tangential_force,
+            &mut self.first.gap,
+            &mut self.first.slip,
+        ] {
+            v.reserve(nc);
+        }
+        self.active_solution.status.reserve(nc);
+        self.first.status.reserve(nc);
+        Ok(())
+    }
+
+    /// `Q` changed: the LCP's matrix is assembled afresh at the next solve.
+    pub(crate) fn matrix_changed(&mut self) {
+        self.lcp_matrix_current = false;
+    }
+
+    /// The first LCP's solution (after [`Solve::First`]).
+    pub(crate) fn first(&self) -> &ContactSolution {
+        &self.first
+    }
+
+    /// The last LCP solved, if any.
+    pub(crate) fn last_lcp(&self) -> Option<&Lcp> {
+        self.lcp.as_ref().map(|l| l.lcp())
+    }
+
+    /// At the end of a step: the pairs closed by its final solution.
+    pub(crate) fn record_closed(&mut self, status: &[PairStatus]) {
+        for (closed, status) in self.was_closed.iter_mut().zip(status) {
+            *closed = *status != PairStatus::Open;
+        }
+    }
+
+    /// Solve the first LCP of a step (the free motion's `rn`, `rt`) and
+    /// write the result for all pairs into [`first`](Self::first). With the
+    /// pair filter, the LCP is solved for the pairs that can close and
+    /// extended (and checked) as described at [`KimKwak::with_pair_filter`].
+    pub(crate) fn solve_first(
+        &mut self,
+        contact: &ContactSet,
+        q: &Mat<f64>,
+        rn: &[f64],
+        rt: &[f64],
+        params: &KimKwak,
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+    ) -> Result<(), Failure> {
+        let mut first = std::mem::take(&mut self.first);
+        let solved = self.solve_into(
+            Solve::First,
+            contact,
+            q,
+            rn,
+            rt,
+            params,
+            solver,
+            outcome,
+            &mut first,
+        );
+        self.first = first;
+        solved
+    }
+
+    /// Solve the second LCP of a step (after the impulses), starting from
+    /// the first one's pairs and solution, into `out`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_second(
+        &mut self,
+        contact: &ContactSet,
+        q: &Mat<f64>,
+        rn: &[f64],
+        rt: &[f64],
+        params: &KimKwak,
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+        out: &mut ContactSolution,
+    ) -> Result<(), Failure> {
+        self.solve_into(
+            Solve::Second,
+            contact,
+            q,
+            rn,
+            rt,
+            params,
+            solver,
+            outcome,
+            out,
+        )
+    }
+
+    /// Solve the LCP for `rn`, `rt` and write the result for all pairs
+    /// into `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_into(
+        &mut self,
+        which: Solve,
+        contact: &ContactSet,
+        q: &Mat<f64>,
+        rn: &[f64],
+        rt: &[f64],
+        params: &KimKwak,
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+        out: &mut ContactSolution,
+    ) -> Result<(), Failure> {
+        let nc = contact.len();
+        if which == Solve::First {
+            // The pairs that can close; within a contact episode the set only
+            // grows (it keeps the previous step's pairs), so that the LCP's
+            // matrix, and what the solver derived from it, stays the same
+            // while pairs open and close at its edge.
+            let pair_filter = params.pair_filter();
+            let can_close = |j: usize| rn[j] <= 0.0 || self.was_closed[j];
+            let any = (0..nc).any(can_close);
+            for j in 0..nc {
+                let keep = pair_filter && any && self.in_active[j];
+                self.in_active[j] = !pair_filter || can_close(j) || keep;
+            }
+            self.active.clear();
+            self.active.extend((0..nc).filter(|&j| self.in_active[j]));
+        }
+        out.normal_force.resize(nc, 0.0);
+        out.tangential_force.resize(nc, 0.0);
+        out.gap.resize(nc, 0.0);
+        out.slip.resize(nc, 0.0);
+        out.status.resize(nc, PairStatus::Open);
+        loop {
+            self.in_active.iter_mut().for_each(|a| *a = false);
+            for &j in &self.active {
+                self.in_active[j] = true;
+            }
+            if self.active.is_empty() {
+                // No pair can close: nothing to solve.
+                for j in 0..nc {
+                    out.normal_force[j] = 0.0;
+                    out.tangential_force[j] = 0.0;
+                    out.gap[j] = rn[j];
+                    out.slip[j] = rt[j];
+                    out.status[j] = PairStatus::Open;
+                }
+                return Ok(());
+            }
+            self.solve_active(which, contact, q, rn, rt, params, solver, outcome)?;
+            let lcp = self.lcp.as_ref().expect("solved above");
+            lcp.contact_solution(&self.solution, &mut self.active_solution);
+            let reduced = &self.active_solution;
+            for (k, &j) in self.active.iter().enumerate() {
+                out.normal_force[j] = reduced.normal_force[k];
+                out.tangential_force[j] = reduced.tangential_force[k];
+                out.gap[j] = reduced.gap[k];
+                out.slip[j] = reduced.slip[k];
+                out.status[j] = reduced.status[k];
+            }
+            if self.active.len() == nc {
+                return Ok(());
+            }
+            // The excluded pairs under the forces of the active ones.
+            let tolerance = 1e-12 * lcp.length_scale();
+            let mut violated = false;
+            for j in 0..nc {
+                if self.in_active[j] {
+                    continue;
+                }
+                let (mut gap, mut slip) = (rn[j], rt[j]);
+                for &i in &self.active {
+                    let (pn, pt) = (out.normal_force[i], out.tangential_force[i]);
+                    gap += q[(j, i)] * pn + q[(j, nc + i)] * pt;
+                    slip += q[(nc + j, i)] * pn + q[(nc + j, nc + i)] * pt;
+                }
+                out.normal_force[j] = 0.0;
+                out.tangential_force[j] = 0.0;
+                out.gap[j] = gap;
+                out.slip[j] = slip;
+                out.status[j] = PairStatus::Open;
+                if gap < -tolerance {
+                    violated = true;
+                    self.in_active[j] = true;
+                }
+            }
+            if !violated {
+                return Ok(());
+            }
+            // Solve again with the pairs that would penetrate.
+            self.active.clear();
+            self.active.extend((0..nc).filter(|&j| self.in_active[j]));
+        }
+    }
+
+    /// Assemble (or update the right-hand side of) the LCP of the active
+    /// pairs and solve it.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_active(
+        &mut self,
+        which: Solve,
+        contact: &ContactSet,
+        q: &Mat<f64>,
+        rn: &[f64],
+        rt: &[f64],
+        params: &KimKwak,
+        solver: &mut dyn LcpSolver,
+        outcome: &mut StepOutcome,
+    ) -> Result<(), Failure> {
+        let nc = contact.len();
+        let na = self.active.len();
+        self.active_rn.clear();
+        self.active_rt.clear();
+        for &j in &self.active {
+            self.active_rn.push(rn[j]);
+            self.active_rt.push(rt[j]);
+        }
+        let active_rn = ColRef::from_slice(&self.active_rn);
+        let active_rt = ColRef::from_slice(&self.active_rt);
+        let invalid = |source: LcpError| Failure::InvalidLcp { source };
+        if self.lcp_matrix_current && self.assembled == self.active {
+            self.lcp
+                .as_mut()
+                .expect("assembled before")
+                .set_rhs(active_rn, active_rt)
+                .map_err(invalid)?;
+        } else {
+            let a = &mut self.active_q;
+            self.active_mu.clear();
+            for (k, &j) in self.active.iter().enumerate() {
+                self.active_mu.push(contact.friction()[j]);
+                for (l, &i) in self.active.iter().enumerate() {
+                    a[(k, l)] = q[(j, i)];
+                    a[(k, na + l)] = q[(j, nc + i)];
+                    a[(na + k, na + l)] = q[(nc + j, nc + i)];
+                }
+            }
+            let qnn = a.as_ref().submatrix(0, 0, na, na);
+            let qnt = a.as_ref().submatrix(0, na, na, na);
+            let qtt = a.as_ref().submatrix(na, na, na, na);
+            match self.lcp.as_mut() {
+                Some(lcp) => lcp
+                    .assemble(qnn, qnt, qtt, active_rn, active_rt, &self.active_mu)
+                    .map_err(invalid)?,
+                None => {
+                    self.lcp = Some(
+                        FrictionalContactLcp::new(
+                            qnn,
+                            qnt,
+                            qtt,
+                            active_rn,
+                            active_rt,
+                            &self.active_mu,
+                        )
+                        .map_err(invalid)?,
+                    )
+                }
+            }
+            self.assembled.clone_from(&self.active);
+            self.lcp_matrix_current = true;
+        }
+        let lcp = self.lcp.as_ref().expect("assembled above");
+        let warm = which == Solve::Second || params.warm_start();
+        solver
+            .solve_into(lcp.lcp(), &mut self.solution, warm)
+            .map_err(|source| Failure::Lcp {
+                source,
+                lcp: Box::new(lcp.lcp().clone()),
+            })?;
+        outcome.lcp_solves += 1;
+        outcome.lcp_dimension = lcp.lcp().dim();
+        outcome.lcp_pivots += self.solution.pivots();
+        outcome.lcp_iterations += self.solution.iterations();
+        outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
+        Ok(())
+    }
+}

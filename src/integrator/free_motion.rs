@@ -1,0 +1,114 @@
+//! Step 1 of the solution procedure: the motion without contact forces,
+//! `x = M*^-1 r`, and what the contact LCP and the impulses need from it:
+//! the end-of-step gaps and slips `Rn`, `Rt` (eqs. 52-54) and the pairs'
+//! velocities `Dn V1`, `Dt V1` (eqs. 65-66).
+
+use crate::assembly::SystemMatrices;
+use crate::contact::ContactSet;
+use crate::linalg::ContactOrderedCholesky;
+
+use super::operators::Operators;
+use super::state::State;
+use super::KimKwak;
+
+/// The free solution's right-hand side and its contact quantities.
+#[derive(Debug)]
+pub(crate) struct FreeMotion {
+    /// `r = F* - K U1 + (2/dt) M V1 + dt (2 beta - gamma) K V1`.
+    pub(crate) rhs: Vec<f64>,
+    /// `F* = (1 - gamma) F(t_n) + gamma F(t_n + dt)`.
+    pub(crate) load_star: Vec<f64>,
+    /// `x_c = (M*^-1 r)_c`.
+    contact_free: Vec<f64>,
+    /// `V1` on the contact DOFs.
+    pub(crate) contact_velocity: Vec<f64>,
+    /// `Rn = Dn M*^-1 r + gap0` (after the impulses, plus `Hnn Phi + Hnt Psi`).
+    pub(crate) rn: Vec<f64>,
+    /// `Rt = Dt M*^-1 r` (after the impulses, plus `Htn Phi + Htt Psi`).
+    pub(crate) rt: Vec<f64>,
+    /// `Dn V1`.
+    pub(crate) normal_velocity: Vec<f64>,
+    /// `Dt V1`.
+    pub(crate) tangential_velocity: Vec<f64>,
+}
+
+impl FreeMotion {
+    /// Storage for `n` free DOFs, `m` contact DOFs and `nc` pairs.
+    pub(crate) fn new(n: usize, m: usize, nc: usize) -> FreeMotion {
+        FreeMotion {
+            rhs: vec![0.0; n],
+            load_star: vec![0.0; n],
+            contact_free: vec![0.0; m],
+            contact_velocity: vec![0.0; m],
+            rn: vec![0.0; nc],
+            rt: vec![0.0; nc],
+            normal_velocity: vec![0.0; nc],
+            tangential_velocity: vec![0.0; nc],
+        }
+    }
+
+    /// `r`, `F*`, and the forward half of the solve of `M* x = r` (the
+    /// backward half follows once the contact forces are known, in
+    /// [`State::advance`]). `r = -K U1 + F* + dt (M* - gamma K) V1` is
+    /// written with the products already at hand.
+    ///
+    /// # Panics
+    /// If a load vector's length is not the number of free DOFs.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve(
+        &mut self,
+        state: &State,
+        matrices: &SystemMatrices,
+        params: &KimKwak,
+        dt: f64,
+        load_start: &[f64],
+        load_end: &[f64],
+        effective: &mut ContactOrderedCholesky,
+    ) {
+        let n = state.displacement.len();
+        let (beta, gamma) = (params.beta(), params.gamma());
+        let velocity_stiffness = dt * (2.0 * beta - gamma);
+        let prescribed = matrices.prescribed_load();
+        assert!(
+            load_start.len() == n && load_end.len() == n,
+            "Integrator::step: load vectors must have one entry per free degree of freedom"
+        );
+        // Loops over slices taken first: indexing `self.x[i]` makes the
+        // compiler reload every vector's address at each entry.
+        let (rhs, load_star) = (&mut self.rhs[..n], &mut self.load_star[..n]);
+        let (ku, mv, kv) = (
+            &state.stiffness_displacement[..n],
+            &state.mass_velocity[..n],
+            &state.stiffness_velocity[..n],
+        );
+        let prescribed = &prescribed[..n];
+        for i in 0..n {
+            let load = (1.0 - gamma) * load_start[i] + gamma * load_end[i];
+            load_star[i] = load;
+            let mut r = load + prescribed[i] - ku[i] + (2.0 / dt) * mv[i];
+            if velocity_stiffness != 0.0 {
+                r += velocity_stiffness * kv[i];
+            }
+            rhs[i] = r;
+        }
+        effective.forward(&self.rhs);
+    }
+
+    /// `Rn`, `Rt`, `Dn V1` and `Dt V1` for every pair, after
+    /// [`solve`](Self::solve).
+    pub(crate) fn at_pairs(&mut self, contact: &ContactSet, operators: &Operators, state: &State) {
+        // x_c = (M*^-1 r)_c from the trailing block of the factor.
+        operators.effective.contact_solution(&mut self.contact_free);
+        state.contact_velocity(
+            &operators.contact_dofs,
+            &operators.blocks.mass,
+            &mut self.contact_velocity,
+        );
+        for (j, &gap0) in contact.gap0().iter().enumerate() {
+            self.rn[j] = contact.normal_row(j).dot(&self.contact_free) + gap0;
+            self.rt[j] = contact.tangent_row(j).dot(&self.contact_free);
+            self.normal_velocity[j] = contact.normal_row(j).dot(&self.contact_velocity);
+            self.tangential_velocity[j] = contact.tangent_row(j).dot(&self.contact_velocity);
+        }
+    }
+}

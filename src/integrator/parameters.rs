@@ -1,0 +1,230 @@
+//! The integrator's settings: the scheme's `beta` and `gamma`, the impact
+//! correction, the mass matrix, the factorization, and how the contact LCP
+//! is solved (warm starts, the pair filter).
+
+use crate::assembly::MassMatrix;
+
+use super::IntegratorError;
+
+/// How the integrator factors `M*` and `M`. Both ways order the contact
+/// degrees of freedom last (see `docs/architecture.md`); they agree to
+/// round-off and differ only in cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Factorization {
+    /// The envelope factorization where the mesh is small or slender
+    /// enough for it to be the faster (its rows short, or at most 1.5 times
+    /// the entries of the sparse factor), the sparse one otherwise.
+    #[default]
+    Auto,
+    /// faer's sparse Cholesky factorization with an AMD ordering
+    /// (simplicial or supernodal): the choice for large meshes.
+    Sparse,
+    /// An envelope (profile) Cholesky factorization with a reverse
+    /// Cuthill–McKee ordering, whose substitutions are one short dense dot
+    /// product per row: the choice for small and slender meshes such as the
+    /// paper's.
+    Envelope,
+}
+
+/// Whether and how the velocity jumps of an impact are computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ImpactCorrection {
+    /// The paper's procedure: impulses from eqs. 65-67 after the first LCP,
+    /// then one more LCP (solution procedure, steps 2-3).
+    #[default]
+    Paper,
+    /// No impulses: one LCP per step (for comparison).
+    None,
+}
+
+/// Parameters of the Kim–Kwak integrator.
+///
+/// ```
+/// use contact2d::integrator::{ImpactCorrection, KimKwak};
+/// let undamped = KimKwak::trapezoidal();
+/// let damped = KimKwak::with_numerical_damping(0.6).unwrap();
+/// assert!((damped.beta() - 0.3025).abs() < 1e-15); // (0.6 + 0.5)^2 / 4, rounded
+/// let paper = KimKwak::new(0.3025, 0.6).unwrap();  // the paper's numbers, exactly
+/// assert!(KimKwak::new(0.2, 0.5).is_err()); // 2 beta < gamma
+/// let cold = undamped.with_warm_start(false).with_impact_correction(ImpactCorrection::None);
+/// assert!(!cold.warm_start() && cold.pair_filter());
+/// # let _ = paper;
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KimKwak {
+    beta: f64,
+    gamma: f64,
+    impact_correction: ImpactCorrection,
+    mass_matrix: MassMatrix,
+    factorization: Factorization,
+    warm_start: bool,
+    pair_filter: bool,
+}
+
+impl KimKwak {
+    /// The scheme with the given `beta` and `gamma`; an error unless
+    /// `2 beta >= gamma >= 1/2` (unconditional stability).
+    pub fn new(beta: f64, gamma: f64) -> Result<KimKwak, IntegratorError> {
+        let stable = beta.is_finite() && gamma.is_finite() && gamma >= 0.5 && 2.0 * beta >= gamma;
+        if !stable {
+            return Err(IntegratorError::UnstableParameters { beta, gamma });
+        }
+        Ok(KimKwak {
+            beta,
+            gamma,
+            impact_correction: ImpactCorrection::default(),
+            mass_matrix: MassMatrix::default(),
+            factorization: Factorization::default(),
+            warm_start: true,
+            pair_filter: true,
+        })
+    }
+
+    /// `beta = 1/4`, `gamma = 1/2`: the trapezoidal rule, energy conserving
+    /// without contact, no numerical damping.
+    pub fn trapezoidal() -> KimKwak {
+        KimKwak::new(0.25, 0.5).expect("the trapezoidal rule is stable")
+    }
+
+    /// Numerical damping `gamma > 1/2` with `beta = (gamma + 1/2)^2 / 4`
+    /// (for `gamma = 0.6`: `beta = 0.3025`, the paper's damped run).
+    pub fn with_numerical_damping(gamma: f64) -> Result<KimKwak, IntegratorError> {
+        let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+        KimKwak::new(beta, gamma)
+    }
+
+    /// Choose the impact correction (default: [`ImpactCorrection::Paper`]).
+    pub fn with_impact_correction(mut self, correction: ImpactCorrection) -> KimKwak {
+        self.impact_correction = correction;
+        self
+    }
+
+    /// Choose consistent (default) or lumped mass.
+    pub fn with_mass_matrix(mut self, mass_matrix: MassMatrix) -> KimKwak {
+        self.mass_matrix = mass_matrix;
+        self
+    }
+
+    /// Choose how `M*` and `M` are factored (default:
+    /// [`Factorization::Auto`]). The results agree to round-off whatever
+    /// the choice; only the cost differs.
+    pub fn with_factorization(mut self, factorization: Factorization) -> KimKwak {
+        self.factorization = factorization;
+        self
+    }
+
+    /// Warm-start each step's LCP from the previous step's solution
+    /// (default `true`). Where the LCP has a unique solution this changes
+    /// nothing but the cost. (The second LCP of a step with impulses
+    /// always starts from the first one's solution.)
+    pub fn with_warm_start(mut self, warm_start: bool) -> KimKwak {
+        self.warm_start = warm_start;
+        self
+    }
+
+    /// Solve each step's LCP only for the pairs that can close (default
+    /// `true`).
+    ///
+    /// A pair enters the LCP if its gap at the end of the step without any
+    /// contact force, `Rn_j`, is not positive, or if it was closed at the
+    /// end of the previous step; while some pair can close, the pairs of the
+    /// previous step's LCP stay in it, so that its matrix (and the solver's
+    /// factorization) does not change as pairs at the edge of the contact
+    /// open and close. After the solve, every other pair's
+    /// end-of-step gap under the computed forces is checked; a pair that
+    /// would penetrate is added and the LCP solved again. The result is
+    /// therefore a solution of the LCP over all pairs (the excluded pairs
+    /// get `Pn = Pt = 0` and their true `gap3`, `slip3`): the filter
+    /// changes the cost, not the results.
+    pub fn with_pair_filter(mut self, pair_filter: bool) -> KimKwak {
+        self.pair_filter = pair_filter;
+        self
+    }
+
+    /// `beta`.
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+
+    /// `gamma`.
+    pub fn gamma(&self) -> f64 {
+        self.gamma
+    }
+
+    /// The impact correction in use.
+    pub fn impact_correction(&self) -> ImpactCorrection {
+        self.impact_correction
+    }
+
+    /// The mass matrix in use.
+    pub fn mass_matrix(&self) -> MassMatrix {
+        self.mass_matrix
+    }
+
+    /// The factorization asked for (the one chosen is
+    /// [`Integrator::factorization_used`](super::Integrator::factorization_used)).
+    pub fn factorization(&self) -> Factorization {
+        self.factorization
+    }
+
+    /// Whether each step's LCP is warm-started (see
+    /// [`with_warm_start`](Self::with_warm_start)).
+    pub fn warm_start(&self) -> bool {
+        self.warm_start
+    }
+
+    /// Whether only the pairs that can close enter the LCP (see
+    /// [`with_pair_filter`](Self::with_pair_filter)).
+    pub fn pair_filter(&self) -> bool {
+        self.pair_filter
+    }
+
+    /// Whether the right-hand side has a `K V1` term, `dt (2 beta - gamma)`
+    /// (so that `K V` must be kept).
+    pub(crate) fn needs_stiffness_velocity(&self) -> bool {
+        2.0 * self.beta != self.gamma
+    }
+
+    /// Coefficient of `M^-1 D^T I` in the displacement update,
+    /// `dt (1 - gamma / (2 beta))`.
+    pub(crate) fn impulse_mass_coefficient(&self, dt: f64) -> f64 {
+        dt * (1.0 - self.gamma / (2.0 * self.beta))
+    }
+
+    /// Coefficient of `M*^-1 D^T I` in the displacement update,
+    /// `gamma / (beta dt)`.
+    pub(crate) fn impulse_effective_coefficient(&self, dt: f64) -> f64 {
+        self.gamma / (self.beta * dt)
+    }
+}
+
+impl Default for KimKwak {
+    fn default() -> Self {
+        KimKwak::trapezoidal()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stable_range() {
+        assert!(KimKwak::new(0.25, 0.5).is_ok());
+        assert!(KimKwak::new(0.3025, 0.6).is_ok());
+        assert!(KimKwak::new(0.25, 0.49).is_err());
+        assert!(KimKwak::new(0.24, 0.5).is_err());
+        assert!(KimKwak::new(f64::NAN, 0.5).is_err());
+        assert!(KimKwak::new(0.25, f64::INFINITY).is_err());
+        assert!(KimKwak::with_numerical_damping(0.4).is_err());
+    }
+
+    #[test]
+    fn impulse_coefficients_reduce_for_trapezoidal() {
+        let k = KimKwak::trapezoidal();
+        assert_eq!(k.impulse_mass_coefficient(0.1), 0.0);
+        assert_eq!(k.impulse_effective_coefficient(0.1), 20.0);
+    }
+}
