@@ -16,7 +16,9 @@ fn compare(
 ) {
     let with_factorization = |factorization| {
         let builder = build();
-        let settings = builder.integrator_settings().with_factorization(factorization);
+        let settings = builder
+            .integrator_settings()
+            .with_factorization(factorization);
         builder.integrator(settings).build().unwrap()
     };
     let mut envelope = with_factorization(Factorization::Envelope);
@@ -25,7 +27,10 @@ fn compare(
         envelope.integrator().factorization_used(),
         Factorization::Envelope
     );
-    assert_eq!(sparse.integrator().factorization_used(), Factorization::Sparse);
+    assert_eq!(
+        sparse.integrator().factorization_used(),
+        Factorization::Sparse
+    );
     let auto = build().build().unwrap();
     assert_eq!(
         auto.integrator().factorization_used(),

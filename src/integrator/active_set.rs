@@ -136,6 +136,7 @@ impl ActiveSet {
     /// write the result for all pairs into [`first`](Self::first). With the
     /// pair filter, the LCP is solved for the pairs that can close and
     /// extended (and checked) as described at [`KimKwak::with_pair_filter`].
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_first(
         &mut self,
         contact: &ContactSet,

@@ -62,7 +62,9 @@ pub enum StepError {
     },
     /// The LCP could not even be formed: its data are not finite (the
     /// simulation has blown up, or a load returned a non-finite value).
-    #[error("step {step} (from t = {time:.6e}) failed: the contact LCP could not be formed: {source}")]
+    #[error(
+        "step {step} (from t = {time:.6e}) failed: the contact LCP could not be formed: {source}"
+    )]
     InvalidLcp {
         /// The number of the step that failed (1 for the first step).
         step: usize,

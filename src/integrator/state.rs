@@ -135,7 +135,11 @@ impl Velocity {
     }
 
     /// `V` (formed now from `W` and `p` if needed; see [`Velocity`]).
-    pub(crate) fn get(&self, mass_inverse: &RefCell<MassInverse>, contact_dofs: &[usize]) -> &[f64] {
+    pub(crate) fn get(
+        &self,
+        mass_inverse: &RefCell<MassInverse>,
+        contact_dofs: &[usize],
+    ) -> &[f64] {
         if !self.pending {
             return &self.base;
         }
@@ -325,7 +329,8 @@ impl State {
         mass_block: &Mat<f64>,
         out: &mut [f64],
     ) {
-        self.velocity.contact_velocity(contact_dofs, mass_block, out);
+        self.velocity
+            .contact_velocity(contact_dofs, mass_block, out);
     }
 
     /// Kinetic energy of the current state.

@@ -203,8 +203,13 @@ impl Integrator {
     /// # Panics
     /// If the lengths differ from the number of free degrees of freedom.
     pub fn set_state(&mut self, step_count: usize, displacement: &[f64], velocity: &[f64]) {
-        self.state
-            .set(step_count, displacement, velocity, &self.matrices, &self.params);
+        self.state.set(
+            step_count,
+            displacement,
+            velocity,
+            &self.matrices,
+            &self.params,
+        );
     }
 
     /// The last LCP solved (after a step with impulses, the second one),
@@ -295,8 +300,9 @@ impl Integrator {
         // Step 1: the free motion, and the LCP of the contact forces.
         let effective = &mut self.operators.effective;
         let (state, matrices) = (&self.state, &self.matrices);
-        self.free
-            .solve(state, matrices, &params, dt, load_start, load_end, effective);
+        self.free.solve(
+            state, matrices, &params, dt, load_start, load_end, effective,
+        );
         if nc > 0 {
             self.free.at_pairs(contact, &self.operators, &self.state);
             let (free, q) = (&self.free, &self.operators.pairs.q);

@@ -138,6 +138,7 @@ enum PairRequest {
 
 /// Describes a problem; [`build`](DynamicContactProblemBuilder::build)
 /// validates it and returns a ready [`Simulation`].
+#[derive(Default)]
 pub struct DynamicContactProblemBuilder {
     bodies: Vec<Body>,
     obstacles: Vec<Obstacle>,
@@ -146,20 +147,6 @@ pub struct DynamicContactProblemBuilder {
     integrator: KimKwak,
     time_step: Option<f64>,
     solver: Option<Box<dyn LcpSolver>>,
-}
-
-impl Default for DynamicContactProblemBuilder {
-    fn default() -> Self {
-        DynamicContactProblemBuilder {
-            bodies: Vec::new(),
-            obstacles: Vec::new(),
-            pairs: Vec::new(),
-            loads: Vec::new(),
-            integrator: KimKwak::default(),
-            time_step: None,
-            solver: None,
-        }
-    }
 }
 
 impl std::fmt::Debug for DynamicContactProblemBuilder {
