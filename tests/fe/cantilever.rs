@@ -17,18 +17,16 @@
 //!
 //! The full-integration Q4 element locks mildly in bending, so coarse meshes
 //! are too stiff; the error in the tip deflection falls like `h^2`.
-//! `cargo test --release --test fe_cantilever -- --ignored --nocapture`
+//! `cargo test --release --test fe -- cantilever --ignored --nocapture`
 //! prints the longer table quoted in `docs/finite-elements.md`.
 
 // Element matrices are index arithmetic; index loops read best.
 #![allow(clippy::needless_range_loop)]
 
-mod fe_common;
-
+use crate::support::{max_abs, solve_static};
 use contact2d::assembly::{add_edge_traction_field, BodyRef, DofMap, MassMatrix, SystemMatrices};
 use contact2d::material::Material;
 use contact2d::mesh::{Edge, Mesh};
-use fe_common::{max_abs, solve_static};
 
 const L: f64 = 48.0;
 const D: f64 = 12.0;

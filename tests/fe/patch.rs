@@ -6,14 +6,12 @@
 // Element matrices are index arithmetic; index loops read best.
 #![allow(clippy::needless_range_loop)]
 
-mod fe_common;
-
+use crate::support::{max_abs, solve_static};
 use contact2d::assembly::{
     add_edge_traction, element_stress, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
 use contact2d::material::Material;
 use contact2d::mesh::Mesh;
-use fe_common::{max_abs, solve_static};
 use proptest::prelude::*;
 
 /// The MacNeal–Harder patch: the rectangle `a x b` (`a = 0.24 L`,

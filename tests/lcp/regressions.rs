@@ -9,14 +9,12 @@
 //! at the solution, saw `Sp = -7.3e-21` as a 100% violation. The solver now
 //! repairs such a terminal basis by pivoting on from it.
 
-mod lcp_support;
-
+use crate::support::*;
 use contact2d::lcp::{
     read_lcp_json, residual, ContactSolution, FrictionalContactLcp, Lcp, LcpError, LcpSolution,
     LcpSolver, Lemke, LemkeVariant, Pgs,
 };
 use faer::{Col, Mat};
-use lcp_support::*;
 
 fn read(name: &str) -> Lcp {
     let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -210,7 +208,7 @@ fn rod_impact_lcps_warm_started() {
     }
 }
 
-/// A random frictional LCP as in `lcp_support::frictional`, with every
+/// A random frictional LCP as in `support::frictional`, with every
 /// gap open when `open`, and `k` of its `Rt` replaced by round-off-size
 /// values `+-10^-e max |q|`, `e` in `[14, 20]`.
 fn frictional_with_roundoff(

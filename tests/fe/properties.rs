@@ -4,15 +4,13 @@
 // Element matrices are index arithmetic; index loops read best.
 #![allow(clippy::needless_range_loop)]
 
-mod fe_common;
-
+use crate::support::{eigenvalues8, max_abs, quad_area};
 use contact2d::assembly::{
     element_consistent_mass, element_lumped_mass, element_stiffness, shape_function_derivatives,
     shape_functions, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
 use contact2d::material::Material;
 use contact2d::mesh::Mesh;
-use fe_common::{eigenvalues8, max_abs, quad_area};
 use proptest::prelude::*;
 
 /// A random convex quadrilateral: four points at increasing angles on a

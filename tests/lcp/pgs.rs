@@ -1,11 +1,9 @@
 //! Projected Gauss–Seidel: agreement with Lemke, block mode on frictional
 //! LCPs, errors.
 
-mod lcp_support;
-
+use crate::support::*;
 use contact2d::lcp::{ContactSolution, Lcp, LcpError, LcpSolution, LcpSolver, Lemke, Pgs};
 use faer::{Col, Mat};
-use lcp_support::*;
 use proptest::prelude::*;
 
 proptest! {

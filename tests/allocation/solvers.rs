@@ -1,43 +1,10 @@
-//! The solvers do not allocate once their workspaces have grown: counted
-//! with a global allocator (per thread, so parallel tests do not interfere).
-
-mod lcp_support;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+//! The solvers do not allocate once their workspaces have grown.
 
 use contact2d::lcp::{ContactSolution, Lcp, LcpSolution, LcpSolver, Lemke, LemkeVariant, Pgs};
 use faer::{Col, Mat};
-use lcp_support::*;
 
-struct Counting;
-
-thread_local! {
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = COUNT.with(Cell::get);
-    let r = f();
-    (COUNT.with(Cell::get) - before, r)
-}
+use crate::allocations;
+use crate::support::*;
 
 #[test]
 fn lemke_and_pgs_do_not_allocate_after_warm_up() {

@@ -1,11 +1,9 @@
 //! Lemke's method: random SPD and P-matrix problems, classic hard cases,
 //! scale invariance, warm start.
 
-mod lcp_support;
-
+use crate::support::*;
 use contact2d::lcp::{Lcp, LcpError, LcpSolution, LcpSolver, Lemke, LemkeVariant};
 use faer::{Col, Mat};
-use lcp_support::*;
 use proptest::prelude::*;
 
 const VARIANTS: [LemkeVariant; 2] = [LemkeVariant::Dense, LemkeVariant::Basis];
@@ -566,9 +564,9 @@ proptest! {
     /// `Ok` is a verified solution.
     #[test]
     fn never_ok_for_a_non_solution(n in 1usize..=10, seed in any::<u64>()) {
-        let mut rng = lcp_support::Rng(seed);
+        let mut rng = crate::support::Rng(seed);
         let special = [0.0, 1.0, -1.0, 1e-300, -1e-300, 1e300, -1e300, 1e-8, -2.0];
-        let pick = |rng: &mut lcp_support::Rng| {
+        let pick = |rng: &mut crate::support::Rng| {
             if rng.uniform() < 0.3 {
                 special[(rng.next_u64() % special.len() as u64) as usize]
             } else {

@@ -1,13 +1,11 @@
 //! The frictional contact LCP: layout, mapping back, classification,
 //! Coulomb's law on solutions, in-place reassembly.
 
-mod lcp_support;
-
+use crate::support::*;
 use contact2d::lcp::{
     ContactSolution, FrictionalContactLcp, LcpSolution, LcpSolver, Lemke, PairStatus, Pgs,
 };
 use faer::{Col, Mat};
-use lcp_support::*;
 use proptest::prelude::*;
 
 fn one_pair(rn: f64, rt: f64, mu: f64) -> FrictionalContactLcp {
