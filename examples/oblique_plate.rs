@@ -49,7 +49,7 @@ use common::model::{energy_imbalance, floor_panel, output_root};
 use common::plot::{
     line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series,
 };
-use contact2d::output::{Probe, Recorder};
+use contact2d::output::{Probe, Recorder, VtkOutput};
 use contact2d::paper::{self, plate};
 use contact2d::prelude::*;
 
@@ -83,9 +83,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         let mut recorder = Recorder::new(
             &directory,
             &simulation,
-            vec![Probe::new("A", 0, plate::POINT_A)],
-            Some(("plate", 1)),
-        )?;
+            vec![Probe::new("A", plate::BODY, plate::POINT_A)],
+        )?
+        .with_vtk(VtkOutput::named("plate"))?;
 
         let mut ux = vec![];
         let mut uy = vec![];
@@ -98,7 +98,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             let writing = Instant::now();
             recorder.record(s);
             output_time += writing.elapsed();
-            let a = s.node_displacement(0, plate::POINT_A).expect("A exists");
+            let a = s
+                .node_displacement(plate::BODY, plate::POINT_A)
+                .expect("A exists");
             ux.push((s.time(), a[0] * 1e3));
             uy.push((s.time(), a[1] * 1e3));
             let a_in_contact = s.last_step().contact.status[plate::POINT_A] != PairStatus::Open;
@@ -127,7 +129,7 @@ fn run() -> Result<(), Box<dyn Error>> {
 
         // The summary for this mu.
         let a = simulation
-            .node_displacement(0, plate::POINT_A)
+            .node_displacement(plate::BODY, plate::POINT_A)
             .expect("A exists");
         // The rebound: vertical momentum over mass (the mass: initial
         // momentum over initial velocity).

@@ -54,7 +54,7 @@ use std::time::Instant;
 
 use common::model::{cell_status, energy_imbalance, output_root};
 use common::plot::{line_chart, status_map, LineChart, LineStyle, Series, StatusMap};
-use contact2d::output::{Probe, Recorder};
+use contact2d::output::{Probe, Recorder, VtkOutput};
 use contact2d::paper::{self, rods};
 use contact2d::prelude::*;
 use contact2d::reference::{two_bars, Bar, TwoBarImpactFacts};
@@ -97,10 +97,11 @@ fn run() -> Result<(), Box<dyn Error>> {
 
         // Rod 2 (body 1) is 30 x 6 elements: its face node (0, j) is number 31 j.
         let probes = vec![
-            Probe::new("b2_centre", 1, 31 * CENTRE_PAIR),
-            Probe::new("b2_edge", 1, 31 * EDGE_PAIR),
+            Probe::new("b2_centre", rods::ROD_2, 31 * CENTRE_PAIR),
+            Probe::new("b2_edge", rods::ROD_2, 31 * EDGE_PAIR),
         ];
-        let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("rods", 4)))?;
+        let mut recorder = Recorder::new(&directory, &simulation, probes)?
+            .with_vtk(VtkOutput::named("rods").with_step_interval(4))?;
         recorder.record(&simulation);
 
         // What the figures and the summary need, collected per step.

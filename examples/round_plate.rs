@@ -42,7 +42,7 @@ use common::model::{energy_imbalance, floor_panel, output_root};
 use common::plot::{
     line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, Series,
 };
-use contact2d::output::{Probe, Recorder};
+use contact2d::output::{Probe, Recorder, VtkOutput};
 use contact2d::paper::{self, round};
 use contact2d::prelude::*;
 
@@ -58,9 +58,10 @@ fn run() -> Result<(), Box<dyn Error>> {
     // The discrete model's mass: initial momentum over initial velocity.
     let mass = simulation.momentum()[0] / round::INITIAL_VELOCITY[0];
     let probes = (0..9)
-        .map(|k| Probe::new(format!("node{}", k + 1), 0, k))
+        .map(|k| Probe::new(format!("node{}", k + 1), round::BODY, k))
         .collect();
-    let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("round", 5)))?;
+    let mut recorder = Recorder::new(&directory, &simulation, probes)?
+        .with_vtk(VtkOutput::named("round").with_step_interval(5))?;
 
     let mut normal: Vec<Vec<(f64, f64)>> = vec![vec![]; 9];
     let mut tangential: Vec<Vec<(f64, f64)>> = vec![vec![]; 9];

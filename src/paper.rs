@@ -1,5 +1,5 @@
-//! The paper's three benchmark problems, exactly as `examples.md` of this
-//! project fixes them (SI units).
+//! The paper's three benchmark problems, exactly as `docs/validation.md`
+//! describes them (SI units).
 //!
 //! Each function returns a [`DynamicContactProblemBuilder`] with the
 //! bodies, pairs, friction, integrator and time step set, so a test, a
@@ -13,6 +13,7 @@
 //! | [`oblique_plate`] | one plate, 16x8 Q4 | 17 node-to-wall | 306 | 5 ms | 40 |
 //! | [`round_plate`] | one plate with an arc bottom, 8x8 Q4 | 9 node-to-wall, mu = 0.1 | 162 | 10 us | 300 |
 
+use crate::contact::Friction;
 use crate::integrator::KimKwak;
 use crate::material::Material;
 use crate::mesh::{Edge, Mesh};
@@ -22,6 +23,12 @@ use crate::Error;
 
 /// Example 1: longitudinal impact of two elastic rods.
 pub mod rods {
+    use crate::contact::BodyId;
+
+    /// Rod 1, the moving one (the first body).
+    pub const ROD_1: BodyId = BodyId::new(0);
+    /// Rod 2, at rest (the second body).
+    pub const ROD_2: BodyId = BodyId::new(1);
     /// Element side `h = 0.1 / 30` m.
     pub const ELEMENT_SIZE: f64 = 0.1 / 30.0;
     /// Length of rod 1 (the moving one), m.
@@ -68,6 +75,10 @@ pub mod rods {
 
 /// Example 2: oblique impact of a rectangular plate on a rigid wall.
 pub mod plate {
+    use crate::contact::BodyId;
+
+    /// The plate, the only body.
+    pub const BODY: BodyId = BodyId::new(0);
     /// Width, m.
     pub const WIDTH: f64 = 0.08;
     /// Height, m.
@@ -96,6 +107,10 @@ pub mod plate {
 
 /// Example 3: oblique impact of a plate with a round boundary.
 pub mod round {
+    use crate::contact::BodyId;
+
+    /// The plate, the only body.
+    pub const BODY: BodyId = BodyId::new(0);
     /// Width, m.
     pub const WIDTH: f64 = 0.1;
     /// Height at the centre line, m.
@@ -173,10 +188,19 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
     let pairs = (0..=ny)
         .map(|j| (j * (n1x + 1) + n1x, j * (n2x + 1)))
         .collect();
-    Ok(DynamicContactProblem::builder()
-        .body(Body::new(rod1, steel).with_initial_velocity([INITIAL_VELOCITY, 0.0]))
-        .body(Body::new(rod2, steel))
-        .node_to_node(0, 1, pairs, [-1.0, 0.0], FRICTION)
+    let mut builder = DynamicContactProblem::builder();
+    let rod_1 =
+        builder.add_body(Body::new(rod1, steel).with_initial_velocity([INITIAL_VELOCITY, 0.0]));
+    let rod_2 = builder.add_body(Body::new(rod2, steel));
+    debug_assert_eq!((rod_1, rod_2), (ROD_1, ROD_2));
+    Ok(builder
+        .node_to_node(
+            rod_1,
+            rod_2,
+            pairs,
+            [-1.0, 0.0],
+            Friction::coulomb(FRICTION)?,
+        )
         .integrator(integrator)
         .time_step(TIME_STEP))
 }
@@ -192,9 +216,13 @@ pub fn oblique_plate(mu: f64) -> Result<DynamicContactProblemBuilder, Error> {
     let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx, ny)?;
     let bottom = mesh.edge_nodes(Edge::Bottom)?;
     let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
-    Ok(DynamicContactProblem::builder()
-        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
-        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
+    // `mu` stays a bare coefficient: an invalid one is reported by
+    // `build()`, naming the request.
+    let mut builder = DynamicContactProblem::builder();
+    let plate = builder.add_body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY));
+    debug_assert_eq!(plate, BODY);
+    Ok(builder
+        .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, mu)
         .integrator(KimKwak::trapezoidal())
         .time_step(TIME_STEP))
 }
@@ -214,9 +242,13 @@ pub fn oblique_plate_refined(
     let mesh = Mesh::rectangle([0.0, 0.0], [WIDTH, HEIGHT], nx * r, ny * r)?;
     let bottom = mesh.edge_nodes(Edge::Bottom)?;
     let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
-    Ok(DynamicContactProblem::builder()
-        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
-        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, mu)
+    // `mu` stays a bare coefficient: an invalid one is reported by
+    // `build()`, naming the request.
+    let mut builder = DynamicContactProblem::builder();
+    let plate = builder.add_body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY));
+    debug_assert_eq!(plate, BODY);
+    Ok(builder
+        .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, mu)
         .integrator(KimKwak::trapezoidal())
         .time_step(TIME_STEP / r as f64))
 }
@@ -237,9 +269,16 @@ pub fn round_plate() -> Result<DynamicContactProblemBuilder, Error> {
     })?;
     let bottom: Vec<usize> = (0..=nx).collect();
     let material = Material::plane_stress(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
-    Ok(DynamicContactProblem::builder()
-        .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
-        .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, FRICTION)
+    let mut builder = DynamicContactProblem::builder();
+    let plate = builder.add_body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY));
+    debug_assert_eq!(plate, BODY);
+    Ok(builder
+        .rigid_obstacle(
+            Obstacle::floor(0.0)?,
+            plate,
+            bottom,
+            Friction::coulomb(FRICTION)?,
+        )
         .integrator(KimKwak::trapezoidal())
         .time_step(TIME_STEP))
 }

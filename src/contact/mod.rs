@@ -104,6 +104,11 @@ pub enum ContactError {
 }
 
 /// A Coulomb friction coefficient, validated (finite, non-negative).
+///
+/// Where the problem builder takes a friction coefficient it takes
+/// `impl Into<f64>`: either a `Friction`, checked where it is made, or a
+/// bare coefficient, checked when the problem is built (the error then
+/// names the builder call it came from).
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Friction(f64);
 
@@ -125,6 +130,52 @@ impl Friction {
     /// The coefficient `mu`.
     pub fn coefficient(self) -> f64 {
         self.0
+    }
+}
+
+impl From<Friction> for f64 {
+    fn from(friction: Friction) -> f64 {
+        friction.0
+    }
+}
+
+/// A body of a problem, named by its index in the order the bodies were
+/// added (the first body is 0).
+///
+/// The problem builder's `add_body` returns it, so that contact pairs and
+/// per-body queries name the body they mean (`plate`, `rod_2`) rather
+/// than a bare number; every method that takes a body takes
+/// `impl Into<BodyId>`, so a plain `usize` index works as well.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct BodyId(usize);
+
+impl BodyId {
+    /// The body with index `index`.
+    pub const fn new(index: usize) -> BodyId {
+        BodyId(index)
+    }
+
+    /// The body's index, in the order the bodies were added.
+    pub const fn index(self) -> usize {
+        self.0
+    }
+}
+
+impl From<usize> for BodyId {
+    fn from(index: usize) -> BodyId {
+        BodyId(index)
+    }
+}
+
+impl From<BodyId> for usize {
+    fn from(body: BodyId) -> usize {
+        body.0
+    }
+}
+
+impl std::fmt::Display for BodyId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
     }
 }
 
@@ -583,5 +634,16 @@ mod tests {
         ));
         assert!(Friction::coulomb(-0.1).is_err());
         assert!(Friction::coulomb(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn body_ids_and_friction_convert() {
+        let plate = BodyId::new(3);
+        assert_eq!(BodyId::from(3), plate);
+        assert_eq!(usize::from(plate), 3);
+        assert_eq!(plate.index(), 3);
+        assert_eq!(plate.to_string(), "3");
+        assert_eq!(f64::from(Friction::coulomb(0.4).unwrap()), 0.4);
+        assert_eq!(f64::from(Friction::frictionless()), 0.0);
     }
 }

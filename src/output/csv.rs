@@ -5,7 +5,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use super::{push_number, OutputError};
-use crate::contact::{Counterpart, PairStatus};
+use crate::contact::{BodyId, Counterpart, PairStatus};
 use crate::problem::Simulation;
 
 /// A CSV file being written: the destination, its name for messages, and
@@ -229,11 +229,11 @@ pub struct Probe {
 }
 
 impl Probe {
-    /// A probe on `node` of `body`.
-    pub fn new(name: impl Into<String>, body: usize, node: usize) -> Probe {
+    /// A probe on `node` of `body` (a [`BodyId`] or a bare body index).
+    pub fn new(name: impl Into<String>, body: impl Into<BodyId>, node: usize) -> Probe {
         Probe {
             name: name.into(),
-            body,
+            body: body.into().index(),
             node,
         }
     }

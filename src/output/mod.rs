@@ -42,7 +42,7 @@ mod recorder;
 mod vtk;
 
 pub use csv::{HistoryWriter, PairsWriter, Probe, ProbesWriter};
-pub use recorder::Recorder;
+pub use recorder::{Recorder, VtkOutput};
 pub use vtk::VtkSeries;
 
 use std::fmt::Write as _;

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkSeries};
 use crate::problem::Simulation;
 
-/// Writes `history.csv`, `pairs.csv`, `probes.csv` and (optionally) a VTK
-/// series `<vtk_name>_NNNN.vtu` + `<vtk_name>.pvd` into one directory.
+/// Writes `history.csv`, `pairs.csv`, `probes.csv` and (optionally, see
+/// [`Recorder::with_vtk`]) a VTK series `<name>_NNNN.vtu` + `<name>.pvd`
+/// into one directory.
 ///
 /// Call [`Recorder::record`] with the initial state and then from the
 /// observer of [`Simulation::run_until`]; an observer cannot return an
@@ -14,11 +15,12 @@ use crate::problem::Simulation;
 /// [`Recorder::finish`].
 ///
 /// ```no_run
-/// use contact2d::output::{Probe, Recorder};
+/// use contact2d::output::{Probe, Recorder, VtkOutput};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let mut simulation = contact2d::paper::oblique_plate(0.4)?.build()?;
 /// let probes = vec![Probe::new("A", 0, contact2d::paper::plate::POINT_A)];
-/// let mut recorder = Recorder::new("out/plate", &simulation, probes, Some(("plate", 4)))?;
+/// let mut recorder = Recorder::new("out/plate", &simulation, probes)?
+///     .with_vtk(VtkOutput::named("plate").with_step_interval(4))?;
 /// recorder.record(&simulation);
 /// simulation.run_until(0.2, |s| recorder.record(s))?;
 /// recorder.finish()?;
@@ -50,29 +52,67 @@ impl std::fmt::Debug for Recorder {
     }
 }
 
+/// Which VTK series a [`Recorder`] writes, and how often: the series
+/// `<name>_NNNN.vtu` + `<name>.pvd`, at every `step_interval`-th step (and
+/// the initial state).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VtkOutput {
+    name: String,
+    step_interval: usize,
+}
+
+impl VtkOutput {
+    /// The series `<name>_NNNN.vtu` + `<name>.pvd`, written at every step.
+    pub fn named(name: impl Into<String>) -> VtkOutput {
+        VtkOutput {
+            name: name.into(),
+            step_interval: 1,
+        }
+    }
+
+    /// Write only every `steps`-th step (and the initial state); 0 is
+    /// taken as 1.
+    pub fn with_step_interval(mut self, steps: usize) -> VtkOutput {
+        self.step_interval = steps.max(1);
+        self
+    }
+
+    /// The series name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Steps between two files of the series.
+    pub fn step_interval(&self) -> usize {
+        self.step_interval
+    }
+}
+
 impl Recorder {
-    /// Create the directory and the files. `vtk`: `Some((name, every))`
-    /// writes a VTK file at every `every`-th step (and the initial state);
-    /// `every = 0` is taken as 1.
+    /// Create the directory and the three tables (no VTK series: see
+    /// [`Recorder::with_vtk`]).
     pub fn new(
         directory: impl AsRef<Path>,
         simulation: &Simulation,
         probes: Vec<Probe>,
-        vtk: Option<(&str, usize)>,
     ) -> Result<Recorder, OutputError> {
         let directory = directory.as_ref().to_path_buf();
-        let vtk = match vtk {
-            Some((name, every)) => Some((VtkSeries::new(&directory, name)?, every.max(1))),
-            None => None,
-        };
         Ok(Recorder {
             history: HistoryWriter::create(directory.join("history.csv"))?,
             pairs: PairsWriter::create(directory.join("pairs.csv"))?,
             probes: ProbesWriter::create(directory.join("probes.csv"), simulation, probes)?,
-            vtk,
+            vtk: None,
             directory,
             error: None,
         })
+    }
+
+    /// Also write the deformed bodies as a VTK series (replacing any series
+    /// set before; call it before the first [`Recorder::record`]).
+    pub fn with_vtk(mut self, vtk: VtkOutput) -> Result<Recorder, OutputError> {
+        let series = VtkSeries::new(&self.directory, &vtk.name)?;
+        self.vtk = Some((series, vtk.step_interval));
+        Ok(self)
     }
 
     /// The output directory.

@@ -12,9 +12,10 @@
 //! let plate = Body::new(mesh, Material::plane_stress(1.0e4, 0.0, 1.0e4, 0.01)?)
 //!     .with_initial_velocity([0.1, -0.1]);
 //!
-//! let mut simulation = DynamicContactProblem::builder()
-//!     .body(plate)
-//!     .rigid_obstacle(Obstacle::floor(0.0)?, 0, bottom, 0.4)
+//! let mut builder = DynamicContactProblem::builder();
+//! let plate = builder.add_body(plate);
+//! let mut simulation = builder
+//!     .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, Friction::coulomb(0.4)?)
 //!     .integrator(KimKwak::trapezoidal())
 //!     .time_step(0.005)
 //!     .build()?;
@@ -29,12 +30,13 @@
 mod body;
 mod simulation;
 
+pub use crate::contact::BodyId;
 pub use body::Body;
 pub use simulation::{Checkpoint, Energies, Simulation, StepError};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{
-    BodyNode, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
+    BodyNode, ContactError, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
 };
 use crate::integrator::{Factorization, Integrator, KimKwak};
 use crate::lcp::{LcpSolver, Lemke};
@@ -91,9 +93,20 @@ pub enum ProblemError {
         /// Second body.
         second: usize,
     },
-    /// A friction coefficient that is negative or not finite.
-    #[error("friction coefficient must be finite and non-negative, got {0}")]
-    InvalidFriction(f64),
+    /// A contact request that is invalid (today: its bare friction
+    /// coefficient, found by [`Friction::coulomb`]). `request` counts the
+    /// builder's calls of `rigid_obstacle`, `node_to_node` and
+    /// `coincident_nodes` from 0, in the order they were made; `method`
+    /// names the call.
+    #[error("contact request {request} ({method}): {error}")]
+    InvalidContactRequest {
+        /// Which request, counted from 0.
+        request: usize,
+        /// The builder method that made it.
+        method: &'static str,
+        /// What is wrong.
+        error: ContactError,
+    },
 }
 
 /// The entry point of the high-level API; see the [module documentation](self).
@@ -183,69 +196,82 @@ impl std::fmt::Debug for DynamicContactProblemBuilder {
 }
 
 impl DynamicContactProblemBuilder {
-    /// Add a body; bodies are numbered 0, 1, ... in the order added.
-    pub fn body(mut self, body: Body) -> Self {
+    /// Add a body and return its id, by which contact pairs and the
+    /// simulation's per-body queries name it. Bodies are numbered 0, 1, ...
+    /// in the order added.
+    pub fn add_body(&mut self, body: Body) -> BodyId {
         self.bodies.push(body);
+        BodyId::new(self.bodies.len() - 1)
+    }
+
+    /// Add a body, in a chain of calls; its id is its number in the order
+    /// added (0, 1, ...). See [`add_body`](Self::add_body) to get the id.
+    pub fn body(mut self, body: Body) -> Self {
+        self.add_body(body);
         self
     }
 
     /// A rigid obstacle, with the nodes of `body` that may touch it (one
-    /// pair per node, numbered in the order given) and their friction
-    /// coefficient.
+    /// pair per node, numbered in the order given) and their friction: a
+    /// [`Friction`] or a bare coefficient, checked by
+    /// [`build`](Self::build).
     pub fn rigid_obstacle(
         mut self,
         obstacle: Obstacle,
-        body: usize,
+        body: impl Into<BodyId>,
         nodes: impl IntoIterator<Item = usize>,
-        friction: f64,
+        friction: impl Into<f64>,
     ) -> Self {
         self.obstacles.push(obstacle);
         self.pairs.push(PairRequest::Obstacle {
             obstacle: self.obstacles.len() - 1,
-            body,
+            body: body.into().index(),
             nodes: nodes.into_iter().collect(),
-            friction,
+            friction: friction.into(),
         });
         self
     }
 
     /// Node-to-node pairs between body `first` and body `second`:
     /// `(node of first, node of second)`, with `normal` the outward normal
-    /// of `second` at its nodes (`formulation.md`: a compressive force
-    /// pushes the first body's node along `+normal`).
+    /// of `second` at its nodes (`docs/theory.md`: a compressive force
+    /// pushes the first body's node along `+normal`), and their friction:
+    /// a [`Friction`] or a bare coefficient, checked by
+    /// [`build`](Self::build).
     pub fn node_to_node(
         mut self,
-        first: usize,
-        second: usize,
+        first: impl Into<BodyId>,
+        second: impl Into<BodyId>,
         pairs: Vec<(usize, usize)>,
         normal: [f64; 2],
-        friction: f64,
+        friction: impl Into<f64>,
     ) -> Self {
         self.pairs.push(PairRequest::Nodes {
-            first,
-            second,
+            first: first.into().index(),
+            second: second.into().index(),
             pairs,
             normal,
-            friction,
+            friction: friction.into(),
         });
         self
     }
 
     /// Node-to-node pairs between all coincident boundary nodes of two
     /// bodies (found at build time, within a relative tolerance of 1e-6 of
-    /// the element size), numbered in the order of the first body's nodes.
+    /// the element size), numbered in the order of the first body's nodes;
+    /// `friction` as in [`node_to_node`](Self::node_to_node).
     pub fn coincident_nodes(
         mut self,
-        first: usize,
-        second: usize,
+        first: impl Into<BodyId>,
+        second: impl Into<BodyId>,
         normal: [f64; 2],
-        friction: f64,
+        friction: impl Into<f64>,
     ) -> Self {
         self.pairs.push(PairRequest::Coincident {
-            first,
-            second,
+            first: first.into().index(),
+            second: second.into().index(),
             normal,
-            friction,
+            friction: friction.into(),
         });
         self
     }
@@ -414,9 +440,18 @@ impl DynamicContactProblemBuilder {
     }
 }
 
+impl PairRequest {
+    /// The builder method that made the request, for error messages.
+    fn method(&self) -> &'static str {
+        match self {
+            PairRequest::Obstacle { .. } => "rigid_obstacle",
+            PairRequest::Nodes { .. } => "node_to_node",
+            PairRequest::Coincident { .. } => "coincident_nodes",
+        }
+    }
+}
+
 fn resolve_pairs(bodies: &[Body], requests: &[PairRequest]) -> Result<Vec<ContactPair>, Error> {
-    let friction_of =
-        |mu: f64| Friction::coulomb(mu).map_err(|_| ProblemError::InvalidFriction(mu));
     let check_body = |b: usize| -> Result<&Body, Error> {
         bodies.get(b).ok_or_else(|| {
             crate::contact::ContactError::UnknownBody {
@@ -428,7 +463,16 @@ fn resolve_pairs(bodies: &[Body], requests: &[PairRequest]) -> Result<Vec<Contac
         })
     };
     let mut pairs = Vec::new();
-    for request in requests {
+    for (index, request) in requests.iter().enumerate() {
+        // A bare coefficient is checked here, so that the error can say
+        // which request it came from.
+        let friction_of = |mu: f64| {
+            Friction::coulomb(mu).map_err(|error| ProblemError::InvalidContactRequest {
+                request: index,
+                method: request.method(),
+                error,
+            })
+        };
         match request {
             PairRequest::Obstacle {
                 obstacle,

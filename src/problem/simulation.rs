@@ -8,7 +8,7 @@ use crate::integrator::{Integrator, StepFailure, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
-use super::{Body, LoadFunction, ProblemError};
+use super::{Body, BodyId, LoadFunction, ProblemError};
 
 /// A step that failed, with where and when. The simulation stays at the
 /// state before the step.
@@ -345,34 +345,40 @@ impl Simulation {
     /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`.
     ///
     /// # Panics
-    /// If `body` is not the index of a body of the problem.
-    pub fn body_displacement(&self, body: usize) -> &[f64] {
-        &self.displacement[self.dof_map.body_dof_range(body)]
+    /// If `body` is not a body of the problem.
+    pub fn body_displacement(&self, body: impl Into<BodyId>) -> &[f64] {
+        &self.displacement[self.dof_map.body_dof_range(body.into().index())]
     }
 
     /// Velocity of one body's nodes.
     ///
     /// # Panics
-    /// If `body` is not the index of a body of the problem.
-    pub fn body_velocity(&self, body: usize) -> &[f64] {
-        &self.velocity()[self.dof_map.body_dof_range(body)]
+    /// If `body` is not a body of the problem.
+    pub fn body_velocity(&self, body: impl Into<BodyId>) -> &[f64] {
+        &self.velocity()[self.dof_map.body_dof_range(body.into().index())]
     }
 
     /// Displacement of a node, or `None` if it does not exist.
-    pub fn node_displacement(&self, body: usize, node: usize) -> Option<[f64; 2]> {
+    pub fn node_displacement(&self, body: impl Into<BodyId>, node: usize) -> Option<[f64; 2]> {
         let x = self.global_dof(body, node, 0)?;
         Some([self.displacement[x], self.displacement[x + 1]])
     }
 
     /// Velocity of a node, or `None` if it does not exist.
-    pub fn node_velocity(&self, body: usize, node: usize) -> Option<[f64; 2]> {
+    pub fn node_velocity(&self, body: impl Into<BodyId>, node: usize) -> Option<[f64; 2]> {
         let x = self.global_dof(body, node, 0)?;
         let velocity = self.velocity();
         Some([velocity[x], velocity[x + 1]])
     }
 
     /// Global degree-of-freedom number of a node's component (0 = x, 1 = y).
-    pub fn global_dof(&self, body: usize, node: usize, component: usize) -> Option<usize> {
+    pub fn global_dof(
+        &self,
+        body: impl Into<BodyId>,
+        node: usize,
+        component: usize,
+    ) -> Option<usize> {
+        let body = body.into().index();
         if body >= self.bodies.len() || node >= self.bodies[body].mesh().num_nodes() {
             return None;
         }

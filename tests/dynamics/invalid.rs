@@ -71,7 +71,11 @@ fn invalid_descriptions_are_errors() {
         });
         assert!(matches!(
             err,
-            Err(Error::Problem(ProblemError::InvalidFriction(_)))
+            Err(Error::Problem(ProblemError::InvalidContactRequest {
+                request: 0,
+                method: "rigid_obstacle",
+                error: contact2d::contact::ContactError::InvalidFriction(_),
+            }))
         ));
     }
     // A pair between two nodes of the same body.
@@ -163,6 +167,65 @@ fn invalid_descriptions_are_errors() {
         Err(Error::Problem(ProblemError::NonFinite { .. }))
     ));
     assert_eq!(sim.step_count(), 0);
+}
+
+#[test]
+fn bodies_and_friction_by_name_or_by_number_give_the_same_problem() {
+    let falling = || plate_body().with_initial_velocity([0.1, -0.1]);
+    let bottom = falling().mesh().edge_nodes(Edge::Bottom).unwrap();
+    let mut builder = DynamicContactProblem::builder().time_step(1e-3);
+    let plate = builder.add_body(falling());
+    assert_eq!(plate, BodyId::new(0));
+    let mut named = builder
+        .rigid_obstacle(
+            Obstacle::floor(0.0).unwrap(),
+            plate,
+            bottom.clone(),
+            Friction::coulomb(0.3).unwrap(),
+        )
+        .build()
+        .unwrap();
+    let mut numbered = build(|b| {
+        b.body(falling())
+            .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.3)
+    })
+    .unwrap();
+    for _ in 0..50 {
+        named.step().unwrap();
+        numbered.step().unwrap();
+    }
+    assert!(named
+        .last_step()
+        .contact
+        .normal_force
+        .iter()
+        .any(|&p| p > 0.0));
+    assert_eq!(named.displacement(), numbered.displacement());
+    assert_eq!(named.body_velocity(plate), numbered.body_velocity(0));
+    assert_eq!(
+        named.node_displacement(plate, 3),
+        numbered.node_displacement(0, 3)
+    );
+    // A bare coefficient is checked by `build`, which names the request.
+    let err = build(|b| {
+        b.body(plate_body())
+            .body(plate_body())
+            .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, [0], 0.1)
+            .node_to_node(BodyId::new(0), 1, vec![(1, 1)], [0.0, 1.0], -0.5)
+    });
+    let message = err.as_ref().map(|_| ()).unwrap_err().to_string();
+    assert!(matches!(
+        err,
+        Err(Error::Problem(ProblemError::InvalidContactRequest {
+            request: 1,
+            method: "node_to_node",
+            error: contact2d::contact::ContactError::InvalidFriction(mu),
+        })) if mu == -0.5
+    ));
+    assert!(
+        message.starts_with("contact request 1 (node_to_node): "),
+        "{message}"
+    );
 }
 
 #[test]
