@@ -29,6 +29,7 @@ pub mod rods {
     pub const ROD_1: BodyId = BodyId::new(0);
     /// Rod 2, at rest (the second body).
     pub const ROD_2: BodyId = BodyId::new(1);
+
     /// Element side `h = 0.1 / 30` m.
     pub const ELEMENT_SIZE: f64 = 0.1 / 30.0;
     /// Length of rod 1 (the moving one), m.
@@ -79,6 +80,7 @@ pub mod plate {
 
     /// The plate, the only body.
     pub const BODY: BodyId = BodyId::new(0);
+
     /// Width, m.
     pub const WIDTH: f64 = 0.08;
     /// Height, m.
@@ -111,6 +113,7 @@ pub mod round {
 
     /// The plate, the only body.
     pub const BODY: BodyId = BodyId::new(0);
+
     /// Width, m.
     pub const WIDTH: f64 = 0.1;
     /// Height at the centre line, m.

@@ -16,9 +16,10 @@ use crate::problem::Simulation;
 ///
 /// ```no_run
 /// use contact2d::output::{Probe, Recorder, VtkOutput};
+/// use contact2d::paper::{self, plate};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
-/// let mut simulation = contact2d::paper::oblique_plate(0.4)?.build()?;
-/// let probes = vec![Probe::new("A", 0, contact2d::paper::plate::POINT_A)];
+/// let mut simulation = paper::oblique_plate(0.4)?.build()?;
+/// let probes = vec![Probe::new("A", plate::BODY, plate::POINT_A)];
 /// let mut recorder = Recorder::new("out/plate", &simulation, probes)?
 ///     .with_vtk(VtkOutput::named("plate").with_step_interval(4))?;
 /// recorder.record(&simulation);
