@@ -54,7 +54,7 @@ use std::time::Instant;
 
 use common::model::{cell_status, energy_imbalance, output_root};
 use common::plot::{line_chart, status_map, LineChart, LineStyle, Series, StatusMap};
-use contact2d::output::{Probe, Recorder};
+use contact2d::output::{Probe, Recorder, VtkOutput};
 use contact2d::paper::{self, rods};
 use contact2d::prelude::*;
 use contact2d::reference::{two_bars, Bar, TwoBarImpactFacts};
@@ -102,10 +102,11 @@ fn run() -> Result<(), Box<dyn Error>> {
                 .ok_or("rod 2 is a structured mesh")
         };
         let probes = vec![
-            Probe::new("b2_centre", 1, face_node(CENTRE_PAIR)?),
-            Probe::new("b2_edge", 1, face_node(EDGE_PAIR)?),
+            Probe::new("b2_centre", rods::ROD_2, face_node(CENTRE_PAIR)?),
+            Probe::new("b2_edge", rods::ROD_2, face_node(EDGE_PAIR)?),
         ];
-        let mut recorder = Recorder::new(&directory, &simulation, probes, Some(("rods", 4)))?;
+        let mut recorder = Recorder::new(&directory, &simulation, probes)?
+            .with_vtk(VtkOutput::named("rods").with_step_interval(4))?;
         recorder.record(&simulation);
 
         // What the figures and the summary need, collected per step.

@@ -1,12 +1,10 @@
 //! Projected Gauss–Seidel: agreement with Lemke, block mode on frictional
 //! LCPs, errors.
 
-mod lcp_support;
-
+use crate::support::*;
 use contact2d::contact::ContactSolution;
 use contact2d::lcp::{Lcp, LcpError, LcpSolution, LcpSolver, Lemke, Pgs};
 use faer::{Col, Mat};
-use lcp_support::*;
 use proptest::prelude::*;
 
 proptest! {
