@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use contact2d::assembly::{element_stress, von_mises};
 use contact2d::prelude::*;
 
-use super::plot::{CellStatus, MeshPanel, NodeMark, Wall};
+use super::plot::{CellStatus, MeshPanel, NodeMark};
 
 /// The exit status of an example: success, or the error printed (by its
 /// message, not its debug form) and failure.
@@ -86,7 +86,7 @@ pub fn floor_panel(simulation: &Simulation, title: String) -> MeshPanel {
         elements: element_outlines(body.mesh(), u, 1.0),
         field: von_mises_field(body.mesh(), body.material(), u),
         nodes: contact_marks(simulation, 1.0),
-        walls: vec![Wall::Floor(0.0)],
+        floor: Some(0.0),
         ..MeshPanel::default()
     }
 }
