@@ -233,7 +233,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             y_label: "y (m)",
             panels: shapes,
             columns: 3,
-            same_scale: true,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
             ..MeshFigure::default()
@@ -248,7 +247,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             y_label: "y (m)",
             panels: snapshots_last,
             columns: 3,
-            same_scale: true,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
             ..MeshFigure::default()

@@ -52,7 +52,7 @@ mod common;
 use std::error::Error;
 use std::time::Instant;
 
-use common::model::{cell_status, energy_imbalance, output_root};
+use common::model::{energy_imbalance, output_root};
 use common::plot::{line_chart, status_map, LineChart, LineStyle, Series, StatusMap};
 use contact2d::output::{Probe, Recorder};
 use contact2d::paper::{self, rods};
@@ -134,13 +134,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             times.push(t);
             centre_stress.push(pn[CENTRE_PAIR] / (face_height * rods::THICKNESS));
             edge_stress.push(pn[EDGE_PAIR] / (0.5 * face_height * rods::THICKNESS));
-            statuses.push(
-                step.contact
-                    .status
-                    .iter()
-                    .map(|&p| cell_status(p))
-                    .collect(),
-            );
+            statuses.push(step.contact.status.clone());
 
             // Mean stress over the plateau [0, 2 L2 / c0]: forces over the
             // step plus the impact impulses applied at its start.

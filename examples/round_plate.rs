@@ -160,7 +160,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             y_label: "y (m)",
             panels: shapes,
             columns: 4,
-            same_scale: true,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
             ..MeshFigure::default()

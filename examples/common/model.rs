@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use contact2d::assembly::{element_stress, von_mises};
 use contact2d::prelude::*;
 
-use super::plot::{CellStatus, MeshPanel, NodeMark};
+use super::plot::{MeshPanel, NodeMark};
 
 /// The exit status of an example: success, or the error printed (by its
 /// message, not its debug form) and failure.
@@ -91,15 +91,6 @@ pub fn floor_panel(simulation: &Simulation, title: String) -> MeshPanel {
     }
 }
 
-/// The figure colour of a pair status.
-pub fn cell_status(status: PairStatus) -> CellStatus {
-    match status {
-        PairStatus::Open => CellStatus::Open,
-        PairStatus::Stick => CellStatus::Stick,
-        PairStatus::Slip => CellStatus::Slip,
-    }
-}
-
 /// Contact nodes of body 0 (the first member of each pair), at their
 /// displaced positions, coloured by the pairs' current status.
 pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
@@ -116,7 +107,7 @@ pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
                 .expect("pair nodes exist");
             NodeMark::status(
                 [p[0] + scale * u[0], p[1] + scale * u[1]],
-                cell_status(step.contact.status[j]),
+                step.contact.status[j],
             )
         })
         .collect()

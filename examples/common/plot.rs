@@ -1,30 +1,22 @@
 //! Figures for the examples: line charts, contact-status maps and deformed
-//! meshes, each written as an SVG file and as a PNG file.
+//! meshes, each written as `<stem>.svg` and `<stem>.png` (missing
+//! directories are created), drawn with plotters' chart API: `ChartBuilder`,
+//! `configure_mesh`, `configure_series_labels`, its viridis colour map. What
+//! is left here is what to show: data ranges, a legend corner that hides no
+//! data, true-scale mesh panels sharing one colour bar, status colours.
 //!
-//! Everything is drawn with the chart API of
-//! [plotters](https://docs.rs/plotters): `ChartBuilder` lays out each chart,
-//! `configure_mesh` draws grid, ticks and axis labels,
-//! `configure_series_labels` the line charts' legends, and its viridis
-//! colour map colours the stress fields. What is left here is what to show:
-//! data ranges, a legend corner that hides no data, true-scale mesh panels
-//! sharing one colour bar, the contact-status colours.
-//!
-//! All text uses the DejaVu Sans font embedded in the example binaries
-//! (`DejaVuSans.ttf` beside this file, licence in `DejaVuSans-LICENSE.txt`),
-//! registered with `plotters::style::register_font`, so no system font is
-//! needed. plotters' bitmap backend draws lines without anti-aliasing and
-//! places glyphs on whole pixels, so the PNG is drawn at [`SUPERSAMPLE`]
-//! times its size and averaged down, which smooths lines and text alike.
-//!
-//! Every function takes a *stem*, a path without extension, to which `.svg`
-//! and `.png` are appended; missing directories are created. Units are the
-//! caller's: put them in the axis labels and scale the data first (time in
-//! ms rather than s). Invalid input is returned as an error, never panicked.
+//! Text uses the DejaVu Sans font embedded in the binaries (`DejaVuSans.ttf`
+//! beside this file, licence in `DejaVuSans-LICENSE.txt`), registered with
+//! `plotters::style::register_font`. plotters' bitmap backend neither
+//! anti-aliases lines nor places glyphs between pixels, so the PNG is drawn
+//! at [`SUPERSAMPLE`] times its size and averaged down. Units are the
+//! caller's (in the axis labels); invalid input is an error, never a panic.
 
 use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use contact2d::prelude::PairStatus;
 use plotters::chart::MeshStyle;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -35,6 +27,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// What every drawing function returns.
 pub type PlotResult = Result<(), Box<dyn Error>>;
+/// What drawing on a backend returns.
+type Drawn<DB, T = ()> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 /// The Okabe–Ito palette, distinguishable with the common colour-vision
 /// deficiencies, in the order series get their colours.
@@ -51,49 +45,24 @@ const TEXT: RGBColor = RGBColor(20, 20, 20);
 const AXIS: RGBColor = RGBColor(60, 60, 60);
 const GRID: RGBColor = RGBColor(226, 226, 226);
 
-/// The state of one contact pair at the end of one time step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum CellStatus {
-    /// The gap is open: no contact force.
-    Open,
-    /// In contact, no relative tangential motion.
-    Stick,
-    /// In contact and sliding.
-    Slip,
-}
-
-impl CellStatus {
-    /// All statuses, in legend order.
-    pub const ALL: [CellStatus; 3] = [CellStatus::Open, CellStatus::Stick, CellStatus::Slip];
-
-    /// The colour of this status in every figure: light grey, blue, vermillion.
-    pub fn color(self) -> RGBColor {
-        match self {
-            CellStatus::Open => RGBColor(222, 222, 222),
-            CellStatus::Stick => PALETTE[0],
-            CellStatus::Slip => PALETTE[1],
-        }
-    }
-
-    /// The legend text: "open", "stick" or "slip".
-    pub fn label(self) -> &'static str {
-        match self {
-            CellStatus::Open => "open",
-            CellStatus::Stick => "stick",
-            CellStatus::Slip => "slip",
-        }
+/// The colour and legend text of a contact status, the same in every
+/// figure: light grey, blue, vermillion.
+pub fn status_style(status: PairStatus) -> (RGBColor, &'static str) {
+    match status {
+        PairStatus::Open => (RGBColor(222, 222, 222), "open"),
+        PairStatus::Stick => (PALETTE[0], "stick"),
+        PairStatus::Slip => (PALETTE[1], "slip"),
     }
 }
 
-/// The node legend for marks coloured by [`CellStatus`].
+/// The node legend for marks coloured by [`status_style`].
 pub fn status_legend() -> Vec<(&'static str, RGBColor)> {
-    let entry = |s: &CellStatus| (s.label(), s.color());
-    CellStatus::ALL.iter().map(entry).collect()
+    let statuses = [PairStatus::Open, PairStatus::Stick, PairStatus::Slip];
+    statuses
+        .iter()
+        .map(|&s| (status_style(s).1, status_style(s).0))
+        .collect()
 }
-
-// ---------------------------------------------------------------------------
-// Sizes, output, shared pieces
-// ---------------------------------------------------------------------------
 
 const FAMILY: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("DejaVuSans.ttf");
@@ -127,9 +96,7 @@ impl Px {
 /// A figure drawn the same way on the SVG and the PNG backend.
 trait Figure {
     fn size(&self) -> (u32, u32);
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> PlotResult
-    where
-        DB::ErrorType: 'static;
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB>;
 }
 
 /// Draws `figure` into `<stem>.svg` and `<stem>.png`.
@@ -184,10 +151,7 @@ fn titled<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     (title, size, shift): (&str, f64, f64),
     k: Px,
-) -> Result<DrawingArea<DB, Shift>, Box<dyn Error>>
-where
-    DB::ErrorType: 'static,
-{
+) -> Drawn<DB, DrawingArea<DB, Shift>> {
     let at = (
         area.dim_in_pixel().0 as i32 / 2 + k.i(shift),
         k.i(0.45 * size),
@@ -221,11 +185,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let extend = |(l, h): (f64, f64), v: f64| (l.min(v), h.max(v));
     let start = (f64::INFINITY, f64::NEG_INFINITY);
     let (lo, hi) = values.filter(|v| v.is_finite()).fold(start, extend);
-    if lo > hi {
-        (0.0, 1.0)
-    } else {
-        (lo, hi)
-    }
+    [(lo, hi), (0.0, 1.0)][usize::from(lo > hi)]
 }
 
 /// The range of `values` plus 5 % on each side (of `|value|`, or 1, if
@@ -235,6 +195,23 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let span = if hi > lo { hi - lo } else { lo.abs() };
     let span = if span > 0.0 { span } else { 1.0 };
     (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+/// A chart builder with margins `[left, right, others]` and label areas
+/// `[bottom, left]` (in image pixels).
+fn builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    margins: [f64; 3],
+    areas: [f64; 2],
+    k: Px,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder.margin(k.n(margins[2])).margin_left(k.n(margins[0]));
+    builder
+        .margin_right(k.n(margins[1]))
+        .x_label_area_size(k.n(areas[0]));
+    builder.y_label_area_size(k.n(areas[1]));
+    builder
 }
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -260,10 +237,7 @@ fn style_axes<'a, 'b, DB: DrawingBackend>(
 
 /// Draws a frame around the plotting area (plotters draws only the left
 /// and bottom axes).
-fn frame<DB: DrawingBackend>(chart: &Chart<'_, DB>, k: Px) -> PlotResult
-where
-    DB::ErrorType: 'static,
-{
+fn frame<DB: DrawingBackend>(chart: &Chart<'_, DB>, k: Px) -> Drawn<DB> {
     let plot = chart.plotting_area().strip_coord_spec();
     let (w, h) = plot.dim_in_pixel();
     let corners = [(0, 0), (w as i32 - 1, h as i32 - 1)];
@@ -280,10 +254,7 @@ fn legend<DB: DrawingBackend>(
     (dots, across): (bool, bool),
     at: (i32, i32),
     k: Px,
-) -> PlotResult
-where
-    DB::ErrorType: 'static,
-{
+) -> Drawn<DB> {
     let (r, font) = (k.i(6.0), k.font(TICK_PX));
     let (text, spacing) = (2 * r + k.i(10.0), k.i(28.0));
     let mut widths = Vec::new();
@@ -312,10 +283,6 @@ where
     }
     Ok(())
 }
-
-// ---------------------------------------------------------------------------
-// Line charts
-// ---------------------------------------------------------------------------
 
 /// How a series is drawn; its colour is that of its place in [`PALETTE`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -393,13 +360,11 @@ fn free_corner(lines: &[Vec<(f64, f64)>], size: (f64, f64)) -> Option<(bool, boo
             let t = s as f64 / steps;
             let (x, y) = (x0 + t * (x1 - x0), y0 + t * (y1 - y0));
             for (h, &(right, top)) in hit.iter_mut().zip(&corners) {
-                let in_x = if right {
-                    x >= 1.0 - size.0
-                } else {
-                    x <= size.0
+                // Right (top): in the last `size` of the unit interval.
+                let inside = |v: f64, end: bool, size: f64| {
+                    (v - 0.5).abs() >= 0.5 - size && (v > 0.5) == end
                 };
-                let in_y = if top { y >= 1.0 - size.1 } else { y <= size.1 };
-                *h |= in_x && in_y;
+                *h |= inside(x, right, size.0) && inside(y, top, size.1);
             }
         }
     }
@@ -411,10 +376,7 @@ impl Figure for LineChart<'_> {
         (900, 560)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> PlotResult
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
         let area = titled(root, (self.title, TITLE_PX, 0.0), k)?;
         let points = || self.series.iter().flat_map(|s| s.points.iter());
         let x = padded(points().map(|p| p.0));
@@ -432,12 +394,8 @@ impl Figure for LineChart<'_> {
         let (margin, sample, inset) = (k.i(8.0), k.i(44.0), k.i(10.0));
         let rows = named.len() as f64 * 1.25 * TICK_PX;
         let legend_box = (text_w + sample + 2 * margin, k.i(rows) + 2 * margin);
-        let (x_area, y_area) = (k.n(52.0), k.n(72.0));
         let (w, h) = area.dim_in_pixel();
-        let plot = (
-            (w - y_area - k.n(30.0)) as f64,
-            (h - x_area - k.n(16.0)) as f64,
-        );
+        let plot = ((w - k.n(102.0)) as f64, (h - k.n(68.0)) as f64);
         let fraction = (
             (legend_box.0 + 2 * inset) as f64 / plot.0,
             (legend_box.1 + 2 * inset) as f64 / plot.1,
@@ -453,12 +411,7 @@ impl Figure for LineChart<'_> {
             (true, true)
         });
 
-        let mut chart = ChartBuilder::on(&area);
-        chart
-            .margin(k.n(8.0))
-            .margin_left(k.n(10.0))
-            .margin_right(k.n(20.0));
-        chart.x_label_area_size(x_area).y_label_area_size(y_area);
+        let mut chart = builder(&area, [10.0, 20.0, 8.0], [52.0, 72.0], k);
         let mut chart = chart.build_cartesian_2d(x.0..x.1, y.0..y.1)?;
         let labels = (10, (plot.1 / (55.0 * k.0)).clamp(3.0, 10.0) as usize);
         style_axes(&mut chart, (self.x_label, self.y_label), labels, k).draw()?;
@@ -469,11 +422,7 @@ impl Figure for LineChart<'_> {
             let line = k.line(color, 2.0);
             let points = series.points.iter().copied();
             let points = points.filter(|p| p.0.is_finite() && p.1.is_finite());
-            let marker = k.n(if series.style == LineStyle::LineAndMarkers {
-                4.0
-            } else {
-                0.0
-            });
+            let marker = k.n(4.0) * u32::from(series.style == LineStyle::LineAndMarkers);
             // A solid line is one dash, as long as the legend sample there.
             let (dash, gap) = match series.style {
                 LineStyle::Dashed => (k.n(9.0), k.n(5.0)),
@@ -498,16 +447,8 @@ impl Figure for LineChart<'_> {
         frame(&chart, k)?;
         if !named.is_empty() {
             let (pw, ph) = chart.plotting_area().dim_in_pixel();
-            let left = if right {
-                pw as i32 - legend_box.0 - inset
-            } else {
-                inset
-            };
-            let upper = if top {
-                inset
-            } else {
-                ph as i32 - legend_box.1 - inset
-            };
+            let left = inset + i32::from(right) * (pw as i32 - legend_box.0 - 2 * inset);
+            let upper = inset + i32::from(!top) * (ph as i32 - legend_box.1 - 2 * inset);
             let mut labels = chart.configure_series_labels();
             labels.position(SeriesLabelPosition::Coordinate(left, upper));
             labels.margin(margin as u32).legend_area_size(sample as u32);
@@ -520,16 +461,12 @@ impl Figure for LineChart<'_> {
     }
 }
 
-// ---------------------------------------------------------------------------
-// Status maps
-// ---------------------------------------------------------------------------
-
 /// A time × contact-pair map of contact statuses, 900 x 480 pixels, for
 /// [`status_map`].
 ///
 /// Step `k` covers the time from the end of step `k - 1` (from `start_time`
 /// for the first step) to `times[k]`; pair `j` of that step is a cell at
-/// height `j` coloured by `status[k][j]` ([`CellStatus::color`]).
+/// height `j` coloured by `status[k][j]` ([`status_style`]).
 #[derive(Debug, Clone, Default)]
 pub struct StatusMap<'a> {
     /// Title above the map.
@@ -543,7 +480,7 @@ pub struct StatusMap<'a> {
     /// Time at the end of each step, increasing.
     pub times: &'a [f64],
     /// `status[k][j]`: pair `j` at the end of step `k`.
-    pub status: &'a [Vec<CellStatus>],
+    pub status: &'a [Vec<PairStatus>],
 }
 
 /// Draws a [`StatusMap`] into `<stem>.svg` and `<stem>.png`.
@@ -567,10 +504,7 @@ impl Figure for StatusMap<'_> {
         (900, 480)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> PlotResult
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
         let pairs = self.status.iter().map(Vec::len).max().unwrap_or(0);
         let (start, times) = (self.start_time, self.times);
         let end = times
@@ -580,15 +514,8 @@ impl Figure for StatusMap<'_> {
             .unwrap_or(start + 1.0);
         let area = titled(root, (self.title, TITLE_PX, 0.0), k)?;
         let (main, side) = area.split_horizontally(area.dim_in_pixel().0 - k.n(110.0));
-        let mut chart = ChartBuilder::on(&main);
-        chart
-            .margin(k.n(8.0))
-            .margin_left(k.n(10.0))
-            .margin_right(k.n(16.0));
-        chart
-            .x_label_area_size(k.n(52.0))
-            .y_label_area_size(k.n(64.0));
         let rows = -0.5..pairs.max(1) as f64 - 0.5;
+        let mut chart = builder(&main, [10.0, 16.0, 8.0], [52.0, 64.0], k);
         let mut chart = chart.build_cartesian_2d(start..end, rows)?;
 
         // One rectangle per run of equal statuses of a pair.
@@ -602,7 +529,7 @@ impl Figure for StatusMap<'_> {
                 if let Some(status) = status {
                     let from = if s == 0 { start } else { times[s - 1] };
                     let corners = [(from, j as f64 - 0.5), (times[last], j as f64 + 0.5)];
-                    cells.push(Rectangle::new(corners, status.color().filled()));
+                    cells.push(Rectangle::new(corners, status_style(*status).0.filled()));
                 }
                 s = last + 1;
             }
@@ -615,13 +542,7 @@ impl Figure for StatusMap<'_> {
         };
         chart.draw_series((1..pairs).map(separator))?;
         // Whole pair numbers only.
-        let integer = |v: &f64| {
-            if v.fract() == 0.0 {
-                format!("{v:.0}")
-            } else {
-                String::new()
-            }
-        };
+        let integer = |v: &f64| format!("{v:.0}").repeat(usize::from(v.fract() == 0.0));
         let labels = (10, pairs.max(1));
         let mut mesh = style_axes(&mut chart, (self.x_label, self.y_label), labels, k);
         mesh.disable_mesh().y_label_formatter(&integer).draw()?;
@@ -630,10 +551,6 @@ impl Figure for StatusMap<'_> {
         legend(&side, &entries, (false, false), (k.i(4.0), k.i(22.0)), k)
     }
 }
-
-// ---------------------------------------------------------------------------
-// Mesh panels
-// ---------------------------------------------------------------------------
 
 /// A node drawn as a dot with a black outline, e.g. a contact node
 /// coloured by its status.
@@ -646,9 +563,9 @@ pub struct NodeMark {
 }
 
 impl NodeMark {
-    /// A node coloured by a contact status ([`CellStatus::color`]).
-    pub fn status(at: [f64; 2], status: CellStatus) -> Self {
-        let color = status.color();
+    /// A node coloured by a contact status ([`status_style`]).
+    pub fn status(at: [f64; 2], status: PairStatus) -> Self {
+        let color = status_style(status).0;
         NodeMark { at, color }
     }
 }
@@ -685,10 +602,6 @@ pub struct MeshFigure<'a> {
     pub panels: Vec<MeshPanel>,
     /// Panels per row (0: all in one row).
     pub columns: usize,
-    /// One scale and one visible region (the union of all panels') for all
-    /// panels, so that positions and sizes compare across panels; otherwise
-    /// each panel shows its own content, still at true scale.
-    pub same_scale: bool,
     /// Label of the colour bar, with its unit.
     pub field_label: &'a str,
     /// Legend entries explaining [`NodeMark`] colours, in a row under the
@@ -707,171 +620,101 @@ pub fn mesh_panels(stem: &Path, figure: &MeshFigure) -> PlotResult {
             return Err(format!("plot: panel {i} has {f} field values for {e} elements").into());
         }
     }
-    render(stem, &MeshJob::new(figure))
+    render(stem, figure)
 }
 
-/// Bounding box `[x0, x1, y0, y1]` of a panel's elements, nodes and floor,
-/// padded by 6 % of its larger side.
-fn panel_bounds(panel: &MeshPanel) -> [f64; 4] {
-    let corners = panel.elements.iter().flatten();
-    let points = || corners.clone().chain(panel.nodes.iter().map(|n| &n.at));
+/// Bounding box `[x0, x1, y0, y1]` of the panels' elements, nodes and
+/// floors, padded by 6 % of its larger side: the region every panel shows.
+fn region(panels: &[MeshPanel]) -> [f64; 4] {
+    let corners = panels.iter().flat_map(|p| p.elements.iter().flatten());
+    let nodes = panels.iter().flat_map(|p| p.nodes.iter().map(|n| &n.at));
+    let points = || corners.clone().chain(nodes.clone());
+    let floors = panels.iter().filter_map(|p| p.floor);
     let (x0, x1) = range(points().map(|p| p[0]));
-    let (y0, y1) = range(points().map(|p| p[1]).chain(panel.floor));
+    let (y0, y1) = range(points().map(|p| p[1]).chain(floors));
     let pad = 0.06 * (x1 - x0).max(y1 - y0).max(f64::MIN_POSITIVE);
     [x0 - pad, x1 + pad, y0 - pad, y1 + pad]
-}
-
-/// A mesh figure with its layout: regions, field range, grid, height.
-struct MeshJob<'a, 'b> {
-    figure: &'a MeshFigure<'b>,
-    bounds: Vec<[f64; 4]>,
-    field: Option<(f64, f64)>,
-    columns: usize,
-    rows: usize,
-    height: u32,
 }
 
 /// Sizes in image pixels: figure width, label areas, margins, the right
 /// strip (colour bar), the legend row.
 const WIDTH: f64 = 1200.0;
-const Y_AREA: f64 = 66.0;
-const X_AREA: f64 = 52.0;
-const MARGIN: f64 = 8.0;
-const MARGIN_RIGHT: f64 = 22.0;
+const PANEL_MARGINS: [f64; 3] = [8.0, 22.0, 8.0];
+const PANEL_AREAS: [f64; 2] = [52.0, 66.0];
 const STRIP: f64 = 120.0;
 const LEGEND_ROW: f64 = 36.0;
 
-impl<'a, 'b> MeshJob<'a, 'b> {
-    fn new(figure: &'a MeshFigure<'b>) -> Self {
-        let n = figure.panels.len();
-        let mut bounds: Vec<[f64; 4]> = figure.panels.iter().map(panel_bounds).collect();
-        if figure.same_scale {
-            let union = |u: [f64; 4], b: &[f64; 4]| {
-                [
-                    u[0].min(b[0]),
-                    u[1].max(b[1]),
-                    u[2].min(b[2]),
-                    u[3].max(b[3]),
-                ]
-            };
-            let all = bounds.iter().fold(bounds[0], union);
-            bounds.iter_mut().for_each(|b| *b = all);
-        }
+/// A mesh figure's layout: the region shown, the field range, columns,
+/// rows, and the figure height.
+type Layout = ([f64; 4], Option<(f64, f64)>, usize, usize, u32);
+
+impl MeshFigure<'_> {
+    fn layout(&self) -> Layout {
+        let figure = self;
+        let (n, b) = (figure.panels.len(), region(&figure.panels));
         let field = figure.panels.iter().any(|p| !p.field.is_empty()).then(|| {
             let (lo, hi) = range(figure.panels.iter().flat_map(|p| p.field.iter().copied()));
-            if hi > lo {
-                (lo, hi)
-            } else {
-                padded([lo].into_iter())
-            }
+            [padded([lo].into_iter()), (lo, hi)][usize::from(hi > lo)]
         });
-        let columns = if figure.columns == 0 {
-            n
-        } else {
-            figure.columns.min(n)
-        };
+        let columns = [figure.columns.min(n), n][usize::from(figure.columns == 0)];
         let rows = n.div_ceil(columns);
         // As tall as the tallest panel at the scale that fits the widest.
         let strip = if field.is_some() { STRIP } else { 0.0 };
-        let plot_w = (WIDTH - strip) / columns as f64 - Y_AREA - MARGIN - MARGIN_RIGHT;
-        let scale = bounds
-            .iter()
-            .map(|b| plot_w / (b[1] - b[0]))
-            .fold(f64::INFINITY, f64::min);
-        let plot_h = bounds
-            .iter()
-            .map(|b| scale * (b[3] - b[2]))
-            .fold(0.0, f64::max);
-        let cell_h = 1.9 * LABEL_PX + 2.0 * MARGIN + X_AREA + plot_h.clamp(100.0, 900.0);
-        let legend = if figure.node_legend.is_empty() {
-            0.0
-        } else {
-            LEGEND_ROW
-        };
+        let plot_w =
+            (WIDTH - strip) / columns as f64 - PANEL_AREAS[1] - PANEL_MARGINS[0] - PANEL_MARGINS[1];
+        let plot_h = plot_w / (b[1] - b[0]) * (b[3] - b[2]);
+        let cell_h =
+            1.9 * LABEL_PX + 2.0 * PANEL_MARGINS[2] + PANEL_AREAS[0] + plot_h.clamp(100.0, 900.0);
+        let legend = LEGEND_ROW * f64::from(u8::from(!figure.node_legend.is_empty()));
         let height = (1.9 * TITLE_PX + rows as f64 * cell_h + legend).round() as u32;
-        MeshJob {
-            figure,
-            bounds,
-            field,
-            columns,
-            rows,
-            height,
-        }
+        (b, field, columns, rows, height)
     }
 }
 
-/// The chart builder of a panel, below its title.
-fn panel_builder<'a, 'b, DB: DrawingBackend>(
-    body: &'a DrawingArea<DB, Shift>,
-    k: Px,
-) -> ChartBuilder<'a, 'b, DB> {
-    let mut builder = ChartBuilder::on(body);
-    builder.margin(k.n(MARGIN)).margin_right(k.n(MARGIN_RIGHT));
-    builder
-        .x_label_area_size(k.n(X_AREA))
-        .y_label_area_size(k.n(Y_AREA));
-    builder
-}
-
-impl Figure for MeshJob<'_, '_> {
+impl Figure for MeshFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        (WIDTH as u32, self.height)
+        (WIDTH as u32, self.layout().4)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> PlotResult
-    where
-        DB::ErrorType: 'static,
-    {
-        let fig = self.figure;
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
+        let (fig, (b, field, columns, rows, _)) = (self, self.layout());
         let area = titled(root, (fig.title, TITLE_PX, 0.0), k)?;
         let (w, h) = area.dim_in_pixel();
-        let legend_h = if fig.node_legend.is_empty() {
-            0
-        } else {
-            k.n(LEGEND_ROW)
-        };
+        let legend_h = k.n(LEGEND_ROW) * u32::from(!fig.node_legend.is_empty());
         let (main, legend_area) = area.split_vertically(h - legend_h);
-        let strip_w = if self.field.is_some() { k.n(STRIP) } else { 0 };
+        let strip_w = if field.is_some() { k.n(STRIP) } else { 0 };
         let (grid, strip) = main.split_horizontally(w - strip_w);
-        let cells = grid.split_evenly((self.rows, self.columns));
+        let cells = grid.split_evenly((rows, columns));
 
         // Each panel's chart, built once with a dummy range to measure its
         // plotting area; then the scale (pixels per metre) that fits. The
         // panel titles are centred over the plotting areas.
-        let shift = 0.5 * (Y_AREA + MARGIN - MARGIN_RIGHT);
+        let shift = 0.5 * (PANEL_AREAS[1] + PANEL_MARGINS[0] - PANEL_MARGINS[1]);
         let mut bodies = Vec::new();
         let mut sizes = Vec::new();
         for (cell, panel) in cells.iter().zip(&fig.panels) {
             bodies.push(titled(cell, (&panel.title, LABEL_PX, shift), k)?);
-            let mut chart = panel_builder(&bodies[bodies.len() - 1], k);
+            let mut chart = builder(&bodies[bodies.len() - 1], PANEL_MARGINS, PANEL_AREAS, k);
             let chart = chart.build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
             let (pw, ph) = chart.plotting_area().dim_in_pixel();
             sizes.push((f64::from(pw.max(2) - 1), f64::from(ph.max(2) - 1)));
         }
-        let fit = |(b, s): (&[f64; 4], &(f64, f64))| (s.0 / (b[1] - b[0])).min(s.1 / (b[3] - b[2]));
-        let fits: Vec<f64> = self.bounds.iter().zip(&sizes).map(fit).collect();
-        let common = fits.iter().copied().fold(f64::INFINITY, f64::min);
+        let fit = |s: &(f64, f64)| (s.0 / (b[1] - b[0])).min(s.1 / (b[3] - b[2]));
+        let scale = sizes.iter().map(fit).fold(f64::INFINITY, f64::min);
 
         let mut plot_rows = (i32::MAX, 0);
         for (i, (body, panel)) in bodies.iter().zip(&fig.panels).enumerate() {
-            let (b, (pw, ph)) = (self.bounds[i], sizes[i]);
-            let scale = if fig.same_scale { common } else { fits[i] };
+            let (pw, ph) = sizes[i];
             let (cx, cy) = (0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]));
             let x = (cx - 0.5 * pw / scale)..(cx + 0.5 * pw / scale);
             let y = (cy - 0.5 * ph / scale)..(cy + 0.5 * ph / scale);
-            let mut chart = panel_builder(body, k);
+            let mut chart = builder(body, PANEL_MARGINS, PANEL_AREAS, k);
             let mut chart = chart.build_cartesian_2d(x.clone(), y.clone())?;
-            let bottom_row = i + self.columns >= fig.panels.len();
+            let bottom_row = i + columns >= fig.panels.len();
             let x_desc = if bottom_row { fig.x_label } else { "" };
-            let y_desc = if i % self.columns == 0 {
-                fig.y_label
-            } else {
-                ""
-            };
-            let labels = (
-                (pw / (40.0 * k.0)) as usize,
-                (ph / (45.0 * k.0)).clamp(3.0, 8.0) as usize,
-            );
+            let y_desc = [fig.y_label, ""][usize::from(i % columns != 0)];
+            let labels = (pw / (40.0 * k.0), (ph / (45.0 * k.0)).clamp(3.0, 8.0));
+            let labels = (labels.0 as usize, labels.1 as usize);
             style_axes(&mut chart, (x_desc, y_desc), labels, k).draw()?;
 
             // The floor's hatching (45 degrees, below), which the body
@@ -887,7 +730,7 @@ impl Figure for MeshJob<'_, '_> {
                 });
                 chart.draw_series(hatch)?;
             }
-            let fill = |e: usize| match (self.field, panel.field.get(e)) {
+            let fill = |e: usize| match (field, panel.field.get(e)) {
                 (Some((lo, hi)), Some(&v)) if v.is_finite() => {
                     ViridisRGB::get_color_normalized(v, lo, hi)
                 }
@@ -918,18 +761,16 @@ impl Figure for MeshJob<'_, '_> {
             plot_rows = (plot_rows.0.min(rows.start), plot_rows.1.max(rows.end));
         }
 
-        if let Some((lo, hi)) = self.field {
+        if let Some((lo, hi)) = field {
             // The colour bar spans the panels' plotting areas vertically;
             // its label reads upwards, right of the tick labels.
             let (_, strip_top) = strip.get_base_pixel();
             let (sw, sh) = strip.dim_in_pixel();
             let top = (plot_rows.0 - strip_top).max(0) as u32;
             let bottom = (sh as i32 - (plot_rows.1 - strip_top)).max(0) as u32;
-            let mut bar = ChartBuilder::on(&strip);
-            bar.margin_top(top)
-                .margin_bottom(bottom)
-                .margin_left(k.n(12.0));
-            bar.margin_right(sw - k.n(12.0 + 20.0 + 64.0));
+            let right = (sw - k.n(96.0)) as f64 / k.0;
+            let mut bar = builder(&strip, [12.0, right, 0.0], [0.0, 0.0], k);
+            bar.margin_top(top).margin_bottom(bottom);
             bar.right_y_label_area_size(k.n(64.0));
             let mut bar = bar.build_cartesian_2d(0.0..1.0, lo..hi)?;
             let steps = 128;
