@@ -220,7 +220,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                         Series::new(name, points.clone()).with_style(*style)
                     })
                     .collect(),
-                ..LineChart::default()
             },
         )?;
     }
@@ -235,7 +234,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             columns: 3,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
-            ..MeshFigure::default()
         },
     )?;
     // Figure 10: snapshots for mu = 0.4.
@@ -249,7 +247,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             columns: 3,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
-            ..MeshFigure::default()
         },
     )?;
     println!("figures in {}", root.display());

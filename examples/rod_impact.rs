@@ -198,7 +198,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                     Series::new("edge, y = 0", series(&edge_stress)).with_style(LineStyle::Dotted),
                     Series::new("bar theory", bar_curve).with_style(LineStyle::Dashed),
                 ],
-                ..LineChart::default()
             },
         )?;
         // Figure 5: status of every contact pair over time.
@@ -213,7 +212,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                 start_time: 0.0,
                 times: &times_us,
                 status: &statuses,
-                ..StatusMap::default()
             },
         )?;
 

@@ -132,7 +132,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                         Series::new(&names[j - 1], data[j].clone()).with_style(styles[(j - 1) % 3])
                     })
                     .collect(),
-                ..LineChart::default()
             },
         )?;
     }
@@ -148,7 +147,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                 Series::new("elastic", energies[1].clone()).with_style(LineStyle::Dashed),
                 Series::new("kinetic + elastic", energies[2].clone()).with_style(LineStyle::Dotted),
             ],
-            ..LineChart::default()
         },
     )?;
     // Figure 15: a sequence of deformed shapes.
@@ -162,7 +160,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             columns: 4,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
-            ..MeshFigure::default()
         },
     )?;
 

@@ -87,7 +87,6 @@ pub fn floor_panel(simulation: &Simulation, title: String) -> MeshPanel {
         field: von_mises_field(body.mesh(), body.material(), u),
         nodes: contact_marks(simulation, 1.0),
         floor: Some(0.0),
-        ..MeshPanel::default()
     }
 }
 

@@ -275,11 +275,8 @@ fn legend<DB: DrawingBackend>(
         }
         let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
         area.draw(&Text::new(label.to_string(), (x + text, y), style))?;
-        if across {
-            x += width + spacing;
-        } else {
-            y += k.i(22.0);
-        }
+        x += i32::from(across) * (width + spacing);
+        y += i32::from(!across) * k.i(22.0);
     }
     Ok(())
 }
