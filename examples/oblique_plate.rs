@@ -222,7 +222,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                         Series::new(name, points.clone()).with_style(*style)
                     })
                     .collect(),
-                ..LineChart::default()
             },
         )?;
     }
@@ -235,10 +234,8 @@ fn run() -> Result<(), Box<dyn Error>> {
             y_label: "y (m)",
             panels: shapes,
             columns: 3,
-            same_scale: true,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
-            ..MeshFigure::default()
         },
     )?;
     // Figure 10: snapshots for mu = 0.4.
@@ -250,10 +247,8 @@ fn run() -> Result<(), Box<dyn Error>> {
             y_label: "y (m)",
             panels: snapshots_last,
             columns: 3,
-            same_scale: true,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
-            ..MeshFigure::default()
         },
     )?;
     println!("figures in {}", root.display());

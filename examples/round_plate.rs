@@ -133,7 +133,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                         Series::new(&names[j - 1], data[j].clone()).with_style(styles[(j - 1) % 3])
                     })
                     .collect(),
-                ..LineChart::default()
             },
         )?;
     }
@@ -149,7 +148,6 @@ fn run() -> Result<(), Box<dyn Error>> {
                 Series::new("elastic", energies[1].clone()).with_style(LineStyle::Dashed),
                 Series::new("kinetic + elastic", energies[2].clone()).with_style(LineStyle::Dotted),
             ],
-            ..LineChart::default()
         },
     )?;
     // Figure 15: a sequence of deformed shapes.
@@ -161,10 +159,8 @@ fn run() -> Result<(), Box<dyn Error>> {
             y_label: "y (m)",
             panels: shapes,
             columns: 4,
-            same_scale: true,
             field_label: "von Mises stress (Pa)",
             node_legend: status_legend(),
-            ..MeshFigure::default()
         },
     )?;
 

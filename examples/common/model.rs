@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use contact2d::assembly::{element_stress, von_mises};
 use contact2d::prelude::*;
 
-use super::plot::{CellStatus, MeshPanel, NodeMark, Wall};
+use super::plot::{MeshPanel, NodeMark};
 
 /// The exit status of an example: success, or the error printed (by its
 /// message, not its debug form) and failure.
@@ -86,17 +86,7 @@ pub fn floor_panel(simulation: &Simulation, title: String) -> MeshPanel {
         elements: element_outlines(body.mesh(), u, 1.0),
         field: von_mises_field(body.mesh(), body.material(), u),
         nodes: contact_marks(simulation, 1.0),
-        walls: vec![Wall::Floor(0.0)],
-        ..MeshPanel::default()
-    }
-}
-
-/// The figure colour of a pair status.
-pub fn cell_status(status: PairStatus) -> CellStatus {
-    match status {
-        PairStatus::Open => CellStatus::Open,
-        PairStatus::Stick => CellStatus::Stick,
-        PairStatus::Slip => CellStatus::Slip,
+        floor: Some(0.0),
     }
 }
 
@@ -116,7 +106,7 @@ pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
                 .expect("pair nodes exist");
             NodeMark::status(
                 [p[0] + scale * u[0], p[1] + scale * u[1]],
-                cell_status(step.contact.status[j]),
+                step.contact.status[j],
             )
         })
         .collect()
