@@ -90,4 +90,32 @@ pub enum MeshError {
         /// The name.
         name: String,
     },
+    /// A transform was given an argument it cannot use (see
+    /// [`crate::mesh::Mesh::translated`] and the other transforms).
+    #[error("invalid mesh transform: {argument} must be {requirement}")]
+    InvalidTransform {
+        /// The argument's name.
+        argument: &'static str,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// An edge set names an edge whose nodes do not exist.
+    #[error("edge set {name:?}: edge {edge:?} refers to a node that does not exist (the mesh has {num_nodes} nodes)")]
+    UnknownEdgeNode {
+        /// The edge set.
+        name: String,
+        /// The offending edge.
+        edge: [usize; 2],
+        /// The number of nodes in the mesh.
+        num_nodes: usize,
+    },
+    /// An edge set of this name exists already.
+    #[error("an edge set named {name:?} exists already")]
+    DuplicateEdgeSet {
+        /// The name.
+        name: String,
+    },
+    /// A Gmsh file could not be read or is not a mesh this crate accepts.
+    #[error(transparent)]
+    Gmsh(#[from] crate::mesh::GmshError),
 }

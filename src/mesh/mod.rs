@@ -20,6 +20,11 @@
 //!   (a transfinite map linear in the second direction). Example 3's plate
 //!   with a circular-arc bottom is such a mesh.
 //! - [`Mesh::new`]: any nodes and connectivity.
+//! - [`Mesh::from_gmsh`] and [`Mesh::from_gmsh_bytes`]: the quadrilaterals
+//!   of a Gmsh `.msh` 4.1 file, with its physical groups as node sets and its
+//!   physical curves also as edge sets ([`Mesh::edge_set`]).
+//! - [`Mesh::translated`], [`Mesh::rotated`], [`Mesh::scaled`],
+//!   [`Mesh::stretched`] and [`Mesh::mirrored`]: a moved copy of a mesh.
 //!
 //! In both structured generators node `(i, j)`, `0 <= i <= nx`,
 //! `0 <= j <= ny`, is number `j (nx + 1) + i` and element `(i, j)`,
@@ -59,13 +64,17 @@
 //! # Ok(()) }
 //! ```
 
+mod edge_sets;
 mod error;
 mod generate;
+mod gmsh;
 mod query;
+mod transform;
 
 use std::collections::BTreeMap;
 
 pub use error::MeshError;
+pub use gmsh::GmshError;
 pub use query::coincident_boundary_nodes;
 
 use crate::assembly::shape::{check_geometry, GeometryDefect};
@@ -108,6 +117,8 @@ pub struct Mesh {
     nodes: Vec<[f64; 2]>,
     elements: Vec<[usize; 4]>,
     node_sets: BTreeMap<String, Vec<usize>>,
+    /// Named ordered chains of element edges (see [`Mesh::edge_set`]).
+    edge_sets: BTreeMap<String, Vec<[usize; 2]>>,
     structured: Option<(usize, usize)>,
     characteristic_length: f64,
 }
@@ -191,6 +202,7 @@ impl Mesh {
             nodes,
             elements,
             node_sets: BTreeMap::new(),
+            edge_sets: BTreeMap::new(),
             structured,
             characteristic_length: shortest_sq.sqrt(),
         };

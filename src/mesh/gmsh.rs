@@ -1,0 +1,819 @@
+//! Reading Gmsh `.msh` files (format 4.1, ASCII or binary).
+//!
+//! [`Mesh::from_gmsh`] reads a file, [`Mesh::from_gmsh_bytes`] the same
+//! content from memory. What is read:
+//!
+//! - **Elements.** All 4-node quadrilaterals of the file (Gmsh type 3), in
+//!   file order, form one mesh. Gmsh numbers a surface's quadrilaterals
+//!   clockwise when the surface's normal points along `-z` (a curve loop
+//!   given clockwise): such elements are reversed (`[a, b, c, d]` becomes
+//!   `[a, d, c, b]`), not rejected. Lines (type 1) and points (type 15) are
+//!   read for the physical groups only. Any other element type is refused
+//!   with [`GmshError::UnsupportedElements`], whose message says how to make
+//!   Gmsh produce first-order quadrilaterals; volume elements, volume
+//!   entities and nodes off the plane `z = 0` with
+//!   [`GmshError::ThreeDimensional`].
+//! - **Nodes.** Those used by a quadrilateral, renumbered `0, 1, ...` in
+//!   the order of the file's `$Nodes` section; nodes used by no
+//!   quadrilateral (the centre of a circle, say) are dropped.
+//! - **Physical groups**, as node sets ([`Mesh::node_set`]). A group named
+//!   in `$PhysicalNames` goes under its name; an unnamed one under
+//!   `"physical point N"`, `"physical curve N"` or `"physical surface N"`
+//!   for its dimension and tag `N`. A physical surface holds the nodes of its
+//!   quadrilaterals and a physical point its nodes, both in increasing node
+//!   number. A physical curve holds the nodes of its edges in the order of
+//!   its edge set.
+//! - **Physical curves**, also as edge sets ([`Mesh::edge_set`], same name):
+//!   the group's line elements as `[first, second]` node pairs, along each
+//!   curve in Gmsh's order. An edge on the boundary of the mesh is oriented
+//!   like its quadrilateral, counter-clockwise, so the body is on its left
+//!   and the outward normal on its right; if that reverses a curve's first
+//!   boundary edge, the whole curve's list is reversed too, so it stays an
+//!   ordered chain (edges inside the mesh keep Gmsh's direction otherwise).
+//!   The curves of a group follow one another where one starts at the end
+//!   of another (two arcs of a circle make one chain), and in file order
+//!   otherwise.
+//!
+//! A physical group with a node or line that is not part of the
+//! quadrilateral mesh is refused ([`GmshError::GroupOutsideMesh`]). Other
+//! sections (`$Periodic`, `$NodeData`, ...) are skipped. Partitioned files
+//! are not read.
+//!
+//! The reader is this crate's own, about 500 lines for the sections above:
+//! the `mshio` crate (0.4.2) parses the same format but not
+//! `$PhysicalNames`, which the node-set names need, and panics on some
+//! malformed headers, where a reader must return an error.
+
+use std::collections::{BTreeMap, HashMap};
+
+use super::{Mesh, MeshError};
+
+/// How to get first-order quadrilaterals out of Gmsh, appended to the
+/// refusal of other element types.
+const RECOMBINE_HINT: &str = "contact2d reads only 4-node quadrilaterals (lines and points are \
+allowed for physical groups). Make Gmsh recombine the mesh into first-order quadrilaterals: in \
+the .geo file `Mesh.RecombineAll = 1;` (or `Recombine Surface{...};` for each surface), \
+`Mesh.ElementOrder = 1;`, and `Mesh.SubdivisionAlgorithm = 1;` if triangles remain; on the \
+command line `-setnumber Mesh.RecombineAll 1 -setnumber Mesh.SubdivisionAlgorithm 1 -order 1`; \
+in the Python API `gmsh.option.setNumber(\"Mesh.RecombineAll\", 1)`, \
+`gmsh.option.setNumber(\"Mesh.SubdivisionAlgorithm\", 1)` and `gmsh.model.mesh.setOrder(1)` \
+(or `gmsh.model.mesh.setRecombine(2, tag)` per surface) before `gmsh.model.mesh.generate(2)`";
+
+/// Why a Gmsh file could not be read, or why its mesh is not one this
+/// crate accepts.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum GmshError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// The path given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The content is not a well-formed MSH 4.1 file (truncated, a wrong
+    /// number, a missing section end...).
+    #[error("malformed .msh file at byte {offset}: {message}")]
+    Malformed {
+        /// Where the problem was found, in bytes from the start.
+        offset: usize,
+        /// What was expected.
+        message: String,
+    },
+    /// A format version other than 4.1.
+    #[error("MSH format version {version} is not supported: save the mesh as MSH 4.1 (`Mesh.MshFileVersion = 4.1;`, or `-format msh41` on the command line)")]
+    UnsupportedVersion {
+        /// The version in the file's header.
+        version: String,
+    },
+    /// The file has elements other than 4-node quadrilaterals, 2-node lines
+    /// and points. The message says how to make Gmsh recombine the mesh.
+    #[error("the file has {count} {name} elements (Gmsh element type {gmsh_type}). {hint}", hint = RECOMBINE_HINT)]
+    UnsupportedElements {
+        /// Gmsh's name of the element type, e.g. `"3-node triangle"`.
+        name: &'static str,
+        /// Gmsh's number of the element type.
+        gmsh_type: i32,
+        /// How many elements of that type the file has.
+        count: usize,
+    },
+    /// A three-dimensional model: volume entities or elements, or a node
+    /// with `z != 0`.
+    #[error("the mesh is three-dimensional ({reason}); contact2d reads plane meshes in z = 0")]
+    ThreeDimensional {
+        /// What was found.
+        reason: String,
+    },
+    /// The file has no 4-node quadrilaterals.
+    #[error("the file has no 4-node quadrilaterals (with physical groups, Gmsh saves only the elements of physical groups: add a `Physical Surface`, or set `Mesh.SaveAll = 1;`)")]
+    NoQuadrilaterals,
+    /// A physical group has a node, or a line whose two nodes are not an
+    /// edge of a quadrilateral, outside the quadrilateral mesh.
+    #[error("physical group {group:?} has a node or line outside the quadrilateral mesh (Gmsh node {node_tag})")]
+    GroupOutsideMesh {
+        /// The node set name the group would have had.
+        group: String,
+        /// Gmsh's tag of an offending node.
+        node_tag: u64,
+    },
+}
+
+/// Gmsh's name and node count for each element type it writes (from the
+/// MSH format's table); `None` for a type this reader does not know.
+fn element_type(gmsh_type: i32) -> Option<(&'static str, usize)> {
+    Some(match gmsh_type {
+        1 => ("2-node line", 2),
+        2 => ("3-node triangle", 3),
+        3 => ("4-node quadrilateral", 4),
+        4 => ("4-node tetrahedron", 4),
+        5 => ("8-node hexahedron", 8),
+        6 => ("6-node prism", 6),
+        7 => ("5-node pyramid", 5),
+        8 => ("3-node second-order line", 3),
+        9 => ("6-node second-order triangle", 6),
+        10 => ("9-node second-order quadrilateral", 9),
+        11 => ("10-node second-order tetrahedron", 10),
+        12 => ("27-node second-order hexahedron", 27),
+        13 => ("18-node second-order prism", 18),
+        14 => ("14-node second-order pyramid", 14),
+        15 => ("1-node point", 1),
+        16 => ("8-node second-order quadrilateral", 8),
+        17 => ("20-node second-order hexahedron", 20),
+        18 => ("15-node second-order prism", 15),
+        19 => ("13-node second-order pyramid", 13),
+        20 => ("9-node third-order incomplete triangle", 9),
+        21 => ("10-node third-order triangle", 10),
+        22 => ("12-node fourth-order incomplete triangle", 12),
+        23 => ("15-node fourth-order triangle", 15),
+        24 => ("15-node fifth-order incomplete triangle", 15),
+        25 => ("21-node fifth-order triangle", 21),
+        26 => ("4-node third-order line", 4),
+        27 => ("5-node fourth-order line", 5),
+        28 => ("6-node fifth-order line", 6),
+        29 => ("20-node third-order tetrahedron", 20),
+        30 => ("35-node fourth-order tetrahedron", 35),
+        31 => ("56-node fifth-order tetrahedron", 56),
+        36 => ("16-node third-order quadrilateral", 16),
+        37 => ("25-node fourth-order quadrilateral", 25),
+        38 => ("36-node fifth-order quadrilateral", 36),
+        92 => ("64-node third-order hexahedron", 64),
+        93 => ("125-node fourth-order hexahedron", 125),
+        _ => return None,
+    })
+}
+
+const LINE: i32 = 1;
+const QUADRILATERAL: i32 = 3;
+const POINT: i32 = 15;
+
+/// The bytes of a file and a position in them, with the number readers of
+/// the file's encoding.
+struct Reader<'a> {
+    data: &'a [u8],
+    pos: usize,
+    binary: bool,
+    /// Binary numbers in the other byte order than this machine's.
+    swap: bool,
+}
+
+impl<'a> Reader<'a> {
+    fn malformed<T>(&self, message: impl Into<String>) -> Result<T, GmshError> {
+        Err(GmshError::Malformed {
+            offset: self.pos,
+            message: message.into(),
+        })
+    }
+
+    fn skip_whitespace(&mut self) {
+        while self.pos < self.data.len() && self.data[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+    }
+
+    /// The next whitespace-delimited ASCII token (`None` at the end).
+    fn token(&mut self) -> Option<&'a str> {
+        self.skip_whitespace();
+        let start = self.pos;
+        while self.pos < self.data.len() && !self.data[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+        std::str::from_utf8(&self.data[start..self.pos])
+            .ok()
+            .filter(|t| !t.is_empty())
+    }
+
+    /// The rest of the current line, without its end, and the position after it.
+    fn line(&mut self) -> &'a [u8] {
+        let start = self.pos;
+        while self.pos < self.data.len() && self.data[self.pos] != b'\n' {
+            self.pos += 1;
+        }
+        let line = &self.data[start..self.pos];
+        self.pos = (self.pos + 1).min(self.data.len());
+        line.strip_suffix(b"\r").unwrap_or(line)
+    }
+
+    fn ascii<T: std::str::FromStr>(&mut self, what: &str) -> Result<T, GmshError> {
+        match self.token().map(str::parse) {
+            Some(Ok(value)) => Ok(value),
+            _ => self.malformed(format!("expected {what}")),
+        }
+    }
+
+    fn bytes<const N: usize>(&mut self, what: &str) -> Result<[u8; N], GmshError> {
+        let Some(chunk) = self.data.get(self.pos..self.pos + N) else {
+            return self.malformed(format!("file ends inside {what}"));
+        };
+        let mut bytes: [u8; N] = chunk.try_into().expect("slice of length N");
+        if self.swap {
+            bytes.reverse();
+        }
+        self.pos += N;
+        Ok(bytes)
+    }
+
+    /// A `size_t` (8 bytes in binary files: the header is checked).
+    fn size(&mut self, what: &str) -> Result<u64, GmshError> {
+        if self.binary {
+            Ok(u64::from_ne_bytes(self.bytes(what)?))
+        } else {
+            self.ascii(what)
+        }
+    }
+
+    /// A count, which must also fit in memory: at most one item per byte
+    /// of the file, which no valid file exceeds.
+    fn count(&mut self, what: &str) -> Result<usize, GmshError> {
+        let n = self.size(what)?;
+        match usize::try_from(n) {
+            Ok(n) if n <= self.data.len() => Ok(n),
+            _ => self.malformed(format!("{what} {n} is larger than the file")),
+        }
+    }
+
+    fn int(&mut self, what: &str) -> Result<i32, GmshError> {
+        if self.binary {
+            Ok(i32::from_ne_bytes(self.bytes(what)?))
+        } else {
+            self.ascii(what)
+        }
+    }
+
+    fn double(&mut self, what: &str) -> Result<f64, GmshError> {
+        if self.binary {
+            Ok(f64::from_ne_bytes(self.bytes(what)?))
+        } else {
+            self.ascii(what)
+        }
+    }
+
+    /// Skip `n` values of the given kind.
+    fn skip_doubles(&mut self, n: usize, what: &str) -> Result<(), GmshError> {
+        for _ in 0..n {
+            self.double(what)?;
+        }
+        Ok(())
+    }
+
+    /// Consume `$End<name>` (after the section's data).
+    fn section_end(&mut self, name: &str) -> Result<(), GmshError> {
+        self.skip_whitespace();
+        let end = format!("$End{name}");
+        if self.line().trim_ascii() == end.as_bytes() {
+            Ok(())
+        } else {
+            self.malformed(format!("expected {end}"))
+        }
+    }
+}
+
+/// One block of elements of one type on one entity.
+struct ElementBlock {
+    dimension: i32,
+    entity: i32,
+    gmsh_type: i32,
+    /// The node tags of each element, `nodes_per_element` in a row.
+    nodes: Vec<u64>,
+}
+
+/// What this reader keeps of a file.
+#[derive(Default)]
+struct MshFile {
+    /// `(dimension, tag) -> name` from `$PhysicalNames`.
+    physical_names: HashMap<(i32, i32), String>,
+    /// `(dimension, entity tag) -> physical tags`, from `$Entities`.
+    entity_groups: HashMap<(i32, i32), Vec<i32>>,
+    volumes: usize,
+    /// Node tags and coordinates in file order.
+    node_tags: Vec<u64>,
+    coordinates: Vec<[f64; 3]>,
+    blocks: Vec<ElementBlock>,
+}
+
+fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
+    let mut r = Reader {
+        data,
+        pos: 0,
+        binary: false,
+        swap: false,
+    };
+    if r.token() != Some("$MeshFormat") {
+        return r.malformed("expected $MeshFormat at the start");
+    }
+    let version: String = r.ascii("the format version")?;
+    if version != "4.1" {
+        return Err(GmshError::UnsupportedVersion { version });
+    }
+    let file_type: i32 = r.ascii("the file type (0 or 1)")?;
+    let data_size: i32 = r.ascii("the data size")?;
+    if data_size != 8 || !(file_type == 0 || file_type == 1) {
+        return r.malformed(format!(
+            "file type {file_type} and data size {data_size}: expected 0 or 1, and 8"
+        ));
+    }
+    r.line();
+    if file_type == 1 {
+        // Gmsh writes the integer 1 so a reader can tell the byte order.
+        let one = r.bytes::<4>("the byte-order mark")?;
+        r.swap = match (
+            i32::from_ne_bytes(one),
+            i32::from_ne_bytes(one).swap_bytes(),
+        ) {
+            (1, _) => false,
+            (_, 1) => true,
+            _ => return r.malformed("the byte-order mark is not 1"),
+        };
+        r.line();
+    }
+    r.section_end("MeshFormat")?;
+    let mut file = MshFile::default();
+    let mut seen = Vec::new();
+    loop {
+        r.skip_whitespace();
+        if r.pos == r.data.len() {
+            break;
+        }
+        let header = r.line();
+        let Some(name) = std::str::from_utf8(header.trim_ascii())
+            .ok()
+            .and_then(|h| h.strip_prefix('$'))
+        else {
+            return r.malformed("expected a section header `$Name`");
+        };
+        let name = name.to_owned();
+        if seen.contains(&name) && ["Entities", "Nodes", "Elements"].contains(&name.as_str()) {
+            return r.malformed(format!("a second ${name} section"));
+        }
+        // $PhysicalNames is ASCII even in binary files.
+        let binary = std::mem::replace(&mut r.binary, file_type == 1 && name != "PhysicalNames");
+        match name.as_str() {
+            "PhysicalNames" => physical_names(&mut r, &mut file)?,
+            "Entities" => entities(&mut r, &mut file)?,
+            "Nodes" => nodes(&mut r, &mut file)?,
+            "Elements" => elements(&mut r, &mut file)?,
+            "PartitionedEntities" => {
+                return r.malformed("partitioned meshes are not read: save the mesh unpartitioned")
+            }
+            _ => {
+                // Skip to the end tag (binary data cannot contain `\n$End`
+                // followed by the name and a line end by accident in any
+                // file Gmsh writes; a false match only makes a parse error).
+                // The header's line end starts the search, for an empty section.
+                r.pos -= 1;
+                let end = format!("\n$End{name}");
+                let Some(at) = r.data[r.pos..]
+                    .windows(end.len())
+                    .position(|w| w == end.as_bytes())
+                else {
+                    return r.malformed(format!("no $End{name}"));
+                };
+                r.pos += at;
+            }
+        }
+        r.binary = binary;
+        r.section_end(&name)?;
+        seen.push(name);
+    }
+    Ok(file)
+}
+
+fn physical_names(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
+    let n: usize = r.ascii("the number of physical names")?;
+    for _ in 0..n {
+        let dimension: i32 = r.ascii("a physical group's dimension")?;
+        let tag: i32 = r.ascii("a physical group's tag")?;
+        r.skip_whitespace();
+        let line = r.line();
+        let name = line
+            .trim_ascii()
+            .strip_prefix(b"\"")
+            .and_then(|l| l.strip_suffix(b"\""))
+            .and_then(|l| std::str::from_utf8(l).ok());
+        match name {
+            Some(name) => {
+                file.physical_names
+                    .insert((dimension, tag), name.to_owned());
+            }
+            None => return r.malformed("expected a quoted physical group name"),
+        }
+    }
+    Ok(())
+}
+
+fn entities(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
+    let mut counts = [0; 4];
+    for count in &mut counts {
+        *count = r.count("an entity count")?;
+    }
+    file.volumes = counts[3];
+    for (dimension, &count) in counts.iter().enumerate() {
+        for _ in 0..count {
+            let tag = r.int("an entity tag")?;
+            // A point has its coordinates, other entities their bounding box.
+            r.skip_doubles(if dimension == 0 { 3 } else { 6 }, "an entity's box")?;
+            let num_groups = r.count("a number of physical tags")?;
+            let mut groups = Vec::with_capacity(num_groups.min(64));
+            for _ in 0..num_groups {
+                groups.push(r.int("a physical tag")?);
+            }
+            if dimension > 0 {
+                let num_bounding = r.count("a number of bounding entities")?;
+                for _ in 0..num_bounding {
+                    r.int("a bounding entity")?;
+                }
+            }
+            file.entity_groups.insert((dimension as i32, tag), groups);
+        }
+    }
+    Ok(())
+}
+
+fn nodes(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
+    let num_blocks = r.count("the number of node blocks")?;
+    let num_nodes = r.count("the number of nodes")?;
+    r.size("the smallest node tag")?;
+    r.size("the largest node tag")?;
+    file.node_tags.reserve(num_nodes);
+    file.coordinates.reserve(num_nodes);
+    for _ in 0..num_blocks {
+        let dimension = r.int("a node block's entity dimension")?;
+        r.int("a node block's entity tag")?;
+        let parametric = r.int("a node block's parametric flag")?;
+        let n = r.count("a node block's size")?;
+        for _ in 0..n {
+            let tag = r.size("a node tag")?;
+            file.node_tags.push(tag);
+        }
+        let extra = if parametric == 1 {
+            dimension.clamp(0, 3) as usize
+        } else {
+            0
+        };
+        for _ in 0..n {
+            let mut p = [0.0; 3];
+            for x in &mut p {
+                *x = r.double("a node coordinate")?;
+            }
+            r.skip_doubles(extra, "a parametric coordinate")?;
+            file.coordinates.push(p);
+        }
+    }
+    if file.node_tags.len() != num_nodes {
+        return r.malformed(format!(
+            "the $Nodes section announces {num_nodes} nodes but has {}",
+            file.node_tags.len()
+        ));
+    }
+    Ok(())
+}
+
+fn elements(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
+    let num_blocks = r.count("the number of element blocks")?;
+    r.count("the number of elements")?;
+    r.size("the smallest element tag")?;
+    r.size("the largest element tag")?;
+    for _ in 0..num_blocks {
+        let dimension = r.int("an element block's entity dimension")?;
+        let entity = r.int("an element block's entity tag")?;
+        let gmsh_type = r.int("an element type")?;
+        let n = r.count("an element block's size")?;
+        let Some((_, per_element)) = element_type(gmsh_type) else {
+            return r.malformed(format!("unknown element type {gmsh_type}"));
+        };
+        let mut nodes = Vec::with_capacity(n.saturating_mul(per_element).min(r.data.len()));
+        for _ in 0..n {
+            r.size("an element tag")?;
+            for _ in 0..per_element {
+                nodes.push(r.size("an element's node tag")?);
+            }
+        }
+        file.blocks.push(ElementBlock {
+            dimension,
+            entity,
+            gmsh_type,
+            nodes,
+        });
+    }
+    Ok(())
+}
+
+/// The node set name of a physical group.
+fn group_name(file: &MshFile, dimension: i32, tag: i32) -> String {
+    match file.physical_names.get(&(dimension, tag)) {
+        Some(name) => name.clone(),
+        None => {
+            let kind = ["point", "curve", "surface", "volume"][dimension.clamp(0, 3) as usize];
+            format!("physical {kind} {tag}")
+        }
+    }
+}
+
+/// Refuse what the crate does not model: element types other than
+/// quadrilaterals, lines and points, and anything three-dimensional.
+fn check_supported(file: &MshFile) -> Result<(), GmshError> {
+    if file.volumes > 0 {
+        return Err(GmshError::ThreeDimensional {
+            reason: format!("{} volume entities", file.volumes),
+        });
+    }
+    if let Some(block) = file.blocks.iter().find(|b| b.dimension == 3) {
+        let (name, _) = element_type(block.gmsh_type).unwrap_or(("volume", 0));
+        return Err(GmshError::ThreeDimensional {
+            reason: format!("{name} elements"),
+        });
+    }
+    if let Some(block) = file
+        .blocks
+        .iter()
+        .find(|b| ![QUADRILATERAL, LINE, POINT].contains(&b.gmsh_type))
+    {
+        let (name, per_element) = element_type(block.gmsh_type).unwrap_or(("unknown", 1));
+        let count = file
+            .blocks
+            .iter()
+            .filter(|b| b.gmsh_type == block.gmsh_type)
+            .map(|b| b.nodes.len() / per_element)
+            .sum();
+        return Err(GmshError::UnsupportedElements {
+            name,
+            gmsh_type: block.gmsh_type,
+            count,
+        });
+    }
+    if let Some(p) = file.coordinates.iter().find(|p| p[2] != 0.0) {
+        return Err(GmshError::ThreeDimensional {
+            reason: format!("a node at z = {}", p[2]),
+        });
+    }
+    Ok(())
+}
+
+/// Twice the signed area of a quadrilateral (positive counter-clockwise).
+fn twice_signed_area(p: &[[f64; 2]; 4]) -> f64 {
+    (0..4)
+        .map(|a| {
+            let (q, r) = (p[a], p[(a + 1) % 4]);
+            q[0] * r[1] - r[0] * q[1]
+        })
+        .sum()
+}
+
+fn build(file: &MshFile) -> Result<Mesh, MeshError> {
+    check_supported(file)?;
+    let mut position: HashMap<u64, usize> = HashMap::with_capacity(file.node_tags.len());
+    for (k, &tag) in file.node_tags.iter().enumerate() {
+        if position.insert(tag, k).is_some() {
+            return Err(GmshError::Malformed {
+                offset: 0,
+                message: format!("node tag {tag} appears twice in $Nodes"),
+            }
+            .into());
+        }
+    }
+    let file_index = |tag: u64| {
+        position
+            .get(&tag)
+            .copied()
+            .ok_or_else(|| GmshError::Malformed {
+                offset: 0,
+                message: format!(
+                    "an element refers to node tag {tag}, which $Nodes does not define"
+                ),
+            })
+    };
+    // Quadrilaterals with file node indices, then the used nodes renumbered
+    // in file order.
+    let mut quads = Vec::new();
+    for block in file.blocks.iter().filter(|b| b.gmsh_type == QUADRILATERAL) {
+        for tags in block.nodes.chunks_exact(4) {
+            let mut quad = [0; 4];
+            for (node, &tag) in quad.iter_mut().zip(tags) {
+                *node = file_index(tag)?;
+            }
+            quads.push(quad);
+        }
+    }
+    if quads.is_empty() {
+        return Err(GmshError::NoQuadrilaterals.into());
+    }
+    let mut number = vec![usize::MAX; file.node_tags.len()];
+    for &k in quads.iter().flatten() {
+        number[k] = 0;
+    }
+    let mut nodes = Vec::new();
+    for (k, n) in number.iter_mut().enumerate() {
+        if *n == 0 {
+            *n = nodes.len();
+            let p = file.coordinates[k];
+            nodes.push([p[0], p[1]]);
+        }
+    }
+    let elements: Vec<[usize; 4]> = quads
+        .iter()
+        .map(|quad| {
+            let e = quad.map(|k| number[k]);
+            if twice_signed_area(&e.map(|n| nodes[n])) < 0.0 {
+                [e[0], e[3], e[2], e[1]]
+            } else {
+                e
+            }
+        })
+        .collect();
+    let mut mesh = Mesh::new(nodes, elements)?;
+    add_groups(file, &mut mesh, &position, &number)?;
+    Ok(mesh)
+}
+
+/// The edges of a group's curves in one list, the curves ordered so that
+/// each starts where the previous one ends wherever the curves allow it:
+/// first a curve whose start ends no other curve (the first curve if they
+/// form a loop), then the curve that starts at its end, and so on; the
+/// next unused curve in file order where the chain breaks.
+fn joined(curves: Vec<Vec<[usize; 2]>>) -> Vec<[usize; 2]> {
+    let start = |c: &[[usize; 2]]| c[0][0];
+    let end = |c: &[[usize; 2]]| c[c.len() - 1][1];
+    let is_head: Vec<bool> = curves
+        .iter()
+        .map(|c| !curves.iter().any(|d| end(d) == start(c)))
+        .collect();
+    let mut used = vec![false; curves.len()];
+    let mut edges = Vec::with_capacity(curves.iter().map(Vec::len).sum());
+    let mut last: Option<usize> = None;
+    for _ in 0..curves.len() {
+        let unused = |k: &usize| !used[*k];
+        let next = last
+            .and_then(|node| {
+                (0..curves.len())
+                    .filter(unused)
+                    .find(|&k| start(&curves[k]) == node)
+            })
+            .or_else(|| (0..curves.len()).filter(unused).find(|&k| is_head[k]))
+            .or_else(|| (0..curves.len()).find(unused));
+        let Some(k) = next else { break };
+        used[k] = true;
+        last = Some(end(&curves[k]));
+        edges.extend_from_slice(&curves[k]);
+    }
+    edges
+}
+
+/// The physical groups of the file as node sets and, for curves, edge sets.
+fn add_groups(
+    file: &MshFile,
+    mesh: &mut Mesh,
+    position: &HashMap<u64, usize>,
+    number: &[usize],
+) -> Result<(), MeshError> {
+    // Undirected element edge -> (oriented edge, number of elements using it).
+    let mut edges: HashMap<(usize, usize), ([usize; 2], usize)> = HashMap::new();
+    for e in mesh.elements() {
+        for a in 0..4 {
+            let (p, q) = (e[a], e[(a + 1) % 4]);
+            edges.entry((p.min(q), p.max(q))).or_insert(([p, q], 0)).1 += 1;
+        }
+    }
+    // Per group: its node set and, for curves, its edges curve by curve.
+    let mut groups: BTreeMap<(i32, i32), (Vec<usize>, Vec<Vec<[usize; 2]>>)> = BTreeMap::new();
+    for block in &file.blocks {
+        let Some(tags) = file.entity_groups.get(&(block.dimension, block.entity)) else {
+            continue;
+        };
+        for &tag in tags {
+            let key = (block.dimension, tag);
+            let outside = |node_tag| GmshError::GroupOutsideMesh {
+                group: group_name(file, key.0, key.1),
+                node_tag,
+            };
+            let mesh_node = |node_tag: u64| {
+                position
+                    .get(&node_tag)
+                    .map(|&k| number[k])
+                    .filter(|&n| n != usize::MAX)
+                    .ok_or_else(|| outside(node_tag))
+            };
+            let (set, chain) = groups.entry(key).or_default();
+            if block.gmsh_type != LINE {
+                for &node_tag in &block.nodes {
+                    set.push(mesh_node(node_tag)?);
+                }
+                continue;
+            }
+            let mut curve = Vec::with_capacity(block.nodes.len() / 2);
+            let mut reverse = None;
+            for pair in block.nodes.chunks_exact(2) {
+                let (p, q) = (mesh_node(pair[0])?, mesh_node(pair[1])?);
+                let Some(&(oriented, uses)) = edges.get(&(p.min(q), p.max(q))) else {
+                    return Err(outside(pair[1]).into());
+                };
+                if uses == 1 {
+                    reverse.get_or_insert(oriented != [p, q]);
+                    curve.push(oriented);
+                } else {
+                    curve.push([p, q]);
+                }
+            }
+            if reverse == Some(true) {
+                curve.reverse();
+                for edge in curve
+                    .iter_mut()
+                    .filter(|e| edges[&(e[0].min(e[1]), e[0].max(e[1]))].1 > 1)
+                {
+                    edge.reverse();
+                }
+            }
+            if !curve.is_empty() {
+                chain.push(curve);
+            }
+        }
+    }
+    for (&(dimension, tag), (set, chain)) in &mut groups {
+        let name = group_name(file, dimension, tag);
+        if dimension == 1 {
+            let edges = joined(std::mem::take(chain));
+            let mut seen = vec![false; mesh.num_nodes()];
+            set.clear();
+            for &n in edges.iter().flatten() {
+                if !std::mem::replace(&mut seen[n], true) {
+                    set.push(n);
+                }
+            }
+            mesh.add_edge_set(&name, edges)?;
+        } else {
+            set.sort_unstable();
+            set.dedup();
+        }
+        mesh.add_node_set(&name, std::mem::take(set))?;
+    }
+    Ok(())
+}
+
+impl Mesh {
+    /// The quadrilateral mesh of a Gmsh `.msh` file (format 4.1, ASCII or
+    /// binary), with its physical groups as node sets and its physical
+    /// curves also as edge sets: see the [module documentation](self) for
+    /// what is read, the numbering, the orientation and the group names.
+    ///
+    /// A recombined mesh comes from a `.geo` script such as
+    ///
+    /// ```text
+    /// Rectangle(1) = {0, 0, 0, 2, 1};
+    /// Recombine Surface{1};
+    /// Physical Curve("bottom") = {1};
+    /// Physical Surface("body") = {1};
+    /// ```
+    ///
+    /// meshed with `gmsh -2 -format msh41 plate.geo`.
+    ///
+    /// # Errors
+    /// [`MeshError::Gmsh`] with a [`GmshError`] for a file that cannot be
+    /// read, is malformed or truncated, or holds triangles, higher-order or
+    /// three-dimensional elements; any other [`MeshError`] if the
+    /// quadrilaterals do not form a valid mesh (a degenerate element, say),
+    /// or if two physical groups have the same name.
+    pub fn from_gmsh(path: impl AsRef<std::path::Path>) -> Result<Mesh, MeshError> {
+        let path = path.as_ref();
+        let data = std::fs::read(path).map_err(|e| GmshError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Mesh::from_gmsh_bytes(&data)
+    }
+
+    /// [`Mesh::from_gmsh`] for the content of a `.msh` file in memory.
+    ///
+    /// # Errors
+    /// As [`Mesh::from_gmsh`].
+    ///
+    /// ```
+    /// use contact2d::mesh::{GmshError, Mesh, MeshError};
+    /// let truncated = b"$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 4 1 4\n";
+    /// assert!(matches!(
+    ///     Mesh::from_gmsh_bytes(truncated),
+    ///     Err(MeshError::Gmsh(GmshError::Malformed { .. }))
+    /// ));
+    /// ```
+    pub fn from_gmsh_bytes(data: &[u8]) -> Result<Mesh, MeshError> {
+        build(&parse(data)?)
+    }
+}
