@@ -39,14 +39,17 @@
 //! sections (`$Periodic`, `$NodeData`, ...) are skipped. Partitioned files
 //! are not read.
 //!
-//! The reader is this crate's own, about 500 lines for the sections above:
+//! The reader (in `parse.rs`) is this crate's own, about 400 lines for the sections above:
 //! the `mshio` crate (0.4.2) parses the same format but not
 //! `$PhysicalNames`, which the node-set names need, and panics on some
 //! malformed headers, where a reader must return an error.
 
 use std::collections::{BTreeMap, HashMap};
 
+mod parse;
+
 use super::{Mesh, MeshError};
+use parse::{element_type, parse, MshFile, LINE, POINT, QUADRILATERAL};
 
 /// How to get first-order quadrilaterals out of Gmsh, appended to the
 /// refusal of other element types.
@@ -117,405 +120,6 @@ pub enum GmshError {
         /// Gmsh's tag of an offending node.
         node_tag: u64,
     },
-}
-
-/// Gmsh's name and node count for each element type it writes (from the
-/// MSH format's table); `None` for a type this reader does not know.
-fn element_type(gmsh_type: i32) -> Option<(&'static str, usize)> {
-    Some(match gmsh_type {
-        1 => ("2-node line", 2),
-        2 => ("3-node triangle", 3),
-        3 => ("4-node quadrilateral", 4),
-        4 => ("4-node tetrahedron", 4),
-        5 => ("8-node hexahedron", 8),
-        6 => ("6-node prism", 6),
-        7 => ("5-node pyramid", 5),
-        8 => ("3-node second-order line", 3),
-        9 => ("6-node second-order triangle", 6),
-        10 => ("9-node second-order quadrilateral", 9),
-        11 => ("10-node second-order tetrahedron", 10),
-        12 => ("27-node second-order hexahedron", 27),
-        13 => ("18-node second-order prism", 18),
-        14 => ("14-node second-order pyramid", 14),
-        15 => ("1-node point", 1),
-        16 => ("8-node second-order quadrilateral", 8),
-        17 => ("20-node second-order hexahedron", 20),
-        18 => ("15-node second-order prism", 15),
-        19 => ("13-node second-order pyramid", 13),
-        20 => ("9-node third-order incomplete triangle", 9),
-        21 => ("10-node third-order triangle", 10),
-        22 => ("12-node fourth-order incomplete triangle", 12),
-        23 => ("15-node fourth-order triangle", 15),
-        24 => ("15-node fifth-order incomplete triangle", 15),
-        25 => ("21-node fifth-order triangle", 21),
-        26 => ("4-node third-order line", 4),
-        27 => ("5-node fourth-order line", 5),
-        28 => ("6-node fifth-order line", 6),
-        29 => ("20-node third-order tetrahedron", 20),
-        30 => ("35-node fourth-order tetrahedron", 35),
-        31 => ("56-node fifth-order tetrahedron", 56),
-        36 => ("16-node third-order quadrilateral", 16),
-        37 => ("25-node fourth-order quadrilateral", 25),
-        38 => ("36-node fifth-order quadrilateral", 36),
-        92 => ("64-node third-order hexahedron", 64),
-        93 => ("125-node fourth-order hexahedron", 125),
-        _ => return None,
-    })
-}
-
-const LINE: i32 = 1;
-const QUADRILATERAL: i32 = 3;
-const POINT: i32 = 15;
-
-/// The bytes of a file and a position in them, with the number readers of
-/// the file's encoding.
-struct Reader<'a> {
-    data: &'a [u8],
-    pos: usize,
-    binary: bool,
-    /// Binary numbers in the other byte order than this machine's.
-    swap: bool,
-}
-
-impl<'a> Reader<'a> {
-    fn malformed<T>(&self, message: impl Into<String>) -> Result<T, GmshError> {
-        Err(GmshError::Malformed {
-            offset: self.pos,
-            message: message.into(),
-        })
-    }
-
-    fn skip_whitespace(&mut self) {
-        while self.pos < self.data.len() && self.data[self.pos].is_ascii_whitespace() {
-            self.pos += 1;
-        }
-    }
-
-    /// The next whitespace-delimited ASCII token (`None` at the end).
-    fn token(&mut self) -> Option<&'a str> {
-        self.skip_whitespace();
-        let start = self.pos;
-        while self.pos < self.data.len() && !self.data[self.pos].is_ascii_whitespace() {
-            self.pos += 1;
-        }
-        std::str::from_utf8(&self.data[start..self.pos])
-            .ok()
-            .filter(|t| !t.is_empty())
-    }
-
-    /// The rest of the current line, without its end, and the position after it.
-    fn line(&mut self) -> &'a [u8] {
-        let start = self.pos;
-        while self.pos < self.data.len() && self.data[self.pos] != b'\n' {
-            self.pos += 1;
-        }
-        let line = &self.data[start..self.pos];
-        self.pos = (self.pos + 1).min(self.data.len());
-        line.strip_suffix(b"\r").unwrap_or(line)
-    }
-
-    fn ascii<T: std::str::FromStr>(&mut self, what: &str) -> Result<T, GmshError> {
-        match self.token().map(str::parse) {
-            Some(Ok(value)) => Ok(value),
-            _ => self.malformed(format!("expected {what}")),
-        }
-    }
-
-    fn bytes<const N: usize>(&mut self, what: &str) -> Result<[u8; N], GmshError> {
-        let Some(chunk) = self.data.get(self.pos..self.pos + N) else {
-            return self.malformed(format!("file ends inside {what}"));
-        };
-        let mut bytes: [u8; N] = chunk.try_into().expect("slice of length N");
-        if self.swap {
-            bytes.reverse();
-        }
-        self.pos += N;
-        Ok(bytes)
-    }
-
-    /// A `size_t` (8 bytes in binary files: the header is checked).
-    fn size(&mut self, what: &str) -> Result<u64, GmshError> {
-        if self.binary {
-            Ok(u64::from_ne_bytes(self.bytes(what)?))
-        } else {
-            self.ascii(what)
-        }
-    }
-
-    /// A count, which must also fit in memory: at most one item per byte
-    /// of the file, which no valid file exceeds.
-    fn count(&mut self, what: &str) -> Result<usize, GmshError> {
-        let n = self.size(what)?;
-        match usize::try_from(n) {
-            Ok(n) if n <= self.data.len() => Ok(n),
-            _ => self.malformed(format!("{what} {n} is larger than the file")),
-        }
-    }
-
-    fn int(&mut self, what: &str) -> Result<i32, GmshError> {
-        if self.binary {
-            Ok(i32::from_ne_bytes(self.bytes(what)?))
-        } else {
-            self.ascii(what)
-        }
-    }
-
-    fn double(&mut self, what: &str) -> Result<f64, GmshError> {
-        if self.binary {
-            Ok(f64::from_ne_bytes(self.bytes(what)?))
-        } else {
-            self.ascii(what)
-        }
-    }
-
-    /// Skip `n` values of the given kind.
-    fn skip_doubles(&mut self, n: usize, what: &str) -> Result<(), GmshError> {
-        for _ in 0..n {
-            self.double(what)?;
-        }
-        Ok(())
-    }
-
-    /// Consume `$End<name>` (after the section's data).
-    fn section_end(&mut self, name: &str) -> Result<(), GmshError> {
-        self.skip_whitespace();
-        let end = format!("$End{name}");
-        if self.line().trim_ascii() == end.as_bytes() {
-            Ok(())
-        } else {
-            self.malformed(format!("expected {end}"))
-        }
-    }
-}
-
-/// One block of elements of one type on one entity.
-struct ElementBlock {
-    dimension: i32,
-    entity: i32,
-    gmsh_type: i32,
-    /// The node tags of each element, `nodes_per_element` in a row.
-    nodes: Vec<u64>,
-}
-
-/// What this reader keeps of a file.
-#[derive(Default)]
-struct MshFile {
-    /// `(dimension, tag) -> name` from `$PhysicalNames`.
-    physical_names: HashMap<(i32, i32), String>,
-    /// `(dimension, entity tag) -> physical tags`, from `$Entities`.
-    entity_groups: HashMap<(i32, i32), Vec<i32>>,
-    volumes: usize,
-    /// Node tags and coordinates in file order.
-    node_tags: Vec<u64>,
-    coordinates: Vec<[f64; 3]>,
-    blocks: Vec<ElementBlock>,
-}
-
-fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
-    let mut r = Reader {
-        data,
-        pos: 0,
-        binary: false,
-        swap: false,
-    };
-    if r.token() != Some("$MeshFormat") {
-        return r.malformed("expected $MeshFormat at the start");
-    }
-    let version: String = r.ascii("the format version")?;
-    if version != "4.1" {
-        return Err(GmshError::UnsupportedVersion { version });
-    }
-    let file_type: i32 = r.ascii("the file type (0 or 1)")?;
-    let data_size: i32 = r.ascii("the data size")?;
-    if data_size != 8 || !(file_type == 0 || file_type == 1) {
-        return r.malformed(format!(
-            "file type {file_type} and data size {data_size}: expected 0 or 1, and 8"
-        ));
-    }
-    r.line();
-    if file_type == 1 {
-        // Gmsh writes the integer 1 so a reader can tell the byte order.
-        let one = r.bytes::<4>("the byte-order mark")?;
-        r.swap = match (
-            i32::from_ne_bytes(one),
-            i32::from_ne_bytes(one).swap_bytes(),
-        ) {
-            (1, _) => false,
-            (_, 1) => true,
-            _ => return r.malformed("the byte-order mark is not 1"),
-        };
-        r.line();
-    }
-    r.section_end("MeshFormat")?;
-    let mut file = MshFile::default();
-    let mut seen = Vec::new();
-    loop {
-        r.skip_whitespace();
-        if r.pos == r.data.len() {
-            break;
-        }
-        let header = r.line();
-        let Some(name) = std::str::from_utf8(header.trim_ascii())
-            .ok()
-            .and_then(|h| h.strip_prefix('$'))
-        else {
-            return r.malformed("expected a section header `$Name`");
-        };
-        let name = name.to_owned();
-        if seen.contains(&name) && ["Entities", "Nodes", "Elements"].contains(&name.as_str()) {
-            return r.malformed(format!("a second ${name} section"));
-        }
-        // $PhysicalNames is ASCII even in binary files.
-        let binary = std::mem::replace(&mut r.binary, file_type == 1 && name != "PhysicalNames");
-        match name.as_str() {
-            "PhysicalNames" => physical_names(&mut r, &mut file)?,
-            "Entities" => entities(&mut r, &mut file)?,
-            "Nodes" => nodes(&mut r, &mut file)?,
-            "Elements" => elements(&mut r, &mut file)?,
-            "PartitionedEntities" => {
-                return r.malformed("partitioned meshes are not read: save the mesh unpartitioned")
-            }
-            _ => {
-                // Skip to the end tag (binary data cannot contain `\n$End`
-                // followed by the name and a line end by accident in any
-                // file Gmsh writes; a false match only makes a parse error).
-                // The header's line end starts the search, for an empty section.
-                r.pos -= 1;
-                let end = format!("\n$End{name}");
-                let Some(at) = r.data[r.pos..]
-                    .windows(end.len())
-                    .position(|w| w == end.as_bytes())
-                else {
-                    return r.malformed(format!("no $End{name}"));
-                };
-                r.pos += at;
-            }
-        }
-        r.binary = binary;
-        r.section_end(&name)?;
-        seen.push(name);
-    }
-    Ok(file)
-}
-
-fn physical_names(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
-    let n: usize = r.ascii("the number of physical names")?;
-    for _ in 0..n {
-        let dimension: i32 = r.ascii("a physical group's dimension")?;
-        let tag: i32 = r.ascii("a physical group's tag")?;
-        r.skip_whitespace();
-        let line = r.line();
-        let name = line
-            .trim_ascii()
-            .strip_prefix(b"\"")
-            .and_then(|l| l.strip_suffix(b"\""))
-            .and_then(|l| std::str::from_utf8(l).ok());
-        match name {
-            Some(name) => {
-                file.physical_names
-                    .insert((dimension, tag), name.to_owned());
-            }
-            None => return r.malformed("expected a quoted physical group name"),
-        }
-    }
-    Ok(())
-}
-
-fn entities(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
-    let mut counts = [0; 4];
-    for count in &mut counts {
-        *count = r.count("an entity count")?;
-    }
-    file.volumes = counts[3];
-    for (dimension, &count) in counts.iter().enumerate() {
-        for _ in 0..count {
-            let tag = r.int("an entity tag")?;
-            // A point has its coordinates, other entities their bounding box.
-            r.skip_doubles(if dimension == 0 { 3 } else { 6 }, "an entity's box")?;
-            let num_groups = r.count("a number of physical tags")?;
-            let mut groups = Vec::with_capacity(num_groups.min(64));
-            for _ in 0..num_groups {
-                groups.push(r.int("a physical tag")?);
-            }
-            if dimension > 0 {
-                let num_bounding = r.count("a number of bounding entities")?;
-                for _ in 0..num_bounding {
-                    r.int("a bounding entity")?;
-                }
-            }
-            file.entity_groups.insert((dimension as i32, tag), groups);
-        }
-    }
-    Ok(())
-}
-
-fn nodes(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
-    let num_blocks = r.count("the number of node blocks")?;
-    let num_nodes = r.count("the number of nodes")?;
-    r.size("the smallest node tag")?;
-    r.size("the largest node tag")?;
-    file.node_tags.reserve(num_nodes);
-    file.coordinates.reserve(num_nodes);
-    for _ in 0..num_blocks {
-        let dimension = r.int("a node block's entity dimension")?;
-        r.int("a node block's entity tag")?;
-        let parametric = r.int("a node block's parametric flag")?;
-        let n = r.count("a node block's size")?;
-        for _ in 0..n {
-            let tag = r.size("a node tag")?;
-            file.node_tags.push(tag);
-        }
-        let extra = if parametric == 1 {
-            dimension.clamp(0, 3) as usize
-        } else {
-            0
-        };
-        for _ in 0..n {
-            let mut p = [0.0; 3];
-            for x in &mut p {
-                *x = r.double("a node coordinate")?;
-            }
-            r.skip_doubles(extra, "a parametric coordinate")?;
-            file.coordinates.push(p);
-        }
-    }
-    if file.node_tags.len() != num_nodes {
-        return r.malformed(format!(
-            "the $Nodes section announces {num_nodes} nodes but has {}",
-            file.node_tags.len()
-        ));
-    }
-    Ok(())
-}
-
-fn elements(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
-    let num_blocks = r.count("the number of element blocks")?;
-    r.count("the number of elements")?;
-    r.size("the smallest element tag")?;
-    r.size("the largest element tag")?;
-    for _ in 0..num_blocks {
-        let dimension = r.int("an element block's entity dimension")?;
-        let entity = r.int("an element block's entity tag")?;
-        let gmsh_type = r.int("an element type")?;
-        let n = r.count("an element block's size")?;
-        let Some((_, per_element)) = element_type(gmsh_type) else {
-            return r.malformed(format!("unknown element type {gmsh_type}"));
-        };
-        let mut nodes = Vec::with_capacity(n.saturating_mul(per_element).min(r.data.len()));
-        for _ in 0..n {
-            r.size("an element tag")?;
-            for _ in 0..per_element {
-                nodes.push(r.size("an element's node tag")?);
-            }
-        }
-        file.blocks.push(ElementBlock {
-            dimension,
-            entity,
-            gmsh_type,
-            nodes,
-        });
-    }
-    Ok(())
 }
 
 /// The node set name of a physical group.
@@ -645,6 +249,14 @@ fn build(file: &MshFile) -> Result<Mesh, MeshError> {
     Ok(mesh)
 }
 
+/// A physical group being collected: its nodes (surfaces, points) and its
+/// curves, each a list of edges.
+#[derive(Default)]
+struct Group {
+    nodes: Vec<usize>,
+    curves: Vec<Vec<[usize; 2]>>,
+}
+
 /// The edges of a group's curves in one list, the curves ordered so that
 /// each starts where the previous one ends wherever the curves allow it:
 /// first a curve whose start ends no other curve (the first curve if they
@@ -694,7 +306,7 @@ fn add_groups(
         }
     }
     // Per group: its node set and, for curves, its edges curve by curve.
-    let mut groups: BTreeMap<(i32, i32), (Vec<usize>, Vec<Vec<[usize; 2]>>)> = BTreeMap::new();
+    let mut groups: BTreeMap<(i32, i32), Group> = BTreeMap::new();
     for block in &file.blocks {
         let Some(tags) = file.entity_groups.get(&(block.dimension, block.entity)) else {
             continue;
@@ -712,10 +324,10 @@ fn add_groups(
                     .filter(|&n| n != usize::MAX)
                     .ok_or_else(|| outside(node_tag))
             };
-            let (set, chain) = groups.entry(key).or_default();
+            let group = groups.entry(key).or_default();
             if block.gmsh_type != LINE {
                 for &node_tag in &block.nodes {
-                    set.push(mesh_node(node_tag)?);
+                    group.nodes.push(mesh_node(node_tag)?);
                 }
                 continue;
             }
@@ -743,27 +355,29 @@ fn add_groups(
                 }
             }
             if !curve.is_empty() {
-                chain.push(curve);
+                group.curves.push(curve);
             }
         }
     }
-    for (&(dimension, tag), (set, chain)) in &mut groups {
+    for ((dimension, tag), group) in groups {
         let name = group_name(file, dimension, tag);
         if dimension == 1 {
-            let edges = joined(std::mem::take(chain));
+            let edges = joined(group.curves);
             let mut seen = vec![false; mesh.num_nodes()];
-            set.clear();
+            let mut nodes = Vec::new();
             for &n in edges.iter().flatten() {
                 if !std::mem::replace(&mut seen[n], true) {
-                    set.push(n);
+                    nodes.push(n);
                 }
             }
             mesh.add_edge_set(&name, edges)?;
+            mesh.add_node_set(&name, nodes)?;
         } else {
-            set.sort_unstable();
-            set.dedup();
+            let mut nodes = group.nodes;
+            nodes.sort_unstable();
+            nodes.dedup();
+            mesh.add_node_set(&name, nodes)?;
         }
-        mesh.add_node_set(&name, std::mem::take(set))?;
     }
     Ok(())
 }
