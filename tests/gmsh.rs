@@ -118,7 +118,14 @@ fn rectangle_physical_groups() {
 fn ascii_and_binary_give_the_same_mesh() {
     let ascii = read("rectangle");
     let binary = read("rectangle_binary");
-    assert_eq!(ascii.nodes(), binary.nodes());
+    // Gmsh writes ASCII coordinates with 16 significant digits, binary ones
+    // exactly: they agree to that precision.
+    assert_eq!(ascii.num_nodes(), binary.num_nodes());
+    for (p, q) in ascii.nodes().iter().zip(binary.nodes()) {
+        for k in 0..2 {
+            assert!((p[k] - q[k]).abs() <= 1e-15 * q[k].abs(), "{p:?} {q:?}");
+        }
+    }
     assert_eq!(ascii.elements(), binary.elements());
     assert!(ascii.node_set_names().eq(binary.node_set_names()));
     for name in ascii.node_set_names() {
