@@ -47,8 +47,10 @@ impl Mesh {
     }
 
     /// The edge set called `name`, if any: its edges in order, each
-    /// `[first, second]` (see the [module documentation](self) for the
-    /// orientation of the edges that Gmsh import makes).
+    /// `[first, second]`. [`Mesh::from_gmsh`] makes one per physical curve,
+    /// each boundary edge oriented like its element, counter-clockwise: the
+    /// body lies to the left of `first -> second` and the outward normal
+    /// points to the right (as in [`Mesh::boundary_edges`]).
     pub fn edge_set(&self, name: &str) -> Option<&[[usize; 2]]> {
         self.edge_sets.get(name).map(Vec::as_slice)
     }

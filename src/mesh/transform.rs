@@ -13,18 +13,9 @@
 //! | [`Mesh::stretched`] | `(sx p.x, sy p.y)` | kept if `sx sy > 0` |
 //! | [`Mesh::mirrored`] | its mirror image in a line | dropped |
 //!
-//! A mirror image (and a stretch with `sx sy < 0`) turns counter-clockwise
-//! elements clockwise. The element `[a, b, c, d]` becomes `[a, d, c, b]`,
-//! which is counter-clockwise again, and every edge of an edge set is
-//! reversed (`[p, q]` becomes `[q, p]`, and the set's order is reversed
-//! too, so it is still a chain with the body on its left). The node sets
-//! keep their nodes and order, so after a mirror image an edge listed
-//! left to right runs right to left. The structured size is dropped
-//! ([`Mesh::structured_size`] returns `None`): the reversed corner order no
-//! longer matches the `(i, j)` numbering of the structured generators, and
-//! [`Mesh::edge_nodes`] would name edges that have changed sides. The
-//! structured node sets `"bottom"`, `"right"`, `"top"` and `"left"` stay, with
-//! the same nodes.
+//! A mirror image (and a stretch with `sx sy < 0`) reverses every
+//! element's corner order, so elements stay counter-clockwise: see
+//! [`Mesh::mirrored`].
 //!
 //! ```
 //! use contact2d::mesh::Mesh;
@@ -126,8 +117,8 @@ impl Mesh {
 
     /// The mesh scaled by `factors[0]` along x and `factors[1]` along y
     /// about the origin. Factors of opposite signs reflect the mesh: see
-    /// the [module documentation](self) for what then happens to the
-    /// elements, the edge sets and the structured size.
+    /// [`Mesh::mirrored`] for what then happens to the elements, the edge
+    /// sets and the structured size.
     ///
     /// # Errors
     /// [`MeshError::InvalidTransform`] for a factor that is zero or not
@@ -145,9 +136,20 @@ impl Mesh {
 
     /// The mirror image of the mesh in the line through `point` along
     /// `direction` (any nonzero length), with the element orientation fixed
-    /// so every element is counter-clockwise: see the
-    /// [module documentation](self) for the element order, the edge sets and
-    /// the structured size.
+    /// so every element is counter-clockwise.
+    ///
+    /// A mirror image (and a stretch with `sx sy < 0`) turns counter-clockwise
+    /// elements clockwise. The element `[a, b, c, d]` becomes `[a, d, c, b]`,
+    /// which is counter-clockwise again, and every edge of an edge set is
+    /// reversed (`[p, q]` becomes `[q, p]`, and the set's order is reversed
+    /// too, so it is still a chain with the body on its left). The node sets
+    /// keep their nodes and order, so after a mirror image an edge listed
+    /// left to right runs right to left. The structured size is dropped
+    /// ([`Mesh::structured_size`] returns `None`): the reversed corner order no
+    /// longer matches the `(i, j)` numbering of the structured generators, and
+    /// [`Mesh::edge_nodes`] would name edges that have changed sides. The
+    /// structured node sets `"bottom"`, `"right"`, `"top"` and `"left"` stay, with
+    /// the same nodes.
     ///
     /// ```
     /// use contact2d::mesh::Mesh;

@@ -1,45 +1,7 @@
-//! Reading Gmsh `.msh` files (format 4.1, ASCII or binary).
+//! Reading Gmsh `.msh` files (format 4.1, ASCII or binary): see
+//! [`Mesh::from_gmsh`] for what is read and how.
 //!
-//! [`Mesh::from_gmsh`] reads a file, [`Mesh::from_gmsh_bytes`] the same
-//! content from memory. What is read:
-//!
-//! - **Elements.** All 4-node quadrilaterals of the file (Gmsh type 3), in
-//!   file order, form one mesh. Gmsh numbers a surface's quadrilaterals
-//!   clockwise when the surface's normal points along `-z` (a curve loop
-//!   given clockwise): such elements are reversed (`[a, b, c, d]` becomes
-//!   `[a, d, c, b]`), not rejected. Lines (type 1) and points (type 15) are
-//!   read for the physical groups only. Any other element type is refused
-//!   with [`GmshError::UnsupportedElements`], whose message says how to make
-//!   Gmsh produce first-order quadrilaterals; volume elements, volume
-//!   entities and nodes off the plane `z = 0` with
-//!   [`GmshError::ThreeDimensional`].
-//! - **Nodes.** Those used by a quadrilateral, renumbered `0, 1, ...` in
-//!   the order of the file's `$Nodes` section; nodes used by no
-//!   quadrilateral (the centre of a circle, say) are dropped.
-//! - **Physical groups**, as node sets ([`Mesh::node_set`]). A group named
-//!   in `$PhysicalNames` goes under its name; an unnamed one under
-//!   `"physical point N"`, `"physical curve N"` or `"physical surface N"`
-//!   for its dimension and tag `N`. A physical surface holds the nodes of its
-//!   quadrilaterals and a physical point its nodes, both in increasing node
-//!   number. A physical curve holds the nodes of its edges in the order of
-//!   its edge set.
-//! - **Physical curves**, also as edge sets ([`Mesh::edge_set`], same name):
-//!   the group's line elements as `[first, second]` node pairs, along each
-//!   curve in Gmsh's order. An edge on the boundary of the mesh is oriented
-//!   like its quadrilateral, counter-clockwise, so the body is on its left
-//!   and the outward normal on its right; if that reverses a curve's first
-//!   boundary edge, the whole curve's list is reversed too, so it stays an
-//!   ordered chain (edges inside the mesh keep Gmsh's direction otherwise).
-//!   The curves of a group follow one another where one starts at the end
-//!   of another (two arcs of a circle make one chain), and in file order
-//!   otherwise.
-//!
-//! A physical group with a node or line that is not part of the
-//! quadrilateral mesh is refused ([`GmshError::GroupOutsideMesh`]). Other
-//! sections (`$Periodic`, `$NodeData`, ...) are skipped. Partitioned files
-//! are not read.
-//!
-//! The reader (in `parse.rs`) is this crate's own, about 400 lines for the sections above:
+//! The reader (in `parse.rs`) is this crate's own, about 400 lines:
 //! the `mshio` crate (0.4.2) parses the same format but not
 //! `$PhysicalNames`, which the node-set names need, and panics on some
 //! malformed headers, where a reader must return an error.
@@ -385,8 +347,44 @@ fn add_groups(
 impl Mesh {
     /// The quadrilateral mesh of a Gmsh `.msh` file (format 4.1, ASCII or
     /// binary), with its physical groups as node sets and its physical
-    /// curves also as edge sets: see the [module documentation](self) for
-    /// what is read, the numbering, the orientation and the group names.
+    /// curves also as edge sets. [`Mesh::from_gmsh_bytes`] reads the same
+    /// content from memory. What is read:
+    ///
+    /// - **Elements.** All 4-node quadrilaterals of the file (Gmsh type 3), in
+    ///   file order, form one mesh. Gmsh numbers a surface's quadrilaterals
+    ///   clockwise when the surface's normal points along `-z` (a curve loop
+    ///   given clockwise): such elements are reversed (`[a, b, c, d]` becomes
+    ///   `[a, d, c, b]`), not rejected. Lines (type 1) and points (type 15) are
+    ///   read for the physical groups only. Any other element type is refused
+    ///   with [`GmshError::UnsupportedElements`], whose message says how to make
+    ///   Gmsh produce first-order quadrilaterals; volume elements, volume
+    ///   entities and nodes off the plane `z = 0` with
+    ///   [`GmshError::ThreeDimensional`].
+    /// - **Nodes.** Those used by a quadrilateral, renumbered `0, 1, ...` in
+    ///   the order of the file's `$Nodes` section; nodes used by no
+    ///   quadrilateral (the centre of a circle, say) are dropped.
+    /// - **Physical groups**, as node sets ([`Mesh::node_set`]). A group named
+    ///   in `$PhysicalNames` goes under its name; an unnamed one under
+    ///   `"physical point N"`, `"physical curve N"` or `"physical surface N"`
+    ///   for its dimension and tag `N`. A physical surface holds the nodes of its
+    ///   quadrilaterals and a physical point its nodes, both in increasing node
+    ///   number. A physical curve holds the nodes of its edges in the order of
+    ///   its edge set.
+    /// - **Physical curves**, also as edge sets ([`Mesh::edge_set`], same name):
+    ///   the group's line elements as `[first, second]` node pairs, along each
+    ///   curve in Gmsh's order. An edge on the boundary of the mesh is oriented
+    ///   like its quadrilateral, counter-clockwise, so the body is on its left
+    ///   and the outward normal on its right; if that reverses a curve's first
+    ///   boundary edge, the whole curve's list is reversed too, so it stays an
+    ///   ordered chain (edges inside the mesh keep Gmsh's direction otherwise).
+    ///   The curves of a group follow one another where one starts at the end
+    ///   of another (two arcs of a circle make one chain), and in file order
+    ///   otherwise.
+    ///
+    /// A physical group with a node or line that is not part of the
+    /// quadrilateral mesh is refused ([`GmshError::GroupOutsideMesh`]). Other
+    /// sections (`$Periodic`, `$NodeData`, ...) are skipped. Partitioned files
+    /// are not read.
     ///
     /// A recombined mesh comes from a `.geo` script such as
     ///
