@@ -1,0 +1,431 @@
+//! Reading Gmsh `.msh` files (format 4.1, ASCII or binary): see
+//! [`Mesh::from_gmsh`] for what is read and how.
+//!
+//! The reader (in `parse.rs`) is this crate's own, about 400 lines:
+//! the `mshio` crate (0.4.2) parses the same format but not
+//! `$PhysicalNames`, which the node-set names need, and panics on some
+//! malformed headers, where a reader must return an error.
+
+use std::collections::{BTreeMap, HashMap};
+
+mod parse;
+
+use super::{Mesh, MeshError};
+use parse::{element_type, parse, MshFile, LINE, POINT, QUADRILATERAL};
+
+/// How to get first-order quadrilaterals out of Gmsh, appended to the
+/// refusal of other element types.
+const RECOMBINE_HINT: &str = "contact2d reads only 4-node quadrilaterals (lines and points are \
+allowed for physical groups). Make Gmsh recombine the mesh into first-order quadrilaterals: in \
+the .geo file `Mesh.RecombineAll = 1;` (or `Recombine Surface{...};` for each surface), \
+`Mesh.ElementOrder = 1;`, and `Mesh.SubdivisionAlgorithm = 1;` if triangles remain; on the \
+command line `-setnumber Mesh.RecombineAll 1 -setnumber Mesh.SubdivisionAlgorithm 1 -order 1`; \
+in the Python API `gmsh.option.setNumber(\"Mesh.RecombineAll\", 1)`, \
+`gmsh.option.setNumber(\"Mesh.SubdivisionAlgorithm\", 1)` and `gmsh.model.mesh.setOrder(1)` \
+(or `gmsh.model.mesh.setRecombine(2, tag)` per surface) before `gmsh.model.mesh.generate(2)`";
+
+/// Why a Gmsh file could not be read, or why its mesh is not one this
+/// crate accepts.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum GmshError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// The path given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The content is not a well-formed MSH 4.1 file (truncated, a wrong
+    /// number, a missing section end...).
+    #[error("malformed .msh file at byte {offset}: {message}")]
+    Malformed {
+        /// Where the problem was found, in bytes from the start.
+        offset: usize,
+        /// What was expected.
+        message: String,
+    },
+    /// A format version other than 4.1.
+    #[error("MSH format version {version} is not supported: save the mesh as MSH 4.1 (`Mesh.MshFileVersion = 4.1;`, or `-format msh41` on the command line)")]
+    UnsupportedVersion {
+        /// The version in the file's header.
+        version: String,
+    },
+    /// The file has elements other than 4-node quadrilaterals, 2-node lines
+    /// and points. The message says how to make Gmsh recombine the mesh.
+    #[error("the file has {count} {name} elements (Gmsh element type {gmsh_type}). {hint}", hint = RECOMBINE_HINT)]
+    UnsupportedElements {
+        /// Gmsh's name of the element type, e.g. `"3-node triangle"`.
+        name: &'static str,
+        /// Gmsh's number of the element type.
+        gmsh_type: i32,
+        /// How many elements of that type the file has.
+        count: usize,
+    },
+    /// A three-dimensional model: volume entities or elements, or a node
+    /// with `z != 0`.
+    #[error("the mesh is three-dimensional ({reason}); contact2d reads plane meshes in z = 0")]
+    ThreeDimensional {
+        /// What was found.
+        reason: String,
+    },
+    /// The file has no 4-node quadrilaterals.
+    #[error("the file has no 4-node quadrilaterals (with physical groups, Gmsh saves only the elements of physical groups: add a `Physical Surface`, or set `Mesh.SaveAll = 1;`)")]
+    NoQuadrilaterals,
+    /// A physical group has a node, or a line whose two nodes are not an
+    /// edge of a quadrilateral, outside the quadrilateral mesh.
+    #[error("physical group {group:?} has a node or line outside the quadrilateral mesh (Gmsh node {node_tag})")]
+    GroupOutsideMesh {
+        /// The node set name the group would have had.
+        group: String,
+        /// Gmsh's tag of an offending node.
+        node_tag: u64,
+    },
+}
+
+/// The node set name of a physical group.
+fn group_name(file: &MshFile, dimension: i32, tag: i32) -> String {
+    match file.physical_names.get(&(dimension, tag)) {
+        Some(name) => name.clone(),
+        None => {
+            let kind = ["point", "curve", "surface", "volume"][dimension.clamp(0, 3) as usize];
+            format!("physical {kind} {tag}")
+        }
+    }
+}
+
+/// Refuse what the crate does not model: element types other than
+/// quadrilaterals, lines and points, and anything three-dimensional.
+fn check_supported(file: &MshFile) -> Result<(), GmshError> {
+    if file.volumes > 0 {
+        return Err(GmshError::ThreeDimensional {
+            reason: format!("{} volume entities", file.volumes),
+        });
+    }
+    if let Some(block) = file.blocks.iter().find(|b| b.dimension == 3) {
+        let (name, _) = element_type(block.gmsh_type).unwrap_or(("volume", 0));
+        return Err(GmshError::ThreeDimensional {
+            reason: format!("{name} elements"),
+        });
+    }
+    if let Some(block) = file
+        .blocks
+        .iter()
+        .find(|b| ![QUADRILATERAL, LINE, POINT].contains(&b.gmsh_type))
+    {
+        let (name, per_element) = element_type(block.gmsh_type).unwrap_or(("unknown", 1));
+        let count = file
+            .blocks
+            .iter()
+            .filter(|b| b.gmsh_type == block.gmsh_type)
+            .map(|b| b.nodes.len() / per_element)
+            .sum();
+        return Err(GmshError::UnsupportedElements {
+            name,
+            gmsh_type: block.gmsh_type,
+            count,
+        });
+    }
+    if let Some(p) = file.coordinates.iter().find(|p| p[2] != 0.0) {
+        return Err(GmshError::ThreeDimensional {
+            reason: format!("a node at z = {}", p[2]),
+        });
+    }
+    Ok(())
+}
+
+/// Twice the signed area of a quadrilateral (positive counter-clockwise).
+fn twice_signed_area(p: &[[f64; 2]; 4]) -> f64 {
+    (0..4)
+        .map(|a| {
+            let (q, r) = (p[a], p[(a + 1) % 4]);
+            q[0] * r[1] - r[0] * q[1]
+        })
+        .sum()
+}
+
+fn build(file: &MshFile) -> Result<Mesh, MeshError> {
+    check_supported(file)?;
+    let mut position: HashMap<u64, usize> = HashMap::with_capacity(file.node_tags.len());
+    for (k, &tag) in file.node_tags.iter().enumerate() {
+        if position.insert(tag, k).is_some() {
+            return Err(GmshError::Malformed {
+                offset: 0,
+                message: format!("node tag {tag} appears twice in $Nodes"),
+            }
+            .into());
+        }
+    }
+    let file_index = |tag: u64| {
+        position
+            .get(&tag)
+            .copied()
+            .ok_or_else(|| GmshError::Malformed {
+                offset: 0,
+                message: format!(
+                    "an element refers to node tag {tag}, which $Nodes does not define"
+                ),
+            })
+    };
+    // Quadrilaterals with file node indices, then the used nodes renumbered
+    // in file order.
+    let mut quads = Vec::new();
+    for block in file.blocks.iter().filter(|b| b.gmsh_type == QUADRILATERAL) {
+        for tags in block.nodes.chunks_exact(4) {
+            let mut quad = [0; 4];
+            for (node, &tag) in quad.iter_mut().zip(tags) {
+                *node = file_index(tag)?;
+            }
+            quads.push(quad);
+        }
+    }
+    if quads.is_empty() {
+        return Err(GmshError::NoQuadrilaterals.into());
+    }
+    let mut number = vec![usize::MAX; file.node_tags.len()];
+    for &k in quads.iter().flatten() {
+        number[k] = 0;
+    }
+    let mut nodes = Vec::new();
+    for (k, n) in number.iter_mut().enumerate() {
+        if *n == 0 {
+            *n = nodes.len();
+            let p = file.coordinates[k];
+            nodes.push([p[0], p[1]]);
+        }
+    }
+    let elements: Vec<[usize; 4]> = quads
+        .iter()
+        .map(|quad| {
+            let e = quad.map(|k| number[k]);
+            if twice_signed_area(&e.map(|n| nodes[n])) < 0.0 {
+                [e[0], e[3], e[2], e[1]]
+            } else {
+                e
+            }
+        })
+        .collect();
+    let mut mesh = Mesh::new(nodes, elements)?;
+    add_groups(file, &mut mesh, &position, &number)?;
+    Ok(mesh)
+}
+
+/// A physical group being collected: its nodes (surfaces, points) and its
+/// curves, each a list of edges.
+#[derive(Default)]
+struct Group {
+    nodes: Vec<usize>,
+    curves: Vec<Vec<[usize; 2]>>,
+}
+
+/// The edges of a group's curves in one list, the curves ordered so that
+/// each starts where the previous one ends wherever the curves allow it:
+/// first a curve whose start ends no other curve (the first curve if they
+/// form a loop), then the curve that starts at its end, and so on; the
+/// next unused curve in file order where the chain breaks.
+fn joined(curves: Vec<Vec<[usize; 2]>>) -> Vec<[usize; 2]> {
+    let start = |c: &[[usize; 2]]| c[0][0];
+    let end = |c: &[[usize; 2]]| c[c.len() - 1][1];
+    let is_head: Vec<bool> = curves
+        .iter()
+        .map(|c| !curves.iter().any(|d| end(d) == start(c)))
+        .collect();
+    let mut used = vec![false; curves.len()];
+    let mut edges = Vec::with_capacity(curves.iter().map(Vec::len).sum());
+    let mut last: Option<usize> = None;
+    for _ in 0..curves.len() {
+        let unused = |k: &usize| !used[*k];
+        let next = last
+            .and_then(|node| {
+                (0..curves.len())
+                    .filter(unused)
+                    .find(|&k| start(&curves[k]) == node)
+            })
+            .or_else(|| (0..curves.len()).filter(unused).find(|&k| is_head[k]))
+            .or_else(|| (0..curves.len()).find(unused));
+        let Some(k) = next else { break };
+        used[k] = true;
+        last = Some(end(&curves[k]));
+        edges.extend_from_slice(&curves[k]);
+    }
+    edges
+}
+
+/// The physical groups of the file as node sets and, for curves, edge sets.
+fn add_groups(
+    file: &MshFile,
+    mesh: &mut Mesh,
+    position: &HashMap<u64, usize>,
+    number: &[usize],
+) -> Result<(), MeshError> {
+    // Undirected element edge -> (oriented edge, number of elements using it).
+    let mut edges: HashMap<(usize, usize), ([usize; 2], usize)> = HashMap::new();
+    for e in mesh.elements() {
+        for a in 0..4 {
+            let (p, q) = (e[a], e[(a + 1) % 4]);
+            edges.entry((p.min(q), p.max(q))).or_insert(([p, q], 0)).1 += 1;
+        }
+    }
+    // Per group: its node set and, for curves, its edges curve by curve.
+    let mut groups: BTreeMap<(i32, i32), Group> = BTreeMap::new();
+    for block in &file.blocks {
+        let Some(tags) = file.entity_groups.get(&(block.dimension, block.entity)) else {
+            continue;
+        };
+        for &tag in tags {
+            let key = (block.dimension, tag);
+            let outside = |node_tag| GmshError::GroupOutsideMesh {
+                group: group_name(file, key.0, key.1),
+                node_tag,
+            };
+            let mesh_node = |node_tag: u64| {
+                position
+                    .get(&node_tag)
+                    .map(|&k| number[k])
+                    .filter(|&n| n != usize::MAX)
+                    .ok_or_else(|| outside(node_tag))
+            };
+            let group = groups.entry(key).or_default();
+            if block.gmsh_type != LINE {
+                for &node_tag in &block.nodes {
+                    group.nodes.push(mesh_node(node_tag)?);
+                }
+                continue;
+            }
+            let mut curve = Vec::with_capacity(block.nodes.len() / 2);
+            let mut reverse = None;
+            for pair in block.nodes.chunks_exact(2) {
+                let (p, q) = (mesh_node(pair[0])?, mesh_node(pair[1])?);
+                let Some(&(oriented, uses)) = edges.get(&(p.min(q), p.max(q))) else {
+                    return Err(outside(pair[1]).into());
+                };
+                if uses == 1 {
+                    reverse.get_or_insert(oriented != [p, q]);
+                    curve.push(oriented);
+                } else {
+                    curve.push([p, q]);
+                }
+            }
+            if reverse == Some(true) {
+                curve.reverse();
+                for edge in curve
+                    .iter_mut()
+                    .filter(|e| edges[&(e[0].min(e[1]), e[0].max(e[1]))].1 > 1)
+                {
+                    edge.reverse();
+                }
+            }
+            if !curve.is_empty() {
+                group.curves.push(curve);
+            }
+        }
+    }
+    for ((dimension, tag), group) in groups {
+        let name = group_name(file, dimension, tag);
+        if dimension == 1 {
+            let edges = joined(group.curves);
+            let mut seen = vec![false; mesh.num_nodes()];
+            let mut nodes = Vec::new();
+            for &n in edges.iter().flatten() {
+                if !std::mem::replace(&mut seen[n], true) {
+                    nodes.push(n);
+                }
+            }
+            mesh.add_edge_set(&name, edges)?;
+            mesh.add_node_set(&name, nodes)?;
+        } else {
+            let mut nodes = group.nodes;
+            nodes.sort_unstable();
+            nodes.dedup();
+            mesh.add_node_set(&name, nodes)?;
+        }
+    }
+    Ok(())
+}
+
+impl Mesh {
+    /// The quadrilateral mesh of a Gmsh `.msh` file (format 4.1, ASCII or
+    /// binary), with its physical groups as node sets and its physical
+    /// curves also as edge sets. [`Mesh::from_gmsh_bytes`] reads the same
+    /// content from memory. What is read:
+    ///
+    /// - **Elements.** All 4-node quadrilaterals of the file (Gmsh type 3), in
+    ///   file order, form one mesh. Gmsh numbers a surface's quadrilaterals
+    ///   clockwise when the surface's normal points along `-z` (a curve loop
+    ///   given clockwise): such elements are reversed (`[a, b, c, d]` becomes
+    ///   `[a, d, c, b]`), not rejected. Lines (type 1) and points (type 15) are
+    ///   read for the physical groups only. Any other element type is refused
+    ///   with [`GmshError::UnsupportedElements`], whose message says how to make
+    ///   Gmsh produce first-order quadrilaterals; volume elements, volume
+    ///   entities and nodes off the plane `z = 0` with
+    ///   [`GmshError::ThreeDimensional`].
+    /// - **Nodes.** Those used by a quadrilateral, renumbered `0, 1, ...` in
+    ///   the order of the file's `$Nodes` section; nodes used by no
+    ///   quadrilateral (the centre of a circle, say) are dropped.
+    /// - **Physical groups**, as node sets ([`Mesh::node_set`]). A group named
+    ///   in `$PhysicalNames` goes under its name; an unnamed one under
+    ///   `"physical point N"`, `"physical curve N"` or `"physical surface N"`
+    ///   for its dimension and tag `N`. A physical surface holds the nodes of its
+    ///   quadrilaterals and a physical point its nodes, both in increasing node
+    ///   number. A physical curve holds the nodes of its edges in the order of
+    ///   its edge set.
+    /// - **Physical curves**, also as edge sets ([`Mesh::edge_set`], same name):
+    ///   the group's line elements as `[first, second]` node pairs, along each
+    ///   curve in Gmsh's order. An edge on the boundary of the mesh is oriented
+    ///   like its quadrilateral, counter-clockwise, so the body is on its left
+    ///   and the outward normal on its right; if that reverses a curve's first
+    ///   boundary edge, the whole curve's list is reversed too, so it stays an
+    ///   ordered chain (edges inside the mesh keep Gmsh's direction otherwise).
+    ///   The curves of a group follow one another where one starts at the end
+    ///   of another (two arcs of a circle make one chain), and in file order
+    ///   otherwise.
+    ///
+    /// A physical group with a node or line that is not part of the
+    /// quadrilateral mesh is refused ([`GmshError::GroupOutsideMesh`]). Other
+    /// sections (`$Periodic`, `$NodeData`, ...) are skipped. Partitioned files
+    /// are not read.
+    ///
+    /// A recombined mesh comes from a `.geo` script such as
+    ///
+    /// ```text
+    /// Rectangle(1) = {0, 0, 0, 2, 1};
+    /// Recombine Surface{1};
+    /// Physical Curve("bottom") = {1};
+    /// Physical Surface("body") = {1};
+    /// ```
+    ///
+    /// meshed with `gmsh -2 -format msh41 plate.geo`.
+    ///
+    /// # Errors
+    /// [`MeshError::Gmsh`] with a [`GmshError`] for a file that cannot be
+    /// read, is malformed or truncated, or holds triangles, higher-order or
+    /// three-dimensional elements; any other [`MeshError`] if the
+    /// quadrilaterals do not form a valid mesh (a degenerate element, say),
+    /// or if two physical groups have the same name.
+    pub fn from_gmsh(path: impl AsRef<std::path::Path>) -> Result<Mesh, MeshError> {
+        let path = path.as_ref();
+        let data = std::fs::read(path).map_err(|e| GmshError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Mesh::from_gmsh_bytes(&data)
+    }
+
+    /// [`Mesh::from_gmsh`] for the content of a `.msh` file in memory.
+    ///
+    /// # Errors
+    /// As [`Mesh::from_gmsh`].
+    ///
+    /// ```
+    /// use contact2d::mesh::{GmshError, Mesh, MeshError};
+    /// let truncated = b"$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 4 1 4\n";
+    /// assert!(matches!(
+    ///     Mesh::from_gmsh_bytes(truncated),
+    ///     Err(MeshError::Gmsh(GmshError::Malformed { .. }))
+    /// ));
+    /// ```
+    pub fn from_gmsh_bytes(data: &[u8]) -> Result<Mesh, MeshError> {
+        build(&parse(data)?)
+    }
+}
