@@ -1,8 +1,9 @@
 //! Finite elements: element properties (proptest), patch tests, the
-//! cantilever's convergence, and the errors of invalid meshes, materials,
+//! cantilever's convergence, Gmsh import, and the errors of invalid meshes, materials,
 //! elements, loads and degrees of freedom.
 
 mod cantilever;
+mod gmsh;
 mod invalid;
 mod patch;
 mod properties;

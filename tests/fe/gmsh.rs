@@ -4,11 +4,19 @@
 use contact2d::mesh::{GmshError, Mesh, MeshError};
 
 fn read(name: &str) -> Mesh {
-    Mesh::from_gmsh(format!("tests/data/gmsh/{name}.msh")).unwrap()
+    Mesh::from_gmsh(format!(
+        "{}/tests/data/gmsh/{name}.msh",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
 }
 
 fn bytes(name: &str) -> Vec<u8> {
-    std::fs::read(format!("tests/data/gmsh/{name}.msh")).unwrap()
+    std::fs::read(format!(
+        "{}/tests/data/gmsh/{name}.msh",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
 }
 
 /// Twice the signed area of element `e` (positive counter-clockwise).
