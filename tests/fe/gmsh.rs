@@ -200,7 +200,7 @@ fn clockwise_square_and_unused_node() {
 
 #[test]
 fn triangles_and_higher_order_are_refused_with_a_recipe() {
-    let e = gmsh_error(Mesh::from_gmsh("tests/data/gmsh/triangles.msh"));
+    let e = gmsh_error(Mesh::from_gmsh(path("triangles")));
     assert_eq!(
         e,
         GmshError::UnsupportedElements {
@@ -221,7 +221,7 @@ fn triangles_and_higher_order_are_refused_with_a_recipe() {
     ] {
         assert!(message.contains(recipe), "{recipe} not in: {message}");
     }
-    let e = gmsh_error(Mesh::from_gmsh("tests/data/gmsh/quad9.msh"));
+    let e = gmsh_error(Mesh::from_gmsh(path("quad9")));
     assert_eq!(
         e,
         GmshError::UnsupportedElements {
@@ -277,7 +277,7 @@ fn hand_written_files() {
         gmsh_error(Mesh::from_gmsh_bytes(no_quads.as_bytes())),
         GmshError::NoQuadrilaterals
     );
-    let missing = gmsh_error(Mesh::from_gmsh("tests/data/gmsh/no such file.msh"));
+    let missing = gmsh_error(Mesh::from_gmsh(path("no such file")));
     assert!(matches!(missing, GmshError::Io { .. }));
     assert!(missing.to_string().contains("no such file.msh"));
     // A quadrilateral collapsed to a segment is a mesh error.
