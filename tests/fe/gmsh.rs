@@ -3,20 +3,17 @@
 
 use contact2d::mesh::{GmshError, Mesh, MeshError};
 
+/// The path of a test mesh.
+fn mesh_path(name: &str) -> String {
+    format!("{}/tests/data/gmsh/{name}.msh", env!("CARGO_MANIFEST_DIR"))
+}
+
 fn read(name: &str) -> Mesh {
-    Mesh::from_gmsh(format!(
-        "{}/tests/data/gmsh/{name}.msh",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
+    Mesh::from_gmsh(mesh_path(name)).unwrap()
 }
 
 fn bytes(name: &str) -> Vec<u8> {
-    std::fs::read(format!(
-        "{}/tests/data/gmsh/{name}.msh",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
+    std::fs::read(mesh_path(name)).unwrap()
 }
 
 /// Twice the signed area of element `e` (positive counter-clockwise).
@@ -200,7 +197,7 @@ fn clockwise_square_and_unused_node() {
 
 #[test]
 fn triangles_and_higher_order_are_refused_with_a_recipe() {
-    let e = gmsh_error(Mesh::from_gmsh(path("triangles")));
+    let e = gmsh_error(Mesh::from_gmsh(mesh_path("triangles")));
     assert_eq!(
         e,
         GmshError::UnsupportedElements {
@@ -221,7 +218,7 @@ fn triangles_and_higher_order_are_refused_with_a_recipe() {
     ] {
         assert!(message.contains(recipe), "{recipe} not in: {message}");
     }
-    let e = gmsh_error(Mesh::from_gmsh(path("quad9")));
+    let e = gmsh_error(Mesh::from_gmsh(mesh_path("quad9")));
     assert_eq!(
         e,
         GmshError::UnsupportedElements {
@@ -277,7 +274,7 @@ fn hand_written_files() {
         gmsh_error(Mesh::from_gmsh_bytes(no_quads.as_bytes())),
         GmshError::NoQuadrilaterals
     );
-    let missing = gmsh_error(Mesh::from_gmsh(path("no such file")));
+    let missing = gmsh_error(Mesh::from_gmsh(mesh_path("no such file")));
     assert!(matches!(missing, GmshError::Io { .. }));
     assert!(missing.to_string().contains("no such file.msh"));
     // A quadrilateral collapsed to a segment is a mesh error.
