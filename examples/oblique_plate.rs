@@ -120,11 +120,12 @@ fn run() -> Result<(), Box<dyn Error>> {
                 });
             }
         };
-        observe(&simulation);
+        // The clock starts before the first write, so that it spans every
+        // interval counted in `output_time`.
         let started = Instant::now();
+        observe(&simulation);
         simulation.run_until(t_end, &mut observe)?;
-        let wall_time = started.elapsed();
-        let wall_time = wall_time - output_time;
+        let wall_time = started.elapsed() - output_time;
         recorder.finish()?;
 
         // The summary for this mu.

@@ -98,11 +98,12 @@ fn run() -> Result<(), Box<dyn Error>> {
             shapes.push(floor_panel(s, format!("t = {t_ms:.1} ms")));
         }
     };
-    observe(&simulation);
+    // The clock starts before the first write, so that it spans every
+    // interval counted in `output_time`.
     let started = Instant::now();
+    observe(&simulation);
     simulation.run_until(round::STEPS as f64 * round::TIME_STEP, &mut observe)?;
-    let wall_time = started.elapsed();
-    let wall_time = wall_time - output_time;
+    let wall_time = started.elapsed() - output_time;
     recorder.finish()?;
 
     // Figures 12 and 13: forces at nodes 2 to 8.
