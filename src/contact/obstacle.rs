@@ -4,7 +4,7 @@ use super::ContactError;
 
 /// A rigid, fixed obstacle that nodes of a body can touch.
 ///
-/// The obstacle plays the role of body 2 in `formulation.md`: its outward
+/// The obstacle plays the role of body 2 in `docs/theory.md` (section 2): its outward
 /// normal at the closest point is the pair's normal `n`, and the gap is
 /// `n . (x - p)` for a node at `x` whose closest obstacle point is `p`
 /// (positive outside the obstacle, negative inside).
