@@ -80,7 +80,7 @@ pub fn von_mises_field(mesh: &Mesh, material: &Material, displacement: &[f64]) -
 /// its contact nodes coloured by status.
 pub fn floor_panel(simulation: &Simulation, title: String) -> MeshPanel {
     let body = &simulation.bodies()[0];
-    let u = simulation.body_displacement(0);
+    let u = simulation.body_displacement(0).expect("body 0 exists");
     MeshPanel {
         title,
         elements: element_outlines(body.mesh(), u, 1.0),

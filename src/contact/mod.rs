@@ -43,6 +43,7 @@ pub use obstacle::{Obstacle, Projection};
 
 pub use frictional_lcp::{ContactSolution, FrictionalContactLcp, PairStatus};
 
+pub(crate) use obstacle::unit as unit_normal;
 use obstacle::{dot, sub, unit};
 
 /// Errors in the definition of contact pairs and obstacles.
@@ -108,12 +109,85 @@ pub enum ContactError {
         /// The body.
         body: usize,
     },
+    /// A direction that must be a unit vector is not (an obstacle's normal
+    /// written into the value directly).
+    #[error("{what} has length {length}, not 1: it should be {unit:?}")]
+    NotUnit {
+        /// Which vector.
+        what: &'static str,
+        /// Its length.
+        length: f64,
+        /// The unit vector along it.
+        unit: [f64; 2],
+    },
+    /// An obstacle that its constructors would have refused.
+    #[error("obstacle {obstacle}: {error}")]
+    InvalidObstacle {
+        /// The obstacle's index.
+        obstacle: usize,
+        /// What is wrong with it.
+        error: Box<ContactError>,
+    },
+    /// The same contact given twice: the LCP would have two identical
+    /// rows, so its solution would not be unique.
+    #[error("contact pair {pair} repeats pair {earlier} (node {} of body {}): give every node once per counterpart", node.node, node.body)]
+    DuplicatePair {
+        /// The repeated pair.
+        pair: usize,
+        /// The pair it repeats.
+        earlier: usize,
+        /// Its first node.
+        node: BodyNode,
+    },
+    /// A contact request with no node in it.
+    #[error("the request has no contact node (an empty node list or edge?)")]
+    NoNodes,
+    /// A contact node that is not on its body's boundary (no boundary edge
+    /// of the mesh passes through it), so it can never touch anything.
+    #[error("contact pair {pair}: node {} of body {} is not on the body's boundary (Mesh::boundary_nodes lists those that are)", node.node, node.body)]
+    NotOnBoundary {
+        /// The pair.
+        pair: usize,
+        /// The node.
+        node: BodyNode,
+    },
+    /// A node-to-node normal that points into the second body at its node,
+    /// where it must be that body's outward normal.
+    #[error("contact pair {pair}: the normal {normal:?} points into body {} at its node {} (it must point out of the second body; its outward normal there is {outward:?})", node.body, node.node)]
+    NormalIntoBody {
+        /// The pair.
+        pair: usize,
+        /// The node of the second body.
+        node: BodyNode,
+        /// The normal given (normalised).
+        normal: [f64; 2],
+        /// The second body's outward unit normal at the node, from its
+        /// boundary edges.
+        outward: [f64; 2],
+    },
     /// A pair whose node cannot move: all its degrees of freedom are prescribed.
     #[error("contact pair {pair}: neither member has a free degree of freedom")]
     Immovable {
         /// The pair.
         pair: usize,
     },
+}
+
+impl ContactError {
+    /// The contact pair the error is about, if it is about one.
+    pub fn pair(&self) -> Option<usize> {
+        match self {
+            ContactError::UnknownBody { pair, .. }
+            | ContactError::UnknownNode { pair, .. }
+            | ContactError::UnknownObstacle { pair, .. }
+            | ContactError::SameBody { pair, .. }
+            | ContactError::DuplicatePair { pair, .. }
+            | ContactError::NotOnBoundary { pair, .. }
+            | ContactError::NormalIntoBody { pair, .. }
+            | ContactError::Immovable { pair } => Some(*pair),
+            _ => None,
+        }
+    }
 }
 
 /// A Coulomb friction coefficient, validated (finite, non-negative).
@@ -337,6 +411,20 @@ impl ContactSet {
             }
             Ok(node_dofs(n))
         };
+        for (k, obstacle) in obstacles.iter().enumerate() {
+            obstacle
+                .validate()
+                .map_err(|error| ContactError::InvalidObstacle {
+                    obstacle: k,
+                    error: Box::new(error),
+                })?;
+        }
+        // Two equal obstacles are one counterpart: a node paired with both
+        // would give two identical rows.
+        let canonical: Vec<usize> = (0..obstacles.len())
+            .map(|k| (0..k).find(|&i| obstacles[i] == obstacles[k]).unwrap_or(k))
+            .collect();
+        let mut seen = std::collections::HashMap::with_capacity(pairs.len());
         let mut validated = Vec::with_capacity(pairs.len());
         for (j, pair) in pairs.into_iter().enumerate() {
             let a1 = check(j, pair.node)?;
@@ -363,6 +451,24 @@ impl ContactSet {
                     Some(check(j, node)?)
                 }
             };
+            // A pair's key: its node and the obstacle, or its two nodes in
+            // either order (a pair and its reverse constrain the same gap).
+            let a = (pair.node.body, pair.node.node);
+            let key = match pair.counterpart {
+                Counterpart::Obstacle(k) => (a, (usize::MAX, canonical[k])),
+                Counterpart::Node { node, .. } => {
+                    let b = (node.body, node.node);
+                    (a.min(b), a.max(b))
+                }
+            };
+            if let Some(&earlier) = seen.get(&key) {
+                return Err(ContactError::DuplicatePair {
+                    pair: j,
+                    earlier,
+                    node: pair.node,
+                });
+            }
+            seen.insert(key, j);
             let movable = a1.free.iter().chain(a2.iter().flat_map(|d| d.free.iter()));
             if movable.clone().all(|d| d.is_none()) {
                 return Err(ContactError::Immovable { pair: j });
@@ -675,6 +781,58 @@ mod tests {
         ));
         assert!(Friction::coulomb(-0.1).is_err());
         assert!(Friction::coulomb(f64::NAN).is_err());
+    }
+
+    /// Obstacles written into the value directly (possible inside the
+    /// crate only) and repeated pairs are refused by the contact set itself.
+    #[test]
+    fn invalid_obstacles_and_repeated_pairs_are_errors() {
+        let coords = [[0.0, 0.0], [1.0, 0.0]];
+        let pair = |node: usize, obstacle: usize| ContactPair {
+            node: BodyNode { body: 0, node },
+            counterpart: Counterpart::Obstacle(obstacle),
+            friction: Friction::frictionless(),
+        };
+        let make = |pairs: Vec<ContactPair>, obstacles: Vec<Obstacle>| {
+            ContactSet::new(
+                pairs,
+                obstacles,
+                |b| (b < 1).then_some(2),
+                |n| dofs(n, &coords, 0),
+            )
+        };
+        let bad = [
+            Obstacle::Polyline {
+                points: vec![[0.0, 0.0]],
+            },
+            Obstacle::HalfPlane {
+                point: [0.0, 0.0],
+                normal: [0.0, 0.0],
+            },
+            Obstacle::HalfPlane {
+                point: [0.0, 0.0],
+                normal: [0.0, 2.0],
+            },
+        ];
+        for obstacle in bad {
+            let floor = Obstacle::floor(0.0).unwrap();
+            let err = make(vec![pair(0, 1)], vec![floor, obstacle]).unwrap_err();
+            assert!(
+                matches!(err, ContactError::InvalidObstacle { obstacle: 1, .. }),
+                "{err:?}"
+            );
+        }
+        let floor = || Obstacle::floor(0.0).unwrap();
+        let err = make(vec![pair(0, 0), pair(1, 0), pair(0, 0)], vec![floor()]).unwrap_err();
+        assert_eq!(err.pair(), Some(2));
+        assert!(matches!(
+            err,
+            ContactError::DuplicatePair { earlier: 0, .. }
+        ));
+        // Equal obstacles are one counterpart.
+        let err = make(vec![pair(0, 0), pair(0, 1)], vec![floor(), floor()]).unwrap_err();
+        assert!(matches!(err, ContactError::DuplicatePair { pair: 1, .. }));
+        assert!(make(vec![pair(0, 0), pair(1, 0)], vec![floor()]).is_ok());
     }
 
     #[test]

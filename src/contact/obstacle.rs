@@ -8,9 +8,30 @@ use super::ContactError;
 /// normal at the closest point is the pair's normal `n`, and the gap is
 /// `n . (x - p)` for a node at `x` whose closest obstacle point is `p`
 /// (positive outside the obstacle, negative inside).
+///
+/// The variants can be read by matching (with `..`, as they are
+/// `#[non_exhaustive]`) but not built outside the crate: only the checked
+/// constructors [`Obstacle::half_plane`], [`Obstacle::floor`] and
+/// [`Obstacle::polyline`] make one, so every obstacle has a unit normal or
+/// at least two distinct points. (The contact set checks them again with
+/// [`Obstacle::validate`] where it takes them.)
+///
+/// ```compile_fail
+/// use contact2d::contact::Obstacle;
+/// // A half-plane with a zero normal cannot be written down directly.
+/// let floor = Obstacle::HalfPlane { point: [0.0, 0.0], normal: [0.0, 0.0] };
+/// ```
+///
+/// ```
+/// use contact2d::contact::Obstacle;
+/// let floor = Obstacle::floor(0.5).unwrap();
+/// let Obstacle::HalfPlane { point, normal, .. } = floor else { unreachable!() };
+/// assert_eq!((point, normal), ([0.0, 0.5], [0.0, 1.0]));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub enum Obstacle {
     /// The half-plane `{x : n . (x - point) <= 0}` with outward unit normal `n`.
+    #[non_exhaustive]
     HalfPlane {
         /// A point on the boundary line.
         point: [f64; 2],
@@ -23,6 +44,7 @@ pub enum Obstacle {
     /// degrees (counter-clockwise), so a floor is drawn from left to right.
     /// Beyond its end points the first and last segments are extended as
     /// straight lines.
+    #[non_exhaustive]
     Polyline {
         /// The vertices, at least two, consecutive ones distinct.
         points: Vec<[f64; 2]>,
@@ -63,27 +85,31 @@ impl Obstacle {
 
     /// A polyline obstacle (see [`Obstacle::Polyline`] for the orientation).
     pub fn polyline(points: Vec<[f64; 2]>) -> Result<Obstacle, ContactError> {
-        if points.len() < 2 {
-            return Err(ContactError::DegeneratePolyline {
-                reason: "a polyline needs at least two points",
-            });
-        }
-        for p in &points {
-            check_point("polyline point", *p)?;
-        }
-        let scale = points
-            .iter()
-            .flat_map(|p| p.iter())
-            .fold(0.0_f64, |m, c| m.max(c.abs()));
-        for w in points.windows(2) {
-            let length = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
-            if length <= 1e-14 * scale {
-                return Err(ContactError::DegeneratePolyline {
-                    reason: "two consecutive polyline points coincide",
-                });
-            }
-        }
+        check_polyline(&points)?;
         Ok(Obstacle::Polyline { points })
+    }
+
+    /// Check the obstacle as its constructors do: a finite point and a
+    /// finite unit normal (within round-off) for a half-plane; at least two
+    /// finite points, consecutive ones distinct, for a polyline.
+    pub fn validate(&self) -> Result<(), ContactError> {
+        match self {
+            Obstacle::HalfPlane { point, normal } => {
+                check_point("obstacle point", *point)?;
+                let unit_normal = unit(*normal, "obstacle normal")?;
+                // The gap is `n . (x - point)`: a normal that is not of unit
+                // length scales every gap.
+                if (norm(*normal) - 1.0).abs() > 1e-12 {
+                    return Err(ContactError::NotUnit {
+                        what: "obstacle normal",
+                        length: norm(*normal),
+                        unit: unit_normal,
+                    });
+                }
+                Ok(())
+            }
+            Obstacle::Polyline { points } => check_polyline(points),
+        }
     }
 
     /// The gap and outward normal for a point at `x`.
@@ -102,6 +128,30 @@ impl Obstacle {
             Obstacle::Polyline { points } => project_polyline(points, x),
         }
     }
+}
+
+fn check_polyline(points: &[[f64; 2]]) -> Result<(), ContactError> {
+    if points.len() < 2 {
+        return Err(ContactError::DegeneratePolyline {
+            reason: "a polyline needs at least two points",
+        });
+    }
+    for p in points {
+        check_point("polyline point", *p)?;
+    }
+    let scale = points
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0_f64, |m, c| m.max(c.abs()));
+    for w in points.windows(2) {
+        let length = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
+        if length <= 1e-14 * scale {
+            return Err(ContactError::DegeneratePolyline {
+                reason: "two consecutive polyline points coincide",
+            });
+        }
+    }
+    Ok(())
 }
 
 fn project_polyline(points: &[[f64; 2]], x: [f64; 2]) -> Projection {

@@ -158,10 +158,12 @@ fn write_vtu(out: &mut String, simulation: &Simulation) {
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <!-- contact2d, t = {} -->\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"{points}\" NumberOfCells=\"{cells}\">\n      <PointData Vectors=\"displacement\">\n",
         number(simulation.time())
     );
-    let nodal = |field: fn(&Simulation, usize) -> &[f64]| {
+    // Every body index below `bodies.len()` exists: the fields are `Some`.
+    let nodal = |field: fn(&Simulation, usize) -> Option<&[f64]>| {
         (0..bodies.len())
             .flat_map(move |b| {
                 field(simulation, b)
+                    .unwrap_or_default()
                     .chunks_exact(2)
                     .flat_map(|v| [v[0], v[1], 0.0])
                     .collect::<Vec<_>>()
@@ -207,7 +209,7 @@ fn write_vtu(out: &mut String, simulation: &Simulation) {
 
     let mut stresses = Vec::with_capacity(cells);
     for (b, body) in bodies.iter().enumerate() {
-        let u = simulation.body_displacement(b);
+        let u = simulation.body_displacement(b).unwrap_or_default();
         for (e, element) in body.mesh().elements().iter().enumerate() {
             let coords = body.mesh().element_coordinates(e).expect("element exists");
             let mut local = [0.0; 8];

@@ -30,18 +30,17 @@
 
 mod body;
 mod simulation;
+mod validate;
 
 pub use crate::contact::BodyId;
 pub use body::Body;
 pub use simulation::{Checkpoint, Energies, Simulation};
+pub use validate::Penetration;
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
-use crate::contact::{
-    BodyNode, ContactError, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
-};
+use crate::contact::{BodyNode, ContactError, ContactSet, NodeDofs, Obstacle};
 use crate::integrator::{Integrator, KimKwak};
 use crate::lcp::{LcpSolver, Lemke};
-use crate::mesh::coincident_boundary_nodes;
 use crate::Error;
 
 /// A problem definition that is not valid, found by
@@ -94,11 +93,12 @@ pub enum ProblemError {
         /// Second body.
         second: usize,
     },
-    /// A contact request that is invalid (today: its bare friction
-    /// coefficient, found by [`Friction::coulomb`]). `request` counts the
-    /// builder's calls of `rigid_obstacle`, `node_to_node` and
-    /// `coincident_nodes` from 0, in the order they were made; `method`
-    /// names the call.
+    /// A contact request that is invalid: its bare friction coefficient
+    /// (found by [`Friction::coulomb`](crate::contact::Friction::coulomb)), its obstacle, bodies, normal or
+    /// nodes, or a pair it makes (the error then names the pair, numbered
+    /// over all requests, and its node). `request` counts the builder's
+    /// calls of `rigid_obstacle`, `node_to_node` and `coincident_nodes`
+    /// from 0, in the order they were made; `method` names the call.
     #[error("contact request {request} ({method}): {error}")]
     InvalidContactRequest {
         /// Which request, counted from 0.
@@ -107,6 +107,15 @@ pub enum ProblemError {
         method: &'static str,
         /// What is wrong.
         error: ContactError,
+    },
+    /// Contact pairs that start inside their counterpart: a gap at `t = 0`
+    /// below `-1e-9` times the element size (smaller gaps are round-off of
+    /// bodies placed touching). Refused unless
+    /// [`DynamicContactProblemBuilder::allow_initial_penetration`] is called.
+    #[error("{}", validate::penetration_message(pairs))]
+    InitialPenetration {
+        /// Every penetrating pair, in pair order.
+        pairs: Vec<Penetration>,
     },
 }
 
@@ -161,6 +170,7 @@ pub struct DynamicContactProblemBuilder {
     integrator: KimKwak,
     time_step: Option<f64>,
     solver: Option<Box<dyn LcpSolver>>,
+    allow_initial_penetration: bool,
 }
 
 impl std::fmt::Debug for DynamicContactProblemBuilder {
@@ -173,6 +183,7 @@ impl std::fmt::Debug for DynamicContactProblemBuilder {
             .field("integrator", &self.integrator)
             .field("time_step", &self.time_step)
             .field("solver", &self.solver)
+            .field("allow_initial_penetration", &self.allow_initial_penetration)
             .finish()
     }
 }
@@ -195,7 +206,7 @@ impl DynamicContactProblemBuilder {
 
     /// A rigid obstacle, with the nodes of `body` that may touch it (one
     /// pair per node, numbered in the order given) and their friction: a
-    /// [`Friction`] or a bare coefficient, checked by
+    /// [`Friction`](crate::contact::Friction) or a bare coefficient, checked by
     /// [`build`](Self::build).
     pub fn rigid_obstacle(
         mut self,
@@ -218,7 +229,7 @@ impl DynamicContactProblemBuilder {
     /// `(node of first, node of second)`, with `normal` the outward normal
     /// of `second` at its nodes (`docs/theory.md`: a compressive force
     /// pushes the first body's node along `+normal`), and their friction:
-    /// a [`Friction`] or a bare coefficient, checked by
+    /// a [`Friction`](crate::contact::Friction) or a bare coefficient, checked by
     /// [`build`](Self::build).
     pub fn node_to_node(
         mut self,
@@ -296,6 +307,18 @@ impl DynamicContactProblemBuilder {
         self
     }
 
+    /// Accept pairs that start inside their counterpart (by default
+    /// [`build`](Self::build) refuses them with
+    /// [`ProblemError::InitialPenetration`]): the first step pushes the
+    /// nodes out with the paper's impact impulses, which may add energy
+    /// (the impulses close the whole gap at once, so the body leaves with
+    /// a velocity it did not have). Meant for meshes that overlap by
+    /// round-off or by construction where that energy does not matter.
+    pub fn allow_initial_penetration(mut self) -> Self {
+        self.allow_initial_penetration = true;
+        self
+    }
+
     /// Validate the description, assemble and factor the matrices, and
     /// return the simulation at `t = 0`.
     pub fn build(self) -> Result<Simulation, Error> {
@@ -307,6 +330,7 @@ impl DynamicContactProblemBuilder {
             integrator,
             time_step,
             solver,
+            allow_initial_penetration,
         } = self;
         if bodies.is_empty() {
             return Err(ProblemError::NoBodies.into());
@@ -329,7 +353,8 @@ impl DynamicContactProblemBuilder {
         }
 
         // Contact pairs.
-        let contact_pairs = resolve_pairs(&bodies, &pairs)?;
+        let (contact_pairs, request_of_pair) =
+            validate::resolve_pairs(&bodies, &obstacles, &pairs)?;
         let node_dofs = |n: BodyNode| {
             let reference = bodies[n.body].mesh().nodes()[n.node];
             let global = [0, 1].map(|c| {
@@ -348,7 +373,9 @@ impl DynamicContactProblemBuilder {
             obstacles,
             |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
             node_dofs,
-        )?;
+        )
+        .map_err(|error| validate::from_contact_set(&pairs, &request_of_pair, error))?;
+        validate::check_pair_geometry(&bodies, &contact, &pairs, &request_of_pair)?;
 
         // Initial state.
         let mut displacement_all = vec![0.0; dof_map.num_dofs()];
@@ -367,6 +394,16 @@ impl DynamicContactProblemBuilder {
         dof_map.gather(&displacement_all, &mut displacement);
         dof_map.gather(&velocity_all, &mut velocity);
 
+        // Geometry at t = 0; the integrator builds its operators from it (and
+        // remembers the rows' version they are for).
+        contact.update(&displacement_all);
+        if !allow_initial_penetration {
+            let penetrating = validate::initial_penetrations(&bodies, &contact, &request_of_pair);
+            if !penetrating.is_empty() {
+                return Err(ProblemError::InitialPenetration { pairs: penetrating }.into());
+            }
+        }
+
         // Matrices and the integrator.
         let body_refs: Vec<BodyRef<'_>> = bodies
             .iter()
@@ -377,9 +414,6 @@ impl DynamicContactProblemBuilder {
             .collect();
         let mass: MassMatrix = integrator.mass_matrix();
         let matrices = SystemMatrices::assemble(&body_refs, &dof_map, mass)?;
-        // Geometry at t = 0; the integrator builds its operators from it (and
-        // remembers the rows' version they are for).
-        contact.update(&displacement_all);
         let stepper = Integrator::new(integrator, dt, matrices, &contact, displacement, velocity)?;
         let solver = solver.unwrap_or_else(|| Box::new(Lemke::default()));
         Simulation::new(
@@ -404,99 +438,4 @@ impl PairRequest {
             PairRequest::Coincident { .. } => "coincident_nodes",
         }
     }
-}
-
-fn resolve_pairs(bodies: &[Body], requests: &[PairRequest]) -> Result<Vec<ContactPair>, Error> {
-    let check_body = |b: usize| -> Result<&Body, Error> {
-        bodies.get(b).ok_or_else(|| {
-            crate::contact::ContactError::UnknownBody {
-                pair: 0,
-                body: b,
-                bodies: bodies.len(),
-            }
-            .into()
-        })
-    };
-    let mut pairs = Vec::new();
-    for (index, request) in requests.iter().enumerate() {
-        // A bare coefficient is checked here, so that the error can say
-        // which request it came from.
-        let friction_of = |mu: f64| {
-            Friction::coulomb(mu).map_err(|error| ProblemError::InvalidContactRequest {
-                request: index,
-                method: request.method(),
-                error,
-            })
-        };
-        match request {
-            PairRequest::Obstacle {
-                obstacle,
-                body,
-                nodes,
-                friction,
-            } => {
-                let friction = friction_of(*friction)?;
-                pairs.extend(nodes.iter().map(|&node| ContactPair {
-                    node: BodyNode { body: *body, node },
-                    counterpart: Counterpart::Obstacle(*obstacle),
-                    friction,
-                }));
-            }
-            PairRequest::Nodes {
-                first,
-                second,
-                pairs: node_pairs,
-                normal,
-                friction,
-            } => {
-                let friction = friction_of(*friction)?;
-                pairs.extend(node_pairs.iter().map(|&(a, b)| ContactPair {
-                    node: BodyNode {
-                        body: *first,
-                        node: a,
-                    },
-                    counterpart: Counterpart::Node {
-                        node: BodyNode {
-                            body: *second,
-                            node: b,
-                        },
-                        normal: *normal,
-                    },
-                    friction,
-                }));
-            }
-            PairRequest::Coincident {
-                first,
-                second,
-                normal,
-                friction,
-            } => {
-                let friction = friction_of(*friction)?;
-                let (a, b) = (check_body(*first)?, check_body(*second)?);
-                let found = coincident_boundary_nodes(a.mesh(), b.mesh(), 1e-6);
-                if found.is_empty() {
-                    return Err(ProblemError::NoCoincidentNodes {
-                        first: *first,
-                        second: *second,
-                    }
-                    .into());
-                }
-                pairs.extend(found.into_iter().map(|(na, nb)| ContactPair {
-                    node: BodyNode {
-                        body: *first,
-                        node: na,
-                    },
-                    counterpart: Counterpart::Node {
-                        node: BodyNode {
-                            body: *second,
-                            node: nb,
-                        },
-                        normal: *normal,
-                    },
-                    friction,
-                }));
-            }
-        }
-    }
-    Ok(pairs)
 }

@@ -305,20 +305,28 @@ impl Simulation {
         })
     }
 
-    /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`.
-    ///
-    /// # Panics
-    /// If `body` is not a body of the problem.
-    pub fn body_displacement(&self, body: impl Into<BodyId>) -> &[f64] {
-        &self.displacement[self.dof_map.body_dof_range(body.into().index())]
+    /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`, or `None`
+    /// if `body` is not a body of the problem.
+    pub fn body_displacement(&self, body: impl Into<BodyId>) -> Option<&[f64]> {
+        let range = self.body_range(body.into())?;
+        Some(&self.displacement[range])
     }
 
-    /// Velocity of one body's nodes.
-    ///
-    /// # Panics
-    /// If `body` is not a body of the problem.
-    pub fn body_velocity(&self, body: impl Into<BodyId>) -> &[f64] {
-        &self.velocity()[self.dof_map.body_dof_range(body.into().index())]
+    /// Velocity of one body's nodes, or `None` if `body` is not a body of
+    /// the problem.
+    pub fn body_velocity(&self, body: impl Into<BodyId>) -> Option<&[f64]> {
+        let range = self.body_range(body.into())?;
+        Some(&self.velocity()[range])
+    }
+
+    /// The global degrees of freedom of a body, if it exists.
+    fn body_range(&self, body: BodyId) -> Option<std::ops::Range<usize>> {
+        (body.index() < self.bodies.len()).then(|| self.dof_map.body_dof_range(body.index()))
+    }
+
+    /// One body of the problem, or `None` if it does not exist.
+    pub fn body(&self, body: impl Into<BodyId>) -> Option<&Body> {
+        self.bodies.get(body.into().index())
     }
 
     /// Displacement of a node, or `None` if it does not exist.

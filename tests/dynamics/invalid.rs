@@ -56,9 +56,11 @@ fn invalid_descriptions_are_errors() {
     });
     assert!(matches!(
         err,
-        Err(Error::Contact(
-            contact2d::contact::ContactError::UnknownNode { node: 99, .. }
-        ))
+        Err(Error::Problem(ProblemError::InvalidContactRequest {
+            request: 0,
+            error: contact2d::contact::ContactError::UnknownNode { node: 99, .. },
+            ..
+        }))
     ));
     // A candidate on a body that does not exist.
     let err = build(|b| {
@@ -67,9 +69,11 @@ fn invalid_descriptions_are_errors() {
     });
     assert!(matches!(
         err,
-        Err(Error::Contact(
-            contact2d::contact::ContactError::UnknownBody { body: 3, .. }
-        ))
+        Err(Error::Problem(ProblemError::InvalidContactRequest {
+            request: 0,
+            error: contact2d::contact::ContactError::UnknownBody { body: 3, .. },
+            ..
+        }))
     ));
     // Negative or non-finite friction.
     for mu in [-0.1, f64::NAN] {
@@ -93,9 +97,10 @@ fn invalid_descriptions_are_errors() {
     });
     assert!(matches!(
         err,
-        Err(Error::Contact(
-            contact2d::contact::ContactError::SameBody { .. }
-        ))
+        Err(Error::Problem(ProblemError::InvalidContactRequest {
+            error: contact2d::contact::ContactError::SameBody { .. },
+            ..
+        }))
     ));
     // A zero normal.
     let err = build(|b| {
@@ -105,9 +110,10 @@ fn invalid_descriptions_are_errors() {
     });
     assert!(matches!(
         err,
-        Err(Error::Contact(
-            contact2d::contact::ContactError::ZeroNormal { .. }
-        ))
+        Err(Error::Problem(ProblemError::InvalidContactRequest {
+            error: contact2d::contact::ContactError::ZeroNormal { .. },
+            ..
+        }))
     ));
     // Mismatched and non-finite initial fields.
     let err = build(|b| b.body(plate_body().with_initial_velocity_field(vec![0.0; 7])));
@@ -218,6 +224,7 @@ fn bodies_and_friction_by_name_or_by_number_give_the_same_problem() {
         .any(|&p| p > 0.0));
     assert_eq!(named.displacement(), numbered.displacement());
     assert_eq!(named.body_velocity(plate), numbered.body_velocity(0));
+    assert!(named.body_velocity(plate).is_some());
     assert_eq!(
         named.node_displacement(plate, 3),
         numbered.node_displacement(0, 3)

@@ -1,6 +1,7 @@
 //! Dynamics: the paper's three examples against bar theory, Coulomb's law
 //! and the energy balance; free flight, loads, the pair filter, the
-//! factorizations, invalid problems and failed steps.
+//! factorizations, invalid problems (and the checks of contact requests)
+//! and failed steps.
 
 mod factorization;
 mod filter;
@@ -10,3 +11,4 @@ mod loads;
 mod plate;
 mod rods;
 mod round;
+mod validation;

@@ -1,0 +1,300 @@
+//! The builder's checks of contact requests: each error names the request
+//! (its number and builder method), the pair, the body and the node.
+
+use super::{Body, PairRequest, ProblemError};
+use crate::contact::{
+    BodyNode, ContactError, ContactPair, ContactSet, Counterpart, Friction, Obstacle,
+};
+use crate::mesh::coincident_boundary_nodes;
+use crate::Error;
+
+/// Gaps at `t = 0` down to `-INITIAL_GAP_TOLERANCE` times the element size
+/// are round-off (the paper's bodies start touching with gaps of 1e-17 m on
+/// elements of 3 mm); below that a pair starts penetrating.
+pub(super) const INITIAL_GAP_TOLERANCE: f64 = 1e-9;
+
+/// A pair that starts inside its counterpart, as reported by
+/// [`ProblemError::InitialPenetration`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Penetration {
+    /// The pair's number.
+    pub pair: usize,
+    /// The contact request that made it, counted from 0.
+    pub request: usize,
+    /// Its first node.
+    pub node: BodyNode,
+    /// How deep the node is inside (`-gap0 > 0`), in length units.
+    pub depth: f64,
+}
+
+/// The message of [`ProblemError::InitialPenetration`]: the deepest pair,
+/// then the pairs in order (at most five).
+pub(super) fn penetration_message(pairs: &[Penetration]) -> String {
+    let listed: Vec<String> = pairs
+        .iter()
+        .take(5)
+        .map(|p| {
+            format!(
+                "pair {} (request {}, node {} of body {}) by {:.3e}",
+                p.pair, p.request, p.node.node, p.node.body, p.depth
+            )
+        })
+        .collect();
+    let more = if pairs.len() > 5 {
+        format!(" and {} more", pairs.len() - 5)
+    } else {
+        String::new()
+    };
+    let deepest = pairs.iter().map(|p| p.depth).fold(0.0_f64, f64::max);
+    format!(
+        "{} contact pair(s) start inside their counterpart, at most {deepest:.3e} deep: {}{more}; \
+         move the bodies apart (or to a touching position), or call \
+         allow_initial_penetration() to let the first step push the nodes out",
+        pairs.len(),
+        listed.join(", ")
+    )
+}
+
+/// A contact error about pair `j` (or request `index`) as an error of the
+/// request that made it.
+fn in_request(requests: &[PairRequest], request: usize, error: ContactError) -> Error {
+    ProblemError::InvalidContactRequest {
+        request,
+        method: requests[request].method(),
+        error,
+    }
+    .into()
+}
+
+/// Map an error of [`ContactSet::new`] about a pair to the request that
+/// made the pair.
+pub(super) fn from_contact_set(
+    requests: &[PairRequest],
+    request_of_pair: &[usize],
+    error: ContactError,
+) -> Error {
+    match error.pair().and_then(|j| request_of_pair.get(j)) {
+        Some(&request) => in_request(requests, request, error),
+        None => error.into(),
+    }
+}
+
+/// The pairs of all requests, in order, and the request each came from.
+/// Checks what only the request knows: its bodies, friction, obstacle,
+/// normal, and that it names at least one node.
+pub(super) fn resolve_pairs(
+    bodies: &[Body],
+    obstacles: &[Obstacle],
+    requests: &[PairRequest],
+) -> Result<(Vec<ContactPair>, Vec<usize>), Error> {
+    let mut pairs = Vec::new();
+    let mut request_of_pair = Vec::new();
+    for (index, request) in requests.iter().enumerate() {
+        let fail = |error: ContactError| in_request(requests, index, error);
+        let first_pair = pairs.len();
+        let check_body = |b: usize| {
+            if b < bodies.len() {
+                Ok(&bodies[b])
+            } else {
+                Err(fail(ContactError::UnknownBody {
+                    pair: first_pair,
+                    body: b,
+                    bodies: bodies.len(),
+                }))
+            }
+        };
+        // A bare coefficient is checked here, so that the error can say
+        // which request it came from.
+        let friction_of = |mu: f64| Friction::coulomb(mu).map_err(fail);
+        let check_normal =
+            |normal: [f64; 2]| crate::contact::unit_normal(normal, "contact normal").map_err(fail);
+        match request {
+            PairRequest::Obstacle {
+                obstacle,
+                body,
+                nodes,
+                friction,
+            } => {
+                let friction = friction_of(*friction)?;
+                obstacles[*obstacle].validate().map_err(fail)?;
+                check_body(*body)?;
+                if nodes.is_empty() {
+                    return Err(fail(ContactError::NoNodes));
+                }
+                pairs.extend(nodes.iter().map(|&node| ContactPair {
+                    node: BodyNode { body: *body, node },
+                    counterpart: Counterpart::Obstacle(*obstacle),
+                    friction,
+                }));
+            }
+            PairRequest::Nodes {
+                first,
+                second,
+                pairs: node_pairs,
+                normal,
+                friction,
+            } => {
+                let friction = friction_of(*friction)?;
+                check_body(*first)?;
+                check_body(*second)?;
+                let normal = check_normal(*normal)?;
+                if node_pairs.is_empty() {
+                    return Err(fail(ContactError::NoNodes));
+                }
+                pairs.extend(node_pairs.iter().map(|&(a, b)| ContactPair {
+                    node: BodyNode {
+                        body: *first,
+                        node: a,
+                    },
+                    counterpart: Counterpart::Node {
+                        node: BodyNode {
+                            body: *second,
+                            node: b,
+                        },
+                        normal,
+                    },
+                    friction,
+                }));
+            }
+            PairRequest::Coincident {
+                first,
+                second,
+                normal,
+                friction,
+            } => {
+                let friction = friction_of(*friction)?;
+                let (a, b) = (check_body(*first)?, check_body(*second)?);
+                let normal = check_normal(*normal)?;
+                if first == second {
+                    return Err(fail(ContactError::SameBody {
+                        pair: first_pair,
+                        body: *first,
+                    }));
+                }
+                let found = coincident_boundary_nodes(a.mesh(), b.mesh(), 1e-6);
+                if found.is_empty() {
+                    return Err(ProblemError::NoCoincidentNodes {
+                        first: *first,
+                        second: *second,
+                    }
+                    .into());
+                }
+                pairs.extend(found.into_iter().map(|(na, nb)| ContactPair {
+                    node: BodyNode {
+                        body: *first,
+                        node: na,
+                    },
+                    counterpart: Counterpart::Node {
+                        node: BodyNode {
+                            body: *second,
+                            node: nb,
+                        },
+                        normal,
+                    },
+                    friction,
+                }));
+            }
+        }
+        request_of_pair.resize(pairs.len(), index);
+    }
+    Ok((pairs, request_of_pair))
+}
+
+/// Every node of a pair is on its body's boundary, and a node-to-node
+/// normal points out of the second body at its node (the pairs' nodes
+/// exist: [`ContactSet::new`] checked them).
+pub(super) fn check_pair_geometry(
+    bodies: &[Body],
+    contact: &ContactSet,
+    requests: &[PairRequest],
+    request_of_pair: &[usize],
+) -> Result<(), Error> {
+    // Per body that any pair uses: the sum of the outward unit normals of
+    // the boundary edges at each node (zero off the boundary), and whether
+    // the node is on the boundary.
+    let mut normals: Vec<Option<Vec<([f64; 2], bool)>>> = vec![None; bodies.len()];
+    let mut node_normal = |n: BodyNode| {
+        let per_node = normals[n.body].get_or_insert_with(|| {
+            let mesh = bodies[n.body].mesh();
+            let x = mesh.nodes();
+            let mut sums = vec![([0.0, 0.0], false); mesh.num_nodes()];
+            for [p, q] in mesh.boundary_edges() {
+                // The body lies to the left of p -> q: the outward normal is
+                // the edge turned by -90 degrees.
+                let d = [x[q][0] - x[p][0], x[q][1] - x[p][1]];
+                let length = d[0].hypot(d[1]);
+                let outward = [d[1] / length, -d[0] / length];
+                for k in [p, q] {
+                    sums[k].0[0] += outward[0];
+                    sums[k].0[1] += outward[1];
+                    sums[k].1 = true;
+                }
+            }
+            sums
+        });
+        per_node[n.node]
+    };
+    for (j, pair) in contact.pairs().iter().enumerate() {
+        let fail = |error| from_contact_set(requests, request_of_pair, error);
+        if !node_normal(pair.node).1 {
+            return Err(fail(ContactError::NotOnBoundary {
+                pair: j,
+                node: pair.node,
+            }));
+        }
+        if let Counterpart::Node { node, normal } = pair.counterpart {
+            let (sum, on_boundary) = node_normal(node);
+            if !on_boundary {
+                return Err(fail(ContactError::NotOnBoundary { pair: j, node }));
+            }
+            let length = sum[0].hypot(sum[1]);
+            // Where the edge normals cancel (a node on a sliver) there is
+            // no outward direction to compare with.
+            if length > 1e-12 {
+                let outward = [sum[0] / length, sum[1] / length];
+                // The normal must lie within the outward cone at the node,
+                // which contains the mean direction of its edges: a normal
+                // at right angles to it or beyond points along or into the
+                // body.
+                if normal[0] * outward[0] + normal[1] * outward[1] <= 1e-6 {
+                    return Err(fail(ContactError::NormalIntoBody {
+                        pair: j,
+                        node,
+                        normal,
+                        outward,
+                    }));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The pairs whose gap at `t = 0` ([`ContactSet::gap0`], after the first
+/// update) is below `-INITIAL_GAP_TOLERANCE` times the smaller element size
+/// of their bodies.
+pub(super) fn initial_penetrations(
+    bodies: &[Body],
+    contact: &ContactSet,
+    request_of_pair: &[usize],
+) -> Vec<Penetration> {
+    let size = |body: usize| bodies[body].mesh().characteristic_length();
+    contact
+        .pairs()
+        .iter()
+        .zip(contact.gap0())
+        .enumerate()
+        .filter_map(|(j, (pair, &gap))| {
+            let h = match pair.counterpart {
+                Counterpart::Obstacle(_) => size(pair.node.body),
+                Counterpart::Node { node, .. } => size(pair.node.body).min(size(node.body)),
+            };
+            (gap < -INITIAL_GAP_TOLERANCE * h).then_some(Penetration {
+                pair: j,
+                request: request_of_pair[j],
+                node: pair.node,
+                depth: -gap,
+            })
+        })
+        .collect()
+}
