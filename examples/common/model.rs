@@ -112,11 +112,9 @@ pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
         .collect()
 }
 
-/// The energy balance of a trapezoidal run, relative to the initial
-/// energy: `(kinetic + elastic) - initial - works`, which is zero to
-/// round-off for the trapezoidal rule.
+/// The energy balance of a trapezoidal run, relative to its largest term
+/// (for these impacts, the initial energy): `(kinetic + elastic) -
+/// initial - works`, which is zero to round-off for the trapezoidal rule.
 pub fn energy_imbalance(simulation: &Simulation) -> f64 {
-    let e = simulation.energies();
-    let initial = simulation.initial_energy();
-    (e.total() - initial - e.external_work - e.contact_work - e.impulse_energy_change) / initial
+    simulation.energies().relative_residual()
 }

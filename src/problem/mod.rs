@@ -29,11 +29,13 @@
 //! ```
 
 mod body;
+pub mod results;
 mod simulation;
 
 pub use crate::contact::BodyId;
 pub use body::Body;
-pub use simulation::{Checkpoint, Energies, Simulation};
+pub use results::{wave_transit_time, WaveTransit};
+pub use simulation::{Checkpoint, Energies, Observation, Simulation};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{
@@ -85,6 +87,14 @@ pub enum ProblemError {
         node: usize,
         /// The component.
         component: usize,
+    },
+    /// A per-body query named a body the problem does not have.
+    #[error("there is no body {body}: the problem has {bodies} bodies, numbered from 0")]
+    UnknownBody {
+        /// The body asked for.
+        body: usize,
+        /// How many bodies the problem has.
+        bodies: usize,
     },
     /// Node-to-node pairing found no coincident nodes.
     #[error("bodies {first} and {second} have no coincident boundary nodes")]
@@ -282,6 +292,14 @@ impl DynamicContactProblemBuilder {
     pub fn time_step(mut self, dt: f64) -> Self {
         self.time_step = Some(dt);
         self
+    }
+
+    /// The smallest element transit time of the bodies added so far,
+    /// `h / c` (see [`wave_transit_time`]): the time step that resolves a
+    /// stress wave, as Examples 1 and 2 of the paper use it; `None` before
+    /// the first body.
+    pub fn suggested_time_step(&self) -> Option<f64> {
+        wave_transit_time(&self.bodies).map(|w| w.time)
     }
 
     /// The LCP solver (default: [`Lemke::default`]).

@@ -7,7 +7,55 @@ use crate::integrator::{Integrator, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
+use super::results::BodyMass;
 use super::{Body, BodyId, LoadFunction, ProblemError};
+use std::ops::ControlFlow;
+
+/// What an observer of [`Simulation::run_until`] may return after each
+/// step: nothing (`()`, go on), [`ControlFlow`] (`Break(())` stops the run
+/// after this step), or either in a `Result` whose error stops the run and
+/// is returned by `run_until`.
+///
+/// In the `Result` forms the error type `E` is the run's error type, so it
+/// must hold the crate's errors too (a failed step): [`Error`] itself,
+/// `Box<dyn std::error::Error>` or any `E: From<Error>`. An output writer's
+/// `Result<(), OutputError>` converts with `.map_err(Error::from)` or `?`
+/// inside a closure returning `Result<(), Error>`.
+pub trait Observation {
+    /// The error type of the run.
+    type Error: From<Error>;
+
+    /// Whether to go on, or the observer's error.
+    fn into_flow(self) -> Result<ControlFlow<()>, Self::Error>;
+}
+
+impl Observation for () {
+    type Error = Error;
+    fn into_flow(self) -> Result<ControlFlow<()>, Error> {
+        Ok(ControlFlow::Continue(()))
+    }
+}
+
+impl Observation for ControlFlow<()> {
+    type Error = Error;
+    fn into_flow(self) -> Result<ControlFlow<()>, Error> {
+        Ok(self)
+    }
+}
+
+impl<E: From<Error>> Observation for Result<(), E> {
+    type Error = E;
+    fn into_flow(self) -> Result<ControlFlow<()>, E> {
+        self.map(|()| ControlFlow::Continue(()))
+    }
+}
+
+impl<E: From<Error>> Observation for Result<ControlFlow<()>, E> {
+    type Error = E;
+    fn into_flow(self) -> Result<ControlFlow<()>, E> {
+        self
+    }
+}
 
 /// Energies of the current state and the works accumulated since `t = 0`.
 ///
@@ -18,9 +66,15 @@ use super::{Body, BodyId, LoadFunction, ProblemError};
 /// kinetic + elastic = initial + external_work + contact_work + impulse_energy_change
 /// ```
 ///
-/// and with `gamma > 1/2` the difference is the numerical dissipation.
+/// and with `gamma > 1/2` the difference is the numerical dissipation:
+/// [`Energies::residual`] is that difference, [`Energies::relative_residual`]
+/// the same relative to the energies involved. `history.csv`
+/// ([`HistoryWriter`](crate::output::HistoryWriter)) writes every term
+/// under the same name and sign.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energies {
+    /// `kinetic + elastic` at `t = 0`.
+    pub initial: f64,
     /// `V^T M V / 2`.
     pub kinetic: f64,
     /// `U^T K U / 2` over all degrees of freedom.
@@ -39,6 +93,51 @@ impl Energies {
     /// `kinetic + elastic`.
     pub fn total(&self) -> f64 {
         self.kinetic + self.elastic
+    }
+
+    /// The work done on the system since `t = 0` by everything outside
+    /// it: `external_work + contact_work + impulse_energy_change` (every
+    /// work term of the balance enters here, so that [`Energies::residual`]
+    /// and `history.csv` stay one balance).
+    pub fn work(&self) -> f64 {
+        self.external_work + self.contact_work + self.impulse_energy_change
+    }
+
+    /// The energy balance's residual, J:
+    /// `kinetic + elastic - initial - external_work - contact_work - impulse_energy_change`.
+    /// Zero to round-off with the trapezoidal rule; with `gamma > 1/2` it
+    /// is minus the energy the scheme dissipated (negative).
+    pub fn residual(&self) -> f64 {
+        self.total() - self.initial - self.work()
+    }
+
+    /// The scale [`Energies::relative_residual`] divides by: the largest
+    /// magnitude of the balance's terms (`initial`, `kinetic`, `elastic`,
+    /// and each work), all of the current state. For an impact it is the
+    /// initial energy; for a body loaded from rest, the external work.
+    pub fn scale(&self) -> f64 {
+        [
+            self.initial,
+            self.kinetic,
+            self.elastic,
+            self.external_work,
+            self.contact_work,
+            self.impulse_energy_change,
+        ]
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(x.abs()))
+    }
+
+    /// [`Energies::residual`] divided by [`Energies::scale`] (0 when every
+    /// term is zero, a body at rest without loads): about `1e-15` for the
+    /// trapezoidal rule.
+    pub fn relative_residual(&self) -> f64 {
+        let scale = self.scale();
+        if scale > 0.0 {
+            self.residual() / scale
+        } else {
+            0.0
+        }
     }
 }
 
@@ -84,6 +183,8 @@ pub struct Simulation {
     outcome: StepOutcome,
     energies: Energies,
     initial_energy: f64,
+    /// Per-body nodal masses and mass matrices, for the per-body results.
+    body_masses: Vec<BodyMass>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -117,6 +218,11 @@ impl Simulation {
         let n_all = dof_map.num_dofs();
         let n_free = dof_map.num_free();
         let pairs = contact.len();
+        let mass_kind = integrator.params().mass_matrix();
+        let body_masses = bodies
+            .iter()
+            .map(|b| BodyMass::new(b, mass_kind))
+            .collect();
         let mut simulation = Simulation {
             bodies,
             dof_map,
@@ -132,11 +238,13 @@ impl Simulation {
             outcome: StepOutcome::default(),
             energies: Energies::default(),
             initial_energy: 0.0,
+            body_masses,
         };
         simulation.evaluate_loads(0.0, true)?;
         simulation.energies.kinetic = simulation.integrator.kinetic_energy();
         simulation.energies.elastic = simulation.integrator.elastic_energy();
         simulation.initial_energy = simulation.energies.total();
+        simulation.energies.initial = simulation.initial_energy;
         // The state at t = 0: every pair open, no force, the initial gaps.
         let c = &mut simulation.outcome;
         c.contact.normal_force = vec![0.0; pairs];
@@ -210,23 +318,47 @@ impl Simulation {
     /// Step until `t_end` (the last step ends at the first multiple of the
     /// time step not before `t_end`, within round-off), calling `observer`
     /// after every completed step.
-    pub fn run_until(
+    ///
+    /// The observer may return nothing, or stop the run early (see
+    /// [`Observation`]): after a [`ControlFlow::Break`] `run_until` returns
+    /// `Ok(())` with the simulation at the step the observer saw (compare
+    /// [`Simulation::time`] with `t_end` to tell), after an error it returns
+    /// that error; a failed step's error is returned as it is, with the
+    /// simulation at its last good step.
+    ///
+    /// ```no_run
+    /// use std::ops::ControlFlow;
+    /// # fn main() -> Result<(), contact2d::Error> {
+    /// let mut simulation = contact2d::paper::oblique_plate(0.4)?.build()?;
+    /// // Stop at the first contact force.
+    /// simulation.run_until(0.2, |s| {
+    ///     if s.last_step().contact.normal_force.iter().any(|&p| p > 0.0) {
+    ///         ControlFlow::Break(())
+    ///     } else {
+    ///         ControlFlow::Continue(())
+    ///     }
+    /// })?;
+    /// # Ok(()) }
+    /// ```
+    pub fn run_until<R: Observation>(
         &mut self,
         t_end: f64,
-        mut observer: impl FnMut(&Simulation),
-    ) -> Result<(), Error> {
+        mut observer: impl FnMut(&Simulation) -> R,
+    ) -> Result<(), R::Error> {
         let dt = self.integrator.time_step();
         if !t_end.is_finite() {
-            return Err(ProblemError::NonFinite {
+            return Err(Error::from(ProblemError::NonFinite {
                 body: 0,
                 field: "end time",
-            }
+            })
             .into());
         }
         let last = (t_end / dt - 1e-9).ceil().max(0.0) as usize;
         while self.step_count() < last {
             self.step()?;
-            observer(self);
+            if observer(self).into_flow()?.is_break() {
+                break;
+            }
         }
         Ok(())
     }
@@ -379,7 +511,11 @@ impl Simulation {
         self.initial_energy
     }
 
-    /// Linear momentum `sum over nodes of (M V)` in x and y (all bodies).
+    /// Linear momentum `sum over nodes of (M V)` in x and y (all bodies),
+    /// over the free degrees of freedom: the momentum the scheme conserves.
+    /// With prescribed nodes it leaves out their rows of `M V`; the
+    /// momentum of each body as a whole, prescribed nodes included, is
+    /// [`Simulation::body_momentum`].
     pub fn momentum(&self) -> [f64; 2] {
         let mass_velocity = self.integrator.mass_velocity();
         let mut p = [0.0, 0.0];
@@ -387,6 +523,92 @@ impl Simulation {
             p[self.dof_map.global_of_free(free) % 2] += mv;
         }
         p
+    }
+
+    /// The index of `body`, or [`ProblemError::UnknownBody`].
+    fn body_index(&self, body: BodyId) -> Result<usize, ProblemError> {
+        let index = body.index();
+        if index < self.bodies.len() {
+            Ok(index)
+        } else {
+            Err(ProblemError::UnknownBody {
+                body: index,
+                bodies: self.bodies.len(),
+            })
+        }
+    }
+
+    /// The mass of `body`, `rho t area`, kg (the sum of its mass matrix's
+    /// entries in one direction; see [`results`](super::results)).
+    ///
+    /// # Errors
+    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
+    pub fn body_mass(&self, body: impl Into<BodyId>) -> Result<f64, ProblemError> {
+        let b = self.body_index(body.into())?;
+        Ok(self.body_masses[b].total())
+    }
+
+    /// The linear momentum of `body`, `integral rho t v dA`, kg m/s:
+    /// `sum_b m_b v_b` with `m_b` the row sums of its mass matrix, exact
+    /// for the consistent and the lumped mass (see
+    /// [`results`](super::results)). Prescribed nodes count with their
+    /// velocity, so for a free body without loads it is conserved.
+    ///
+    /// # Errors
+    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
+    pub fn body_momentum(&self, body: impl Into<BodyId>) -> Result<[f64; 2], ProblemError> {
+        let b = self.body_index(body.into())?;
+        let velocity = &self.velocity()[self.dof_map.body_dof_range(b)];
+        Ok(self.body_masses[b].momentum(velocity))
+    }
+
+    /// The centre of mass of `body` in the current configuration (nodes at
+    /// `X + u`), m.
+    ///
+    /// # Errors
+    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
+    pub fn body_centre_of_mass(&self, body: impl Into<BodyId>) -> Result<[f64; 2], ProblemError> {
+        let b = self.body_index(body.into())?;
+        let displacement = &self.displacement[self.dof_map.body_dof_range(b)];
+        Ok(self.body_masses[b].centre_of_mass(self.bodies[b].mesh().nodes(), displacement))
+    }
+
+    /// The angular momentum of `body` about the origin, kg m^2/s
+    /// (counter-clockwise positive): `integral rho t (x × v) dA` in the
+    /// current configuration, `sum_ab M_ab (x_a × v_b)` over its mass
+    /// matrix (see [`results`](super::results)).
+    ///
+    /// # Errors
+    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
+    pub fn body_angular_momentum(&self, body: impl Into<BodyId>) -> Result<f64, ProblemError> {
+        self.body_angular_momentum_about(body, [0.0, 0.0])
+    }
+
+    /// The angular momentum of `body` about `point`, kg m^2/s:
+    /// `integral rho t ((x - point) × v) dA`; about the centre of mass
+    /// ([`Simulation::body_centre_of_mass`]) it is the spin `I omega` of a
+    /// rigid rotation.
+    ///
+    /// # Errors
+    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
+    pub fn body_angular_momentum_about(
+        &self,
+        body: impl Into<BodyId>,
+        point: [f64; 2],
+    ) -> Result<f64, ProblemError> {
+        let b = self.body_index(body.into())?;
+        let range = self.dof_map.body_dof_range(b);
+        Ok(self.body_masses[b].angular_momentum(
+            self.bodies[b].mesh().nodes(),
+            &self.displacement[range.clone()],
+            &self.velocity()[range],
+            point,
+        ))
+    }
+
+    /// The energy balance's residual now, J ([`Energies::residual`]).
+    pub fn energy_residual(&self) -> f64 {
+        self.energies.residual()
     }
 
     /// The last LCP the simulation solved (see [`Integrator::last_lcp`]).
