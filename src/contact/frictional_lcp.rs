@@ -5,9 +5,17 @@ use faer::{ColRef, MatRef};
 use crate::lcp::{next_matrix_version, Lcp, LcpError, LcpSolution};
 
 /// The status of a contact pair after a solve.
+///
+/// The status is read from the normal force, not from the gap: `Open`
+/// means that the pair carries no normal force, which includes a pair that
+/// just touches (end-of-step gap zero, to round-off, and no force). A count
+/// of `Open` pairs therefore overstates how many have separated; to tell
+/// the two apart, look at the pair's end-of-step gap
+/// ([`ContactSolution::gap`]) relative to the displacements of the step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PairStatus {
-    /// No normal force: the pair is open (or just touching).
+    /// No normal force: the pair is separated *or just touching* (a zero
+    /// gap without force is also `Open`).
     Open,
     /// In contact without slip.
     Stick,
