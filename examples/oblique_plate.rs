@@ -114,9 +114,12 @@ fn run() -> Result<(), Box<dyn Error>> {
             pivots += s.last_step().lcp_pivots;
             let wanted = SNAPSHOT_TIMES.iter().chain([&SHAPE_TIME]);
             if wanted.clone().any(|&t| (s.time() - t).abs() < 1e-9) {
+                let mut panel = floor_panel(s, String::new());
+                // Pair j is bottom node j, so A's mark is that of its pair.
+                panel.nodes[plate::POINT_A].label = "A";
                 snapshots.push(Snapshot {
                     time: s.time(),
-                    panel: floor_panel(s, String::new()),
+                    panel,
                 });
             }
         };
@@ -135,7 +138,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         // The rebound: vertical momentum over mass (the mass: initial
         // momentum over initial velocity).
         let rebound = simulation.momentum()[1] / mass;
-        println!("oblique_plate / {run}");
+        println!(
+            "Example 2 of Kim & Kwak (1996): an elastic plate (8 x 4 cm) falling obliquely at (0.1, -0.1) m/s on a rigid wall, mu = {mu}"
+        );
         println!(
             "  point A: contact from {} to {}  (bar theory: separation at 0.080 s)",
             fmt_time(contact_of_a.0),
@@ -149,12 +154,15 @@ fn run() -> Result<(), Box<dyn Error>> {
         );
         println!("  rebound velocity (momentum / mass): {rebound:.4} m/s (continuum without friction: 0.1000)");
         println!(
-            "  energy: initial {:.4e} J, final kinetic {:.4e} J, elastic {:.4e} J, contact work {:.4e} J, impulses {:.4e} J; balance error {:.1e}",
+            "  energy: initial {:.4e} J, final kinetic {:.4e} J, elastic {:.4e} J, contact work {:.4e} J, impulses {:.4e} J",
             simulation.initial_energy(),
             simulation.energies().kinetic,
             simulation.energies().elastic,
             simulation.energies().contact_work,
             simulation.energies().impulse_energy_change,
+        );
+        println!(
+            "  energy balance error {:.1e} of the initial energy (kinetic + elastic - initial - works, over initial)",
             energy_imbalance(&simulation)
         );
         println!(
@@ -196,19 +204,30 @@ fn run() -> Result<(), Box<dyn Error>> {
         }
     }
 
-    // Figures 7 and 8: displacements of point A.
-    for (stem, title, label, curves) in [
+    // Figures 7 and 8: displacements of point A, with the exact mu = 0
+    // answers: every node slides at 0.1 m/s, and the bottom of a bar that
+    // hits the wall at 0.1 m/s rests on it for 2 H / c = 0.08 s and then
+    // leaves at 0.1 m/s (the literal scheme's rebound is slower, see above).
+    let times = (0..=plate::STEPS).map(|i| i as f64 * plate::TIME_STEP);
+    let sliding: Vec<_> = times.clone().map(|t| (t, 0.1 * t * 1e3)).collect();
+    let rebound = |t: f64| 0.1 * (t - 0.08).max(0.0) * 1e3;
+    let bar: Vec<_> = times.map(|t| (t, rebound(t))).collect();
+    let ux_reference = Series::new("mu = 0, exact: 0.1 t", sliding);
+    let uy_reference = Series::new("mu = 0, bar theory", bar);
+    for (stem, title, label, curves, reference) in [
         (
             "ux_A",
-            "Horizontal displacement U_x of point A",
+            "Horizontal displacement U_x of point A (exact for mu = 0: rigid sliding)",
             "U_x(A) (mm)",
             &ux_curves,
+            ux_reference,
         ),
         (
             "uy_A",
-            "Vertical displacement U_y of point A",
+            "Vertical displacement U_y of point A (bar theory: at rest until 2H/c, then 0.1 m/s)",
             "U_y(A) (mm)",
             &uy_curves,
+            uy_reference,
         ),
     ] {
         line_chart(
@@ -222,6 +241,7 @@ fn run() -> Result<(), Box<dyn Error>> {
                     .map(|(name, points, style)| {
                         Series::new(name, points.clone()).with_style(*style)
                     })
+                    .chain([reference.with_style(LineStyle::Dotted)])
                     .collect(),
             },
         )?;
@@ -230,7 +250,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     mesh_panels(
         &root.join("deformed_t0.05"),
         &MeshFigure {
-            title: "Deformed shape at t = 0.05 s (true scale)",
+            title: "Deformed shape at t = 0.05 s (true scale; A: the bottom-centre node)",
             x_label: "x (m)",
             y_label: "y (m)",
             panels: shapes,
@@ -243,7 +263,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     mesh_panels(
         &root.join("snapshots_mu0.4"),
         &MeshFigure {
-            title: "Transient response for mu = 0.4 (true scale)",
+            title: "Transient response for mu = 0.4 (true scale; A: the bottom-centre node)",
             x_label: "x (m)",
             y_label: "y (m)",
             panels: snapshots_last,

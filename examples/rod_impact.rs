@@ -224,8 +224,14 @@ fn run() -> Result<(), Box<dyn Error>> {
         // The summary.
         let theory = facts.contact_stress;
         let plateau = plateau_impulse / facts.release_time;
+        let damping = if integrator.gamma() == 0.5 {
+            "no numerical damping"
+        } else {
+            "slight numerical damping"
+        };
         println!(
-            "rod_impact / {run} (gamma = {}, beta = {})",
+            "Example 1 of Kim & Kwak (1996): two steel rods in longitudinal impact (0.2 m long at 1 m/s onto 0.1 m at rest), mu = {}, {damping} (gamma = {}, beta = {})",
+            rods::FRICTION,
             integrator.gamma(),
             integrator.beta()
         );
@@ -259,7 +265,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             "numerical dissipation"
         };
         println!(
-            "  energy: initial {:.6e} J, final kinetic {:.6e} J + elastic {:.6e} J; {balance} {:.1e} (relative)",
+            "  energy: initial {:.6e} J, final kinetic {:.6e} J + elastic {:.6e} J; {balance} {:.1e} of the initial energy",
             simulation.initial_energy(),
             simulation.energies().kinetic,
             simulation.energies().elastic,

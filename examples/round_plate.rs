@@ -47,6 +47,8 @@ use contact2d::paper::{self, round};
 use contact2d::prelude::*;
 
 const SHAPE_TIMES_MS: [f64; 8] = [0.0, 0.4, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0];
+/// The paper's names of the contact nodes, left to right.
+const NODE_NAMES: [&str; 9] = ["1", "2", "3", "4", "5", "6", "7", "8", "9"];
 
 fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
@@ -95,7 +97,14 @@ fn run() -> Result<(), Box<dyn Error>> {
         worst_residual = worst_residual.max(s.last_step().lcp_residual);
         pivots += s.last_step().lcp_pivots;
         if SHAPE_TIMES_MS.iter().any(|&t| (t_ms - t).abs() < 1e-6) {
-            shapes.push(floor_panel(s, format!("t = {t_ms:.1} ms")));
+            let mut panel = floor_panel(s, format!("t = {t_ms:.1} ms"));
+            // The first panel numbers the contact nodes as the summary does.
+            if shapes.is_empty() {
+                for (mark, label) in panel.nodes.iter_mut().zip(NODE_NAMES) {
+                    mark.label = label;
+                }
+            }
+            shapes.push(panel);
         }
     };
     // The clock starts before the first write, so that it spans every
@@ -155,7 +164,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     mesh_panels(
         &directory.join("shapes"),
         &MeshFigure {
-            title: "Transient response, mu = 0.1 (true scale)",
+            title: "Transient response, mu = 0.1 (true scale; contact nodes 1-9 numbered at t = 0)",
             x_label: "x (m)",
             y_label: "y (m)",
             panels: shapes,
@@ -198,7 +207,9 @@ fn run() -> Result<(), Box<dyn Error>> {
     };
     // Release order: by the step after the last contact, earliest first.
     let release: [Option<usize>; 9] = last_contact.map(|s| s.map(|s| s + 1));
-    println!("round_plate / mu0.1");
+    println!(
+        "Example 3 of Kim & Kwak (1996): an elastic plate with a round bottom (0.1 m wide, radius 0.25 m) hitting a rigid wall obliquely at (3, -5) m/s, mu = 0.1"
+    );
     println!(
         "  contact order (nodes 1-9): {}   (paper: 5, 6, 4, (7, 3), (8, 2))",
         order(&first_contact, false)
@@ -242,7 +253,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     );
     let e = simulation.energies();
     println!(
-        "  energy: initial {:.5} J, final kinetic {:.5} J + elastic {:.5} J, impulses {:+.3e} J; balance error {:.1e}",
+        "  energy: initial {:.5} J, final kinetic {:.5} J + elastic {:.5} J, impulses {:+.3e} J; balance error {:.1e} of the initial energy",
         simulation.initial_energy(),
         e.kinetic,
         e.elastic,

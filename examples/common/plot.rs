@@ -245,40 +245,91 @@ fn frame<DB: DrawingBackend>(chart: &Chart<'_, DB>, k: Px) -> Drawn<DB> {
     Ok(())
 }
 
-/// Draws legend entries (a square or, with `dots`, a dot in the colour, then
-/// the text): one below the other from `at` (the left end of the first), or
-/// with `across` side by side, centred on `at`.
+/// How a legend entry shows its colour.
+#[derive(Clone, Copy)]
+enum Sample {
+    Square,
+    Dot,
+    Line(LineStyle),
+}
+
+/// The dash and gap lengths of a dashed or dotted line (drawing pixels).
+fn dashes(style: LineStyle, k: Px) -> Option<(u32, u32)> {
+    match style {
+        LineStyle::Dashed => Some((k.n(9.0), k.n(5.0))),
+        LineStyle::Dotted => Some((k.n(2.0), k.n(4.0))),
+        _ => None,
+    }
+}
+
+/// Legend entries (a sample in the colour, then the text) side by side in
+/// rows centred in `area`, from its top; only with `draw` are they drawn.
+/// Returns the height they take, so that a caller can make room for them
+/// outside the data first: a legend never hides data.
 fn legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[(&str, RGBColor)],
-    (dots, across): (bool, bool),
-    at: (i32, i32),
+    entries: &[(&str, RGBColor, Sample)],
+    draw: bool,
     k: Px,
-) -> Drawn<DB> {
-    let (r, font) = (k.i(6.0), k.font(TICK_PX));
-    let (text, spacing) = (2 * r + k.i(10.0), k.i(28.0));
-    let mut widths = Vec::new();
-    for (label, _) in entries {
-        widths.push(text + area.estimate_text_size(label, &font)?.0 as i32);
-    }
-    let total: i32 = widths.iter().map(|w| w + spacing).sum::<i32>() - spacing;
-    let (mut x, mut y) = if across { (at.0 - total / 2, at.1) } else { at };
-    for (&(label, color), width) in entries.iter().zip(widths) {
-        let (centre, edge) = ((x + r, y), k.line(BLACK, 1.0));
-        if dots {
-            area.draw(&Circle::new(centre, r, color.filled()))?;
-            area.draw(&Circle::new(centre, r, edge))?;
-        } else {
-            let corners = [(x, y - r), (x + 2 * r, y + r)];
-            area.draw(&Rectangle::new(corners, color.filled()))?;
-            area.draw(&Rectangle::new(corners, edge))?;
+) -> Drawn<DB, u32> {
+    let (r, font, row) = (k.i(6.0), k.font(TICK_PX), k.i(24.0));
+    let (sample, spacing) = (k.i(34.0), k.i(28.0));
+    let width = area.dim_in_pixel().0 as i32 - 2 * spacing;
+    let mut rows: Vec<Vec<(usize, i32)>> = vec![vec![]];
+    for (i, (label, _, _)) in entries.iter().enumerate() {
+        let w = sample + k.i(8.0) + area.estimate_text_size(label, &font)?.0 as i32;
+        let used: i32 = rows[rows.len() - 1].iter().map(|e| e.1 + spacing).sum();
+        if used + w > width && used > 0 {
+            rows.push(vec![]);
         }
-        let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw(&Text::new(label.to_string(), (x + text, y), style))?;
-        x += i32::from(across) * (width + spacing);
-        y += i32::from(!across) * k.i(22.0);
+        let last = rows.len() - 1;
+        rows[last].push((i, w));
     }
-    Ok(())
+    for (j, entries_of_row) in rows.iter().enumerate().filter(|_| draw) {
+        let total: i32 = entries_of_row.iter().map(|e| e.1 + spacing).sum::<i32>() - spacing;
+        let (mut x, y) = (
+            area.dim_in_pixel().0 as i32 / 2 - total / 2,
+            row / 2 + j as i32 * row,
+        );
+        for &(i, w) in entries_of_row {
+            let (label, color, how) = entries[i];
+            let (line, edge) = (k.line(color, 2.0), k.line(BLACK, 1.0));
+            let (centre, corners) = (
+                (x + sample / 2, y),
+                [(x + sample / 2 - r, y - r), (x + sample / 2 + r, y + r)],
+            );
+            match how {
+                Sample::Square => {
+                    area.draw(&Rectangle::new(corners, color.filled()))?;
+                    area.draw(&Rectangle::new(corners, edge))?;
+                }
+                Sample::Dot => {
+                    area.draw(&Circle::new(centre, r, color.filled()))?;
+                    area.draw(&Circle::new(centre, r, edge))?;
+                }
+                Sample::Line(style) => {
+                    let path = vec![(x, y), (x + sample, y)];
+                    match dashes(style, k) {
+                        Some((dash, gap)) => {
+                            area.draw(&DashedPathElement::new(path, dash, gap, line))?
+                        }
+                        None => area.draw(&PathElement::new(path, line))?,
+                    }
+                    if style == LineStyle::LineAndMarkers {
+                        area.draw(&Circle::new(centre, k.i(4.0), line))?;
+                    }
+                }
+            }
+            let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
+            area.draw(&Text::new(
+                label.to_string(),
+                (x + sample + k.i(8.0), y),
+                style,
+            ))?;
+            x += w + spacing;
+        }
+    }
+    Ok((rows.len() as i32 * row) as u32 * u32::from(!entries.is_empty()))
 }
 
 /// How a series is drawn; its colour is that of its place in [`PALETTE`].
@@ -343,31 +394,6 @@ pub fn line_chart(stem: &Path, chart: &LineChart) -> PlotResult {
     render(stem, chart)
 }
 
-/// The first corner `(right, top)` (upper right, upper left, lower right,
-/// lower left) where a box of `size` covers none of the `lines`, everything
-/// in fractions of the plotting area; lines count by points sampled along
-/// them.
-fn free_corner(lines: &[Vec<(f64, f64)>], size: (f64, f64)) -> Option<(bool, bool)> {
-    let corners = [(true, true), (false, true), (true, false), (false, false)];
-    let mut hit = [false; 4];
-    for w in lines.iter().flat_map(|line| line.windows(2)) {
-        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
-        let steps = ((x1 - x0).hypot(y1 - y0) / 0.005).ceil().clamp(1.0, 400.0);
-        for s in 0..=steps as usize {
-            let t = s as f64 / steps;
-            let (x, y) = (x0 + t * (x1 - x0), y0 + t * (y1 - y0));
-            for (h, &(right, top)) in hit.iter_mut().zip(&corners) {
-                // Right (top): in the last `size` of the unit interval.
-                let inside = |v: f64, end: bool, size: f64| {
-                    (v - 0.5).abs() >= 0.5 - size && (v > 0.5) == end
-                };
-                *h |= inside(x, right, size.0) && inside(y, top, size.1);
-            }
-        }
-    }
-    (0..4).find(|&i| !hit[i]).map(|i| corners[i])
-}
-
 impl Figure for LineChart<'_> {
     fn size(&self) -> (u32, u32) {
         (900, 560)
@@ -375,86 +401,40 @@ impl Figure for LineChart<'_> {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
         let area = titled(root, (self.title, TITLE_PX, 0.0), k)?;
-        let points = || self.series.iter().flat_map(|s| s.points.iter());
-        let x = padded(points().map(|p| p.0));
-        let mut y = padded(points().map(|p| p.1));
-
-        // The legend box (as plotters sizes it), and a corner of the
-        // plotting area where it hides no data; if there is none, the y
-        // range grows to make room above the data.
-        let font = k.font(TICK_PX);
-        let named: Vec<&Series> = self.series.iter().filter(|s| !s.name.is_empty()).collect();
-        let mut text_w = 0;
-        for s in &named {
-            text_w = text_w.max(area.estimate_text_size(s.name, &font)?.0 as i32);
-        }
-        let (margin, sample, inset) = (k.i(8.0), k.i(44.0), k.i(10.0));
-        let rows = named.len() as f64 * 1.25 * TICK_PX;
-        let legend_box = (text_w + sample + 2 * margin, k.i(rows) + 2 * margin);
-        let (w, h) = area.dim_in_pixel();
-        let plot = ((w - k.n(102.0)) as f64, (h - k.n(68.0)) as f64);
-        let fraction = (
-            (legend_box.0 + 2 * inset) as f64 / plot.0,
-            (legend_box.1 + 2 * inset) as f64 / plot.1,
-        );
-        let unit = |p: &(f64, f64)| ((p.0 - x.0) / (x.1 - x.0), (p.1 - y.0) / (y.1 - y.0));
-        let lines: Vec<Vec<_>> = self
+        // The legend in rows between the title and the chart.
+        let color = |i: usize| PALETTE[i % PALETTE.len()];
+        let named = self
             .series
             .iter()
-            .map(|s| s.points.iter().map(unit).collect())
+            .enumerate()
+            .filter(|(_, s)| !s.name.is_empty());
+        let entries: Vec<_> = named
+            .map(|(i, s)| (s.name, color(i), Sample::Line(s.style)))
             .collect();
-        let (right, top) = free_corner(&lines, fraction).unwrap_or_else(|| {
-            y.1 = y.0 + (y.1 - y.0) / (1.0 - fraction.1).max(0.3);
-            (true, true)
-        });
+        let (band, area) = area.split_vertically(legend(&area, &entries, false, k)?);
+        legend(&band, &entries, true, k)?;
 
+        let points = || self.series.iter().flat_map(|s| s.points.iter());
+        let x = padded(points().map(|p| p.0));
+        let y = padded(points().map(|p| p.1));
         let mut chart = builder(&area, [10.0, 20.0, 8.0], [52.0, 72.0], k);
         let mut chart = chart.build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-        let labels = (10, (plot.1 / (55.0 * k.0)).clamp(3.0, 10.0) as usize);
+        let plot_h = chart.plotting_area().dim_in_pixel().1 as f64 / k.0;
+        let labels = (10, (plot_h / 55.0).clamp(3.0, 10.0) as usize);
         style_axes(&mut chart, (self.x_label, self.y_label), labels, k).draw()?;
-
-        let length = sample - k.i(12.0);
         for (i, series) in self.series.iter().enumerate() {
-            let color = PALETTE[i % PALETTE.len()];
-            let line = k.line(color, 2.0);
+            let line = k.line(color(i), 2.0);
             let points = series.points.iter().copied();
             let points = points.filter(|p| p.0.is_finite() && p.1.is_finite());
             let marker = k.n(4.0) * u32::from(series.style == LineStyle::LineAndMarkers);
-            // A solid line is one dash, as long as the legend sample there.
-            let (dash, gap) = match series.style {
-                LineStyle::Dashed => (k.n(9.0), k.n(5.0)),
-                LineStyle::Dotted => (k.n(2.0), k.n(4.0)),
-                _ => (length as u32, 1),
+            match dashes(series.style, k) {
+                Some((dash, gap)) => {
+                    chart.draw_series(DashedLineSeries::new(points, dash, gap, line))?
+                }
+                None => chart.draw_series(LineSeries::new(points, line).point_size(marker))?,
             };
-            let annotation = if dash == length as u32 {
-                chart.draw_series(LineSeries::new(points, line).point_size(marker))?
-            } else {
-                chart.draw_series(DashedLineSeries::new(points, dash, gap, line))?
-            };
-            if !series.name.is_empty() {
-                annotation.label(series.name).legend(move |(x, y)| {
-                    let path = vec![(x, y), (x + length, y)];
-                    let circle = Circle::new((x + length / 2, y), marker, line);
-                    EmptyElement::at((0, 0))
-                        + DashedPathElement::new(path, dash, gap, line)
-                        + circle
-                });
-            }
         }
-        frame(&chart, k)?;
-        if !named.is_empty() {
-            let (pw, ph) = chart.plotting_area().dim_in_pixel();
-            let left = inset + i32::from(right) * (pw as i32 - legend_box.0 - 2 * inset);
-            let upper = inset + i32::from(!top) * (ph as i32 - legend_box.1 - 2 * inset);
-            let mut labels = chart.configure_series_labels();
-            labels.position(SeriesLabelPosition::Coordinate(left, upper));
-            labels.margin(margin as u32).legend_area_size(sample as u32);
-            labels.background_style(WHITE.mix(0.9)).label_font(font);
-            labels
-                .border_style(k.line(RGBColor(170, 170, 170), 1.0))
-                .draw()?;
-        }
-        Ok(())
+        frame(&chart, k)
     }
 }
 
@@ -510,7 +490,10 @@ impl Figure for StatusMap<'_> {
             .filter(|&t| t > start)
             .unwrap_or(start + 1.0);
         let area = titled(root, (self.title, TITLE_PX, 0.0), k)?;
-        let (main, side) = area.split_horizontally(area.dim_in_pixel().0 - k.n(110.0));
+        let legend_of = |(label, color): (&'static str, RGBColor)| (label, color, Sample::Square);
+        let entries: Vec<_> = status_legend().into_iter().map(legend_of).collect();
+        let (band, main) = area.split_vertically(legend(&area, &entries, false, k)?);
+        legend(&band, &entries, true, k)?;
         let rows = -0.5..pairs.max(1) as f64 - 0.5;
         let mut chart = builder(&main, [10.0, 16.0, 8.0], [52.0, 64.0], k);
         let mut chart = chart.build_cartesian_2d(start..end, rows)?;
@@ -543,27 +526,27 @@ impl Figure for StatusMap<'_> {
         let labels = (10, pairs.max(1));
         let mut mesh = style_axes(&mut chart, (self.x_label, self.y_label), labels, k);
         mesh.disable_mesh().y_label_formatter(&integer).draw()?;
-        frame(&chart, k)?;
-        let entries = status_legend();
-        legend(&side, &entries, (false, false), (k.i(4.0), k.i(22.0)), k)
+        frame(&chart, k)
     }
 }
 
 /// A node drawn as a dot with a black outline, e.g. a contact node
-/// coloured by its status.
+/// coloured by its status, and its label (if any) above it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeMark {
     /// Position (deformed), in the mesh's units.
     pub at: [f64; 2],
     /// Fill colour.
     pub color: RGBColor,
+    /// Text above the dot on a white ground, e.g. "A"; empty: none.
+    pub label: &'static str,
 }
 
 impl NodeMark {
     /// A node coloured by a contact status ([`status_style`]).
     pub fn status(at: [f64; 2], status: PairStatus) -> Self {
-        let color = status_style(status).0;
-        NodeMark { at, color }
+        let (color, label) = (status_style(status).0, "");
+        NodeMark { at, color, label }
     }
 }
 
@@ -752,6 +735,21 @@ impl Figure for MeshFigure<'_> {
                 let (at, r) = ((node.at[0], node.at[1]), k.n(5.0));
                 let dot = Circle::new(at, r, node.color.filled());
                 chart.draw_series([dot, Circle::new(at, r, k.line(BLACK, 1.0))])?;
+                if !node.label.is_empty() {
+                    // Above the node, on a framed white ground: below it
+                    // the panel ends at the floor's hatching.
+                    let style = k.font(TICK_PX).pos(Pos::new(HPos::Center, VPos::Bottom));
+                    let (w, h, r) = (
+                        k.i(4.5 * node.label.len() as f64 + 3.0),
+                        k.i(TICK_PX + 2.0),
+                        r as i32,
+                    );
+                    let corners = [(-w, -r - 3 - h), (w, -r - 3)];
+                    let fill = Rectangle::new(corners, WHITE.filled());
+                    let edge = Rectangle::new(corners, k.line(BLACK, 1.0));
+                    let text = Text::new(node.label, (0, -r - 3), style);
+                    chart.draw_series([EmptyElement::at(at) + fill + edge + text])?;
+                }
             }
             frame(&chart, k)?;
             let (_, rows) = chart.plotting_area().get_pixel_range();
@@ -790,10 +788,13 @@ impl Figure for MeshFigure<'_> {
             );
             strip.draw(&Text::new(fig.field_label.to_string(), at, style))?;
         }
-        if !fig.node_legend.is_empty() {
-            let at = (grid.dim_in_pixel().0 as i32 / 2, legend_h as i32 / 2);
-            legend(&legend_area, &fig.node_legend, (true, true), at, k)?;
-        }
+        let dots: Vec<_> = fig
+            .node_legend
+            .iter()
+            .map(|&(l, c)| (l, c, Sample::Dot))
+            .collect();
+        let (under_grid, _) = legend_area.split_horizontally(grid.dim_in_pixel().0);
+        legend(&under_grid.margin(k.n(6.0), 0, 0, 0), &dots, true, k)?;
         Ok(())
     }
 }
