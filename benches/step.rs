@@ -58,12 +58,12 @@ fn time_steps(simulation: &mut Simulation, iterations: u64) -> Duration {
     let checkpoint = simulation.checkpoint();
     let mut total = Duration::ZERO;
     for _ in 0..iterations {
-        simulation.restore(&checkpoint);
+        simulation.restore(&checkpoint).unwrap();
         let started = Instant::now();
         black_box(simulation.step().unwrap());
         total += started.elapsed();
     }
-    simulation.restore(&checkpoint);
+    simulation.restore(&checkpoint).unwrap();
     total
 }
 

@@ -36,6 +36,10 @@ pub enum Error {
     /// An invalid problem description.
     #[error(transparent)]
     Problem(#[from] crate::problem::ProblemError),
+    /// A request to a running simulation that cannot be carried out: see
+    /// [`crate::problem::SimulationError`].
+    #[error(transparent)]
+    Simulation(#[from] crate::problem::SimulationError),
     /// Writing results failed.
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),

@@ -343,6 +343,7 @@ impl ActiveSet {
                 source,
                 lcp: Box::new(lcp.lcp().clone()),
             })?;
+        check_solution(solver.name(), lcp.lcp().dim(), &self.solution)?;
         outcome.lcp_solves += 1;
         outcome.lcp_dimension = lcp.lcp().dim();
         outcome.lcp_pivots += self.solution.pivots();
@@ -350,4 +351,32 @@ impl ActiveSet {
         outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
         Ok(())
     }
+}
+
+/// A solver's `Ok` is a promise that `solution` solves the LCP of
+/// dimension `dim`; a solver from outside the crate may break it, and the
+/// step reads the solution by index and into the state, so its dimension
+/// and finiteness are checked (`3 nc` values each for `z` and `w`).
+fn check_solution(solver: &'static str, dim: usize, solution: &LcpSolution) -> Result<(), Failure> {
+    let invalid = |problem: String| Failure::InvalidSolution {
+        solver,
+        problem,
+        expected: dim,
+    };
+    if solution.z().len() != dim || solution.w().len() != dim {
+        return Err(invalid(format!(
+            "with {} values of z and {} of w",
+            solution.z().len(),
+            solution.w().len()
+        )));
+    }
+    for (name, values) in [("z", solution.z()), ("w", solution.w())] {
+        if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+            return Err(invalid(format!(
+                "with a value that is not finite ({name}[{i}] = {})",
+                values[i]
+            )));
+        }
+    }
+    Ok(())
 }

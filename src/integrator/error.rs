@@ -83,6 +83,108 @@ pub enum StepError {
         /// Number of pairs in contact.
         pairs: usize,
     },
+    /// The state at the end of the step is not finite (or so large that
+    /// its energy overflows): the loads or the initial state are far out
+    /// of scale, or a load returned a value that is not finite. The step
+    /// was not taken.
+    #[error(
+        "step {step} (from t = {time:.6e}) failed: the new state is not finite: {quantity} = {value:e}{}",
+        describe_entry(*.entry)
+    )]
+    NonFiniteState {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The first quantity of the end of the step found not finite
+        /// (`"the kinetic energy"`, `"the elastic energy"`, `"the work of
+        /// the loads"`, `"the work of the contact forces"`).
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The first entry of the new displacement or velocity that is not
+        /// finite, if any is (a state whose entries are finite but whose
+        /// energy overflows has none).
+        entry: Option<NonFiniteEntry>,
+    },
+    /// The LCP solver returned `Ok` with something that is not a solution
+    /// of the LCP it was given: of another dimension, or not finite. This
+    /// is a defect of the solver (a solver of this crate never does it).
+    #[error("step {step} (from t = {time:.6e}) failed: the LCP solver \"{solver}\" returned a solution {problem} for an LCP of dimension {expected}")]
+    InvalidSolution {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The solver's [`name`](crate::lcp::LcpSolver::name).
+        solver: &'static str,
+        /// What is wrong (`"of dimension 0"`, `"with a value that is not
+        /// finite (z[4] = NaN)"`).
+        problem: String,
+        /// The dimension of the LCP.
+        expected: usize,
+    },
+    /// A load returned a value that is not finite.
+    #[error("step {step} (from t = {time:.6e}) failed: the load at t = {load_time:.6e} is {value} at body {body}, node {node}, {} component (global DOF {dof})", component_name(*.component))]
+    NonFiniteLoad {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The time the load was evaluated at (the end of the step).
+        load_time: f64,
+        /// The body.
+        body: usize,
+        /// The node of the body.
+        node: usize,
+        /// The component (0 = x, 1 = y).
+        component: usize,
+        /// The degree of freedom in the global numbering.
+        dof: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// Where a non-finite value of a state was found: the free degree of
+/// freedom, and, when the step was taken by a
+/// [`Simulation`](crate::problem::Simulation) (which knows the bodies),
+/// the body, node and component.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NonFiniteEntry {
+    /// `"displacement"` or `"velocity"`.
+    pub field: &'static str,
+    /// The free degree of freedom (the integrator's numbering).
+    pub free_dof: usize,
+    /// The value.
+    pub value: f64,
+    /// `(body, node, component)`, if known (component 0 = x, 1 = y).
+    pub node: Option<(usize, usize, usize)>,
+}
+
+fn describe_entry(entry: Option<NonFiniteEntry>) -> String {
+    match entry {
+        None => String::new(),
+        Some(e) => match e.node {
+            Some((body, node, component)) => format!(
+                " (first non-finite entry: {} {} at body {body}, node {node}, {} component)",
+                e.field,
+                e.value,
+                component_name(component)
+            ),
+            None => format!(
+                " (first non-finite entry: {} {} at free DOF {})",
+                e.field, e.value, e.free_dof
+            ),
+        },
+    }
+}
+
+fn component_name(component: usize) -> &'static str {
+    match component {
+        0 => "x",
+        _ => "y",
+    }
 }
 
 impl StepError {
@@ -91,7 +193,10 @@ impl StepError {
         match self {
             StepError::Lcp { step, .. }
             | StepError::InvalidLcp { step, .. }
-            | StepError::SingularImpulseSystem { step, .. } => *step,
+            | StepError::SingularImpulseSystem { step, .. }
+            | StepError::NonFiniteState { step, .. }
+            | StepError::InvalidSolution { step, .. }
+            | StepError::NonFiniteLoad { step, .. } => *step,
         }
     }
 
@@ -100,7 +205,10 @@ impl StepError {
         match self {
             StepError::Lcp { time, .. }
             | StepError::InvalidLcp { time, .. }
-            | StepError::SingularImpulseSystem { time, .. } => *time,
+            | StepError::SingularImpulseSystem { time, .. }
+            | StepError::NonFiniteState { time, .. }
+            | StepError::InvalidSolution { time, .. }
+            | StepError::NonFiniteLoad { time, .. } => *time,
         }
     }
 
@@ -119,7 +227,19 @@ impl StepError {
 pub(super) enum Failure {
     Lcp { source: LcpError, lcp: Box<Lcp> },
     InvalidLcp { source: LcpError },
-    SingularImpulseSystem { pairs: usize },
+    SingularImpulseSystem {
+        pairs: usize,
+    },
+    NonFiniteState {
+        quantity: &'static str,
+        value: f64,
+        entry: Option<NonFiniteEntry>,
+    },
+    InvalidSolution {
+        solver: &'static str,
+        problem: String,
+        expected: usize,
+    },
 }
 
 impl Failure {
@@ -136,6 +256,28 @@ impl Failure {
             Failure::SingularImpulseSystem { pairs } => {
                 StepError::SingularImpulseSystem { step, time, pairs }
             }
+            Failure::NonFiniteState {
+                quantity,
+                value,
+                entry,
+            } => StepError::NonFiniteState {
+                step,
+                time,
+                quantity,
+                value,
+                entry,
+            },
+            Failure::InvalidSolution {
+                solver,
+                problem,
+                expected,
+            } => StepError::InvalidSolution {
+                step,
+                time,
+                solver,
+                problem,
+                expected,
+            },
         }
     }
 }

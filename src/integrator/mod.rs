@@ -140,6 +140,6 @@ mod parameters;
 pub(crate) mod state;
 mod step;
 
-pub use error::{IntegratorError, StepError};
+pub use error::{IntegratorError, NonFiniteEntry, StepError};
 pub use parameters::{Factorization, ImpactCorrection, KimKwak};
 pub use step::{Integrator, StepOutcome};

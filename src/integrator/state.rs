@@ -12,7 +12,7 @@ use crate::contact::ContactSet;
 use crate::linalg::ContactOrderedCholesky;
 
 use super::operators::MassInverse;
-use super::{KimKwak, StepOutcome};
+use super::{KimKwak, NonFiniteEntry, StepOutcome};
 
 /// How often (in steps) `K U`, `M V` and `K V` are recomputed as products
 /// instead of updated from the increment (see [`State::next_products`]):
@@ -248,6 +248,14 @@ pub(crate) struct State {
     next_stiffness_velocity: Vec<f64>,
     /// Whether `p3` is nonzero.
     next_pending: bool,
+    /// `p3` (lazy velocity), kept apart from `p1` until the step is
+    /// committed, so that a step that fails after it leaves the state whole.
+    next_pending_impulse: Vec<f64>,
+    /// `V3_c` whenever `p3` is nonzero (see [`Velocity`]'s field of the
+    /// same purpose), kept apart for the same reason.
+    next_end_contact_velocity: Vec<f64>,
+    /// [`State::steps_since_exact_products`] after the step.
+    next_steps_since_exact_products: usize,
     /// `M^-1 D^T I`, the velocity jump of the impulses (not lazy).
     impulse_velocity: Vec<f64>,
     /// `D_c^T (P + (gamma/(beta dt)) I)`, the contact term of the solve.
@@ -286,6 +294,9 @@ impl State {
             next_mass_velocity: zeros.clone(),
             next_stiffness_velocity: zeros.clone(),
             next_pending: false,
+            next_pending_impulse: vec![0.0; m],
+            next_end_contact_velocity: vec![0.0; m],
+            next_steps_since_exact_products: 0,
             impulse_velocity: zeros,
             contact_forces: vec![0.0; m],
             contact_impulses: vec![0.0; m],
@@ -439,14 +450,14 @@ impl State {
         }
         let mut pending = false;
         if lazy {
-            let velocity = &mut self.velocity;
-            for (p, &g) in velocity
-                .pending_impulse
+            for ((p3, &p1), &g) in self
+                .next_pending_impulse
                 .iter_mut()
+                .zip(&self.velocity.pending_impulse)
                 .zip(&self.contact_impulses)
             {
-                *p = g - *p;
-                pending |= *p != 0.0;
+                *p3 = g - p1;
+                pending |= *p3 != 0.0;
             }
         }
         self.next_pending = pending;
@@ -496,14 +507,14 @@ impl State {
                 &mut self.next_mass_velocity,
             );
             if self.next_pending {
-                for (&d, &p) in contact_dofs.iter().zip(&self.velocity.pending_impulse) {
+                for (&d, &p) in contact_dofs.iter().zip(&self.next_pending_impulse) {
                     self.next_mass_velocity[d] -= p;
                 }
             }
             if needs_stiffness_velocity {
                 matrices.stiffness_times(&self.next_velocity, &mut self.next_stiffness_velocity);
             }
-            self.steps_since_exact_products = 0;
+            self.next_steps_since_exact_products = 0;
         } else {
             // q goes into next_stiffness_displacement, then becomes K U3.
             matrices.stiffness_times(&self.increment, &mut self.next_stiffness_displacement);
@@ -533,7 +544,7 @@ impl State {
             {
                 mv3[d] += dt * f - g;
             }
-            self.steps_since_exact_products += 1;
+            self.next_steps_since_exact_products = self.steps_since_exact_products + 1;
         }
     }
 
@@ -546,16 +557,15 @@ impl State {
         mass_block: &Mat<f64>,
     ) -> f64 {
         if self.next_pending {
-            let velocity = &mut self.velocity;
             contact_velocity_of(
                 &self.next_velocity,
                 contact_dofs,
                 mass_block,
-                &velocity.pending_impulse,
-                &mut velocity.end_contact_velocity,
+                &self.next_pending_impulse,
+                &mut self.next_end_contact_velocity,
             );
             0.5 * (dot(&self.next_velocity, &self.next_mass_velocity)
-                - dot(&velocity.pending_impulse, &velocity.end_contact_velocity))
+                - dot(&self.next_pending_impulse, &self.next_end_contact_velocity))
         } else {
             0.5 * dot(&self.next_velocity, &self.next_mass_velocity)
         }
@@ -604,8 +614,38 @@ impl State {
                 &mut self.next_stiffness_velocity,
             );
         }
+        std::mem::swap(
+            &mut self.velocity.pending_impulse,
+            &mut self.next_pending_impulse,
+        );
+        if self.next_pending {
+            std::mem::swap(
+                &mut self.velocity.end_contact_velocity,
+                &mut self.next_end_contact_velocity,
+            );
+        }
         self.velocity.pending = self.next_pending;
         self.velocity.formed.forget();
+        self.steps_since_exact_products = self.next_steps_since_exact_products;
         self.step_count += 1;
+    }
+
+    /// The first entry of `U3`, then of `V3` (or `W3`, `p3`), that is not
+    /// finite, if any: where a non-finite end of step shows first. (`W3`
+    /// and `p3` are finite exactly when `V3` is.)
+    pub(crate) fn first_non_finite(&self) -> Option<NonFiniteEntry> {
+        let find = |field: &'static str, values: &[f64]| {
+            values
+                .iter()
+                .position(|x| !x.is_finite())
+                .map(|free_dof| NonFiniteEntry {
+                    field,
+                    free_dof,
+                    value: values[free_dof],
+                    node: None,
+                })
+        };
+        find("displacement", &self.next_displacement)
+            .or_else(|| find("velocity", &self.next_velocity))
     }
 }

@@ -54,6 +54,20 @@ pub struct StepOutcome {
 }
 
 impl StepOutcome {
+    /// Storage for `pairs` pairs, so that the steps that write into it
+    /// do not allocate.
+    fn with_pairs(pairs: usize) -> StepOutcome {
+        let mut outcome = StepOutcome::default();
+        outcome.start(pairs);
+        let c = &mut outcome.contact;
+        c.normal_force.resize(pairs, 0.0);
+        c.tangential_force.resize(pairs, 0.0);
+        c.gap.resize(pairs, 0.0);
+        c.slip.resize(pairs, 0.0);
+        c.status.resize(pairs, crate::contact::PairStatus::Open);
+        outcome
+    }
+
     /// At the start of a step: no impulse, no LCP solved yet, one entry
     /// per pair.
     fn start(&mut self, pairs: usize) {
@@ -87,6 +101,10 @@ pub struct Integrator {
     free: FreeMotion,
     active_set: ActiveSet,
     impulses: Impulses,
+    /// The report of the step being computed; swapped with the caller's
+    /// on success, so that a failed step leaves the last good report as
+    /// it leaves the state.
+    scratch: StepOutcome,
 }
 
 impl Integrator {
@@ -137,6 +155,7 @@ impl Integrator {
             free: FreeMotion::new(n, m, nc),
             active_set,
             impulses: Impulses::new(nc),
+            scratch: StepOutcome::with_pairs(nc),
             operators,
             matrices,
         })
@@ -260,7 +279,19 @@ impl Integrator {
     /// the contact operators are rebuilt when its
     /// [`rows_version`](ContactSet::rows_version) changed); `load_start`
     /// and `load_end` are the external loads `F(t_n)`, `F(t_n + dt)` on the
-    /// free degrees of freedom. On error the state is unchanged.
+    /// free degrees of freedom.
+    ///
+    /// On success `outcome` holds the step's report. The step is computed
+    /// into storage of the integrator's and exchanged with `outcome` at
+    /// the end (pass the same `outcome` at every step, and no step
+    /// allocates). On error nothing changes: the state, the step count and
+    /// `outcome` (the last good step's report) are those before the call,
+    /// and the step can be tried again (for example with another solver).
+    ///
+    /// # Errors
+    /// [`StepError`]: the LCP could not be formed or solved, the solver
+    /// returned something that is not a solution, the impulse system is
+    /// singular, or the new state is not finite.
     ///
     /// # Panics
     /// If a load vector's length is not the number of free degrees of
@@ -274,8 +305,13 @@ impl Integrator {
         outcome: &mut StepOutcome,
     ) -> Result<(), StepError> {
         let (step, time) = (self.state.step_count + 1, self.time());
-        self.solution_procedure(contact, load_start, load_end, solver, outcome)
-            .map_err(|failure| failure.at(step, time))
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let result = self.solution_procedure(contact, load_start, load_end, solver, &mut scratch);
+        if result.is_ok() {
+            std::mem::swap(outcome, &mut scratch);
+        }
+        self.scratch = scratch;
+        result.map_err(|failure| failure.at(step, time))
     }
 
     /// The solution procedure of the paper, steps 1 to 4, then the products
@@ -345,6 +381,28 @@ impl Integrator {
         outcome.contact_work = self
             .state
             .contact_work(contact, &operators.contact_dofs, outcome);
+        // A non-finite entry of U3 or V3 makes a dot product with it
+        // non-finite (`inf * 0` is NaN), so these sums check the whole
+        // new state at no cost of its own; a state whose energy overflows
+        // is refused too.
+        for (quantity, value) in [
+            ("the kinetic energy", outcome.kinetic_energy),
+            ("the elastic energy", outcome.elastic_energy),
+            ("the work of the loads", outcome.external_work),
+            ("the work of the contact forces", outcome.contact_work),
+            (
+                "the energy change of the impulses",
+                outcome.impulse_energy_change,
+            ),
+        ] {
+            if !value.is_finite() {
+                return Err(Failure::NonFiniteState {
+                    quantity,
+                    value,
+                    entry: self.state.first_non_finite(),
+                });
+            }
+        }
 
         self.state.commit(&params);
         self.active_set.record_closed(&outcome.contact.status);

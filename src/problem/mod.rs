@@ -33,7 +33,7 @@ mod simulation;
 
 pub use crate::contact::BodyId;
 pub use body::Body;
-pub use simulation::{Checkpoint, Energies, Simulation};
+pub use simulation::{Checkpoint, Energies, Simulation, SimulationError};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{

@@ -3,11 +3,67 @@
 use crate::assembly::DofMap;
 use crate::contact::ContactSet;
 use crate::integrator::state::FormedOnRequest;
-use crate::integrator::{Integrator, StepOutcome};
+use crate::integrator::{Integrator, StepError, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
-use super::{Body, BodyId, LoadFunction, ProblemError};
+use super::{Body, BodyId, LoadFunction};
+
+/// A request to a running [`Simulation`] that cannot be carried out; the
+/// simulation is unchanged.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimulationError {
+    /// [`Simulation::run_until`] with an end time that is not finite.
+    #[error("run_until: the end time {t_end} is not finite")]
+    NonFiniteEndTime {
+        /// The end time given.
+        t_end: f64,
+    },
+    /// [`Simulation::run_until`] with an end time before the current time
+    /// (by more than round-off): the simulation cannot go back; restore a
+    /// [`Checkpoint`] for that.
+    #[error("run_until: the end time {t_end:e} is before the current time {time:e} (step {step}); restore a checkpoint to go back")]
+    EndTimeBeforeNow {
+        /// The end time given.
+        t_end: f64,
+        /// The current time.
+        time: f64,
+        /// The current step count.
+        step: usize,
+    },
+    /// [`Simulation::restore`] with a checkpoint of a simulation of another
+    /// problem: another number of degrees of freedom (all, or free), of
+    /// contact pairs, or another time step.
+    #[error("restore: the checkpoint comes from another problem: its {what} is {found}, this simulation's is {expected}")]
+    ForeignCheckpoint {
+        /// What differs (`"number of degrees of freedom"`, `"time step"`, ...).
+        what: &'static str,
+        /// The checkpoint's.
+        found: f64,
+        /// This simulation's.
+        expected: f64,
+    },
+    /// A load returned a value that is not finite at `t = 0`, when the
+    /// simulation was built (at a later time the step reports it:
+    /// [`StepError::NonFiniteLoad`]).
+    #[error("the load at t = 0 is {value} at body {body}, node {node}, {} component (global DOF {dof})", if *.component == 0 { "x" } else { "y" })]
+    NonFiniteInitialLoad {
+        /// The body.
+        body: usize,
+        /// The node of the body.
+        node: usize,
+        /// The component (0 = x, 1 = y).
+        component: usize,
+        /// The degree of freedom in the global numbering.
+        dof: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// Where a non-finite load value was found: `(global DOF, value)`.
+struct NonFiniteLoadValue(usize, f64);
 
 /// Energies of the current state and the works accumulated since `t = 0`.
 ///
@@ -56,6 +112,7 @@ pub struct Checkpoint {
     load_start: Vec<f64>,
     outcome: StepOutcome,
     energies: Energies,
+    time_step: f64,
 }
 
 impl Checkpoint {
@@ -133,7 +190,17 @@ impl Simulation {
             energies: Energies::default(),
             initial_energy: 0.0,
         };
-        simulation.evaluate_loads(0.0, true)?;
+        if let Err(NonFiniteLoadValue(dof, value)) = simulation.evaluate_loads(0.0, true) {
+            let (body, node, component) = simulation.locate(dof);
+            return Err(SimulationError::NonFiniteInitialLoad {
+                body,
+                node,
+                component,
+                dof,
+                value,
+            }
+            .into());
+        }
         simulation.energies.kinetic = simulation.integrator.kinetic_energy();
         simulation.energies.elastic = simulation.integrator.elastic_energy();
         simulation.initial_energy = simulation.energies.total();
@@ -151,8 +218,10 @@ impl Simulation {
         Ok(simulation)
     }
 
-    /// Evaluate the loads at `t` into `load_start` (if `start`) or `load_end`.
-    fn evaluate_loads(&mut self, t: f64, start: bool) -> Result<(), Error> {
+    /// Evaluate the loads at `t` into `load_start` (if `start`) or
+    /// `load_end`; the first value that is not finite is an error (and the
+    /// target keeps its values).
+    fn evaluate_loads(&mut self, t: f64, start: bool) -> Result<(), NonFiniteLoadValue> {
         let target = if start {
             &mut self.load_start
         } else {
@@ -165,34 +234,81 @@ impl Simulation {
         for load in &mut self.loads {
             load(t, &mut self.load_all);
         }
-        if !self.load_all.iter().all(|x| x.is_finite()) {
-            return Err(ProblemError::NonFinite {
-                body: 0,
-                field: "load",
-            }
-            .into());
+        if let Some(dof) = self.load_all.iter().position(|x| !x.is_finite()) {
+            return Err(NonFiniteLoadValue(dof, self.load_all[dof]));
         }
         self.dof_map.gather(&self.load_all, target);
         Ok(())
     }
 
-    /// Advance one time step. On error the simulation stays where it was
-    /// (the error says which step failed and carries a failed LCP).
+    /// `(body, node, component)` of a global degree of freedom.
+    fn locate(&self, dof: usize) -> (usize, usize, usize) {
+        let body = (0..self.bodies.len())
+            .find(|&b| self.dof_map.body_dof_range(b).contains(&dof))
+            .unwrap_or(0);
+        let local = dof - self.dof_map.body_dof_range(body).start;
+        (body, local / 2, local % 2)
+    }
+
+    /// Advance one time step and return its report (also
+    /// [`last_step`](Self::last_step)).
+    ///
+    /// # Errors
+    /// [`Error::Step`] with a [`StepError`] that names the step (its number
+    /// and start time) and what failed: an LCP the solver could not solve
+    /// (the LCP is attached, [`StepError::lcp`], so that it can be written
+    /// with [`write_lcp_json`](crate::lcp::write_lcp_json) and replayed), a
+    /// solver that returned something other than a solution, a singular
+    /// impulse system, a load that is not finite (with the body, node and
+    /// component), or a new state that is not finite (the first
+    /// non-finite entry's body, node and component when there is one).
+    ///
+    /// A failed step changes nothing: the step count, the time, the
+    /// displacement and velocity, the energies and works, the
+    /// [`last_step`](Self::last_step) report (of the last good step) and
+    /// the loads at the current time are those before the call. So after
+    /// an error one can read the last good state, write it out, and
+    /// continue: try the step again with the same settings (it fails the
+    /// same way), or [`restore`](Self::restore) a [`Checkpoint`] taken
+    /// earlier and go on from there (a run continued from a checkpoint is
+    /// the same, bit for bit, as one that never failed).
     pub fn step(&mut self) -> Result<&StepOutcome, Error> {
         let t_end = (self.step_count() + 1) as f64 * self.integrator.time_step();
-        self.evaluate_loads(t_end, false)?;
+        if let Err(NonFiniteLoadValue(dof, value)) = self.evaluate_loads(t_end, false) {
+            let (body, node, component) = self.locate(dof);
+            return Err(StepError::NonFiniteLoad {
+                step: self.step_count() + 1,
+                time: self.time(),
+                load_time: t_end,
+                body,
+                node,
+                component,
+                dof,
+                value,
+            }
+            .into());
+        }
         // The integrator rebuilds its contact operators if the rows changed
         // (it compares their version).
         self.contact.update(&self.displacement);
         // On error nothing was committed: the contact geometry is that of
-        // the current state, and the integrator kept its state.
-        self.integrator.step(
+        // the current state, and the integrator kept its state and the last
+        // good report.
+        if let Err(mut error) = self.integrator.step(
             &self.contact,
             &self.load_start,
             &self.load_end,
             self.solver.as_mut(),
             &mut self.outcome,
-        )?;
+        ) {
+            if let StepError::NonFiniteState {
+                entry: Some(entry), ..
+            } = &mut error
+            {
+                entry.node = Some(self.locate(self.dof_map.global_of_free(entry.free_dof)));
+            }
+            return Err(error.into());
+        }
         std::mem::swap(&mut self.load_start, &mut self.load_end);
         self.dof_map
             .scatter(self.integrator.displacement(), &mut self.displacement);
@@ -209,7 +325,14 @@ impl Simulation {
 
     /// Step until `t_end` (the last step ends at the first multiple of the
     /// time step not before `t_end`, within round-off), calling `observer`
-    /// after every completed step.
+    /// after every completed step. A `t_end` at the current time (within
+    /// round-off) takes no step.
+    ///
+    /// # Errors
+    /// [`SimulationError::NonFiniteEndTime`] and
+    /// [`SimulationError::EndTimeBeforeNow`] before any step; a failed step
+    /// as [`step`](Self::step) (the simulation stays at the last good step,
+    /// and the observer has seen every step before it).
     pub fn run_until(
         &mut self,
         t_end: f64,
@@ -217,13 +340,19 @@ impl Simulation {
     ) -> Result<(), Error> {
         let dt = self.integrator.time_step();
         if !t_end.is_finite() {
-            return Err(ProblemError::NonFinite {
-                body: 0,
-                field: "end time",
+            return Err(SimulationError::NonFiniteEndTime { t_end }.into());
+        }
+        // The same round-off allowance as the count of steps below.
+        let steps_to_end = t_end / dt - 1e-9;
+        if steps_to_end.ceil() < self.step_count() as f64 {
+            return Err(SimulationError::EndTimeBeforeNow {
+                t_end,
+                time: self.time(),
+                step: self.step_count(),
             }
             .into());
         }
-        let last = (t_end / dt - 1e-9).ceil().max(0.0) as usize;
+        let last = steps_to_end.ceil().max(0.0) as usize;
         while self.step_count() < last {
             self.step()?;
             observer(self);
@@ -242,17 +371,57 @@ impl Simulation {
             load_start: self.load_start.clone(),
             outcome: self.outcome.clone(),
             energies: self.energies,
+            time_step: self.time_step(),
         }
     }
 
     /// Go back to a saved state of this simulation (the loads are
     /// re-evaluated from their functions at later times, so a load with
-    /// internal state of its own is not rewound).
+    /// internal state of its own is not rewound). This is also the way to
+    /// continue after a failed [`step`](Self::step) from a state before
+    /// the failure.
     ///
-    /// # Panics
-    /// If the checkpoint comes from a simulation with a different number
-    /// of degrees of freedom.
-    pub fn restore(&mut self, checkpoint: &Checkpoint) {
+    /// # Errors
+    /// [`SimulationError::ForeignCheckpoint`] if the checkpoint comes from
+    /// a simulation of another problem (another number of degrees of
+    /// freedom, free degrees of freedom or contact pairs, or another time
+    /// step); the simulation is then unchanged.
+    pub fn restore(&mut self, checkpoint: &Checkpoint) -> Result<(), Error> {
+        let checks = [
+            (
+                "number of degrees of freedom",
+                checkpoint.displacement.len(),
+                self.displacement.len(),
+            ),
+            (
+                "number of free degrees of freedom",
+                checkpoint.free_displacement.len(),
+                self.integrator.displacement().len(),
+            ),
+            (
+                "number of contact pairs",
+                checkpoint.outcome.contact.normal_force.len(),
+                self.outcome.contact.normal_force.len(),
+            ),
+        ];
+        for (what, found, expected) in checks {
+            if found != expected {
+                return Err(SimulationError::ForeignCheckpoint {
+                    what,
+                    found: found as f64,
+                    expected: expected as f64,
+                }
+                .into());
+            }
+        }
+        if checkpoint.time_step != self.time_step() {
+            return Err(SimulationError::ForeignCheckpoint {
+                what: "time step",
+                found: checkpoint.time_step,
+                expected: self.time_step(),
+            }
+            .into());
+        }
         self.displacement.copy_from_slice(&checkpoint.displacement);
         self.velocity.set(&checkpoint.velocity);
         self.integrator.set_state(
@@ -263,6 +432,7 @@ impl Simulation {
         self.load_start.copy_from_slice(&checkpoint.load_start);
         self.outcome.clone_from(&checkpoint.outcome);
         self.energies = checkpoint.energies;
+        Ok(())
     }
 
     /// The integrator, mutably (for tests).

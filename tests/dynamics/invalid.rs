@@ -299,7 +299,7 @@ fn restoring_a_checkpoint_replays_the_same_steps() {
             sim.energies(),
         ));
     }
-    sim.restore(&saved);
+    sim.restore(&saved).unwrap();
     assert_eq!(sim.step_count(), 6);
     for (u, pn, e) in &first {
         sim.step().unwrap();
