@@ -380,3 +380,25 @@ fn check_solution(solver: &'static str, dim: usize, solution: &LcpSolution) -> R
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A solution of the right dimension with a value that is not finite
+    /// is refused (a solver of the crate cannot return one, so this is
+    /// tested here, with the solution built by hand).
+    #[test]
+    fn a_non_finite_solution_is_refused() {
+        let mut solution = LcpSolution::new();
+        solution.resize(3);
+        assert!(check_solution("test", 3, &solution).is_ok());
+        solution.w[2] = f64::NAN;
+        let Err(Failure::InvalidSolution { problem, .. }) = check_solution("test", 3, &solution)
+        else {
+            panic!("a NaN in w is refused")
+        };
+        assert!(problem.contains("w[2] = NaN"), "{problem}");
+        assert!(check_solution("test", 6, &LcpSolution::new()).is_err());
+    }
+}

@@ -34,6 +34,33 @@ pub enum IntegratorError {
         /// The number of free degrees of freedom.
         expected: usize,
     },
+    /// The time step is so small that `2 / dt^2` overflows (or `M*`'s mass
+    /// part does): the time step is likely in the wrong unit.
+    #[error("time step dt = {dt:e} makes (2/dt^2) M overflow (2/dt^2 = {coefficient:e}, largest mass entry {largest_mass:e}): is the time step in the wrong unit?")]
+    TimeStepTooSmall {
+        /// The time step.
+        dt: f64,
+        /// `2 / dt^2`.
+        coefficient: f64,
+        /// The largest magnitude of an entry of `M`.
+        largest_mass: f64,
+    },
+    /// The stiffness or mass matrix, or `M* = (2/dt^2) M + 2 beta K`, has
+    /// entries that are not finite: the material's scale is too large for
+    /// `f64` (found before the matrix is factored).
+    #[error("the {matrix} matrix has an entry that is not finite ({value:e} at free DOFs {row}, {col}): {hint}")]
+    NonFiniteMatrix {
+        /// Which matrix.
+        matrix: &'static str,
+        /// Row (free DOF) of the first such entry.
+        row: usize,
+        /// Column (free DOF).
+        col: usize,
+        /// Its value.
+        value: f64,
+        /// What is likely wrong.
+        hint: &'static str,
+    },
     /// `M*` or `M` could not be factored (or the contact operators could
     /// not be prepared). [`crate::Error`] reports it as
     /// [`crate::Error::Factorization`].
@@ -225,8 +252,13 @@ impl StepError {
 /// it was ([`Failure::at`]).
 #[derive(Debug)]
 pub(super) enum Failure {
-    Lcp { source: LcpError, lcp: Box<Lcp> },
-    InvalidLcp { source: LcpError },
+    Lcp {
+        source: LcpError,
+        lcp: Box<Lcp>,
+    },
+    InvalidLcp {
+        source: LcpError,
+    },
     SingularImpulseSystem {
         pairs: usize,
     },

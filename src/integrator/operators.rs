@@ -58,7 +58,17 @@ impl Operators {
         matrices: &SystemMatrices,
         contact: &ContactSet,
     ) -> Result<Operators, IntegratorError> {
+        check_scales(matrices, dt)?;
         let effective_matrix = matrices.combination(2.0 / (dt * dt), 2.0 * params.beta());
+        first_non_finite(effective_matrix.as_ref()).map_or(Ok(()), |(row, col, value)| {
+            Err(IntegratorError::NonFiniteMatrix {
+                matrix: "effective (M* = (2/dt^2) M + 2 beta K)",
+                row,
+                col,
+                value,
+                hint: "the time step is too small or the material's scale too large for f64",
+            })
+        })?;
         let contact_dofs = contact.contact_dofs().to_vec();
         let effective = ContactOrderedCholesky::with_kind(
             effective_matrix.as_ref(),
@@ -106,6 +116,63 @@ impl Operators {
         self.rows_version = contact.rows_version();
         true
     }
+}
+
+/// Before `M*` is formed and factored: `K` and `M` finite, and `2/dt^2 M`
+/// representable, so that an overflow is reported as what it is rather
+/// than as a matrix that is not positive definite.
+fn check_scales(matrices: &SystemMatrices, dt: f64) -> Result<(), IntegratorError> {
+    for (matrix, values, hint) in [
+        (
+            "stiffness",
+            matrices.stiffness(),
+            "a Young's modulus (or thickness) too large for f64?",
+        ),
+        (
+            "mass",
+            matrices.mass(),
+            "a density (or thickness) too large for f64?",
+        ),
+    ] {
+        if let Some((row, col, value)) = first_non_finite(values) {
+            return Err(IntegratorError::NonFiniteMatrix {
+                matrix,
+                row,
+                col,
+                value,
+                hint,
+            });
+        }
+    }
+    let coefficient = 2.0 / (dt * dt);
+    let largest_mass = matrices
+        .mass()
+        .val()
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
+    if !(coefficient * largest_mass).is_finite() || !coefficient.is_finite() {
+        return Err(IntegratorError::TimeStepTooSmall {
+            dt,
+            coefficient,
+            largest_mass,
+        });
+    }
+    Ok(())
+}
+
+/// The first stored entry of `matrix` that is not finite: row, column,
+/// value.
+fn first_non_finite(
+    matrix: faer::sparse::SparseColMatRef<'_, usize, f64>,
+) -> Option<(usize, usize, f64)> {
+    let (col_ptr, row_idx, values) = (
+        matrix.symbolic().col_ptr(),
+        matrix.symbolic().row_idx(),
+        matrix.val(),
+    );
+    let k = values.iter().position(|x| !x.is_finite())?;
+    let col = col_ptr.partition_point(|&p| p <= k) - 1;
+    Some((row_idx[k], col, values[k]))
 }
 
 /// How `M^-1` is applied.

@@ -29,7 +29,7 @@ pub enum FactorizationError {
     /// The matrix is not symmetric positive definite (a pivot was not
     /// positive): typically a body that is not a valid elastic body, or a
     /// mass matrix that is singular.
-    #[error("the {matrix} matrix is not positive definite")]
+    #[error("the {matrix} matrix is not positive definite (a pivot of its Cholesky factorization was not positive){}", not_positive_definite_hint(.matrix))]
     NotPositiveDefinite {
         /// Which matrix (for the message).
         matrix: &'static str,
@@ -42,4 +42,18 @@ pub enum FactorizationError {
         /// faer's description.
         reason: String,
     },
+}
+
+/// What is likely wrong when the integrator's matrices are not positive
+/// definite (their names as the integrator gives them).
+fn not_positive_definite_hint(matrix: &str) -> &'static str {
+    if matrix.starts_with("effective") {
+        ": every body needs a positive density and Young's modulus; \
+         a time step so large that (2/dt^2) M is lost in round-off against 2 beta K, or \
+         material scales many orders of magnitude apart, also make M* singular in f64"
+    } else if matrix == "mass" {
+        ": every body needs a positive density and thickness"
+    } else {
+        ""
+    }
 }

@@ -180,7 +180,7 @@ fn invalid_descriptions_are_errors() {
     .unwrap();
     assert!(matches!(
         sim.step(),
-        Err(Error::Problem(ProblemError::NonFinite { .. }))
+        Err(Error::Step(e)) if matches!(*e, StepError::NonFiniteLoad { step: 1, .. })
     ));
     assert_eq!(sim.step_count(), 0);
 }

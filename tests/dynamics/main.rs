@@ -3,6 +3,7 @@
 //! factorizations, invalid problems and failed steps.
 
 mod factorization;
+mod failed_steps;
 mod filter;
 mod free_flight;
 mod invalid;

@@ -1,0 +1,504 @@
+//! A failed step changes nothing and says what failed and where: the last
+//! good report survives it, a non-finite state or load is refused with the
+//! step, time, body, node and component, a solver that returns `Ok` with
+//! something that is not a solution is named, and the requests a running
+//! simulation cannot carry out (a past or non-finite end time, a checkpoint
+//! of another problem) are refused before anything changes.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use contact2d::integrator::{IntegratorError, StepError, StepOutcome};
+use contact2d::lcp::{Lcp, LcpError, LcpSolution, LcpSolver};
+use contact2d::paper;
+use contact2d::prelude::*;
+use contact2d::problem::SimulationError;
+
+fn plate_body(y0: f64) -> Body {
+    let mesh = Mesh::rectangle([0.0, y0], [0.08, 0.04], 4, 2).unwrap();
+    Body::new(
+        mesh,
+        Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0e4,
+                poissons_ratio: 0.0,
+                density: 1.0e4,
+            },
+            0.01,
+        )
+        .unwrap(),
+    )
+}
+
+/// Lemke, or a failure on request (the flag is shared with the test once
+/// the solver is inside the simulation).
+#[derive(Debug)]
+struct FailOnRequest {
+    lemke: Lemke,
+    fail: Arc<AtomicBool>,
+}
+
+impl LcpSolver for FailOnRequest {
+    fn name(&self) -> &'static str {
+        "fail-on-request"
+    }
+
+    fn solve_into(
+        &mut self,
+        lcp: &Lcp,
+        solution: &mut LcpSolution,
+        warm_start: bool,
+    ) -> Result<(), LcpError> {
+        if self.fail.load(Ordering::Relaxed) {
+            return Err(LcpError::InvalidParameter {
+                reason: "asked to fail".into(),
+            });
+        }
+        self.lemke.solve_into(lcp, solution, warm_start)
+    }
+
+    fn reserve(&mut self, dim: usize) {
+        self.lemke.reserve(dim);
+    }
+}
+
+/// Every field of a report, bit for bit (`StepOutcome` has no `PartialEq`).
+fn report_bits(o: &StepOutcome) -> Vec<u64> {
+    let c = &o.contact;
+    let mut bits: Vec<u64> = [
+        &c.normal_force,
+        &c.tangential_force,
+        &c.gap,
+        &c.slip,
+        &o.normal_impulse,
+        &o.tangential_impulse,
+    ]
+    .iter()
+    .flat_map(|v| v.iter().map(|x| x.to_bits()))
+    .collect();
+    bits.extend(c.status.iter().map(|s| *s as u64));
+    bits.extend(
+        [
+            o.impulse_energy_change,
+            o.contact_work,
+            o.external_work,
+            o.kinetic_energy,
+            o.elastic_energy,
+            o.lcp_residual,
+        ]
+        .map(f64::to_bits),
+    );
+    bits.extend(
+        [
+            o.lcp_solves,
+            o.lcp_pivots,
+            o.lcp_iterations,
+            o.lcp_dimension,
+            o.operators_rebuilt as usize,
+        ]
+        .map(|x| x as u64),
+    );
+    bits
+}
+
+#[test]
+fn a_failed_step_keeps_the_last_good_report_and_a_retry_continues_bit_identically() {
+    let fail = Arc::new(AtomicBool::new(false));
+    let solver = FailOnRequest {
+        lemke: Lemke::new(),
+        fail: fail.clone(),
+    };
+    let mut sim = paper::oblique_plate(0.4)
+        .unwrap()
+        .solver(solver)
+        .build()
+        .unwrap();
+    let mut twin = paper::oblique_plate(0.4).unwrap().build().unwrap();
+    // Into the impact: forces, impulses and LCP counts are nonzero.
+    let mut impact = false;
+    for _ in 0..40 {
+        let o = sim.step().unwrap();
+        impact |= o.normal_impulse.iter().any(|&x| x != 0.0);
+        twin.step().unwrap();
+        if impact && o.contact.normal_force.iter().any(|&p| p > 0.0) {
+            break;
+        }
+    }
+    assert!(impact, "the run reaches the impact");
+    let report = report_bits(sim.last_step());
+    assert!(sim.last_step().lcp_solves > 0);
+    let (energies, u, steps) = (
+        sim.energies(),
+        sim.displacement().to_vec(),
+        sim.step_count(),
+    );
+
+    fail.store(true, Ordering::Relaxed);
+    let err = sim.step().unwrap_err();
+    assert!(
+        matches!(&err, Error::Step(e) if matches!(**e, StepError::Lcp { .. })),
+        "{err}"
+    );
+    assert_eq!(report_bits(sim.last_step()), report, "the report survives");
+    assert_eq!(sim.energies(), energies);
+    assert_eq!(sim.displacement(), u.as_slice());
+    assert_eq!(sim.step_count(), steps);
+
+    // A retry with a solver that works continues exactly as a run that
+    // never failed.
+    fail.store(false, Ordering::Relaxed);
+    for _ in 0..20 {
+        sim.step().unwrap();
+        twin.step().unwrap();
+        assert_eq!(report_bits(sim.last_step()), report_bits(twin.last_step()));
+        assert_eq!(sim.displacement(), twin.displacement());
+        assert_eq!(sim.velocity(), twin.velocity());
+        assert_eq!(sim.energies(), twin.energies());
+    }
+}
+
+#[test]
+fn a_state_that_overflows_is_an_error_and_the_last_good_state_stays() {
+    // No contact pair: nothing but the energies can see the blow-up.
+    let mut sim = DynamicContactProblem::builder()
+        .body(plate_body(0.0))
+        .time_step(1e-3)
+        .load(|_, f| f[1] = 1e300)
+        .build()
+        .unwrap();
+    let mut last_good = None;
+    let err = loop {
+        match sim.step() {
+            Ok(_) => {
+                assert!(sim.step_count() < 10, "no error after 10 steps");
+                let e = sim.energies();
+                assert!(e.kinetic.is_finite() && e.elastic.is_finite());
+                last_good = Some((sim.step_count(), sim.displacement().to_vec(), e));
+            }
+            Err(err) => break err,
+        }
+    };
+    let Error::Step(step_error) = &err else {
+        panic!("expected a step error, got {err}")
+    };
+    let StepError::NonFiniteState {
+        step,
+        time,
+        quantity,
+        value,
+        ..
+    } = **step_error
+    else {
+        panic!("expected a non-finite state, got {step_error}")
+    };
+    assert!(!value.is_finite());
+    assert_eq!(step, sim.step_count() + 1);
+    assert_eq!(time, sim.time());
+    let message = err.to_string();
+    assert!(
+        message.contains(&format!("step {step} ")) && message.contains(quantity),
+        "{message}"
+    );
+    if let Some((steps, u, e)) = last_good {
+        assert_eq!(sim.step_count(), steps);
+        assert_eq!(sim.displacement(), u.as_slice());
+        assert_eq!(sim.energies(), e);
+    }
+    assert!(sim.displacement().iter().all(|x| x.is_finite()));
+    assert!(sim.velocity().iter().all(|x| x.is_finite()));
+    // Trying again fails the same way.
+    let again = sim.step().unwrap_err().to_string();
+    assert_eq!(again, message);
+}
+
+#[test]
+fn a_non_finite_entry_of_the_state_is_located_by_body_node_and_component() {
+    // A displacement that overflows at one node (the load is finite, the
+    // step is not): the message names where.
+    let mut sim = DynamicContactProblem::builder()
+        .body(plate_body(0.0))
+        .body(plate_body(1.0))
+        .time_step(1.0)
+        .load(|_, f| f[30 + 2 * 7] = 1e308)
+        .build()
+        .unwrap();
+    let err = (0..10)
+        .find_map(|_| sim.step().err())
+        .expect("the state overflows");
+    let Error::Step(step_error) = &err else {
+        panic!("expected a step error, got {err}")
+    };
+    let StepError::NonFiniteState {
+        entry: Some(entry), ..
+    } = **step_error
+    else {
+        panic!("expected a located non-finite entry, got {step_error}")
+    };
+    let (body, node, component) = entry.node.expect("the simulation locates the entry");
+    assert_eq!(body, 1, "{err}");
+    assert!(node < 15 && component < 2);
+    assert!(err.to_string().contains("body 1, node"), "{err}");
+}
+
+/// A solver that returns `Ok` and leaves the solution as it was.
+#[derive(Debug)]
+struct Lazy;
+
+impl LcpSolver for Lazy {
+    fn name(&self) -> &'static str {
+        "lazy"
+    }
+
+    fn solve_into(&mut self, _: &Lcp, _: &mut LcpSolution, _: bool) -> Result<(), LcpError> {
+        Ok(())
+    }
+}
+
+/// A solver that solves a smaller LCP than the one it was given.
+#[derive(Debug)]
+struct Truncating;
+
+impl LcpSolver for Truncating {
+    fn name(&self) -> &'static str {
+        "truncating"
+    }
+
+    fn solve_into(&mut self, _: &Lcp, solution: &mut LcpSolution, _: bool) -> Result<(), LcpError> {
+        let small = Lcp::new(
+            faer::Mat::<f64>::identity(3, 3),
+            faer::Col::from_fn(3, |_| -1.0),
+        )?;
+        Lemke::new().solve_into(&small, solution, false)
+    }
+}
+
+#[test]
+fn a_solver_that_returns_no_solution_is_named_and_nothing_moves() {
+    for (name, found) in [("lazy", "0 values"), ("truncating", "3 values")] {
+        let builder = paper::oblique_plate(0.4).unwrap();
+        let builder = match name {
+            "lazy" => builder.solver(Lazy),
+            _ => builder.solver(Truncating),
+        };
+        let mut sim = builder.build().unwrap();
+        let u = sim.displacement().to_vec();
+        let err = sim.step().unwrap_err();
+        let Error::Step(step_error) = &err else {
+            panic!("expected a step error, got {err}")
+        };
+        assert!(
+            matches!(
+                **step_error,
+                StepError::InvalidSolution {
+                    step: 1,
+                    solver,
+                    expected: 51,
+                    ..
+                } if solver == name
+            ),
+            "{step_error}"
+        );
+        let message = err.to_string();
+        assert!(
+            message.contains(&format!("\"{name}\"")) && message.contains(found),
+            "{message}"
+        );
+        assert_eq!(sim.step_count(), 0);
+        assert_eq!(sim.displacement(), u.as_slice());
+    }
+}
+
+#[test]
+fn a_non_finite_load_names_the_step_time_body_node_and_component() {
+    // Body 1's node 4, y: global DOF 30 + 9.
+    let mut sim = DynamicContactProblem::builder()
+        .body(plate_body(0.0))
+        .body(plate_body(1.0))
+        .time_step(1e-3)
+        .load(|t, f| f[39] = if t > 2.5e-3 { f64::NAN } else { 1.0 })
+        .build()
+        .unwrap();
+    sim.step().unwrap();
+    sim.step().unwrap();
+    let energies = sim.energies();
+    let err = sim.step().unwrap_err();
+    let Error::Step(step_error) = &err else {
+        panic!("expected a step error, got {err}")
+    };
+    assert!(
+        matches!(
+            **step_error,
+            StepError::NonFiniteLoad {
+                step: 3,
+                body: 1,
+                node: 4,
+                component: 1,
+                dof: 39,
+                ..
+            }
+        ),
+        "{step_error}"
+    );
+    assert_eq!(step_error.time(), sim.time());
+    let message = err.to_string();
+    assert!(
+        message.starts_with("step 3 (from t = 2.0")
+            && message.contains("body 1, node 4, y component"),
+        "{message}"
+    );
+    assert_eq!(sim.step_count(), 2);
+    assert_eq!(sim.energies(), energies);
+    // At t = 0, when the simulation is built.
+    let err = DynamicContactProblem::builder()
+        .body(plate_body(0.0))
+        .time_step(1e-3)
+        .load(|_, f| f[2] = f64::INFINITY)
+        .build()
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Simulation(SimulationError::NonFiniteInitialLoad {
+                body: 0,
+                node: 1,
+                component: 0,
+                ..
+            })
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn run_until_refuses_a_non_finite_or_past_end_time() {
+    let mut sim = paper::oblique_plate(0.4).unwrap().build().unwrap();
+    for t_end in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let err = sim.run_until(t_end, |_| {}).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                Error::Simulation(SimulationError::NonFiniteEndTime { .. })
+            ),
+            "{err}"
+        );
+        assert!(
+            err.to_string().starts_with("run_until: the end time"),
+            "{err}"
+        );
+        assert!(!err.to_string().contains("body"), "{err}");
+    }
+    let dt = sim.time_step();
+    sim.run_until(4.0 * dt, |_| {}).unwrap();
+    assert_eq!(sim.step_count(), 4);
+    // The current time again, within round-off: no step, no error.
+    sim.run_until(4.0 * dt * (1.0 + 1e-14), |_| {}).unwrap();
+    sim.run_until(4.0 * dt, |_| {}).unwrap();
+    assert_eq!(sim.step_count(), 4);
+    let err = sim.run_until(2.0 * dt, |_| {}).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Simulation(SimulationError::EndTimeBeforeNow { step: 4, .. })
+        ),
+        "{err}"
+    );
+    assert_eq!(sim.step_count(), 4);
+}
+
+#[test]
+fn restore_refuses_a_checkpoint_of_another_problem() {
+    let mut plate = paper::oblique_plate(0.4).unwrap().build().unwrap();
+    let mut finer = paper::oblique_plate_refined(0.4, 2)
+        .unwrap()
+        .build()
+        .unwrap();
+    plate.step().unwrap();
+    let u = plate.displacement().to_vec();
+    let err = plate.restore(&finer.checkpoint()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Simulation(SimulationError::ForeignCheckpoint {
+                what: "number of degrees of freedom",
+                ..
+            })
+        ),
+        "{err}"
+    );
+    assert_eq!(plate.displacement(), u.as_slice());
+    assert_eq!(plate.step_count(), 1);
+    // The same mesh with another time step.
+    let mut other_dt = paper::oblique_plate(0.4)
+        .unwrap()
+        .time_step(1e-4)
+        .build()
+        .unwrap();
+    let err = other_dt.restore(&plate.checkpoint()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Simulation(SimulationError::ForeignCheckpoint {
+                what: "time step",
+                ..
+            })
+        ),
+        "{err}"
+    );
+    assert_eq!(other_dt.step_count(), 0);
+    // A checkpoint of the same problem restores.
+    let saved = plate.checkpoint();
+    finer.step().unwrap();
+    let mut twin = paper::oblique_plate(0.4).unwrap().build().unwrap();
+    twin.restore(&saved).unwrap();
+    assert_eq!(twin.displacement(), u.as_slice());
+    assert_eq!(twin.step_count(), 1);
+}
+
+#[test]
+fn scales_that_overflow_say_what_is_likely_wrong() {
+    let err = DynamicContactProblem::builder()
+        .body(plate_body(0.0))
+        .time_step(1e-300)
+        .build()
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Integrator(IntegratorError::TimeStepTooSmall { .. })
+        ),
+        "{err}"
+    );
+    let message = err.to_string();
+    assert!(
+        message.contains("dt = 1e-300") && message.contains("2/dt^2"),
+        "{message}"
+    );
+    let stiff = Body::new(
+        Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 4, 2).unwrap(),
+        Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 1.0e308,
+                poissons_ratio: 0.3,
+                density: 1.0e4,
+            },
+            10.0,
+        )
+        .unwrap(),
+    );
+    let err = DynamicContactProblem::builder()
+        .body(stiff)
+        .time_step(1e-3)
+        .build()
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Integrator(IntegratorError::NonFiniteMatrix {
+                matrix: "stiffness",
+                ..
+            })
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("Young's modulus"), "{err}");
+}
