@@ -343,11 +343,62 @@ impl ActiveSet {
                 source,
                 lcp: Box::new(lcp.lcp().clone()),
             })?;
+        check_solution(solver.name(), lcp.lcp().dim(), &self.solution)?;
         outcome.lcp_solves += 1;
         outcome.lcp_dimension = lcp.lcp().dim();
         outcome.lcp_pivots += self.solution.pivots();
         outcome.lcp_iterations += self.solution.iterations();
         outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
         Ok(())
+    }
+}
+
+/// A solver's `Ok` is a promise that `solution` solves the LCP of
+/// dimension `dim`; a solver from outside the crate may break it, and the
+/// step reads the solution by index and into the state, so its dimension
+/// and finiteness are checked (`3 nc` values each for `z` and `w`).
+fn check_solution(solver: &'static str, dim: usize, solution: &LcpSolution) -> Result<(), Failure> {
+    let invalid = |problem: String| Failure::InvalidSolution {
+        solver,
+        problem,
+        expected: dim,
+    };
+    if solution.z().len() != dim || solution.w().len() != dim {
+        return Err(invalid(format!(
+            "with {} values of z and {} of w",
+            solution.z().len(),
+            solution.w().len()
+        )));
+    }
+    for (name, values) in [("z", solution.z()), ("w", solution.w())] {
+        if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+            return Err(invalid(format!(
+                "with a value that is not finite ({name}[{i}] = {})",
+                values[i]
+            )));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A solution of the right dimension with a value that is not finite
+    /// is refused (a solver of the crate cannot return one, so this is
+    /// tested here, with the solution built by hand).
+    #[test]
+    fn a_non_finite_solution_is_refused() {
+        let mut solution = LcpSolution::new();
+        solution.resize(3);
+        assert!(check_solution("test", 3, &solution).is_ok());
+        solution.w[2] = f64::NAN;
+        let Err(Failure::InvalidSolution { problem, .. }) = check_solution("test", 3, &solution)
+        else {
+            panic!("a NaN in w is refused")
+        };
+        assert!(problem.contains("w[2] = NaN"), "{problem}");
+        assert!(check_solution("test", 6, &LcpSolution::new()).is_err());
     }
 }

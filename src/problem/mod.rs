@@ -36,7 +36,7 @@ mod validate;
 pub use crate::contact::BodyId;
 pub use body::Body;
 pub use results::{wave_transit_time, WaveTransit};
-pub use simulation::{Checkpoint, Energies, Observation, Simulation};
+pub use simulation::{Checkpoint, Energies, Observation, Simulation, SimulationError};
 pub use validate::Penetration;
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};

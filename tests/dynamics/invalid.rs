@@ -186,7 +186,7 @@ fn invalid_descriptions_are_errors() {
     .unwrap();
     assert!(matches!(
         sim.step(),
-        Err(Error::Problem(ProblemError::NonFinite { .. }))
+        Err(Error::Step(e)) if matches!(*e, StepError::NonFiniteLoad { step: 1, .. })
     ));
     assert_eq!(sim.step_count(), 0);
 }
@@ -306,7 +306,7 @@ fn restoring_a_checkpoint_replays_the_same_steps() {
             sim.energies(),
         ));
     }
-    sim.restore(&saved);
+    sim.restore(&saved).unwrap();
     assert_eq!(sim.step_count(), 6);
     for (u, pn, e) in &first {
         sim.step().unwrap();

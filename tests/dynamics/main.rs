@@ -4,6 +4,7 @@
 //! and failed steps.
 
 mod factorization;
+mod failed_steps;
 mod filter;
 mod free_flight;
 mod invalid;
