@@ -22,14 +22,51 @@ fn number(v: &Value, what: &str) -> Result<f64, LcpError> {
         .ok_or_else(|| invalid(format!("{what} is not a finite number: {v}")))
 }
 
+/// The largest dimension the file readers accept by default
+/// ([`read_lcp_json`], [`read_lcp_siconos`](super::read_lcp_siconos),
+/// [`read_fc2d_siconos`](super::read_fc2d_siconos)): `20_000`, a dense
+/// matrix of 3.2 GB. Larger problems need an explicit limit
+/// ([`read_lcp_json_with_limit`]); the limit guards against a file whose
+/// header or shape claims a size that cannot be allocated.
+pub const DEFAULT_MAX_DIM: usize = 20_000;
+
 /// Read an LCP from JSON `{"M": [[...], ...], "q": [...]}` (`M` row-major;
 /// an optional `"blocks"` array of positive sizes is honoured; other keys
-/// are ignored).
+/// are ignored), of dimension at most [`DEFAULT_MAX_DIM`].
 ///
 /// # Errors
 /// [`LcpError::InvalidProblem`] if the text is not JSON, a key is missing,
-/// the shapes do not match, or a value is not a finite number.
+/// the shapes do not match, a value is not a finite number, or the
+/// dimension exceeds [`DEFAULT_MAX_DIM`].
 pub fn read_lcp_json(reader: impl std::io::Read) -> Result<Lcp, LcpError> {
+    read_lcp_json_with_limit(reader, DEFAULT_MAX_DIM)
+}
+
+/// Check a dimension read from a file against the reader's limit.
+pub(super) fn check_dim(n: usize, max_dim: usize, what: &str) -> Result<(), LcpError> {
+    if n > max_dim {
+        return Err(invalid(format!(
+            "{what} has dimension {n}, more than the limit {max_dim} of this reader \
+             (a dense matrix of {:.3e} bytes); raise the limit with the reader's \
+             `_with_limit` variant if the file is meant to be that large",
+            (n as f64) * (n as f64) * 8.0
+        )));
+    }
+    Ok(())
+}
+
+/// As [`read_lcp_json`], with the largest accepted dimension `max_dim`.
+///
+/// Every shape is checked (the number of rows, the length of every row,
+/// the limit) before the matrix is allocated, so a file claiming a large
+/// dimension costs memory in proportion to its own size only.
+///
+/// # Errors
+/// As [`read_lcp_json`], with `max_dim` as the limit.
+pub fn read_lcp_json_with_limit(
+    reader: impl std::io::Read,
+    max_dim: usize,
+) -> Result<Lcp, LcpError> {
     let v: Value = serde_json::from_reader(reader).map_err(|e| invalid(format!("JSON: {e}")))?;
     let obj = v
         .as_object()
@@ -49,17 +86,26 @@ pub fn read_lcp_json(reader: impl std::io::Read) -> Result<Lcp, LcpError> {
             rows.len()
         )));
     }
+    check_dim(n, max_dim, "the LCP")?;
+    // Every shape before any allocation of size n x n.
+    let rows = rows
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let row = row
+                .as_array()
+                .ok_or_else(|| invalid(format!("row {i} of \"M\" is not an array")))?;
+            if row.len() != n {
+                return Err(invalid(format!(
+                    "row {i} of \"M\" has {} entries, expected {n}",
+                    row.len()
+                )));
+            }
+            Ok(row)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let mut m = Mat::<f64>::zeros(n, n);
     for (i, row) in rows.iter().enumerate() {
-        let row = row
-            .as_array()
-            .ok_or_else(|| invalid(format!("row {i} of \"M\" is not an array")))?;
-        if row.len() != n {
-            return Err(invalid(format!(
-                "row {i} of \"M\" has {} entries, expected {n}",
-                row.len()
-            )));
-        }
         for (j, x) in row.iter().enumerate() {
             m[(i, j)] = number(x, &format!("M[{i}][{j}]"))?;
         }

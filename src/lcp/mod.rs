@@ -155,19 +155,29 @@
 //!
 //! [`read_lcp_json`] and [`write_lcp_json`] read and write an LCP as
 //! `{"M": [[row], ...], "q": [...]}` (optionally `"blocks": [...]`), so a
-//! failing problem can be saved and replayed.
+//! failing problem can be saved and replayed; [`read_lcp_siconos`] and
+//! [`read_fc2d_siconos`] read the text files of Siconos's test collection.
+//! Every reader checks the sizes it is given before it allocates, and
+//! refuses problems larger than [`DEFAULT_MAX_DIM`] unless given a larger
+//! limit (the `_with_limit` variants).
 
 mod io;
 mod lemke;
 mod pgs;
 mod problem;
+mod rescale;
+mod siconos;
 mod solution;
 
-pub use io::{read_lcp_json, write_lcp_json};
+pub use io::{read_lcp_json, read_lcp_json_with_limit, write_lcp_json, DEFAULT_MAX_DIM};
 pub use lemke::{Lemke, LemkeVariant};
 pub use pgs::Pgs;
 pub(crate) use problem::next_matrix_version;
 pub use problem::Lcp;
+pub use siconos::{
+    read_fc2d_siconos, read_fc2d_siconos_with_limit, read_lcp_siconos, read_lcp_siconos_with_limit,
+    SiconosFc2d,
+};
 pub use solution::{residual, LcpSolution};
 
 /// Errors from LCP construction and solution.

@@ -168,6 +168,27 @@ impl LcpSolver for Pgs {
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError> {
+        match self.solve_direct(lcp, solution, warm_start) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                let tol = self.tolerance;
+                super::rescale::retry_rescaled(lcp, solution, e, tol, |l, s| {
+                    self.solve_direct(l, s, false)
+                })
+            }
+        }
+    }
+}
+
+impl Pgs {
+    /// [`LcpSolver::solve_into`] without the rescaled retry of a problem
+    /// whose numbers are near the ends of the floating-point range.
+    fn solve_direct(
+        &mut self,
+        lcp: &Lcp,
+        solution: &mut LcpSolution,
+        warm_start: bool,
+    ) -> Result<(), LcpError> {
         let n = lcp.dim();
         let a = lcp.matrix();
         let q = lcp.q();

@@ -122,6 +122,7 @@ fn murty_file_matches() {
 fn pivot_limit_reports_residual() {
     let err = Lemke::new()
         .with_pivot_limit(Some(10))
+        .unwrap()
         .solve(&murty(8), None)
         .unwrap_err();
     match err {

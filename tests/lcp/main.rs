@@ -2,8 +2,10 @@
 //! Gauss-Seidel, the frictional contact LCP, and regression cases read from
 //! `tests/data`.
 
+mod files;
 mod frictional;
 mod lemke;
+mod messages;
 mod pgs;
 mod regressions;
 mod support;

@@ -179,10 +179,24 @@ impl Lemke {
     }
 
     /// Stop with [`LcpError::PivotLimit`] after `limit` pivots (`None`: the
-    /// default `max(1000, 50 n)`).
-    pub fn with_pivot_limit(mut self, limit: Option<usize>) -> Self {
+    /// default `max(1000, 50 n)`). The limit applies to each attempt; a
+    /// problem with `q >= 0`, or a warm start whose basis solves the new
+    /// problem, needs no pivot.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`] for `Some(0)`: every problem that
+    /// needs a pivot would fail (as [`Pgs::with_max_iterations`](super::Pgs::with_max_iterations)
+    /// refuses 0 sweeps).
+    pub fn with_pivot_limit(mut self, limit: Option<usize>) -> Result<Self, LcpError> {
+        if limit == Some(0) {
+            return Err(LcpError::InvalidParameter {
+                reason: "the pivot limit must be at least 1 (None: the default \
+                         max(1000, 50 n))"
+                    .into(),
+            });
+        }
         self.pivot_limit = limit;
-        self
+        Ok(self)
     }
 
     /// The largest [residual](super::residual) accepted as a solution
@@ -280,6 +294,27 @@ impl LcpSolver for Lemke {
     }
 
     fn solve_into(
+        &mut self,
+        lcp: &Lcp,
+        solution: &mut LcpSolution,
+        warm_start: bool,
+    ) -> Result<(), LcpError> {
+        match self.solve_direct(lcp, solution, warm_start) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                let tol = self.tolerance;
+                super::rescale::retry_rescaled(lcp, solution, e, tol, |l, s| {
+                    self.solve_direct(l, s, false)
+                })
+            }
+        }
+    }
+}
+
+impl Lemke {
+    /// [`LcpSolver::solve_into`] without the rescaled retry of a problem
+    /// whose numbers are near the ends of the floating-point range.
+    fn solve_direct(
         &mut self,
         lcp: &Lcp,
         solution: &mut LcpSolution,

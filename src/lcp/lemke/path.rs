@@ -123,6 +123,13 @@ pub(super) fn follow_path<B: BasisRepresentation>(
     let mut entering = z0;
     let mut pivots = 0usize;
     loop {
+        // Checked before the pivot, so that a run never makes more than
+        // its limit (the limit of a repair can be what is left of the
+        // solver's).
+        if pivots >= options.pivot_limit {
+            basis.collect(n, terminal);
+            return Outcome::Limit { pivots };
+        }
         let first = pivots == 0;
         basis.entering_column(problem, entering);
         if !basis.ratio_test(&mut ties.tied, first, &options.tolerances) {
@@ -140,10 +147,6 @@ pub(super) fn follow_path<B: BasisRepresentation>(
         if leaving == z0 {
             basis.collect(n, terminal);
             return Outcome::Solved { pivots };
-        }
-        if pivots >= options.pivot_limit {
-            basis.collect(n, terminal);
-            return Outcome::Limit { pivots };
         }
         if !basis.keep_accurate(problem, factor, pivots) {
             basis.collect(n, terminal);

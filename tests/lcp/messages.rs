@@ -1,0 +1,114 @@
+//! Solver options that cannot work are refused, and failures say what
+//! happened: the pivot count of a limit, and problems whose numbers are
+//! near the end of the floating-point range.
+
+use crate::support::assert_solves;
+use contact2d::lcp::{Lcp, LcpError, LcpSolver, Lemke, LemkeVariant, Pgs};
+use faer::{Col, Mat};
+
+/// A limit of 0 used to run one pivot and report "after 1 pivots"; it is
+/// now refused, as PGS refuses 0 sweeps.
+#[test]
+fn pivot_limit_zero_is_refused() {
+    match Lemke::new().with_pivot_limit(Some(0)) {
+        Err(LcpError::InvalidParameter { reason }) => {
+            assert!(reason.contains("at least 1"), "{reason}")
+        }
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+    assert!(Lemke::new().with_pivot_limit(None).is_ok());
+    assert!(matches!(
+        Pgs::new().with_max_iterations(0),
+        Err(LcpError::InvalidParameter { .. })
+    ));
+}
+
+/// A limit of 1 stops after exactly one pivot, on both representations.
+#[test]
+fn pivot_limit_counts_exactly() {
+    // A lower-triangular P-matrix that needs more than one pivot.
+    let n = 4;
+    let a = Mat::from_fn(n, n, |i, j| {
+        if i == j {
+            1.0
+        } else if i > j {
+            2.0
+        } else {
+            0.0
+        }
+    });
+    let lcp = Lcp::new(a, Col::from_fn(n, |_| -1.0)).unwrap();
+    for variant in [LemkeVariant::Basis, LemkeVariant::Dense] {
+        for limit in [1usize, 2, 3] {
+            let err = Lemke::new()
+                .with_variant(variant)
+                .with_pivot_limit(Some(limit))
+                .unwrap()
+                .solve(&lcp, None)
+                .unwrap_err();
+            match err {
+                LcpError::PivotLimit { pivots, .. } => assert_eq!(pivots, limit, "{variant:?}"),
+                other => panic!("{variant:?}, limit {limit}: {other}"),
+            }
+            assert!(err_text(limit).contains(&format!("after {limit} pivots")));
+        }
+    }
+}
+
+fn err_text(limit: usize) -> String {
+    LcpError::PivotLimit {
+        pivots: limit,
+        residual: 1.0,
+    }
+    .to_string()
+}
+
+/// A positive definite LCP with entries near `f64::MAX`: the sums of the
+/// verification overflowed and it was reported as "ended on a ray". It
+/// solves now (after an exact rescaling by a power of two), with the same
+/// `z` as the problem divided by `2^1000`.
+#[test]
+fn huge_entries_solve() {
+    let big = 1.7e308;
+    let a = Mat::from_fn(2, 2, |i, j| if i == j { big } else { 0.5 * big });
+    let q = Col::from_fn(2, |i| [-big, -0.5 * big][i]);
+    let lcp = Lcp::new(a, q).unwrap();
+    let small = Lcp::new(
+        Mat::from_fn(2, 2, |i, j| lcp.matrix()[(i, j)] * 2f64.powi(-1000)),
+        Col::from_fn(2, |i| lcp.q()[i] * 2f64.powi(-1000)),
+    )
+    .unwrap();
+    let mut solvers: Vec<Box<dyn LcpSolver>> = vec![Box::new(Lemke::new()), Box::new(Pgs::new())];
+    for s in &mut solvers {
+        let sol = s
+            .solve(&lcp, None)
+            .unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+        let reference = s.solve(&small, None).unwrap();
+        assert_solves(&small, &reference, 1e-9);
+        for i in 0..2 {
+            assert!(
+                (sol.z()[i] - reference.z()[i]).abs() <= 1e-12,
+                "{}",
+                s.name()
+            );
+            assert!(sol.w()[i].is_finite() && sol.w()[i] >= 0.0);
+        }
+        assert!(sol.residual() <= 1e-9);
+    }
+}
+
+/// When the solution itself is beyond the floating-point range the error
+/// says that the numbers overflow (not "ray").
+#[test]
+fn overflowing_solution_is_reported_as_overflow() {
+    // z = 1e300 / 1e-300 = 1e600 does not exist in f64.
+    let lcp = Lcp::new(
+        Mat::from_fn(1, 1, |_, _| 1e-300),
+        Col::from_fn(1, |_| -1e300),
+    )
+    .unwrap();
+    let err = Lemke::new().solve(&lcp, None).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("overflow"), "{text}");
+    assert!(!matches!(err, LcpError::RayTermination { .. }), "{text}");
+}
