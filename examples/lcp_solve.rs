@@ -1,8 +1,16 @@
 //! Solve an LCP stored as JSON and print one JSON line with the result.
 //!
 //! ```text
-//! cargo run --release --example lcp_solve -- [--solver lemke|pgs] FILE.json
+//! cargo run --release --example lcp_solve -- [--solver lemke|pgs] [--pivot-limit N]
+//!     [--max-iterations N] [--format json|siconos|fc2d] FILE
 //! ```
+//!
+//! `--pivot-limit N` (Lemke) and `--max-iterations N` (PGS) replay a hard
+//! problem with a larger budget. `--format siconos` reads an LCP of
+//! Siconos's test collection (`lcp_*.dat`), `--format fc2d` a 2D frictional
+//! contact problem of it (`fc2d_*.dat`), solved as this crate's frictional
+//! contact LCP (`z`, `w` are then its unknowns, three per contact); files
+//! ending in `.dat` default to `siconos`.
 //!
 //! The file is `{"M": [[row], ...], "q": [...]}` (optionally `"blocks"`;
 //! PGS then runs in block mode, otherwise in scalar mode). The output has
@@ -16,11 +24,17 @@
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use contact2d::lcp::{read_lcp_json, Lcp, LcpError, LcpSolution, LcpSolver, Lemke, Pgs};
+use contact2d::contact::FrictionalContactLcp;
+use contact2d::lcp::{
+    read_fc2d_siconos, read_lcp_json, read_lcp_siconos, Lcp, LcpError, LcpSolution, LcpSolver,
+    Lemke, Pgs,
+};
 use serde_json::{json, Value};
 
 fn usage() -> String {
-    "usage: lcp_solve [--solver lemke|pgs] FILE.json".to_string()
+    "usage: lcp_solve [--solver lemke|pgs] [--pivot-limit N] [--max-iterations N] \
+     [--format json|siconos|fc2d] FILE"
+        .to_string()
 }
 
 fn print_invalid(reason: &str) -> ExitCode {
@@ -43,6 +57,9 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut solver_name = "lemke".to_string();
     let mut file = None;
+    let mut pivot_limit = None;
+    let mut max_iterations = None;
+    let mut format: Option<String> = None;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -51,6 +68,23 @@ fn main() -> ExitCode {
                 match args.get(i) {
                     Some(s) => solver_name = s.clone(),
                     None => return print_invalid(&usage()),
+                }
+            }
+            flag @ ("--pivot-limit" | "--max-iterations" | "--format") => {
+                i += 1;
+                let Some(v) = args.get(i) else {
+                    return print_invalid(&usage());
+                };
+                if flag == "--format" {
+                    format = Some(v.clone());
+                } else {
+                    match v.parse::<usize>() {
+                        Ok(n) if flag == "--pivot-limit" => pivot_limit = Some(n),
+                        Ok(n) => max_iterations = Some(n),
+                        Err(_) => {
+                            return print_invalid(&format!("{flag} needs a count, got {v:?}"))
+                        }
+                    }
                 }
             }
             "-h" | "--help" => {
@@ -65,14 +99,49 @@ fn main() -> ExitCode {
     let Some(file) = file else {
         return print_invalid(&usage());
     };
-    let mut solver: Box<dyn LcpSolver> = match solver_name.as_str() {
-        "lemke" => Box::new(Lemke::new()),
-        "pgs" => Box::new(Pgs::new()),
+    let solver: Result<Box<dyn LcpSolver>, LcpError> = match solver_name.as_str() {
+        "lemke" => Lemke::new()
+            .with_pivot_limit(pivot_limit)
+            .map(|s| Box::new(s) as Box<dyn LcpSolver>),
+        "pgs" => match max_iterations {
+            Some(m) => Pgs::new().with_max_iterations(m),
+            None => Ok(Pgs::new()),
+        }
+        .map(|s| Box::new(s) as Box<dyn LcpSolver>),
         other => return print_invalid(&format!("unknown solver {other:?}; {}", usage())),
+    };
+    let mut solver = match solver {
+        Ok(s) => s,
+        Err(e) => return print_invalid(&e.to_string()),
+    };
+    let format = format.unwrap_or_else(|| {
+        if file.ends_with(".dat") {
+            "siconos"
+        } else {
+            "json"
+        }
+        .to_string()
+    });
+    let read = |f: std::fs::File| -> Result<Lcp, LcpError> {
+        let f = std::io::BufReader::new(f);
+        match format.as_str() {
+            "siconos" => read_lcp_siconos(f),
+            "fc2d" => {
+                let p = read_fc2d_siconos(f)?;
+                let (w, q) = p.normal_tangential();
+                Ok(FrictionalContactLcp::new(w.as_ref(), q.as_ref(), &p.mu)?
+                    .lcp()
+                    .clone())
+            }
+            "json" => read_lcp_json(f),
+            other => Err(LcpError::InvalidParameter {
+                reason: format!("unknown format {other:?} (json, siconos or fc2d)"),
+            }),
+        }
     };
     let lcp: Lcp = match std::fs::File::open(&file)
         .map_err(|e| format!("{file}: {e}"))
-        .and_then(|f| read_lcp_json(std::io::BufReader::new(f)).map_err(|e| e.to_string()))
+        .and_then(|f| read(f).map_err(|e| e.to_string()))
     {
         Ok(l) => l,
         Err(e) => return print_invalid(&e),

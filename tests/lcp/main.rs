@@ -8,4 +8,5 @@ mod lemke;
 mod messages;
 mod pgs;
 mod regressions;
+mod siconos;
 mod support;

@@ -1,0 +1,150 @@
+//! Problems of Siconos's test collection (`tests/data/siconos`, see its
+//! README): Lemke's method solves what Siconos's lexicographic Lemke
+//! solves.
+
+use crate::support::assert_solves;
+use contact2d::contact::{ContactSolution, FrictionalContactLcp, PairStatus};
+use contact2d::lcp::{
+    read_fc2d_siconos, read_lcp_siconos, Lcp, LcpError, LcpSolution, LcpSolver, Lemke, LemkeVariant,
+};
+use faer::{Col, Mat};
+
+fn siconos(name: &str) -> std::fs::File {
+    let path = format!("{}/tests/data/siconos/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::File::open(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Open (issue 14): Siconos's lexicographic Lemke solves this in 126
+/// pivots. Ours does not: the block basis makes 200,000 pivots without
+/// ending (with any pivot and degeneracy tolerance from 1e-14 to 1e-8, and
+/// with the covering vector of ones in the problem's units), the dense
+/// tableau ends on a ray after 93 pivots (110 with tolerances 1e-14). The
+/// two representations, which should make the same choices, diverge: the
+/// ties of this degenerate problem are decided differently, which points at
+/// the lexicographic rule or at the zeroing of tied rows.
+#[test]
+#[ignore = "open defect of issue 14: lcp_tobenna is not solved yet"]
+fn tobenna_solves() {
+    let lcp = read_lcp_siconos(siconos("lcp_tobenna.dat")).unwrap();
+    assert_eq!(lcp.dim(), 40);
+    for variant in [LemkeVariant::Basis, LemkeVariant::Dense] {
+        let r = Lemke::new().with_variant(variant).solve(&lcp, None);
+        match &r {
+            Ok(s) => eprintln!(
+                "{variant:?}: {} pivots, residual {:e}",
+                s.pivots(),
+                s.residual()
+            ),
+            Err(e) => eprintln!("{variant:?}: {e}"),
+        }
+        let s = r.unwrap();
+        assert_solves(&lcp, &s, 1e-9);
+    }
+}
+
+/// Murty's example (lower triangular, 1 on the diagonal, 2 below, q = -1)
+/// needs `2^n` pivots.
+fn murty(n: usize) -> Lcp {
+    let m = Mat::from_fn(n, n, |i, j| {
+        if i == j {
+            1.0
+        } else if j < i {
+            2.0
+        } else {
+            0.0
+        }
+    });
+    Lcp::new(m, Col::from_fn(n, |_| -1.0)).unwrap()
+}
+
+/// At n = 12 the default limit (1000 pivots) stops it; with the limit
+/// raised it solves.
+#[test]
+fn murty_12_solves_with_a_raised_limit() {
+    let lcp = murty(12);
+    assert!(matches!(
+        Lemke::new().solve(&lcp, None),
+        Err(LcpError::PivotLimit { pivots: 1000, .. })
+    ));
+    let s = Lemke::new()
+        .with_pivot_limit(Some(1 << 13))
+        .unwrap()
+        .solve(&lcp, None)
+        .unwrap();
+    eprintln!("murty 12: {} pivots", s.pivots());
+    assert_solves(&lcp, &s, 1e-9);
+}
+
+/// The slider-crank problems of Siconos (2 contacts) solve as frictional
+/// LCPs, and the result satisfies Coulomb's law in Siconos's variables
+/// (`u = W r + q` with the file's `W`, which is symmetric only to a
+/// relative 1e-6; the frictional LCP reads its upper blocks).
+#[test]
+fn fc2d_slider_crank_solves_with_coulomb() {
+    for name in [
+        "FC2D_SliderCrankLagrangian00000.dat",
+        "FC2D_SliderCrankLagrangian00001.dat",
+    ] {
+        let p = read_fc2d_siconos(siconos(name)).unwrap();
+        let nc = p.contacts();
+        let (w, q) = p.normal_tangential();
+        let f = FrictionalContactLcp::new(w.as_ref(), q.as_ref(), &p.mu).unwrap();
+        let mut sol = LcpSolution::new();
+        Lemke::new()
+            .solve_into(f.lcp(), &mut sol, false)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_solves(f.lcp(), &sol, 1e-9);
+        let mut c = ContactSolution::default();
+        f.contact_solution(&sol, &mut c);
+        // r in Siconos order, u = W r + q.
+        let mut r = vec![0.0; 2 * nc];
+        for j in 0..nc {
+            r[2 * j] = c.normal_force[j];
+            r[2 * j + 1] = c.tangential_force[j];
+        }
+        let rmax = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut any_contact = false;
+        for j in 0..nc {
+            let (un, ut) = [2 * j, 2 * j + 1]
+                .map(|i| {
+                    let mut v = p.q[i];
+                    let mut s = p.q[i].abs();
+                    for k in 0..2 * nc {
+                        v += p.w[(i, k)] * r[k];
+                        s += (p.w[(i, k)] * r[k]).abs();
+                    }
+                    (v, s)
+                })
+                .into();
+            let (rn, rt, mu) = (r[2 * j], r[2 * j + 1], p.mu[j]);
+            let tol = 1e-5;
+            assert!(rn >= 0.0, "{name} contact {j}: r_n = {rn}");
+            assert!(un.0 >= -tol * un.1, "{name} contact {j}: u_n = {}", un.0);
+            assert!(
+                (rn * un.0).abs() <= tol * rmax * un.1,
+                "{name} {j}: r_n u_n"
+            );
+            assert!(
+                rt.abs() <= mu * rn * (1.0 + 1e-9) + 1e-12 * rmax,
+                "{name} {j}: cone"
+            );
+            if rn > 1e-9 * rmax {
+                any_contact = true;
+                if rt.abs() < mu * rn * (1.0 - 1e-6) {
+                    assert!(
+                        ut.0.abs() <= tol * ut.1,
+                        "{name} {j}: sticks but u_t = {}",
+                        ut.0
+                    );
+                    assert_eq!(c.status[j], PairStatus::Stick);
+                } else {
+                    assert!(
+                        ut.0 * rt <= tol * ut.1 * rt.abs(),
+                        "{name} {j}: u_t r_t > 0"
+                    );
+                }
+            }
+        }
+        assert!(any_contact, "{name}: no contact is active");
+    }
+}
