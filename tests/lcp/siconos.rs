@@ -109,9 +109,9 @@ fn fc2d_slider_crank_solves_with_coulomb() {
                 .map(|i| {
                     let mut v = p.q[i];
                     let mut s = p.q[i].abs();
-                    for k in 0..2 * nc {
-                        v += p.w[(i, k)] * r[k];
-                        s += (p.w[(i, k)] * r[k]).abs();
+                    for (k, rk) in r.iter().enumerate() {
+                        v += p.w[(i, k)] * rk;
+                        s += (p.w[(i, k)] * rk).abs();
                     }
                     (v, s)
                 })
