@@ -6,7 +6,7 @@
 //! harmless: `(A, q)` and `(s A, s q)` have the same solutions `z`, and
 //! the [residual](super::residual) does not change with `s`. A solver that
 //! failed on such a problem therefore retries once on a copy scaled by a
-//! power of two (exact, no rounding), and either returns that solution,
+//! power of two (only if that is exact for every entry), and either returns that solution,
 //! with `w` scaled back, or says that the numbers overflow. This costs
 //! nothing on problems of ordinary magnitude: the check runs only after a
 //! failure.
@@ -56,6 +56,20 @@ pub(super) fn retry_rescaled(
     // underflows.
     let (f1, f2) = (2f64.powi(-e / 2), 2f64.powi(-e + e / 2));
     let scale = |x: f64| x * f1 * f2;
+    let (b1, b2) = (2f64.powi(e / 2), 2f64.powi(e - e / 2));
+    let back = |x: f64| x * b1 * b2;
+    // The scaling must be exact (no entry under- or overflows), else the
+    // copy is another problem and its solution could be no solution of
+    // this one (entries 1e-300 next to 1e300 would become 0).
+    let exact = |x: f64| back(scale(x)) == x;
+    if !(0..n).all(|j| exact(q[j]) && (0..n).all(|i| exact(a[(i, j)])))
+        || !lcp
+            .covering
+            .as_ref()
+            .is_none_or(|c| c.iter().all(|&x| exact(x)))
+    {
+        return Err(first);
+    }
     let mut scaled = Lcp::new(
         Mat::from_fn(n, n, |i, j| scale(a[(i, j)])),
         Col::from_fn(n, |i| scale(q[i])),
@@ -69,9 +83,8 @@ pub(super) fn retry_rescaled(
     match solve(&scaled, &mut trial) {
         Ok(()) => {
             // w = 2^e w~, back in the two steps.
-            let (b1, b2) = (2f64.powi(e / 2), 2f64.powi(e - e / 2));
             for v in &mut trial.w {
-                *v = *v * b1 * b2;
+                *v = back(*v);
             }
             if let Some(i) = trial.w.iter().position(|v| !v.is_finite()) {
                 return Err(LcpError::Unverified {

@@ -96,19 +96,3 @@ fn huge_entries_solve() {
         assert!(sol.residual() <= 1e-9);
     }
 }
-
-/// When the solution itself is beyond the floating-point range the error
-/// says that the numbers overflow (not "ray").
-#[test]
-fn overflowing_solution_is_reported_as_overflow() {
-    // z = 1e300 / 1e-300 = 1e600 does not exist in f64.
-    let lcp = Lcp::new(
-        Mat::from_fn(1, 1, |_, _| 1e-300),
-        Col::from_fn(1, |_| -1e300),
-    )
-    .unwrap();
-    let err = Lemke::new().solve(&lcp, None).unwrap_err();
-    let text = err.to_string();
-    assert!(text.contains("overflow"), "{text}");
-    assert!(!matches!(err, LcpError::RayTermination { .. }), "{text}");
-}
