@@ -94,23 +94,49 @@ fn status_name(status: PairStatus) -> &'static str {
     }
 }
 
-/// `history.csv`: one row per step, from the initial state.
+/// `history.csv`: one row per step, from the initial state; every term of
+/// the energy balance is a column, so the balance can be checked from the
+/// file alone.
 ///
-/// Columns: `t, kinetic_energy, elastic_energy, external_work,
-/// impulse_energy_loss, total_normal_force, total_tangential_force,
-/// pairs_open, pairs_stick, pairs_slip, lcp_pivots, lcp_residual`.
+/// | column | unit | meaning |
+/// |---|---|---|
+/// | `t` | s | time `n dt` |
+/// | `kinetic_energy` | J | `V^T M V / 2` ([`Energies::kinetic`]) |
+/// | `elastic_energy` | J | `U^T K U / 2` ([`Energies::elastic`]) |
+/// | `external_work` | J | work of the external loads since `t = 0` ([`Energies::external_work`]) |
+/// | `contact_work` | J | work of the contact forces since `t = 0`, negative when contact absorbs energy ([`Energies::contact_work`]) |
+/// | `impulse_energy_change` | J | kinetic energy change of all impact impulses since `t = 0`, negative when they removed energy ([`Energies::impulse_energy_change`]) |
+/// | `energy_residual` | J | [`Energies::residual`] |
+/// | `step_impulse_energy_change` | J | the impulses' kinetic energy change in this step alone (same sign) |
+/// | `total_normal_force`, `total_tangential_force` | N | the step's `sum Pn`, `sum Pt` |
+/// | `pairs_open`, `pairs_stick`, `pairs_slip` | | pair counts by status |
+/// | `lcp_pivots` | | Lemke pivots (or PGS sweeps) over the step's LCPs |
+/// | `lcp_residual` | | the largest dimensionless LCP residual |
 ///
-/// - `external_work` is the work of the external loads since `t = 0`;
-/// - `impulse_energy_loss` is the kinetic energy the impact impulses
-///   removed in that step (positive when removed, negative when added);
-/// - the forces are the step's `sum Pn` and `sum Pt`;
-/// - `lcp_pivots` counts Lemke pivots (or PGS sweeps) over the step's LCPs,
-///   and `lcp_residual` is the largest dimensionless residual.
+/// The works and energies carry the signs of [`Energies`], so that on
+/// every row
+///
+/// ```text
+/// energy_residual = kinetic_energy + elastic_energy - (kinetic_energy + elastic_energy at t = 0)
+///                   - external_work - contact_work - impulse_energy_change
+/// ```
+///
+/// (to round-off; zero itself for the trapezoidal rule, the numerical
+/// dissipation otherwise). A negative zero is written `0`.
+///
+/// [`Energies`]: crate::problem::Energies
+/// [`Energies::kinetic`]: crate::problem::Energies::kinetic
+/// [`Energies::elastic`]: crate::problem::Energies::elastic
+/// [`Energies::external_work`]: crate::problem::Energies::external_work
+/// [`Energies::contact_work`]: crate::problem::Energies::contact_work
+/// [`Energies::impulse_energy_change`]: crate::problem::Energies::impulse_energy_change
+/// [`Energies::residual`]: crate::problem::Energies::residual
 pub struct HistoryWriter<W: Write = BufWriter<File>> {
     table: Table<W>,
 }
 
-const HISTORY_HEADER: &str = "t,kinetic_energy,elastic_energy,external_work,impulse_energy_loss,\
+const HISTORY_HEADER: &str = "t,kinetic_energy,elastic_energy,external_work,contact_work,\
+impulse_energy_change,energy_residual,step_impulse_energy_change,\
 total_normal_force,total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual";
 
 impl HistoryWriter {
@@ -136,13 +162,21 @@ impl<W: Write> HistoryWriter<W> {
         let energies = simulation.energies();
         let count = |s: PairStatus| step.contact.status.iter().filter(|&&x| x == s).count();
         let t = &mut self.table;
-        t.number(simulation.time());
-        t.number(energies.kinetic);
-        t.number(energies.elastic);
-        t.number(energies.external_work);
-        t.number(-step.impulse_energy_change);
-        t.number(step.contact.normal_force.iter().sum());
-        t.number(step.contact.tangential_force.iter().sum());
+        // `+ 0.0` turns a negative zero into zero (and changes nothing else).
+        for x in [
+            simulation.time(),
+            energies.kinetic,
+            energies.elastic,
+            energies.external_work,
+            energies.contact_work,
+            energies.impulse_energy_change,
+            energies.residual(),
+            step.impulse_energy_change,
+            step.contact.normal_force.iter().sum(),
+            step.contact.tangential_force.iter().sum(),
+        ] {
+            t.number(x + 0.0);
+        }
         t.integer(count(PairStatus::Open));
         t.integer(count(PairStatus::Stick));
         t.integer(count(PairStatus::Slip));

@@ -21,13 +21,12 @@
 //! let mut pairs = PairsWriter::create("out/pairs.csv")?;
 //! history.write(&simulation)?;
 //! pairs.write(&simulation)?;
-//! let mut failure = None;
-//! simulation.run_until(0.2, |s| {
-//!     if let Err(e) = history.write(s).and_then(|_| pairs.write(s)) {
-//!         failure.get_or_insert(e);
-//!     }
+//! // A write error stops the run and is returned by `run_until`.
+//! simulation.run_until(0.2, |s| -> Result<(), contact2d::Error> {
+//!     history.write(s)?;
+//!     pairs.write(s)?;
+//!     Ok(())
 //! })?;
-//! if let Some(e) = failure { return Err(e.into()); }
 //! history.finish()?;
 //! pairs.finish()?;
 //! # Ok(()) }

@@ -10,9 +10,11 @@ use crate::problem::Simulation;
 /// into one directory.
 ///
 /// Call [`Recorder::record`] with the initial state and then from the
-/// observer of [`Simulation::run_until`]; an observer cannot return an
-/// error, so the recorder keeps the first one and returns it from
-/// [`Recorder::finish`].
+/// observer of [`Simulation::run_until`] (`|s| recorder.record(s)`); it
+/// keeps the first write error and returns it from [`Recorder::finish`],
+/// so that the run goes on to its end (an observer that should stop at a
+/// write error returns the writers' `Result` instead: see
+/// [`Observation`](crate::problem::Observation)).
 ///
 /// ```no_run
 /// use contact2d::output::{Probe, Recorder, VtkOutput};

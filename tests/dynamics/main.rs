@@ -8,5 +8,6 @@ mod free_flight;
 mod invalid;
 mod loads;
 mod plate;
+mod results;
 mod rods;
 mod round;

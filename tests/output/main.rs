@@ -36,17 +36,18 @@ fn csv_tables_read_back_exactly() {
     let (header, rows) = csv_rows(&history.finish().unwrap());
     assert_eq!(
         header.join(","),
-        "t,kinetic_energy,elastic_energy,external_work,impulse_energy_loss,total_normal_force,\
-total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual"
+        "t,kinetic_energy,elastic_energy,external_work,contact_work,impulse_energy_change,\
+energy_residual,step_impulse_energy_change,total_normal_force,total_tangential_force,\
+pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual"
     );
     assert_eq!(rows.len(), 21);
     for (k, row) in rows.iter().enumerate() {
         // Times are k dt exactly.
         assert_eq!(row[0].parse::<f64>().unwrap(), k as f64 * plate::TIME_STEP);
-        let counts: usize = row[7..10].iter().map(|c| c.parse::<usize>().unwrap()).sum();
+        let counts: usize = row[10..13].iter().map(|c| c.parse::<usize>().unwrap()).sum();
         assert_eq!(counts, 17);
     }
-    assert_eq!(rows[0][7], "17", "all pairs open at t = 0");
+    assert_eq!(rows[0][10], "17", "all pairs open at t = 0");
     let (header, rows) = csv_rows(&pairs.finish().unwrap());
     assert_eq!(header.len(), 9);
     assert_eq!(rows.len(), 21 * 17);
@@ -66,6 +67,63 @@ total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual
         assert_eq!(
             row[3].parse::<f64>().unwrap().to_bits(),
             expected_uy[k].to_bits()
+        );
+    }
+}
+
+/// The energy balance checked from `history.csv` alone, column by name: on
+/// every row the residual column is the balance of the other columns, and
+/// it is round-off for the trapezoidal rule; the columns hold what
+/// `Energies` holds, with its signs; no negative zero anywhere.
+#[test]
+fn history_csv_closes_the_energy_balance_on_its_own() {
+    for (name, build) in [
+        ("oblique plate", paper::oblique_plate(0.4).unwrap()),
+        ("round plate", paper::round_plate().unwrap()),
+    ] {
+        let mut sim = build.build().unwrap();
+        let mut history = HistoryWriter::new(Vec::new()).unwrap();
+        let mut impulse_energy = vec![];
+        history.write(&sim).unwrap();
+        impulse_energy.push(sim.energies().impulse_energy_change);
+        sim.run_until(0.2_f64.min(100.0 * sim.time_step()), |s| {
+            impulse_energy.push(s.energies().impulse_energy_change);
+            history.write(s)
+        })
+        .unwrap();
+        let bytes = history.finish().unwrap();
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        assert!(
+            !text.split([',', '\n']).any(|field| field.starts_with("-0") && field.parse::<f64>() == Ok(0.0)),
+            "{name}: a negative zero"
+        );
+        let (header, rows) = csv_rows(&bytes);
+        let column = |key: &str| header.iter().position(|h| h == key).unwrap();
+        let value = |row: &[String], key: &str| row[column(key)].parse::<f64>().unwrap();
+        let initial = value(&rows[0], "kinetic_energy") + value(&rows[0], "elastic_energy");
+        let mut impacts = 0.0;
+        for (k, row) in rows.iter().enumerate() {
+            let work = value(row, "external_work")
+                + value(row, "contact_work")
+                + value(row, "impulse_energy_change");
+            let residual =
+                value(row, "kinetic_energy") + value(row, "elastic_energy") - initial - work;
+            let written = value(row, "energy_residual");
+            assert!(
+                (residual - written).abs() <= 1e-14 * initial,
+                "{name} row {k}: {residual} vs {written}"
+            );
+            assert!(written.abs() <= 1e-12 * initial, "{name} row {k}: {written}");
+            // The cumulative column is the sum of the per-step one, with
+            // the sign of Energies::impulse_energy_change.
+            impacts += value(row, "step_impulse_energy_change");
+            assert_eq!(value(row, "impulse_energy_change"), impulse_energy[k]);
+            assert!((impacts - impulse_energy[k]).abs() <= 1e-14 * initial);
+            assert!(value(row, "contact_work") <= 0.0);
+        }
+        assert!(
+            value(rows.last().unwrap(), "contact_work") < 0.0,
+            "{name}: contact did work"
         );
     }
 }
@@ -137,5 +195,53 @@ fn vtk_series_reads_back() {
     expected.push_str(&format!("{t10:e}"));
     assert!(pvd.contains(&format!("timestep=\"{expected}\"")), "{pvd}");
     assert!(dir.join("rods_0001.vtu").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The VTK series opened by real readers (VTK's own Python package and
+/// meshio, whichever are installed) through `check_vtk.py`: every file
+/// opens without a warning or an error, with the right points, quads and
+/// arrays. Skips, with a note, where python3 or both readers are missing.
+#[test]
+fn vtk_series_opens_in_real_readers() {
+    let dir = std::env::temp_dir().join(format!("contact2d-vtk-reader-{}", std::process::id()));
+    let mut sim = paper::round_plate().unwrap().build().unwrap();
+    let mut series = VtkSeries::new(&dir, "round").unwrap();
+    series.write(&sim).unwrap();
+    sim.run_until(60.0 * paper::round::TIME_STEP, |s| {
+        if s.step_count() % 20 == 0 {
+            series.write(s).map(|_| ()).map_err(contact2d::Error::from)
+        } else {
+            Ok(())
+        }
+    })
+    .unwrap();
+    let pvd = series.finish().unwrap();
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/output/check_vtk.py");
+    let (points, cells) = (81, 64);
+    let output = match std::process::Command::new("python3")
+        .arg(&script)
+        .arg(&pvd)
+        .arg(points.to_string())
+        .arg(cells.to_string())
+        .output()
+    {
+        Ok(output) => output,
+        Err(e) => {
+            eprintln!("skipped: cannot run python3 ({e})");
+            return;
+        }
+    };
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if output.status.code() == Some(3) {
+        eprintln!("skipped: {stdout}");
+        return;
+    }
+    assert!(
+        output.status.success() && stderr.trim().is_empty(),
+        "{stdout}\n{stderr}"
+    );
+    assert!(stdout.contains("opened 4 files"), "{stdout}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
