@@ -198,9 +198,9 @@ pub struct WaveTransit {
 /// |---|---|---|---|---|---|
 /// | 1, rods | 3.33 mm | 5367 m/s | 0.621 us | 0.621 us | 1 |
 /// | 2, oblique plate | 5 mm | 1 m/s | 5 ms | 5 ms | 1 |
-/// | 3, round plate | 10.2 mm | 103 m/s | 98.8 us | 10 us | about 0.1 |
+/// | 3, round plate | 11.9 mm | 103 m/s | 115 us | 10 us | 0.087 |
 ///
-/// Example 3 takes a tenth of it because its contact sequence (the nodes
+/// Example 3 takes less than a tenth of it, because its contact sequence (the nodes
 /// of a curved boundary touching one after another) is faster than the
 /// wave. `dt = h / c` (fraction 1) is the usual choice for an impact;
 /// [`DynamicContactProblemBuilder::suggested_time_step`](super::DynamicContactProblemBuilder::suggested_time_step)
