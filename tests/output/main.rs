@@ -88,7 +88,7 @@ fn history_csv_closes_the_energy_balance_on_its_own() {
         impulse_energy.push(sim.energies().impulse_energy_change);
         sim.run_until(0.2_f64.min(100.0 * sim.time_step()), |s| {
             impulse_energy.push(s.energies().impulse_energy_change);
-            history.write(s)
+            history.write(s).map_err(contact2d::Error::from)
         })
         .unwrap();
         let bytes = history.finish().unwrap();
