@@ -10,6 +10,7 @@ mod free_flight;
 mod invalid;
 mod loads;
 mod plate;
+mod results;
 mod rods;
 mod round;
 mod validation;
