@@ -87,14 +87,6 @@ pub enum ProblemError {
         /// The component.
         component: usize,
     },
-    /// A per-body query named a body the problem does not have.
-    #[error("there is no body {body}: the problem has {bodies} bodies, numbered from 0")]
-    UnknownBody {
-        /// The body asked for.
-        body: usize,
-        /// How many bodies the problem has.
-        bodies: usize,
-    },
     /// Node-to-node pairing found no coincident nodes.
     #[error("bodies {first} and {second} have no coincident boundary nodes")]
     NoCoincidentNodes {

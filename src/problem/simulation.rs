@@ -8,7 +8,7 @@ use crate::lcp::LcpSolver;
 use crate::Error;
 
 use super::results::BodyMass;
-use super::{Body, BodyId, LoadFunction, ProblemError};
+use super::{Body, BodyId, LoadFunction};
 use std::ops::ControlFlow;
 
 /// What an observer of [`Simulation::run_until`] may return after each
@@ -704,27 +704,19 @@ impl Simulation {
         p
     }
 
-    /// The index of `body`, or [`ProblemError::UnknownBody`].
-    fn body_index(&self, body: BodyId) -> Result<usize, ProblemError> {
+    /// The index of `body`, if it is a body of the problem.
+    fn body_index(&self, body: BodyId) -> Option<usize> {
         let index = body.index();
-        if index < self.bodies.len() {
-            Ok(index)
-        } else {
-            Err(ProblemError::UnknownBody {
-                body: index,
-                bodies: self.bodies.len(),
-            })
-        }
+        (index < self.bodies.len()).then_some(index)
     }
 
     /// The mass of `body`, `rho t area`, kg (the sum of its mass matrix's
     /// entries in one direction; see [`results`](super::results)).
-    ///
-    /// # Errors
-    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
-    pub fn body_mass(&self, body: impl Into<BodyId>) -> Result<f64, ProblemError> {
+    /// `None` if `body` is not a body of the problem (as for every per-body
+    /// accessor).
+    pub fn body_mass(&self, body: impl Into<BodyId>) -> Option<f64> {
         let b = self.body_index(body.into())?;
-        Ok(self.body_masses[b].total())
+        Some(self.body_masses[b].total())
     }
 
     /// The linear momentum of `body`, `integral rho t v dA`, kg m/s:
@@ -732,34 +724,31 @@ impl Simulation {
     /// for the consistent and the lumped mass (see
     /// [`results`](super::results)). Prescribed nodes count with their
     /// velocity, so for a free body without loads it is conserved.
-    ///
-    /// # Errors
-    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
-    pub fn body_momentum(&self, body: impl Into<BodyId>) -> Result<[f64; 2], ProblemError> {
+    /// `None` if `body` is not a body of the problem (as for every per-body
+    /// accessor).
+    pub fn body_momentum(&self, body: impl Into<BodyId>) -> Option<[f64; 2]> {
         let b = self.body_index(body.into())?;
         let velocity = &self.velocity()[self.dof_map.body_dof_range(b)];
-        Ok(self.body_masses[b].momentum(velocity))
+        Some(self.body_masses[b].momentum(velocity))
     }
 
     /// The centre of mass of `body` in the current configuration (nodes at
     /// `X + u`), m.
-    ///
-    /// # Errors
-    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
-    pub fn body_centre_of_mass(&self, body: impl Into<BodyId>) -> Result<[f64; 2], ProblemError> {
+    /// `None` if `body` is not a body of the problem (as for every per-body
+    /// accessor).
+    pub fn body_centre_of_mass(&self, body: impl Into<BodyId>) -> Option<[f64; 2]> {
         let b = self.body_index(body.into())?;
         let displacement = &self.displacement[self.dof_map.body_dof_range(b)];
-        Ok(self.body_masses[b].centre_of_mass(self.bodies[b].mesh().nodes(), displacement))
+        Some(self.body_masses[b].centre_of_mass(self.bodies[b].mesh().nodes(), displacement))
     }
 
     /// The angular momentum of `body` about the origin, kg m^2/s
     /// (counter-clockwise positive): `integral rho t (x × v) dA` in the
     /// current configuration, `sum_ab M_ab (x_a × v_b)` over its mass
     /// matrix (see [`results`](super::results)).
-    ///
-    /// # Errors
-    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
-    pub fn body_angular_momentum(&self, body: impl Into<BodyId>) -> Result<f64, ProblemError> {
+    /// `None` if `body` is not a body of the problem (as for every per-body
+    /// accessor).
+    pub fn body_angular_momentum(&self, body: impl Into<BodyId>) -> Option<f64> {
         self.body_angular_momentum_about(body, [0.0, 0.0])
     }
 
@@ -767,17 +756,16 @@ impl Simulation {
     /// `integral rho t ((x - point) × v) dA`; about the centre of mass
     /// ([`Simulation::body_centre_of_mass`]) it is the spin `I omega` of a
     /// rigid rotation.
-    ///
-    /// # Errors
-    /// [`ProblemError::UnknownBody`] if `body` is not a body of the problem.
+    /// `None` if `body` is not a body of the problem (as for every per-body
+    /// accessor).
     pub fn body_angular_momentum_about(
         &self,
         body: impl Into<BodyId>,
         point: [f64; 2],
-    ) -> Result<f64, ProblemError> {
+    ) -> Option<f64> {
         let b = self.body_index(body.into())?;
         let range = self.dof_map.body_dof_range(b);
-        Ok(self.body_masses[b].angular_momentum(
+        Some(self.body_masses[b].angular_momentum(
             self.bodies[b].mesh().nodes(),
             &self.displacement[range.clone()],
             &self.velocity()[range],

@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 use contact2d::assembly::MassMatrix;
 use contact2d::paper;
 use contact2d::prelude::*;
-use contact2d::problem::{wave_transit_time, ProblemError};
+use contact2d::problem::wave_transit_time;
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs())
@@ -114,14 +114,15 @@ fn free_body_momentum_is_conserved_and_agrees_with_the_total() {
 }
 
 #[test]
-fn unknown_body_is_an_error() {
+fn unknown_body_is_none() {
+    // As for every per-body accessor (`body_displacement`, ...).
     let s = rigid_rectangle(MassMatrix::Consistent, false);
-    let unknown = ProblemError::UnknownBody { body: 3, bodies: 1 };
-    assert_eq!(s.body_mass(3), Err(unknown.clone()));
-    assert_eq!(s.body_momentum(3), Err(unknown.clone()));
-    assert_eq!(s.body_centre_of_mass(3), Err(unknown.clone()));
-    assert_eq!(s.body_angular_momentum(3), Err(unknown.clone()));
-    assert_eq!(s.body_angular_momentum_about(3, [0.0, 0.0]), Err(unknown));
+    assert_eq!(s.body_mass(3), None);
+    assert_eq!(s.body_momentum(3), None);
+    assert_eq!(s.body_centre_of_mass(3), None);
+    assert_eq!(s.body_angular_momentum(3), None);
+    assert_eq!(s.body_angular_momentum_about(3, [0.0, 0.0]), None);
+    assert_eq!(s.body_displacement(3), None);
 }
 
 #[test]
