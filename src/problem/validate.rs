@@ -200,6 +200,10 @@ pub(super) fn resolve_pairs(
     Ok((pairs, request_of_pair))
 }
 
+/// The sum of the outward unit normals of the boundary edges at a node,
+/// and whether any boundary edge passes through it.
+type NodeNormal = ([f64; 2], bool);
+
 /// Every node of a pair is on its body's boundary, and a node-to-node
 /// normal points out of the second body at its node (the pairs' nodes
 /// exist: [`ContactSet::new`] checked them).
@@ -212,7 +216,7 @@ pub(super) fn check_pair_geometry(
     // Per body that any pair uses: the sum of the outward unit normals of
     // the boundary edges at each node (zero off the boundary), and whether
     // the node is on the boundary.
-    let mut normals: Vec<Option<Vec<([f64; 2], bool)>>> = vec![None; bodies.len()];
+    let mut normals: Vec<Option<Vec<NodeNormal>>> = vec![None; bodies.len()];
     let mut node_normal = |n: BodyNode| {
         let per_node = normals[n.body].get_or_insert_with(|| {
             let mesh = bodies[n.body].mesh();

@@ -196,7 +196,9 @@ fn a_node_to_node_normal_must_point_out_of_the_second_body() {
     let side_by_side =
         |b: DynamicContactProblemBuilder| b.body(plate_at([0.0, 0.0])).body(plate_at([0.08, 0.0]));
     // Body 1 is on the right: its outward normal at the shared face is -x.
-    for flipped in [[1.0, 0.0], [0.0, 1.0], [0.3, -1.0]] {
+    // The first pair is the corner node, whose outward cone spans -x to
+    // -y: (0.3, -1) lies within it, and is refused at the next node.
+    for (flipped, first_refused) in [([1.0, 0.0], 0), ([0.0, 1.0], 0), ([0.3, -1.0], 1)] {
         let err = build(|b| side_by_side(b).coincident_nodes(0, 1, flipped, 0.1));
         let (request, method, error) = request_error(&err);
         assert_eq!((request, method), (0, "coincident_nodes"));
@@ -209,7 +211,7 @@ fn a_node_to_node_normal_must_point_out_of_the_second_body() {
         else {
             panic!("expected a flipped normal, got {error:?}")
         };
-        assert_eq!(*pair, 0);
+        assert_eq!(*pair, first_refused);
         assert_eq!(node.body, 1);
         assert!(outward[0] < 0.0, "{outward:?}");
         let message = err.to_string();
