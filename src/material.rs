@@ -117,6 +117,23 @@ pub enum MaterialError {
         /// The rejected value.
         value: f64,
     },
+    /// Each parameter is valid, but a quantity derived from them (the
+    /// constitutive matrix, a wave speed) overflows: the units are likely
+    /// wrong (for example a modulus near 1e308, or a density near 1e-308).
+    #[error(
+        "the material's {quantity} is not finite (E = {youngs_modulus:e}, nu = {poissons_ratio}, \
+         density = {density:e}): the parameters are out of range, wrong units?"
+    )]
+    Overflow {
+        /// What overflowed.
+        quantity: &'static str,
+        /// Young's modulus given.
+        youngs_modulus: f64,
+        /// Poisson's ratio given.
+        poissons_ratio: f64,
+        /// The density given.
+        density: f64,
+    },
 }
 
 fn positive(value: f64) -> bool {
@@ -150,13 +167,40 @@ impl Material {
         if !positive(thickness) {
             return Err(MaterialError::InvalidThickness { value: thickness });
         }
-        Ok(Material {
+        let material = Material {
             youngs_modulus,
             poissons_ratio,
             density,
             thickness,
             condition,
-        })
+        };
+        // Every derived quantity must be finite too, or the assembly and the
+        // time step fail later with a message that does not say why.
+        let derived = [
+            (
+                "constitutive matrix",
+                material
+                    .constitutive_matrix()
+                    .iter()
+                    .flatten()
+                    .all(|v| v.is_finite()),
+            ),
+            ("bar wave speed", material.bar_wave_speed().is_finite()),
+            (
+                "dilatational wave speed",
+                material.dilatational_wave_speed().is_finite(),
+            ),
+            ("shear wave speed", material.shear_wave_speed().is_finite()),
+        ];
+        if let Some((quantity, _)) = derived.iter().find(|(_, ok)| !ok) {
+            return Err(MaterialError::Overflow {
+                quantity,
+                youngs_modulus,
+                poissons_ratio,
+                density,
+            });
+        }
+        Ok(material)
     }
 
     /// A plane-stress material: a thin plate of the given out-of-plane

@@ -170,9 +170,14 @@ pub(crate) fn check_geometry(coords: &[[f64; 2]; 4]) -> Result<(), GeometryDefec
         longest_sq = longest_sq.max(dx * dx + dy * dy);
     }
     let threshold = JACOBIAN_TOLERANCE * longest_sq;
+    // det J from the corners relative to the first one: it does not depend
+    // on where the element is, and far from the origin (y = 1e300, corners
+    // that round-off has collapsed) the absolute coordinates would leave
+    // cancellation noise in dx/dxi, which can make det J positive.
+    let local = coords.map(|p| [p[0] - coords[0][0], p[1] - coords[0][1]]);
     let mut smallest = f64::INFINITY;
     for &([xi, eta], _) in &super::GAUSS_2X2 {
-        smallest = smallest.min(jacobian_determinant(coords, xi, eta));
+        smallest = smallest.min(jacobian_determinant(&local, xi, eta));
     }
     // The NaN test catches overflow of huge (but finite) coordinates.
     if smallest <= threshold || smallest.is_nan() {

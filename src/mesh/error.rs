@@ -46,6 +46,27 @@ pub enum MeshError {
         /// The smallest Jacobian determinant over the Gauss points.
         jacobian: f64,
     },
+    /// Two corners of an element (almost) coincide: the element is a
+    /// quadrilateral collapsed into a triangle, whose Jacobian can still be
+    /// positive at the Gauss points but whose zero-length edge leaves the
+    /// mesh without a length scale.
+    #[error(
+        "element {element}: its edge from node {from} to node {to} has length {length:e}, \
+         {ratio:e} of its longest edge; two corners coincide (a quadrilateral collapsed \
+         into a triangle, or coordinates too far from the origin for their spacing)"
+    )]
+    CollapsedEdge {
+        /// The element.
+        element: usize,
+        /// The edge's first node.
+        from: usize,
+        /// The edge's second node.
+        to: usize,
+        /// Its length.
+        length: f64,
+        /// Its length over the element's longest edge.
+        ratio: f64,
+    },
     /// A node is used by no element (it would have no stiffness and no mass).
     #[error("node {node} belongs to no element")]
     UnreferencedNode {

@@ -82,6 +82,10 @@ pub use query::coincident_boundary_nodes;
 
 use crate::element::{check_geometry, GeometryDefect};
 
+/// An element edge shorter than this fraction of the element's longest
+/// edge means two corners coincide (see [`MeshError::CollapsedEdge`]).
+const COLLAPSED_EDGE: f64 = 1e-8;
+
 /// One of the four edges of a structured mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Edge {
@@ -166,7 +170,8 @@ impl Mesh {
         }
         let num_nodes = nodes.len();
         let mut referenced = vec![false; num_nodes];
-        let mut shortest_sq = f64::INFINITY;
+        let mut shortest = f64::INFINITY;
+        let mut collapsed = None;
         for (element, conn) in elements.iter().enumerate() {
             for (k, &node) in conn.iter().enumerate() {
                 if node >= num_nodes {
@@ -191,12 +196,33 @@ impl Mesh {
                     return Err(MeshError::NonFiniteCoordinate { node: conn[0] })
                 }
             }
+            // `hypot`, not the sum of squares: an edge of 1e-160 must not
+            // underflow to a zero length scale.
+            let lengths: [f64; 4] = std::array::from_fn(|a| {
+                let (p, q) = (coords[a], coords[(a + 1) % 4]);
+                (q[0] - p[0]).hypot(q[1] - p[1])
+            });
+            let longest = lengths.iter().fold(0.0_f64, |m, &l| m.max(l));
             for a in 0..4 {
                 referenced[conn[a]] = true;
-                let (p, q) = (coords[a], coords[(a + 1) % 4]);
-                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-                shortest_sq = shortest_sq.min(dx * dx + dy * dy);
+                // det J > 0 at the Gauss points does not exclude two
+                // coincident corners (a collapsed quadrilateral). Reported
+                // after every element's Jacobian, so that curves that cross
+                // still read as inverted elements.
+                if collapsed.is_none() && !(lengths[a] > COLLAPSED_EDGE * longest) {
+                    collapsed = Some(MeshError::CollapsedEdge {
+                        element,
+                        from: conn[a],
+                        to: conn[(a + 1) % 4],
+                        length: lengths[a],
+                        ratio: lengths[a] / longest,
+                    });
+                }
+                shortest = shortest.min(lengths[a]);
             }
+        }
+        if let Some(e) = collapsed {
+            return Err(e);
         }
         if let Some(node) = referenced.iter().position(|&r| !r) {
             return Err(MeshError::UnreferencedNode { node });
@@ -207,7 +233,7 @@ impl Mesh {
             node_sets: BTreeMap::new(),
             edge_sets: BTreeMap::new(),
             structured,
-            characteristic_length: shortest_sq.sqrt(),
+            characteristic_length: shortest,
         };
         if structured.is_some() {
             for edge in Edge::ALL {

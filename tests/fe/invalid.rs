@@ -375,3 +375,99 @@ fn errors_convert_into_the_crate_error() {
     let mesh_err: contact2d::Error = MeshError::EmptyMesh.into();
     assert!(matches!(mesh_err, contact2d::Error::Mesh(_)));
 }
+
+/// Found by `tests/fuzz`: a quadrilateral with two distinct nodes at one
+/// point (collapsed into a triangle) has det J > 0 at the Gauss points and
+/// was accepted with characteristic length 0.
+#[test]
+fn collapsed_quadrilaterals_are_refused() {
+    use contact2d::mesh::{Mesh, MeshError};
+    let nodes = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0, 1.0]];
+    let e = Mesh::new(nodes, vec![[0, 1, 2, 3]]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MeshError::CollapsedEdge {
+                element: 0,
+                from: 2,
+                to: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("two corners coincide"), "{e}");
+    // The fuzzer's case: the top curve's two ends round to one point.
+    let e = Mesh::mapped(1, 1, |s| [-1e6 * s, 0.0], |s| [4.79e-11 * s + 1e6, -2e6]).unwrap_err();
+    assert!(matches!(e, MeshError::CollapsedEdge { .. }), "{e}");
+}
+
+/// Found by `tests/fuzz`: far from the origin round-off collapses the
+/// elements, and det J computed from the absolute coordinates kept
+/// cancellation noise that could be positive: the collapsed mesh was
+/// accepted with characteristic length 0.
+#[test]
+fn meshes_collapsed_by_round_off_are_refused() {
+    use contact2d::mesh::Mesh;
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.02], 3, 2).unwrap();
+    assert!(mesh.translated([0.0, 1e300]).is_err());
+    assert!(Mesh::rectangle([0.0, 1e300], [0.2, 0.02], 3, 2).is_err());
+    // Far, but not so far that the spacing is lost: still valid.
+    let moved = mesh.translated([0.0, 1e6]).unwrap();
+    assert!((moved.characteristic_length() / mesh.characteristic_length() - 1.0).abs() < 1e-6);
+}
+
+/// The length scale of a tiny mesh does not underflow (edge lengths by
+/// `hypot`, not the square root of a subnormal sum of squares).
+#[test]
+fn tiny_meshes_keep_their_length_scale() {
+    use contact2d::mesh::Mesh;
+    let mesh = Mesh::rectangle([0.0, 0.0], [1e-155, 1e-155], 1, 1).unwrap();
+    assert_eq!(mesh.characteristic_length(), 1e-155);
+}
+
+/// Found by `tests/fuzz`: E = f64::MAX with a density of 1e-308 was
+/// accepted, and its wave speeds were infinite.
+#[test]
+fn materials_whose_derived_quantities_overflow_are_refused() {
+    let e = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: f64::MAX,
+            poissons_ratio: 0.0,
+            density: f64::MIN_POSITIVE,
+        },
+        1.0,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MaterialError::Overflow {
+                quantity: "bar wave speed",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // Plane strain with nu near 1/2 overflows the constitutive matrix.
+    let e = Material::plane_strain(
+        Isotropic {
+            youngs_modulus: 1e300,
+            poissons_ratio: 0.49999999999999994,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MaterialError::Overflow {
+                quantity: "constitutive matrix",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("wrong units"), "{e}");
+}
