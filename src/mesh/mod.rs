@@ -209,7 +209,7 @@ impl Mesh {
                 // coincident corners (a collapsed quadrilateral). Reported
                 // after every element's Jacobian, so that curves that cross
                 // still read as inverted elements.
-                if collapsed.is_none() && !(lengths[a] > COLLAPSED_EDGE * longest) {
+                if collapsed.is_none() && lengths[a] <= COLLAPSED_EDGE * longest {
                     collapsed = Some(MeshError::CollapsedEdge {
                         element,
                         from: conn[a],
