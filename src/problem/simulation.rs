@@ -219,10 +219,7 @@ impl Simulation {
         let n_free = dof_map.num_free();
         let pairs = contact.len();
         let mass_kind = integrator.params().mass_matrix();
-        let body_masses = bodies
-            .iter()
-            .map(|b| BodyMass::new(b, mass_kind))
-            .collect();
+        let body_masses = bodies.iter().map(|b| BodyMass::new(b, mass_kind)).collect();
         let mut simulation = Simulation {
             bodies,
             dof_map,

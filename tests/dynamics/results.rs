@@ -77,7 +77,11 @@ fn rigid_motion_gives_m_v_and_i_omega() {
     let s = rigid_rectangle(MassMatrix::Consistent, true);
     let inertia = mass * (SIZE[0] * SIZE[0] + SIZE[1] * SIZE[1]) / 12.0;
     let spin = s.body_angular_momentum_about(0, centre).unwrap();
-    assert!(close(spin, inertia * OMEGA, 1e-13), "{spin} vs {}", inertia * OMEGA);
+    assert!(
+        close(spin, inertia * OMEGA, 1e-13),
+        "{spin} vs {}",
+        inertia * OMEGA
+    );
     let p = s.body_momentum(0).unwrap();
     let orbital = centre[0] * p[1] - centre[1] * p[0];
     assert!(close(
@@ -137,7 +141,11 @@ fn energy_residual_closes_the_balance() {
     assert_eq!(e.residual(), by_hand);
     assert_eq!(s.energy_residual(), by_hand);
     assert!(e.contact_work < 0.0, "the wall took energy");
-    assert_eq!(e.scale(), e.initial, "the initial energy is the largest term");
+    assert_eq!(
+        e.scale(),
+        e.initial,
+        "the initial energy is the largest term"
+    );
     assert!(e.relative_residual().abs() < 1e-12, "{e:?}");
     // Numerical damping dissipates: a negative residual.
     let mut damped = paper::rod_impact(KimKwak::new(0.3025, 0.6).unwrap())

@@ -44,7 +44,10 @@ pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual"
     for (k, row) in rows.iter().enumerate() {
         // Times are k dt exactly.
         assert_eq!(row[0].parse::<f64>().unwrap(), k as f64 * plate::TIME_STEP);
-        let counts: usize = row[10..13].iter().map(|c| c.parse::<usize>().unwrap()).sum();
+        let counts: usize = row[10..13]
+            .iter()
+            .map(|c| c.parse::<usize>().unwrap())
+            .sum();
         assert_eq!(counts, 17);
     }
     assert_eq!(rows[0][10], "17", "all pairs open at t = 0");
@@ -94,7 +97,9 @@ fn history_csv_closes_the_energy_balance_on_its_own() {
         let bytes = history.finish().unwrap();
         let text = String::from_utf8(bytes.clone()).unwrap();
         assert!(
-            !text.split([',', '\n']).any(|field| field.starts_with("-0") && field.parse::<f64>() == Ok(0.0)),
+            !text
+                .split([',', '\n'])
+                .any(|field| field.starts_with("-0") && field.parse::<f64>() == Ok(0.0)),
             "{name}: a negative zero"
         );
         let (header, rows) = csv_rows(&bytes);
@@ -113,7 +118,10 @@ fn history_csv_closes_the_energy_balance_on_its_own() {
                 (residual - written).abs() <= 1e-14 * initial,
                 "{name} row {k}: {residual} vs {written}"
             );
-            assert!(written.abs() <= 1e-12 * initial, "{name} row {k}: {written}");
+            assert!(
+                written.abs() <= 1e-12 * initial,
+                "{name} row {k}: {written}"
+            );
             // The cumulative column is the sum of the per-step one, with
             // the sign of Energies::impulse_energy_change.
             impacts += value(row, "step_impulse_energy_change");
