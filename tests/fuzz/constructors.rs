@@ -334,7 +334,6 @@ fn solve_all(lcp: &Lcp, options: &([f64; 6], [usize; 2], [bool; 4])) -> Result<(
     let (x, limits, flags) = options;
     let base = || {
         Lemke::new()
-            .with_pivot_limit(flags[0].then_some(limits[0]))
             .with_retry(flags[1])
             .with_warm_pivoting(flags[2])
             .with_variant(if flags[3] {
@@ -346,7 +345,8 @@ fn solve_all(lcp: &Lcp, options: &([f64; 6], [usize; 2], [bool; 4])) -> Result<(
     // The solvers are not `Clone`: each option is tried on a fresh one,
     // and the accepted ones are applied together.
     let n = lcp.dim();
-    let lemke_options: [&dyn Fn(Lemke) -> Result<Lemke, _>; 4] = [
+    let lemke_options: [&dyn Fn(Lemke) -> Result<Lemke, _>; 5] = [
+        &|l| l.with_pivot_limit(flags[0].then_some(limits[0])),
         &|l| l.with_tolerance(x[0]),
         &|l| l.with_pivot_tolerance(x[1]),
         &|l| l.with_degeneracy_tolerance(x[2]),
