@@ -165,7 +165,6 @@ mod io;
 mod lemke;
 mod pgs;
 mod problem;
-mod rescale;
 mod siconos;
 mod solution;
 

@@ -168,21 +168,12 @@ impl LcpSolver for Pgs {
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError> {
-        match self.solve_direct(lcp, solution, warm_start) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                let tol = self.tolerance;
-                super::rescale::retry_rescaled(lcp, solution, e, tol, |l, s| {
-                    self.solve_direct(l, s, false)
-                })
-            }
-        }
+        self.solve_direct(lcp, solution, warm_start)
     }
 }
 
 impl Pgs {
-    /// [`LcpSolver::solve_into`] without the rescaled retry of a problem
-    /// whose numbers are near the ends of the floating-point range.
+    /// The work of [`LcpSolver::solve_into`].
     fn solve_direct(
         &mut self,
         lcp: &Lcp,

@@ -2,7 +2,6 @@
 //! happened: the pivot count of a limit, and problems whose numbers are
 //! near the end of the floating-point range.
 
-use crate::support::assert_solves;
 use contact2d::lcp::{Lcp, LcpError, LcpSolver, Lemke, LemkeVariant, Pgs};
 use faer::{Col, Mat};
 
@@ -63,36 +62,3 @@ fn err_text(limit: usize) -> String {
     .to_string()
 }
 
-/// A positive definite LCP with entries near `f64::MAX`: the sums of the
-/// verification overflowed and it was reported as "ended on a ray". It
-/// solves now (after an exact rescaling by a power of two), with the same
-/// `z` as the problem divided by `2^1000`.
-#[test]
-fn huge_entries_solve() {
-    let big = 1.7e308;
-    let a = Mat::from_fn(2, 2, |i, j| if i == j { big } else { 0.5 * big });
-    let q = Col::from_fn(2, |i| [-big, -0.5 * big][i]);
-    let lcp = Lcp::new(a, q).unwrap();
-    let small = Lcp::new(
-        Mat::from_fn(2, 2, |i, j| lcp.matrix()[(i, j)] * 2f64.powi(-1000)),
-        Col::from_fn(2, |i| lcp.q()[i] * 2f64.powi(-1000)),
-    )
-    .unwrap();
-    let mut solvers: Vec<Box<dyn LcpSolver>> = vec![Box::new(Lemke::new()), Box::new(Pgs::new())];
-    for s in &mut solvers {
-        let sol = s
-            .solve(&lcp, None)
-            .unwrap_or_else(|e| panic!("{}: {e}", s.name()));
-        let reference = s.solve(&small, None).unwrap();
-        assert_solves(&small, &reference, 1e-9);
-        for i in 0..2 {
-            assert!(
-                (sol.z()[i] - reference.z()[i]).abs() <= 1e-12,
-                "{}",
-                s.name()
-            );
-            assert!(sol.w()[i].is_finite() && sol.w()[i] >= 0.0);
-        }
-        assert!(sol.residual() <= 1e-9);
-    }
-}
