@@ -1,9 +1,10 @@
-//! An elastic body of a problem: its mesh, material, initial conditions
-//! and prescribed displacements.
+//! An elastic body of a problem: its mesh, material, initial conditions,
+//! loads and prescribed displacements or motions.
 
 use crate::material::Material;
 use crate::mesh::Mesh;
 
+use super::loads::{Load, Motion};
 use super::ProblemError;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -66,6 +67,9 @@ pub struct Body {
     initial_displacement: NodalField,
     initial_velocity: NodalField,
     prescribed: Vec<(usize, usize, f64)>,
+    gravity: Option<[f64; 2]>,
+    loads: Vec<Load>,
+    motions: Vec<Motion>,
 }
 
 impl Body {
@@ -77,7 +81,50 @@ impl Body {
             initial_displacement: NodalField::Uniform([0.0, 0.0]),
             initial_velocity: NodalField::Uniform([0.0, 0.0]),
             prescribed: Vec::new(),
+            gravity: None,
+            loads: Vec::new(),
+            motions: Vec::new(),
         }
+    }
+
+    /// Gravity on this body: the acceleration `[gx, gy]` (e.g.
+    /// `[0.0, -9.81]`), a body force `rho g` over the body, constant in
+    /// time. It replaces, for this body, the builder's
+    /// [`gravity`](super::DynamicContactProblemBuilder::gravity). Its
+    /// nodal forces are computed once, at build.
+    pub fn with_gravity(mut self, acceleration: [f64; 2]) -> Body {
+        self.gravity = Some(acceleration);
+        self
+    }
+
+    /// Add a load (a pressure, a traction, a body force or nodal forces,
+    /// each with a time function; see [`Load`]). Loads add up, with each
+    /// other, with gravity and with the builder's
+    /// [`load`](super::DynamicContactProblemBuilder::load) closures.
+    ///
+    /// ```
+    /// use contact2d::prelude::*;
+    /// # fn main() -> Result<(), contact2d::Error> {
+    /// let mesh = Mesh::rectangle([0.0, 0.0], [0.1, 0.01], 20, 2)?;
+    /// let material = Material::plane_stress(
+    ///     Isotropic { youngs_modulus: 7e10, poissons_ratio: 0.33, density: 2700.0 }, 0.01)?;
+    /// let body = Body::new(mesh, material)
+    ///     .with_fixed_nodes([0, 21, 42])
+    ///     .with_load(Load::traction(Edge::Right, [0.0, -1e4]).smooth_step(0.0, 1e-3));
+    /// # let _ = body; Ok(()) }
+    /// ```
+    pub fn with_load(mut self, load: Load) -> Body {
+        self.loads.push(load);
+        self
+    }
+
+    /// Prescribe the displacement or velocity of some nodes as a function
+    /// of time (see [`Motion`]): a moving support, an indenter driven at a
+    /// given speed. A degree of freedom can have one prescription only
+    /// (this or [`with_prescribed_displacement`](Self::with_prescribed_displacement)).
+    pub fn with_prescribed_motion(mut self, motion: Motion) -> Body {
+        self.motions.push(motion);
+        self
     }
 
     /// A uniform initial velocity (a rigid translation).
@@ -135,6 +182,21 @@ impl Body {
         &self.prescribed
     }
 
+    /// The body's own gravity, if set with [`with_gravity`](Self::with_gravity).
+    pub fn gravity(&self) -> Option<[f64; 2]> {
+        self.gravity
+    }
+
+    /// The loads added with [`with_load`](Self::with_load).
+    pub fn loads(&self) -> &[Load] {
+        &self.loads
+    }
+
+    /// The motions added with [`with_prescribed_motion`](Self::with_prescribed_motion).
+    pub fn motions(&self) -> &[Motion] {
+        &self.motions
+    }
+
     pub(crate) fn validate(&self, index: usize) -> Result<(), ProblemError> {
         // A mesh always has elements: `Mesh::new` refuses an empty one.
         let nodes = self.mesh.num_nodes();
@@ -154,6 +216,14 @@ impl Body {
                 return Err(ProblemError::NonFinite {
                     body: index,
                     field: "prescribed displacement",
+                });
+            }
+        }
+        if let Some(g) = self.gravity {
+            if !g.iter().all(|v| v.is_finite()) {
+                return Err(ProblemError::NonFinite {
+                    body: index,
+                    field: "gravity",
                 });
             }
         }

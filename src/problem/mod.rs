@@ -29,10 +29,13 @@
 //! ```
 
 mod body;
+mod loads;
+mod motion;
 mod simulation;
 
 pub use crate::contact::BodyId;
 pub use body::Body;
+pub use loads::{Load, Motion, MotionKind, Region, TimeFunction};
 pub use simulation::{Checkpoint, Energies, Simulation};
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
@@ -84,6 +87,43 @@ pub enum ProblemError {
         /// The node.
         node: usize,
         /// The component.
+        component: usize,
+    },
+    /// A [`Load`] of a body that cannot be applied: `load` counts the
+    /// body's [`Body::with_load`] calls from 0; `message` says what is
+    /// wrong (an unknown set name lists the names the mesh has).
+    #[error("body {body}, load {load}: {message}")]
+    InvalidLoad {
+        /// The body.
+        body: usize,
+        /// Which of its loads, counted from 0.
+        load: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A [`Motion`] of a body that cannot be applied: `motion` counts the
+    /// body's [`Body::with_prescribed_motion`] calls from 0.
+    #[error("body {body}, prescribed motion {motion}: {message}")]
+    InvalidMotion {
+        /// The body.
+        body: usize,
+        /// Which of its motions, counted from 0.
+        motion: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A degree of freedom prescribed twice (by two motions, or by a
+    /// motion and a fixed or prescribed displacement).
+    #[error(
+        "body {body}: component {component} of node {node} is prescribed twice \
+         (by a motion and another motion or prescribed displacement); keep one"
+    )]
+    ConflictingPrescription {
+        /// The body.
+        body: usize,
+        /// The node.
+        node: usize,
+        /// The component (0 = x, 1 = y).
         component: usize,
     },
     /// Node-to-node pairing found no coincident nodes.
@@ -158,6 +198,7 @@ pub struct DynamicContactProblemBuilder {
     obstacles: Vec<Obstacle>,
     pairs: Vec<PairRequest>,
     loads: Vec<LoadFunction>,
+    gravity: Option<[f64; 2]>,
     integrator: KimKwak,
     time_step: Option<f64>,
     solver: Option<Box<dyn LcpSolver>>,
@@ -170,6 +211,7 @@ impl std::fmt::Debug for DynamicContactProblemBuilder {
             .field("obstacles", &self.obstacles)
             .field("pairs", &self.pairs)
             .field("loads", &self.loads.len())
+            .field("gravity", &self.gravity)
             .field("integrator", &self.integrator)
             .field("time_step", &self.time_step)
             .field("solver", &self.solver)
@@ -264,6 +306,14 @@ impl DynamicContactProblemBuilder {
         self
     }
 
+    /// Gravity on every body that has none of its own
+    /// ([`Body::with_gravity`]): the acceleration `[gx, gy]`, a body force
+    /// `rho g`, constant in time, computed once at build.
+    pub fn gravity(mut self, acceleration: [f64; 2]) -> Self {
+        self.gravity = Some(acceleration);
+        self
+    }
+
     /// The integrator and its settings (default: [`KimKwak::trapezoidal`]):
     /// the scheme, the mass matrix, the factorization, warm starts and the
     /// pair filter.
@@ -304,6 +354,7 @@ impl DynamicContactProblemBuilder {
             obstacles,
             pairs,
             loads,
+            gravity,
             integrator,
             time_step,
             solver,
@@ -318,6 +369,15 @@ impl DynamicContactProblemBuilder {
         for (b, body) in bodies.iter().enumerate() {
             body.validate(b)?;
         }
+        if let Some(g) = gravity {
+            if !g.iter().all(|v| v.is_finite()) {
+                return Err(ProblemError::NonFinite {
+                    body: 0,
+                    field: "builder gravity",
+                }
+                .into());
+            }
+        }
 
         // Degrees of freedom and prescribed displacements.
         let nodes_per_body: Vec<usize> = bodies.iter().map(|b| b.mesh().num_nodes()).collect();
@@ -325,6 +385,45 @@ impl DynamicContactProblemBuilder {
         for (b, body) in bodies.iter().enumerate() {
             for &(node, component, value) in body.prescribed() {
                 dof_map.prescribe(b, node, component, value)?;
+            }
+        }
+        // Moving DOFs are eliminated like fixed ones, at zero; the motion
+        // driver carries their values (see `motion.rs`).
+        let mut moving = Vec::new();
+        let mut times = Vec::new();
+        for (b, body) in bodies.iter().enumerate() {
+            for (index, motion) in body.motions().iter().enumerate() {
+                let nodes = motion.resolve(b, index, body.mesh())?;
+                times.push(motion.time.clone());
+                for node in nodes {
+                    for component in (0..2).filter(|&c| motion.components[c]) {
+                        let global = dof_map.global_dof(b, node, component)?;
+                        if dof_map.free_index(global).is_none() {
+                            return Err(ProblemError::ConflictingPrescription {
+                                body: b,
+                                node,
+                                component,
+                            }
+                            .into());
+                        }
+                        dof_map.prescribe(b, node, component, 0.0)?;
+                        let amplitude = motion.amplitude[component];
+                        moving.push((b, node, component, amplitude, motion.kind, times.len() - 1));
+                    }
+                }
+            }
+        }
+        // Loads: their nodal forces once, here.
+        let mut compiled = Vec::new();
+        for (b, body) in bodies.iter().enumerate() {
+            let offset = dof_map.body_dof_range(b).start;
+            let (mesh, material) = (body.mesh(), body.material());
+            if let Some(g) = body.gravity().or(gravity) {
+                let weight = Load::acceleration(g);
+                compiled.push(loads::compile_load(&weight, b, usize::MAX, mesh, material, offset)?);
+            }
+            for (index, load) in body.loads().iter().enumerate() {
+                compiled.push(loads::compile_load(load, b, index, mesh, material, offset)?);
             }
         }
 
@@ -362,6 +461,15 @@ impl DynamicContactProblemBuilder {
             displacement_all[dof] = value;
             velocity_all[dof] = 0.0;
         }
+        let mass: MassMatrix = integrator.mass_matrix();
+        let driver = if moving.is_empty() {
+            None
+        } else {
+            let d = motion::MotionDriver::new(&bodies, &dof_map, mass, &moving, times, dt)?;
+            d.write(&d.u, &mut displacement_all);
+            d.write(&d.v, &mut velocity_all);
+            Some(d)
+        };
         let mut displacement = vec![0.0; dof_map.num_free()];
         let mut velocity = vec![0.0; dof_map.num_free()];
         dof_map.gather(&displacement_all, &mut displacement);
@@ -375,7 +483,6 @@ impl DynamicContactProblemBuilder {
                 material: b.material(),
             })
             .collect();
-        let mass: MassMatrix = integrator.mass_matrix();
         let matrices = SystemMatrices::assemble(&body_refs, &dof_map, mass)?;
         // Geometry at t = 0; the integrator builds its operators from it (and
         // remembers the rows' version they are for).
@@ -389,6 +496,8 @@ impl DynamicContactProblemBuilder {
             stepper,
             solver,
             loads,
+            compiled,
+            driver,
             displacement_all,
             velocity_all,
         )

@@ -7,6 +7,8 @@ use crate::integrator::{Integrator, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
+use super::loads::CompiledLoad;
+use super::motion::MotionDriver;
 use super::{Body, BodyId, LoadFunction, ProblemError};
 
 /// Energies of the current state and the works accumulated since `t = 0`.
@@ -15,7 +17,8 @@ use super::{Body, BodyId, LoadFunction, ProblemError};
 /// satisfies, at every step and to round-off,
 ///
 /// ```text
-/// kinetic + elastic = initial + external_work + contact_work + impulse_energy_change
+/// kinetic + elastic = initial + external_work + contact_work
+///                    + impulse_energy_change + prescribed_work
 /// ```
 ///
 /// and with `gamma > 1/2` the difference is the numerical dissipation.
@@ -33,6 +36,12 @@ pub struct Energies {
     /// Kinetic energy change of all impact impulses since `t = 0`
     /// (negative when they removed energy).
     pub impulse_energy_change: f64,
+    /// Work done on the bodies through their prescribed motions
+    /// ([`Motion`](super::Motion)) since `t = 0`: by the supports that
+    /// drive them, and by any load on the driven degrees of freedom (zero
+    /// without motions; fixed and constant prescribed displacements do no
+    /// work).
+    pub prescribed_work: f64,
 }
 
 impl Energies {
@@ -54,6 +63,7 @@ pub struct Checkpoint {
     free_displacement: Vec<f64>,
     free_velocity: Vec<f64>,
     load_start: Vec<f64>,
+    motion: Option<(Vec<f64>, Vec<f64>)>,
     outcome: StepOutcome,
     energies: Energies,
 }
@@ -73,6 +83,9 @@ pub struct Simulation {
     integrator: Integrator,
     solver: Box<dyn LcpSolver>,
     loads: Vec<LoadFunction>,
+    /// The loads of [`Body::with_load`] and gravity: `g_k(t) f_k`.
+    compiled: Vec<CompiledLoad>,
+    motion: Option<MotionDriver>,
     displacement: Vec<f64>,
     /// The velocity of all DOFs, formed from the integrator's on the first
     /// request after a step (it may cost a solve with `M`; see
@@ -108,6 +121,8 @@ impl Simulation {
         integrator: Integrator,
         solver: Box<dyn LcpSolver>,
         loads: Vec<LoadFunction>,
+        compiled: Vec<CompiledLoad>,
+        motion: Option<MotionDriver>,
         displacement: Vec<f64>,
         velocity: Vec<f64>,
     ) -> Result<Simulation, Error> {
@@ -124,6 +139,8 @@ impl Simulation {
             integrator,
             solver,
             loads,
+            compiled,
+            motion,
             displacement,
             velocity: FormedOnRequest::formed(velocity),
             load_all: vec![0.0; n_all],
@@ -136,6 +153,13 @@ impl Simulation {
         simulation.evaluate_loads(0.0, true)?;
         simulation.energies.kinetic = simulation.integrator.kinetic_energy();
         simulation.energies.elastic = simulation.integrator.elastic_energy();
+        if let Some(motion) = &simulation.motion {
+            let integrator = &simulation.integrator;
+            let (elastic, kinetic) =
+                motion.energy_terms(integrator.displacement(), integrator.velocity());
+            simulation.energies.elastic += elastic;
+            simulation.energies.kinetic += kinetic;
+        }
         simulation.initial_energy = simulation.energies.total();
         // The state at t = 0: every pair open, no force, the initial gaps.
         let c = &mut simulation.outcome;
@@ -158,12 +182,25 @@ impl Simulation {
         } else {
             &mut self.load_end
         };
-        if self.loads.is_empty() {
+        if self.loads.is_empty() && self.compiled.is_empty() {
             return Ok(());
         }
         self.load_all.iter_mut().for_each(|x| *x = 0.0);
         for load in &mut self.loads {
             load(t, &mut self.load_all);
+        }
+        for load in &self.compiled {
+            let scale = load.time.value(t);
+            if !scale.is_finite() {
+                return Err(ProblemError::NonFinite {
+                    body: load.body,
+                    field: "time function of a load",
+                }
+                .into());
+            }
+            for &(dof, force) in &load.forces {
+                self.load_all[dof] += scale * force;
+            }
         }
         if !self.load_all.iter().all(|x| x.is_finite()) {
             return Err(ProblemError::NonFinite {
@@ -179,23 +216,41 @@ impl Simulation {
     /// Advance one time step. On error the simulation stays where it was
     /// (the error says which step failed and carries a failed LCP).
     pub fn step(&mut self) -> Result<&StepOutcome, Error> {
+        let t_start = self.time();
         let t_end = (self.step_count() + 1) as f64 * self.integrator.time_step();
         self.evaluate_loads(t_end, false)?;
+        if let Some(motion) = &mut self.motion {
+            motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)?;
+            motion.u_prev.copy_from_slice(self.integrator.displacement());
+            motion.v_prev.copy_from_slice(self.integrator.velocity());
+        }
         // The integrator rebuilds its contact operators if the rows changed
         // (it compares their version).
         self.contact.update(&self.displacement);
         // On error nothing was committed: the contact geometry is that of
-        // the current state, and the integrator kept its state.
+        // the current state, the integrator kept its state, and the motion
+        // driver only commits in `finish`.
+        let load_end = match &self.motion {
+            Some(motion) => &motion.pass_end,
+            None => &self.load_end,
+        };
         self.integrator.step(
             &self.contact,
             &self.load_start,
-            &self.load_end,
+            load_end,
             self.solver.as_mut(),
             &mut self.outcome,
         )?;
+        if let Some(motion) = &mut self.motion {
+            self.energies.prescribed_work +=
+                motion.finish(&self.integrator, &self.load_start, &self.load_end, &mut self.outcome);
+        }
         std::mem::swap(&mut self.load_start, &mut self.load_end);
         self.dof_map
             .scatter(self.integrator.displacement(), &mut self.displacement);
+        if let Some(motion) = &self.motion {
+            motion.write(&motion.u, &mut self.displacement);
+        }
         // The state changed: the velocity is formed again when asked for.
         self.velocity.forget();
         let o = &self.outcome;
@@ -240,6 +295,7 @@ impl Simulation {
             free_displacement: self.integrator.displacement().to_vec(),
             free_velocity: self.integrator.velocity().to_vec(),
             load_start: self.load_start.clone(),
+            motion: self.motion.as_ref().map(|m| (m.u.clone(), m.v.clone())),
             outcome: self.outcome.clone(),
             energies: self.energies,
         }
@@ -261,6 +317,10 @@ impl Simulation {
             &checkpoint.free_velocity,
         );
         self.load_start.copy_from_slice(&checkpoint.load_start);
+        if let (Some(motion), Some((u, v))) = (&mut self.motion, &checkpoint.motion) {
+            motion.u.copy_from_slice(u);
+            motion.v.copy_from_slice(v);
+        }
         self.outcome.clone_from(&checkpoint.outcome);
         self.energies = checkpoint.energies;
     }
@@ -302,6 +362,9 @@ impl Simulation {
             velocity.resize(self.dof_map.num_dofs(), 0.0);
             self.dof_map
                 .scatter_homogeneous(self.integrator.velocity(), velocity);
+            if let Some(motion) = &self.motion {
+                motion.write(&motion.v, velocity);
+            }
         })
     }
 
