@@ -59,7 +59,9 @@ pub mod prelude {
     pub use crate::lcp::{LcpSolver, Lemke, Pgs};
     pub use crate::material::{Isotropic, Material};
     pub use crate::mesh::{Edge, Mesh};
-    pub use crate::problem::{Body, DynamicContactProblem, Energies, Simulation};
+    pub use crate::problem::{
+        Body, DynamicContactProblem, Energies, Load, Motion, Simulation, TimeFunction,
+    };
     pub use crate::Error;
 }
 

@@ -118,5 +118,11 @@ pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
 pub fn energy_imbalance(simulation: &Simulation) -> f64 {
     let e = simulation.energies();
     let initial = simulation.initial_energy();
-    (e.total() - initial - e.external_work - e.contact_work - e.impulse_energy_change) / initial
+    (e.total()
+        - initial
+        - e.external_work
+        - e.contact_work
+        - e.impulse_energy_change
+        - e.prescribed_work)
+        / initial
 }

@@ -121,7 +121,13 @@ impl TimeFunction {
     /// The start rate `g'(0+)`: exact for the built-in shapes, a forward
     /// difference over `dt` for a custom function.
     pub(crate) fn initial_rate(&self, dt: f64) -> f64 {
-        let slope = |t0: f64, t1: f64| if t0 <= 0.0 && t1 > 0.0 { 1.0 / (t1 - t0) } else { 0.0 };
+        let slope = |t0: f64, t1: f64| {
+            if t0 <= 0.0 && t1 > 0.0 {
+                1.0 / (t1 - t0)
+            } else {
+                0.0
+            }
+        };
         match &self.0 {
             Shape::Constant | Shape::Smooth(..) | Shape::Smoother(..) => 0.0,
             Shape::Ramp(t0, t1) => slope(*t0, *t1),
@@ -230,8 +236,10 @@ impl Region {
         let boundary = mesh.boundary_edges();
         let chosen: Vec<[usize; 2]> = match self {
             Region::Named(name) if mesh.edge_set(name).is_some() => {
-                let mut sorted: Vec<[usize; 2]> =
-                    boundary.iter().map(|&[a, b]| [a.min(b), a.max(b)]).collect();
+                let mut sorted: Vec<[usize; 2]> = boundary
+                    .iter()
+                    .map(|&[a, b]| [a.min(b), a.max(b)])
+                    .collect();
                 sorted.sort_unstable();
                 let mut out = Vec::new();
                 for &[a, b] in mesh.edge_set(name).unwrap_or(&[]) {
@@ -540,7 +548,12 @@ impl Motion {
     }
 
     /// The nodes of the motion, checked.
-    pub(crate) fn resolve(&self, body: usize, index: usize, mesh: &Mesh) -> Result<Vec<usize>, ProblemError> {
+    pub(crate) fn resolve(
+        &self,
+        body: usize,
+        index: usize,
+        mesh: &Mesh,
+    ) -> Result<Vec<usize>, ProblemError> {
         let error = |message: String| ProblemError::InvalidMotion {
             body,
             motion: index,
@@ -550,7 +563,10 @@ impl Motion {
             return Err(error(defect));
         }
         if !self.amplitude.iter().all(|v| v.is_finite()) {
-            return Err(error(format!("the amplitude {:?} is not finite", self.amplitude)));
+            return Err(error(format!(
+                "the amplitude {:?} is not finite",
+                self.amplitude
+            )));
         }
         self.region.nodes(mesh).map_err(error)
     }

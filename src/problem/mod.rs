@@ -420,7 +420,14 @@ impl DynamicContactProblemBuilder {
             let (mesh, material) = (body.mesh(), body.material());
             if let Some(g) = body.gravity().or(gravity) {
                 let weight = Load::acceleration(g);
-                compiled.push(loads::compile_load(&weight, b, usize::MAX, mesh, material, offset)?);
+                compiled.push(loads::compile_load(
+                    &weight,
+                    b,
+                    usize::MAX,
+                    mesh,
+                    material,
+                    offset,
+                )?);
             }
             for (index, load) in body.loads().iter().enumerate() {
                 compiled.push(loads::compile_load(load, b, index, mesh, material, offset)?);

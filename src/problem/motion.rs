@@ -112,7 +112,9 @@ impl MotionDriver {
                     MassMatrix::Consistent => element_consistent_mass(&coords, material)?,
                     MassMatrix::Lumped => {
                         let d = element_lumped_mass(&coords, material)?;
-                        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d[i] } else { 0.0 }))
+                        std::array::from_fn(|i| {
+                            std::array::from_fn(|j| if i == j { d[i] } else { 0.0 })
+                        })
                     }
                 };
                 for (lq, &gq) in global.iter().enumerate() {
@@ -222,7 +224,9 @@ impl MotionDriver {
                 let q = e.col;
                 let (u1, u3, v1) = (self.u[q], self.u_next[q], self.v[q]);
                 self.coupling[i] -= (2.0 / (dt * dt)) * e.m * (u3 - u1 - dt * v1)
-                    + e.k * (2.0 * beta * u3 + (1.0 - 2.0 * beta) * u1 - dt * (2.0 * beta - gamma) * v1);
+                    + e.k
+                        * (2.0 * beta * u3 + (1.0 - 2.0 * beta) * u1
+                            - dt * (2.0 * beta - gamma) * v1);
             }
         }
         for ((out, f), g) in self.pass_end.iter_mut().zip(load_end).zip(&self.coupling) {

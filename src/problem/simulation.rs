@@ -221,7 +221,9 @@ impl Simulation {
         self.evaluate_loads(t_end, false)?;
         if let Some(motion) = &mut self.motion {
             motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)?;
-            motion.u_prev.copy_from_slice(self.integrator.displacement());
+            motion
+                .u_prev
+                .copy_from_slice(self.integrator.displacement());
             motion.v_prev.copy_from_slice(self.integrator.velocity());
         }
         // The integrator rebuilds its contact operators if the rows changed
@@ -242,8 +244,12 @@ impl Simulation {
             &mut self.outcome,
         )?;
         if let Some(motion) = &mut self.motion {
-            self.energies.prescribed_work +=
-                motion.finish(&self.integrator, &self.load_start, &self.load_end, &mut self.outcome);
+            self.energies.prescribed_work += motion.finish(
+                &self.integrator,
+                &self.load_start,
+                &self.load_end,
+                &mut self.outcome,
+            );
         }
         std::mem::swap(&mut self.load_start, &mut self.load_end);
         self.dof_map

@@ -2,11 +2,14 @@
 //! and the energy balance; free flight, loads, the pair filter, the
 //! factorizations, invalid problems and failed steps.
 
+mod body_loads;
 mod factorization;
 mod filter;
 mod free_flight;
 mod invalid;
 mod loads;
+mod motion;
 mod plate;
+mod quickstart;
 mod rods;
 mod round;

@@ -1,0 +1,138 @@
+//! # A half cylinder meshed in Gmsh, dropped on a rigid floor under gravity
+//!
+//! ```text
+//! cargo run --release --example gmsh_drop [-- --out DIR]
+//! ```
+//!
+//! ## The model
+//!
+//! `examples/data/half_disk.msh` (made by Gmsh from `half_disk.geo`: a half
+//! disk of radius 1, flat side up, recombined into quadrilaterals, with the
+//! physical curves "contact" (the arc) and "top" (the flat side)) is scaled
+//! to a radius of 5 cm and placed 0.1 mm above the floor y = 0. Rubber-like
+//! material, plane strain, 1 cm thick: E = 1e6 Pa, nu = 0.3,
+//! rho = 1000 kg/m^3. Gravity (9.81 m/s^2) pulls it down; the nodes of the
+//! arc are frictional (mu = 0.3) node-to-floor pairs. A small pressure on
+//! the flat top (100 Pa, ramped in over 20 ms) adds to the weight.
+//! Trapezoidal rule, dt = 0.2 ms, 0.3 s.
+//!
+//! ## What to expect
+//!
+//! The body falls 0.1 mm (about 4.5 ms), hits at about 0.044 m/s and then
+//! rocks on its contact patch without bouncing off. Averaged over time the
+//! floor must carry the weight plus the pressure's resultant, `m g + p w t`
+//! (w = 0.1 m): over the last 0.1 s the mean contact force is within a few
+//! per cent of it (the undamped body keeps vibrating, so the average is not
+//! exact). The energy balance, kinetic + elastic = initial + work of the
+//! loads + work of the contact forces + impulses, closes to round-off.
+//!
+//! ## What it writes
+//!
+//! `out/gmsh_drop/`: `force.csv` (time, total contact force, weight plus
+//! pressure) and the figure `force` (SVG and PNG).
+
+mod common;
+
+use std::error::Error;
+use std::io::Write;
+
+use common::model::{energy_imbalance, output_root};
+use common::plot::{line_chart, LineChart, LineStyle, Series};
+use contact2d::prelude::*;
+
+const RADIUS: f64 = 0.05;
+const LIFT: f64 = 1e-4;
+const PRESSURE: f64 = 100.0;
+const T_END: f64 = 0.3;
+
+fn main() -> std::process::ExitCode {
+    common::model::exit_code(run())
+}
+
+fn run() -> Result<(), Box<dyn Error>> {
+    let root = output_root()?.join("gmsh_drop");
+    println!(
+        "gmsh_drop: a Gmsh-meshed rubber half cylinder (R = 5 cm) dropped 0.1 mm onto a rigid floor under gravity"
+    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/half_disk.msh");
+    // The arc's lowest point is at y = -1 before scaling.
+    let mesh = Mesh::from_gmsh(path)?
+        .scaled(RADIUS)?
+        .translated([0.0, RADIUS + LIFT])?;
+    let arc = mesh
+        .node_set("contact")
+        .ok_or("the mesh has no \"contact\" set")?
+        .to_vec();
+    let rubber = Isotropic {
+        youngs_modulus: 1e6,
+        poissons_ratio: 0.3,
+        density: 1000.0,
+    };
+    let material = Material::plane_strain(rubber, 0.01)?;
+    let body = Body::new(mesh, material)
+        .with_gravity([0.0, -9.81])
+        .with_load(Load::pressure("top", PRESSURE).ramped(0.0, 0.02));
+    let mut simulation = DynamicContactProblem::builder()
+        .body(body)
+        .rigid_obstacle(Obstacle::floor(0.0)?, 0, arc, Friction::coulomb(0.3)?)
+        .time_step(2e-4)
+        .build()?;
+    let weight = material.density()
+        * 0.5
+        * std::f64::consts::PI
+        * RADIUS
+        * RADIUS
+        * material.thickness()
+        * 9.81;
+    let carried = weight + PRESSURE * 2.0 * RADIUS * material.thickness();
+    let mut force = vec![];
+    let mut worst: f64 = 0.0;
+    simulation.run_until(T_END, |s| {
+        let total: f64 = s.last_step().contact.normal_force.iter().sum();
+        force.push((s.time(), total));
+        worst = worst.max(energy_imbalance(s).abs());
+    })?;
+    let late: Vec<f64> = force
+        .iter()
+        .filter(|(t, _)| *t > T_END - 0.1)
+        .map(|p| p.1)
+        .collect();
+    let mean = late.iter().sum::<f64>() / late.len() as f64;
+    println!(
+        "mean contact force over the last 0.1 s: {mean:.4} N; weight + pressure resultant: {carried:.4} N ({:+.2} %)",
+        100.0 * (mean / carried - 1.0)
+    );
+    println!("largest energy balance error, relative to the initial energy: {worst:.1e}");
+
+    std::fs::create_dir_all(&root)?;
+    let mut csv = std::io::BufWriter::new(std::fs::File::create(root.join("force.csv"))?);
+    writeln!(csv, "time,contact_force,weight_plus_pressure")?;
+    for (t, f) in &force {
+        writeln!(csv, "{t:.6e},{f:.6e},{carried:.6e}")?;
+    }
+    csv.flush()?;
+    let ms = |points: &[(f64, f64)]| {
+        points
+            .iter()
+            .map(|&(t, f)| (1e3 * t, f))
+            .collect::<Vec<_>>()
+    };
+    line_chart(
+        &root.join("force"),
+        &LineChart {
+            title: "half cylinder on a floor: total contact force",
+            x_label: "time (ms)",
+            y_label: "force (N)",
+            series: vec![
+                Series::new("contact force", ms(&force)),
+                Series::new(
+                    "m g + p w t (static)",
+                    ms(&[(0.0, carried), (T_END, carried)]),
+                )
+                .with_style(LineStyle::Dashed),
+            ],
+        },
+    )?;
+    println!("wrote {}", root.display());
+    Ok(())
+}
