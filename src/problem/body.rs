@@ -49,7 +49,8 @@ impl NodalField {
 }
 
 /// An elastic body: a mesh with a material, initial displacement and
-/// velocity, and prescribed (fixed or imposed) displacements.
+/// velocity, prescribed (fixed or imposed) displacements and motions
+/// ([`Motion`]), gravity and loads ([`Load`]).
 ///
 /// ```
 /// use contact2d::prelude::*;

@@ -57,3 +57,50 @@ fn steps_do_not_allocate() {
         assert_eq!(count, 0, "{name}: {count} allocations in {steps} steps");
     }
 }
+
+/// Gravity, a ramped pressure and a prescribed motion with a contact: the
+/// loads are `g(t) f` over precomputed vectors, the motion's coupling a
+/// list kept from the build, so steps still allocate nothing.
+#[test]
+fn steps_with_body_loads_and_prescribed_motion_do_not_allocate() {
+    let mesh = Mesh::rectangle([0.0, 2e-5], [0.02, 0.1], 2, 10).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0e4,
+            poissons_ratio: 0.3,
+            density: 1.0,
+        },
+        0.01,
+    )
+    .unwrap();
+    let body = Body::new(mesh, material)
+        .with_gravity([0.0, -9.81])
+        .with_load(Load::pressure(Edge::Right, 1.0).ramped(0.0, 1e-3))
+        .with_load(
+            Load::traction("left", [0.0, 1.0])
+                .with_time_function(TimeFunction::custom(|t| t.sin())),
+        )
+        .with_prescribed_motion(
+            Motion::velocity("top", [0.0, -0.05])
+                .only_y()
+                .smooth_step(0.0, 1e-3),
+        );
+    let mut simulation = DynamicContactProblem::builder()
+        .body(body)
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.3)
+        .time_step(2e-5)
+        .build()
+        .unwrap();
+    for _ in 0..20 {
+        simulation.step().unwrap();
+    }
+    let count = allocations_over(&mut simulation, 200);
+    assert_eq!(count, 0, "{count} allocations in 200 steps");
+    assert!(simulation
+        .last_step()
+        .contact
+        .normal_force
+        .iter()
+        .any(|&f| f > 0.0));
+}
