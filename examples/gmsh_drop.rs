@@ -36,7 +36,7 @@ mod common;
 use std::error::Error;
 use std::io::Write;
 
-use common::model::{energy_imbalance, output_root};
+use common::model::output_root;
 use common::plot::{line_chart, LineChart, LineStyle, Series};
 use contact2d::prelude::*;
 
@@ -90,7 +90,15 @@ fn run() -> Result<(), Box<dyn Error>> {
     simulation.run_until(T_END, |s| {
         let total: f64 = s.last_step().contact.normal_force.iter().sum();
         force.push((s.time(), total));
-        worst = worst.max(energy_imbalance(s).abs());
+        // Relative to the loads' work: the body starts at rest, with no energy.
+        let e = s.energies();
+        let residual = e.total()
+            - s.initial_energy()
+            - e.external_work
+            - e.contact_work
+            - e.impulse_energy_change
+            - e.prescribed_work;
+        worst = worst.max(residual.abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
     })?;
     let late: Vec<f64> = force
         .iter()
@@ -102,7 +110,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         "mean contact force over the last 0.1 s: {mean:.4} N; weight + pressure resultant: {carried:.4} N ({:+.2} %)",
         100.0 * (mean / carried - 1.0)
     );
-    println!("largest energy balance error, relative to the initial energy: {worst:.1e}");
+    println!(
+        "largest energy balance error, relative to the work of gravity and pressure: {worst:.1e}"
+    );
 
     std::fs::create_dir_all(&root)?;
     let mut csv = std::io::BufWriter::new(std::fs::File::create(root.join("force.csv"))?);

@@ -302,7 +302,7 @@ enum Pattern {
 /// [`smooth_step`](Self::smooth_step) or
 /// [`with_time_function`](Self::with_time_function)). Add it with
 /// [`Body::with_load`](super::Body::with_load); see the
-/// [module documentation](self) for an example.
+/// example of [`Body::with_load`](super::Body::with_load).
 #[derive(Clone, Debug)]
 pub struct Load {
     pattern: Pattern,
