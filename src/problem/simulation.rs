@@ -57,7 +57,6 @@ impl<E: From<Error>> Observation for Result<ControlFlow<()>, E> {
     }
 }
 
-
 /// A request to a running [`Simulation`] that cannot be carried out; the
 /// simulation is unchanged.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -114,13 +113,17 @@ pub enum SimulationError {
 /// Where a non-finite load value was found: `(global DOF, value)`.
 struct NonFiniteLoadValue(usize, f64);
 
+use super::loads::CompiledLoad;
+use super::motion::MotionDriver;
+
 /// Energies of the current state and the works accumulated since `t = 0`.
 ///
 /// With the trapezoidal rule (`gamma = 1/2`, `beta = 1/4`) the scheme
 /// satisfies, at every step and to round-off,
 ///
 /// ```text
-/// kinetic + elastic = initial + external_work + contact_work + impulse_energy_change
+/// kinetic + elastic = initial + external_work + contact_work
+///                    + impulse_energy_change + prescribed_work
 /// ```
 ///
 /// and with `gamma > 1/2` the difference is the numerical dissipation:
@@ -144,6 +147,12 @@ pub struct Energies {
     /// Kinetic energy change of all impact impulses since `t = 0`
     /// (negative when they removed energy).
     pub impulse_energy_change: f64,
+    /// Work done on the bodies through their prescribed motions
+    /// ([`Motion`](super::Motion)) since `t = 0`: by the supports that
+    /// drive them, and by any load on the driven degrees of freedom (zero
+    /// without motions; fixed and constant prescribed displacements do no
+    /// work).
+    pub prescribed_work: f64,
 }
 
 impl Energies {
@@ -210,6 +219,7 @@ pub struct Checkpoint {
     free_displacement: Vec<f64>,
     free_velocity: Vec<f64>,
     load_start: Vec<f64>,
+    motion: Option<(Vec<f64>, Vec<f64>)>,
     outcome: StepOutcome,
     energies: Energies,
     time_step: f64,
@@ -230,6 +240,9 @@ pub struct Simulation {
     integrator: Integrator,
     solver: Box<dyn LcpSolver>,
     loads: Vec<LoadFunction>,
+    /// The loads of [`Body::with_load`] and gravity: `g_k(t) f_k`.
+    compiled: Vec<CompiledLoad>,
+    motion: Option<MotionDriver>,
     displacement: Vec<f64>,
     /// The velocity of all DOFs, formed from the integrator's on the first
     /// request after a step (it may cost a solve with `M`; see
@@ -267,6 +280,8 @@ impl Simulation {
         integrator: Integrator,
         solver: Box<dyn LcpSolver>,
         loads: Vec<LoadFunction>,
+        compiled: Vec<CompiledLoad>,
+        motion: Option<MotionDriver>,
         displacement: Vec<f64>,
         velocity: Vec<f64>,
     ) -> Result<Simulation, Error> {
@@ -285,6 +300,8 @@ impl Simulation {
             integrator,
             solver,
             loads,
+            compiled,
+            motion,
             displacement,
             velocity: FormedOnRequest::formed(velocity),
             load_all: vec![0.0; n_all],
@@ -308,6 +325,13 @@ impl Simulation {
         }
         simulation.energies.kinetic = simulation.integrator.kinetic_energy();
         simulation.energies.elastic = simulation.integrator.elastic_energy();
+        if let Some(motion) = &simulation.motion {
+            let integrator = &simulation.integrator;
+            let (elastic, kinetic) =
+                motion.energy_terms(integrator.displacement(), integrator.velocity());
+            simulation.energies.elastic += elastic;
+            simulation.energies.kinetic += kinetic;
+        }
         simulation.initial_energy = simulation.energies.total();
         simulation.energies.initial = simulation.initial_energy;
         // The state at t = 0: every pair open, no force, the initial gaps.
@@ -333,12 +357,20 @@ impl Simulation {
         } else {
             &mut self.load_end
         };
-        if self.loads.is_empty() {
+        if self.loads.is_empty() && self.compiled.is_empty() {
             return Ok(());
         }
         self.load_all.iter_mut().for_each(|x| *x = 0.0);
         for load in &mut self.loads {
             load(t, &mut self.load_all);
+        }
+        for load in &self.compiled {
+            // A non-finite time function makes its forces non-finite: the
+            // check below finds them.
+            let scale = load.time.value(t);
+            for &(dof, force) in &load.forces {
+                self.load_all[dof] += scale * force;
+            }
         }
         if let Some(dof) = self.load_all.iter().position(|x| !x.is_finite()) {
             return Err(NonFiniteLoadValue(dof, self.load_all[dof]));
@@ -379,6 +411,7 @@ impl Simulation {
     /// earlier and go on from there (a run continued from a checkpoint is
     /// the same, bit for bit, as one that never failed).
     pub fn step(&mut self) -> Result<&StepOutcome, Error> {
+        let t_start = self.time();
         let t_end = (self.step_count() + 1) as f64 * self.integrator.time_step();
         if let Err(NonFiniteLoadValue(dof, value)) = self.evaluate_loads(t_end, false) {
             let (body, node, component) = self.locate(dof);
@@ -394,16 +427,27 @@ impl Simulation {
             }
             .into());
         }
+        if let Some(motion) = &mut self.motion {
+            motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)?;
+            motion
+                .u_prev
+                .copy_from_slice(self.integrator.displacement());
+            motion.v_prev.copy_from_slice(self.integrator.velocity());
+        }
         // The integrator rebuilds its contact operators if the rows changed
         // (it compares their version).
         self.contact.update(&self.displacement);
         // On error nothing was committed: the contact geometry is that of
-        // the current state, and the integrator kept its state and the last
-        // good report.
+        // the current state, the integrator kept its state and the last
+        // good report, and the motion driver only commits in `finish`.
+        let load_end = match &self.motion {
+            Some(motion) => &motion.pass_end,
+            None => &self.load_end,
+        };
         if let Err(mut error) = self.integrator.step(
             &self.contact,
             &self.load_start,
-            &self.load_end,
+            load_end,
             self.solver.as_mut(),
             &mut self.outcome,
         ) {
@@ -415,9 +459,20 @@ impl Simulation {
             }
             return Err(error.into());
         }
+        if let Some(motion) = &mut self.motion {
+            self.energies.prescribed_work += motion.finish(
+                &self.integrator,
+                &self.load_start,
+                &self.load_end,
+                &mut self.outcome,
+            );
+        }
         std::mem::swap(&mut self.load_start, &mut self.load_end);
         self.dof_map
             .scatter(self.integrator.displacement(), &mut self.displacement);
+        if let Some(motion) = &self.motion {
+            motion.write(&motion.u, &mut self.displacement);
+        }
         // The state changed: the velocity is formed again when asked for.
         self.velocity.forget();
         let o = &self.outcome;
@@ -499,6 +554,7 @@ impl Simulation {
             free_displacement: self.integrator.displacement().to_vec(),
             free_velocity: self.integrator.velocity().to_vec(),
             load_start: self.load_start.clone(),
+            motion: self.motion.as_ref().map(|m| (m.u.clone(), m.v.clone())),
             outcome: self.outcome.clone(),
             energies: self.energies,
             time_step: self.time_step(),
@@ -560,6 +616,10 @@ impl Simulation {
             &checkpoint.free_velocity,
         );
         self.load_start.copy_from_slice(&checkpoint.load_start);
+        if let (Some(motion), Some((u, v))) = (&mut self.motion, &checkpoint.motion) {
+            motion.u.copy_from_slice(u);
+            motion.v.copy_from_slice(v);
+        }
         self.outcome.clone_from(&checkpoint.outcome);
         self.energies = checkpoint.energies;
         Ok(())
@@ -602,6 +662,9 @@ impl Simulation {
             velocity.resize(self.dof_map.num_dofs(), 0.0);
             self.dof_map
                 .scatter_homogeneous(self.integrator.velocity(), velocity);
+            if let Some(motion) = &self.motion {
+                motion.write(&motion.v, velocity);
+            }
         })
     }
 

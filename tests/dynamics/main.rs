@@ -3,13 +3,16 @@
 //! factorizations, invalid problems (and the checks of contact requests)
 //! and failed steps.
 
+mod body_loads;
 mod factorization;
 mod failed_steps;
 mod filter;
 mod free_flight;
 mod invalid;
 mod loads;
+mod motion;
 mod plate;
+mod quickstart;
 mod results;
 mod rods;
 mod round;

@@ -61,4 +61,3 @@ fn err_text(limit: usize) -> String {
     }
     .to_string()
 }
-
