@@ -46,9 +46,7 @@ use std::error::Error;
 use std::time::Instant;
 
 use common::model::{energy_imbalance, floor_panel, output_root};
-use common::plot::{
-    line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, MeshPanel, Series,
-};
+use common::plot::{line_chart, mesh_panels, LineChart, LineStyle, MeshFigure, MeshPanel, Series};
 use contact2d::output::{Probe, Recorder, VtkOutput};
 use contact2d::paper::{self, plate};
 use contact2d::prelude::*;
@@ -212,8 +210,8 @@ fn run() -> Result<(), Box<dyn Error>> {
     let sliding: Vec<_> = times.clone().map(|t| (t, 0.1 * t * 1e3)).collect();
     let rebound = |t: f64| 0.1 * (t - 0.08).max(0.0) * 1e3;
     let bar: Vec<_> = times.map(|t| (t, rebound(t))).collect();
-    let ux_reference = Series::new("mu = 0, exact: 0.1 t", sliding);
-    let uy_reference = Series::new("mu = 0, bar theory", bar);
+    let ux_reference = Series::new("mu = 0, exact: 0.1 t", sliding, LineStyle::Dotted);
+    let uy_reference = Series::new("mu = 0, bar theory", bar, LineStyle::Dotted);
     for (stem, title, label, curves, reference) in [
         (
             "ux_A",
@@ -233,15 +231,11 @@ fn run() -> Result<(), Box<dyn Error>> {
         line_chart(
             &root.join(stem),
             &LineChart {
-                title,
-                x_label: "time (s)",
-                y_label: label,
+                labels: [title, "time (s)", label],
                 series: curves
                     .iter()
-                    .map(|(name, points, style)| {
-                        Series::new(name, points.clone()).with_style(*style)
-                    })
-                    .chain([reference.with_style(LineStyle::Dotted)])
+                    .map(|(name, points, style)| Series::new(name, points.clone(), *style))
+                    .chain([reference])
                     .collect(),
             },
         )?;
@@ -250,26 +244,28 @@ fn run() -> Result<(), Box<dyn Error>> {
     mesh_panels(
         &root.join("deformed_t0.05"),
         &MeshFigure {
-            title: "Deformed shape at t = 0.05 s (true scale; A: the bottom-centre node)",
-            x_label: "x (m)",
-            y_label: "y (m)",
+            labels: [
+                "Deformed shape at t = 0.05 s (true scale; A: the bottom-centre node)",
+                "x (m)",
+                "y (m)",
+                "von Mises stress (Pa)",
+            ],
             panels: shapes,
             columns: 3,
-            field_label: "von Mises stress (Pa)",
-            node_legend: status_legend(),
         },
     )?;
     // Figure 10: snapshots for mu = 0.4.
     mesh_panels(
         &root.join("snapshots_mu0.4"),
         &MeshFigure {
-            title: "Transient response for mu = 0.4 (true scale; A: the bottom-centre node)",
-            x_label: "x (m)",
-            y_label: "y (m)",
+            labels: [
+                "Transient response for mu = 0.4 (true scale; A: the bottom-centre node)",
+                "x (m)",
+                "y (m)",
+                "von Mises stress (Pa)",
+            ],
             panels: snapshots_last,
             columns: 3,
-            field_label: "von Mises stress (Pa)",
-            node_legend: status_legend(),
         },
     )?;
     println!("figures in {}", root.display());

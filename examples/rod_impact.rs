@@ -196,13 +196,15 @@ fn run() -> Result<(), Box<dyn Error>> {
         line_chart(
             &directory.join("contact_stress"),
             &LineChart {
-                title: &title,
-                x_label: "time (us)",
-                y_label: "normal contact stress (MPa)",
+                labels: [&title, "time (us)", "normal contact stress (MPa)"],
                 series: vec![
-                    Series::new("centre, y = 0.01 m", series(&centre_stress)),
-                    Series::new("edge, y = 0", series(&edge_stress)).with_style(LineStyle::Dotted),
-                    Series::new("bar theory", bar_curve).with_style(LineStyle::Dashed),
+                    Series::new(
+                        "centre, y = 0.01 m",
+                        series(&centre_stress),
+                        LineStyle::Solid,
+                    ),
+                    Series::new("edge, y = 0", series(&edge_stress), LineStyle::Dotted),
+                    Series::new("bar theory", bar_curve, LineStyle::Dashed),
                 ],
             },
         )?;
@@ -212,9 +214,11 @@ fn run() -> Result<(), Box<dyn Error>> {
         status_map(
             &directory.join("status_map"),
             &StatusMap {
-                title: &map_title,
-                x_label: "time (us)",
-                y_label: "contact pair (0: y = 0 ... 6: y = 0.02 m)",
+                labels: [
+                    &map_title,
+                    "time (us)",
+                    "contact pair (0: y = 0 ... 6: y = 0.02 m)",
+                ],
                 start_time: 0.0,
                 times: &times_us,
                 status: &statuses,

@@ -39,9 +39,7 @@ use std::error::Error;
 use std::time::Instant;
 
 use common::model::{energy_imbalance, floor_panel, output_root};
-use common::plot::{
-    line_chart, mesh_panels, status_legend, LineChart, LineStyle, MeshFigure, Series,
-};
+use common::plot::{line_chart, mesh_panels, LineChart, LineStyle, MeshFigure, Series};
 use contact2d::output::{Probe, Recorder, VtkOutput};
 use contact2d::paper::{self, round};
 use contact2d::prelude::*;
@@ -135,13 +133,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         line_chart(
             &directory.join(stem),
             &LineChart {
-                title,
-                x_label: "time (ms)",
-                y_label: label,
+                labels: [title, "time (ms)", label],
                 series: (1..=7)
-                    .map(|j| {
-                        Series::new(&names[j - 1], data[j].clone()).with_style(styles[(j - 1) % 3])
-                    })
+                    .map(|j| Series::new(&names[j - 1], data[j].clone(), styles[(j - 1) % 3]))
                     .collect(),
             },
         )?;
@@ -150,13 +144,15 @@ fn run() -> Result<(), Box<dyn Error>> {
     line_chart(
         &directory.join("energies"),
         &LineChart {
-            title: "Kinetic, elastic and total energy",
-            x_label: "time (ms)",
-            y_label: "energy (J)",
+            labels: [
+                "Kinetic, elastic and total energy",
+                "time (ms)",
+                "energy (J)",
+            ],
             series: vec![
-                Series::new("kinetic", energies[0].clone()),
-                Series::new("elastic", energies[1].clone()).with_style(LineStyle::Dashed),
-                Series::new("kinetic + elastic", energies[2].clone()).with_style(LineStyle::Dotted),
+                Series::new("kinetic", energies[0].clone(), LineStyle::Solid),
+                Series::new("elastic", energies[1].clone(), LineStyle::Dashed),
+                Series::new("kinetic + elastic", energies[2].clone(), LineStyle::Dotted),
             ],
         },
     )?;
@@ -164,13 +160,14 @@ fn run() -> Result<(), Box<dyn Error>> {
     mesh_panels(
         &directory.join("shapes"),
         &MeshFigure {
-            title: "Transient response, mu = 0.1 (true scale; contact nodes 1-9 numbered at t = 0)",
-            x_label: "x (m)",
-            y_label: "y (m)",
+            labels: [
+                "Transient response, mu = 0.1 (true scale; contact nodes 1-9 numbered at t = 0)",
+                "x (m)",
+                "y (m)",
+                "von Mises stress (Pa)",
+            ],
             panels: shapes,
             columns: 4,
-            field_label: "von Mises stress (Pa)",
-            node_legend: status_legend(),
         },
     )?;
 

@@ -1,16 +1,13 @@
-//! Figures for the examples: line charts, contact-status maps and deformed
-//! meshes, each written as `<stem>.svg` and `<stem>.png` (missing
-//! directories are created), drawn with plotters' chart API: `ChartBuilder`,
-//! `configure_mesh`, `configure_series_labels`, its viridis colour map. What
-//! is left here is what to show: data ranges, a legend corner that hides no
-//! data, true-scale mesh panels sharing one colour bar, status colours.
+//! Figures for the examples (line charts, contact-status maps, deformed
+//! meshes), each written as `<stem>.svg` and `<stem>.png` with plotters.
+//! Legends sit in a band outside the data, so they never hide it; mesh
+//! panels are true scale and share one colour bar.
 //!
-//! Text uses the DejaVu Sans font embedded in the binaries (`DejaVuSans.ttf`
-//! beside this file, licence in `DejaVuSans-LICENSE.txt`), registered with
-//! `plotters::style::register_font`. plotters' bitmap backend neither
-//! anti-aliases lines nor places glyphs between pixels, so the PNG is drawn
-//! at [`SUPERSAMPLE`] times its size and averaged down. Units are the
-//! caller's (in the axis labels); invalid input is an error, never a panic.
+//! Text uses the embedded DejaVu Sans (`DejaVuSans.ttf` beside this file,
+//! licence in `DejaVuSans-LICENSE.txt`) so that figures look the same on
+//! every machine. plotters' bitmap backend neither anti-aliases lines nor
+//! places glyphs between pixels, so the PNG is drawn at [`SUPERSAMPLE`]
+//! times its size and averaged down. Invalid input is an error, not a panic.
 
 use std::error::Error;
 use std::path::{Path, PathBuf};
@@ -45,8 +42,7 @@ const TEXT: RGBColor = RGBColor(20, 20, 20);
 const AXIS: RGBColor = RGBColor(60, 60, 60);
 const GRID: RGBColor = RGBColor(226, 226, 226);
 
-/// The colour and legend text of a contact status, the same in every
-/// figure: light grey, blue, vermillion.
+/// The colour and legend text of a contact status, the same in every figure.
 pub fn status_style(status: PairStatus) -> (RGBColor, &'static str) {
     match status {
         PairStatus::Open => (RGBColor(222, 222, 222), "open"),
@@ -55,13 +51,11 @@ pub fn status_style(status: PairStatus) -> (RGBColor, &'static str) {
     }
 }
 
-/// The node legend for marks coloured by [`status_style`].
-pub fn status_legend() -> Vec<(&'static str, RGBColor)> {
-    let statuses = [PairStatus::Open, PairStatus::Stick, PairStatus::Slip];
-    statuses
-        .iter()
-        .map(|&s| (status_style(s).1, status_style(s).0))
-        .collect()
+/// The legend of [`status_style`], each colour shown by `sample`.
+fn status_legend(sample: Sample) -> Vec<(&'static str, RGBColor, Sample)> {
+    let entry = |s| (status_style(s).1, status_style(s).0, sample);
+    let all = [PairStatus::Open, PairStatus::Stick, PairStatus::Slip];
+    all.map(entry).to_vec()
 }
 
 const FAMILY: &str = "sans-serif";
@@ -72,9 +66,8 @@ const TICK_PX: f64 = 14.0;
 /// How many times larger (per direction) than the PNG its drawing is.
 const SUPERSAMPLE: u32 = 3;
 
-/// Converts sizes in pixels of the final image to pixels of the drawing:
-/// `Px(k)` has `k` drawing pixels per image pixel (1 for the SVG,
-/// [`SUPERSAMPLE`] for the PNG).
+/// Drawing pixels per image pixel (1 for the SVG, [`SUPERSAMPLE`] for the
+/// PNG): sizes are given in image pixels.
 #[derive(Clone, Copy)]
 struct Px(f64);
 
@@ -116,20 +109,13 @@ fn render(stem: &Path, figure: &impl Figure) -> PlotResult {
         PathBuf::from(name)
     };
     let (svg_path, png_path) = (path(".svg"), path(".png"));
-    let svg = SVGBackend::new(&svg_path, (w, h)).into_drawing_area();
-    svg.fill(&WHITE)?;
-    figure.draw(&svg, Px(1.0))?;
-    svg.present()?;
-
+    let svg = SVGBackend::new(&svg_path, (w, h));
+    paint(svg.into_drawing_area(), figure, 1.0)?;
     let (s, w, h) = (SUPERSAMPLE as usize, w as usize, h as usize);
     let mut fine = vec![0u8; 3 * w * s * h * s];
-    {
-        let size = ((w * s) as u32, (h * s) as u32);
-        let root = BitMapBackend::with_buffer(&mut fine, size).into_drawing_area();
-        root.fill(&WHITE)?;
-        figure.draw(&root, Px(s as f64))?;
-        root.present()?;
-    }
+    let size = ((w * s) as u32, (h * s) as u32);
+    let bitmap = BitMapBackend::with_buffer(&mut fine, size);
+    paint(bitmap.into_drawing_area(), figure, s as f64)?;
     // Each image pixel is the mean of its s x s drawing pixels.
     let mut image = vec![0u8; 3 * w * h];
     for (i, value) in image.iter_mut().enumerate() {
@@ -141,12 +127,17 @@ fn render(stem: &Path, figure: &impl Figure) -> PlotResult {
     let size = (w as u32, h as u32);
     let mut png = BitMapBackend::new(&png_path, size);
     png.blit_bitmap((0, 0), size, &image)?;
-    png.present()?;
-    Ok(())
+    Ok(png.present()?)
 }
 
-/// Draws `title` at the top of `area`, centred `shift` image pixels right
-/// of its middle; returns the area below it.
+/// Draws `figure` on a white `area` at `k` drawing pixels per image pixel.
+fn paint<DB: DrawingBackend>(area: DrawingArea<DB, Shift>, f: &impl Figure, k: f64) -> Drawn<DB> {
+    area.fill(&WHITE)?;
+    f.draw(&area, Px(k))?;
+    area.present()
+}
+
+/// Draws `title` atop `area`, `shift` image pixels right of its middle; returns the rest.
 fn titled<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     (title, size, shift): (&str, f64, f64),
@@ -161,8 +152,7 @@ fn titled<DB: DrawingBackend>(
     Ok(area.split_vertically(k.n(1.9 * size)).1)
 }
 
-/// A tick label: decimals without trailing zeros, or `m×10ⁿ` for very
-/// large and very small values.
+/// A tick label: decimals without trailing zeros, or `m×10ⁿ` if very large or small.
 fn tick(v: &f64) -> String {
     let trim = |s: String| {
         let t = s.trim_end_matches('0').trim_end_matches('.');
@@ -188,8 +178,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     [(lo, hi), (0.0, 1.0)][usize::from(lo > hi)]
 }
 
-/// The range of `values` plus 5 % on each side (of `|value|`, or 1, if
-/// they are all equal).
+/// The range of `values` plus 5 % on each side (of `|value|`, or 1, if all equal).
 fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = range(values);
     let span = if hi > lo { hi - lo } else { lo.abs() };
@@ -206,11 +195,10 @@ fn builder<'a, 'b, DB: DrawingBackend>(
     k: Px,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut builder = ChartBuilder::on(area);
-    builder.margin(k.n(margins[2])).margin_left(k.n(margins[0]));
-    builder
-        .margin_right(k.n(margins[1]))
-        .x_label_area_size(k.n(areas[0]));
-    builder.y_label_area_size(k.n(areas[1]));
+    let [l, r, m] = margins.map(|v| k.n(v));
+    builder.margin(m).margin_left(l).margin_right(r);
+    let [bottom, left] = areas.map(|v| k.n(v));
+    builder.x_label_area_size(bottom).y_label_area_size(left);
     builder
 }
 
@@ -235,14 +223,12 @@ fn style_axes<'a, 'b, DB: DrawingBackend>(
     mesh
 }
 
-/// Draws a frame around the plotting area (plotters draws only the left
-/// and bottom axes).
+/// A frame around the plotting area: plotters draws only the left and bottom axes.
 fn frame<DB: DrawingBackend>(chart: &Chart<'_, DB>, k: Px) -> Drawn<DB> {
     let plot = chart.plotting_area().strip_coord_spec();
     let (w, h) = plot.dim_in_pixel();
     let corners = [(0, 0), (w as i32 - 1, h as i32 - 1)];
-    plot.draw(&Rectangle::new(corners, k.line(AXIS, 1.0)))?;
-    Ok(())
+    plot.draw(&Rectangle::new(corners, k.line(AXIS, 1.0)))
 }
 
 /// How a legend entry shows its colour.
@@ -262,57 +248,45 @@ fn dashes(style: LineStyle, k: Px) -> Option<(u32, u32)> {
     }
 }
 
-/// Legend entries (a sample in the colour, then the text) side by side in
-/// rows centred in `area`, from its top; only with `draw` are they drawn.
-/// Returns the height they take, so that a caller can make room for them
-/// outside the data first: a legend never hides data.
+/// Draws legend entries (a colour sample, then the text) in rows centred in
+/// a band atop `area`; returns the rest of it, so that no data goes under
+/// the legend.
 fn legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(&str, RGBColor, Sample)],
-    draw: bool,
     k: Px,
-) -> Drawn<DB, u32> {
+) -> Drawn<DB, DrawingArea<DB, Shift>> {
     let (r, font, row) = (k.i(6.0), k.font(TICK_PX), k.i(24.0));
     let (sample, spacing) = (k.i(34.0), k.i(28.0));
     let width = area.dim_in_pixel().0 as i32 - 2 * spacing;
-    let mut rows: Vec<Vec<(usize, i32)>> = vec![vec![]];
+    let used = |row: &Vec<(usize, i32)>| row.iter().map(|e| e.1 + spacing).sum::<i32>();
+    let mut rows: Vec<Vec<(usize, i32)>> = Vec::new();
     for (i, (label, _, _)) in entries.iter().enumerate() {
         let w = sample + k.i(8.0) + area.estimate_text_size(label, &font)?.0 as i32;
-        let used: i32 = rows[rows.len() - 1].iter().map(|e| e.1 + spacing).sum();
-        if used + w > width && used > 0 {
-            rows.push(vec![]);
+        match rows.last_mut() {
+            Some(row) if used(row) + w <= width => row.push((i, w)),
+            _ => rows.push(vec![(i, w)]),
         }
-        let last = rows.len() - 1;
-        rows[last].push((i, w));
     }
-    for (j, entries_of_row) in rows.iter().enumerate().filter(|_| draw) {
-        let total: i32 = entries_of_row.iter().map(|e| e.1 + spacing).sum::<i32>() - spacing;
-        let (mut x, y) = (
-            area.dim_in_pixel().0 as i32 / 2 - total / 2,
-            row / 2 + j as i32 * row,
-        );
+    for (j, entries_of_row) in rows.iter().enumerate() {
+        let total = used(entries_of_row) - spacing;
+        let (mut x, y) = (width / 2 + spacing - total / 2, row / 2 + j as i32 * row);
         for &(i, w) in entries_of_row {
             let (label, color, how) = entries[i];
             let (line, edge) = (k.line(color, 2.0), k.line(BLACK, 1.0));
-            let (centre, corners) = (
-                (x + sample / 2, y),
-                [(x + sample / 2 - r, y - r), (x + sample / 2 + r, y + r)],
-            );
+            let centre = (x + sample / 2, y);
+            let corners = [(centre.0 - r, y - r), (centre.0 + r, y + r)];
             match how {
-                Sample::Square => {
-                    area.draw(&Rectangle::new(corners, color.filled()))?;
-                    area.draw(&Rectangle::new(corners, edge))?;
-                }
-                Sample::Dot => {
-                    area.draw(&Circle::new(centre, r, color.filled()))?;
-                    area.draw(&Circle::new(centre, r, edge))?;
-                }
+                Sample::Square => [color.filled(), edge]
+                    .into_iter()
+                    .try_for_each(|s| area.draw(&Rectangle::new(corners, s)))?,
+                Sample::Dot => [color.filled(), edge]
+                    .into_iter()
+                    .try_for_each(|s| area.draw(&Circle::new(centre, r, s)))?,
                 Sample::Line(style) => {
                     let path = vec![(x, y), (x + sample, y)];
                     match dashes(style, k) {
-                        Some((dash, gap)) => {
-                            area.draw(&DashedPathElement::new(path, dash, gap, line))?
-                        }
+                        Some((d, g)) => area.draw(&DashedPathElement::new(path, d, g, line))?,
                         None => area.draw(&PathElement::new(path, line))?,
                     }
                     if style == LineStyle::LineAndMarkers {
@@ -321,28 +295,22 @@ fn legend<DB: DrawingBackend>(
                 }
             }
             let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
-            area.draw(&Text::new(
-                label.to_string(),
-                (x + sample + k.i(8.0), y),
-                style,
-            ))?;
+            let at = (x + sample + k.i(8.0), y);
+            area.draw(&Text::new(label.to_string(), at, style))?;
             x += w + spacing;
         }
     }
-    Ok((rows.len() as i32 * row) as u32 * u32::from(!entries.is_empty()))
+    Ok(area.split_vertically((rows.len() as i32 * row) as u32).1)
 }
 
-/// How a series is drawn; its colour is that of its place in [`PALETTE`].
+/// How a series is drawn (its colour is that of its place in [`PALETTE`]);
+/// `LineAndMarkers` is solid with a circle at each point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LineStyle {
-    /// A continuous line.
     #[default]
     Solid,
-    /// A dashed line.
     Dashed,
-    /// A dotted line.
     Dotted,
-    /// A continuous line with a circle at each point.
     LineAndMarkers,
 }
 
@@ -352,26 +320,15 @@ pub struct Series<'a> {
     /// Legend text; series with an empty name get no legend entry.
     pub name: &'a str,
     /// The points `(x, y)`, drawn in order; non-finite points are left out.
-    pub points: Vec<(f64, f64)>,
-    /// Line style.
+    pub data: Vec<(f64, f64)>,
+    /// How the line is drawn.
     pub style: LineStyle,
 }
 
 impl<'a> Series<'a> {
-    /// A solid series.
-    pub fn new(name: &'a str, points: Vec<(f64, f64)>) -> Self {
-        let style = LineStyle::Solid;
-        Series {
-            name,
-            points,
-            style,
-        }
-    }
-
-    /// The same series drawn with `style`.
-    pub fn with_style(mut self, style: LineStyle) -> Self {
-        self.style = style;
-        self
+    /// A series named `name` (empty: no legend entry).
+    pub fn new(name: &'a str, data: Vec<(f64, f64)>, style: LineStyle) -> Self {
+        Series { name, data, style }
     }
 }
 
@@ -379,12 +336,8 @@ impl<'a> Series<'a> {
 /// [`line_chart`]; the axes span the data plus 5 %.
 #[derive(Debug, Clone, Default)]
 pub struct LineChart<'a> {
-    /// Title above the chart.
-    pub title: &'a str,
-    /// x-axis label, with its unit, e.g. "time (ms)".
-    pub x_label: &'a str,
-    /// y-axis label, with its unit.
-    pub y_label: &'a str,
+    /// Title, x-axis label and y-axis label (with units, e.g. "time (ms)").
+    pub labels: [&'a str; 3],
     /// The curves; colours are assigned in this order.
     pub series: Vec<Series<'a>>,
 }
@@ -394,43 +347,33 @@ pub fn line_chart(stem: &Path, chart: &LineChart) -> PlotResult {
     render(stem, chart)
 }
 
-impl Figure for LineChart<'_> {
+impl<'a> Figure for LineChart<'a> {
     fn size(&self) -> (u32, u32) {
         (900, 560)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
-        let area = titled(root, (self.title, TITLE_PX, 0.0), k)?;
-        // The legend in rows between the title and the chart.
         let color = |i: usize| PALETTE[i % PALETTE.len()];
-        let named = self
-            .series
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| !s.name.is_empty());
-        let entries: Vec<_> = named
-            .map(|(i, s)| (s.name, color(i), Sample::Line(s.style)))
-            .collect();
-        let (band, area) = area.split_vertically(legend(&area, &entries, false, k)?);
-        legend(&band, &entries, true, k)?;
-
-        let points = || self.series.iter().flat_map(|s| s.points.iter());
+        let entry = |(i, s): (usize, &Series<'a>)| (s.name, color(i), Sample::Line(s.style));
+        let mut entries: Vec<_> = self.series.iter().enumerate().map(entry).collect();
+        entries.retain(|e| !e.0.is_empty());
+        let [title, x_label, y_label] = self.labels;
+        let area = legend(&titled(root, (title, TITLE_PX, 0.0), k)?, &entries, k)?;
+        let points = || self.series.iter().flat_map(|s| s.data.iter());
         let x = padded(points().map(|p| p.0));
         let y = padded(points().map(|p| p.1));
         let mut chart = builder(&area, [10.0, 20.0, 8.0], [52.0, 72.0], k);
         let mut chart = chart.build_cartesian_2d(x.0..x.1, y.0..y.1)?;
         let plot_h = chart.plotting_area().dim_in_pixel().1 as f64 / k.0;
         let labels = (10, (plot_h / 55.0).clamp(3.0, 10.0) as usize);
-        style_axes(&mut chart, (self.x_label, self.y_label), labels, k).draw()?;
+        style_axes(&mut chart, (x_label, y_label), labels, k).draw()?;
         for (i, series) in self.series.iter().enumerate() {
             let line = k.line(color(i), 2.0);
-            let points = series.points.iter().copied();
+            let points = series.data.iter().copied();
             let points = points.filter(|p| p.0.is_finite() && p.1.is_finite());
             let marker = k.n(4.0) * u32::from(series.style == LineStyle::LineAndMarkers);
             match dashes(series.style, k) {
-                Some((dash, gap)) => {
-                    chart.draw_series(DashedLineSeries::new(points, dash, gap, line))?
-                }
+                Some((d, g)) => chart.draw_series(DashedLineSeries::new(points, d, g, line))?,
                 None => chart.draw_series(LineSeries::new(points, line).point_size(marker))?,
             };
         }
@@ -438,20 +381,13 @@ impl Figure for LineChart<'_> {
     }
 }
 
-/// A time × contact-pair map of contact statuses, 900 x 480 pixels, for
-/// [`status_map`].
-///
-/// Step `k` covers the time from the end of step `k - 1` (from `start_time`
-/// for the first step) to `times[k]`; pair `j` of that step is a cell at
-/// height `j` coloured by `status[k][j]` ([`status_style`]).
+/// A time × contact-pair map of statuses, 900 x 480 pixels, for [`status_map`]:
+/// step `k` covers the time from `times[k - 1]` (`start_time` for the first)
+/// to `times[k]`; pair `j` is a cell at height `j` coloured by `status[k][j]`.
 #[derive(Debug, Clone, Default)]
 pub struct StatusMap<'a> {
-    /// Title above the map.
-    pub title: &'a str,
-    /// x-axis label, e.g. "time (ms)".
-    pub x_label: &'a str,
-    /// y-axis label, e.g. "contact pair".
-    pub y_label: &'a str,
+    /// Title, x-axis label (e.g. "time (ms)") and y-axis label.
+    pub labels: [&'a str; 3],
     /// Time at the start of the first step (in the unit of `times`).
     pub start_time: f64,
     /// Time at the end of each step, increasing.
@@ -466,12 +402,11 @@ pub fn status_map(stem: &Path, map: &StatusMap) -> PlotResult {
     if times != rows {
         return Err(format!("plot: {times} times but {rows} status rows").into());
     }
-    let mut previous = map.start_time;
-    for &t in map.times {
-        if !(t.is_finite() && t >= previous) {
-            return Err(format!("plot: status-map time {t} does not follow {previous}").into());
-        }
-        previous = t;
+    let times = map.times.iter().copied();
+    let previous = [map.start_time].into_iter().chain(times);
+    let wrong = |&(p, &t): &(f64, &f64)| !(t.is_finite() && t >= p);
+    if let Some((previous, t)) = previous.zip(map.times).find(wrong) {
+        return Err(format!("plot: status-map time {t} does not follow {previous}").into());
     }
     render(stem, map)
 }
@@ -484,69 +419,57 @@ impl Figure for StatusMap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
         let pairs = self.status.iter().map(Vec::len).max().unwrap_or(0);
         let (start, times) = (self.start_time, self.times);
-        let end = times
-            .last()
-            .copied()
-            .filter(|&t| t > start)
-            .unwrap_or(start + 1.0);
-        let area = titled(root, (self.title, TITLE_PX, 0.0), k)?;
-        let legend_of = |(label, color): (&'static str, RGBColor)| (label, color, Sample::Square);
-        let entries: Vec<_> = status_legend().into_iter().map(legend_of).collect();
-        let (band, main) = area.split_vertically(legend(&area, &entries, false, k)?);
-        legend(&band, &entries, true, k)?;
+        let last = times.last().copied().filter(|&t| t > start);
+        let end = last.unwrap_or(start + 1.0);
+        let [title, x_label, y_label] = self.labels;
+        let main = titled(root, (title, TITLE_PX, 0.0), k)?;
+        let main = legend(&main, &status_legend(Sample::Square), k)?;
         let rows = -0.5..pairs.max(1) as f64 - 0.5;
         let mut chart = builder(&main, [10.0, 16.0, 8.0], [52.0, 64.0], k);
         let mut chart = chart.build_cartesian_2d(start..end, rows)?;
 
         // One rectangle per run of equal statuses of a pair.
         let mut cells = Vec::new();
+        let from = |s: usize| if s == 0 { start } else { times[s - 1] };
         for j in 0..pairs {
-            let mut s = 0;
-            while s < times.len() {
-                let status = self.status[s].get(j);
-                let last = (s..times.len()).take_while(|&l| self.status[l].get(j) == status);
-                let last = last.last().unwrap_or(s);
-                if let Some(status) = status {
-                    let from = if s == 0 { start } else { times[s - 1] };
-                    let corners = [(from, j as f64 - 0.5), (times[last], j as f64 + 0.5)];
+            let column: Vec<_> = self.status.iter().map(|r| r.get(j)).enumerate().collect();
+            for run in column.chunk_by(|a, b| a.1 == b.1) {
+                if let ((s, Some(status)), (last, _)) = (run[0], run[run.len() - 1]) {
+                    let corners = [(from(s), j as f64 - 0.5), (times[last], j as f64 + 0.5)];
                     cells.push(Rectangle::new(corners, status_style(*status).0.filled()));
                 }
-                s = last + 1;
             }
         }
         chart.draw_series(cells)?;
         // Thin white lines between the rows.
-        let separator = |j| {
-            let y = j as f64 - 0.5;
-            PathElement::new(vec![(start, y), (end, y)], k.line(WHITE, 1.0))
-        };
-        chart.draw_series((1..pairs).map(separator))?;
+        let separator = |y| PathElement::new(vec![(start, y), (end, y)], k.line(WHITE, 1.0));
+        chart.draw_series((1..pairs).map(|j| separator(j as f64 - 0.5)))?;
         // Whole pair numbers only.
         let integer = |v: &f64| format!("{v:.0}").repeat(usize::from(v.fract() == 0.0));
         let labels = (10, pairs.max(1));
-        let mut mesh = style_axes(&mut chart, (self.x_label, self.y_label), labels, k);
+        let mut mesh = style_axes(&mut chart, (x_label, y_label), labels, k);
         mesh.disable_mesh().y_label_formatter(&integer).draw()?;
         frame(&chart, k)
     }
 }
 
-/// A node drawn as a dot with a black outline, e.g. a contact node
-/// coloured by its status, and its label (if any) above it.
+/// A contact node drawn as a dot in its status colour ([`status_style`])
+/// with a black outline, and its label (if any) above it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeMark {
     /// Position (deformed), in the mesh's units.
     pub at: [f64; 2],
-    /// Fill colour.
-    pub color: RGBColor,
+    /// The status that colours the dot.
+    pub status: PairStatus,
     /// Text above the dot on a white ground, e.g. "A"; empty: none.
     pub label: &'static str,
 }
 
 impl NodeMark {
-    /// A node coloured by a contact status ([`status_style`]).
+    /// An unlabelled node coloured by `status`.
     pub fn status(at: [f64; 2], status: PairStatus) -> Self {
-        let (color, label) = (status_style(status).0, "");
-        NodeMark { at, color, label }
+        let label = "";
+        NodeMark { at, status, label }
     }
 }
 
@@ -557,8 +480,7 @@ pub struct MeshPanel {
     pub title: String,
     /// The (deformed) elements, each by its four corners in order.
     pub elements: Vec<[[f64; 2]; 4]>,
-    /// One value per element to colour it by (empty: plain fill); NaN is
-    /// drawn grey.
+    /// One value per element to colour it by (empty: plain fill; NaN: grey).
     pub field: Vec<f64>,
     /// Highlighted nodes, drawn on top.
     pub nodes: Vec<NodeMark>,
@@ -566,27 +488,18 @@ pub struct MeshPanel {
     pub floor: Option<f64>,
 }
 
-/// Meshes drawn at true scale (a metre as long in x as in y) in panels
-/// side by side, 1200 pixels wide, for [`mesh_panels`]. The height follows
-/// from the meshes' shape. When a panel has a field, one colour bar at the
-/// right serves all panels (one colour range over all of them).
+/// Meshes at true scale (a metre as long in x as in y) in panels, 1200
+/// pixels wide, for [`mesh_panels`]: one colour bar (one range) serves all
+/// panels, and if there are nodes, the status legend is under the panels.
 #[derive(Debug, Clone, Default)]
 pub struct MeshFigure<'a> {
-    /// Title above all panels.
-    pub title: &'a str,
-    /// x-axis label of the bottom row, e.g. "x (m)".
-    pub x_label: &'a str,
-    /// y-axis label of the first column.
-    pub y_label: &'a str,
+    /// Title, x-axis label (bottom row), y-axis label (first column) and
+    /// colour-bar label, with units, e.g. "x (m)".
+    pub labels: [&'a str; 4],
     /// The panels, laid out row by row.
     pub panels: Vec<MeshPanel>,
     /// Panels per row (0: all in one row).
     pub columns: usize,
-    /// Label of the colour bar, with its unit.
-    pub field_label: &'a str,
-    /// Legend entries explaining [`NodeMark`] colours, in a row under the
-    /// panels (e.g. [`status_legend`]); may be empty.
-    pub node_legend: Vec<(&'a str, RGBColor)>,
 }
 
 /// Draws a [`MeshFigure`] into `<stem>.svg` and `<stem>.png`.
@@ -603,49 +516,46 @@ pub fn mesh_panels(stem: &Path, figure: &MeshFigure) -> PlotResult {
     render(stem, figure)
 }
 
-/// Bounding box `[x0, x1, y0, y1]` of the panels' elements, nodes and
-/// floors, padded by 6 % of its larger side: the region every panel shows.
-fn region(panels: &[MeshPanel]) -> [f64; 4] {
-    let corners = panels.iter().flat_map(|p| p.elements.iter().flatten());
-    let nodes = panels.iter().flat_map(|p| p.nodes.iter().map(|n| &n.at));
-    let points = || corners.clone().chain(nodes.clone());
-    let floors = panels.iter().filter_map(|p| p.floor);
-    let (x0, x1) = range(points().map(|p| p[0]));
-    let (y0, y1) = range(points().map(|p| p[1]).chain(floors));
-    let pad = 0.06 * (x1 - x0).max(y1 - y0).max(f64::MIN_POSITIVE);
-    [x0 - pad, x1 + pad, y0 - pad, y1 + pad]
-}
-
-/// Sizes in image pixels: figure width, label areas, margins, the right
-/// strip (colour bar), the legend row.
+/// Image pixels: width, panel margins and label areas, colour-bar strip, legend row.
 const WIDTH: f64 = 1200.0;
 const PANEL_MARGINS: [f64; 3] = [8.0, 22.0, 8.0];
 const PANEL_AREAS: [f64; 2] = [52.0, 66.0];
 const STRIP: f64 = 120.0;
 const LEGEND_ROW: f64 = 36.0;
 
-/// A mesh figure's layout: the region shown, the field range, columns,
-/// rows, and the figure height.
+/// The region `[x0, x1, y0, y1]` every panel shows, field range, columns, rows, height.
 type Layout = ([f64; 4], Option<(f64, f64)>, usize, usize, u32);
 
 impl MeshFigure<'_> {
+    fn has_nodes(&self) -> bool {
+        self.panels.iter().any(|p| !p.nodes.is_empty())
+    }
+
     fn layout(&self) -> Layout {
-        let figure = self;
-        let (n, b) = (figure.panels.len(), region(&figure.panels));
-        let field = figure.panels.iter().any(|p| !p.field.is_empty()).then(|| {
-            let (lo, hi) = range(figure.panels.iter().flat_map(|p| p.field.iter().copied()));
+        // The panels' elements, nodes and floors, padded by 6 % of the larger side.
+        let panels = &self.panels;
+        let corners = panels.iter().flat_map(|p| p.elements.iter().flatten());
+        let nodes = panels.iter().flat_map(|p| p.nodes.iter().map(|n| &n.at));
+        let points = || corners.clone().chain(nodes.clone());
+        let (x0, x1) = range(points().map(|p| p[0]));
+        let floors = panels.iter().filter_map(|p| p.floor);
+        let (y0, y1) = range(points().map(|p| p[1]).chain(floors));
+        let pad = 0.06 * (x1 - x0).max(y1 - y0).max(f64::MIN_POSITIVE);
+        let b = [x0 - pad, x1 + pad, y0 - pad, y1 + pad];
+        let field = panels.iter().any(|p| !p.field.is_empty()).then(|| {
+            let (lo, hi) = range(panels.iter().flat_map(|p| p.field.iter().copied()));
             [padded([lo].into_iter()), (lo, hi)][usize::from(hi > lo)]
         });
-        let columns = [figure.columns.min(n), n][usize::from(figure.columns == 0)];
+        let (n, c) = (panels.len(), self.columns);
+        let columns = [c.min(n), n][usize::from(c == 0)];
         let rows = n.div_ceil(columns);
         // As tall as the tallest panel at the scale that fits the widest.
-        let strip = if field.is_some() { STRIP } else { 0.0 };
-        let plot_w =
-            (WIDTH - strip) / columns as f64 - PANEL_AREAS[1] - PANEL_MARGINS[0] - PANEL_MARGINS[1];
-        let plot_h = plot_w / (b[1] - b[0]) * (b[3] - b[2]);
-        let cell_h =
-            1.9 * LABEL_PX + 2.0 * PANEL_MARGINS[2] + PANEL_AREAS[0] + plot_h.clamp(100.0, 900.0);
-        let legend = LEGEND_ROW * f64::from(u8::from(!figure.node_legend.is_empty()));
+        let strip = STRIP * f64::from(u8::from(field.is_some()));
+        let [left, right, others] = PANEL_MARGINS;
+        let plot_w = (WIDTH - strip) / columns as f64 - PANEL_AREAS[1] - left - right;
+        let plot_h = (plot_w / (b[1] - b[0]) * (b[3] - b[2])).clamp(100.0, 900.0);
+        let cell_h = 1.9 * LABEL_PX + 2.0 * others + PANEL_AREAS[0] + plot_h;
+        let legend = LEGEND_ROW * f64::from(u8::from(self.has_nodes()));
         let height = (1.9 * TITLE_PX + rows as f64 * cell_h + legend).round() as u32;
         (b, field, columns, rows, height)
     }
@@ -657,49 +567,44 @@ impl Figure for MeshFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, k: Px) -> Drawn<DB> {
-        let (fig, (b, field, columns, rows, _)) = (self, self.layout());
-        let area = titled(root, (fig.title, TITLE_PX, 0.0), k)?;
+        let (b, field, columns, rows, _) = self.layout();
+        let [title, x_label, y_label, field_label] = self.labels;
+        let area = titled(root, (title, TITLE_PX, 0.0), k)?;
         let (w, h) = area.dim_in_pixel();
-        let legend_h = k.n(LEGEND_ROW) * u32::from(!fig.node_legend.is_empty());
-        let (main, legend_area) = area.split_vertically(h - legend_h);
-        let strip_w = if field.is_some() { k.n(STRIP) } else { 0 };
-        let (grid, strip) = main.split_horizontally(w - strip_w);
-        let cells = grid.split_evenly((rows, columns));
+        let (main, legend_area) =
+            area.split_vertically(h - k.n(LEGEND_ROW) * u32::from(self.has_nodes()));
+        let (grid, strip) = main.split_horizontally(w - k.n(STRIP) * u32::from(field.is_some()));
 
         // Each panel's chart, built once with a dummy range to measure its
         // plotting area; then the scale (pixels per metre) that fits. The
         // panel titles are centred over the plotting areas.
         let shift = 0.5 * (PANEL_AREAS[1] + PANEL_MARGINS[0] - PANEL_MARGINS[1]);
         let mut bodies = Vec::new();
-        let mut sizes = Vec::new();
-        for (cell, panel) in cells.iter().zip(&fig.panels) {
-            bodies.push(titled(cell, (&panel.title, LABEL_PX, shift), k)?);
-            let mut chart = builder(&bodies[bodies.len() - 1], PANEL_MARGINS, PANEL_AREAS, k);
+        for (cell, panel) in grid.split_evenly((rows, columns)).iter().zip(&self.panels) {
+            let body = titled(cell, (&panel.title, LABEL_PX, shift), k)?;
+            let mut chart = builder(&body, PANEL_MARGINS, PANEL_AREAS, k);
             let chart = chart.build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
             let (pw, ph) = chart.plotting_area().dim_in_pixel();
-            sizes.push((f64::from(pw.max(2) - 1), f64::from(ph.max(2) - 1)));
+            bodies.push((body, (f64::from(pw.max(2) - 1), f64::from(ph.max(2) - 1))));
         }
-        let fit = |s: &(f64, f64)| (s.0 / (b[1] - b[0])).min(s.1 / (b[3] - b[2]));
-        let scale = sizes.iter().map(fit).fold(f64::INFINITY, f64::min);
+        let fit = |(_, s): &(_, (f64, f64))| (s.0 / (b[1] - b[0])).min(s.1 / (b[3] - b[2]));
+        let scale = bodies.iter().map(fit).fold(f64::INFINITY, f64::min);
 
         let mut plot_rows = (i32::MAX, 0);
-        for (i, (body, panel)) in bodies.iter().zip(&fig.panels).enumerate() {
-            let (pw, ph) = sizes[i];
-            let (cx, cy) = (0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]));
-            let x = (cx - 0.5 * pw / scale)..(cx + 0.5 * pw / scale);
-            let y = (cy - 0.5 * ph / scale)..(cy + 0.5 * ph / scale);
+        for (i, (&(ref body, (pw, ph)), panel)) in bodies.iter().zip(&self.panels).enumerate() {
+            let pixel = k.0 / scale;
+            let span = |c: f64, p: f64| (c - 0.5 * p / scale)..(c + 0.5 * p / scale);
+            let (x, y) = (span(0.5 * (b[0] + b[1]), pw), span(0.5 * (b[2] + b[3]), ph));
             let mut chart = builder(body, PANEL_MARGINS, PANEL_AREAS, k);
             let mut chart = chart.build_cartesian_2d(x.clone(), y.clone())?;
-            let bottom_row = i + columns >= fig.panels.len();
-            let x_desc = if bottom_row { fig.x_label } else { "" };
-            let y_desc = [fig.y_label, ""][usize::from(i % columns != 0)];
+            let x_desc = [x_label, ""][usize::from(i + columns < self.panels.len())];
+            let y_desc = [y_label, ""][usize::from(i % columns != 0)];
             let labels = (pw / (40.0 * k.0), (ph / (45.0 * k.0)).clamp(3.0, 8.0));
             let labels = (labels.0 as usize, labels.1 as usize);
             style_axes(&mut chart, (x_desc, y_desc), labels, k).draw()?;
 
             // The floor's hatching (45 degrees, below), which the body
             // covers, then the body, then the floor line, then the nodes.
-            let pixel = k.0 / scale;
             if let Some(level) = panel.floor {
                 let length = (12.0 * pixel / 2f64.sqrt()).min(level - y.start);
                 let count = ((x.end - x.start - length) / (8.0 * pixel)) as usize;
@@ -710,16 +615,14 @@ impl Figure for MeshFigure<'_> {
                 });
                 chart.draw_series(hatch)?;
             }
+            let viridis = ViridisRGB::get_color_normalized::<f64>;
             let fill = |e: usize| match (field, panel.field.get(e)) {
-                (Some((lo, hi)), Some(&v)) if v.is_finite() => {
-                    ViridisRGB::get_color_normalized(v, lo, hi)
-                }
+                (Some((lo, hi)), Some(&v)) if v.is_finite() => viridis(v, lo, hi),
                 (Some(_), Some(_)) => RGBColor(160, 160, 160),
                 _ => RGBColor(198, 219, 239),
             };
             let finite = |e: &&[[f64; 2]; 4]| e.iter().flatten().all(|v| v.is_finite());
-            let elements = panel.elements.iter().filter(finite);
-            let outlines: Vec<Vec<(f64, f64)>> = elements
+            let outlines: Vec<Vec<(f64, f64)>> = (panel.elements.iter().filter(finite))
                 .map(|e| e.iter().chain(&e[..1]).map(|p| (p[0], p[1])).collect())
                 .collect();
             let polygon = |(e, o): (usize, &Vec<_>)| Polygon::new(o.clone(), fill(e).filled());
@@ -733,17 +636,13 @@ impl Figure for MeshFigure<'_> {
             let visible = |n: &&NodeMark| x.contains(&n.at[0]) && y.contains(&n.at[1]);
             for node in panel.nodes.iter().filter(visible) {
                 let (at, r) = ((node.at[0], node.at[1]), k.n(5.0));
-                let dot = Circle::new(at, r, node.color.filled());
+                let dot = Circle::new(at, r, status_style(node.status).0.filled());
                 chart.draw_series([dot, Circle::new(at, r, k.line(BLACK, 1.0))])?;
                 if !node.label.is_empty() {
-                    // Above the node, on a framed white ground: below it
-                    // the panel ends at the floor's hatching.
+                    // Above the node: below it the panel ends at the floor's hatching.
                     let style = k.font(TICK_PX).pos(Pos::new(HPos::Center, VPos::Bottom));
-                    let (w, h, r) = (
-                        k.i(4.5 * node.label.len() as f64 + 3.0),
-                        k.i(TICK_PX + 2.0),
-                        r as i32,
-                    );
+                    let w = k.i(4.5 * node.label.len() as f64 + 3.0);
+                    let (h, r) = (k.i(TICK_PX + 2.0), r as i32);
                     let corners = [(-w, -r - 3 - h), (w, -r - 3)];
                     let fill = Rectangle::new(corners, WHITE.filled());
                     let edge = Rectangle::new(corners, k.line(BLACK, 1.0));
@@ -768,33 +667,27 @@ impl Figure for MeshFigure<'_> {
             bar.margin_top(top).margin_bottom(bottom);
             bar.right_y_label_area_size(k.n(64.0));
             let mut bar = bar.build_cartesian_2d(0.0..1.0, lo..hi)?;
-            let steps = 128;
             let step = |s: usize| {
-                let (a, b) = (s as f64 / steps as f64, (s + 1) as f64 / steps as f64);
-                let color = ViridisRGB::get_color((a + b) / 2.0);
+                let (a, b) = (s as f64 / 128.0, (s + 1) as f64 / 128.0);
                 let corners = [(0.0, lo + a * (hi - lo)), (1.0, lo + b * (hi - lo))];
-                Rectangle::new(corners, color.filled())
+                Rectangle::new(corners, ViridisRGB::get_color((a + b) / 2.0).filled())
             };
-            bar.draw_series((0..steps).map(step))?;
+            bar.draw_series((0..128).map(step))?;
             let ny = (bar.plotting_area().dim_in_pixel().1 as f64 / (45.0 * k.0)) as usize;
             let mut mesh = style_axes(&mut bar, ("", ""), (2, ny.clamp(3, 8)), k);
             mesh.disable_mesh().disable_x_axis().draw()?;
             frame(&bar, k)?;
             let style = k.font(LABEL_PX).transform(FontTransform::Rotate270);
             let style = style.pos(Pos::new(HPos::Center, VPos::Center));
-            let at = (
-                sw as i32 - k.i(12.0),
-                (top as i32 + sh as i32 - bottom as i32) / 2,
-            );
-            strip.draw(&Text::new(fig.field_label.to_string(), at, style))?;
+            let middle = (top as i32 + sh as i32 - bottom as i32) / 2;
+            let at = (sw as i32 - k.i(12.0), middle);
+            strip.draw(&Text::new(field_label.to_string(), at, style))?;
         }
-        let dots: Vec<_> = fig
-            .node_legend
-            .iter()
-            .map(|&(l, c)| (l, c, Sample::Dot))
-            .collect();
-        let (under_grid, _) = legend_area.split_horizontally(grid.dim_in_pixel().0);
-        legend(&under_grid.margin(k.n(6.0), 0, 0, 0), &dots, true, k)?;
+        if self.has_nodes() {
+            let (under_grid, _) = legend_area.split_horizontally(grid.dim_in_pixel().0);
+            let dots = status_legend(Sample::Dot);
+            legend(&under_grid.margin(k.n(6.0), 0, 0, 0), &dots, k)?;
+        }
         Ok(())
     }
 }
