@@ -130,16 +130,18 @@ fn run() -> Result<(), Box<dyn Error>> {
     line_chart(
         &root.join("force"),
         &LineChart {
-            title: "half cylinder on a floor: total contact force",
-            x_label: "time (ms)",
-            y_label: "force (N)",
+            labels: [
+                "half cylinder on a floor: total contact force",
+                "time (ms)",
+                "force (N)",
+            ],
             series: vec![
-                Series::new("contact force", ms(&force)),
+                Series::new("contact force", ms(&force), LineStyle::Solid),
                 Series::new(
                     "m g + p w t (static)",
                     ms(&[(0.0, carried), (T_END, carried)]),
-                )
-                .with_style(LineStyle::Dashed),
+                    LineStyle::Dashed,
+                ),
             ],
         },
     )?;

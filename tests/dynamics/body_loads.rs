@@ -282,7 +282,14 @@ fn a_time_function_that_returns_nan_fails_the_step_and_changes_nothing() {
         sim.step_count(),
     );
     let error = sim.step().unwrap_err();
-    assert!(error.to_string().contains("time function"), "{error}");
+    // The load's time function is NaN at t = 3 ms: the step names the time,
+    // the body, node and component of the first non-finite load entry.
+    assert!(
+        error
+            .to_string()
+            .contains("the load at t = 3.000000e-3 is NaN at body 0"),
+        "{error}"
+    );
     assert_eq!(
         (sim.displacement(), sim.energies(), sim.step_count()),
         (&u[..], e, steps)
