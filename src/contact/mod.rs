@@ -36,8 +36,11 @@
 //! `slip3 = Sp - Sm` and the pair status (open, stick, slip), see
 //! [`ContactSolution`].
 
+mod error;
 mod frictional_lcp;
 mod obstacle;
+
+pub use error::ContactError;
 
 pub use obstacle::{Obstacle, Projection};
 
@@ -45,150 +48,6 @@ pub use frictional_lcp::{ContactSolution, FrictionalContactLcp, PairStatus};
 
 pub(crate) use obstacle::unit as unit_normal;
 use obstacle::{dot, sub, unit};
-
-/// Errors in the definition of contact pairs and obstacles.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ContactError {
-    /// A coordinate or vector is not finite.
-    #[error("{what} is not finite")]
-    NonFinite {
-        /// What was not finite.
-        what: &'static str,
-    },
-    /// A normal vector of zero length.
-    #[error("{what} has zero length")]
-    ZeroNormal {
-        /// Which vector.
-        what: &'static str,
-    },
-    /// A polyline obstacle that is not a chain of segments.
-    #[error("invalid polyline obstacle: {reason}")]
-    DegeneratePolyline {
-        /// What is wrong.
-        reason: &'static str,
-    },
-    /// A friction coefficient that is negative or not finite.
-    #[error("friction coefficient must be finite and non-negative, got {0}")]
-    InvalidFriction(f64),
-    /// A pair refers to a body that does not exist.
-    #[error("contact pair {pair}: body {body} does not exist ({bodies} bodies)")]
-    UnknownBody {
-        /// The pair.
-        pair: usize,
-        /// The body index.
-        body: usize,
-        /// How many bodies there are.
-        bodies: usize,
-    },
-    /// A pair refers to a node that does not exist.
-    #[error("contact pair {pair}: node {node} of body {body} does not exist (the body has {nodes} nodes)")]
-    UnknownNode {
-        /// The pair.
-        pair: usize,
-        /// The body.
-        body: usize,
-        /// The node.
-        node: usize,
-        /// How many nodes the body has.
-        nodes: usize,
-    },
-    /// A pair refers to an obstacle that does not exist.
-    #[error("contact pair {pair}: obstacle {obstacle} does not exist")]
-    UnknownObstacle {
-        /// The pair.
-        pair: usize,
-        /// The obstacle index.
-        obstacle: usize,
-    },
-    /// A node-to-node pair between two nodes of one body.
-    #[error("contact pair {pair}: both nodes belong to body {body}")]
-    SameBody {
-        /// The pair.
-        pair: usize,
-        /// The body.
-        body: usize,
-    },
-    /// A direction that must be a unit vector is not (an obstacle's normal
-    /// written into the value directly).
-    #[error("{what} has length {length}, not 1: it should be {unit:?}")]
-    NotUnit {
-        /// Which vector.
-        what: &'static str,
-        /// Its length.
-        length: f64,
-        /// The unit vector along it.
-        unit: [f64; 2],
-    },
-    /// An obstacle that its constructors would have refused.
-    #[error("obstacle {obstacle}: {error}")]
-    InvalidObstacle {
-        /// The obstacle's index.
-        obstacle: usize,
-        /// What is wrong with it.
-        error: Box<ContactError>,
-    },
-    /// The same contact given twice: the LCP would have two identical
-    /// rows, so its solution would not be unique.
-    #[error("contact pair {pair} repeats pair {earlier} (node {} of body {}): give every node once per counterpart", node.node, node.body)]
-    DuplicatePair {
-        /// The repeated pair.
-        pair: usize,
-        /// The pair it repeats.
-        earlier: usize,
-        /// Its first node.
-        node: BodyNode,
-    },
-    /// A contact request with no node in it.
-    #[error("the request has no contact node (an empty node list or edge?)")]
-    NoNodes,
-    /// A contact node that is not on its body's boundary (no boundary edge
-    /// of the mesh passes through it), so it can never touch anything.
-    #[error("contact pair {pair}: node {} of body {} is not on the body's boundary (Mesh::boundary_nodes lists those that are)", node.node, node.body)]
-    NotOnBoundary {
-        /// The pair.
-        pair: usize,
-        /// The node.
-        node: BodyNode,
-    },
-    /// A node-to-node normal that points into the second body at its node,
-    /// where it must be that body's outward normal.
-    #[error("contact pair {pair}: the normal {normal:?} points into body {} at its node {} (it must point out of the second body; its outward normal there is {outward:?})", node.body, node.node)]
-    NormalIntoBody {
-        /// The pair.
-        pair: usize,
-        /// The node of the second body.
-        node: BodyNode,
-        /// The normal given (normalised).
-        normal: [f64; 2],
-        /// The second body's outward unit normal at the node, from its
-        /// boundary edges.
-        outward: [f64; 2],
-    },
-    /// A pair whose node cannot move: all its degrees of freedom are prescribed.
-    #[error("contact pair {pair}: neither member has a free degree of freedom")]
-    Immovable {
-        /// The pair.
-        pair: usize,
-    },
-}
-
-impl ContactError {
-    /// The contact pair the error is about, if it is about one.
-    pub fn pair(&self) -> Option<usize> {
-        match self {
-            ContactError::UnknownBody { pair, .. }
-            | ContactError::UnknownNode { pair, .. }
-            | ContactError::UnknownObstacle { pair, .. }
-            | ContactError::SameBody { pair, .. }
-            | ContactError::DuplicatePair { pair, .. }
-            | ContactError::NotOnBoundary { pair, .. }
-            | ContactError::NormalIntoBody { pair, .. }
-            | ContactError::Immovable { pair } => Some(*pair),
-            _ => None,
-        }
-    }
-}
 
 /// A Coulomb friction coefficient, validated (finite, non-negative).
 ///

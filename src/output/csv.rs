@@ -106,6 +106,7 @@ fn status_name(status: PairStatus) -> &'static str {
 /// | `external_work` | J | work of the external loads since `t = 0` ([`Energies::external_work`]) |
 /// | `contact_work` | J | work of the contact forces since `t = 0`, negative when contact absorbs energy ([`Energies::contact_work`]) |
 /// | `impulse_energy_change` | J | kinetic energy change of all impact impulses since `t = 0`, negative when they removed energy ([`Energies::impulse_energy_change`]) |
+/// | `prescribed_work` | J | work done through the prescribed motions since `t = 0` ([`Energies::prescribed_work`]; zero without motions) |
 /// | `energy_residual` | J | [`Energies::residual`] |
 /// | `step_impulse_energy_change` | J | the impulses' kinetic energy change in this step alone (same sign) |
 /// | `total_normal_force`, `total_tangential_force` | N | the step's `sum Pn`, `sum Pt` |
@@ -118,7 +119,7 @@ fn status_name(status: PairStatus) -> &'static str {
 ///
 /// ```text
 /// energy_residual = kinetic_energy + elastic_energy - (kinetic_energy + elastic_energy at t = 0)
-///                   - external_work - contact_work - impulse_energy_change
+///                   - external_work - contact_work - impulse_energy_change - prescribed_work
 /// ```
 ///
 /// (to round-off; zero itself for the trapezoidal rule, the numerical
@@ -130,13 +131,14 @@ fn status_name(status: PairStatus) -> &'static str {
 /// [`Energies::external_work`]: crate::problem::Energies::external_work
 /// [`Energies::contact_work`]: crate::problem::Energies::contact_work
 /// [`Energies::impulse_energy_change`]: crate::problem::Energies::impulse_energy_change
+/// [`Energies::prescribed_work`]: crate::problem::Energies::prescribed_work
 /// [`Energies::residual`]: crate::problem::Energies::residual
 pub struct HistoryWriter<W: Write = BufWriter<File>> {
     table: Table<W>,
 }
 
 const HISTORY_HEADER: &str = "t,kinetic_energy,elastic_energy,external_work,contact_work,\
-impulse_energy_change,energy_residual,step_impulse_energy_change,\
+impulse_energy_change,prescribed_work,energy_residual,step_impulse_energy_change,\
 total_normal_force,total_tangential_force,pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual";
 
 impl HistoryWriter {
@@ -170,6 +172,7 @@ impl<W: Write> HistoryWriter<W> {
             energies.external_work,
             energies.contact_work,
             energies.impulse_energy_change,
+            energies.prescribed_work,
             energies.residual(),
             step.impulse_energy_change,
             step.contact.normal_force.iter().sum(),

@@ -29,17 +29,21 @@
 //! ```
 
 mod body;
+mod energies;
 mod loads;
 mod motion;
+mod observation;
 pub mod results;
 mod simulation;
 mod validate;
 
 pub use crate::contact::BodyId;
 pub use body::Body;
+pub use energies::Energies;
 pub use loads::{Load, Motion, MotionKind, Region, TimeFunction};
+pub use observation::Observation;
 pub use results::{wave_transit_time, WaveTransit};
-pub use simulation::{Checkpoint, Energies, Observation, Simulation, SimulationError};
+pub use simulation::{Checkpoint, Simulation, SimulationError};
 pub use validate::Penetration;
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};

@@ -25,12 +25,16 @@ fn bar_material() -> Material {
 
 fn residual(sim: &Simulation) -> f64 {
     let e = sim.energies();
-    e.total()
+    let by_hand = e.total()
         - sim.initial_energy()
         - e.external_work
         - e.contact_work
         - e.impulse_energy_change
-        - e.prescribed_work
+        - e.prescribed_work;
+    // `Energies::residual` is the same balance, the prescribed work included.
+    // (summed in another order: equal to round-off of the terms).
+    assert!((e.residual() - by_hand).abs() <= 1e-12 * e.scale().max(f64::MIN_POSITIVE));
+    by_hand
 }
 
 #[test]
