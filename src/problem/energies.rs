@@ -47,11 +47,11 @@ impl Energies {
     }
 
     /// The work done on the system since `t = 0` by everything outside
-    /// it: `external_work + contact_work + impulse_energy_change` (every
-    /// work term of the balance enters here, so that [`Energies::residual`]
-    /// and `history.csv` stay one balance).
+    /// it: `external_work + contact_work + impulse_energy_change +
+    /// prescribed_work` (every work term of the balance enters here, so
+    /// that [`Energies::residual`] and `history.csv` stay one balance).
     pub fn work(&self) -> f64 {
-        self.external_work + self.contact_work + self.impulse_energy_change
+        self.external_work + self.contact_work + self.impulse_energy_change + self.prescribed_work
     }
 
     /// The energy balance's residual, J:

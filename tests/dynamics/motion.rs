@@ -33,7 +33,15 @@ fn residual(sim: &Simulation) -> f64 {
         - e.prescribed_work;
     // `Energies::residual` is the same balance, the prescribed work included.
     // (summed in another order: equal to round-off of the terms).
-    assert!((e.residual() - by_hand).abs() <= 1e-12 * e.scale().max(f64::MIN_POSITIVE));
+    assert!(
+        (e.residual() - by_hand).abs() <= 1e-12 * e.scale().max(f64::MIN_POSITIVE),
+        "{} {} {} {} {:?}",
+        e.residual(),
+        by_hand,
+        e.initial,
+        sim.initial_energy(),
+        e
+    );
     by_hand
 }
 
