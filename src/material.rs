@@ -191,6 +191,22 @@ impl Material {
                 material.dilatational_wave_speed().is_finite(),
             ),
             ("shear wave speed", material.shear_wave_speed().is_finite()),
+            // The thickness multiplies every area integral; an element's
+            // stiffness sums a few products of `D t` with shape-function
+            // gradients, so `D t` needs headroom (a factor 64) to stay
+            // finite through assembly.
+            (
+                "stiffness per unit area (constitutive matrix times thickness)",
+                material
+                    .constitutive_matrix()
+                    .iter()
+                    .flatten()
+                    .all(|v| (64.0 * v * material.thickness).is_finite()),
+            ),
+            (
+                "mass per unit area (density times thickness)",
+                (64.0 * material.density * material.thickness).is_finite(),
+            ),
         ];
         if let Some((quantity, _)) = derived.iter().find(|(_, ok)| !ok) {
             return Err(MaterialError::Overflow {

@@ -390,5 +390,5 @@ fuzz!(problems, problems_long, 200, model(false), run);
 #[test]
 #[ignore = "known defect (issue 14 defect 4); FUZZ_CASES=100000 cargo test --release --test fuzz problems_wild -- --ignored"]
 fn problems_wild_long() {
-    crate::support::check(crate::support::long_cases(), model(true), run)
+    crate::support::check(crate::support::long_cases(), false, model(true), run)
 }

@@ -1,7 +1,7 @@
 //! The runner shared by every property, and strategies for "user numbers".
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 
 /// The case count of the long (ignored) runs: `FUZZ_CASES`, default 100,000.
 pub fn long_cases() -> u32 {
@@ -14,8 +14,13 @@ pub fn long_cases() -> u32 {
 /// Run `test` on `cases` inputs drawn from `strategy`; a failure (an
 /// `Err` or a panic, which proptest catches) is shrunk and reported by
 /// panicking with the minimal input.
+///
+/// `deterministic`: the same inputs on every run (the CI runs, so that CI
+/// does not fail at random on a case no one has looked at yet); the long
+/// runs draw new inputs each time.
 pub fn check<S: Strategy>(
     cases: u32,
+    deterministic: bool,
     strategy: S,
     test: impl Fn(S::Value) -> Result<(), TestCaseError>,
 ) where
@@ -28,7 +33,11 @@ pub fn check<S: Strategy>(
         max_shrink_iters: 2_000,
         ..Config::default()
     };
-    let mut runner = TestRunner::new(config);
+    let mut runner = if deterministic {
+        TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
+    } else {
+        TestRunner::new(config)
+    };
     if let Err(e) = runner.run(&strategy, test) {
         panic!("{e}");
     }
@@ -40,12 +49,12 @@ macro_rules! fuzz {
     ($name:ident, $long:ident, $ci:expr, $strategy:expr, $prop:expr) => {
         #[test]
         fn $name() {
-            crate::support::check($ci, $strategy, $prop)
+            crate::support::check($ci, true, $strategy, $prop)
         }
         #[test]
         #[ignore = "long fuzz run: FUZZ_CASES=100000 cargo test --release --test fuzz -- --ignored"]
         fn $long() {
-            crate::support::check(crate::support::long_cases(), $strategy, $prop)
+            crate::support::check(crate::support::long_cases(), false, $strategy, $prop)
         }
     };
 }
