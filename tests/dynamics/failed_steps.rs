@@ -473,32 +473,21 @@ fn scales_that_overflow_say_what_is_likely_wrong() {
         message.contains("dt = 1e-300") && message.contains("2/dt^2"),
         "{message}"
     );
-    let stiff = Body::new(
-        Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 4, 2).unwrap(),
-        Material::plane_stress(
-            Isotropic {
-                youngs_modulus: 1.0e308,
-                poissons_ratio: 0.3,
-                density: 1.0e4,
-            },
-            10.0,
-        )
-        .unwrap(),
-    );
-    let err = DynamicContactProblem::builder()
-        .body(stiff)
-        .time_step(1e-3)
-        .build()
-        .unwrap_err();
+    // A stiffness that overflows once multiplied by the thickness is refused
+    // where it is made, by the material (before assembly could overflow),
+    // with the quantity and the likely cause.
+    let err = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1.0e308,
+            poissons_ratio: 0.3,
+            density: 1.0e4,
+        },
+        10.0,
+    )
+    .unwrap_err();
+    let message = err.to_string();
     assert!(
-        matches!(
-            err,
-            Error::Integrator(IntegratorError::NonFiniteMatrix {
-                matrix: "stiffness",
-                ..
-            })
-        ),
-        "{err}"
+        message.contains("stiffness per unit area") && message.contains("wrong units"),
+        "{message}"
     );
-    assert!(err.to_string().contains("Young's modulus"), "{err}");
 }
