@@ -4,7 +4,7 @@ use std::ops::ControlFlow;
 
 use crate::Error;
 
-/// What an observer of [`Simulation::run_until`] may return after each
+/// What an observer of [`Simulation::run_until`](super::Simulation::run_until) may return after each
 /// step: nothing (`()`, go on), [`ControlFlow`] (`Break(())` stops the run
 /// after this step), or either in a `Result` whose error stops the run and
 /// is returned by `run_until`.

@@ -37,20 +37,21 @@ fn csv_tables_read_back_exactly() {
     assert_eq!(
         header.join(","),
         "t,kinetic_energy,elastic_energy,external_work,contact_work,impulse_energy_change,\
-energy_residual,step_impulse_energy_change,total_normal_force,total_tangential_force,\
+prescribed_work,energy_residual,step_impulse_energy_change,total_normal_force,total_tangential_force,\
 pairs_open,pairs_stick,pairs_slip,lcp_pivots,lcp_residual"
     );
     assert_eq!(rows.len(), 21);
     for (k, row) in rows.iter().enumerate() {
         // Times are k dt exactly.
         assert_eq!(row[0].parse::<f64>().unwrap(), k as f64 * plate::TIME_STEP);
-        let counts: usize = row[10..13]
+        // pairs_open, pairs_stick, pairs_slip.
+        let counts: usize = row[11..14]
             .iter()
             .map(|c| c.parse::<usize>().unwrap())
             .sum();
         assert_eq!(counts, 17);
     }
-    assert_eq!(rows[0][10], "17", "all pairs open at t = 0");
+    assert_eq!(rows[0][11], "17", "all pairs open at t = 0");
     let (header, rows) = csv_rows(&pairs.finish().unwrap());
     assert_eq!(header.len(), 9);
     assert_eq!(rows.len(), 21 * 17);
@@ -110,7 +111,8 @@ fn history_csv_closes_the_energy_balance_on_its_own() {
         for (k, row) in rows.iter().enumerate() {
             let work = value(row, "external_work")
                 + value(row, "contact_work")
-                + value(row, "impulse_energy_change");
+                + value(row, "impulse_energy_change")
+                + value(row, "prescribed_work");
             let residual =
                 value(row, "kinetic_energy") + value(row, "elastic_energy") - initial - work;
             let written = value(row, "energy_residual");
