@@ -168,18 +168,6 @@ impl LcpSolver for Pgs {
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError> {
-        self.solve_direct(lcp, solution, warm_start)
-    }
-}
-
-impl Pgs {
-    /// The work of [`LcpSolver::solve_into`].
-    fn solve_direct(
-        &mut self,
-        lcp: &Lcp,
-        solution: &mut LcpSolution,
-        warm_start: bool,
-    ) -> Result<(), LcpError> {
         let n = lcp.dim();
         let a = lcp.matrix();
         let q = lcp.q();

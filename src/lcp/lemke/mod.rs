@@ -299,18 +299,6 @@ impl LcpSolver for Lemke {
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError> {
-        self.solve_direct(lcp, solution, warm_start)
-    }
-}
-
-impl Lemke {
-    /// The work of [`LcpSolver::solve_into`].
-    fn solve_direct(
-        &mut self,
-        lcp: &Lcp,
-        solution: &mut LcpSolution,
-        warm_start: bool,
-    ) -> Result<(), LcpError> {
         let n = lcp.dim();
         if let Some(c) = &self.covering {
             if c.len() != n {
