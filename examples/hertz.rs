@@ -1,7 +1,7 @@
 //! # Hertz: a plane-strain cylinder pressed on a rigid flat and on an elastic block, static
 //!
 //! ```text
-//! cargo run --release --example hertz [-- --out DIR] [--fine]
+//! cargo run --release --example hertz [-- --out DIR] [--fine] [--mortar]
 //! ```
 //!
 //! ## The model
@@ -21,13 +21,19 @@
 //! - a rigid flat (a rigid obstacle, `E* = E / (1 - nu^2)`);
 //! - an elastic block of the same material, 0.8 R wide and deep, its bottom
 //!   fixed, meshed 1.3 times coarser than the cylinder near the contact
-//!   (non-matching nodes), node-to-segment surface contact with the
-//!   cylinder's bottom the slave surface (`E* = E / (2 (1 - nu^2))`).
+//!   (non-matching nodes), surface contact with the cylinder's bottom the
+//!   slave surface (`E* = E / (2 (1 - nu^2))`), node-to-segment, and with
+//!   `--mortar` also mortar (`SurfaceMethod::Mortar`).
 //!
 //! Hertz: `p(x) = p0 sqrt(1 - x^2 / a^2)`, `p0 = 2 P / (pi a)`. The
 //! computed a and p0 come from a least-squares fit of `p^2` against `x^2`
-//! over the nodes with `x < 0.8 a` (pressure = nodal force / tributary
-//! length).
+//! over the nodes with `x < 0.8 a`. The pressure at a slave node is its
+//! force over its tributary length (half the neighbouring element lengths)
+//! for node-to-segment and the rigid flat; a mortar pair's force is `Pn_j =
+//! w_j lambda_j`, its weight `w_j` (the integral of the node's shape
+//! function over its support, `ContactSet::mortar_weight`) times the
+//! multiplier, so the pressure is `Pn_j / w_j`, with the weights of the
+//! configuration its rows were built on (the reference one).
 //!
 //! Then the rigid-flat cylinder is started from equilibrium
 //! (`start_from_equilibrium()`) and run dynamically under the same constant
@@ -38,14 +44,19 @@
 //! Errors of a few 0.1 % at 10 elements on the half-width, falling to about
 //! 0.03 % (a) at 40 elements on the rigid flat, where the truncated body's
 //! own difference from Hertz's half-space (of order `(a / L)^2`) is reached;
-//! the block (a smaller, clamped body) plateaus higher. The times are
-//! wall-clock on a machine shared with other jobs.
+//! the block (a smaller, clamped body) plateaus higher. Mortar on the block
+//! is within 0.3 % from n = 10, where node-to-segment is off by 2.4 % in a
+//! (its nodal pressures oscillate about Hertz's curve on the non-matching
+//! mesh). The static solve of the block currently fails at n = 40 with
+//! mortar and at n = 80 (`--fine`) with node-to-segment (Lemke's method
+//! ends on a ray); the example prints the error and goes on. The
+//! times are wall-clock on a machine shared with other jobs.
 //!
 //! ## What it writes
 //!
 //! `out/hertz/`: `convergence.csv` (one line per foundation and mesh),
 //! `pressure_rigid.csv` and `pressure_block.csv` (x, computed and Hertz
-//! pressure at n = 10), `dynamics.csv` (step, time, kinetic and elastic
+//! pressure at n = 10; `pressure_mortar.csv` with `--mortar`), `dynamics.csv` (step, time, kinetic and elastic
 //! energy) and the figure `pressure.{svg,png}`.
 
 mod common;
@@ -58,7 +69,8 @@ use common::hertz::{self, Foundation, HertzResult, A};
 use common::plot::{line_chart, LineChart, LineStyle, Series};
 use contact2d::prelude::*;
 
-const USAGE: &str = "usage: [--out DIR] [--fine]   (results go to DIR/hertz/, default out/)";
+const USAGE: &str =
+    "usage: [--out DIR] [--fine] [--mortar]   (results go to DIR/hertz/, default out/)";
 
 fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
@@ -70,9 +82,16 @@ const BLOCK: Foundation = Foundation::ElasticBlock {
     ratio: 1.3,
 };
 
+/// The same block with mortar contact (`--mortar`).
+const BLOCK_MORTAR: Foundation = Foundation::ElasticBlock {
+    method: SurfaceMethod::Mortar,
+    ratio: 1.3,
+};
+
 fn run() -> Result<(), Box<dyn Error>> {
     let mut root = PathBuf::from("out");
     let mut fine = false;
+    let mut mortar = false;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -83,13 +102,15 @@ fn run() -> Result<(), Box<dyn Error>> {
                 )
             }
             "--fine" => fine = true,
+            "--mortar" => mortar = true,
             other => return Err(format!("unknown argument {other}; {USAGE}").into()),
         }
     }
     println!(
         "Hertz contact of a plane-strain cylinder (R = 1 m, E = 1 Pa, nu = 0.3, a = 0.05 R), \
-         static: on a rigid flat and on an elastic block (non-matching mesh, node-to-segment), \
-         against Hertz's a, p0 and p(x)"
+         static: on a rigid flat and on an elastic block (non-matching mesh, node-to-segment{}), \
+         against Hertz's a, p0 and p(x)",
+        if mortar { " and mortar" } else { "" }
     );
     let directory = root.join("hertz");
     std::fs::create_dir_all(&directory)?;
@@ -98,13 +119,18 @@ fn run() -> Result<(), Box<dyn Error>> {
     } else {
         (&[5, 10, 20, 40], &[10, 20])
     };
+    let mortar_meshes: &[usize] = if fine { &[10, 20, 30, 40] } else { &[10, 20] };
+    let mut cases = vec![
+        ("rigid", Foundation::RigidFlat, rigid_meshes),
+        ("block", BLOCK, block_meshes),
+    ];
+    if mortar {
+        cases.push(("mortar", BLOCK_MORTAR, mortar_meshes));
+    }
     let mut csv =
         String::from("foundation,n,dofs,elements,pairs,a,p0,error_a,error_p0,build_s,solve_s\n");
     let mut figure_data = Vec::new();
-    for (name, foundation, meshes) in [
-        ("rigid", Foundation::RigidFlat, rigid_meshes),
-        ("block", BLOCK, block_meshes),
-    ] {
+    for (name, foundation, meshes) in cases {
         println!(
             "\n{name}: Hertz a = {A:.4e} m, p0 = {:.4e} Pa (P = {:.4e} N/m, E* = {:.4e} Pa)",
             foundation.p0(),
@@ -113,7 +139,17 @@ fn run() -> Result<(), Box<dyn Error>> {
         );
         println!("   n   DOFs  elements pairs  error a   error p0   build (s)  solve (s)");
         for &n in meshes {
-            let r = hertz::solve(n, foundation)?;
+            let r = match hertz::solve(n, foundation) {
+                Ok(r) => r,
+                // The block's static solves at n = 40 (mortar) and n = 80
+                // (node-to-segment) are known failures (see the module
+                // docs): reported, and the other meshes go on.
+                Err(error) if name != "rigid" => {
+                    println!("{n:4}  the static solve failed: {error}");
+                    continue;
+                }
+                Err(error) => return Err(error.into()),
+            };
             println!(
                 "{:4} {:6} {:8} {:5}  {:8.3} % {:8.3} %  {:9.3}  {:9.3}",
                 n,
@@ -164,6 +200,12 @@ fn run() -> Result<(), Box<dyn Error>> {
         .map(|(name, _, r)| match *name {
             "rigid" => format!(
                 "rigid flat, n = {} (a {:.2} %, p0 {:.2} %)",
+                r.n,
+                100.0 * r.error_a,
+                100.0 * r.error_p0
+            ),
+            "mortar" => format!(
+                "elastic block, mortar, n = {} (a {:.2} %, p0 {:.2} %)",
                 r.n,
                 100.0 * r.error_a,
                 100.0 * r.error_p0

@@ -91,14 +91,19 @@ pub struct HertzResult {
     pub error_a: f64,
     /// Relative error of `p0` against Hertz.
     pub error_p0: f64,
-    /// Sum of the normal forces over the load carried by the half model.
+    /// The vertical resultant of the contact forces over the load carried
+    /// by the half model.
     pub force_balance: f64,
     /// Wall-clock seconds of the build (assembly and factorization of the
     /// dynamics' matrices, contact set).
     pub build_seconds: f64,
     /// Wall-clock seconds of `solve_static`.
     pub solve_seconds: f64,
-    /// Node x and pressure `Pn / tributary length` of the slave nodes.
+    /// Node x and pressure of the slave nodes: `Pn / tributary length`
+    /// (half the neighbouring element lengths along x), and for a mortar
+    /// contact `Pn_j / w_j` with the pair's weight (`w_j` the integral of
+    /// the node's shape function over its support, the tributary length
+    /// along the chain in full overlap).
     pub pressure: Vec<(f64, f64)>,
 }
 
@@ -210,6 +215,17 @@ pub fn builder(n: usize, foundation: Foundation) -> (DynamicContactProblemBuilde
                 0.0,
                 method,
             );
+            if method == SurfaceMethod::Mortar {
+                // The slave chain starts on the symmetry line, where its
+                // end node's normal is its end segment's, tilted by
+                // `h / 2R`: the weighted gap of that node, projected along
+                // the tilted normal field of a curved chain, comes out at
+                // about -3e-9 h instead of 0 (the first contact point
+                // touches the block exactly), past the build's -1e-9 h
+                // round-off allowance. That sliver is accepted (the static
+                // solve takes it as the initial gap).
+                builder = builder.allow_initial_penetration();
+            }
         }
     }
     (builder.time_step(1.0), mesh)
@@ -222,6 +238,15 @@ pub fn solve(n: usize, foundation: Foundation) -> Result<HertzResult, contact2d:
     let start = Instant::now();
     let mut simulation = builder.build()?;
     let build_seconds = start.elapsed().as_secs_f64();
+    // The rows of the one static solve are those of the configuration at
+    // build (the reference): their normals and, for mortar pairs, their
+    // weights `w_j` (the contact set moves on to the solved configuration
+    // afterwards).
+    let contact = simulation.contact();
+    let normals = contact.normals().to_vec();
+    let weights: Vec<Option<f64>> = (0..contact.len())
+        .map(|j| contact.mortar_weight(j))
+        .collect();
     let start = Instant::now();
     let solution = simulation.solve_static()?;
     let solve_seconds = start.elapsed().as_secs_f64();
@@ -230,9 +255,19 @@ pub fn solve(n: usize, foundation: Foundation) -> Result<HertzResult, contact2d:
         .map(|j| contact.first_node_dofs(j).reference[0])
         .collect();
     let pn = &solution.contact.normal_force;
-    let pressure = nodal_pressure(&xs, pn);
+    let mut pressure = nodal_pressure(&xs, pn);
+    for ((point, &force), weight) in pressure.iter_mut().zip(pn).zip(&weights) {
+        // A mortar pair's force is `w_j` times the multiplier (the
+        // pressure) at its node: the pressure is `Pn_j / w_j`, with the
+        // weight its row was built with.
+        if let Some(w) = *weight {
+            point.1 = if w > 0.0 { force / w } else { 0.0 };
+        }
+    }
     let (a, p0) = fit(&pressure);
-    let total: f64 = pn.iter().sum();
+    // The vertical resultant (a mortar row's normal is the slave surface's,
+    // tilted by up to x / R; friction is zero).
+    let total: f64 = pn.iter().zip(&normals).map(|(p, n)| p * n[1]).sum();
     let elements = simulation
         .bodies()
         .iter()

@@ -1,5 +1,5 @@
 //! Hertz: a plane-strain cylinder pressed on a rigid flat and on an elastic
-//! block (non-matching mesh, node-to-segment), the half-width and peak
+//! block (non-matching mesh, node-to-segment and mortar), the half-width and peak
 //! pressure of the static solution against Hertz's
 //! `a = sqrt(4 P R / (pi E*))`, `p0 = 2 P / (pi a)`. The model is the
 //! example's (`examples/common/hertz.rs`, included by path): the lower
@@ -48,6 +48,28 @@ fn hertz_on_an_elastic_block_with_a_non_matching_mesh_within_three_percent() {
     // Measured 2.38 % and 0.84 % (10 elements on the half-width, 20 across
     // the contact width).
     assert!(r.error_a < 0.03 && r.error_p0 < 0.03, "{r:?}");
+}
+
+#[test]
+fn hertz_on_an_elastic_block_with_mortar_within_three_percent() {
+    let mortar = Foundation::ElasticBlock {
+        method: SurfaceMethod::Mortar,
+        ratio: 1.3,
+    };
+    let r = model::solve(10, mortar).unwrap();
+    println!(
+        "hertz block, mortar, n=10: a {:.3e} p0 {:.3e}",
+        r.error_a, r.error_p0
+    );
+    // The vertical resultant of the mortar rows' forces (along the slave
+    // surface's normals) balances the load.
+    assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
+    // Measured 0.24 % and 0.18 % (node-to-segment on the same meshes:
+    // 2.38 % and 0.84 %): the 3 %, and the mortar pressure
+    // `Pn_j / w_j` smooth enough to beat node-to-segment's in a.
+    assert!(r.error_a < 0.03 && r.error_p0 < 0.03, "{r:?}");
+    let nts = model::solve(10, BLOCK).unwrap();
+    assert!(r.error_a < 0.5 * nts.error_a, "{r:?} {nts:?}");
 }
 
 #[test]
