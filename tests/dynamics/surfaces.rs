@@ -1,5 +1,5 @@
-//! Surface contacts (node-to-segment): non-matching meshes under gravity,
-//! Example 1 with its node pairs replaced by a surface contact, large
+//! Surface contacts (node-to-segment and mortar): non-matching meshes
+//! under gravity (against hand-made nearest-node pairs), Example 1 with its node pairs replaced by a surface contact, large
 //! sliding, and bad surfaces.
 
 use contact2d::paper::{self, rods};
@@ -23,13 +23,20 @@ const G: f64 = 9.81;
 /// A lower block `[0, 1] x [-0.5, 0]` (7 x 4 elements, bottom fixed) and
 /// an upper block `[x0, x0 + w] x [0, 0.3]` (5 x 3 elements) on it.
 fn stacked(x0: f64, w: f64) -> (DynamicContactProblemBuilder, BodyId, BodyId) {
-    let lower_mesh = Mesh::rectangle([0.0, -0.5], [1.0, 0.5], 7, 4).unwrap();
+    let (lower_mesh, upper_mesh) = stacked_meshes(x0, w);
     let fixed = lower_mesh.edge_nodes(Edge::Bottom).unwrap();
-    let upper_mesh = Mesh::rectangle([x0, 0.0], [w, 0.3], 5, 3).unwrap();
     let mut builder = DynamicContactProblem::builder();
     let lower = builder.add_body(Body::new(lower_mesh, soft()).with_fixed_nodes(fixed));
     let upper = builder.add_body(Body::new(upper_mesh, soft()));
     (builder, lower, upper)
+}
+
+/// The lower and upper meshes of [`stacked`].
+fn stacked_meshes(x0: f64, w: f64) -> (Mesh, Mesh) {
+    (
+        Mesh::rectangle([0.0, -0.5], [1.0, 0.5], 7, 4).unwrap(),
+        Mesh::rectangle([x0, 0.0], [w, 0.3], 5, 3).unwrap(),
+    )
 }
 
 /// The y of the master's top surface (its deformed top edge) at `x`.
@@ -162,6 +169,147 @@ fn stacked_blocks_with_mortar_carry_the_weight_with_zero_weighted_gaps() {
     assert!(worst_gap < 1e-12 * h, "weighted gap {worst_gap:e}");
     let settled = sim.node_displacement(upper, 0).unwrap()[1];
     assert!(settled < -1e-4, "{settled}");
+}
+
+/// How a stacked-blocks model joins its two blocks.
+#[derive(Clone, Copy, Debug)]
+enum Interface {
+    /// Each bottom node of the upper block paired with the nearest top
+    /// node of the lower block (`node_to_node`, normal `+y`).
+    NearestNodes,
+    /// A surface contact of the upper block's bottom on the lower's top.
+    Surface(SurfaceMethod),
+}
+
+/// What [`settled_stack`] measures.
+#[derive(Clone, Copy, Debug)]
+struct Settled {
+    /// The interface's vertical force against the upper block's weight.
+    force_error: f64,
+    /// The deepest penetration of the upper block's bottom nodes into the
+    /// lower block's deformed top edge, over the lower element size `h`.
+    penetration: f64,
+    /// The widest gap of those nodes above that edge, over `h`.
+    separation: f64,
+}
+
+impl Settled {
+    /// How far the slave nodes are off the master surface, either side.
+    fn off_surface(&self) -> f64 {
+        self.penetration.max(self.separation)
+    }
+}
+
+/// The stacked blocks of [`stacked`] settled under gravity over 5 s (a
+/// damped integrator) with `interface`.
+fn settled_stack(interface: Interface) -> Settled {
+    let (builder, lower, upper) = stacked(0.2, 0.6);
+    let builder = match interface {
+        Interface::NearestNodes => {
+            let (lower_mesh, upper_mesh) = stacked_meshes(0.2, 0.6);
+            let tops = lower_mesh.edge_nodes(Edge::Top).unwrap();
+            let pairs = upper_mesh
+                .edge_nodes(Edge::Bottom)
+                .unwrap()
+                .into_iter()
+                .map(|s| {
+                    let x = upper_mesh.nodes()[s][0];
+                    let nearest = tops
+                        .iter()
+                        .copied()
+                        .min_by(|&a, &b| {
+                            let da = (lower_mesh.nodes()[a][0] - x).abs();
+                            let db = (lower_mesh.nodes()[b][0] - x).abs();
+                            da.total_cmp(&db)
+                        })
+                        .unwrap();
+                    (s, nearest)
+                })
+                .collect();
+            builder.node_to_node(upper, lower, pairs, [0.0, 1.0], 0.5)
+        }
+        Interface::Surface(method) => builder.surface_contact(
+            Surface::edge(upper, Edge::Bottom),
+            Surface::edge(lower, Edge::Top),
+            0.5,
+            method,
+        ),
+    };
+    let mut sim = builder
+        .gravity([0.0, -G])
+        .integrator(KimKwak::with_numerical_damping(0.9).unwrap())
+        .time_step(1e-2)
+        .build()
+        .unwrap();
+    sim.run_until(5.0, |_| {}).unwrap();
+    let weight = 1000.0 * 0.6 * 0.3 * G;
+    let contact = sim.contact();
+    let c = &sim.last_step().contact;
+    let force: f64 = (0..contact.len())
+        .map(|j| {
+            let n = contact.normals()[j];
+            c.normal_force[j] * n[1] + c.tangential_force[j] * contact.tangent(j)[1]
+        })
+        .sum();
+    let h = 1.0 / 7.0;
+    let mesh = sim.body(upper).unwrap().mesh();
+    let mut deepest: f64 = 0.0;
+    let mut widest: f64 = 0.0;
+    for n in mesh.edge_nodes(Edge::Bottom).unwrap() {
+        let u = sim.node_displacement(upper, n).unwrap();
+        let p = mesh.nodes()[n];
+        let top = master_height(&sim, lower, p[0] + u[0]).unwrap();
+        deepest = deepest.max(top - (p[1] + u[1]));
+        widest = widest.max((p[1] + u[1]) - top);
+    }
+    Settled {
+        force_error: (force - weight).abs() / weight,
+        penetration: deepest / h,
+        separation: widest / h,
+    }
+}
+
+/// Issue 11: hand-made nearest-node pairs carry the weight but put the
+/// forces at the wrong points, so the upper block's nodes end off the
+/// lower block's surface; node-to-segment holds every slave node on the
+/// surface, and mortar holds the surfaces together on average over each
+/// node's support.
+#[test]
+fn nearest_node_pairs_leave_the_slave_nodes_off_the_master_surface() {
+    let nearest = settled_stack(Interface::NearestNodes);
+    let nts = settled_stack(Interface::Surface(SurfaceMethod::NodeToSegment));
+    let mortar = settled_stack(Interface::Surface(SurfaceMethod::Mortar));
+    for (name, r) in [
+        ("nearest-node pairs", nearest),
+        ("node-to-segment", nts),
+        ("mortar", mortar),
+    ] {
+        eprintln!(
+            "stacked blocks, {name}: interface force off the weight by {:.2e}; slave nodes \
+             into the master surface by {:.3e} h at most, above it by {:.3e} h at most",
+            r.force_error, r.penetration, r.separation
+        );
+    }
+    // All three carry the weight.
+    for r in [nearest, nts, mortar] {
+        assert!(r.force_error < 1e-6, "{r:?}");
+    }
+    // The node pairs hold each slave node at the height of a master node
+    // it is not over: off the surface by a visible fraction of h (measured
+    // 5.8e-4 h, above it: the master dents most under the paired nodes).
+    // Node-to-segment holds every node on the surface, to round-off (3e-18
+    // h), many orders of magnitude closer; mortar holds the surfaces
+    // together on average over each node's support, its nodes sinking
+    // 1.5e-4 h between the master's nodes.
+    assert!(nearest.off_surface() > 1e-4, "{nearest:?}");
+    assert!(
+        nts.off_surface() < 1e-6 * nearest.off_surface(),
+        "{nts:?} {nearest:?}"
+    );
+    assert!(
+        mortar.off_surface() < nearest.off_surface(),
+        "{mortar:?} {nearest:?}"
+    );
 }
 
 fn rods_with(surface: bool) -> Simulation {
