@@ -71,6 +71,7 @@ use segment::SurfaceGeometry;
 pub(crate) use segment::SurfacePairing;
 pub use segment::{MasterPoint, END_TOLERANCE};
 pub use surface::{Surface, SurfaceMethod};
+pub use surface_rows::MasterShares;
 
 pub(crate) use obstacle::unit as unit_normal;
 use obstacle::{dot, sub, unit};

@@ -140,3 +140,104 @@ impl ContactSet {
         Some(s.mortar.as_ref()?.weight(pair - s.first_pair))
     }
 }
+
+/// The master nodes a surface pair's row acts on, with their shares of
+/// the pair's force ([`ContactSet::master_shares`]): an iterator over
+/// `(master body-local node, share)`.
+///
+/// The row puts the force `-share (Pn n + Pt t)` on each master node
+/// (`+ (Pn n + Pt t)` on the slave node), so the shares of a pair sum to 1
+/// (to round-off for a mortar row) and `sum_j share_jl Pn_j` is the normal
+/// force that the master surface's node `l` carries: the master part of
+/// `Dn^T Pn`, node by node.
+#[derive(Clone, Debug)]
+pub struct MasterShares<'a> {
+    body: usize,
+    nodes: &'a [usize],
+    kind: Shares<'a>,
+}
+
+#[derive(Clone, Debug)]
+enum Shares<'a> {
+    /// Node-to-segment: the segment's first chain node and `xi`; `next`
+    /// counts the nodes already given (two in all).
+    Segment { first: usize, xi: f64, next: u8 },
+    /// Mortar: the row's `(master chain node, b_jl)`.
+    Mortar(std::slice::Iter<'a, (usize, f64)>),
+}
+
+impl MasterShares<'_> {
+    /// The master body (its index in the order the bodies were added).
+    pub fn body(&self) -> usize {
+        self.body
+    }
+}
+
+impl Iterator for MasterShares<'_> {
+    type Item = (usize, f64);
+
+    fn next(&mut self) -> Option<(usize, f64)> {
+        match &mut self.kind {
+            Shares::Segment { first, xi, next } => {
+                let item = match *next {
+                    0 => (self.nodes[*first], 1.0 - *xi),
+                    1 => (self.nodes[*first + 1], *xi),
+                    _ => return None,
+                };
+                *next += 1;
+                Some(item)
+            }
+            Shares::Mortar(entries) => entries.next().map(|&(l, b)| (self.nodes[l], b)),
+        }
+    }
+}
+
+impl ContactSet {
+    /// The master nodes the row of surface pair `pair` acts on, and their
+    /// shares of its force (see [`MasterShares`]), on the current rows
+    /// (those of the last [`update`](Self::update): the rows the last
+    /// step used; after a static solve, those of the solved state):
+    ///
+    /// - node-to-segment: the master segment's two nodes, `1 - xi` and
+    ///   `xi` (a share may be zero);
+    /// - mortar: every master node under the slave node's support, with
+    ///   the row's coefficients `b_jl` (which may be negative where the
+    ///   dual basis is; they sum to 1).
+    ///
+    /// `None` for a pair that is not a surface pair or not in contact
+    /// ([`is_active`](Self::is_active)).
+    pub fn master_shares(&self, pair: usize) -> Option<MasterShares<'_>> {
+        if !matches!(
+            self.pairs.get(pair)?.counterpart,
+            super::Counterpart::Surface { .. }
+        ) {
+            return None;
+        }
+        let s = self
+            .surfaces
+            .iter()
+            .find(|s| (s.first_pair..s.first_pair + s.points.len()).contains(&pair))?;
+        let i = pair - s.first_pair;
+        let kind = match &s.mortar {
+            Some(mortar) => {
+                if !mortar.is_active(i) {
+                    return None;
+                }
+                Shares::Mortar(mortar.master_coefficients(i).iter())
+            }
+            None => {
+                let point = s.points[i]?;
+                Shares::Segment {
+                    first: point.segment,
+                    xi: point.xi,
+                    next: 0,
+                }
+            }
+        };
+        Some(MasterShares {
+            body: s.pairing.master_body,
+            nodes: &s.pairing.master,
+            kind,
+        })
+    }
+}

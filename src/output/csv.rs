@@ -212,8 +212,12 @@ impl<W: Write> HistoryWriter<W> {
 /// tangential_force, gap, slip`. Nodes are body-local numbers;
 /// `body2_node` is empty for a rigid obstacle; for a surface contact it is
 /// the master node nearer the slave node's closest point on the master
-/// surface (the larger weight of the row), empty when the slave node is not
-/// in contact (then `gap` is `inf`). `gap` and `slip` are the
+/// surface (the larger weight of the row; for a mortar row the master node
+/// of largest coefficient), empty when the slave node is not in contact
+/// (then `gap` is `inf`). The forces are the pair's; how a surface pair's
+/// force is split over all the master nodes of its row is
+/// [`ContactSet::master_shares`](crate::contact::ContactSet::master_shares)
+/// (and the VTK files' nodal fields). `gap` and `slip` are the
 /// step's end values `gap3`, `slip3` (at `t = 0`: the initial gap and 0).
 pub struct PairsWriter<W: Write = BufWriter<File>> {
     table: Table<W>,

@@ -13,7 +13,15 @@
 //!   deformed shape;
 //! - point data `contact_status` (-1: not a contact node, 0 open, 1 stick,
 //!   2 slip), `normal_force`, `tangential_force` (the step's `Pn`, `Pt`,
-//!   summed over the pairs a node belongs to; zero elsewhere);
+//!   summed over the pairs a node belongs to; zero elsewhere). A surface
+//!   pair's force is written on its slave node and on every master node
+//!   its row acts on, times that node's share
+//!   ([`ContactSet::master_shares`](crate::contact::ContactSet::master_shares):
+//!   `1 - xi`, `xi` on a node-to-segment pair's segment, the coefficients
+//!   `b_jl` of a mortar row), so each side's field sums to the pairs'
+//!   total and the master side's is the force the master nodes carry
+//!   (for mortar under a uniform pressure, `p` times each master node's
+//!   tributary length);
 //! - cell data `sigma_xx`, `sigma_yy`, `sigma_xy`, `von_mises` (at the
 //!   element centre) and `body`.
 
@@ -159,12 +167,17 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
         mark(pair.node.body, pair.node.node, 1.0, false);
         match pair.counterpart {
             Counterpart::Node { node, .. } => mark(node.body, node.node, 1.0, false),
-            // A master segment: its two nodes share the force by the row's
-            // weights (the force the slave node's pair puts on them).
+            // The master nodes share the force by the row's coefficients
+            // (node-to-segment: the segment's two nodes by `1 - xi`, `xi`;
+            // mortar: every node under the slave node's support by
+            // `b_jl`): the force the pair puts on each of them, so that
+            // the master side's field is the master part of `Dn^T Pn`.
             Counterpart::Surface { .. } => {
-                if let Some((p, body, nodes)) = simulation.contact().master_point(j) {
-                    mark(body, nodes[p.segment], 1.0 - p.xi, true);
-                    mark(body, nodes[p.segment + 1], p.xi, true);
+                if let Some(shares) = simulation.contact().master_shares(j) {
+                    let body = shares.body();
+                    for (node, share) in shares {
+                        mark(body, node, share, true);
+                    }
                 }
             }
             Counterpart::Obstacle(_) => {}

@@ -7,6 +7,7 @@
 //! ones of a uniform pressure on the slave mesh).
 
 use contact2d::assembly::element_stress;
+use contact2d::output::VtkSeries;
 use contact2d::prelude::*;
 
 const PRESSURE: f64 = 1.0e5;
@@ -168,4 +169,89 @@ fn node_to_segment_fails_the_contact_patch_test_by_a_measured_amount() {
     assert!(interface > 1e-3, "{interface:e}");
     assert!(field > 1e-3, "{field:e}");
     assert_eq!(sim.contact().mortar_weight(0), None);
+}
+
+/// The `name` DataArray of a `.vtu` file, as numbers.
+fn vtu_array(text: &str, name: &str) -> Vec<f64> {
+    let start = text
+        .find(&format!("Name=\"{name}\""))
+        .unwrap_or_else(|| panic!("no array {name}"));
+    let body_start = start + text[start..].find('>').unwrap() + 1;
+    let body_end = body_start + text[body_start..].find("</DataArray>").unwrap();
+    text[body_start..body_end]
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect()
+}
+
+/// The VTK files' nodal contact forces of the mortar patch test: a mortar
+/// pair's force is spread over every master node of its row by the row's
+/// coefficients (`Dn^T Pn`), so the master side carries the load to
+/// round-off, each node `p t` times its tributary length (the consistent
+/// nodal forces of the uniform pressure, eq. M8 of `docs/theory.md`), as
+/// the slave side does; not all of it on one master node per pair.
+#[test]
+fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides() {
+    let (sim, lower, upper) = patch_test(SurfaceMethod::Mortar);
+    let contact = sim.contact();
+    let load = PRESSURE * 1.0 * THICKNESS;
+    // Every row's shares sum to 1 and reach more than one master node.
+    for j in 0..contact.len() {
+        let shares: Vec<(usize, f64)> = contact.master_shares(j).unwrap().collect();
+        let sum: f64 = shares.iter().map(|s| s.1).sum();
+        assert!((sum - 1.0).abs() < 1e-13, "pair {j}: {shares:?}");
+        assert!(shares.len() >= 2, "pair {j}: {shares:?}");
+        assert_eq!(contact.master_shares(j).unwrap().body(), lower.index());
+    }
+    let dir = std::env::temp_dir().join(format!("contact2d-vtk-mortar-{}", std::process::id()));
+    let mut series = VtkSeries::new(&dir, "patch").unwrap();
+    let path = series.write(&sim).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let normal = vtu_array(&text, "normal_force");
+    let lower_mesh = sim.body(lower).unwrap().mesh();
+    let upper_mesh = sim.body(upper).unwrap().mesh();
+    let offset = |b: BodyId| {
+        if b == lower {
+            0
+        } else {
+            lower_mesh.num_nodes()
+        }
+    };
+    for (body, mesh) in [(lower, lower_mesh), (upper, upper_mesh)] {
+        let edge = if body == lower {
+            Edge::Top
+        } else {
+            Edge::Bottom
+        };
+        let mut nodes = mesh.edge_nodes(edge).unwrap();
+        nodes.sort_by(|&a, &b| mesh.nodes()[a][0].total_cmp(&mesh.nodes()[b][0]));
+        let xs: Vec<f64> = nodes.iter().map(|&n| mesh.nodes()[n][0]).collect();
+        let mut total = 0.0;
+        let mut worst: f64 = 0.0;
+        for (k, &n) in nodes.iter().enumerate() {
+            let left = if k > 0 {
+                0.5 * (xs[k] - xs[k - 1])
+            } else {
+                0.0
+            };
+            let right = if k + 1 < xs.len() {
+                0.5 * (xs[k + 1] - xs[k])
+            } else {
+                0.0
+            };
+            let expected = PRESSURE * THICKNESS * (left + right);
+            let force = normal[offset(body) + n];
+            total += force;
+            worst = worst.max((force - expected).abs() / expected);
+        }
+        let error = (total - load).abs() / load;
+        eprintln!(
+            "patch test VTK, body {}: nodal normal forces sum to the load to {error:.2e}, each \
+             within {worst:.2e} of p t (tributary length)",
+            body.index()
+        );
+        assert!(error < 1e-12, "body {}: {total} vs {load}", body.index());
+        assert!(worst < 1e-10, "body {}: {worst:e}", body.index());
+    }
 }

@@ -188,6 +188,8 @@ fn vtk_series_reads_back() {
     );
     let normal = vtu_array(&text, "normal_force");
     let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+    // Node-to-node pairs have no master shares.
+    assert!((0..7).all(|j| sim.contact().master_shares(j).is_none()));
     // Each pair's force is written on both of its nodes.
     assert!((normal.iter().sum::<f64>() - 2.0 * total).abs() <= 1e-12 * total.abs());
     assert!(total > 0.0, "the rods are pressed together");
@@ -313,9 +315,19 @@ fn surface_pairs_are_written_without_lying() {
         if sim.contact().is_active(j) {
             let node: usize = second.parse().unwrap();
             assert!(top.contains(&node), "pair {j}: {node} is on the master");
+            // The row's master nodes: the segment's two, by 1 - xi and xi.
+            let (p, _, nodes) = sim.contact().master_point(j).unwrap();
+            let shares = sim.contact().master_shares(j).unwrap();
+            assert_eq!(shares.body(), lower.index());
+            let shares: Vec<(usize, f64)> = shares.collect();
+            assert_eq!(
+                shares,
+                [(nodes[p.segment], 1.0 - p.xi), (nodes[p.segment + 1], p.xi)]
+            );
         } else {
             assert!(second.is_empty(), "pair {j}: {second:?}");
             assert_eq!(row[col("gap")], "inf");
+            assert!(sim.contact().master_shares(j).is_none());
         }
     }
     let dir = std::env::temp_dir().join(format!("contact2d-vtk-surface-{}", std::process::id()));
