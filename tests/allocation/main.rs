@@ -19,6 +19,8 @@ mod support;
 mod solvers;
 mod statics;
 mod steps;
+#[path = "../support/two_blocks.rs"]
+mod two_blocks;
 
 struct Counting;
 

@@ -213,32 +213,8 @@ fn complementarity_steps_do_not_allocate() {
 /// `method`: the contact search, the rows and the rebuilt `Q`, `W`, `H`
 /// change at every step, and still nothing is allocated.
 fn sliding_surface_contact_does_not_allocate(method: SurfaceMethod) {
-    let material = Material::plane_strain(
-        Isotropic {
-            youngs_modulus: 1.0e7,
-            poissons_ratio: 0.3,
-            density: 1000.0,
-        },
-        1.0,
-    )
-    .unwrap();
-    let lower_mesh = Mesh::rectangle([0.0, -0.2], [4.0, 0.2], 80, 4).unwrap();
-    let fixed = lower_mesh.edge_nodes(Edge::Bottom).unwrap();
-    let upper_mesh = Mesh::rectangle([0.1, 0.0], [0.3, 0.15], 6, 3).unwrap();
-    let mut builder = DynamicContactProblem::builder();
-    let lower = builder.add_body(Body::new(lower_mesh, material).with_fixed_nodes(fixed));
-    let upper = builder.add_body(Body::new(upper_mesh, material).with_initial_velocity([3.0, 0.0]));
-    let mut simulation = builder
-        .surface_contact(
-            Surface::edge(upper, Edge::Bottom),
-            Surface::edge(lower, Edge::Top),
-            0.2,
-            method,
-        )
-        .gravity([0.0, -9.81])
-        .time_step(1e-3)
-        .build()
-        .unwrap();
+    let (builder, _) = crate::two_blocks::sliding_block(3.0, 0.2, method);
+    let mut simulation = builder.build().unwrap();
     for _ in 0..50 {
         simulation.step().unwrap();
     }

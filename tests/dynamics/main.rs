@@ -22,4 +22,6 @@ mod rods;
 mod round;
 mod statics;
 mod surfaces;
+#[path = "../support/two_blocks.rs"]
+mod two_blocks;
 mod validation;

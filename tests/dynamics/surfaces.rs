@@ -1,43 +1,13 @@
 //! Surface contacts (node-to-segment and mortar): non-matching meshes
-//! under gravity (against hand-made nearest-node pairs), Example 1 with its node pairs replaced by a surface contact, large
-//! sliding, and bad surfaces.
+//! under gravity (against hand-made nearest-node pairs), Example 1 with
+//! its node pairs replaced by a surface contact, large sliding, and bad
+//! surfaces. The two-block models are `tests/support/two_blocks.rs`.
 
 use contact2d::paper::{self, rods};
 use contact2d::prelude::*;
 use contact2d::problem::{DynamicContactProblemBuilder, ProblemError};
 
-fn soft() -> Material {
-    Material::plane_strain(
-        Isotropic {
-            youngs_modulus: 1.0e6,
-            poissons_ratio: 0.3,
-            density: 1000.0,
-        },
-        1.0,
-    )
-    .unwrap()
-}
-
-const G: f64 = 9.81;
-
-/// A lower block `[0, 1] x [-0.5, 0]` (7 x 4 elements, bottom fixed) and
-/// an upper block `[x0, x0 + w] x [0, 0.3]` (5 x 3 elements) on it.
-fn stacked(x0: f64, w: f64) -> (DynamicContactProblemBuilder, BodyId, BodyId) {
-    let (lower_mesh, upper_mesh) = stacked_meshes(x0, w);
-    let fixed = lower_mesh.edge_nodes(Edge::Bottom).unwrap();
-    let mut builder = DynamicContactProblem::builder();
-    let lower = builder.add_body(Body::new(lower_mesh, soft()).with_fixed_nodes(fixed));
-    let upper = builder.add_body(Body::new(upper_mesh, soft()));
-    (builder, lower, upper)
-}
-
-/// The lower and upper meshes of [`stacked`].
-fn stacked_meshes(x0: f64, w: f64) -> (Mesh, Mesh) {
-    (
-        Mesh::rectangle([0.0, -0.5], [1.0, 0.5], 7, 4).unwrap(),
-        Mesh::rectangle([x0, 0.0], [w, 0.3], 5, 3).unwrap(),
-    )
-}
+use crate::two_blocks::{self, soft, stacked, stacked_meshes, G};
 
 /// The y of the master's top surface (its deformed top edge) at `x`.
 fn master_height(sim: &Simulation, lower: BodyId, x: f64) -> Option<f64> {
@@ -56,56 +26,24 @@ fn master_height(sim: &Simulation, lower: BodyId, x: f64) -> Option<f64> {
 
 #[test]
 fn stacked_blocks_with_non_matching_meshes_carry_the_weight_without_penetrating() {
-    let (builder, lower, upper) = stacked(0.2, 0.6);
-    let mut sim = builder
-        .surface_contact(
-            Surface::edge(upper, Edge::Bottom),
-            Surface::edge(lower, Edge::Top),
-            0.5,
-            SurfaceMethod::NodeToSegment,
-        )
-        .gravity([0.0, -G])
-        .integrator(KimKwak::with_numerical_damping(0.9).unwrap())
-        .time_step(1e-2)
-        .build()
-        .unwrap();
+    let (sim, upper, r) = settled_stack(Interface::Surface(SurfaceMethod::NodeToSegment));
     assert_eq!(sim.contact().len(), 6, "one pair per slave node");
-    sim.run_until(5.0, |_| {}).unwrap();
-    let weight = 1000.0 * 0.6 * 0.3 * G;
-    let c = &sim.last_step().contact;
-    // The vertical force on the slave body: normal and friction forces
-    // along the pairs' current normals and tangents (the master surface
-    // rotates a little under the load).
-    let force: f64 = (0..sim.contact().len())
-        .map(|j| {
-            let n = sim.contact().normals()[j];
-            c.normal_force[j] * n[1] + c.tangential_force[j] * sim.contact().tangent(j)[1]
-        })
-        .sum();
     eprintln!(
         "stacked blocks: kinetic energy {:.3e} J, elastic {:.3e} J",
         sim.energies().kinetic,
         sim.energies().elastic
     );
-    let error = (force - weight).abs() / weight;
-    eprintln!("stacked blocks: interface force {force:.9e} N, weight {weight:.9e} N, relative error {error:.2e}");
-    assert!(error < 1e-6, "interface force off by {error:e}");
-    // Penetration of the slave nodes into the deformed master surface.
-    let mesh = sim.body(upper).unwrap().mesh();
-    let h = 1.0 / 7.0;
-    let mut deepest: f64 = 0.0;
-    for n in mesh.edge_nodes(Edge::Bottom).unwrap() {
-        let u = sim.node_displacement(upper, n).unwrap();
-        let p = mesh.nodes()[n];
-        let (x, y) = (p[0] + u[0], p[1] + u[1]);
-        let top = master_height(&sim, lower, x).unwrap();
-        deepest = deepest.max(top - y);
-    }
     eprintln!(
-        "stacked blocks: deepest penetration {deepest:.3e} m = {:.3e} h",
-        deepest / h
+        "stacked blocks: interface force off the weight by {:.2e}; deepest penetration {:.3e} h",
+        r.force_error, r.penetration
     );
-    assert!(deepest <= 1e-6 * h, "penetration {deepest:e}");
+    assert!(
+        r.force_error < 1e-6,
+        "interface force off by {:e}",
+        r.force_error
+    );
+    // Penetration of the slave nodes into the deformed master surface.
+    assert!(r.penetration <= 1e-6, "penetration {:e} h", r.penetration);
     // The block did settle by a visible amount (the test is not vacuous).
     let settled = sim.node_displacement(upper, 0).unwrap()[1];
     assert!(settled < -1e-4, "{settled}");
@@ -113,30 +51,9 @@ fn stacked_blocks_with_non_matching_meshes_carry_the_weight_without_penetrating(
 
 #[test]
 fn stacked_blocks_with_mortar_carry_the_weight_with_zero_weighted_gaps() {
-    let (builder, lower, upper) = stacked(0.2, 0.6);
-    let mut sim = builder
-        .surface_contact(
-            Surface::edge(upper, Edge::Bottom),
-            Surface::edge(lower, Edge::Top),
-            0.5,
-            SurfaceMethod::Mortar,
-        )
-        .gravity([0.0, -G])
-        .integrator(KimKwak::with_numerical_damping(0.9).unwrap())
-        .time_step(1e-2)
-        .build()
-        .unwrap();
-    sim.run_until(5.0, |_| {}).unwrap();
-    let weight = 1000.0 * 0.6 * 0.3 * G;
+    let (sim, upper, r) = settled_stack(Interface::Surface(SurfaceMethod::Mortar));
     let contact = sim.contact();
     let c = &sim.last_step().contact;
-    let force: f64 = (0..contact.len())
-        .map(|j| {
-            let n = contact.normals()[j];
-            c.normal_force[j] * n[1] + c.tangential_force[j] * contact.tangent(j)[1]
-        })
-        .sum();
-    let error = (force - weight).abs() / weight;
     // The weighted gaps at the end of the last step, relative to the
     // element size, over the pairs that carry load.
     let h = 1.0 / 7.0;
@@ -147,24 +64,21 @@ fn stacked_blocks_with_mortar_carry_the_weight_with_zero_weighted_gaps() {
         .iter()
         .map(|&j| c.gap[j].abs())
         .fold(0.0_f64, f64::max);
-    let mesh = sim.body(upper).unwrap().mesh();
-    let mut deepest: f64 = 0.0;
-    for n in mesh.edge_nodes(Edge::Bottom).unwrap() {
-        let u = sim.node_displacement(upper, n).unwrap();
-        let p = mesh.nodes()[n];
-        let top = master_height(&sim, lower, p[0] + u[0]).unwrap();
-        deepest = deepest.max(top - (p[1] + u[1]));
-    }
     eprintln!(
-        "stacked blocks, Mortar: interface force {force:.9e} N, weight {weight:.9e} N, relative \
-         error {error:.2e}; {} of {} pairs loaded, largest weighted gap {worst_gap:.2e} m = \
-         {:.2e} h; deepest nodal penetration {deepest:.3e} m = {:.3e} h",
+        "stacked blocks, Mortar: interface force off the weight by {:.2e}; {} of {} pairs \
+         loaded, largest weighted gap {worst_gap:.2e} m = {:.2e} h; deepest nodal penetration \
+         {:.3e} h",
+        r.force_error,
         loaded.len(),
         contact.len(),
         worst_gap / h,
-        deepest / h
+        r.penetration
     );
-    assert!(error < 1e-6, "interface force off by {error:e}");
+    assert!(
+        r.force_error < 1e-6,
+        "interface force off by {:e}",
+        r.force_error
+    );
     assert_eq!(loaded.len(), contact.len(), "every slave node carries load");
     assert!(worst_gap < 1e-12 * h, "weighted gap {worst_gap:e}");
     let settled = sim.node_displacement(upper, 0).unwrap()[1];
@@ -201,8 +115,9 @@ impl Settled {
 }
 
 /// The stacked blocks of [`stacked`] settled under gravity over 5 s (a
-/// damped integrator) with `interface`.
-fn settled_stack(interface: Interface) -> Settled {
+/// damped integrator) with `interface`, the upper block, and what they
+/// measure.
+fn settled_stack(interface: Interface) -> (Simulation, BodyId, Settled) {
     let (builder, lower, upper) = stacked(0.2, 0.6);
     let builder = match interface {
         Interface::NearestNodes => {
@@ -262,11 +177,12 @@ fn settled_stack(interface: Interface) -> Settled {
         deepest = deepest.max(top - (p[1] + u[1]));
         widest = widest.max((p[1] + u[1]) - top);
     }
-    Settled {
+    let settled = Settled {
         force_error: (force - weight).abs() / weight,
         penetration: deepest / h,
         separation: widest / h,
-    }
+    };
+    (sim, upper, settled)
 }
 
 /// Issue 11: hand-made nearest-node pairs carry the weight but put the
@@ -276,9 +192,9 @@ fn settled_stack(interface: Interface) -> Settled {
 /// node's support.
 #[test]
 fn nearest_node_pairs_leave_the_slave_nodes_off_the_master_surface() {
-    let nearest = settled_stack(Interface::NearestNodes);
-    let nts = settled_stack(Interface::Surface(SurfaceMethod::NodeToSegment));
-    let mortar = settled_stack(Interface::Surface(SurfaceMethod::Mortar));
+    let nearest = settled_stack(Interface::NearestNodes).2;
+    let nts = settled_stack(Interface::Surface(SurfaceMethod::NodeToSegment)).2;
+    let mortar = settled_stack(Interface::Surface(SurfaceMethod::Mortar)).2;
     for (name, r) in [
         ("nearest-node pairs", nearest),
         ("node-to-segment", nts),
@@ -504,43 +420,15 @@ fn bad_surfaces_are_errors() {
     );
 }
 
-/// A block `[0.1, 0.4] x [0, 0.15]` (6 x 3 elements) launched at `v0`
-/// along a longer block `[0, 4] x [-0.2, 0]` (80 x 4 elements, 0.05 m
-/// each, bottom fixed) with friction `mu`.
-pub(crate) fn sliding_block(
+/// The sliding block of the shared model with `integrator`.
+fn sliding_block(
     integrator: KimKwak,
     v0: f64,
     mu: f64,
     method: SurfaceMethod,
 ) -> (Simulation, BodyId) {
-    let stiff = Material::plane_strain(
-        Isotropic {
-            youngs_modulus: 1.0e7,
-            poissons_ratio: 0.3,
-            density: 1000.0,
-        },
-        1.0,
-    )
-    .unwrap();
-    let lower_mesh = Mesh::rectangle([0.0, -0.2], [4.0, 0.2], 80, 4).unwrap();
-    let fixed = lower_mesh.edge_nodes(Edge::Bottom).unwrap();
-    let upper_mesh = Mesh::rectangle([0.1, 0.0], [0.3, 0.15], 6, 3).unwrap();
-    let mut builder = DynamicContactProblem::builder();
-    let lower = builder.add_body(Body::new(lower_mesh, stiff).with_fixed_nodes(fixed));
-    let upper = builder.add_body(Body::new(upper_mesh, stiff).with_initial_velocity([v0, 0.0]));
-    let sim = builder
-        .surface_contact(
-            Surface::edge(upper, Edge::Bottom),
-            Surface::edge(lower, Edge::Top),
-            mu,
-            method,
-        )
-        .gravity([0.0, -G])
-        .integrator(integrator)
-        .time_step(1e-3)
-        .build()
-        .unwrap();
-    (sim, upper)
+    let (builder, upper) = two_blocks::sliding_block(v0, mu, method);
+    (builder.integrator(integrator).build().unwrap(), upper)
 }
 
 #[test]

@@ -4,6 +4,8 @@ use contact2d::output::{HistoryWriter, PairsWriter, Probe, ProbesWriter, VtkSeri
 use contact2d::paper::{self, plate};
 
 mod quasi_static;
+#[path = "../support/two_blocks.rs"]
+mod two_blocks;
 
 fn csv_rows(bytes: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let text = String::from_utf8(bytes.to_vec()).unwrap();
@@ -269,22 +271,8 @@ fn vtk_series_opens_in_real_readers() {
 #[test]
 fn surface_pairs_are_written_without_lying() {
     use contact2d::prelude::*;
-    let material = Material::plane_strain(
-        Isotropic {
-            youngs_modulus: 1.0e6,
-            poissons_ratio: 0.3,
-            density: 1000.0,
-        },
-        1.0,
-    )
-    .unwrap();
-    let lower_mesh = Mesh::rectangle([0.0, -0.5], [1.0, 0.5], 7, 4).unwrap();
-    let fixed = lower_mesh.edge_nodes(Edge::Bottom).unwrap();
     // Overhanging on the right: three slave nodes beyond the master.
-    let upper_mesh = Mesh::rectangle([0.6, 0.0], [0.8, 0.3], 5, 3).unwrap();
-    let mut builder = DynamicContactProblem::builder();
-    let lower = builder.add_body(Body::new(lower_mesh, material).with_fixed_nodes(fixed));
-    let upper = builder.add_body(Body::new(upper_mesh, material));
+    let (builder, lower, upper) = two_blocks::stacked(0.6, 0.8);
     let mut sim = builder
         .surface_contact(
             Surface::edge(upper, Edge::Bottom),
