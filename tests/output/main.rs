@@ -4,6 +4,8 @@ use contact2d::output::{HistoryWriter, PairsWriter, Probe, ProbesWriter, VtkSeri
 use contact2d::paper::{self, plate};
 
 mod quasi_static;
+#[path = "../support/two_blocks.rs"]
+mod two_blocks;
 
 fn csv_rows(bytes: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let text = String::from_utf8(bytes.to_vec()).unwrap();
@@ -188,6 +190,8 @@ fn vtk_series_reads_back() {
     );
     let normal = vtu_array(&text, "normal_force");
     let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+    // Node-to-node pairs have no master shares.
+    assert!((0..7).all(|j| sim.contact().master_shares(j).is_none()));
     // Each pair's force is written on both of its nodes.
     assert!((normal.iter().sum::<f64>() - 2.0 * total).abs() <= 1e-12 * total.abs());
     assert!(total > 0.0, "the rods are pressed together");
@@ -267,22 +271,8 @@ fn vtk_series_opens_in_real_readers() {
 #[test]
 fn surface_pairs_are_written_without_lying() {
     use contact2d::prelude::*;
-    let material = Material::plane_strain(
-        Isotropic {
-            youngs_modulus: 1.0e6,
-            poissons_ratio: 0.3,
-            density: 1000.0,
-        },
-        1.0,
-    )
-    .unwrap();
-    let lower_mesh = Mesh::rectangle([0.0, -0.5], [1.0, 0.5], 7, 4).unwrap();
-    let fixed = lower_mesh.edge_nodes(Edge::Bottom).unwrap();
     // Overhanging on the right: three slave nodes beyond the master.
-    let upper_mesh = Mesh::rectangle([0.6, 0.0], [0.8, 0.3], 5, 3).unwrap();
-    let mut builder = DynamicContactProblem::builder();
-    let lower = builder.add_body(Body::new(lower_mesh, material).with_fixed_nodes(fixed));
-    let upper = builder.add_body(Body::new(upper_mesh, material));
+    let (builder, lower, upper) = two_blocks::stacked(0.6, 0.8);
     let mut sim = builder
         .surface_contact(
             Surface::edge(upper, Edge::Bottom),
@@ -313,9 +303,19 @@ fn surface_pairs_are_written_without_lying() {
         if sim.contact().is_active(j) {
             let node: usize = second.parse().unwrap();
             assert!(top.contains(&node), "pair {j}: {node} is on the master");
+            // The row's master nodes: the segment's two, by 1 - xi and xi.
+            let (p, _, nodes) = sim.contact().master_point(j).unwrap();
+            let shares = sim.contact().master_shares(j).unwrap();
+            assert_eq!(shares.body(), lower.index());
+            let shares: Vec<(usize, f64)> = shares.collect();
+            assert_eq!(
+                shares,
+                [(nodes[p.segment], 1.0 - p.xi), (nodes[p.segment + 1], p.xi)]
+            );
         } else {
             assert!(second.is_empty(), "pair {j}: {second:?}");
             assert_eq!(row[col("gap")], "inf");
+            assert!(sim.contact().master_shares(j).is_none());
         }
     }
     let dir = std::env::temp_dir().join(format!("contact2d-vtk-surface-{}", std::process::id()));
