@@ -5,7 +5,9 @@
 //! stiffness with the rigid modes pinned, the mixed LCP, the back
 //! substitution), `statics/factor_only/<DOFs>` the same block fixed at its
 //! bottom (no pair: one factorization, no LCP), so the difference is the
-//! contact part.
+//! contact part. Each timed solve starts from the undeformed state
+//! (restored from a checkpoint outside the timing), so that it measures a
+//! first solve.
 //!
 //! Sizes are chosen with `CONTACT2D_BENCH_STATIC_ELEMENTS` (comma
 //! separated elements along x; the block has half as many along y;
@@ -53,8 +55,22 @@ fn bench(c: &mut Criterion) {
         for (name, contact) in [("solve", true), ("factor_only", false)] {
             let mut simulation = block(nx, contact);
             let dofs = simulation.dof_map().num_dofs();
+            // Every timed solve starts from the undeformed state (a solve
+            // moves the simulation to the equilibrium, and a second solve
+            // from there is a different, cheaper problem): the checkpoint
+            // is restored outside the timing.
+            let start = simulation.checkpoint();
             group.bench_with_input(BenchmarkId::new(name, dofs), &dofs, |b, _| {
-                b.iter(|| black_box(simulation.solve_static().unwrap().lcp_dimension))
+                b.iter_custom(|iterations| {
+                    let mut total = std::time::Duration::ZERO;
+                    for _ in 0..iterations {
+                        simulation.restore(&start).unwrap();
+                        let t = std::time::Instant::now();
+                        black_box(simulation.solve_static().unwrap().lcp_dimension);
+                        total += t.elapsed();
+                    }
+                    total
+                })
             });
         }
     }

@@ -21,5 +21,6 @@ mod results;
 mod rods;
 mod round;
 mod statics;
+mod statics_repeat;
 mod surfaces;
 mod validation;

@@ -26,3 +26,4 @@ mod constructors;
 mod gmsh;
 mod lcp_reader;
 mod problems;
+mod statics;

@@ -6,8 +6,9 @@
 //! `U = U0 + dU`, the gaps `gap0 + Dn dU` and the slips of the increment
 //! `Dt dU` enter the frictional LCP of eq. 61 with `Q = D K^+ D^T` in place
 //! of `D M*^-1 D^T` (Klarbring's form). Bodies that only contact holds
-//! (`K` singular) keep their rigid-body modes as free unknowns of a mixed
-//! LCP, so that equilibrium comes out exactly, or is reported as
+//! (`K` singular) keep their rigid-body modes as free unknowns, eliminated
+//! from the LCP by one principal pivot, so that equilibrium comes out
+//! exactly, or is reported as
 //! [`StaticError::NotInEquilibrium`] naming the body, the motion and the
 //! unbalanced load.
 //!
@@ -19,6 +20,7 @@
 //!   the dynamics started from the static state under the loads at `t = 0`.
 
 mod driver;
+mod reduction;
 mod solver;
 
 pub use driver::QuasiStatic;
@@ -142,7 +144,7 @@ pub enum StaticError {
         unbalanced_force: [f64; 2],
         /// The unbalanced moment about the body's centroid.
         unbalanced_moment: f64,
-        /// The mixed LCP of the solve.
+        /// The LCP of the solve (the free rigid-mode amplitudes eliminated).
         lcp: Option<Box<Lcp>>,
     },
     /// The solver failed on a problem that has a solution (rigidly the
@@ -234,8 +236,8 @@ pub struct StaticSolution {
     /// `elastic_energy = load_work + friction_work` for loads ramped from
     /// zero.
     pub friction_work: f64,
-    /// Unknowns of the mixed LCP (three per pair, two per rigid-body mode
-    /// held only by contact).
+    /// Unknowns of the LCP: three per pair (the amplitudes of the
+    /// rigid-body modes held only by contact are eliminated from it).
     pub lcp_dimension: usize,
     /// Lemke pivots (or PGS sweeps) of the last increment.
     pub lcp_pivots: usize,

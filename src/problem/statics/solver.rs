@@ -11,6 +11,7 @@ use crate::integrator::Factorization;
 use crate::lcp::{next_matrix_version, Lcp, LcpError, LcpSolution, LcpSolver, Lemke};
 use crate::linalg::ContactOrderedCholesky;
 
+use super::reduction::Reduction;
 use super::{RigidMotion, StaticError};
 
 /// One rigid-body mode of one body that no support holds: its values on
@@ -232,7 +233,21 @@ pub(crate) struct StaticSolver {
     forces: Vec<f64>,
     r: faer::Col<f64>,
     h: Vec<f64>,
-    active: Vec<usize>,
+    /// Per mode, `sum |R_i| (|F_i| + (|K| |u0|)_i)`: the size of the
+    /// terms of `h`.
+    h_size: Vec<f64>,
+    /// The elimination of the free amplitudes, and whether it was
+    /// possible for the current rows.
+    reduction: Reduction,
+    reducible: bool,
+    /// `|K|` in compressed columns, and `|F| + |K| |u0|` per free DOF:
+    /// the size of the terms of the out-of-balance load, which decides
+    /// whether a modal load no pair acts on is round-off.
+    abs_stiffness: (Vec<usize>, Vec<usize>, Vec<f64>),
+    term_size: Vec<f64>,
+    /// The pairs' LCP unknowns and the amplitudes of a solution.
+    zfull: Vec<f64>,
+    amplitude: Vec<f64>,
     pub(crate) increment: Increment,
     /// Workspaces of the caller's increment (loads, states, prescribed
     /// load), kept here so that an increment allocates nothing.
@@ -254,6 +269,12 @@ impl StaticSolver {
             is_pinned[p] = true;
         }
         let mut k = matrices.combination(0.0, 1.0);
+        // |K| (full pattern, symmetric): the size of the terms of K u0.
+        let abs_stiffness = (
+            k.symbolic().col_ptr().to_vec(),
+            k.symbolic().row_idx().to_vec(),
+            k.val().iter().map(|v| v.abs()).collect::<Vec<f64>>(),
+        );
         let diagonal_scale = {
             let (cp, ri, v) = (
                 k.symbolic().col_ptr().to_vec(),
@@ -332,7 +353,13 @@ impl StaticSolver {
             forces: vec![0.0; 0],
             r: faer::Col::zeros(2 * nc),
             h: vec![0.0; nm],
-            active: Vec::with_capacity(nm),
+            h_size: vec![0.0; nm],
+            reduction: Reduction::new(nm, 3 * nc),
+            abs_stiffness,
+            term_size: vec![0.0; n],
+            reducible: true,
+            zfull: vec![0.0; 3 * nc],
+            amplitude: vec![0.0; nm],
             buffers: std::array::from_fn(|_| vec![0.0; n]),
             increment: Increment {
                 displacement: vec![0.0; n],
@@ -341,8 +368,8 @@ impl StaticSolver {
             modes,
         };
         solver.forces = vec![0.0; solver.contact_dofs.len()];
-        solver.lcp.matrix = Mat::zeros(3 * nc + 2 * nm, 3 * nc + 2 * nm);
-        solver.lcp.q = faer::Col::zeros(3 * nc + 2 * nm);
+        solver.lcp.matrix = Mat::zeros(3 * nc, 3 * nc);
+        solver.lcp.q = faer::Col::zeros(3 * nc);
         solver.rebuild(contact);
         Ok(solver)
     }
@@ -390,6 +417,7 @@ impl StaticSolver {
                     .sum();
             }
         }
+        self.reducible = self.reduction.select(&self.g, contact.friction());
         self.rows_version = contact.rows_version();
     }
 
@@ -433,7 +461,6 @@ impl StaticSolver {
             self.rebuild(contact);
         }
         let nc = contact.len();
-        let n = u0.len();
         // The out-of-balance load f0 = F - K u0, and x0 = K+ f0.
         matrices.stiffness_times(u0, &mut self.residual);
         for (r, &f) in self.residual.iter_mut().zip(load) {
@@ -442,45 +469,50 @@ impl StaticSolver {
         let f0 = std::mem::take(&mut self.residual);
         let mut x0 = std::mem::take(&mut self.work);
         self.apply_inverse(&f0, false, &mut x0);
-        let load_scale = f0.iter().fold(0.0f64, |m, x| m.max(x.abs())) * (n.max(1) as f64);
         for j in 0..nc {
             let gap0 = contact.gap0()[j];
             self.r[j] = gap0 + contact.normal_row(j).dot_free(&self.contact_dofs, &x0);
             self.r[nc + j] = contact.tangent_row(j).dot_free(&self.contact_dofs, &x0);
         }
-        // The modal loads h = R^T f0, and which modes a pair can act on.
-        self.active.clear();
+        // The modal loads h = R^T f0; the part of it that no pair can act
+        // on must vanish (a frictionless floor and a horizontal load).
         let mu = contact.friction();
-        let mut unheld: Option<(usize, f64)> = None;
-        for (m, mode) in self.modes.iter().enumerate() {
-            self.h[m] = (0..mode.values.len())
-                .map(|i| mode.values[i] * f0[mode.start + i])
-                .sum();
-            let gscale = (0..2 * nc).fold(0.0f64, |s, a| s.max(self.g[(a, m)].abs()));
-            let acts = (0..nc).any(|j| {
-                (self.g[(j, m)].abs() > 1e-12 * gscale.max(1.0))
-                    || (mu[j] > 0.0 && self.g[(nc + j, m)].abs() > 1e-12 * gscale.max(1.0))
-            }) && gscale > 1e-12;
-            if acts {
-                self.active.push(m);
-            } else if self.h[m].abs() > 1e-12 * load_scale.max(f64::MIN_POSITIVE) {
-                unheld = Some(match unheld {
-                    Some((k, v)) if v >= self.h[m].abs() => (k, v),
-                    _ => (m, self.h[m].abs()),
-                });
+        if !self.modes.is_empty() {
+            let (cp, ri, av) = &self.abs_stiffness;
+            for (j, t) in self.term_size.iter_mut().enumerate() {
+                *t = load[j].abs()
+                    + (cp[j]..cp[j + 1])
+                        .map(|p| av[p] * u0[ri[p]].abs())
+                        .sum::<f64>();
             }
+        }
+        let mut load_size = 0.0;
+        for (m, mode) in self.modes.iter().enumerate() {
+            let (mut h, mut size) = (0.0, 0.0);
+            for (i, v) in mode.values.iter().enumerate() {
+                h += v * f0[mode.start + i];
+                size += (v * self.term_size[mode.start + i]).abs();
+            }
+            self.h[m] = h;
+            self.h_size[m] = size;
+            load_size += size * size;
         }
         let restore = |this: &mut StaticSolver, f0: Vec<f64>, x0: Vec<f64>| {
             this.residual = f0;
             this.work = x0;
         };
-        if let Some((m, _)) = unheld {
-            let error = self.not_in_equilibrium(time, &[m], &self.h.clone(), None);
-            restore(self, f0, x0);
-            return Err(error);
+        if !self.modes.is_empty() {
+            let (unreachable, _) = self.reduction.unreachable_load(&self.h);
+            // Relative to the terms the modal loads are made of.
+            if !self.reducible || unreachable > 1e-10 * load_size.sqrt() {
+                let all: Vec<usize> = (0..self.modes.len()).collect();
+                let error = self.not_in_equilibrium(time, &all, &self.h.clone(), None);
+                restore(self, f0, x0);
+                return Err(error);
+            }
         }
-        // The mixed LCP: the pairs' unknowns of eq. 61 in block order, then
-        // (a+, a-) per mode that a pair can act on.
+        // The pairs' LCP of eq. 61, then the free amplitudes eliminated
+        // (`reduction.rs`): an ordinary LCP of dimension 3 nc.
         if let Err(error) = self.base.assemble(self.q.as_ref(), self.r.as_ref(), mu) {
             restore(self, f0, x0);
             return Err(StaticError::Lcp {
@@ -489,59 +521,42 @@ impl StaticSolver {
                 lcp: Box::new(self.lcp.clone()),
             });
         }
-        let na = self.active.len();
-        let dim = 3 * nc + 2 * na;
+        let dim = 3 * nc;
         self.lcp.matrix.resize_with(dim, dim, |_, _| 0.0);
         self.lcp.q.resize_with(dim, |_| 0.0);
         let base = self.base.lcp();
-        for c in 0..3 * nc {
-            for r in 0..3 * nc {
-                self.lcp.matrix[(r, c)] = base.matrix[(r, c)];
-            }
-            self.lcp.q[c] = base.q[c];
-        }
+        self.reduction.transform(
+            base.matrix(),
+            base.q(),
+            &self.h,
+            &mut self.lcp.matrix,
+            &mut self.lcp.q,
+        );
         let force_scale = self.base.force_scale();
         let length_scale = self.base.length_scale();
-        for (k, &m) in self.active.iter().enumerate() {
-            let (cp, cm) = (3 * nc + 2 * k, 3 * nc + 2 * k + 1);
-            for j in 0..nc {
-                let (gn, gt) = (self.g[(j, m)], self.g[(nc + j, m)]);
-                self.lcp.matrix[(3 * j, cp)] = gn;
-                self.lcp.matrix[(3 * j + 1, cp)] = gt;
-                self.lcp.matrix[(3 * j + 2, cp)] = 0.0;
-                self.lcp.matrix[(3 * j, cm)] = -gn;
-                self.lcp.matrix[(3 * j + 1, cm)] = -gt;
-                self.lcp.matrix[(3 * j + 2, cm)] = 0.0;
-                let pn = gn - mu[j] * gt;
-                self.lcp.matrix[(cp, 3 * j)] = -pn;
-                self.lcp.matrix[(cp, 3 * j + 1)] = -2.0 * gt;
-                self.lcp.matrix[(cp, 3 * j + 2)] = 0.0;
-                self.lcp.matrix[(cm, 3 * j)] = pn;
-                self.lcp.matrix[(cm, 3 * j + 1)] = 2.0 * gt;
-                self.lcp.matrix[(cm, 3 * j + 2)] = 0.0;
-            }
-            for c in 3 * nc..dim {
-                self.lcp.matrix[(cp, c)] = 0.0;
-                self.lcp.matrix[(cm, c)] = 0.0;
-            }
-            self.lcp.q[cp] = -self.h[m];
-            self.lcp.q[cm] = self.h[m];
-        }
         self.lcp.blocks = None;
         let covering = self.lcp.covering.get_or_insert_with(Vec::new);
         covering.clear();
-        for _ in 0..nc {
-            covering.extend_from_slice(&[length_scale, length_scale, force_scale]);
+        for i in 0..dim {
+            // The row of an exchanged unknown is its force.
+            covering.push(if i % 3 == 2 || self.reduction.is_exchanged(i) {
+                force_scale
+            } else {
+                length_scale
+            });
         }
-        covering.extend(std::iter::repeat_n(force_scale, 2 * na));
         self.lcp.matrix_version = next_matrix_version();
-        if let Err(error) = solver.solve_into(&self.lcp, &mut self.solution, false) {
+        // Warm started from the previous increment's basis (the same
+        // unknowns while the rows do not change): an increment that
+        // changes no status costs one factorization and no pivot.
+        let warm = self.solution.dim() == dim;
+        if let Err(error) = solver.solve_into(&self.lcp, &mut self.solution, warm) {
             let result = match error {
                 LcpError::RayTermination { .. } | LcpError::PivotLimit { .. } => {
-                    let active = self.active.clone();
+                    let all: Vec<usize> = (0..self.modes.len()).collect();
                     self.not_in_equilibrium(
                         time,
-                        &active,
+                        &all,
                         &self.h.clone(),
                         Some((error, Box::new(self.lcp.clone()))),
                     )
@@ -555,8 +570,11 @@ impl StaticSolver {
             restore(self, f0, x0);
             return Err(result);
         }
-        // Forces, then dU = K+ (f0 + D^T P) + R a.
-        let z = self.solution.z();
+        // The pairs' unknowns and the amplitudes, forces, then
+        // dU = K+ (f0 + D^T P) + R a.
+        self.reduction
+            .recover(self.solution.z(), &mut self.zfull, &mut self.amplitude);
+        let z = &self.zfull;
         self.forces.iter_mut().for_each(|g| *g = 0.0);
         let out = &mut self.increment.contact;
         for v in [
@@ -581,19 +599,17 @@ impl StaticSolver {
         let mut du = std::mem::take(&mut self.increment.displacement);
         self.apply_inverse(&f0, true, &mut du);
         let out = &mut self.increment.contact;
-        let z = self.solution.z();
-        for (k, &m) in self.active.iter().enumerate() {
-            let a = z[3 * nc + 2 * k] - z[3 * nc + 2 * k + 1];
-            let mode = &self.modes[m];
+        for (mode, &a) in self.modes.iter().zip(&self.amplitude) {
             for (i, v) in mode.values.iter().enumerate() {
                 du[mode.start + i] += a * v;
             }
         }
         // Equilibrium of every free mode, to round-off.
         let mut worst: Option<(usize, f64)> = None;
-        for &m in &self.active {
+        for m in 0..self.modes.len() {
             let mut balance = self.h[m];
-            let mut scale = self.h[m].abs();
+            // Relative to the terms of the load and of the forces.
+            let mut scale = self.h_size[m];
             for j in 0..nc {
                 let t = self.g[(j, m)] * out.normal_force[j]
                     + self.g[(nc + j, m)] * out.tangential_force[j];
@@ -627,10 +643,9 @@ impl StaticSolver {
         self.increment.lcp_residual = self.solution.residual();
         self.increment.lcp_dimension = dim;
         restore(self, f0, x0);
-        if let Some((m, _)) = worst {
-            let active = self.active.clone();
-            let _ = m;
-            return Err(self.not_in_equilibrium(time, &active, &self.h.clone(), None));
+        if worst.is_some() {
+            let all: Vec<usize> = (0..self.modes.len()).collect();
+            return Err(self.not_in_equilibrium(time, &all, &self.h.clone(), None));
         }
         Ok(())
     }

@@ -1,0 +1,102 @@
+//! Static solves from an equilibrium (issue 12, the second solve): a block
+//! held only by contact, solved twice, or load-stepped at constant load,
+//! stays where it is, with the same forces, in few pivots; first solves
+//! take O(pairs) pivots (the free rigid-mode amplitudes are eliminated
+//! from the LCP, not split as `a+ - a-`).
+
+use contact2d::prelude::*;
+use contact2d::problem::{QuasiStatic, StaticSolution};
+
+/// A steel block 0.2 x 0.1 m (plane strain) on a floor under gravity, no
+/// support.
+fn block(nx: usize, mu: f64) -> Simulation {
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], nx, nx / 2).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let steel = Isotropic {
+        youngs_modulus: 2e11,
+        poissons_ratio: 0.3,
+        density: 7800.0,
+    };
+    let body = Body::new(mesh, Material::plane_strain(steel, 1.0).unwrap());
+    let mut builder = DynamicContactProblem::builder();
+    let id = builder.add_body(body);
+    builder
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), id, bottom, mu)
+        .gravity([0.0, -9.81])
+        .time_step(1e-5)
+        .build()
+        .unwrap()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+/// `second` is `first` to round-off: displacement to 1e-12 of its size,
+/// forces to 1e-11 of the largest.
+fn assert_unchanged(first: &StaticSolution, second: &StaticSolution) {
+    let du = max_diff(&first.displacement, &second.displacement);
+    let u = max_abs(&first.displacement);
+    assert!(du <= 1e-12 * u, "displacement changed by {du:e} (|u| {u:e})");
+    let p = max_abs(&first.contact.normal_force);
+    for (a, b) in [
+        (&first.contact.normal_force, &second.contact.normal_force),
+        (&first.contact.tangential_force, &second.contact.tangential_force),
+    ] {
+        let d = max_diff(a, b);
+        assert!(d <= 1e-11 * p, "a force changed by {d:e} (max {p:e})");
+    }
+}
+
+/// Was "unverified solution: residual 1e0" at the second solve (mu = 0)
+/// and a pivot limit on repeated solves (mu = 0.5, larger meshes).
+#[test]
+fn solving_twice_from_an_equilibrium_changes_nothing() {
+    for mu in [0.0, 0.5] {
+        let mut simulation = block(30, mu);
+        let first = simulation.solve_static().unwrap();
+        let second = simulation.solve_static().unwrap();
+        assert_unchanged(&first, &second);
+        let pairs = simulation.contact().len();
+        // Each pair pivots in once (twice with friction: Pn and Tp).
+        let bound = if mu > 0.0 { 2 * pairs + 3 } else { pairs + 3 };
+        assert!(second.lcp_pivots <= bound, "mu {mu}: {} pivots", second.lcp_pivots);
+        assert!(first.lcp_pivots <= bound, "mu {mu}: {} pivots", first.lcp_pivots);
+        let weight = 7800.0 * 0.2 * 0.1 * 9.81;
+        let [_, fy] = second.contact_resultant(&simulation);
+        assert!((fy - weight).abs() <= 1e-12 * weight, "{fy} {weight}");
+    }
+}
+
+#[test]
+fn quasi_static_increments_at_constant_load_stay_put() {
+    let mut steps = QuasiStatic::new(block(30, 0.5)).unwrap();
+    steps.step_to(0.0).unwrap();
+    let first = steps.solution().clone();
+    for k in 1..5 {
+        steps.step_to(0.1 * k as f64).unwrap();
+        assert_unchanged(&first, steps.solution());
+        // Warm started from the previous basis: no pivot.
+        assert_eq!(steps.solution().lcp_pivots, 0, "increment {k}");
+        let slip = max_abs(&steps.solution().contact.slip);
+        assert!(slip <= 1e-12 * max_abs(&first.displacement), "slip {slip:e}");
+    }
+}
+
+/// nx = 70 (about 5e3 DOFs, 71 pairs) took 303 pivots, and its repeated
+/// solve hit the pivot limit (11,471 pivots).
+#[test]
+fn a_larger_block_solves_in_few_pivots() {
+    let mut simulation = block(70, 0.5);
+    let pairs = simulation.contact().len();
+    let first = simulation.solve_static().unwrap();
+    assert!(first.lcp_pivots <= 2 * pairs + 3, "{} pivots", first.lcp_pivots);
+    let second = simulation.solve_static().unwrap();
+    assert!(second.lcp_pivots <= 2 * pairs + 3, "{} pivots", second.lcp_pivots);
+    let du = max_diff(&first.displacement, &second.displacement);
+    assert!(du <= 1e-11 * max_abs(&first.displacement), "{du:e}");
+}

@@ -1,0 +1,161 @@
+//! Random static contact problems: a block of random size, mesh and
+//! material on a floor or a tilted half-plane, under gravity in a random
+//! direction, with friction in `[0, 1]`, with no support (held only by
+//! contact), one pinned node, or a clamped side. `solve_static` never
+//! panics; it returns a finite solution that satisfies equilibrium and the
+//! contact conditions, or a typed error that leaves the state unchanged;
+//! solving again from the solution changes nothing.
+
+use contact2d::mesh::Edge;
+use contact2d::prelude::*;
+use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+
+use crate::support::finite;
+
+#[derive(Clone, Debug)]
+struct Static {
+    size: [f64; 2],
+    divisions: [usize; 2],
+    youngs: f64,
+    nu: f64,
+    mu: f64,
+    gravity_angle: f64,
+    tilt: Option<f64>,
+    /// 0: none, 1: one node pinned (the bottom-left corner), 2: the left
+    /// side clamped.
+    support: u8,
+}
+
+fn model() -> impl Strategy<Value = Static> {
+    (
+        (0.02..0.5f64, 0.01..0.3f64),
+        (1..10usize, 1..6usize),
+        (6.0..11.5f64, 0.0..0.45f64),
+        prop_oneof![1 => Just(0.0), 4 => 0.0..1.0f64],
+        prop_oneof![2 => Just(0.0), 3 => -std::f64::consts::PI..std::f64::consts::PI],
+        prop_oneof![1 => Just(None), 1 => (-0.2..0.2f64).prop_map(Some)],
+        0..3u8,
+    )
+        .prop_map(|(size, divisions, (e, nu), mu, gravity_angle, tilt, support)| Static {
+            size: [size.0, size.1],
+            divisions: [divisions.0, divisions.1],
+            youngs: 10f64.powf(e),
+            nu,
+            mu,
+            gravity_angle,
+            tilt,
+            support,
+        })
+}
+
+fn build(m: &Static) -> Simulation {
+    let mesh = Mesh::rectangle([0.0, 0.0], m.size, m.divisions[0], m.divisions[1]).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let material = Isotropic {
+        youngs_modulus: m.youngs,
+        poissons_ratio: m.nu,
+        density: 1000.0,
+    };
+    let mut body = Body::new(mesh.clone(), Material::plane_strain(material, 1.0).unwrap());
+    match m.support {
+        1 => body = body.with_fixed_nodes([bottom[0]]),
+        2 => body = body.with_fixed_nodes(mesh.edge_nodes(Edge::Left).unwrap()),
+        _ => {}
+    }
+    let obstacle = match m.tilt {
+        None => Obstacle::floor(0.0).unwrap(),
+        Some(t) => Obstacle::half_plane([0.5 * m.size[0], 0.0], [t.sin(), t.cos()]).unwrap(),
+    };
+    let mut builder = DynamicContactProblem::builder();
+    let id = builder.add_body(body);
+    // The clamped nodes are not contact nodes.
+    let pairs: Vec<usize> = bottom
+        .iter()
+        .copied()
+        .filter(|&n| m.support != 2 || mesh.nodes()[n][0] > 0.0)
+        .filter(|&n| m.support != 1 || n != bottom[0])
+        .collect();
+    let g = 9.81;
+    builder
+        .rigid_obstacle(obstacle, id, pairs, m.mu)
+        .gravity([g * m.gravity_angle.sin(), -g * m.gravity_angle.cos()])
+        .time_step(1e-4)
+        .build()
+        .unwrap()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+fn run(m: Static) -> Result<(), TestCaseError> {
+    let mut sim = build(&m);
+    let before = sim.displacement().to_vec();
+    let first = match sim.solve_static() {
+        Ok(s) => s,
+        Err(e) => {
+            prop_assert!(matches!(e, Error::Static(_)), "{e}");
+            prop_assert!(
+                sim.displacement() == before.as_slice(),
+                "a failed solve changed the state"
+            );
+            return Ok(());
+        }
+    };
+    finite("displacement", first.displacement.iter().copied())?;
+    let c = &first.contact;
+    finite("forces", c.normal_force.iter().chain(&c.tangential_force).copied())?;
+    finite("gaps", c.gap.iter().chain(&c.slip).copied())?;
+    // The contact conditions, relative to the solution's own scales.
+    let pmax = max_abs(&c.normal_force).max(max_abs(&c.tangential_force));
+    let lmax = max_abs(&first.displacement).max(max_abs(&c.gap));
+    for j in 0..c.gap.len() {
+        let (pn, pt, gap) = (c.normal_force[j], c.tangential_force[j], c.gap[j]);
+        prop_assert!(pn >= -1e-9 * pmax, "pair {j}: Pn = {pn:e} (max {pmax:e})");
+        prop_assert!(gap >= -1e-8 * lmax, "pair {j}: gap = {gap:e} (scale {lmax:e})");
+        prop_assert!(
+            (gap / lmax).min(pn / pmax).abs() <= 1e-8,
+            "pair {j}: gap {gap:e} and Pn {pn:e} both nonzero"
+        );
+        prop_assert!(
+            pt.abs() <= m.mu * pn + 1e-9 * pmax,
+            "pair {j}: |Pt| = {:e} > mu Pn = {:e}",
+            pt.abs(),
+            m.mu * pn
+        );
+    }
+    // Equilibrium of an unsupported block: the contact forces carry the
+    // weight.
+    if m.support == 0 {
+        let weight = 1000.0 * m.size[0] * m.size[1] * 9.81;
+        let [fx, fy] = first.contact_resultant(&sim);
+        let (gx, gy) = (m.gravity_angle.sin(), -m.gravity_angle.cos());
+        prop_assert!(
+            (fx + weight * gx).hypot(fy + weight * gy) <= 1e-9 * weight,
+            "resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
+        );
+    }
+    // Solving again from the equilibrium changes nothing.
+    let second = match sim.solve_static() {
+        Ok(s) => s,
+        Err(e) => return Err(TestCaseError::fail(format!("second solve: {e}"))),
+    };
+    let umax = max_abs(&first.displacement);
+    let du = first
+        .displacement
+        .iter()
+        .zip(&second.displacement)
+        .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
+    prop_assert!(du <= 1e-9 * umax, "second solve moved by {du:e} (|u| {umax:e})");
+    let dp = c
+        .normal_force
+        .iter()
+        .zip(&second.contact.normal_force)
+        .chain(c.tangential_force.iter().zip(&second.contact.tangential_force))
+        .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
+    prop_assert!(dp <= 1e-8 * pmax, "second solve changed a force by {dp:e} (max {pmax:e})");
+    Ok(())
+}
+
+fuzz!(statics, statics_long, 60, model(), run);
