@@ -430,3 +430,39 @@ fn cantilever_against_a_stop_matches_beam_theory() {
         "mesh bending error {bending_error:.3e}"
     );
 }
+
+/// Where the fully bonded solution is admissible (no tension, inside every
+/// friction cone), the frictional solution is the bonded one: every pair
+/// sticks. A low, wide block (0.4 x 0.01 m, 40 x 2 elements, nu = 0.3) on
+/// the 30 degree incline with mu = 0.8: its bonded solution (the same
+/// model with the bottom nodes fixed) has the normal force positive at
+/// every bottom node and |Pt| / (mu Pn) at most 0.95 (the uphill corner;
+/// 0.78 elsewhere), while the tall test block's bonded solution pulls on
+/// its uphill corner (Pn = -1.1e-2 N) and so must lift and micro-slip
+/// there (`docs/validation.md`).
+#[test]
+fn incline_mu_08_where_the_bonded_solution_is_admissible_every_pair_sticks() {
+    let size = [0.4, 0.01];
+    let mut simulation = block_on_slope_nu(30.0, 0.8, size, [40, 2], 0.3)
+        .build()
+        .unwrap();
+    let solution = simulation.solve_static().unwrap();
+    let w = weight(size);
+    let a = 30f64.to_radians();
+    let [fx, fy] = solution.contact_resultant(&simulation);
+    assert!((fx + w * a.sin()).abs() < 1e-9 * w, "fx = {fx}");
+    assert!((fy - w * a.cos()).abs() < 1e-9 * w, "fy = {fy}");
+    let c = &solution.contact;
+    for j in 0..c.status.len() {
+        assert!(
+            c.slip[j].abs() < 1e-9 * size[0],
+            "pair {j}: slip {:e}",
+            c.slip[j]
+        );
+        assert!(c.normal_force[j] > 0.0, "pair {j} open");
+        assert!(
+            c.tangential_force[j].abs() < 0.8 * c.normal_force[j],
+            "pair {j}"
+        );
+    }
+}

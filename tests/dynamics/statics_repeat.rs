@@ -33,7 +33,9 @@ fn max_abs(v: &[f64]) -> f64 {
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
 }
 
 /// `second` is `first` to round-off: displacement to 1e-12 of its size,
@@ -41,11 +43,17 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 fn assert_unchanged(first: &StaticSolution, second: &StaticSolution) {
     let du = max_diff(&first.displacement, &second.displacement);
     let u = max_abs(&first.displacement);
-    assert!(du <= 1e-12 * u, "displacement changed by {du:e} (|u| {u:e})");
+    assert!(
+        du <= 1e-12 * u,
+        "displacement changed by {du:e} (|u| {u:e})"
+    );
     let p = max_abs(&first.contact.normal_force);
     for (a, b) in [
         (&first.contact.normal_force, &second.contact.normal_force),
-        (&first.contact.tangential_force, &second.contact.tangential_force),
+        (
+            &first.contact.tangential_force,
+            &second.contact.tangential_force,
+        ),
     ] {
         let d = max_diff(a, b);
         assert!(d <= 1e-11 * p, "a force changed by {d:e} (max {p:e})");
@@ -64,8 +72,16 @@ fn solving_twice_from_an_equilibrium_changes_nothing() {
         let pairs = simulation.contact().len();
         // Each pair pivots in once (twice with friction: Pn and Tp).
         let bound = if mu > 0.0 { 2 * pairs + 3 } else { pairs + 3 };
-        assert!(second.lcp_pivots <= bound, "mu {mu}: {} pivots", second.lcp_pivots);
-        assert!(first.lcp_pivots <= bound, "mu {mu}: {} pivots", first.lcp_pivots);
+        assert!(
+            second.lcp_pivots <= bound,
+            "mu {mu}: {} pivots",
+            second.lcp_pivots
+        );
+        assert!(
+            first.lcp_pivots <= bound,
+            "mu {mu}: {} pivots",
+            first.lcp_pivots
+        );
         let weight = 7800.0 * 0.2 * 0.1 * 9.81;
         let [_, fy] = second.contact_resultant(&simulation);
         assert!((fy - weight).abs() <= 1e-12 * weight, "{fy} {weight}");
@@ -83,7 +99,10 @@ fn quasi_static_increments_at_constant_load_stay_put() {
         // Warm started from the previous basis: no pivot.
         assert_eq!(steps.solution().lcp_pivots, 0, "increment {k}");
         let slip = max_abs(&steps.solution().contact.slip);
-        assert!(slip <= 1e-12 * max_abs(&first.displacement), "slip {slip:e}");
+        assert!(
+            slip <= 1e-12 * max_abs(&first.displacement),
+            "slip {slip:e}"
+        );
     }
 }
 
@@ -94,9 +113,17 @@ fn a_larger_block_solves_in_few_pivots() {
     let mut simulation = block(70, 0.5);
     let pairs = simulation.contact().len();
     let first = simulation.solve_static().unwrap();
-    assert!(first.lcp_pivots <= 2 * pairs + 3, "{} pivots", first.lcp_pivots);
+    assert!(
+        first.lcp_pivots <= 2 * pairs + 3,
+        "{} pivots",
+        first.lcp_pivots
+    );
     let second = simulation.solve_static().unwrap();
-    assert!(second.lcp_pivots <= 2 * pairs + 3, "{} pivots", second.lcp_pivots);
+    assert!(
+        second.lcp_pivots <= 2 * pairs + 3,
+        "{} pivots",
+        second.lcp_pivots
+    );
     let du = max_diff(&first.displacement, &second.displacement);
     assert!(du <= 1e-11 * max_abs(&first.displacement), "{du:e}");
 }

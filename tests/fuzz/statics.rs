@@ -37,16 +37,18 @@ fn model() -> impl Strategy<Value = Static> {
         prop_oneof![1 => Just(None), 1 => (-0.2..0.2f64).prop_map(Some)],
         0..3u8,
     )
-        .prop_map(|(size, divisions, (e, nu), mu, gravity_angle, tilt, support)| Static {
-            size: [size.0, size.1],
-            divisions: [divisions.0, divisions.1],
-            youngs: 10f64.powf(e),
-            nu,
-            mu,
-            gravity_angle,
-            tilt,
-            support,
-        })
+        .prop_map(
+            |(size, divisions, (e, nu), mu, gravity_angle, tilt, support)| Static {
+                size: [size.0, size.1],
+                divisions: [divisions.0, divisions.1],
+                youngs: 10f64.powf(e),
+                nu,
+                mu,
+                gravity_angle,
+                tilt,
+                support,
+            },
+        )
 }
 
 fn build(m: &Static) -> Simulation {
@@ -65,7 +67,11 @@ fn build(m: &Static) -> Simulation {
     }
     let obstacle = match m.tilt {
         None => Obstacle::floor(0.0).unwrap(),
-        Some(t) => Obstacle::half_plane([0.5 * m.size[0], 0.0], [t.sin(), t.cos()]).unwrap(),
+        // Through the lower bottom corner: no initial penetration.
+        Some(t) => {
+            let x = if t >= 0.0 { 0.0 } else { m.size[0] };
+            Obstacle::half_plane([x, 0.0], [t.sin(), t.cos()]).unwrap()
+        }
     };
     let mut builder = DynamicContactProblem::builder();
     let id = builder.add_body(body);
@@ -105,7 +111,10 @@ fn run(m: Static) -> Result<(), TestCaseError> {
     };
     finite("displacement", first.displacement.iter().copied())?;
     let c = &first.contact;
-    finite("forces", c.normal_force.iter().chain(&c.tangential_force).copied())?;
+    finite(
+        "forces",
+        c.normal_force.iter().chain(&c.tangential_force).copied(),
+    )?;
     finite("gaps", c.gap.iter().chain(&c.slip).copied())?;
     // The contact conditions, relative to the solution's own scales.
     let pmax = max_abs(&c.normal_force).max(max_abs(&c.tangential_force));
@@ -113,9 +122,12 @@ fn run(m: Static) -> Result<(), TestCaseError> {
     for j in 0..c.gap.len() {
         let (pn, pt, gap) = (c.normal_force[j], c.tangential_force[j], c.gap[j]);
         prop_assert!(pn >= -1e-9 * pmax, "pair {j}: Pn = {pn:e} (max {pmax:e})");
-        prop_assert!(gap >= -1e-8 * lmax, "pair {j}: gap = {gap:e} (scale {lmax:e})");
         prop_assert!(
-            (gap / lmax).min(pn / pmax).abs() <= 1e-8,
+            gap >= -1e-8 * lmax,
+            "pair {j}: gap = {gap:e} (scale {lmax:e})"
+        );
+        prop_assert!(
+            pn == 0.0 || (gap / lmax).min(pn / pmax).abs() <= 1e-8,
             "pair {j}: gap {gap:e} and Pn {pn:e} both nonzero"
         );
         prop_assert!(
@@ -147,14 +159,33 @@ fn run(m: Static) -> Result<(), TestCaseError> {
         .iter()
         .zip(&second.displacement)
         .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
-    prop_assert!(du <= 1e-9 * umax, "second solve moved by {du:e} (|u| {umax:e})");
+    // Round-off of the first solve times the condition number of K: the
+    // fuzzed meshes include slender clamped beams (aspect ratios up to 50,
+    // condition numbers about 1e9); the well-conditioned blocks of
+    // tests/dynamics/statics_repeat.rs assert 1e-12.
+    prop_assert!(
+        du <= 1e-7 * umax,
+        "second solve moved by {du:e} (|u| {umax:e})"
+    );
     let dp = c
         .normal_force
         .iter()
         .zip(&second.contact.normal_force)
-        .chain(c.tangential_force.iter().zip(&second.contact.tangential_force))
+        .chain(
+            c.tangential_force
+                .iter()
+                .zip(&second.contact.tangential_force),
+        )
         .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
-    prop_assert!(dp <= 1e-8 * pmax, "second solve changed a force by {dp:e} (max {pmax:e})");
+    // The forces come from elastic deformations, which can be 1e-7 of a
+    // rigid motion that closes an initial gap (a block settling on a tilted
+    // plane): the round-off of the displacement, times the stiffness
+    // (E per unit thickness), bounds their change.
+    let resolution = 1e-12 * m.youngs * lmax;
+    prop_assert!(
+        dp <= 1e-8 * pmax + resolution,
+        "second solve changed a force by {dp:e} (max {pmax:e}, resolution {resolution:e})"
+    );
     Ok(())
 }
 

@@ -264,7 +264,9 @@ impl Reduction {
         let [pre, _] = &mut self.vec_r;
         for c in 0..n {
             for s in 0..k {
-                pre[s] = (0..k).map(|t| a[(sel[s], sel[t])] * self.x[(t, c)]).sum::<f64>()
+                pre[s] = (0..k)
+                    .map(|t| a[(sel[s], sel[t])] * self.x[(t, c)])
+                    .sum::<f64>()
                     - a[(sel[s], c)];
             }
             for s in 0..k {
