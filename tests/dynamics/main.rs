@@ -21,6 +21,7 @@ mod results;
 mod rods;
 mod round;
 mod statics;
+mod statics_pairs;
 mod statics_repeat;
 mod surfaces;
 mod validation;

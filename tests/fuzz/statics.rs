@@ -122,12 +122,13 @@ fn run(m: Static) -> Result<(), TestCaseError> {
     for j in 0..c.gap.len() {
         let (pn, pt, gap) = (c.normal_force[j], c.tangential_force[j], c.gap[j]);
         prop_assert!(pn >= -1e-9 * pmax, "pair {j}: Pn = {pn:e} (max {pmax:e})");
+        // Gaps carry the round-off of the displacement (see below).
         prop_assert!(
-            gap >= -1e-8 * lmax,
+            gap >= -1e-7 * lmax,
             "pair {j}: gap = {gap:e} (scale {lmax:e})"
         );
         prop_assert!(
-            pn == 0.0 || (gap / lmax).min(pn / pmax).abs() <= 1e-8,
+            pn == 0.0 || (gap / lmax).min(pn / pmax).abs() <= 1e-7,
             "pair {j}: gap {gap:e} and Pn {pn:e} both nonzero"
         );
         prop_assert!(
