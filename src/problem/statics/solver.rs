@@ -248,6 +248,11 @@ pub(crate) struct StaticSolver {
     /// The pairs' LCP unknowns and the amplitudes of a solution.
     zfull: Vec<f64>,
     amplitude: Vec<f64>,
+    /// The pairs' `w` at a solution, and the normal equations of the
+    /// amplitudes' least squares (`r x r`, `r`).
+    pair_w: Vec<f64>,
+    normal_equations: Vec<f64>,
+    normal_rhs: Vec<f64>,
     pub(crate) increment: Increment,
     /// Workspaces of the caller's increment (loads, states, prescribed
     /// load), kept here so that an increment allocates nothing.
@@ -360,6 +365,9 @@ impl StaticSolver {
             reducible: true,
             zfull: vec![0.0; 3 * nc],
             amplitude: vec![0.0; nm],
+            pair_w: vec![0.0; 3 * nc],
+            normal_equations: vec![0.0; nm * nm],
+            normal_rhs: vec![0.0; nm],
             buffers: std::array::from_fn(|_| vec![0.0; n]),
             increment: Increment {
                 displacement: vec![0.0; n],
@@ -574,6 +582,32 @@ impl StaticSolver {
         // dU = K+ (f0 + D^T P) + R a.
         self.reduction
             .recover(self.solution.z(), &mut self.zfull, &mut self.amplitude);
+        // The amplitudes come from a difference of terms of the
+        // transformed LCP's solution, which can be ruined when that
+        // solution is far larger than its physical content (an open pair
+        // whose exchanged Tp leaves its Sp and Sm free to grow together):
+        // check the pairs' conditions with them, and on failure take them
+        // from the rows that carry a force instead.
+        let mut check = self.pair_residual();
+        if check > 1e-8 {
+            self.amplitudes_from_loaded_rows();
+            check = self.pair_residual();
+        }
+        if check > 1e-8 {
+            let error = LcpError::Unverified {
+                residual: check,
+                tolerance: 1e-8,
+                detail: "the rigid-mode amplitudes recovered from the static LCP's solution \
+                         do not satisfy the pairs' conditions"
+                    .to_string(),
+            };
+            restore(self, f0, x0);
+            return Err(StaticError::Lcp {
+                time,
+                error,
+                lcp: Box::new(self.lcp.clone()),
+            });
+        }
         let z = &self.zfull;
         self.forces.iter_mut().for_each(|g| *g = 0.0);
         let out = &mut self.increment.contact;
@@ -648,6 +682,90 @@ impl StaticSolver {
             return Err(self.not_in_equilibrium(time, &all, &self.h.clone(), None));
         }
         Ok(())
+    }
+
+    /// `w = A z + B a + q` of the pairs' LCP at the recovered unknowns
+    /// (`self.zfull`, `self.amplitude`) into `self.pair_w`, and the largest
+    /// violation of `z, w >= 0, z w = 0` on the gap and `Sp` rows: `w`
+    /// relative to the largest row's terms (without the `Sm` terms, which
+    /// only shift `Sp`), `z` relative to the largest force.
+    fn pair_residual(&mut self) -> f64 {
+        let base = self.base.lcp();
+        let (a, q) = (base.matrix(), base.q());
+        let n = self.zfull.len();
+        let nc = n / 3;
+        let mut zmax = 0.0f64;
+        let mut lmax = 0.0f64;
+        for i in (0..n).filter(|&i| i % 3 != 2) {
+            zmax = zmax.max(self.zfull[i].abs());
+            let (mut w, mut size) = (q[i], q[i].abs());
+            for c in 0..n {
+                let t = a[(i, c)] * self.zfull[c];
+                w += t;
+                if c % 3 != 2 {
+                    size += t.abs();
+                }
+            }
+            let j = i / 3;
+            for (m, &am) in self.amplitude.iter().enumerate() {
+                let t = am
+                    * match i % 3 {
+                        0 => self.g[(j, m)],
+                        _ => self.g[(nc + j, m)],
+                    };
+                w += t;
+                size += t.abs();
+            }
+            self.pair_w[i] = w;
+            lmax = lmax.max(size);
+        }
+        if lmax == 0.0 || zmax == 0.0 {
+            return 0.0;
+        }
+        (0..n)
+            .filter(|&i| i % 3 != 2)
+            .map(|i| {
+                let (z, w) = (self.zfull[i] / zmax, self.pair_w[i] / lmax);
+                (-w).max(0.0).max(z.min(w).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The amplitudes by least squares on the gap and `Sp` rows whose
+    /// unknown carries a force (there `w = 0`): `B_T a = -(A z + q)_T`.
+    fn amplitudes_from_loaded_rows(&mut self) {
+        let r = self.amplitude.len();
+        let n = self.zfull.len();
+        let nc = n / 3;
+        let zmax = self.zfull.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // w without the modal part, then the normal equations.
+        let mut normal = std::mem::take(&mut self.normal_equations);
+        let mut rhs = std::mem::take(&mut self.normal_rhs);
+        normal.iter_mut().for_each(|x| *x = 0.0);
+        rhs.iter_mut().for_each(|x| *x = 0.0);
+        for i in (0..n).filter(|&i| i % 3 != 2 && self.zfull[i] > 1e-9 * zmax) {
+            let j = i / 3;
+            let row = |m: usize| match i % 3 {
+                0 => self.g[(j, m)],
+                _ => self.g[(nc + j, m)],
+            };
+            let mut w0 = self.pair_w[i];
+            for m in 0..r {
+                w0 -= self.amplitude[m] * row(m);
+            }
+            for m in 0..r {
+                rhs[m] -= row(m) * w0;
+                for l in 0..r {
+                    normal[m * r + l] += row(m) * row(l);
+                }
+            }
+        }
+        // Cholesky-free: Gauss-Jordan on the small system (r <= 3 per body).
+        if solve_small(&mut normal, &mut rhs, r) {
+            self.amplitude.copy_from_slice(&rhs[..r]);
+        }
+        self.normal_equations = normal;
+        self.normal_rhs = rhs;
     }
 
     /// The error for loads that no contact forces within the friction cones
@@ -745,6 +863,45 @@ impl StaticSolver {
             lcp: Some(Box::new(self.lcp.clone())),
         }
     }
+}
+
+/// Solve the `r x r` system `a x = b` (row-major `a`) in place by Gaussian
+/// elimination with partial pivoting; `false` (nothing usable) if a pivot
+/// is below `1e-12` of the largest entry.
+fn solve_small(a: &mut [f64], b: &mut [f64], r: usize) -> bool {
+    let largest = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if largest == 0.0 {
+        return false;
+    }
+    for col in 0..r {
+        let p = (col..r)
+            .max_by(|&x, &y| a[x * r + col].abs().total_cmp(&a[y * r + col].abs()))
+            .unwrap_or(col);
+        if a[p * r + col].abs() <= 1e-12 * largest {
+            return false;
+        }
+        if p != col {
+            for j in 0..r {
+                a.swap(p * r + j, col * r + j);
+            }
+            b.swap(p, col);
+        }
+        for i in col + 1..r {
+            let f = a[i * r + col] / a[col * r + col];
+            for j in col..r {
+                a[i * r + j] -= f * a[col * r + j];
+            }
+            b[i] -= f * b[col];
+        }
+    }
+    for col in (0..r).rev() {
+        let mut x = b[col];
+        for j in col + 1..r {
+            x -= a[col * r + j] * b[j];
+        }
+        b[col] = x / a[col * r + col];
+    }
+    true
 }
 
 fn empty_lcp() -> Lcp {
