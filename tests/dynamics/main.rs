@@ -21,6 +21,8 @@ mod results;
 mod rods;
 mod round;
 mod statics;
+mod statics_pairs;
+mod statics_repeat;
 mod surfaces;
 #[path = "../support/two_blocks.rs"]
 mod two_blocks;

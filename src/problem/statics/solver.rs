@@ -11,6 +11,7 @@ use crate::integrator::Factorization;
 use crate::lcp::{next_matrix_version, Lcp, LcpError, LcpSolution, LcpSolver, Lemke};
 use crate::linalg::ContactOrderedCholesky;
 
+use super::reduction::Reduction;
 use super::{RigidMotion, StaticError};
 
 /// One rigid-body mode of one body that no support holds: its values on
@@ -232,7 +233,26 @@ pub(crate) struct StaticSolver {
     forces: Vec<f64>,
     r: faer::Col<f64>,
     h: Vec<f64>,
-    active: Vec<usize>,
+    /// Per mode, `sum |R_i| (|F_i| + (|K| |u0|)_i)`: the size of the
+    /// terms of `h`.
+    h_size: Vec<f64>,
+    /// The elimination of the free amplitudes, and whether it was
+    /// possible for the current rows.
+    reduction: Reduction,
+    reducible: bool,
+    /// `|K|` in compressed columns, and `|F| + |K| |u0|` per free DOF:
+    /// the size of the terms of the out-of-balance load, which decides
+    /// whether a modal load no pair acts on is round-off.
+    abs_stiffness: (Vec<usize>, Vec<usize>, Vec<f64>),
+    term_size: Vec<f64>,
+    /// The pairs' LCP unknowns and the amplitudes of a solution.
+    zfull: Vec<f64>,
+    amplitude: Vec<f64>,
+    /// The pairs' `w` at a solution, and the normal equations of the
+    /// amplitudes' least squares (`r x r`, `r`).
+    pair_w: Vec<f64>,
+    normal_equations: Vec<f64>,
+    normal_rhs: Vec<f64>,
     pub(crate) increment: Increment,
     /// Workspaces of the caller's increment (loads, states, prescribed
     /// load), kept here so that an increment allocates nothing.
@@ -254,6 +274,12 @@ impl StaticSolver {
             is_pinned[p] = true;
         }
         let mut k = matrices.combination(0.0, 1.0);
+        // |K| (full pattern, symmetric): the size of the terms of K u0.
+        let abs_stiffness = (
+            k.symbolic().col_ptr().to_vec(),
+            k.symbolic().row_idx().to_vec(),
+            k.val().iter().map(|v| v.abs()).collect::<Vec<f64>>(),
+        );
         let diagonal_scale = {
             let (cp, ri, v) = (
                 k.symbolic().col_ptr().to_vec(),
@@ -332,7 +358,16 @@ impl StaticSolver {
             forces: vec![0.0; 0],
             r: faer::Col::zeros(2 * nc),
             h: vec![0.0; nm],
-            active: Vec::with_capacity(nm),
+            h_size: vec![0.0; nm],
+            reduction: Reduction::new(nm, 3 * nc),
+            abs_stiffness,
+            term_size: vec![0.0; n],
+            reducible: true,
+            zfull: vec![0.0; 3 * nc],
+            amplitude: vec![0.0; nm],
+            pair_w: vec![0.0; 3 * nc],
+            normal_equations: vec![0.0; nm * nm],
+            normal_rhs: vec![0.0; nm],
             buffers: std::array::from_fn(|_| vec![0.0; n]),
             increment: Increment {
                 displacement: vec![0.0; n],
@@ -341,8 +376,8 @@ impl StaticSolver {
             modes,
         };
         solver.forces = vec![0.0; solver.contact_dofs.len()];
-        solver.lcp.matrix = Mat::zeros(3 * nc + 2 * nm, 3 * nc + 2 * nm);
-        solver.lcp.q = faer::Col::zeros(3 * nc + 2 * nm);
+        solver.lcp.matrix = Mat::zeros(3 * nc, 3 * nc);
+        solver.lcp.q = faer::Col::zeros(3 * nc);
         solver.rebuild(contact);
         Ok(solver)
     }
@@ -390,6 +425,7 @@ impl StaticSolver {
                     .sum();
             }
         }
+        self.reducible = self.reduction.select(&self.g, contact.friction());
         self.rows_version = contact.rows_version();
     }
 
@@ -433,7 +469,6 @@ impl StaticSolver {
             self.rebuild(contact);
         }
         let nc = contact.len();
-        let n = u0.len();
         // The out-of-balance load f0 = F - K u0, and x0 = K+ f0.
         matrices.stiffness_times(u0, &mut self.residual);
         for (r, &f) in self.residual.iter_mut().zip(load) {
@@ -442,45 +477,50 @@ impl StaticSolver {
         let f0 = std::mem::take(&mut self.residual);
         let mut x0 = std::mem::take(&mut self.work);
         self.apply_inverse(&f0, false, &mut x0);
-        let load_scale = f0.iter().fold(0.0f64, |m, x| m.max(x.abs())) * (n.max(1) as f64);
         for j in 0..nc {
             let gap0 = contact.gap0()[j];
             self.r[j] = gap0 + contact.normal_row(j).dot_free(&self.contact_dofs, &x0);
             self.r[nc + j] = contact.tangent_row(j).dot_free(&self.contact_dofs, &x0);
         }
-        // The modal loads h = R^T f0, and which modes a pair can act on.
-        self.active.clear();
+        // The modal loads h = R^T f0; the part of it that no pair can act
+        // on must vanish (a frictionless floor and a horizontal load).
         let mu = contact.friction();
-        let mut unheld: Option<(usize, f64)> = None;
-        for (m, mode) in self.modes.iter().enumerate() {
-            self.h[m] = (0..mode.values.len())
-                .map(|i| mode.values[i] * f0[mode.start + i])
-                .sum();
-            let gscale = (0..2 * nc).fold(0.0f64, |s, a| s.max(self.g[(a, m)].abs()));
-            let acts = (0..nc).any(|j| {
-                (self.g[(j, m)].abs() > 1e-12 * gscale.max(1.0))
-                    || (mu[j] > 0.0 && self.g[(nc + j, m)].abs() > 1e-12 * gscale.max(1.0))
-            }) && gscale > 1e-12;
-            if acts {
-                self.active.push(m);
-            } else if self.h[m].abs() > 1e-12 * load_scale.max(f64::MIN_POSITIVE) {
-                unheld = Some(match unheld {
-                    Some((k, v)) if v >= self.h[m].abs() => (k, v),
-                    _ => (m, self.h[m].abs()),
-                });
+        if !self.modes.is_empty() {
+            let (cp, ri, av) = &self.abs_stiffness;
+            for (j, t) in self.term_size.iter_mut().enumerate() {
+                *t = load[j].abs()
+                    + (cp[j]..cp[j + 1])
+                        .map(|p| av[p] * u0[ri[p]].abs())
+                        .sum::<f64>();
             }
+        }
+        let mut load_size = 0.0;
+        for (m, mode) in self.modes.iter().enumerate() {
+            let (mut h, mut size) = (0.0, 0.0);
+            for (i, v) in mode.values.iter().enumerate() {
+                h += v * f0[mode.start + i];
+                size += (v * self.term_size[mode.start + i]).abs();
+            }
+            self.h[m] = h;
+            self.h_size[m] = size;
+            load_size += size * size;
         }
         let restore = |this: &mut StaticSolver, f0: Vec<f64>, x0: Vec<f64>| {
             this.residual = f0;
             this.work = x0;
         };
-        if let Some((m, _)) = unheld {
-            let error = self.not_in_equilibrium(time, &[m], &self.h.clone(), None);
-            restore(self, f0, x0);
-            return Err(error);
+        if !self.modes.is_empty() {
+            let (unreachable, _) = self.reduction.unreachable_load(&self.h);
+            // Relative to the terms the modal loads are made of.
+            if !self.reducible || unreachable > 1e-10 * load_size.sqrt() {
+                let all: Vec<usize> = (0..self.modes.len()).collect();
+                let error = self.not_in_equilibrium(time, &all, &self.h.clone(), None);
+                restore(self, f0, x0);
+                return Err(error);
+            }
         }
-        // The mixed LCP: the pairs' unknowns of eq. 61 in block order, then
-        // (a+, a-) per mode that a pair can act on.
+        // The pairs' LCP of eq. 61, then the free amplitudes eliminated
+        // (`reduction.rs`): an ordinary LCP of dimension 3 nc.
         if let Err(error) = self.base.assemble(self.q.as_ref(), self.r.as_ref(), mu) {
             restore(self, f0, x0);
             return Err(StaticError::Lcp {
@@ -489,59 +529,42 @@ impl StaticSolver {
                 lcp: Box::new(self.lcp.clone()),
             });
         }
-        let na = self.active.len();
-        let dim = 3 * nc + 2 * na;
+        let dim = 3 * nc;
         self.lcp.matrix.resize_with(dim, dim, |_, _| 0.0);
         self.lcp.q.resize_with(dim, |_| 0.0);
         let base = self.base.lcp();
-        for c in 0..3 * nc {
-            for r in 0..3 * nc {
-                self.lcp.matrix[(r, c)] = base.matrix[(r, c)];
-            }
-            self.lcp.q[c] = base.q[c];
-        }
+        self.reduction.transform(
+            base.matrix(),
+            base.q(),
+            &self.h,
+            &mut self.lcp.matrix,
+            &mut self.lcp.q,
+        );
         let force_scale = self.base.force_scale();
         let length_scale = self.base.length_scale();
-        for (k, &m) in self.active.iter().enumerate() {
-            let (cp, cm) = (3 * nc + 2 * k, 3 * nc + 2 * k + 1);
-            for j in 0..nc {
-                let (gn, gt) = (self.g[(j, m)], self.g[(nc + j, m)]);
-                self.lcp.matrix[(3 * j, cp)] = gn;
-                self.lcp.matrix[(3 * j + 1, cp)] = gt;
-                self.lcp.matrix[(3 * j + 2, cp)] = 0.0;
-                self.lcp.matrix[(3 * j, cm)] = -gn;
-                self.lcp.matrix[(3 * j + 1, cm)] = -gt;
-                self.lcp.matrix[(3 * j + 2, cm)] = 0.0;
-                let pn = gn - mu[j] * gt;
-                self.lcp.matrix[(cp, 3 * j)] = -pn;
-                self.lcp.matrix[(cp, 3 * j + 1)] = -2.0 * gt;
-                self.lcp.matrix[(cp, 3 * j + 2)] = 0.0;
-                self.lcp.matrix[(cm, 3 * j)] = pn;
-                self.lcp.matrix[(cm, 3 * j + 1)] = 2.0 * gt;
-                self.lcp.matrix[(cm, 3 * j + 2)] = 0.0;
-            }
-            for c in 3 * nc..dim {
-                self.lcp.matrix[(cp, c)] = 0.0;
-                self.lcp.matrix[(cm, c)] = 0.0;
-            }
-            self.lcp.q[cp] = -self.h[m];
-            self.lcp.q[cm] = self.h[m];
-        }
         self.lcp.blocks = None;
         let covering = self.lcp.covering.get_or_insert_with(Vec::new);
         covering.clear();
-        for _ in 0..nc {
-            covering.extend_from_slice(&[length_scale, length_scale, force_scale]);
+        for i in 0..dim {
+            // The row of an exchanged unknown is its force.
+            covering.push(if i % 3 == 2 || self.reduction.is_exchanged(i) {
+                force_scale
+            } else {
+                length_scale
+            });
         }
-        covering.extend(std::iter::repeat_n(force_scale, 2 * na));
         self.lcp.matrix_version = next_matrix_version();
-        if let Err(error) = solver.solve_into(&self.lcp, &mut self.solution, false) {
+        // Warm started from the previous increment's basis (the same
+        // unknowns while the rows do not change): an increment that
+        // changes no status costs one factorization and no pivot.
+        let warm = self.solution.dim() == dim;
+        if let Err(error) = solver.solve_into(&self.lcp, &mut self.solution, warm) {
             let result = match error {
                 LcpError::RayTermination { .. } | LcpError::PivotLimit { .. } => {
-                    let active = self.active.clone();
+                    let all: Vec<usize> = (0..self.modes.len()).collect();
                     self.not_in_equilibrium(
                         time,
-                        &active,
+                        &all,
                         &self.h.clone(),
                         Some((error, Box::new(self.lcp.clone()))),
                     )
@@ -555,8 +578,37 @@ impl StaticSolver {
             restore(self, f0, x0);
             return Err(result);
         }
-        // Forces, then dU = K+ (f0 + D^T P) + R a.
-        let z = self.solution.z();
+        // The pairs' unknowns and the amplitudes, forces, then
+        // dU = K+ (f0 + D^T P) + R a.
+        self.reduction
+            .recover(self.solution.z(), &mut self.zfull, &mut self.amplitude);
+        // The amplitudes come from a difference of terms of the
+        // transformed LCP's solution, which can be ruined when that
+        // solution is far larger than its physical content (an open pair
+        // whose exchanged Tp leaves its Sp and Sm free to grow together):
+        // check the pairs' conditions with them, and on failure take them
+        // from the rows that carry a force instead.
+        let mut check = self.pair_residual();
+        if check > 1e-8 {
+            self.amplitudes_from_loaded_rows();
+            check = self.pair_residual();
+        }
+        if check > 1e-8 {
+            let error = LcpError::Unverified {
+                residual: check,
+                tolerance: 1e-8,
+                detail: "the rigid-mode amplitudes recovered from the static LCP's solution \
+                         do not satisfy the pairs' conditions"
+                    .to_string(),
+            };
+            restore(self, f0, x0);
+            return Err(StaticError::Lcp {
+                time,
+                error,
+                lcp: Box::new(self.lcp.clone()),
+            });
+        }
+        let z = &self.zfull;
         self.forces.iter_mut().for_each(|g| *g = 0.0);
         let out = &mut self.increment.contact;
         for v in [
@@ -581,19 +633,17 @@ impl StaticSolver {
         let mut du = std::mem::take(&mut self.increment.displacement);
         self.apply_inverse(&f0, true, &mut du);
         let out = &mut self.increment.contact;
-        let z = self.solution.z();
-        for (k, &m) in self.active.iter().enumerate() {
-            let a = z[3 * nc + 2 * k] - z[3 * nc + 2 * k + 1];
-            let mode = &self.modes[m];
+        for (mode, &a) in self.modes.iter().zip(&self.amplitude) {
             for (i, v) in mode.values.iter().enumerate() {
                 du[mode.start + i] += a * v;
             }
         }
         // Equilibrium of every free mode, to round-off.
         let mut worst: Option<(usize, f64)> = None;
-        for &m in &self.active {
+        for m in 0..self.modes.len() {
             let mut balance = self.h[m];
-            let mut scale = self.h[m].abs();
+            // Relative to the terms of the load and of the forces.
+            let mut scale = self.h_size[m];
             for j in 0..nc {
                 let t = self.g[(j, m)] * out.normal_force[j]
                     + self.g[(nc + j, m)] * out.tangential_force[j];
@@ -627,12 +677,95 @@ impl StaticSolver {
         self.increment.lcp_residual = self.solution.residual();
         self.increment.lcp_dimension = dim;
         restore(self, f0, x0);
-        if let Some((m, _)) = worst {
-            let active = self.active.clone();
-            let _ = m;
-            return Err(self.not_in_equilibrium(time, &active, &self.h.clone(), None));
+        if worst.is_some() {
+            let all: Vec<usize> = (0..self.modes.len()).collect();
+            return Err(self.not_in_equilibrium(time, &all, &self.h.clone(), None));
         }
         Ok(())
+    }
+
+    /// `w = A z + B a + q` of the pairs' LCP at the recovered unknowns
+    /// (`self.zfull`, `self.amplitude`) into `self.pair_w`, and the largest
+    /// violation of `z, w >= 0, z w = 0` on the gap and `Sp` rows: `w`
+    /// relative to the largest row's terms (without the `Sm` terms, which
+    /// only shift `Sp`), `z` relative to the largest force.
+    fn pair_residual(&mut self) -> f64 {
+        let base = self.base.lcp();
+        let (a, q) = (base.matrix(), base.q());
+        let n = self.zfull.len();
+        let nc = n / 3;
+        let mut zmax = 0.0f64;
+        let mut lmax = 0.0f64;
+        for i in (0..n).filter(|&i| i % 3 != 2) {
+            zmax = zmax.max(self.zfull[i].abs());
+            let (mut w, mut size) = (q[i], q[i].abs());
+            for c in 0..n {
+                let t = a[(i, c)] * self.zfull[c];
+                w += t;
+                if c % 3 != 2 {
+                    size += t.abs();
+                }
+            }
+            let j = i / 3;
+            for (m, &am) in self.amplitude.iter().enumerate() {
+                let t = am
+                    * match i % 3 {
+                        0 => self.g[(j, m)],
+                        _ => self.g[(nc + j, m)],
+                    };
+                w += t;
+                size += t.abs();
+            }
+            self.pair_w[i] = w;
+            lmax = lmax.max(size);
+        }
+        if lmax == 0.0 || zmax == 0.0 {
+            return 0.0;
+        }
+        (0..n)
+            .filter(|&i| i % 3 != 2)
+            .map(|i| {
+                let (z, w) = (self.zfull[i] / zmax, self.pair_w[i] / lmax);
+                (-w).max(0.0).max(z.min(w).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The amplitudes by least squares on the gap and `Sp` rows whose
+    /// unknown carries a force (there `w = 0`): `B_T a = -(A z + q)_T`.
+    fn amplitudes_from_loaded_rows(&mut self) {
+        let r = self.amplitude.len();
+        let n = self.zfull.len();
+        let nc = n / 3;
+        let zmax = self.zfull.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // w without the modal part, then the normal equations.
+        let mut normal = std::mem::take(&mut self.normal_equations);
+        let mut rhs = std::mem::take(&mut self.normal_rhs);
+        normal.iter_mut().for_each(|x| *x = 0.0);
+        rhs.iter_mut().for_each(|x| *x = 0.0);
+        for i in (0..n).filter(|&i| i % 3 != 2 && self.zfull[i] > 1e-9 * zmax) {
+            let j = i / 3;
+            let row = |m: usize| match i % 3 {
+                0 => self.g[(j, m)],
+                _ => self.g[(nc + j, m)],
+            };
+            let mut w0 = self.pair_w[i];
+            for m in 0..r {
+                w0 -= self.amplitude[m] * row(m);
+            }
+            for m in 0..r {
+                rhs[m] -= row(m) * w0;
+                for l in 0..r {
+                    normal[m * r + l] += row(m) * row(l);
+                }
+            }
+        }
+        // Cholesky-free: Gauss-Jordan on the small system (r <= 3 per body).
+        if solve_small(&mut normal, &mut rhs, r) {
+            self.amplitude.copy_from_slice(&rhs[..r]);
+        }
+        self.normal_equations = normal;
+        self.normal_rhs = rhs;
     }
 
     /// The error for loads that no contact forces within the friction cones
@@ -730,6 +863,45 @@ impl StaticSolver {
             lcp: Some(Box::new(self.lcp.clone())),
         }
     }
+}
+
+/// Solve the `r x r` system `a x = b` (row-major `a`) in place by Gaussian
+/// elimination with partial pivoting; `false` (nothing usable) if a pivot
+/// is below `1e-12` of the largest entry.
+fn solve_small(a: &mut [f64], b: &mut [f64], r: usize) -> bool {
+    let largest = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if largest == 0.0 {
+        return false;
+    }
+    for col in 0..r {
+        let p = (col..r)
+            .max_by(|&x, &y| a[x * r + col].abs().total_cmp(&a[y * r + col].abs()))
+            .unwrap_or(col);
+        if a[p * r + col].abs() <= 1e-12 * largest {
+            return false;
+        }
+        if p != col {
+            for j in 0..r {
+                a.swap(p * r + j, col * r + j);
+            }
+            b.swap(p, col);
+        }
+        for i in col + 1..r {
+            let f = a[i * r + col] / a[col * r + col];
+            for j in col..r {
+                a[i * r + j] -= f * a[col * r + j];
+            }
+            b[i] -= f * b[col];
+        }
+    }
+    for col in (0..r).rev() {
+        let mut x = b[col];
+        for j in col + 1..r {
+            x -= a[col * r + j] * b[j];
+        }
+        b[col] = x / a[col * r + col];
+    }
+    true
 }
 
 fn empty_lcp() -> Lcp {
