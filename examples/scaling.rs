@@ -26,8 +26,10 @@
 //! of the same two blocks without the pair, their ratio, and the contact
 //! search and row update (`ContactSet::update`, timed on a copy of the
 //! contact set fed the same displacements) as a fraction of the plain step;
-//! also the pairs in contact, the pairs whose rows changed and the steps
-//! that rebuilt the operators.
+//! also the pairs in contact, the pairs whose rows changed, the steps
+//! that rebuilt the operators, and the Lemke pivots and dense
+//! factorizations (LCP bases and impulse system, `StepOutcome::factorizations`)
+//! per step.
 //!
 //! The output is Markdown tables, ready for `docs/performance.md`. Take
 //! the ratios, not the times, from them: the machine is shared.
@@ -141,6 +143,7 @@ struct SurfaceRun {
     changed: usize,
     rebuilt: usize,
     pivots: usize,
+    factorizations: usize,
 }
 
 fn surface_run(
@@ -159,6 +162,7 @@ fn surface_run(
         changed: 0,
         rebuilt: 0,
         pivots: 0,
+        factorizations: 0,
     };
     for _ in 0..steps {
         if !probe.is_empty() {
@@ -178,6 +182,7 @@ fn surface_run(
             .count();
         run.rebuilt += usize::from(step.operators_rebuilt);
         run.pivots += step.lcp_pivots;
+        run.factorizations += step.factorizations;
     }
     let n = steps as f64;
     run.step /= n;
@@ -196,8 +201,8 @@ fn surface_contact(
         method.name()
     );
     println!();
-    println!("| r | DOFs | slave nodes | set-up (s) | in contact | rows changed per step | rebuilt | contact step (ms) | plain step (ms) | ratio | update / plain | pivots per step | peak memory (MB) |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| r | DOFs | slave nodes | set-up (s) | in contact | rows changed per step | rebuilt | contact step (ms) | plain step (ms) | ratio | update / plain | pivots per step | factorizations per step | peak memory (MB) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &r in refinements {
         let started = Instant::now();
         let mut contact = sliding::sliding_blocks(r, method, true)?;
@@ -211,7 +216,7 @@ fn surface_contact(
         drop(plain);
         let n = steps as f64;
         println!(
-            "| {r} | {dofs} | {pairs} | {setup:.2} | {:.0} | {:.0} | {} of {steps} | {:.2} | {:.2} | {:.2} | {:.1} % | {:.1} | {} |",
+            "| {r} | {dofs} | {pairs} | {setup:.2} | {:.0} | {:.0} | {} of {steps} | {:.2} | {:.2} | {:.2} | {:.1} % | {:.1} | {:.2} | {} |",
             with.in_contact as f64 / n,
             with.changed as f64 / n,
             with.rebuilt,
@@ -220,6 +225,7 @@ fn surface_contact(
             with.step / without.step,
             100.0 * with.update / without.step,
             with.pivots as f64 / n,
+            with.factorizations as f64 / n,
             peak_memory_mb().map_or("-".into(), |m| format!("{m:.0}")),
         );
     }

@@ -198,6 +198,7 @@ impl FrictionalContactLcp {
                 blocks: Some(Vec::new()),
                 covering: Some(Vec::new()),
                 matrix_version: next_matrix_version(),
+                continues: None,
             },
             mu: Vec::new(),
             qmax: 0.0,
@@ -225,6 +226,7 @@ impl FrictionalContactLcp {
         let n = 3 * nc;
         self.lcp.matrix.resize_with(n, n, |_, _| 0.0);
         self.lcp.matrix_version = next_matrix_version();
+        self.lcp.continues = None;
         self.lcp.q.resize_with(n, |_| 0.0);
         let a = &mut self.lcp.matrix;
         for k in 0..nc {
@@ -254,6 +256,30 @@ impl FrictionalContactLcp {
         self.mu.extend_from_slice(mu);
         self.qmax = qmax;
         self.write_rhs(r);
+        Ok(())
+    }
+
+    /// As [`assemble`](Self::assemble), for new contact operators of the
+    /// same pairs that differ little from the current ones (for example
+    /// after the pairs' rows moved by one time step of sliding): the new
+    /// LCP is declared a [continuation](Lcp::continuing) of the current
+    /// one, so that a warm-started [`Lemke`](crate::lcp::Lemke) can refine
+    /// with the factorization it kept instead of factoring afresh. With
+    /// another number of pairs it is a plain `assemble`.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new) (then `self` is unchanged).
+    pub fn reassemble(
+        &mut self,
+        q: MatRef<'_, f64>,
+        r: ColRef<'_, f64>,
+        mu: &[f64],
+    ) -> Result<(), LcpError> {
+        let (previous, pairs) = (self.lcp.matrix_version, self.pairs());
+        self.assemble(q, r, mu)?;
+        if self.pairs() == pairs {
+            self.lcp.continues = Some(previous);
+        }
         Ok(())
     }
 

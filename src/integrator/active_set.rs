@@ -323,7 +323,14 @@ impl ActiveSet {
             }
             // (The lower-left block Qtn = Qnt^T is not read.)
             let active_q = a.as_ref().submatrix(0, 0, 2 * na, 2 * na);
+            // The same pairs with new rows (surface contact: the rows move
+            // with the sliding at every step): a continuation of the LCP
+            // solved last, which Lemke refines from the factor it kept.
+            let continued = self.assembled == self.active;
             match self.lcp.as_mut() {
+                Some(lcp) if continued => lcp
+                    .reassemble(active_q, active_r, &self.active_mu)
+                    .map_err(invalid)?,
                 Some(lcp) => lcp
                     .assemble(active_q, active_r, &self.active_mu)
                     .map_err(invalid)?,
@@ -349,6 +356,7 @@ impl ActiveSet {
         outcome.lcp_solves += 1;
         outcome.lcp_dimension = lcp.lcp().dim();
         outcome.lcp_pivots += self.solution.pivots();
+        outcome.factorizations += self.solution.factorizations();
         outcome.lcp_iterations += self.solution.iterations();
         outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
         Ok(())

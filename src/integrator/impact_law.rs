@@ -182,6 +182,7 @@ impl ComplementarityImpulses {
         check_solution(solver.name(), lcp.lcp().dim(), &self.solution)?;
         outcome.lcp_solves += 1;
         outcome.lcp_pivots += self.solution.pivots();
+        outcome.factorizations += self.solution.factorizations();
         outcome.lcp_iterations += self.solution.iterations();
         outcome.lcp_residual = outcome.lcp_residual.max(lcp.residual(&self.solution));
         lcp.contact_solution(&self.solution, &mut self.impulses);

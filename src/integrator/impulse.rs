@@ -31,6 +31,12 @@
 //! `O(nc^3)` one. Beyond `k = 2 nc / 16` changed rows, or when the updated
 //! solution's residual is not at round-off, `A1` is factored afresh and
 //! becomes the new `A0`.
+//!
+//! When `W` itself changes (surface contact: the rows move with the
+//! sliding at every step) but the classification does not, the factor of
+//! the previous `W` is kept as a preconditioner: iterative refinement
+//! `x += A0^-1 (b - A1 x)`, `O(nc^2)` per step, accepted on the same
+//! residual test; if it does not converge quickly, `A1` is factored afresh.
 
 use faer::Mat;
 
@@ -146,9 +152,11 @@ impl Impulses {
             PairStatus::Stick => PairClass::Stick,
             _ => PairClass::Slip(sign_of(first.tangential_force[j])),
         }));
+        let before = self.system.factorizations;
         self.system
             .solve(w, contact.friction(), &self.classes, &mut self.rhs)
             .map_err(|_| Failure::SingularImpulseSystem { pairs: p })?;
+        outcome.factorizations += self.system.factorizations - before;
         // (The impulses of the open pairs stay zero, as `step` set them.)
         let mut any = false;
         for &j in &self.in_contact {
@@ -239,7 +247,11 @@ pub(crate) struct ImpulseSystem {
     small: DenseLu,
     limit: usize,
     /// Fresh factorizations so far (for tests and diagnostics).
-    factorizations: usize,
+    pub(crate) factorizations: usize,
+    /// `W` changed since `lu` was factored (the rows moved): `lu` is then
+    /// only a preconditioner for the system of `base` (see
+    /// [`refine_stale`](Self::refine_stale)).
+    stale: bool,
     row: Vec<f64>,
     other: Vec<f64>,
     x: Vec<f64>,
@@ -264,6 +276,7 @@ impl ImpulseSystem {
             small: DenseLu::with_capacity(limit),
             limit,
             factorizations: 0,
+            stale: false,
             row: vec![0.0; size],
             other: vec![0.0; size],
             x: vec![0.0; size],
@@ -271,9 +284,10 @@ impl ImpulseSystem {
         }
     }
 
-    /// `W` changed: factor afresh at the next solve.
+    /// `W` changed: the factor is kept as a preconditioner (see
+    /// [`refine_stale`](Self::refine_stale)), the correction is dropped.
     pub(crate) fn invalidate(&mut self) {
-        self.factored = false;
+        self.stale = self.factored;
         self.correction_valid = false;
     }
 
@@ -289,6 +303,14 @@ impl ImpulseSystem {
     ) -> Result<(), ()> {
         let size = 2 * self.nc;
         if !self.factored {
+            return self.factor_and_solve(w, mu, classes, rhs);
+        }
+        if self.stale {
+            let same_rows = (0..size)
+                .all(|r| row_kind(classes, r, self.nc) == row_kind(&self.base, r, self.nc));
+            if same_rows && self.refine_stale(w, mu, classes, rhs) {
+                return Ok(());
+            }
             return self.factor_and_solve(w, mu, classes, rhs);
         }
         // The rows that differ from the factored matrix's.
@@ -384,6 +406,58 @@ impl ImpulseSystem {
         Ok(())
     }
 
+    /// The system of the classification the factor was made for, with the
+    /// current `W` (changed since, by a small amount while contact rows
+    /// slide): iterative refinement with the kept factor,
+    /// `x += A0^-1 (b - A1 x)`, `O(nc^2)` per step instead of a fresh
+    /// `O(nc^3)` factorization. Accepted, into `rhs`, when the residual
+    /// passes the test of the low-rank update (`1e-12` of the largest row
+    /// of terms); `false` (nothing written) when a step does not shrink it
+    /// fourfold or after `STEPS` steps: then the caller factors afresh.
+    fn refine_stale(
+        &mut self,
+        w: &Mat<f64>,
+        mu: &[f64],
+        classes: &[PairClass],
+        rhs: &mut [f64],
+    ) -> bool {
+        const STEPS: usize = 12;
+        let (nc, size) = (self.nc, 2 * self.nc);
+        self.x.copy_from_slice(rhs);
+        self.lu.solve_in_place(&mut self.x);
+        let mut previous = f64::INFINITY;
+        for _ in 0..=STEPS {
+            // other = b - A1 x, row by row, with the size of each row's terms.
+            let (mut residual, mut terms): (f64, f64) = (0.0, 0.0);
+            for r in 0..size {
+                fill_row(w, mu, classes, r, nc, &mut self.row);
+                let (mut v, mut scale) = (rhs[r], rhs[r].abs());
+                for (a, x) in self.row.iter().zip(&self.x) {
+                    let term = a * x;
+                    v -= term;
+                    scale += term.abs();
+                }
+                self.other[r] = v;
+                residual = residual.max(v.abs());
+                terms = terms.max(scale);
+            }
+            if residual <= 1e-12 * terms {
+                rhs.copy_from_slice(&self.x);
+                return true;
+            }
+            // (A NaN fails this test too.)
+            if !(residual <= 0.25 * previous) {
+                return false;
+            }
+            previous = residual;
+            self.lu.solve_in_place(&mut self.other);
+            for (x, d) in self.x.iter_mut().zip(&self.other) {
+                *x += d;
+            }
+        }
+        false
+    }
+
     fn factor_and_solve(
         &mut self,
         w: &Mat<f64>,
@@ -393,6 +467,7 @@ impl ImpulseSystem {
     ) -> Result<(), ()> {
         let (nc, size) = (self.nc, 2 * self.nc);
         self.factored = false;
+        self.stale = false;
         self.correction_valid = false;
         let mut a = self.lu.matrix_mut(size);
         for r in 0..size {
@@ -483,6 +558,60 @@ mod tests {
         let mut x = rhs.to_vec();
         lu.solve_in_place(&mut x);
         x
+    }
+
+    /// After `W` changed a little (the rows slid), the kept factor refines
+    /// the new system to the accuracy of a fresh factorization without
+    /// factoring; after a large change it factors afresh.
+    #[test]
+    fn a_changed_w_is_refined_with_the_kept_factor() {
+        let nc = 30;
+        let w = w_matrix(nc);
+        let mu: Vec<f64> = (0..nc).map(|j| 0.1 + 0.01 * j as f64).collect();
+        let classes: Vec<PairClass> = (0..nc)
+            .map(|j| {
+                if j % 3 == 0 {
+                    PairClass::Stick
+                } else {
+                    PairClass::Slip(1)
+                }
+            })
+            .collect();
+        let rhs: Vec<f64> = (0..2 * nc)
+            .map(|r| {
+                let slip = r >= nc && matches!(classes[r - nc], PairClass::Slip(_));
+                if slip {
+                    0.0
+                } else {
+                    (r as f64 * 0.3).cos()
+                }
+            })
+            .collect();
+        let mut system = ImpulseSystem::new(nc);
+        let mut x = rhs.clone();
+        system.solve(&w, &mu, &classes, &mut x).unwrap();
+        assert_eq!(system.factorizations, 1);
+        let perturbed = |amount: f64| {
+            Mat::from_fn(2 * nc, 2 * nc, |i, j| {
+                w[(i, j)] * (1.0 + amount * ((i + j) as f64 * 0.37).sin())
+            })
+        };
+        let check = |system: &mut ImpulseSystem, w: &Mat<f64>| {
+            let expected = reference(w, &mu, &classes, &rhs);
+            let mut x = rhs.clone();
+            system.invalidate();
+            system.solve(w, &mu, &classes, &mut x).unwrap();
+            let scale = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (a, b) in x.iter().zip(&expected) {
+                assert!((a - b).abs() <= 1e-11 * scale, "{a} vs {b}");
+            }
+        };
+        for step in 1..=5 {
+            check(&mut system, &perturbed(1e-3 * step as f64));
+        }
+        assert_eq!(system.factorizations, 1, "refined, not factored");
+        check(&mut system, &perturbed(0.8));
+        assert_eq!(system.factorizations, 2, "a large change factors afresh");
     }
 
     #[test]

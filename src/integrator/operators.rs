@@ -339,9 +339,7 @@ impl PairOperators {
                 self.set_column(contact, blocks, &coefficients, b);
             }
             for b in 0..2 * nc {
-                for a in 0..2 * nc {
-                    self.set_entry_from_columns(contact, &coefficients, a, b);
-                }
+                self.set_operator_column(contact, &coefficients, b);
             }
             return;
         }
@@ -373,15 +371,23 @@ impl PairOperators {
                 self.set_column(contact, blocks, &coefficients, c);
                 self.set_column(contact, blocks, &coefficients, nc + c);
             }
-            // Row `a` of a changed pair, and column `a` where row `b` is
-            // unchanged (a changed `b` writes it as its own row).
+            // Column `a` of `Q`, `W`, `H` (contiguous) and row `a` (strided)
+            // of each changed pair; with half of the pairs changed or more
+            // (a sliding block changes all of them) every column instead,
+            // which writes each entry once. Every entry is the same dot
+            // product either way.
+            let changed = (0..nc).filter(|&c| contact.row_changed(c)).count();
+            if 2 * changed >= nc {
+                for b in 0..2 * nc {
+                    self.set_operator_column(contact, &coefficients, b);
+                }
+                return;
+            }
             for c in (0..nc).filter(|&c| contact.row_changed(c)) {
                 for a in [c, nc + c] {
+                    self.set_operator_column(contact, &coefficients, a);
                     for b in 0..2 * nc {
                         self.set_entry_from_columns(contact, &coefficients, a, b);
-                        if !contact.row_changed(b % nc) {
-                            self.set_entry_from_columns(contact, &coefficients, b, a);
-                        }
                     }
                 }
             }
@@ -425,6 +431,43 @@ impl PairOperators {
                 crate::kernels::axpy(t, blocks.effective.col_as_slice(l), cl * effective[l]);
                 crate::kernels::axpy(t, blocks.mass.col_as_slice(l), cl * mass[l]);
             }
+        }
+    }
+
+    /// Column `b` of `Q`, `W` and `H` from column `b` of the row products
+    /// (each entry as [`set_entry_from_columns`](Self::set_entry_from_columns)
+    /// computes it, in tight loops over contiguous columns).
+    fn set_operator_column(
+        &mut self,
+        contact: &ContactSet,
+        coefficients: &HCoefficients<'_>,
+        b: usize,
+    ) {
+        let size = 2 * contact.len();
+        let columns = &self.columns;
+        let (te, tw) = (
+            columns.effective.col_as_slice(b),
+            columns.mass.col_as_slice(b),
+        );
+        let q = &mut self.q.col_as_slice_mut(b)[..size];
+        let w = &mut self.w.col_as_slice_mut(b)[..size];
+        let h = &mut self.h.col_as_slice_mut(b)[..size];
+        for (a, ((qa, wa), ha)) in q.iter_mut().zip(w.iter_mut()).zip(h.iter_mut()).enumerate() {
+            let entries = pair_row(contact, a).entries();
+            let (mut qv, mut wv) = (0.0, 0.0);
+            for &(k, ck) in entries {
+                qv += ck * te[k];
+                wv += ck * tw[k];
+            }
+            *ha = match coefficients {
+                HCoefficients::Uniform { mass, effective } => mass * wv + effective * qv,
+                HCoefficients::PerDof { .. } => {
+                    let th = columns.h.col_as_slice(b);
+                    entries.iter().map(|&(k, ck)| ck * th[k]).sum()
+                }
+            };
+            *qa = qv;
+            *wa = wv;
         }
     }
 

@@ -61,6 +61,12 @@ pub struct StepOutcome {
     pub lcp_dimension: usize,
     /// Whether `Q`, `W`, `H` were rebuilt because the rows changed.
     pub operators_rebuilt: bool,
+    /// Dense factorizations made by the step: of the LCPs' bases
+    /// ([`LcpSolution::factorizations`](crate::lcp::LcpSolution::factorizations))
+    /// and of the impulse system. 0 when every solve reused a factor or,
+    /// after the rows changed, refined with one kept from an earlier step
+    /// (`docs/performance.md`, "Surface contact").
+    pub factorizations: usize,
 }
 
 impl StepOutcome {
@@ -84,6 +90,7 @@ impl StepOutcome {
         self.normal_impulse.resize(pairs, 0.0);
         self.tangential_impulse.resize(pairs, 0.0);
         self.operators_rebuilt = false;
+        self.factorizations = 0;
         self.lcp_solves = 0;
         self.lcp_dimension = 0;
         self.lcp_pivots = 0;

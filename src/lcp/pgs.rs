@@ -256,6 +256,7 @@ impl LcpSolver for Pgs {
             *b = zi > 0.0;
         }
         solution.pivots = 0;
+        solution.factorizations = 0;
         solution.iterations = iterations;
         solution.residual = residual;
         solution.warm_started = warm;
@@ -318,6 +319,7 @@ fn block_step(
                     blocks: None,
                     covering: None,
                     matrix_version: super::problem::next_matrix_version(),
+                    continues: None,
                 },
                 lemke: Lemke::default(),
                 sol: LcpSolution::default(),
@@ -325,6 +327,7 @@ fn block_step(
         });
         sub.lcp.matrix.resize_with(k, k, |_, _| 0.0);
         sub.lcp.matrix_version = super::problem::next_matrix_version();
+        sub.lcp.continues = None;
         sub.lcp.q.resize_with(k, |_| 0.0);
         for i in 0..k {
             let mut s = work.w[start + i];

@@ -26,6 +26,11 @@ pub struct Lcp {
     /// matrix), so a solver can keep what it derived from the matrix while
     /// only `q` changes. See [`next_matrix_version`].
     pub(crate) matrix_version: u64,
+    /// The [`matrix_version`](Self::matrix_version) of the matrix this one
+    /// is a small change of (the same unknowns), if declared
+    /// ([`Lcp::continuing`]): a solver may then use what it derived from
+    /// that matrix to solve this one (and must verify the result as always).
+    pub(crate) continues: Option<u64>,
 }
 
 /// A value never handed out before, for [`Lcp::matrix_version`].
@@ -49,7 +54,44 @@ impl Lcp {
             blocks: None,
             covering: None,
             matrix_version: next_matrix_version(),
+            continues: None,
         })
+    }
+
+    /// The same problem, declared a *continuation* of `previous`: its
+    /// matrix is a small change of `previous`'s, with the same unknowns
+    /// (for example the contact LCP of the next time step after the
+    /// contact rows moved a little). On a warm start from `previous`'s
+    /// solution, [`Lemke`](super::Lemke) then keeps the equilibration and
+    /// the factorization of the previous basis and solves the new basis
+    /// system by iterative refinement with that factorization, `O(n^2)`
+    /// per step instead of a fresh `O(n^3)` factorization, falling back to
+    /// the ordinary warm start when the refinement does not converge to
+    /// round-off; the result is verified like any other (see
+    /// `docs/lcp.md`). A declaration that is wrong (a large change) costs
+    /// time, never accuracy.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidProblem`] if the dimensions differ.
+    pub fn continuing(mut self, previous: &Lcp) -> Result<Lcp, LcpError> {
+        if previous.dim() != self.dim() {
+            return Err(LcpError::InvalidProblem {
+                reason: format!(
+                    "a continuation has the dimension of the problem it continues: {} vs {}",
+                    self.dim(),
+                    previous.dim()
+                ),
+            });
+        }
+        self.continues = Some(previous.matrix_version);
+        Ok(self)
+    }
+
+    /// Whether the problem was declared a continuation of another
+    /// ([`continuing`](Self::continuing),
+    /// [`FrictionalContactLcp::reassemble`](crate::contact::FrictionalContactLcp::reassemble)).
+    pub fn is_continuation(&self) -> bool {
+        self.continues.is_some()
     }
 
     /// The same problem with its unknowns grouped in consecutive blocks of

@@ -24,6 +24,7 @@ pub struct LcpSolution {
     pub(crate) iterations: usize,
     pub(crate) residual: f64,
     pub(crate) warm_started: bool,
+    pub(crate) factorizations: usize,
 }
 
 impl LcpSolution {
@@ -70,6 +71,15 @@ impl LcpSolution {
     /// PGS: the sweeps started from the previous `z`).
     pub fn warm_started(&self) -> bool {
         self.warm_started
+    }
+
+    /// The number of dense factorizations (of a basis block) the solve
+    /// made: 0 for [`Pgs`](super::Pgs), for `q >= 0`, for a warm start
+    /// that reused the factor of the previous solve of the same matrix or,
+    /// on a [continuation](Lcp::continuing), refined with the factor kept
+    /// from an earlier matrix.
+    pub fn factorizations(&self) -> usize {
+        self.factorizations
     }
 
     /// The active set: `basic_z()[i]` is `true` when `z_i` is a basic

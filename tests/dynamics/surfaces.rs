@@ -542,3 +542,50 @@ fn a_gmsh_physical_curve_is_a_contact_surface() {
     }
     assert!(touched, "the disk never touched the block");
 }
+
+/// While the block slides every row changes at every step; the LCPs are
+/// then continuations, solved by refinement with the factor kept from an
+/// earlier step (and the impulse system likewise): the forces are those of
+/// a cold solve of the same LCP, and few steps factor anything.
+#[test]
+fn sliding_steps_refine_kept_factors_and_match_cold_solves() {
+    use contact2d::lcp::{LcpSolver, Lemke};
+    let (mut sim, _) = sliding_block(
+        KimKwak::trapezoidal(),
+        2.0,
+        0.2,
+        SurfaceMethod::NodeToSegment,
+    );
+    for _ in 0..20 {
+        sim.step().unwrap();
+    }
+    let (mut steps, mut factored, mut rebuilt) = (0, 0, 0);
+    for _ in 0..60 {
+        sim.step().unwrap();
+        let step = sim.last_step();
+        steps += 1;
+        factored += usize::from(step.factorizations > 0);
+        rebuilt += usize::from(step.operators_rebuilt);
+        let lcp = sim.last_lcp().expect("in contact");
+        let cold = Lemke::new().solve(lcp, None).unwrap();
+        let cold_normal: f64 = (0..lcp.dim() / 3).map(|k| cold.z()[3 * k]).sum();
+        let normal: f64 = step.contact.normal_force.iter().sum();
+        assert!(normal > 0.0);
+        assert!(
+            (normal - cold_normal).abs() <= 1e-9 * normal,
+            "total normal force {normal} vs {cold_normal} from a cold solve"
+        );
+        let largest = step
+            .contact
+            .normal_force
+            .iter()
+            .fold(0.0f64, |m, v| m.max(*v));
+        let cold_largest = (0..lcp.dim() / 3).fold(0.0f64, |m, k| m.max(cold.z()[3 * k]));
+        assert!((largest - cold_largest).abs() <= 1e-9 * largest);
+    }
+    assert_eq!(rebuilt, steps, "every row changes while the block slides");
+    assert!(
+        4 * factored <= steps,
+        "{factored} of {steps} sliding steps factored a dense matrix"
+    );
+}

@@ -2,6 +2,7 @@
 //! Gauss-Seidel, the frictional contact LCP, and regression cases read from
 //! `tests/data`.
 
+mod continuation;
 mod files;
 mod frictional;
 mod lemke;

@@ -325,6 +325,7 @@ impl LcpSolver for Lemke {
         let limit = self.pivot_limit(n);
         let w = &mut self.work;
         w.reserve(n);
+        w.factor.factorizations = 0;
         let q = lcp.q();
         // q >= 0: z = 0 solves the problem, no pivot.
         if (0..n).all(|i| q[i] >= 0.0) {
@@ -332,7 +333,10 @@ impl LcpSolver for Lemke {
             w.write(solution, 0, r, false);
             return Ok(());
         }
-        w.scale(lcp, self.covering.as_deref());
+        // A warm start on a continuation keeps the equilibration (and then
+        // refines with the factor it kept, below).
+        let warm = warm_start && solution.dim() == n;
+        w.scale(lcp, self.covering.as_deref(), warm);
         w.check.overflowed = false;
         let tol = self.tolerance;
         let opts = Options {
@@ -344,11 +348,22 @@ impl LcpSolver for Lemke {
             },
         };
         let mut total = 0usize;
-        if warm_start && solution.dim() == n {
+        if warm {
             // The previous basis: one factorization, and done if it solves
             // the new problem.
             w.terminal.set.clear();
             w.terminal.set.extend((0..n).filter(|&j| solution.basic[j]));
+            if w.problem.carried {
+                // A continuation: refine with the factor kept from an
+                // earlier matrix; else start over with a fresh
+                // equilibration (from here on the ordinary warm start).
+                if let Ok(r) = w.refine_previous(lcp, tol) {
+                    w.write(solution, 0, r, true);
+                    return Ok(());
+                }
+                w.problem.forget();
+                w.scale(lcp, self.covering.as_deref(), false);
+            }
             if let Ok(r) = w.polish(lcp, tol) {
                 w.write(solution, 0, r, true);
                 return Ok(());
@@ -553,8 +568,8 @@ impl Work {
     /// Copy and equilibrate the problem; a new matrix invalidates what was
     /// derived from the previous one (the block basis's inverse and the
     /// polished factor).
-    fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>) {
-        if self.problem.scale(lcp, covering) {
+    fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>, carry: bool) {
+        if self.problem.scale(lcp, covering, carry) {
             self.block.invalidate_inverse();
             self.factor.forget();
         }

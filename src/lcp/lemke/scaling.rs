@@ -31,6 +31,13 @@ pub(super) struct ScaledProblem {
     /// and factors are held: while it is the problem being solved only `q`
     /// is rescaled.
     pub(super) scaled: Option<(u64, usize)>,
+    /// Whether the factors were carried over from the matrix this one
+    /// [continues](super::super::Lcp::continuing) instead of computed for
+    /// it ([`scale`](Self::scale) with `carry`).
+    pub(super) carried: bool,
+    /// Counts the equilibrations computed afresh: the factors of two
+    /// problems are the same while it is.
+    pub(super) equilibration: u64,
     // Ruiz's iteration: the row and column maxima and the row factors of
     // the sweep.
     row_max: Vec<f64>,
@@ -63,13 +70,28 @@ impl ScaledProblem {
     /// Copy and equilibrate the problem (of dimension `self.n`). Returns
     /// `false` if it is the matrix held already (then only `q` and the
     /// covering vector are rescaled), `true` if the matrix is new.
-    pub(super) fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>) -> bool {
+    ///
+    /// With `carry`, a matrix that [continues](super::super::Lcp::continuing)
+    /// the one held keeps its row and column factors (one pass over the
+    /// matrix instead of Ruiz's sweeps; [`carried`](Self::carried) is then
+    /// set), so that a factorization of the previous equilibrated matrix
+    /// stays a preconditioner of the new one in the same coordinates.
+    pub(super) fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>, carry: bool) -> bool {
         let n = self.n;
         if self.holds(lcp) {
             self.scale_q(lcp, covering);
             return false;
         }
+        let continued =
+            matches!((self.scaled, lcp.continues), (Some((v, dim)), Some(c)) if v == c && dim == n);
+        if carry && continued {
+            self.carry(lcp);
+            self.scale_q(lcp, covering);
+            return true;
+        }
         self.scaled = None;
+        self.carried = false;
+        self.equilibration += 1;
         let am = lcp.matrix();
         let (rs, cs) = (&mut self.row_factors[..n], &mut self.column_factors[..n]);
         rs.fill(1.0);
@@ -136,6 +158,38 @@ impl ScaledProblem {
         self.scaled = Some((lcp.matrix_version, n));
         self.scale_q(lcp, covering);
         true
+    }
+
+    /// Copy the matrix of `lcp` with the factors held: `a = D1 A D2`.
+    fn carry(&mut self, lcp: &Lcp) {
+        let n = self.n;
+        let am = lcp.matrix();
+        let rs = &self.row_factors[..n];
+        for j in 0..n {
+            let cj = self.column_factors[j];
+            let dst = &mut self.a[j * n..(j + 1) * n];
+            match am.col(j).try_as_col_major() {
+                Some(src) => {
+                    for ((v, &x), &r) in dst.iter_mut().zip(src.as_slice()).zip(rs) {
+                        *v = r * x * cj;
+                    }
+                }
+                None => {
+                    let src = am.col(j);
+                    for (i, v) in dst.iter_mut().enumerate() {
+                        *v = rs[i] * src[i] * cj;
+                    }
+                }
+            }
+        }
+        self.scaled = Some((lcp.matrix_version, n));
+        self.carried = true;
+    }
+
+    /// Forget the matrix held, so that the next [`scale`](Self::scale)
+    /// equilibrates afresh.
+    pub(super) fn forget(&mut self) {
+        self.scaled = None;
     }
 
     /// `q` in the equilibrated problem, normalised, and the covering vector.

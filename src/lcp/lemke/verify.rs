@@ -25,12 +25,23 @@ pub(super) struct SharedFactor {
     /// the polish), if it holds one.
     polished: Option<u64>,
     polished_basis: Vec<usize>,
+    /// The matrix version (of a chain of [continuations](Lcp::continuing))
+    /// for which `lu`, a factor of the basis `polished_basis` of an earlier
+    /// matrix of the chain, last served as a preconditioner (or was
+    /// factored), and the equilibration it was factored in (see
+    /// [`Work::refine_previous`]).
+    preconditions: Option<u64>,
+    equilibration: u64,
+    /// Factorizations since the start of the solve (reported in the
+    /// solution).
+    pub(super) factorizations: usize,
 }
 
 impl SharedFactor {
     fn reserve(&mut self, cap: usize) {
         // Room for any basis, so that remembering one never allocates.
         self.polished = None;
+        self.preconditions = None;
         self.polished_basis.clear();
         self.polished_basis.reserve(cap + 1);
         self.lu.reserve(cap);
@@ -39,6 +50,8 @@ impl SharedFactor {
     /// The factorization, to hold another matrix than a polished basis.
     pub(super) fn take_for_other(&mut self) -> &mut DenseLu {
         self.polished = None;
+        self.preconditions = None;
+        self.factorizations += 1;
         &mut self.lu
     }
 
@@ -54,6 +67,8 @@ pub(super) struct Verification {
     /// The right-hand side and solution of the polish, and its refinement.
     rhs: Vec<f64>,
     refinement: Vec<f64>,
+    /// The iterate of [`Work::refine_previous`].
+    iterate: Vec<f64>,
     /// The polished basic values (indexed by variable).
     polished_values: Vec<f64>,
     /// The candidate solution in the original problem.
@@ -74,6 +89,7 @@ impl Verification {
         for v in [
             &mut self.rhs,
             &mut self.refinement,
+            &mut self.iterate,
             &mut self.polished_values,
             &mut self.z,
             &mut self.w,
@@ -116,6 +132,7 @@ impl Work {
         sol.iterations = 0;
         sol.residual = residual;
         sol.warm_started = warm;
+        sol.factorizations = self.factor.factorizations;
     }
 
     /// Unscale the equilibrated basic values of the terminal basis (those
@@ -182,6 +199,8 @@ impl Work {
                 }
             }
             self.factor.polished = None;
+            self.factor.preconditions = None;
+            self.factor.factorizations += 1;
             let (a, set) = (&self.problem.a, &self.terminal.set);
             if self
                 .factor
@@ -192,6 +211,8 @@ impl Work {
                 return Err(f64::INFINITY);
             }
             self.factor.polished = Some(lcp.matrix_version);
+            self.factor.preconditions = Some(lcp.matrix_version);
+            self.factor.equilibration = self.problem.equilibration;
             self.factor.polished_basis.clone_from(&self.terminal.set);
         }
         let (a, q, set) = (&self.problem.a, &self.problem.q, &self.terminal.set);
@@ -215,6 +236,89 @@ impl Work {
         }
         let r = self.candidate(lcp, false);
         if r <= tol {
+            Ok(r)
+        } else {
+            Err(r)
+        }
+    }
+
+    /// The fast path of a warm start on a [continuation](Lcp::continuing)
+    /// whose equilibration was carried over: solve `A[S,S] z_S = -q_S` for
+    /// the terminal set `S` (the previous solution's basis) by iterative
+    /// refinement preconditioned with the factor of the same basis of an
+    /// earlier matrix of the chain, `z += LU^-1 (-q_S - A[S,S] z)`, `O(m^2)`
+    /// per step, until the residual is at round-off (the criterion of
+    /// [`BlockBasis::solve_complementary`](super::block_basis::BlockBasis)),
+    /// then verify as the polish does. The contraction per step is the
+    /// relative change of the matrix since that factorization, so a step
+    /// that does not shrink the residual fourfold (or more than
+    /// `REFINEMENT_STEPS` steps) ends the attempt: `Err`, and the caller
+    /// equilibrates and factors afresh (the ordinary warm start).
+    pub(super) fn refine_previous(&mut self, lcp: &Lcp, tol: f64) -> Result<f64, f64> {
+        const REFINEMENT_STEPS: usize = 12;
+        let n = self.n;
+        let m = self.terminal.set.len();
+        let f = &self.factor;
+        let chained = f.preconditions.is_some()
+            && (f.preconditions == Some(lcp.matrix_version) || f.preconditions == lcp.continues);
+        let usable = m > 0
+            && self.problem.carried
+            && chained
+            && f.equilibration == self.problem.equilibration
+            && f.polished_basis == self.terminal.set;
+        if !usable {
+            return Err(f64::INFINITY);
+        }
+        let (a, q, set) = (&self.problem.a, &self.problem.q, &self.terminal.set);
+        let c = &mut self.check;
+        let terms = set.iter().fold(0.0f64, |t, &i| t.max(q[i].abs()));
+        let z = &mut c.iterate[..m];
+        for (zp, &i) in z.iter_mut().zip(set.iter()) {
+            *zp = -q[i];
+        }
+        self.factor.lu.solve_in_place(z);
+        let residual = &mut c.refinement[..m];
+        let mut previous = f64::INFINITY;
+        let mut converged = false;
+        for step in 0..=REFINEMENT_STEPS {
+            // residual = -q_S - A[S,S] z
+            for (r, &i) in residual.iter_mut().zip(set.iter()) {
+                *r = -q[i];
+            }
+            let mut size = 0.0f64;
+            for (&s, &zk) in set.iter().zip(z.iter()) {
+                size = size.max(zk.abs());
+                if zk != 0.0 {
+                    let column = &a[s * n..(s + 1) * n];
+                    for (r, &i) in residual.iter_mut().zip(set.iter()) {
+                        *r -= column[i] * zk;
+                    }
+                }
+            }
+            let largest = residual.iter().fold(0.0f64, |t, r| t.max(r.abs()));
+            if largest <= 64.0 * f64::EPSILON * (terms + size) {
+                converged = true;
+                break;
+            }
+            // (A NaN fails this test too.)
+            if step == REFINEMENT_STEPS || !(largest <= 0.25 * previous) {
+                break;
+            }
+            previous = largest;
+            self.factor.lu.solve_in_place(residual);
+            for (zp, r) in z.iter_mut().zip(residual.iter()) {
+                *zp += r;
+            }
+        }
+        if !converged {
+            return Err(f64::INFINITY);
+        }
+        for (p, &j) in set.iter().enumerate() {
+            c.polished_values[j] = c.iterate[p];
+        }
+        let r = self.candidate(lcp, false);
+        if r <= tol {
+            self.factor.preconditions = Some(lcp.matrix_version);
             Ok(r)
         } else {
             Err(r)

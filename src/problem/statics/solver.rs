@@ -739,6 +739,7 @@ fn empty_lcp() -> Lcp {
         blocks: None,
         covering: None,
         matrix_version: next_matrix_version(),
+        continues: None,
     }
 }
 
