@@ -427,19 +427,42 @@ impl ImpulseSystem {
         self.lu.solve_in_place(&mut self.x);
         let mut previous = f64::INFINITY;
         for _ in 0..=STEPS {
-            // other = b - A1 x, row by row, with the size of each row's terms.
+            // other = b - A1 x with the size of each row's terms: `W x`
+            // by columns (contiguous) for the rows that are rows of `W`, the
+            // constant rows (see `fill_row`) directly.
+            self.other.fill(0.0);
+            self.row.fill(0.0);
+            for (c, &xc) in self.x.iter().enumerate() {
+                if xc != 0.0 {
+                    let column = w.col_as_slice(c);
+                    crate::kernels::axpy_abs(&mut self.other, &mut self.row, column, xc, xc.abs());
+                }
+            }
             let (mut residual, mut terms): (f64, f64) = (0.0, 0.0);
             for r in 0..size {
-                fill_row(w, mu, classes, r, nc, &mut self.row);
-                let (mut v, mut scale) = (rhs[r], rhs[r].abs());
-                for (a, x) in self.row.iter().zip(&self.x) {
-                    let term = a * x;
-                    v -= term;
-                    scale += term.abs();
-                }
+                let j = if r < nc { r } else { r - nc };
+                let full = match (r < nc, classes[j]) {
+                    (_, PairClass::Open) => false,
+                    (true, _) | (false, PairClass::Stick) => true,
+                    (false, PairClass::Slip(_)) => false,
+                };
+                let (product, magnitude) = if full {
+                    (self.other[r], self.row[r])
+                } else {
+                    let scale = if w[(r, r)] > 0.0 { w[(r, r)] } else { 1.0 };
+                    let mut p = scale * self.x[r];
+                    let mut m = p.abs();
+                    if let (false, PairClass::Slip(sign)) = (r < nc, classes[j]) {
+                        let t = -mu[j] * f64::from(sign) * scale * self.x[j];
+                        p += t;
+                        m += t.abs();
+                    }
+                    (p, m)
+                };
+                let v = rhs[r] - product;
                 self.other[r] = v;
                 residual = residual.max(v.abs());
-                terms = terms.max(scale);
+                terms = terms.max(rhs[r].abs() + magnitude);
             }
             if residual <= 1e-12 * terms {
                 rhs.copy_from_slice(&self.x);

@@ -277,24 +277,27 @@ pub(crate) struct PairOperators {
     pub(crate) q: Mat<f64>,
     pub(crate) w: Mat<f64>,
     pub(crate) h: Mat<f64>,
-    /// With surface contacts: the `m x 2 nc` products of the blocks with
-    /// the rows, column `b` being `(E_c^T M*^-1 E_c) d_b` (and the same for
-    /// `M^-1`, and for `H`'s per-DOF coefficients under damping). An entry
-    /// of `Q` is then a short dot product of row `a` with column `b`, and a
-    /// changed row costs one column and `O(nc)` entries instead of
-    /// `O(nc)` double sums over both rows' entries. Empty without surfaces
-    /// (node-to-node and obstacle pairs keep their double sums, bit for
-    /// bit).
+    /// With surface contacts: the products of the blocks with the rows,
+    /// stored transposed (`2 nc x m`): row `a` is `((E_c^T M*^-1 E_c) d_a)^T`
+    /// (and the same for `M^-1`, and for `H`'s per-DOF coefficients under
+    /// damping). Since the blocks are symmetric, entry `(a, b)` of `Q` is
+    /// `d_b . t_a = sum_l c_l(b) T[a, l]` over the (at most six) entries of
+    /// row `b`: a column of `Q` is a few contiguous `y += c x` over columns
+    /// of `T`, and a changed row costs one row of `T` and `O(nc)` entries
+    /// instead of `O(nc)` double sums over both rows' entries. Empty without
+    /// surfaces (node-to-node and obstacle pairs keep their double sums, bit
+    /// for bit).
     columns: RowColumns,
 }
 
-/// The products `blocks * d_b` for every row `b` (see
-/// [`PairOperators`]); `h` only with damping.
+/// The products `blocks * d_a` for every row `a`, transposed (see
+/// [`PairOperators`]); `h` only with damping; `scratch` one product.
 #[derive(Debug)]
 struct RowColumns {
     effective: Mat<f64>,
     mass: Mat<f64>,
     h: Mat<f64>,
+    scratch: Vec<f64>,
 }
 
 impl PairOperators {
@@ -308,6 +311,7 @@ impl PairOperators {
                 effective: Mat::zeros(0, 0),
                 mass: Mat::zeros(0, 0),
                 h: Mat::zeros(0, 0),
+                scratch: Vec::new(),
             },
         }
     }
@@ -330,10 +334,11 @@ impl PairOperators {
             // Allocates at set-up only: the shapes never change afterwards.
             let (m, per_dof) = (blocks.effective.nrows(), damping.is_some());
             let columns = &mut self.columns;
-            if columns.effective.shape() != (m, 2 * nc) {
-                columns.effective = Mat::zeros(m, 2 * nc);
-                columns.mass = Mat::zeros(m, 2 * nc);
-                columns.h = Mat::zeros(if per_dof { m } else { 0 }, 2 * nc);
+            if columns.effective.shape() != (2 * nc, m) {
+                columns.effective = Mat::zeros(2 * nc, m);
+                columns.mass = Mat::zeros(2 * nc, m);
+                columns.h = Mat::zeros(2 * nc, if per_dof { m } else { 0 });
+                columns.scratch = vec![0.0; m];
             }
             for b in 0..2 * nc {
                 self.set_column(contact, blocks, &coefficients, b);
@@ -364,7 +369,7 @@ impl PairOperators {
     ) {
         let nc = contact.len();
         let coefficients = HCoefficients::new(params, dt, damping);
-        if contact.surface_count() > 0 && self.columns.effective.ncols() == 2 * nc {
+        if contact.surface_count() > 0 && self.columns.effective.nrows() == 2 * nc {
             // Every column first, so that each entry below reads current
             // columns: then it is the value `recompute` gives.
             for c in (0..nc).filter(|&c| contact.row_changed(c)) {
@@ -386,9 +391,7 @@ impl PairOperators {
             for c in (0..nc).filter(|&c| contact.row_changed(c)) {
                 for a in [c, nc + c] {
                     self.set_operator_column(contact, &coefficients, a);
-                    for b in 0..2 * nc {
-                        self.set_entry_from_columns(contact, &coefficients, a, b);
-                    }
+                    self.set_operator_row(contact, &coefficients, a);
                 }
             }
             return;
@@ -403,40 +406,55 @@ impl PairOperators {
         }
     }
 
-    /// Column `b` of the row products: `blocks * d_b` (the blocks are
+    /// Row `a` of the row products: `(blocks * d_a)^T` (the blocks are
     /// symmetric, so their columns `l` of the row's entries are summed).
     fn set_column(
         &mut self,
         contact: &ContactSet,
         blocks: &ContactDofBlocks,
         coefficients: &HCoefficients<'_>,
-        b: usize,
+        a: usize,
     ) {
-        let row = pair_row(contact, b);
+        let row = pair_row(contact, a);
         let columns = &mut self.columns;
-        for (t, block) in [
+        let t = &mut columns.scratch;
+        for (tt, block) in [
             (&mut columns.effective, &blocks.effective),
             (&mut columns.mass, &blocks.mass),
         ] {
-            let t = t.col_as_slice_mut(b);
-            t.iter_mut().for_each(|x| *x = 0.0);
-            for &(l, cl) in row.entries() {
-                crate::kernels::axpy(t, block.col_as_slice(l), cl);
+            // The first term as a product (what `axpy` gives it from zero).
+            match row.entries().split_first() {
+                Some((&(l, cl), rest)) => {
+                    for (x, &v) in t.iter_mut().zip(block.col_as_slice(l)) {
+                        *x = cl * v;
+                    }
+                    for &(l, cl) in rest {
+                        crate::kernels::axpy(t, block.col_as_slice(l), cl);
+                    }
+                }
+                None => t.fill(0.0),
+            }
+            for (l, &v) in t.iter().enumerate() {
+                tt[(a, l)] = v;
             }
         }
         if let HCoefficients::PerDof { mass, effective } = coefficients {
-            let t = columns.h.col_as_slice_mut(b);
             t.iter_mut().for_each(|x| *x = 0.0);
             for &(l, cl) in row.entries() {
                 crate::kernels::axpy(t, blocks.effective.col_as_slice(l), cl * effective[l]);
                 crate::kernels::axpy(t, blocks.mass.col_as_slice(l), cl * mass[l]);
             }
+            for (l, &v) in t.iter().enumerate() {
+                columns.h[(a, l)] = v;
+            }
         }
     }
 
-    /// Column `b` of `Q`, `W` and `H` from column `b` of the row products
-    /// (each entry as [`set_entry_from_columns`](Self::set_entry_from_columns)
-    /// computes it, in tight loops over contiguous columns).
+    /// Column `b` of `Q`, `W` and `H`: `sum_l c_l(b) T[:, l]` over the
+    /// entries of row `b`, in contiguous `y += c x` loops (plain products
+    /// and sums, no fused multiply-add, so that
+    /// [`set_operator_row`](Self::set_operator_row) gives each entry bit
+    /// for bit).
     fn set_operator_column(
         &mut self,
         contact: &ContactSet,
@@ -444,63 +462,71 @@ impl PairOperators {
         b: usize,
     ) {
         let size = 2 * contact.len();
+        let entries = pair_row(contact, b).entries();
         let columns = &self.columns;
-        let (te, tw) = (
-            columns.effective.col_as_slice(b),
-            columns.mass.col_as_slice(b),
-        );
         let q = &mut self.q.col_as_slice_mut(b)[..size];
         let w = &mut self.w.col_as_slice_mut(b)[..size];
-        let h = &mut self.h.col_as_slice_mut(b)[..size];
-        for (a, ((qa, wa), ha)) in q.iter_mut().zip(w.iter_mut()).zip(h.iter_mut()).enumerate() {
-            let entries = pair_row(contact, a).entries();
-            let (mut qv, mut wv) = (0.0, 0.0);
-            for &(k, ck) in entries {
-                qv += ck * te[k];
-                wv += ck * tw[k];
+        q.fill(0.0);
+        w.fill(0.0);
+        for &(l, cl) in entries {
+            let (te, tw) = (
+                &columns.effective.col_as_slice(l)[..size],
+                &columns.mass.col_as_slice(l)[..size],
+            );
+            for ((qa, wa), (&e, &m)) in q.iter_mut().zip(w.iter_mut()).zip(te.iter().zip(tw)) {
+                *qa += cl * e;
+                *wa += cl * m;
             }
-            *ha = match coefficients {
-                HCoefficients::Uniform { mass, effective } => mass * wv + effective * qv,
-                HCoefficients::PerDof { .. } => {
-                    let th = columns.h.col_as_slice(b);
-                    entries.iter().map(|&(k, ck)| ck * th[k]).sum()
+        }
+        let h = &mut self.h.col_as_slice_mut(b)[..size];
+        match coefficients {
+            HCoefficients::Uniform { mass, effective } => {
+                for ((ha, &qa), &wa) in h.iter_mut().zip(q.iter()).zip(w.iter()) {
+                    *ha = mass * wa + effective * qa;
                 }
-            };
-            *qa = qv;
-            *wa = wv;
+            }
+            HCoefficients::PerDof { .. } => {
+                h.fill(0.0);
+                for &(l, cl) in entries {
+                    for (ha, &t) in h.iter_mut().zip(&columns.h.col_as_slice(l)[..size]) {
+                        *ha += cl * t;
+                    }
+                }
+            }
         }
     }
 
-    /// Entry `(a, b)` of `Q`, `W` and `H` from row `a` and column `b` of
-    /// the row products.
-    fn set_entry_from_columns(
+    /// Row `a` of `Q`, `W` and `H`: each entry `(a, b)` the sum that
+    /// [`set_operator_column`](Self::set_operator_column) forms for it,
+    /// in the same order.
+    fn set_operator_row(
         &mut self,
         contact: &ContactSet,
         coefficients: &HCoefficients<'_>,
         a: usize,
-        b: usize,
     ) {
-        let row_a = pair_row(contact, a);
         let columns = &self.columns;
-        let (te, tw) = (
-            columns.effective.col_as_slice(b),
-            columns.mass.col_as_slice(b),
-        );
-        let (mut q, mut w) = (0.0, 0.0);
-        for &(k, ck) in row_a.entries() {
-            q += ck * te[k];
-            w += ck * tw[k];
-        }
-        let h = match coefficients {
-            HCoefficients::Uniform { mass, effective } => mass * w + effective * q,
-            HCoefficients::PerDof { .. } => {
-                let th = columns.h.col_as_slice(b);
-                row_a.entries().iter().map(|&(k, ck)| ck * th[k]).sum()
+        for b in 0..2 * contact.len() {
+            let entries = pair_row(contact, b).entries();
+            let (mut q, mut w) = (0.0, 0.0);
+            for &(l, cl) in entries {
+                q += cl * columns.effective[(a, l)];
+                w += cl * columns.mass[(a, l)];
             }
-        };
-        self.q[(a, b)] = q;
-        self.w[(a, b)] = w;
-        self.h[(a, b)] = h;
+            let h = match coefficients {
+                HCoefficients::Uniform { mass, effective } => mass * w + effective * q,
+                HCoefficients::PerDof { .. } => {
+                    let mut h = 0.0;
+                    for &(l, cl) in entries {
+                        h += cl * columns.h[(a, l)];
+                    }
+                    h
+                }
+            };
+            self.q[(a, b)] = q;
+            self.w[(a, b)] = w;
+            self.h[(a, b)] = h;
+        }
     }
 
     /// Entry `(a, b)` of `Q`, `W` and `H` (rows `a < nc` are normal rows,

@@ -8,6 +8,7 @@ use super::super::{Lcp, LcpError, LcpSolution};
 use super::block_basis::WarmCover;
 use super::path::{Options, Outcome};
 use super::Work;
+use crate::kernels;
 use crate::linalg::DenseLu;
 
 /// Rounds of repair of a terminal basis that fails verification (see
@@ -67,8 +68,10 @@ pub(super) struct Verification {
     /// The right-hand side and solution of the polish, and its refinement.
     rhs: Vec<f64>,
     refinement: Vec<f64>,
-    /// The iterate of [`Work::refine_previous`].
+    /// The iterate of [`Work::refine_previous`], and its `A[S,S]`
+    /// (column-major, `m x m`).
     iterate: Vec<f64>,
+    basis_block: Vec<f64>,
     /// The polished basic values (indexed by variable).
     polished_values: Vec<f64>,
     /// The candidate solution in the original problem.
@@ -95,6 +98,9 @@ impl Verification {
             &mut self.w,
         ] {
             v.resize(cap + 1, 0.0);
+        }
+        if self.basis_block.len() < cap * cap {
+            self.basis_block.resize(cap * cap, 0.0);
         }
         self.set_backup.resize(cap + 1, 0);
         self.set_backup.clear();
@@ -272,6 +278,14 @@ impl Work {
         let (a, q, set) = (&self.problem.a, &self.problem.q, &self.terminal.set);
         let c = &mut self.check;
         let terms = set.iter().fold(0.0f64, |t, &i| t.max(q[i].abs()));
+        // A[S,S], gathered once: each step is then a contiguous product.
+        let block = &mut c.basis_block[..m * m];
+        for (k, &s) in set.iter().enumerate() {
+            let column = &a[s * n..(s + 1) * n];
+            for (b, &i) in block[k * m..(k + 1) * m].iter_mut().zip(set.iter()) {
+                *b = column[i];
+            }
+        }
         let z = &mut c.iterate[..m];
         for (zp, &i) in z.iter_mut().zip(set.iter()) {
             *zp = -q[i];
@@ -286,13 +300,10 @@ impl Work {
                 *r = -q[i];
             }
             let mut size = 0.0f64;
-            for (&s, &zk) in set.iter().zip(z.iter()) {
+            for (k, &zk) in z.iter().enumerate() {
                 size = size.max(zk.abs());
                 if zk != 0.0 {
-                    let column = &a[s * n..(s + 1) * n];
-                    for (r, &i) in residual.iter_mut().zip(set.iter()) {
-                        *r -= column[i] * zk;
-                    }
+                    kernels::axpy(residual, &block[k * m..(k + 1) * m], -zk);
                 }
             }
             let largest = residual.iter().fold(0.0f64, |t, r| t.max(r.abs()));
