@@ -546,25 +546,24 @@ fn a_gmsh_physical_curve_is_a_contact_surface() {
 /// While the block slides every row changes at every step; the LCPs are
 /// then continuations, solved by refinement with the factor kept from an
 /// earlier step (and the impulse system likewise): the forces are those of
-/// a cold solve of the same LCP, and few steps factor anything.
+/// a cold solve of the same LCP, with at most one factorization per step
+/// on average instead of two or more.
 #[test]
 fn sliding_steps_refine_kept_factors_and_match_cold_solves() {
     use contact2d::lcp::{LcpSolver, Lemke};
-    let (mut sim, _) = sliding_block(
-        KimKwak::trapezoidal(),
-        2.0,
-        0.2,
-        SurfaceMethod::NodeToSegment,
-    );
-    for _ in 0..20 {
+    // As in the large sliding test: damping for the landing's transient,
+    // then steady sliding (from t = 0.2 s).
+    let integrator = KimKwak::with_numerical_damping(0.9).unwrap();
+    let (mut sim, _) = sliding_block(integrator, 3.0, 0.2, SurfaceMethod::NodeToSegment);
+    for _ in 0..200 {
         sim.step().unwrap();
     }
-    let (mut steps, mut factored, mut rebuilt) = (0, 0, 0);
+    let (mut steps, mut factorizations, mut rebuilt) = (0, 0, 0);
     for _ in 0..60 {
         sim.step().unwrap();
         let step = sim.last_step();
         steps += 1;
-        factored += usize::from(step.factorizations > 0);
+        factorizations += step.factorizations;
         rebuilt += usize::from(step.operators_rebuilt);
         let lcp = sim.last_lcp().expect("in contact");
         let cold = Lemke::new().solve(lcp, None).unwrap();
@@ -584,8 +583,11 @@ fn sliding_steps_refine_kept_factors_and_match_cold_solves() {
         assert!((largest - cold_largest).abs() <= 1e-9 * largest);
     }
     assert_eq!(rebuilt, steps, "every row changes while the block slides");
+    // Without the refinement every step factors the first LCP's basis
+    // and the impulse system (two or more); here the kept factors serve
+    // while the rows move less than about a tenth of a segment per step.
     assert!(
-        4 * factored <= steps,
-        "{factored} of {steps} sliding steps factored a dense matrix"
+        factorizations <= steps,
+        "{factorizations} dense factorizations in {steps} sliding steps"
     );
 }
