@@ -469,7 +469,7 @@ impl ImpulseSystem {
                 return true;
             }
             // (A NaN fails this test too.)
-            if !(residual <= 0.25 * previous) {
+            if residual.is_nan() || residual > 0.25 * previous {
                 return false;
             }
             previous = residual;

@@ -312,7 +312,7 @@ impl Work {
                 break;
             }
             // (A NaN fails this test too.)
-            if step == REFINEMENT_STEPS || !(largest <= 0.25 * previous) {
+            if step == REFINEMENT_STEPS || largest.is_nan() || largest > 0.25 * previous {
                 break;
             }
             previous = largest;
