@@ -1,8 +1,14 @@
 //! # Example 2 of Kim & Kwak (1996): oblique impact of a plate on a rigid wall
 //!
 //! ```text
-//! cargo run --release --example oblique_plate [-- --out DIR]
+//! cargo run --release --example oblique_plate [-- --out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed] [--damping a,b] [--refine R] [--refine-mesh R] [--refine-time R]
 //! ```
+//!
+//! `--refine R` runs the mesh-convergence study of `docs/validation.md`:
+//! R times the elements in each direction and dt / R (the paper's Courant
+//! number; `contact2d::paper::oblique_plate_refined`); `--refine-mesh R`
+//! and `--refine-time R` refine only the mesh or only the time step.
+//! Without them the run is the paper's, bit for bit.
 //!
 //! ## The model
 //!
@@ -69,6 +75,10 @@ fn run() -> Result<(), Box<dyn Error>> {
     let options = Options::from_args()?;
     let root = options.root.join("oblique_plate");
     let t_end = plate::STEPS as f64 * plate::TIME_STEP;
+    let refinement = options.mesh_refinement;
+    // Point A, the bottom-centre node, is node (and pair) 8 R.
+    let point_a = plate::POINT_A * refinement;
+    let dt = options.time_step(plate::TIME_STEP);
     let mut ux_curves = vec![];
     let mut uy_curves = vec![];
     let mut shapes = vec![];
@@ -77,12 +87,13 @@ fn run() -> Result<(), Box<dyn Error>> {
     for mu in plate::FRICTIONS {
         let run = format!("mu{mu:.1}");
         let directory = root.join(&run);
-        let mut simulation = options.apply(paper::oblique_plate(mu)?)?.build()?;
+        let builder = paper::oblique_plate_refined(mu, refinement)?.time_step(dt);
+        let mut simulation = options.apply(builder)?.build()?;
         let mass = simulation.momentum()[0] / plate::INITIAL_VELOCITY[0];
         let mut recorder = Recorder::new(
             &directory,
             &simulation,
-            vec![Probe::new("A", plate::BODY, plate::POINT_A)],
+            vec![Probe::new("A", plate::BODY, point_a)],
         )?
         .with_vtk(VtkOutput::named("plate"))?;
 
@@ -114,11 +125,11 @@ fn run() -> Result<(), Box<dyn Error>> {
             recorder.record(s);
             output_time += writing.elapsed();
             let a = s
-                .node_displacement(plate::BODY, plate::POINT_A)
+                .node_displacement(plate::BODY, point_a)
                 .expect("A exists");
             ux.push((s.time(), a[0] * 1e3));
             uy.push((s.time(), a[1] * 1e3));
-            let a_in_contact = s.last_step().contact.status[plate::POINT_A] != PairStatus::Open;
+            let a_in_contact = s.last_step().contact.status[point_a] != PairStatus::Open;
             if a_in_contact && contact_of_a.0.is_none() {
                 contact_of_a.0 = Some(s.time() - s.time_step());
             }
@@ -131,7 +142,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             if wanted.clone().any(|&t| (s.time() - t).abs() < 1e-9) {
                 let mut panel = floor_panel(s, String::new());
                 // Pair j is bottom node j, so A's mark is that of its pair.
-                panel.nodes[plate::POINT_A].label = "A";
+                panel.nodes[point_a].label = "A";
                 snapshots.push(Snapshot {
                     time: s.time(),
                     panel,
@@ -148,7 +159,7 @@ fn run() -> Result<(), Box<dyn Error>> {
 
         // The summary for this mu.
         let a = simulation
-            .node_displacement(plate::BODY, plate::POINT_A)
+            .node_displacement(plate::BODY, point_a)
             .expect("A exists");
         // The rebound: vertical momentum over mass (the mass: initial
         // momentum over initial velocity).
@@ -168,6 +179,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             a[1] * 1e3
         );
         println!("  {}", options.scheme());
+        if !options.unrefined() {
+            println!("  {}", options.resolution());
+        }
         println!("  rebound velocity (momentum / mass): {rebound:.4} m/s (continuum without friction: 0.1000)");
         println!(
             "  mean contact pressure over [0, 2H/c = 0.08 s]: {:.1} Pa (bar theory 1000 Pa); largest energy gain of one step {largest_gain:.2e} of the initial energy",
@@ -228,7 +242,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     // answers: every node slides at 0.1 m/s, and the bottom of a bar that
     // hits the wall at 0.1 m/s rests on it for 2 H / c = 0.08 s and then
     // leaves at 0.1 m/s (the literal scheme's rebound is slower, see above).
-    let times = (0..=plate::STEPS).map(|i| i as f64 * plate::TIME_STEP);
+    let times = (0..=plate::STEPS * options.time_refinement).map(|i| i as f64 * dt);
     let sliding: Vec<_> = times.clone().map(|t| (t, 0.1 * t * 1e3)).collect();
     let rebound = |t: f64| 0.1 * (t - 0.08).max(0.0) * 1e3;
     let bar: Vec<_> = times.map(|t| (t, rebound(t))).collect();

@@ -1,8 +1,14 @@
 //! # Example 1 of Kim & Kwak (1996): longitudinal impact of two elastic rods
 //!
 //! ```text
-//! cargo run --release --example rod_impact [-- --out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed]
+//! cargo run --release --example rod_impact [-- --out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed] [--damping a,b] [--refine R] [--refine-mesh R] [--refine-time R]
 //! ```
+//!
+//! `--refine R` runs the mesh-convergence study of `docs/validation.md`:
+//! R times the elements in each direction and dt / R (the paper's Courant
+//! number; `contact2d::paper::rod_impact_refined`); `--refine-mesh R` and
+//! `--refine-time R` refine only the mesh or only the time step. Without
+//! them the run is the paper's, bit for bit.
 //!
 //! ## The model
 //!
@@ -60,7 +66,8 @@ use contact2d::prelude::*;
 use contact2d::reference::{two_bars, Bar, TwoBarImpactFacts};
 
 /// Pair 0 is the face node at y = 0 (the edge), pair 3 the one at y = 0.01
-/// (the centre line).
+/// (the centre line), on the paper's mesh; pair `3 R` on a mesh refined R
+/// times.
 const EDGE_PAIR: usize = 0;
 const CENTRE_PAIR: usize = 3;
 
@@ -71,6 +78,9 @@ fn main() -> std::process::ExitCode {
 fn run() -> Result<(), Box<dyn Error>> {
     let options = Options::from_args()?;
     let root = options.root.join("rod_impact");
+    let refinement = options.mesh_refinement;
+    let centre_pair = CENTRE_PAIR * refinement;
+    let dt = options.time_step(rods::TIME_STEP);
     let runs = [
         ("undamped", KimKwak::trapezoidal()),
         (
@@ -94,7 +104,8 @@ fn run() -> Result<(), Box<dyn Error>> {
 
     for (run, integrator) in runs {
         let directory = root.join(run);
-        let mut simulation = options.apply(paper::rod_impact(integrator)?)?.build()?;
+        let builder = paper::rod_impact_refined(integrator, refinement)?.time_step(dt);
+        let mut simulation = options.apply(builder)?.build()?;
 
         // Rod 2's (body 1) face node (0, j) is the partner of pair j.
         let rod2 = simulation.bodies()[1].mesh();
@@ -103,15 +114,15 @@ fn run() -> Result<(), Box<dyn Error>> {
                 .ok_or("rod 2 is a structured mesh")
         };
         let probes = vec![
-            Probe::new("b2_centre", rods::ROD_2, face_node(CENTRE_PAIR)?),
+            Probe::new("b2_centre", rods::ROD_2, face_node(centre_pair)?),
             Probe::new("b2_edge", rods::ROD_2, face_node(EDGE_PAIR)?),
         ];
         let mut recorder = Recorder::new(&directory, &simulation, probes)?
-            .with_vtk(VtkOutput::named("rods").with_step_interval(4))?;
+            .with_vtk(VtkOutput::named("rods").with_step_interval(4 * options.time_refinement))?;
         recorder.record(&simulation);
 
         // What the figures and the summary need, collected per step.
-        let face_height = rods::WIDTH / rods::ELEMENTS_1.1 as f64;
+        let face_height = rods::WIDTH / (rods::ELEMENTS_1.1 * refinement) as f64;
         let area = rods::WIDTH * rods::THICKNESS;
         let mut times = vec![];
         let mut centre_stress = vec![];
@@ -119,13 +130,18 @@ fn run() -> Result<(), Box<dyn Error>> {
         let mut statuses = vec![];
         let mut plateau_impulse = 0.0;
         let mut first_release = None;
+        // The middle of the unloading: the total contact force falls below
+        // half of bar theory's plateau (after the first 20 us, which the
+        // force takes to build up and settle).
+        let half_plateau = 0.5 * facts.contact_stress * area;
+        let mut half_unloaded = None;
         let mut gap_opening = None;
         let mut separation = None;
         let mut previous_gap = 0.0;
         let mut reclosure = None;
         let mut worst_residual: f64 = 0.0;
         let mut pivots = 0;
-        let opening_threshold = 1e-3 * rods::INITIAL_VELOCITY * rods::TIME_STEP;
+        let opening_threshold = 1e-3 * rods::INITIAL_VELOCITY * dt;
         let mut output_time = std::time::Duration::ZERO;
 
         let started = Instant::now();
@@ -139,7 +155,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             // Nodal contact stress: the centre node carries a face height of
             // h_y, the edge node half of it (nodal forces of a uniform pressure).
             times.push(t);
-            centre_stress.push(pn[CENTRE_PAIR] / (face_height * rods::THICKNESS));
+            centre_stress.push(pn[centre_pair] / (face_height * rods::THICKNESS));
             edge_stress.push(pn[EDGE_PAIR] / (0.5 * face_height * rods::THICKNESS));
             statuses.push(step.contact.status.clone());
 
@@ -154,6 +170,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             if first_release.is_none() && !in_contact {
                 first_release = Some(t - dt);
             }
+            if half_unloaded.is_none() && t - dt > 20e-6 && pn.iter().sum::<f64>() < half_plateau {
+                half_unloaded = Some(t - dt);
+            }
             let opened = step.contact.gap.iter().any(|&g| g > opening_threshold);
             if gap_opening.is_none() && opened {
                 gap_opening = Some(t - dt);
@@ -163,7 +182,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             }
             // The faces separate for good when they move apart at more than
             // half the impact speed (before that they creep apart slowly).
-            let gap = step.contact.gap[CENTRE_PAIR];
+            let gap = step.contact.gap[centre_pair];
             if separation.is_none() && (gap - previous_gap) / dt > 0.5 * rods::INITIAL_VELOCITY {
                 separation = Some(t - dt);
             }
@@ -195,6 +214,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             integrator.beta()
         );
         println!("  {}", options.scheme());
+        if !options.unrefined() {
+            println!("  {}", options.resolution());
+        }
         line_chart(
             &directory.join("contact_stress"),
             &LineChart {
@@ -211,7 +233,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             },
         )?;
         // Figure 5: status of every contact pair over time.
-        let map_title = format!("Contact status of the 7 face pairs ({run})");
+        let pairs = simulation.contact().pairs().len();
+        let map_title = format!("Contact status of the {pairs} face pairs ({run})");
+        let map_axis = format!("contact pair (0: y = 0 ... {}: y = 0.02 m)", pairs - 1);
         let times_us: Vec<f64> = times.iter().map(|&t| micro(t)).collect();
         status_map(
             &directory.join("status_map"),
@@ -219,7 +243,7 @@ fn run() -> Result<(), Box<dyn Error>> {
                 labels: [
                     &map_title,
                     "time (us)",
-                    "contact pair (0: y = 0 ... 6: y = 0.02 m)",
+                    &map_axis,
                 ],
                 start_time: 0.0,
                 times: &times_us,
@@ -251,6 +275,11 @@ fn run() -> Result<(), Box<dyn Error>> {
         println!(
             "  first release (all pairs open): {}   bar theory {:.2} us",
             us(first_release),
+            facts.release_time * 1e6
+        );
+        println!(
+            "  force below half the plateau:   {}   bar theory {:.2} us",
+            us(half_unloaded),
             facts.release_time * 1e6
         );
         println!("  gap starts to grow:             {}", us(gap_opening));

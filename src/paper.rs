@@ -9,8 +9,8 @@
 //!
 //! | problem | bodies | pairs | DOFs | dt | steps |
 //! |---|---|---|---|---|---|
-//! | [`rod_impact`] | two rods, 60x6 and 30x6 Q4 | 7 node-to-node, mu = 0.1 | 1288 | 0.621 us | 242 |
-//! | [`oblique_plate`] | one plate, 16x8 Q4 | 17 node-to-wall | 306 | 5 ms | 40 |
+//! | [`rod_impact`] ([`rod_impact_refined`]) | two rods, 60x6 and 30x6 Q4 | 7 node-to-node, mu = 0.1 | 1288 | 0.621 us | 242 |
+//! | [`oblique_plate`] ([`oblique_plate_refined`]) | one plate, 16x8 Q4 | 17 node-to-wall | 306 | 5 ms | 40 |
 //! | [`round_plate`] | one plate with an arc bottom, 8x8 Q4 | 9 node-to-wall, mu = 0.1 | 162 | 10 us | 300 |
 
 use crate::contact::Friction;
@@ -154,10 +154,23 @@ pub mod round {
 /// `(0, j)`, `j = 0..6` from `y = 0` up, with normal `(-1, 0)` (the outward
 /// normal of rod 2) and `mu = 0.1`; `gap0 = 0` exactly.
 pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, Error> {
+    rod_impact_refined(integrator, 1)
+}
+
+/// Example 1 refined `refinement` times in each direction: `60 r x 6 r`
+/// and `30 r x 6 r` elements of side `h / r`, `dt = 0.621 us / r` (the
+/// same Courant number), `6 r + 1` face pairs (pair `j` at `y = j h_y / r`);
+/// `refinement = 1` is [`rod_impact`] bit for bit (and `0` is taken as 1).
+/// The mesh-convergence study of `docs/validation.md` runs it.
+pub fn rod_impact_refined(
+    integrator: KimKwak,
+    refinement: usize,
+) -> Result<DynamicContactProblemBuilder, Error> {
     use rods::*;
-    let h = ELEMENT_SIZE;
-    let (n1x, ny) = ELEMENTS_1;
-    let (n2x, _) = ELEMENTS_2;
+    let r = refinement.max(1);
+    let h = ELEMENT_SIZE / r as f64;
+    let (n1x, ny) = (ELEMENTS_1.0 * r, ELEMENTS_1.1 * r);
+    let n2x = ELEMENTS_2.0 * r;
     let dy = WIDTH / ny as f64;
     // Node positions as multiples of h (not an interpolation between the
     // rods' ends), so that rod 1's face nodes sit at x = 0 exactly.
@@ -191,7 +204,7 @@ pub fn rod_impact(integrator: KimKwak) -> Result<DynamicContactProblemBuilder, E
             Friction::coulomb(FRICTION)?,
         )
         .integrator(integrator)
-        .time_step(TIME_STEP))
+        .time_step(TIME_STEP / r as f64))
 }
 
 /// Example 2 with friction coefficient `mu` (the paper's runs: 0, 0.1, 0.4).

@@ -22,7 +22,7 @@ pub fn exit_code(result: Result<(), Box<dyn std::error::Error>>) -> std::process
 }
 
 /// The usage line of the paper examples.
-const USAGE: &str = "usage: [--out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed] [--damping a,b]   (results go to DIR/<example>/<run>/, default out/)";
+const USAGE: &str = "usage: [--out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed] [--damping a,b] [--refine R] [--refine-mesh R] [--refine-time R]   (results go to DIR/<example>/<run>/, default out/)";
 
 /// The command line of the examples: where results go and which scheme
 /// runs (the paper's by default).
@@ -36,6 +36,12 @@ pub struct Options {
     pub mass: MassMatrix,
     /// `--damping a,b`: Rayleigh damping `C = a M + b K` for every body.
     pub damping: Option<(f64, f64)>,
+    /// `--refine R` (both below) or `--refine-mesh R`: R times the paper's
+    /// elements in each direction (default 1, the paper's mesh).
+    pub mesh_refinement: usize,
+    /// `--refine R` or `--refine-time R`: the paper's time step over R
+    /// (default 1). `--refine R` keeps the Courant number of the paper.
+    pub time_refinement: usize,
 }
 
 impl Options {
@@ -47,6 +53,8 @@ impl Options {
             impact: ImpactCorrection::Paper,
             mass: MassMatrix::Consistent,
             damping: None,
+            mesh_refinement: 1,
+            time_refinement: 1,
         };
         while let Some(arg) = args.next() {
             let mut value = |what: &str| args.next().ok_or(format!("{arg} needs {what}; {USAGE}"));
@@ -88,6 +96,23 @@ impl Options {
                         }
                     }
                 }
+                "--refine" | "--refine-mesh" | "--refine-time" => {
+                    let text = value("a positive integer R")?;
+                    let r = match text.parse::<usize>() {
+                        Ok(r) if r >= 1 => r,
+                        _ => {
+                            return Err(format!(
+                                "{arg} needs a positive integer, got {text:?}; {USAGE}"
+                            ))
+                        }
+                    };
+                    if arg != "--refine-time" {
+                        options.mesh_refinement = r;
+                    }
+                    if arg != "--refine-mesh" {
+                        options.time_refinement = r;
+                    }
+                }
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other:?}; {USAGE}")),
             }
@@ -111,6 +136,27 @@ impl Options {
             None => builder,
         };
         Ok(builder.integrator(settings))
+    }
+
+    /// The time step of a run refined by the options: `paper_dt / R_time`
+    /// (exactly `paper_dt` without refinement).
+    pub fn time_step(&self, paper_dt: f64) -> f64 {
+        paper_dt / self.time_refinement as f64
+    }
+
+    /// Whether the run is the paper's resolution (no `--refine*`).
+    pub fn unrefined(&self) -> bool {
+        self.mesh_refinement == 1 && self.time_refinement == 1
+    }
+
+    /// The resolution that runs, for the summary line.
+    pub fn resolution(&self) -> String {
+        format!(
+            "resolution: {} x the paper's elements in each direction, dt = the paper's / {}{}",
+            self.mesh_refinement,
+            self.time_refinement,
+            if self.unrefined() { " (the paper's)" } else { "" }
+        )
     }
 
     /// The scheme that runs, for the summary line.

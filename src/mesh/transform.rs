@@ -73,6 +73,22 @@ impl Mesh {
         Ok(mesh)
     }
 
+    /// A copy with the given nodes at new coordinates (`(node, position)`,
+    /// node numbers valid), everything else kept, validated again: the
+    /// strain-free adjustment of initially penetrating contact nodes
+    /// (`DynamicContactProblemBuilder::adjust_initial_penetration`) moves
+    /// a few boundary nodes this way.
+    pub(crate) fn with_nodes_at(&self, moved: &[(usize, [f64; 2])]) -> Result<Mesh, MeshError> {
+        let mut nodes = self.nodes.clone();
+        for &(node, position) in moved {
+            nodes[node] = position;
+        }
+        let mut mesh = Mesh::validated(nodes, self.elements.clone(), self.structured)?;
+        mesh.node_sets = self.node_sets.clone();
+        mesh.edge_sets = self.edge_sets.clone();
+        Ok(mesh)
+    }
+
     /// The mesh moved by `offset`.
     ///
     /// # Errors

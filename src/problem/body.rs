@@ -221,6 +221,13 @@ impl Body {
         &self.mesh
     }
 
+    /// Replace the mesh by one with the same numbering (the adjustment of
+    /// initially penetrating nodes moves reference coordinates).
+    pub(super) fn set_mesh(&mut self, mesh: Mesh) {
+        debug_assert_eq!(mesh.num_nodes(), self.mesh.num_nodes());
+        self.mesh = mesh;
+    }
+
     /// The material.
     pub fn material(&self) -> &Material {
         &self.material

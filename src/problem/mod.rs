@@ -28,6 +28,7 @@
 //! # Ok(()) }
 //! ```
 
+mod adjust;
 mod body;
 mod energies;
 mod loads;
@@ -39,6 +40,7 @@ mod statics;
 mod validate;
 
 pub use crate::contact::BodyId;
+pub use adjust::InitialAdjustment;
 pub use body::Body;
 pub use energies::Energies;
 pub use loads::{Load, Motion, MotionKind, Region, TimeFunction};
@@ -54,6 +56,7 @@ use crate::contact::{
 };
 use crate::integrator::{Integrator, KimKwak, RayleighDamping};
 use crate::lcp::{LcpSolver, Lemke};
+use crate::mesh::MeshError;
 use crate::Error;
 
 /// A problem definition that is not valid, found by
@@ -180,6 +183,29 @@ pub enum ProblemError {
         /// Every penetrating pair, in pair order.
         pairs: Vec<Penetration>,
     },
+    /// [`DynamicContactProblemBuilder::adjust_initial_penetration`] would
+    /// move a node onto its counterpart so far that an element of its body
+    /// inverts or collapses (the penetration is deeper than the element is
+    /// thick there).
+    #[error(
+        "adjusting the initial penetration of body {body}: moving node {node} (pair {pair}) \
+         by {depth:.3e} onto its counterpart makes the mesh invalid ({error}); the node is \
+         deeper inside than its element is thick: move the body out before building, or \
+         use a finer mesh near the contact"
+    )]
+    AdjustmentInvalidatesMesh {
+        /// The body whose mesh the move invalidates.
+        body: usize,
+        /// The moved node of the offending element (the deepest, if
+        /// several of its nodes moved).
+        node: usize,
+        /// The pair that asked for the move.
+        pair: usize,
+        /// How far the node would move (its penetration depth).
+        depth: f64,
+        /// What the mesh check found.
+        error: MeshError,
+    },
 }
 
 /// The entry point of the high-level API; see the [module documentation](self).
@@ -242,6 +268,7 @@ pub struct DynamicContactProblemBuilder {
     time_step: Option<f64>,
     solver: Option<Box<dyn LcpSolver>>,
     allow_initial_penetration: bool,
+    adjust_initial_penetration: bool,
     start_from_equilibrium: bool,
 }
 
@@ -258,6 +285,7 @@ impl std::fmt::Debug for DynamicContactProblemBuilder {
             .field("time_step", &self.time_step)
             .field("solver", &self.solver)
             .field("allow_initial_penetration", &self.allow_initial_penetration)
+            .field("adjust_initial_penetration", &self.adjust_initial_penetration)
             .field("start_from_equilibrium", &self.start_from_equilibrium)
             .finish()
     }
@@ -453,8 +481,57 @@ impl DynamicContactProblemBuilder {
     /// (the impulses close the whole gap at once, so the body leaves with
     /// a velocity it did not have). Meant for meshes that overlap by
     /// round-off or by construction where that energy does not matter.
+    /// To remove an overlap without adding energy, see
+    /// [`adjust_initial_penetration`](Self::adjust_initial_penetration).
     pub fn allow_initial_penetration(mut self) -> Self {
         self.allow_initial_penetration = true;
+        self
+    }
+
+    /// Remove initial penetrations without strain and without energy (the
+    /// strain-free adjustment of Abaqus's `ADJUST` and LS-DYNA's initial
+    /// penetration check): before anything is assembled, the first node of
+    /// every obstacle or node-to-node pair that starts inside its
+    /// counterpart (deeper than round-off, as
+    /// [`ProblemError::InitialPenetration`] counts it) moves along the
+    /// pair's normal onto the counterpart. What moves is the mesh's
+    /// reference coordinate, not the displacement: the body starts
+    /// unstrained, with the velocity it was given, touching instead of
+    /// overlapping, so no energy is created. The matrices and loads are
+    /// those of the adjusted mesh; [`Simulation::initial_adjustments`]
+    /// lists what moved (node, body, distance).
+    ///
+    /// A node in a surface contact is not moved (its master point would
+    /// move with it); such a pair is still refused, or accepted with
+    /// [`allow_initial_penetration`](Self::allow_initial_penetration).
+    /// Nodes are moved with the initial displacement and the prescribed
+    /// values, not the value at `t = 0` of a prescribed [`Motion`].
+    ///
+    /// ```
+    /// use contact2d::prelude::*;
+    /// # fn main() -> Result<(), contact2d::Error> {
+    /// // A plate whose bottom is 2 mm below the floor y = 0.
+    /// let mesh = Mesh::rectangle([0.0, -0.002], [0.08, 0.04], 4, 2)?;
+    /// let bottom = mesh.edge_nodes(Edge::Bottom)?;
+    /// let soft = Isotropic { youngs_modulus: 1e4, poissons_ratio: 0.0, density: 1e4 };
+    /// let mut builder = DynamicContactProblem::builder();
+    /// let plate = builder.add_body(Body::new(mesh, Material::plane_stress(soft, 0.01)?));
+    /// let simulation = builder
+    ///     .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, 0.0)
+    ///     .time_step(1e-3)
+    ///     .adjust_initial_penetration()
+    ///     .build()?;
+    /// let moved = simulation.initial_adjustments();
+    /// assert_eq!(moved.len(), 5);
+    /// assert!(moved.iter().all(|m| (m.distance - 0.002).abs() < 1e-12 && m.to[1] == 0.0));
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// # Errors (from [`build`](Self::build))
+    /// [`ProblemError::AdjustmentInvalidatesMesh`] if a move inverts or
+    /// collapses an element, naming the body, the node and its depth.
+    pub fn adjust_initial_penetration(mut self) -> Self {
+        self.adjust_initial_penetration = true;
         self
     }
 
@@ -509,9 +586,10 @@ impl DynamicContactProblemBuilder {
             time_step,
             solver,
             allow_initial_penetration,
+            adjust_initial_penetration,
             start_from_equilibrium,
         } = self;
-        let bodies: Vec<Body> = bodies
+        let mut bodies: Vec<Body> = bodies
             .into_iter()
             .map(|body| match (body.rayleigh_damping(), rayleigh_damping) {
                 (None, Some([a, b])) => body.with_rayleigh_damping(a, b),
@@ -572,52 +650,61 @@ impl DynamicContactProblemBuilder {
                 }
             }
         }
-        // Loads: their nodal forces once, here.
-        let mut compiled = Vec::new();
-        for (b, body) in bodies.iter().enumerate() {
-            let offset = dof_map.body_dof_range(b).start;
-            let (mesh, material) = (body.mesh(), body.material());
-            if let Some(g) = body.gravity().or(gravity) {
-                let weight = Load::acceleration(g);
-                compiled.push(loads::compile_load(
-                    &weight,
-                    b,
-                    usize::MAX,
-                    mesh,
-                    material,
-                    offset,
-                )?);
+        // Loads: their nodal forces once, here (again if the adjustment
+        // below moves nodes: areas and edge lengths change).
+        let compile_loads = |bodies: &[Body]| -> Result<Vec<_>, Error> {
+            let mut compiled = Vec::new();
+            for (b, body) in bodies.iter().enumerate() {
+                let offset = dof_map.body_dof_range(b).start;
+                let (mesh, material) = (body.mesh(), body.material());
+                if let Some(g) = body.gravity().or(gravity) {
+                    let weight = Load::acceleration(g);
+                    compiled.push(loads::compile_load(
+                        &weight,
+                        b,
+                        usize::MAX,
+                        mesh,
+                        material,
+                        offset,
+                    )?);
+                }
+                for (index, load) in body.loads().iter().enumerate() {
+                    compiled.push(loads::compile_load(load, b, index, mesh, material, offset)?);
+                }
             }
-            for (index, load) in body.loads().iter().enumerate() {
-                compiled.push(loads::compile_load(load, b, index, mesh, material, offset)?);
-            }
-        }
-
-        // Contact pairs.
-        let (contact_pairs, surfaces, request_of_pair) =
-            validate::resolve_pairs(&bodies, &obstacles, &pairs)?;
-        let node_dofs = |n: BodyNode| {
-            let reference = bodies[n.body].mesh().nodes()[n.node];
-            let global = [0, 1].map(|c| {
-                dof_map
-                    .global_dof(n.body, n.node, c)
-                    .expect("node validated by ContactSet")
-            });
-            NodeDofs {
-                reference,
-                global,
-                free: global.map(|g| dof_map.free_index(g)),
-            }
+            Ok(compiled)
         };
-        let mut contact = ContactSet::with_surfaces(
-            contact_pairs,
-            surfaces,
-            obstacles,
-            |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
-            node_dofs,
-        )
-        .map_err(|error| validate::from_contact_set(&pairs, &request_of_pair, error))?;
-        validate::check_pair_geometry(&bodies, &contact, &pairs, &request_of_pair)?;
+        let mut compiled = compile_loads(&bodies)?;
+
+        // Contact pairs (made again from the adjusted meshes).
+        let make_contact = |bodies: &[Body]| -> Result<(ContactSet, Vec<usize>), Error> {
+            let (contact_pairs, surfaces, request_of_pair) =
+                validate::resolve_pairs(bodies, &obstacles, &pairs)?;
+            let node_dofs = |n: BodyNode| {
+                let reference = bodies[n.body].mesh().nodes()[n.node];
+                let global = [0, 1].map(|c| {
+                    dof_map
+                        .global_dof(n.body, n.node, c)
+                        .expect("node validated by ContactSet")
+                });
+                NodeDofs {
+                    reference,
+                    global,
+                    free: global.map(|g| dof_map.free_index(g)),
+                }
+            };
+            let contact = ContactSet::with_surfaces(
+                contact_pairs,
+                surfaces,
+                obstacles.clone(),
+                |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
+                node_dofs,
+            )
+            .map_err(|error| validate::from_contact_set(&pairs, &request_of_pair, error))?;
+            validate::check_pair_geometry(bodies, &contact, &pairs, &request_of_pair)?;
+            Ok((contact, request_of_pair))
+        };
+        let (mut contact, mut request_of_pair) = make_contact(&bodies)?;
 
         // Initial state.
         let mut displacement_all = vec![0.0; dof_map.num_dofs()];
@@ -630,6 +717,20 @@ impl DynamicContactProblemBuilder {
         for (dof, value) in dof_map.prescribed().collect::<Vec<_>>() {
             displacement_all[dof] = value;
             velocity_all[dof] = 0.0;
+        }
+
+        // The strain-free adjustment: the gaps of a throw-away contact set
+        // updated to the initial displacement say which nodes to move;
+        // the meshes change, and with them the contact set and the loads.
+        let mut initial_adjustments = Vec::new();
+        if adjust_initial_penetration {
+            contact.update(&displacement_all);
+            let penetrating = validate::initial_penetrations(&bodies, &contact, &request_of_pair);
+            initial_adjustments = adjust::adjust_penetrations(&mut bodies, &contact, &penetrating)?;
+            (contact, request_of_pair) = make_contact(&bodies)?;
+            if !initial_adjustments.is_empty() {
+                compiled = compile_loads(&bodies)?;
+            }
         }
 
         // The redistributed mass takes the mass off the contact nodes: the
@@ -722,6 +823,7 @@ impl DynamicContactProblemBuilder {
             displacement_all,
             velocity_all,
         )?;
+        simulation.initial_adjustments = initial_adjustments;
         if start_from_equilibrium {
             simulation.start_from_equilibrium()?;
         }

@@ -129,6 +129,8 @@ pub struct Simulation {
     pub(super) initial_energy: f64,
     /// Per-body nodal masses and mass matrices, for the per-body results.
     body_masses: Vec<BodyMass>,
+    /// The nodes the builder moved onto their counterparts.
+    pub(super) initial_adjustments: Vec<super::InitialAdjustment>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -189,6 +191,7 @@ impl Simulation {
             energies: Energies::default(),
             initial_energy: 0.0,
             body_masses,
+            initial_adjustments: Vec::new(),
         };
         if let Err(NonFiniteLoadValue(dof, value)) = simulation.evaluate_loads(0.0, true) {
             let (body, node, component) = simulation.locate(dof);

@@ -11,6 +11,7 @@ mod filter;
 mod free_flight;
 mod hertz;
 mod impact_laws;
+mod initial_adjustment;
 mod invalid;
 mod loads;
 mod motion;
