@@ -255,6 +255,42 @@ fn example_2_rebounds_faster_with_redistributed_mass() {
     assert!(pressure > paper_pressure && (pressure - 1000.0).abs() < 0.04 * 1000.0);
 }
 
+/// Example 2 (mu = 0, the paper's scheme) refined `r` times in space and
+/// time: the mean contact pressure over [0, 2H/c] and the rebound velocity.
+fn refined_plate(r: usize) -> (f64, f64) {
+    use contact2d::paper::{self, plate};
+    let mut sim = paper::oblique_plate_refined(0.0, r)
+        .unwrap()
+        .build()
+        .unwrap();
+    let m = sim.momentum()[0] / plate::INITIAL_VELOCITY[0];
+    let mut impulse = 0.0;
+    for _ in 0..plate::STEPS * r {
+        let outcome = sim.step().unwrap();
+        let force: f64 = outcome.contact.normal_force.iter().sum();
+        let phi: f64 = outcome.normal_impulse.iter().sum();
+        if sim.time() <= 0.08 + 1e-9 {
+            impulse += force * sim.time_step() + phi;
+        }
+    }
+    let pressure = impulse / (0.08 * plate::WIDTH * plate::THICKNESS);
+    (pressure, sim.momentum()[1] / m)
+}
+
+#[test]
+fn example_2_converges_to_bar_theory_under_refinement() {
+    // Measured (docs/validation.md): 959.8 Pa and 0.0920 m/s at R = 1,
+    // 974.6 Pa and 0.0954 m/s at R = 2 (983.9 / 0.0972 at 4, 989.9 /
+    // 0.0983 at 8): the shortfall is the discretization's.
+    let (p1, v1) = refined_plate(1);
+    let (p2, v2) = refined_plate(2);
+    eprintln!("R = 1: {p1:.1} Pa, {v1:.4} m/s; R = 2: {p2:.1} Pa, {v2:.4} m/s");
+    let (e1, e2) = ((p1 - 1000.0).abs(), (p2 - 1000.0).abs());
+    assert!(e2 < 0.7 * e1, "pressure errors {e1} -> {e2}");
+    let (r1, r2) = ((v1 - 0.1).abs(), (v2 - 0.1).abs());
+    assert!(r2 < 0.7 * r1, "rebound errors {r1} -> {r2}");
+}
+
 #[test]
 fn example_3_has_no_closing_spikes_with_redistributed_mass() {
     use contact2d::paper::{self, round};

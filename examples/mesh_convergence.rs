@@ -1,0 +1,181 @@
+//! # Mesh convergence of Examples 1 and 2 against bar theory
+//!
+//! ```text
+//! cargo run --release --example mesh_convergence [-- --out DIR] [--impact ...] [--mass ...] [--refine RMAX]
+//! ```
+//!
+//! Runs Example 1 (two rods, mu = 0.1, trapezoidal rule) and Example 2
+//! (the plate on a rigid wall, mu = 0) on the paper's mesh and refined
+//! R = 2, 4, ... up to RMAX (default 4) times in each direction with
+//! dt / R (the paper's Courant number; `contact2d::paper::rod_impact_refined`
+//! and `oblique_plate_refined`), with the scheme the options choose (the
+//! paper's by default), and prints per R what `docs/validation.md`
+//! tabulates: for Example 1 the mean contact stress over [0, 2 L2/c0], the
+//! first release (all pairs open) and the time the total contact force
+//! falls below half of bar theory's plateau; for Example 2 the mean
+//! contact pressure over [0, 2H/c] and the rebound velocity.
+//!
+//! Figures, in `out/mesh_convergence/`: `rods_contact_stress` (the mean
+//! contact stress of the face, total normal force over the face area,
+//! against time, per R, with bar theory) and `plate_contact_pressure`
+//! (Example 2's mean pressure, total normal force and impulses over the
+//! bottom area, per R, with bar theory's 1000 Pa until 2H/c). R = 8 takes
+//! a few minutes for Example 1.
+
+mod common;
+
+use std::error::Error;
+
+use common::model::Options;
+use common::plot::{line_chart, LineChart, LineStyle, Series};
+use contact2d::paper::{self, plate, rods};
+use contact2d::prelude::*;
+
+fn main() -> std::process::ExitCode {
+    common::model::exit_code(run())
+}
+
+/// Example 1 refined `r` times: (times, mean face stress) and the summary
+/// numbers (mean stress over the plateau, first release, half unloaded).
+fn rods_run(options: &Options, r: usize) -> Result<(Vec<(f64, f64)>, [f64; 3]), Box<dyn Error>> {
+    let builder = paper::rod_impact_refined(KimKwak::trapezoidal(), r)?;
+    let mut simulation = options.apply(builder)?.build()?;
+    let area = rods::WIDTH * rods::THICKNESS;
+    let release = rods::bar_theory_release();
+    let half = 0.5 * rods::bar_theory_stress() * area;
+    let (mut curve, mut plateau_impulse) = (vec![(0.0, 0.0)], 0.0);
+    let (mut first_release, mut half_unloaded) = (f64::NAN, f64::NAN);
+    // To 60 us: past the release, before the faces separate.
+    simulation.run_until(60e-6, |s| {
+        let step = s.last_step();
+        let (t, dt) = (s.time(), s.time_step());
+        let force: f64 = step.contact.normal_force.iter().sum();
+        let phi: f64 = step.normal_impulse.iter().sum();
+        // The impulses act at the step's start; drawn as a force over it.
+        curve.push((t * 1e6, (force + phi / dt) / area * 1e-6));
+        let overlap = (t.min(release) - (t - dt)).max(0.0);
+        plateau_impulse += (force * overlap + phi * overlap / dt) / area;
+        let open = step.contact.status.iter().all(|&p| p == PairStatus::Open);
+        if first_release.is_nan() && open {
+            first_release = t - dt;
+        }
+        if half_unloaded.is_nan() && t - dt > 20e-6 && force < half {
+            half_unloaded = t - dt;
+        }
+    })?;
+    Ok((curve, [plateau_impulse / release, first_release, half_unloaded]))
+}
+
+/// Example 2 (mu = 0) refined `r` times: (times, mean pressure) and the
+/// summary numbers (mean pressure over [0, 2H/c], rebound velocity).
+fn plate_run(options: &Options, r: usize) -> Result<(Vec<(f64, f64)>, [f64; 2]), Box<dyn Error>> {
+    let builder = paper::oblique_plate_refined(0.0, r)?;
+    let mut simulation = options.apply(builder)?.build()?;
+    let mass = simulation.momentum()[0] / plate::INITIAL_VELOCITY[0];
+    let area = plate::WIDTH * plate::THICKNESS;
+    let (mut curve, mut impulse) = (vec![(0.0, 0.0)], 0.0);
+    let t_end = plate::STEPS as f64 * plate::TIME_STEP;
+    simulation.run_until(t_end, |s| {
+        let step = s.last_step();
+        let force: f64 = step.contact.normal_force.iter().sum();
+        let phi: f64 = step.normal_impulse.iter().sum();
+        curve.push((s.time(), (force + phi / s.time_step()) / area));
+        if s.time() <= 0.08 + 1e-9 {
+            impulse += force * s.time_step() + phi;
+        }
+    })?;
+    let pressure = impulse / (0.08 * area);
+    Ok((curve, [pressure, simulation.momentum()[1] / mass]))
+}
+
+fn run() -> Result<(), Box<dyn Error>> {
+    let options = Options::from_args()?;
+    // `--refine RMAX` is the finest level here (default 4).
+    let finest = if options.mesh_refinement > 1 {
+        options.mesh_refinement
+    } else {
+        4
+    };
+    let levels: Vec<usize> = std::iter::successors(Some(1), |r| Some(2 * r))
+        .take_while(|&r| r <= finest)
+        .collect();
+    let root = options.root.join("mesh_convergence");
+    std::fs::create_dir_all(&root)?;
+    println!("Mesh convergence of Examples 1 and 2 (R x the elements, dt / R); {}", options.scheme());
+    let style = |k: usize| [LineStyle::Dotted, LineStyle::Dashed, LineStyle::Solid][k.min(2)];
+
+    let theory = (rods::bar_theory_stress(), rods::bar_theory_release());
+    println!(
+        "Example 1 (bar theory: {:.3} MPa, release {:.2} us)",
+        theory.0 * 1e-6,
+        theory.1 * 1e6
+    );
+    let mut curves = vec![];
+    for &r in &levels {
+        let (curve, [stress, release, half]) = rods_run(&options, r)?;
+        let error = |x: f64, reference: f64| 100.0 * (x - reference) / reference;
+        println!(
+            "  R = {r}: mean stress {:.3} MPa ({:+.2} %), first release {:.2} us ({:+.1} %), half unloaded {:.2} us ({:+.1} %)",
+            stress * 1e-6,
+            error(stress, theory.0),
+            release * 1e6,
+            error(release, theory.1),
+            half * 1e6,
+            error(half, theory.1)
+        );
+        curves.push((format!("R = {r}"), curve));
+    }
+    let bar = vec![
+        (0.0, theory.0 * 1e-6),
+        (theory.1 * 1e6, theory.0 * 1e-6),
+        (theory.1 * 1e6, 0.0),
+        (60.0, 0.0),
+    ];
+    line_chart(
+        &root.join("rods_contact_stress"),
+        &LineChart {
+            labels: [
+                "Example 1: mean contact stress of the face (total normal force / area), refined R times",
+                "time (us)",
+                "mean contact stress (MPa)",
+            ],
+            series: curves
+                .iter()
+                .enumerate()
+                .map(|(k, (name, points))| Series::new(name, points.clone(), style(k)))
+                .chain([Series::new("bar theory", bar, LineStyle::Solid)])
+                .collect(),
+        },
+    )?;
+
+    println!("Example 2, mu = 0 (bar theory: 1000 Pa over [0, 2H/c = 0.08 s], rebound 0.1 m/s)");
+    let mut curves = vec![];
+    for &r in &levels {
+        let (curve, [pressure, rebound]) = plate_run(&options, r)?;
+        println!(
+            "  R = {r}: mean pressure {pressure:.1} Pa ({:+.2} %), rebound {rebound:.4} m/s ({:+.1} %)",
+            0.1 * (pressure - 1000.0),
+            100.0 * (rebound - 0.1) / 0.1
+        );
+        curves.push((format!("R = {r}"), curve));
+    }
+    let bar = vec![(0.0, 1000.0), (0.08, 1000.0), (0.08, 0.0), (0.2, 0.0)];
+    line_chart(
+        &root.join("plate_contact_pressure"),
+        &LineChart {
+            labels: [
+                "Example 2 (mu = 0): mean contact pressure (total normal force / area), refined R times",
+                "time (s)",
+                "mean contact pressure (Pa)",
+            ],
+            series: curves
+                .iter()
+                .enumerate()
+                .map(|(k, (name, points))| Series::new(name, points.clone(), style(k)))
+                .chain([Series::new("bar theory", bar, LineStyle::Solid)])
+                .collect(),
+        },
+    )?;
+    println!("figures in {}", root.display());
+    Ok(())
+}
