@@ -35,10 +35,57 @@ fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
 }
 
+/// Example 1 with Poisson's ratio `nu` (the paper's 0.3, or 0: no lateral
+/// coupling, the rods are then exactly one-dimensional bars), refined `r`
+/// times, frictionless when `nu = 0`.
+fn rods(
+    nu: f64,
+    r: usize,
+) -> Result<contact2d::problem::DynamicContactProblemBuilder, Box<dyn Error>> {
+    if nu == rods::POISSONS_RATIO {
+        return Ok(paper::rod_impact_refined(KimKwak::trapezoidal(), r)?);
+    }
+    let h = rods::ELEMENT_SIZE / r as f64;
+    let (n1, n2, ny) = (
+        rods::ELEMENTS_1.0 * r,
+        rods::ELEMENTS_2.0 * r,
+        rods::ELEMENTS_1.1 * r,
+    );
+    let dy = rods::WIDTH / ny as f64;
+    let rod1 = Mesh::structured(n1, ny, |i, j| [(i as f64 - n1 as f64) * h, j as f64 * dy])?;
+    let rod2 = Mesh::structured(n2, ny, |i, j| [i as f64 * h, j as f64 * dy])?;
+    let steel = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: rods::YOUNGS_MODULUS,
+            poissons_ratio: nu,
+            density: rods::DENSITY,
+        },
+        rods::THICKNESS,
+    )?;
+    let pairs = rod1
+        .edge_nodes(Edge::Right)?
+        .into_iter()
+        .zip(rod2.edge_nodes(Edge::Left)?)
+        .collect();
+    let mut builder = DynamicContactProblem::builder();
+    let a = builder
+        .add_body(Body::new(rod1, steel).with_initial_velocity([rods::INITIAL_VELOCITY, 0.0]));
+    let b = builder.add_body(Body::new(rod2, steel));
+    // One element crossed per step at the bar speed, as the paper's dt.
+    let c = (rods::YOUNGS_MODULUS / ((1.0 - nu * nu) * rods::DENSITY)).sqrt();
+    Ok(builder
+        .node_to_node(a, b, pairs, [-1.0, 0.0], 0.0)
+        .time_step(h / c))
+}
+
 /// Example 1 refined `r` times: (times, mean face stress) and the summary
 /// numbers (mean stress over the plateau, first release, half unloaded).
-fn rods_run(options: &Options, r: usize) -> Result<(Vec<(f64, f64)>, [f64; 3]), Box<dyn Error>> {
-    let builder = paper::rod_impact_refined(KimKwak::trapezoidal(), r)?;
+fn rods_run(
+    options: &Options,
+    nu: f64,
+    r: usize,
+) -> Result<(Vec<(f64, f64)>, [f64; 3]), Box<dyn Error>> {
+    let builder = rods(nu, r)?;
     let mut simulation = options.apply(builder)?.build()?;
     let area = rods::WIDTH * rods::THICKNESS;
     let release = rods::bar_theory_release();
@@ -63,7 +110,10 @@ fn rods_run(options: &Options, r: usize) -> Result<(Vec<(f64, f64)>, [f64; 3]), 
             half_unloaded = t - dt;
         }
     })?;
-    Ok((curve, [plateau_impulse / release, first_release, half_unloaded]))
+    Ok((
+        curve,
+        [plateau_impulse / release, first_release, half_unloaded],
+    ))
 }
 
 /// Example 2 (mu = 0) refined `r` times: (times, mean pressure) and the
@@ -101,7 +151,10 @@ fn run() -> Result<(), Box<dyn Error>> {
         .collect();
     let root = options.root.join("mesh_convergence");
     std::fs::create_dir_all(&root)?;
-    println!("Mesh convergence of Examples 1 and 2 (R x the elements, dt / R); {}", options.scheme());
+    println!(
+        "Mesh convergence of Examples 1 and 2 (R x the elements, dt / R); {}",
+        options.scheme()
+    );
     let style = |k: usize| [LineStyle::Dotted, LineStyle::Dashed, LineStyle::Solid][k.min(2)];
 
     let theory = (rods::bar_theory_stress(), rods::bar_theory_release());
@@ -112,7 +165,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     );
     let mut curves = vec![];
     for &r in &levels {
-        let (curve, [stress, release, half]) = rods_run(&options, r)?;
+        let (curve, [stress, release, half]) = rods_run(&options, rods::POISSONS_RATIO, r)?;
         let error = |x: f64, reference: f64| 100.0 * (x - reference) / reference;
         println!(
             "  R = {r}: mean stress {:.3} MPa ({:+.2} %), first release {:.2} us ({:+.1} %), half unloaded {:.2} us ({:+.1} %)",
@@ -147,6 +200,23 @@ fn run() -> Result<(), Box<dyn Error>> {
                 .collect(),
         },
     )?;
+
+    // With nu = 0 (and mu = 0) nothing couples the directions: the rods
+    // are one-dimensional bars, and bar theory is the continuum limit.
+    println!("Example 1 with nu = 0 and mu = 0 (exactly one-dimensional rods):");
+    for &r in &levels {
+        let (_, [stress, release, half]) = rods_run(&options, 0.0, r)?;
+        let error = |x: f64, reference: f64| 100.0 * (x - reference) / reference;
+        println!(
+            "  R = {r}: mean stress {:.3} MPa ({:+.2} %), first release {:.2} us ({:+.1} %), half unloaded {:.2} us ({:+.1} %)",
+            stress * 1e-6,
+            error(stress, theory.0),
+            release * 1e6,
+            error(release, theory.1),
+            half * 1e6,
+            error(half, theory.1)
+        );
+    }
 
     println!("Example 2, mu = 0 (bar theory: 1000 Pa over [0, 2H/c = 0.08 s], rebound 0.1 m/s)");
     let mut curves = vec![];

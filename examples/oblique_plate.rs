@@ -124,9 +124,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             let writing = Instant::now();
             recorder.record(s);
             output_time += writing.elapsed();
-            let a = s
-                .node_displacement(plate::BODY, point_a)
-                .expect("A exists");
+            let a = s.node_displacement(plate::BODY, point_a).expect("A exists");
             ux.push((s.time(), a[0] * 1e3));
             uy.push((s.time(), a[1] * 1e3));
             let a_in_contact = s.last_step().contact.status[point_a] != PairStatus::Open;

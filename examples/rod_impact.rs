@@ -240,11 +240,7 @@ fn run() -> Result<(), Box<dyn Error>> {
         status_map(
             &directory.join("status_map"),
             &StatusMap {
-                labels: [
-                    &map_title,
-                    "time (us)",
-                    &map_axis,
-                ],
+                labels: [&map_title, "time (us)", &map_axis],
                 start_time: 0.0,
                 times: &times_us,
                 status: &statuses,

@@ -155,7 +155,11 @@ impl Options {
             "resolution: {} x the paper's elements in each direction, dt = the paper's / {}{}",
             self.mesh_refinement,
             self.time_refinement,
-            if self.unrefined() { " (the paper's)" } else { "" }
+            if self.unrefined() {
+                " (the paper's)"
+            } else {
+                ""
+            }
         )
     }
 

@@ -70,7 +70,10 @@ pub(super) fn adjust_penetrations(
         if distance <= 0.0 {
             continue;
         }
-        let to = [from[0] + distance * normal[0], from[1] + distance * normal[1]];
+        let to = [
+            from[0] + distance * normal[0],
+            from[1] + distance * normal[1],
+        ];
         adjustments.push(InitialAdjustment {
             pair: p.pair,
             node: p.node,

@@ -285,7 +285,10 @@ impl std::fmt::Debug for DynamicContactProblemBuilder {
             .field("time_step", &self.time_step)
             .field("solver", &self.solver)
             .field("allow_initial_penetration", &self.allow_initial_penetration)
-            .field("adjust_initial_penetration", &self.adjust_initial_penetration)
+            .field(
+                "adjust_initial_penetration",
+                &self.adjust_initial_penetration,
+            )
             .field("start_from_equilibrium", &self.start_from_equilibrium)
             .finish()
     }

@@ -74,7 +74,9 @@ fn adjusted_nodes_touch_the_floor_and_gain_no_energy() {
         assert!(gaps.iter().all(|&g| g >= -1e-12 * SUNK), "{gaps:?}");
         assert_eq!(simulation.energies().elastic, 0.0);
         let change = largest_energy_change(&mut simulation, 100);
-        eprintln!("adjusted, {velocity:?}, {mass:?}: largest |E/E0 - 1| over 100 steps {change:.2e}");
+        eprintln!(
+            "adjusted, {velocity:?}, {mass:?}: largest |E/E0 - 1| over 100 steps {change:.2e}"
+        );
         assert!(change <= 1e-12, "{velocity:?}, {mass:?}: {change:e}");
     }
 }
@@ -121,7 +123,10 @@ fn an_adjustment_that_inverts_an_element_is_refused() {
             assert!(node <= 4, "a bottom node, got {node}");
             assert!((depth - 0.03).abs() < 1e-12, "{depth}");
             let message = result.unwrap_err().to_string();
-            assert!(message.contains("body 0") && message.contains("node"), "{message}");
+            assert!(
+                message.contains("body 0") && message.contains("node"),
+                "{message}"
+            );
         }
         other => panic!("expected AdjustmentInvalidatesMesh, got {other:?}"),
     }
