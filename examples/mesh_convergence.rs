@@ -31,6 +31,9 @@ use common::plot::{line_chart, LineChart, LineStyle, Series};
 use contact2d::paper::{self, plate, rods};
 use contact2d::prelude::*;
 
+/// A curve of (time, value) and the run's summary numbers.
+type Run<const N: usize> = Result<(Vec<(f64, f64)>, [f64; N]), Box<dyn Error>>;
+
 fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
 }
@@ -80,11 +83,7 @@ fn rods(
 
 /// Example 1 refined `r` times: (times, mean face stress) and the summary
 /// numbers (mean stress over the plateau, first release, half unloaded).
-fn rods_run(
-    options: &Options,
-    nu: f64,
-    r: usize,
-) -> Result<(Vec<(f64, f64)>, [f64; 3]), Box<dyn Error>> {
+fn rods_run(options: &Options, nu: f64, r: usize) -> Run<3> {
     let builder = rods(nu, r)?;
     let mut simulation = options.apply(builder)?.build()?;
     let area = rods::WIDTH * rods::THICKNESS;
@@ -118,7 +117,7 @@ fn rods_run(
 
 /// Example 2 (mu = 0) refined `r` times: (times, mean pressure) and the
 /// summary numbers (mean pressure over [0, 2H/c], rebound velocity).
-fn plate_run(options: &Options, r: usize) -> Result<(Vec<(f64, f64)>, [f64; 2]), Box<dyn Error>> {
+fn plate_run(options: &Options, r: usize) -> Run<2> {
     let builder = paper::oblique_plate_refined(0.0, r)?;
     let mut simulation = options.apply(builder)?.build()?;
     let mass = simulation.momentum()[0] / plate::INITIAL_VELOCITY[0];
