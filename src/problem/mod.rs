@@ -51,9 +51,7 @@ pub use statics::{QuasiStatic, RigidMode, RigidMotion, StaticError, StaticSoluti
 pub use validate::Penetration;
 
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
-use crate::contact::{
-    BodyNode, ContactError, ContactSet, Counterpart, NodeDofs, Obstacle, Surface, SurfaceMethod,
-};
+use crate::contact::{ContactError, Counterpart, Obstacle, Surface, SurfaceMethod};
 use crate::integrator::{Integrator, KimKwak, RayleighDamping};
 use crate::lcp::{LcpSolver, Lemke};
 use crate::mesh::MeshError;
@@ -491,24 +489,19 @@ impl DynamicContactProblemBuilder {
         self
     }
 
-    /// Remove initial penetrations without strain and without energy (the
-    /// strain-free adjustment of Abaqus's `ADJUST` and LS-DYNA's initial
-    /// penetration check): before anything is assembled, the first node of
-    /// every obstacle or node-to-node pair that starts inside its
-    /// counterpart (deeper than round-off, as
-    /// [`ProblemError::InitialPenetration`] counts it) moves along the
-    /// pair's normal onto the counterpart. What moves is the mesh's
-    /// reference coordinate, not the displacement: the body starts
-    /// unstrained, with the velocity it was given, touching instead of
-    /// overlapping, so no energy is created. The matrices and loads are
-    /// those of the adjusted mesh; [`Simulation::initial_adjustments`]
-    /// lists what moved (node, body, distance).
-    ///
-    /// A node in a surface contact is not moved (its master point would
-    /// move with it); such a pair is still refused, or accepted with
-    /// [`allow_initial_penetration`](Self::allow_initial_penetration).
-    /// Nodes are moved with the initial displacement and the prescribed
-    /// values, not the value at `t = 0` of a prescribed [`Motion`].
+    /// Remove initial penetrations without strain or energy (the
+    /// strain-free adjustment of Abaqus's `ADJUST`, LS-DYNA's initial
+    /// penetration check): before assembly, the first node of every
+    /// obstacle or node-to-node pair that starts inside its counterpart
+    /// (as [`ProblemError::InitialPenetration`] counts it) moves along the
+    /// pair's normal onto it. The mesh's reference coordinates move, not
+    /// the displacement: the body starts unstrained, with its given
+    /// velocity, touching instead of overlapping, so no energy is created.
+    /// Matrices and loads are the adjusted mesh's;
+    /// [`Simulation::initial_adjustments`] lists the moves. Surface pairs
+    /// are not moved (still refused, or accepted with
+    /// [`allow_initial_penetration`](Self::allow_initial_penetration)), and
+    /// a prescribed [`Motion`]'s value at `t = 0` is not counted.
     ///
     /// ```
     /// use contact2d::prelude::*;
@@ -680,33 +673,8 @@ impl DynamicContactProblemBuilder {
         let mut compiled = compile_loads(&bodies)?;
 
         // Contact pairs (made again from the adjusted meshes).
-        let make_contact = |bodies: &[Body]| -> Result<(ContactSet, Vec<usize>), Error> {
-            let (contact_pairs, surfaces, request_of_pair) =
-                validate::resolve_pairs(bodies, &obstacles, &pairs)?;
-            let node_dofs = |n: BodyNode| {
-                let reference = bodies[n.body].mesh().nodes()[n.node];
-                let global = [0, 1].map(|c| {
-                    dof_map
-                        .global_dof(n.body, n.node, c)
-                        .expect("node validated by ContactSet")
-                });
-                NodeDofs {
-                    reference,
-                    global,
-                    free: global.map(|g| dof_map.free_index(g)),
-                }
-            };
-            let contact = ContactSet::with_surfaces(
-                contact_pairs,
-                surfaces,
-                obstacles.clone(),
-                |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
-                node_dofs,
-            )
-            .map_err(|error| validate::from_contact_set(&pairs, &request_of_pair, error))?;
-            validate::check_pair_geometry(bodies, &contact, &pairs, &request_of_pair)?;
-            Ok((contact, request_of_pair))
-        };
+        let make_contact =
+            |bodies: &[Body]| validate::contact_set(bodies, &obstacles, &pairs, &dof_map);
         let (mut contact, mut request_of_pair) = make_contact(&bodies)?;
 
         // Initial state.

@@ -2,8 +2,9 @@
 //! (its number and builder method), the pair, the body and the node.
 
 use super::{Body, PairRequest, ProblemError};
+use crate::assembly::DofMap;
 use crate::contact::{
-    BodyNode, ContactError, ContactPair, ContactSet, Counterpart, Friction, Obstacle,
+    BodyNode, ContactError, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
     SurfacePairing,
 };
 use crate::mesh::coincident_boundary_nodes;
@@ -235,6 +236,41 @@ pub(super) fn resolve_pairs(
     }
     request_of_pair.extend(request_of_surface_pair);
     Ok((pairs, surfaces, request_of_pair))
+}
+
+/// The contact set of the requests on the bodies' current meshes, checked
+/// ([`resolve_pairs`], [`ContactSet::with_surfaces`],
+/// [`check_pair_geometry`]), and the request each pair came from.
+pub(super) fn contact_set(
+    bodies: &[Body],
+    obstacles: &[Obstacle],
+    requests: &[PairRequest],
+    dof_map: &DofMap,
+) -> Result<(ContactSet, Vec<usize>), Error> {
+    let (contact_pairs, surfaces, request_of_pair) = resolve_pairs(bodies, obstacles, requests)?;
+    let node_dofs = |n: BodyNode| {
+        let reference = bodies[n.body].mesh().nodes()[n.node];
+        let global = [0, 1].map(|c| {
+            dof_map
+                .global_dof(n.body, n.node, c)
+                .expect("node validated by ContactSet")
+        });
+        NodeDofs {
+            reference,
+            global,
+            free: global.map(|g| dof_map.free_index(g)),
+        }
+    };
+    let contact = ContactSet::with_surfaces(
+        contact_pairs,
+        surfaces,
+        obstacles.to_vec(),
+        |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
+        node_dofs,
+    )
+    .map_err(|error| from_contact_set(requests, &request_of_pair, error))?;
+    check_pair_geometry(bodies, &contact, requests, &request_of_pair)?;
+    Ok((contact, request_of_pair))
 }
 
 /// The sum of the outward unit normals of the boundary edges at a node,
