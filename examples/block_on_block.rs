@@ -141,7 +141,7 @@ fn panel(simulation: &Simulation, title: String) -> MeshPanel {
 }
 
 fn run() -> Result<(), Box<dyn Error>> {
-    let options = Options::from_args()?;
+    let options = Options::from_args()?.without_refinement("block_on_block")?;
     let root = options.root.join("block_on_block");
     println!(
         "block_on_block: two elastic blocks with non-matching meshes (5 and 7 elements across) pressed together by a uniform 100 kPa, solved statically: the contact patch test"

@@ -50,7 +50,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<(), Box<dyn Error>> {
-    let options = Options::from_args()?;
+    let options = Options::from_args()?.without_refinement("gmsh_drop")?;
     let root = options.root.join("gmsh_drop");
     println!(
         "gmsh_drop: a Gmsh-meshed rubber half cylinder (R = 5 cm) dropped 0.1 mm onto a rigid floor under gravity"

@@ -139,6 +139,12 @@ fn plate_run(options: &Options, r: usize) -> Run<2> {
 
 fn run() -> Result<(), Box<dyn Error>> {
     let options = Options::from_args()?;
+    if options.mesh_refinement != options.time_refinement {
+        return Err(
+            "mesh_convergence refines the mesh and the time step together: use --refine RMAX"
+                .into(),
+        );
+    }
     // `--refine RMAX` is the finest level here (default 4).
     let finest = if options.mesh_refinement > 1 {
         options.mesh_refinement

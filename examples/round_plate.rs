@@ -53,7 +53,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<(), Box<dyn Error>> {
-    let options = Options::from_args()?;
+    let options = Options::from_args()?.without_refinement("round_plate")?;
     let directory = options.root.join("round_plate").join("mu0.1");
     let mut simulation = options.apply(paper::round_plate()?)?.build()?;
     // The discrete model's mass: initial momentum over initial velocity.

@@ -144,6 +144,18 @@ impl Options {
         paper_dt / self.time_refinement as f64
     }
 
+    /// Refuse `--refine*` in an example that has no refined variant (it
+    /// would otherwise be ignored silently).
+    pub fn without_refinement(self, example: &str) -> Result<Options, String> {
+        if self.unrefined() {
+            Ok(self)
+        } else {
+            Err(format!(
+                "{example} has no refined variant: --refine, --refine-mesh and --refine-time apply to rod_impact, oblique_plate and mesh_convergence"
+            ))
+        }
+    }
+
     /// Whether the run is the paper's resolution (no `--refine*`).
     pub fn unrefined(&self) -> bool {
         self.mesh_refinement == 1 && self.time_refinement == 1

@@ -50,8 +50,10 @@ pub(super) fn penetration_message(pairs: &[Penetration]) -> String {
     let deepest = pairs.iter().map(|p| p.depth).fold(0.0_f64, f64::max);
     format!(
         "{} contact pair(s) start inside their counterpart, at most {deepest:.3e} deep: {}{more}; \
-         move the bodies apart (or to a touching position), or call \
-         allow_initial_penetration() to let the first step push the nodes out",
+         move the bodies apart (or to a touching position), call \
+         adjust_initial_penetration() to move the nodes onto their counterparts \
+         without strain or energy, or allow_initial_penetration() to let the first \
+         step push the nodes out",
         pairs.len(),
         listed.join(", ")
     )
