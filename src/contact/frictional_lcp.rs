@@ -121,18 +121,90 @@ fn check_rhs(nc: usize, r: ColRef<'_, f64>) -> Result<(), LcpError> {
 }
 
 /// The force scale `s_F = s_L / max |Q|` of [`FrictionalContactLcp::force_scale`]
-/// must be a finite number (it is the covering vector's force entry): refuse
-/// `r` and `Q` whose magnitudes are so far apart that it overflows.
+/// must be a positive normal number (it is the covering vector's force
+/// entry, which Lemke's method needs positive, and the divisor of the
+/// residual's forces): refuse `r` and `Q` whose magnitudes are so far apart
+/// that it overflows, or underflows to zero or to a subnormal number (found
+/// by the long fuzz run: `max |r| = 3e-96` with `max |Q| = 1e300` gave
+/// `s_F = 0`, and a solution Lemke's method accepted had an infinite
+/// frictional residual).
 fn check_scales(r: ColRef<'_, f64>, qmax: f64) -> Result<(), LcpError> {
     let rmax = (0..r.nrows()).fold(0.0f64, |m, i| m.max(r[i].abs()));
     let sl = if rmax > 0.0 { rmax } else { 1.0 };
     let qm = if qmax > 0.0 { qmax } else { 1.0 };
-    if !(sl / qm).is_finite() {
+    let sf = sl / qm;
+    if !sf.is_finite() || sf < f64::MIN_POSITIVE {
+        let what = if sf.is_finite() { "underflows" } else { "overflows" };
         return Err(invalid(format!(
-            "the force scale max |r| / max |Q| = {sl:e} / {qm:e} overflows: r and Q are \
+            "the force scale max |r| / max |Q| = {sl:e} / {qm:e} {what}: r and Q are \
              out of proportion by more than the floating-point range (inconsistent units, or \
              a value far out of scale)"
         )));
+    }
+    Ok(())
+}
+
+/// The nonzero entries of `Qnn`, `Qnt`, `Qtt` must not span more than the
+/// floating-point range (`max |Q| / min |Q|` finite): the forces of a
+/// solution grow as `s_L / min |Q|` while the residual measures them in
+/// `s_F = s_L / max |Q|`, so beyond that range the residual of a solution
+/// overflows (found by the long fuzz run: entries 6.6e304 and 2.2e-308 gave
+/// forces of 3e19 against `s_F = 1.5e-305`, and the round-off of a force
+/// of that size, 4096, measured in `s_F` is infinite).
+fn check_spread(q: MatRef<'_, f64>, nc: usize, qmax: f64) -> Result<(), LcpError> {
+    let blocks = [
+        ("Qnn", q.submatrix(0, 0, nc, nc)),
+        ("Qnt", q.submatrix(0, nc, nc, nc)),
+        ("Qtt", q.submatrix(nc, nc, nc, nc)),
+    ];
+    for (name, m) in blocks {
+        for j in 0..nc {
+            for i in 0..nc {
+                let v = m[(i, j)].abs();
+                if v > 0.0 && !(qmax / v).is_finite() {
+                    return Err(invalid(format!(
+                        "the entries of Q span more than the floating-point range: \
+                         |{name}[({i}, {j})]| = {v:e} against max |Q| = {qmax:e} (an entry \
+                         that should be zero, or inconsistent units)"
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The entries of the block-order matrix (eq. 61) must be finite, as
+/// [`Lcp::new`] requires of any LCP: a huge friction coefficient times `Qnt`
+/// or `Qtt`, or twice an entry near `f64::MAX`, overflows (which left an
+/// infinite entry in the LCP, and Lemke's method then reported a ray).
+fn check_products(
+    qnn: MatRef<'_, f64>,
+    qnt: MatRef<'_, f64>,
+    qtt: MatRef<'_, f64>,
+    mu: &[f64],
+) -> Result<(), LcpError> {
+    let nc = mu.len();
+    for k in 0..nc {
+        for j in 0..nc {
+            let entries = [
+                ("Qnn - mu Qnt", qnn[(j, k)] - qnt[(j, k)] * mu[k]),
+                ("Qtn - mu Qtt", qnt[(k, j)] - qtt[(j, k)] * mu[k]),
+                ("2 Qnt", 2.0 * qnt[(j, k)]),
+                ("2 Qtt", 2.0 * qtt[(j, k)]),
+            ];
+            if let Some((name, _)) = entries.iter().find(|(_, v)| !v.is_finite()) {
+                return Err(invalid(format!(
+                    "the LCP entry {name} of pairs ({j}, {k}) overflows (mu[{k}] = {:e}, \
+                     Qnn = {:e}, Qnt = {:e}, Qtt = {:e}): the friction coefficient or the \
+                     contact matrix is far out of scale",
+                    mu[k],
+                    qnn[(j, k)],
+                    qnt[(j, k)],
+                    qtt[(j, k)]
+                )));
+            }
+        }
     }
     Ok(())
 }
@@ -170,6 +242,7 @@ fn check_inputs(
             }
         }
     }
+    check_spread(q, nc, qmax)?;
     check_rhs(nc, r)?;
     check_scales(r, qmax)?;
     if let Some(j) = mu.iter().position(|m| !(m.is_finite() && *m >= 0.0)) {
@@ -178,6 +251,12 @@ fn check_inputs(
             mu[j]
         )));
     }
+    check_products(
+        q.submatrix(0, 0, nc, nc),
+        q.submatrix(0, nc, nc, nc),
+        q.submatrix(nc, nc, nc, nc),
+        mu,
+    )?;
     Ok((nc, qmax))
 }
 
@@ -188,8 +267,10 @@ impl FrictionalContactLcp {
     /// for the layout.
     ///
     /// # Errors
-    /// [`LcpError::InvalidProblem`] on mismatched sizes, non-finite entries
-    /// or a negative friction coefficient.
+    /// [`LcpError::InvalidProblem`] on mismatched sizes, non-finite entries,
+    /// a negative friction coefficient, an entry of the LCP that overflows,
+    /// or `r` and `Q` so far out of proportion that the force scale
+    /// overflows or underflows.
     pub fn new(q: MatRef<'_, f64>, r: ColRef<'_, f64>, mu: &[f64]) -> Result<Self, LcpError> {
         let mut this = FrictionalContactLcp {
             lcp: Lcp {
@@ -261,8 +342,9 @@ impl FrictionalContactLcp {
     /// e.g. for the second LCP of a step; no allocation.
     ///
     /// # Errors
-    /// [`LcpError::InvalidProblem`] on a length mismatch or non-finite
-    /// entries (then `self` is unchanged).
+    /// [`LcpError::InvalidProblem`] on a length mismatch, non-finite
+    /// entries, or a force scale that overflows or underflows (then `self`
+    /// is unchanged).
     pub fn set_rhs(&mut self, r: ColRef<'_, f64>) -> Result<(), LcpError> {
         check_rhs(self.pairs(), r)?;
         check_scales(r, self.qmax)?;

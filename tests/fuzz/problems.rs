@@ -391,5 +391,11 @@ fuzz!(problems, problems_long, 200, model(false), run);
 #[test]
 #[ignore = "long fuzz run: FUZZ_CASES=100000 cargo test --release --test fuzz problems_wild -- --ignored"]
 fn problems_wild_long() {
-    crate::support::check(crate::support::long_cases(), false, model(true), run)
+    crate::support::check(
+        "fuzz::problems::problems_wild_long",
+        crate::support::long_cases(),
+        Some(crate::support::long_seed()),
+        model(true),
+        run,
+    )
 }

@@ -1,7 +1,9 @@
 //! The runner shared by every property, and strategies for "user numbers".
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+use proptest::test_runner::{
+    Config, RngAlgorithm, RngSeed, TestCaseError, TestError, TestRng, TestRunner,
+};
 
 /// The case count of the long (ignored) runs: `FUZZ_CASES`, default 100,000.
 pub fn long_cases() -> u32 {
@@ -11,35 +13,86 @@ pub fn long_cases() -> u32 {
         .unwrap_or(100_000)
 }
 
+/// The seed of a long run: `FUZZ_SEED` if set (to replay a failure),
+/// otherwise a new one each run, from the standard library's randomly keyed
+/// hasher (no extra dependency).
+pub fn long_seed() -> u64 {
+    if let Some(seed) = std::env::var("FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+    {
+        return seed;
+    }
+    use std::hash::{BuildHasher, Hasher};
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u128(
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos()),
+    );
+    h.finish()
+}
+
 /// Run `test` on `cases` inputs drawn from `strategy`; a failure (an
 /// `Err` or a panic, which proptest catches) is shrunk and reported by
 /// panicking with the minimal input.
 ///
-/// `deterministic`: the same inputs on every run (the CI runs, so that CI
+/// `seed`: `None` for the same inputs on every run (the CI runs, so that CI
 /// does not fail at random on a case no one has looked at yet); the long
-/// runs draw new inputs each time.
+/// runs pass a new seed each time ([`long_seed`]). A failure of a seeded
+/// run is reproducible: the panic message gives the seed (replay with
+/// `FUZZ_SEED=<seed>` and at least as many cases), and the message, the
+/// seed and the minimal input are also written to
+/// `target/tmp/fuzz-failures/<module>-<test>-<seed>.txt`, so that a failure in a
+/// long run whose output scrolled away or was cut is not lost.
 pub fn check<S: Strategy>(
+    name: &str,
     cases: u32,
-    deterministic: bool,
+    seed: Option<u64>,
     strategy: S,
     test: impl Fn(S::Value) -> Result<(), TestCaseError>,
 ) where
     S::Value: std::fmt::Debug,
 {
+    // `name` is the module path of the test, crate first: the test's own
+    // name without the crate is what `cargo test --exact` matches.
+    let name = name.split_once("::").map_or(name, |(_, test)| test);
     let config = Config {
         cases,
-        // The regressions found are kept as explicit tests instead.
+        // Proptest's own persistence (a regressions file next to the
+        // source) is off: the regressions found are kept as explicit tests
+        // instead, and a seeded run is replayed with `FUZZ_SEED`.
         failure_persistence: None,
         max_shrink_iters: 2_000,
+        rng_seed: seed.map_or(RngSeed::Random, RngSeed::Fixed),
         ..Config::default()
     };
-    let mut runner = if deterministic {
-        TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
-    } else {
-        TestRunner::new(config)
+    let mut runner = match seed {
+        None => TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha)),
+        Some(_) => TestRunner::new(config),
     };
     if let Err(e) = runner.run(&strategy, test) {
-        panic!("{e}");
+        let replay = match seed {
+            Some(seed) => format!(
+                "seed {seed}: replay with FUZZ_SEED={seed} FUZZ_CASES={cases} \
+                 cargo test --release --test fuzz {name} -- --ignored --exact"
+            ),
+            None => "deterministic run (replays as it is)".to_string(),
+        };
+        let input = match &e {
+            TestError::Fail(_, value) => format!("{value:#?}"),
+            TestError::Abort(_) => "(aborted, no input)".to_string(),
+        };
+        let report = format!("{name}: {e}\n{replay}\nminimal input:\n{input}\n");
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
+        let file = dir.join(format!("{}-{}.txt", name.replace("::", "-"), seed.unwrap_or(0)));
+        let saved = std::fs::create_dir_all(&dir)
+            .and_then(|()| std::fs::write(&file, &report))
+            .map_or_else(
+                |err| format!("(not saved: {err})"),
+                |()| format!("saved in {}", file.display()),
+            );
+        panic!("{report}{saved}");
     }
 }
 
@@ -49,12 +102,18 @@ macro_rules! fuzz {
     ($name:ident, $long:ident, $ci:expr, $strategy:expr, $prop:expr) => {
         #[test]
         fn $name() {
-            crate::support::check($ci, true, $strategy, $prop)
+            crate::support::check(concat!(module_path!(), "::", stringify!($name)), $ci, None, $strategy, $prop)
         }
         #[test]
         #[ignore = "long fuzz run: FUZZ_CASES=100000 cargo test --release --test fuzz -- --ignored"]
         fn $long() {
-            crate::support::check(crate::support::long_cases(), false, $strategy, $prop)
+            crate::support::check(
+                concat!(module_path!(), "::", stringify!($long)),
+                crate::support::long_cases(),
+                Some(crate::support::long_seed()),
+                $strategy,
+                $prop,
+            )
         }
     };
 }

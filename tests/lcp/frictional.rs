@@ -183,3 +183,124 @@ fn frictional_file_replays() {
         );
     }
 }
+
+/// Found by the long fuzz run `frictional_lcps_long` (its failure
+/// "frictional residual: inf is not finite", twice in 60 runs of 100,000
+/// cases, and by a run biased to extreme magnitudes): `max |r| = 3.3e-96`
+/// with `max |Q| = 1e300` made the force scale `s_F = s_L / max |Q|` underflow
+/// to zero (the covering vector then had zero entries), and a solution
+/// Lemke's method accepted had an infinite frictional residual (`0 / 0` on
+/// a force beside a length that overflowed its scale). Such data are
+/// refused, as a force scale that overflows already was.
+#[test]
+fn underflowing_force_scale_is_refused() {
+    // The input the fuzz run found (nc = 2, Q row-major 4 x 4).
+    let m = [
+        1e16,
+        0.0,
+        0.0,
+        -9.335580300592253e60,
+        -1.254158285342798e-68,
+        0.0,
+        1e-300,
+        1.0,
+        0.0,
+        0.0,
+        1e300,
+        6.888421376035229e248,
+        0.0,
+        0.0,
+        1.0,
+        1e-300,
+    ];
+    let q = Mat::from_fn(4, 4, |i, j| m[4 * i + j]);
+    let r = [-3.308638580966369e-96, 5.8753934833879385e-300, 1e-300, 1e-300];
+    let r = Col::from_fn(4, |i| r[i]);
+    let mu = [0.0, 1.7885482875087708];
+    // Its entries also span more than the floating-point range, which is
+    // checked first.
+    assert!(FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &mu).is_err());
+    // The force scale alone: max |r| = 1e-96 against max |Q| = 1e300.
+    let q = Mat::from_fn(4, 4, |i, j| if i == j { 1e300 } else { 0.0 });
+    let r = Col::from_fn(4, |i| if i == 0 { -1e-96 } else { 0.0 });
+    let e = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &mu).unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("force scale") && text.contains("underflows"), "{text}");
+    // The same through `set_rhs`, which leaves the problem unchanged.
+    let ok = Col::from_fn(4, |i| if i == 0 { -1e-3 } else { 0.0 });
+    let mut f = FrictionalContactLcp::new(q.as_ref(), ok.as_ref(), &mu).unwrap();
+    let e = f.set_rhs(r.as_ref()).unwrap_err();
+    assert!(e.to_string().contains("underflows"), "{e}");
+    assert_eq!(f.length_scale(), 1e-3);
+    assert!(f.force_scale() > 0.0);
+    // At the edge: a force scale of the smallest normal number is accepted,
+    // and solved with a finite residual.
+    let q = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 0.0 });
+    let r = Col::from_fn(2, |i| [-f64::MIN_POSITIVE, 0.0][i]);
+    let f = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[0.5]).unwrap();
+    assert_eq!(f.force_scale(), f64::MIN_POSITIVE);
+    let solution = Lemke::new().solve(f.lcp(), None).unwrap();
+    assert!(f.residual(&solution) < 1e-12, "{}", f.residual(&solution));
+}
+
+/// A friction coefficient times `Qtt` (or twice an entry near `f64::MAX`)
+/// that overflows left an infinite entry in the LCP, and Lemke's method
+/// then said "ended on a ray". It is refused at build, naming the entry.
+#[test]
+fn overflowing_lcp_entry_is_refused() {
+    let diagonal = |d: f64| Mat::from_fn(2, 2, move |i, j| if i == j { d } else { 0.0 });
+    let r = Col::from_fn(2, |i| [-10.0, -1.0][i]);
+    let q = Mat::from_fn(2, 2, |i, j| [[1e300, 1e300], [0.0, 1e300]][i][j]);
+    let e = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[1e300]).unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("Qnn - mu Qnt") && text.contains("mu[0] = 1e300"), "{text}");
+    let e = FrictionalContactLcp::new(diagonal(1e300).as_ref(), r.as_ref(), &[1e300]).unwrap_err();
+    assert!(e.to_string().contains("Qtn - mu Qtt"), "{e}");
+    let e = FrictionalContactLcp::new(diagonal(f64::MAX).as_ref(), r.as_ref(), &[0.0]).unwrap_err();
+    assert!(e.to_string().contains("2 Qtt"), "{e}");
+    // A huge coefficient whose products stay finite is accepted.
+    let f = FrictionalContactLcp::new(diagonal(1.0).as_ref(), r.as_ref(), &[1e300]).unwrap();
+    let a = f.lcp().matrix();
+    assert!((0..3).all(|i| (0..3).all(|j| a[(i, j)].is_finite())));
+}
+
+/// Found by the long fuzz run `frictional_lcps_long` (the same failure,
+/// a second cause): entries of `Q` from 2.2e-308 to 6.6e304 gave forces of
+/// 3e19 against a force scale of 1.5e-305, and Lemke's method accepted a
+/// solution whose `Tm` round-off (-4096) measured in that scale made the
+/// frictional residual infinite. Entries whose spread overflows are refused.
+#[test]
+fn q_spanning_the_floating_point_range_is_refused() {
+    let m = [
+        2.2250738585072014e-308,
+        0.0,
+        1.0,
+        0.6641773192984496,
+        6.626545761355587e304,
+        2.965295315528907e-20,
+        1.4998923735052867e28,
+        -3.915384489533211e-23,
+        0.0,
+        0.0,
+        0.0,
+        5.616849122211559e-7,
+        0.0,
+        0.0,
+        2.2250738585072014e-308,
+        2.2250738585072014e-308,
+    ];
+    let q = Mat::from_fn(4, 4, |i, j| m[4 * i + j]);
+    let r = [0.3653480063934663, -0.9423508557979374, -1.0, 0.0];
+    let r = Col::from_fn(4, |i| r[i]);
+    let mu = [2.2250738585072014e-308, 0.6742861002014185];
+    let e = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &mu).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("span more than the floating-point range") && text.contains("Qnn[(0, 0)]"),
+        "{text}"
+    );
+    // A spread of 1e300 is accepted (zero entries do not count).
+    let q = Mat::from_fn(2, 2, |i, j| [[1e150, 0.0], [0.0, 1e-150]][i][j]);
+    let r = Col::from_fn(2, |i| [-1.0, 0.0][i]);
+    assert!(FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[0.5]).is_ok());
+}
