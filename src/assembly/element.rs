@@ -18,6 +18,11 @@ pub(crate) fn check(coords: &[[f64; 2]; 4]) -> Result<(), AssemblyError> {
             what: "element coordinates",
         },
         GeometryDefect::Jacobian(jacobian) => AssemblyError::InvalidElement { jacobian },
+        GeometryDefect::Unevaluable(u) => AssemblyError::UnevaluableElement {
+            size: u.size,
+            position: u.position,
+            reason: u.reason,
+        },
     })
 }
 

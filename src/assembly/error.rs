@@ -13,6 +13,23 @@ pub enum AssemblyError {
         /// The smallest Gauss-point Jacobian determinant.
         jacobian: f64,
     },
+    /// The element has a valid shape but its matrices cannot be computed
+    /// in `f64`: too small, or too far from the origin for its size (see
+    /// [`crate::mesh::MeshError::UnevaluableElement`]).
+    #[error(
+        "element of longest edge {size:e} with its first corner at ({x:e}, {y:e}) cannot be \
+         computed: {reason}",
+        x = position[0],
+        y = position[1]
+    )]
+    UnevaluableElement {
+        /// Its longest edge.
+        size: f64,
+        /// Its first corner.
+        position: [f64; 2],
+        /// Why it cannot be computed, and what is likely meant.
+        reason: &'static str,
+    },
     /// With [`MassMatrix::Redistributed`](super::MassMatrix::Redistributed),
     /// all four nodes of an element are contact nodes, so no node of it can
     /// carry its mass: refine the mesh next to the contact surface (or

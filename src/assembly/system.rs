@@ -367,7 +367,9 @@ impl SystemMatrices {
                 if let Err(defect) = check_geometry(&coords) {
                     let jacobian = match defect {
                         GeometryDefect::Jacobian(j) => j,
-                        GeometryDefect::NonFinite => f64::NAN,
+                        // Meshes are validated when built (this is not
+                        // reached with a mesh of this crate).
+                        GeometryDefect::NonFinite | GeometryDefect::Unevaluable(_) => f64::NAN,
                     };
                     return Err(AssemblyError::InvalidMeshElement {
                         body,

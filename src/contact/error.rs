@@ -138,16 +138,6 @@ pub enum ContactError {
         /// The body.
         body: usize,
     },
-    /// A surface contact method that this build cannot compute (no
-    /// method of this version returns it: `NodeToSegment` and `Mortar` are
-    /// both available).
-    #[error(
-        "surface contact method {method} is not yet available; use SurfaceMethod::NodeToSegment"
-    )]
-    MethodNotAvailable {
-        /// The method's name.
-        method: &'static str,
-    },
     /// A pair whose node cannot move: all its degrees of freedom are prescribed.
     #[error("contact pair {pair}: neither member has a free degree of freedom")]
     Immovable {

@@ -134,7 +134,11 @@ fn check_scales(r: ColRef<'_, f64>, qmax: f64) -> Result<(), LcpError> {
     let qm = if qmax > 0.0 { qmax } else { 1.0 };
     let sf = sl / qm;
     if !sf.is_finite() || sf < f64::MIN_POSITIVE {
-        let what = if sf.is_finite() { "underflows" } else { "overflows" };
+        let what = if sf.is_finite() {
+            "underflows"
+        } else {
+            "overflows"
+        };
         return Err(invalid(format!(
             "the force scale max |r| / max |Q| = {sl:e} / {qm:e} {what}: r and Q are \
              out of proportion by more than the floating-point range (inconsistent units, or \

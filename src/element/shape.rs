@@ -154,7 +154,30 @@ pub(crate) enum GeometryDefect {
     /// `det J <= JACOBIAN_TOLERANCE l^2` at some Gauss point; the smallest
     /// Gauss-point determinant.
     Jacobian(f64),
+    /// A valid shape (positive `det J`) that the element kernels cannot
+    /// evaluate in `f64`: too small (`1 / det J` overflows) or too far from
+    /// the origin for its size (the round-off of its absolute coordinates
+    /// changes `det J`).
+    Unevaluable(Unevaluable),
 }
+
+/// An element of a valid shape whose matrices cannot be computed in `f64`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Unevaluable {
+    /// Its longest edge.
+    pub size: f64,
+    /// Its first corner.
+    pub position: [f64; 2],
+    /// Why it cannot be computed.
+    pub reason: &'static str,
+}
+
+/// The reasons of [`Unevaluable`].
+pub(crate) const TOO_SMALL: &str =
+    "it is too small for f64: the inverse 1 / det J of its Jacobian overflows (below about 1e-154)";
+pub(crate) const TOO_FAR: &str = "it is too far from the origin for its size: the round-off of \
+     its absolute coordinates changes its Jacobian by more than 1e-6 (translate the mesh \
+     towards the origin, or use coordinates relative to a local origin)";
 
 /// Check an element: finite corners and `det J > JACOBIAN_TOLERANCE l^2`
 /// at the four 2x2 Gauss points.
@@ -196,8 +219,16 @@ pub(crate) fn check_geometry(coords: &[[f64; 2]; 4]) -> Result<(), GeometryDefec
         let exact = jacobian_determinant(&local, xi, eta);
         // (Written so that a NaN difference is refused too.)
         let agrees = (det - exact).abs() <= 1e-6 * exact;
-        if !agrees || g.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(GeometryDefect::Jacobian(det));
+        let finite = g.iter().flatten().all(|v| v.is_finite());
+        if !agrees || !finite {
+            // An element whose inverse Jacobian overflows is too small,
+            // one whose determinant the absolute coordinates change is too
+            // far off; both were reported as inverted before.
+            return Err(GeometryDefect::Unevaluable(Unevaluable {
+                size: longest_sq.sqrt(),
+                position: coords[0],
+                reason: if finite { TOO_FAR } else { TOO_SMALL },
+            }));
         }
     }
     Ok(())
@@ -217,14 +248,20 @@ mod tests {
         let far = [[x0, 0.0], [x0 + 0.25, 0.0], [x0 + 0.25, 0.27], [x0, 0.27]];
         assert!(matches!(
             check_geometry(&far),
-            Err(GeometryDefect::Jacobian(_))
+            Err(GeometryDefect::Unevaluable(Unevaluable {
+                reason: TOO_FAR,
+                ..
+            }))
         ));
         // Tiny: 1 / det J overflows.
         let h = 2.87e-157;
         let tiny = [[0.0, 0.0], [h, 0.0], [h, h], [0.0, h]];
         assert!(matches!(
             check_geometry(&tiny),
-            Err(GeometryDefect::Jacobian(_))
+            Err(GeometryDefect::Unevaluable(Unevaluable {
+                reason: TOO_SMALL,
+                ..
+            }))
         ));
         // The same shapes near the origin at ordinary sizes pass.
         let unit = [[0.0, 0.0], [0.25, 0.0], [0.25, 0.27], [0.0, 0.27]];

@@ -88,7 +88,12 @@ impl Operators {
                 row,
                 col,
                 value,
-                hint: "the time step is too small or the material's scale too large for f64",
+                hint: if damping.is_some() {
+                    "the time step is too small, or the material's scale or a Rayleigh damping \
+                     coefficient too large for f64"
+                } else {
+                    "the time step is too small or the material's scale too large for f64"
+                },
             })
         })?;
         let effective = ContactOrderedCholesky::with_kind(

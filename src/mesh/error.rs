@@ -46,6 +46,26 @@ pub enum MeshError {
         /// The smallest Jacobian determinant over the Gauss points.
         jacobian: f64,
     },
+    /// An element of a valid shape whose matrices cannot be computed in
+    /// `f64`: smaller than about 1e-154 (the inverse of its Jacobian
+    /// overflows), or so far from the origin for its size that the
+    /// round-off of its coordinates changes its Jacobian.
+    #[error(
+        "element {element} (longest edge {size:e}, first corner at ({x:e}, {y:e})) cannot be \
+         computed: {reason}",
+        x = position[0],
+        y = position[1]
+    )]
+    UnevaluableElement {
+        /// The element.
+        element: usize,
+        /// Its longest edge.
+        size: f64,
+        /// Its first corner.
+        position: [f64; 2],
+        /// Why it cannot be computed, and what is likely meant.
+        reason: &'static str,
+    },
     /// Two corners of an element (almost) coincide: the element is a
     /// quadrilateral collapsed into a triangle, whose Jacobian can still be
     /// positive at the Gauss points but whose zero-length edge leaves the

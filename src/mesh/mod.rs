@@ -161,7 +161,8 @@ impl Mesh {
     /// The first problem found, in this order: [`MeshError::EmptyMesh`],
     /// [`MeshError::NonFiniteCoordinate`], then element by element
     /// [`MeshError::NodeOutOfRange`], [`MeshError::DuplicateNodeInElement`],
-    /// [`MeshError::InvertedElement`], [`MeshError::CollapsedEdge`];
+    /// [`MeshError::InvertedElement`], [`MeshError::UnevaluableElement`],
+    /// [`MeshError::CollapsedEdge`];
     /// then [`MeshError::OverlappingElements`]; finally
     /// [`MeshError::UnreferencedNode`].
     ///
@@ -215,6 +216,14 @@ impl Mesh {
                 Ok(()) => {}
                 Err(GeometryDefect::Jacobian(jacobian)) => {
                     return Err(MeshError::InvertedElement { element, jacobian })
+                }
+                Err(GeometryDefect::Unevaluable(u)) => {
+                    return Err(MeshError::UnevaluableElement {
+                        element,
+                        size: u.size,
+                        position: u.position,
+                        reason: u.reason,
+                    })
                 }
                 // Coordinates were checked above; keep the mapping total anyway.
                 Err(GeometryDefect::NonFinite) => {

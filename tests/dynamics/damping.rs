@@ -392,6 +392,20 @@ fn invalid_damping_is_refused_naming_the_body() {
         );
         assert!(error.to_string().contains("body 1"), "{error}");
     }
+    // A finite coefficient so large that M* overflows: the error says that
+    // the damping may be the cause (it named only the time step and the
+    // material).
+    let error = DynamicContactProblem::builder()
+        .body(Body::new(bar(), steel()).with_rayleigh_damping(0.0, 1e300))
+        .time_step(1e-6)
+        .build()
+        .unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("Rayleigh damping coefficient too large"),
+        "{error}"
+    );
     // With a prescribed motion: refused (not in the scheme yet).
     let driven = Body::new(bar(), steel())
         .with_rayleigh_damping(10.0, 0.0)

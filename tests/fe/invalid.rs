@@ -426,10 +426,59 @@ fn tiny_meshes_keep_their_length_scale() {
     use contact2d::mesh::{Mesh, MeshError};
     let mesh = Mesh::rectangle([0.0, 0.0], [1e-150, 1e-150], 1, 1).unwrap();
     assert_eq!(mesh.characteristic_length(), 1e-150);
-    assert!(matches!(
-        Mesh::rectangle([0.0, 0.0], [1e-155, 1e-155], 1, 1),
-        Err(MeshError::InvertedElement { .. })
-    ));
+    // Reported as what it is (it was "inverted"): the element, its size,
+    // where it is, and why it cannot be computed.
+    let e = Mesh::rectangle([0.0, 0.0], [1e-155, 1e-155], 1, 1).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MeshError::UnevaluableElement { element: 0, size, position: [0.0, 0.0], .. }
+                if size == 1e-155
+        ),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("too small") && text.contains("1e-155"),
+        "{text}"
+    );
+}
+
+/// An element far from the origin for its size (found by the long fuzz run:
+/// corners at x = 1.8e15 with edges of 0.25, whose stiffness was NaN) is
+/// refused as an element that cannot be computed, not as an inverted one,
+/// with its size, its position and what is likely meant.
+#[test]
+fn far_off_elements_are_reported_as_such() {
+    let x0 = 1814257246402884.8;
+    let e = Mesh::rectangle([x0, 0.0], [0.25, 0.27], 1, 1).unwrap_err();
+    assert!(
+        matches!(e, MeshError::UnevaluableElement { element: 0, position, .. } if position == [x0, 0.0]),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("too far from the origin") && text.contains("translate"),
+        "{text}"
+    );
+    // The element functions say the same.
+    let far = [[x0, 0.0], [x0 + 0.25, 0.0], [x0 + 0.25, 0.27], [x0, 0.27]];
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1e9,
+            poissons_ratio: 0.3,
+            density: 1000.0,
+        },
+        0.01,
+    )
+    .unwrap();
+    let e = element_stiffness(&far, &material).unwrap_err();
+    assert!(
+        matches!(e, AssemblyError::UnevaluableElement { .. }),
+        "{e:?}"
+    );
+    // The same element near the origin is fine.
+    assert!(Mesh::rectangle([0.0, 0.0], [0.25, 0.27], 1, 1).is_ok());
 }
 
 /// Found by `tests/fuzz`: E = f64::MAX with a density of 1e-308 was

@@ -3,11 +3,16 @@
 //! obstacles, pairs, loads, time steps, integrator settings and solvers,
 //! built and run for a few steps. The build is a simulation or an error;
 //! every `Ok` step leaves a finite state and a finite report; a failed
-//! step leaves the state where it was.
+//! step leaves the state, the energies and the last step's report where
+//! they were.
+//!
+//! Three more properties add one newer feature each to the same models:
+//! surface contacts (`surfaces`), Rayleigh damping (`damping`) and the
+//! impact options (`impacts`: the complementarity impact law and the
+//! redistributed mass matrix).
 
 use contact2d::assembly::MassMatrix;
 use contact2d::integrator::{Factorization, ImpactCorrection};
-use contact2d::mesh::Edge;
 use contact2d::output::{HistoryWriter, PairsWriter, Probe, ProbesWriter};
 use contact2d::prelude::*;
 use contact2d::problem::DynamicContactProblemBuilder;
@@ -77,6 +82,37 @@ enum PairSpec {
     Obstacle(ObstacleSpec, usize, Nodes, f64),
     NodeToNode(usize, usize, Vec<(usize, usize)>, [f64; 2], f64),
     Coincident(usize, usize, [f64; 2], f64),
+}
+
+/// A chain of a surface: an edge of a body's mesh, or any node list
+/// (valid, out of range, repeated, too short, not along the boundary).
+#[derive(Clone, Debug)]
+enum ChainSpec {
+    Edge(Edge),
+    Nodes(Vec<usize>),
+}
+
+#[derive(Clone, Debug)]
+struct SurfaceSpec {
+    slave: (usize, ChainSpec),
+    master: (usize, ChainSpec),
+    friction: f64,
+    mortar: bool,
+}
+
+/// The newer features, added to a [`Model`] by the properties that fuzz
+/// them (all off in `problems`).
+#[derive(Clone, Debug, Default)]
+struct Extras {
+    surfaces: Vec<SurfaceSpec>,
+    /// The builder's `rayleigh_damping(a, b)`.
+    damping: Option<(f64, f64)>,
+    /// Per body `with_rayleigh_damping(a, b)`.
+    body_damping: Vec<Option<(f64, f64)>>,
+    /// `(impact correction, mass matrix)`: 0 None / Consistent,
+    /// 1 Paper / Lumped, 2 Complementarity / Redistributed; replaces the
+    /// model's flags.
+    impact: Option<(u8, u8)>,
 }
 
 #[derive(Clone, Debug)]
@@ -190,10 +226,10 @@ fn model(wild: bool) -> impl Strategy<Value = Model> {
 /// The builder for a model, or `None` if a mesh, material or obstacle
 /// constructor already refused its numbers (that is their property, fuzzed
 /// in `constructors`).
-fn builder(m: &Model) -> Option<DynamicContactProblemBuilder> {
+fn builder(m: &Model, x: &Extras) -> Option<DynamicContactProblemBuilder> {
     let mut b = DynamicContactProblem::builder().time_step(m.dt);
     let mut bottoms = Vec::new();
-    for s in &m.bodies {
+    for (index, s) in m.bodies.iter().enumerate() {
         let mesh = Mesh::rectangle(s.origin, s.size, s.divisions.0, s.divisions.1).ok()?;
         bottoms.push(mesh.edge_nodes(Edge::Bottom).ok()?);
         let (e, nu, rho, thickness, strain) = s.material;
@@ -218,7 +254,30 @@ fn builder(m: &Model) -> Option<DynamicContactProblemBuilder> {
         for &(node, component, value) in &s.prescribed {
             body = body.with_prescribed_displacement(node, component, value);
         }
+        if let Some(Some((a, c))) = x.body_damping.get(index) {
+            body = body.with_rayleigh_damping(*a, *c);
+        }
         b = b.body(body.with_fixed_nodes(s.fixed.iter().copied()));
+    }
+    for surface in &x.surfaces {
+        let chain = |(body, chain): &(usize, ChainSpec)| match chain {
+            ChainSpec::Edge(edge) => Surface::edge(*body, *edge),
+            ChainSpec::Nodes(nodes) => Surface::nodes(*body, nodes.iter().copied()),
+        };
+        let method = if surface.mortar {
+            SurfaceMethod::Mortar
+        } else {
+            SurfaceMethod::NodeToSegment
+        };
+        b = b.surface_contact(
+            chain(&surface.slave),
+            chain(&surface.master),
+            surface.friction,
+            method,
+        );
+    }
+    if let Some((a, c)) = x.damping {
+        b = b.rayleigh_damping(a, c);
     }
     for p in &m.pairs {
         b = match p {
@@ -256,19 +315,37 @@ fn builder(m: &Model) -> Option<DynamicContactProblemBuilder> {
         Some((beta, gamma)) => KimKwak::new(beta, gamma).ok()?,
         None => KimKwak::trapezoidal(),
     };
+    let (mass, impact) = match x.impact {
+        None => (
+            if flags[0] {
+                MassMatrix::Lumped
+            } else {
+                MassMatrix::Consistent
+            },
+            if flags[3] {
+                ImpactCorrection::None
+            } else {
+                ImpactCorrection::Paper
+            },
+        ),
+        Some((correction, mass)) => (
+            [
+                MassMatrix::Consistent,
+                MassMatrix::Lumped,
+                MassMatrix::Redistributed,
+            ][usize::from(mass % 3)],
+            [
+                ImpactCorrection::None,
+                ImpactCorrection::Paper,
+                ImpactCorrection::Complementarity,
+            ][usize::from(correction % 3)],
+        ),
+    };
     k = k
-        .with_mass_matrix(if flags[0] {
-            MassMatrix::Lumped
-        } else {
-            MassMatrix::Consistent
-        })
+        .with_mass_matrix(mass)
         .with_warm_start(flags[1])
         .with_pair_filter(flags[2])
-        .with_impact_correction(if flags[3] {
-            ImpactCorrection::None
-        } else {
-            ImpactCorrection::Paper
-        })
+        .with_impact_correction(impact)
         .with_factorization(match correction {
             0 => Factorization::Auto,
             1 => Factorization::Sparse,
@@ -316,7 +393,11 @@ fn finite_state(sim: &Simulation) -> Result<(), TestCaseError> {
 }
 
 fn run(m: Model) -> Result<(), TestCaseError> {
-    let Some(b) = builder(&m) else {
+    run_with((m, Extras::default()))
+}
+
+fn run_with((m, x): (Model, Extras)) -> Result<(), TestCaseError> {
+    let Some(b) = builder(&m, &x) else {
         return Ok(());
     };
     let Ok(mut sim) = b.build() else {
@@ -339,6 +420,9 @@ fn run(m: Model) -> Result<(), TestCaseError> {
             sim.displacement().to_vec(),
             sim.velocity().to_vec(),
         );
+        // The report and the energies, compared through their `Debug`
+        // text (every field, NaN included).
+        let report = format!("{:?} {:?}", sim.last_step(), sim.energies());
         match sim.step() {
             Ok(_) => {
                 finite_state(&sim)?;
@@ -354,7 +438,13 @@ fn run(m: Model) -> Result<(), TestCaseError> {
                 }
             }
             Err(_) => {
-                // A failed step keeps the state (the report is W2's, issue 14 defect 3).
+                // A failed step keeps the state, the energies and the last
+                // step's report (issue 14 defect 3).
+                prop_assert_eq!(
+                    &report,
+                    &format!("{:?} {:?}", sim.last_step(), sim.energies()),
+                    "a failed step changed the last step's report or the energies"
+                );
                 let after = (
                     sim.step_count(),
                     sim.time(),
@@ -399,3 +489,175 @@ fn problems_wild_long() {
         run,
     )
 }
+
+/// The base model of a feature's property, mostly made valid (four cases
+/// in five), so that the feature is built and stepped rather than the
+/// model refused for another reason: valid sizes, materials, time step and
+/// scheme, finite velocities and loads, no initial fields or supports.
+fn base_model() -> impl Strategy<Value = Model> {
+    (model(false), prop::bool::weighted(0.8), 1e3..1e9f64).prop_map(|(mut m, tame, e)| {
+        if tame {
+            for (index, b) in m.bodies.iter_mut().enumerate() {
+                b.origin = [if index == 0 { 0.0 } else { 1.0 }, 0.0];
+                for (l, d) in b.size.iter_mut().zip([0.3, 0.1]) {
+                    if !(0.01..=1.0).contains(l) {
+                        *l = d;
+                    }
+                }
+                b.divisions.0 = b.divisions.0.max(1);
+                b.material = (e, 0.3, 1000.0, 0.01, b.material.4);
+                for v in &mut b.velocity {
+                    if !v.is_finite() {
+                        *v = 0.0;
+                    }
+                }
+                b.displacement_field = None;
+                b.velocity_field = None;
+                b.prescribed.clear();
+                b.fixed.clear();
+            }
+            for load in &mut m.loads {
+                if !load.1.is_finite() {
+                    load.1 = 1.0;
+                }
+            }
+            if !(1e-7..=1e-2).contains(&m.dt) {
+                m.dt = 1e-4;
+            }
+            m.integrator.0 = None;
+        }
+        m
+    })
+}
+
+/// A damping coefficient a user might pass: ordinary ones over many
+/// decades, zero, negative ones, and any number (huge, NaN, infinite).
+fn coefficient() -> BoxedStrategy<f64> {
+    prop_oneof![
+        4 => (-8.0..3.0f64).prop_map(|e| 10f64.powf(e)),
+        1 => Just(0.0),
+        1 => -10.0..0.0f64,
+        2 => number(),
+    ]
+    .boxed()
+}
+
+fn chain() -> impl Strategy<Value = (usize, ChainSpec)> {
+    (
+        prop_oneof![8 => 0..2usize, 1 => 2..4usize],
+        prop_oneof![
+            3 => prop::sample::select(Edge::ALL.to_vec()).prop_map(ChainSpec::Edge),
+            1 => prop::collection::vec(prop_oneof![6 => 0..12usize, 1 => any::<usize>()], 0..6)
+                .prop_map(ChainSpec::Nodes),
+        ],
+    )
+}
+
+/// Two bodies (side by side; touching when body 1's offset is zero and
+/// body 0 is one unit wide) and one or two surface contacts: most often
+/// body 0's right edge against body 1's left edge, otherwise any chains.
+fn surfaces() -> impl Strategy<Value = (Model, Extras)> {
+    let surface = prop_oneof![
+        2 => Just(((0, ChainSpec::Edge(Edge::Right)), (1, ChainSpec::Edge(Edge::Left)))),
+        1 => Just(((1, ChainSpec::Edge(Edge::Left)), (0, ChainSpec::Edge(Edge::Right)))),
+        2 => (chain(), chain()),
+    ];
+    let spec = (
+        surface,
+        prop_oneof![4 => 0.0..1.0f64, 1 => value(false)],
+        any::<bool>(),
+    )
+        .prop_map(|((slave, master), friction, mortar)| SurfaceSpec {
+            slave,
+            master,
+            friction,
+            mortar,
+        });
+    (
+        base_model(),
+        body(1, false),
+        prop_oneof![3 => Just(1.0), 1 => 0.01..1.0f64],
+        prop::collection::vec(spec, 1..3),
+        prop::option::of((0..3u8, 0..3u8)),
+    )
+        .prop_map(|(mut m, second, width, surfaces, impact)| {
+            if m.bodies.len() < 2 {
+                let mut second = second;
+                if m.bodies[0].material.2 == 1000.0 {
+                    // A tame model: a tame second body too.
+                    second.origin = [1.0, 0.0];
+                    second.size = m.bodies[0].size;
+                    second.material = m.bodies[0].material;
+                    second.velocity = [0.0, 0.0];
+                    second.displacement_field = None;
+                    second.velocity_field = None;
+                    second.prescribed.clear();
+                    second.fixed.clear();
+                }
+                m.bodies.push(second);
+            }
+            m.bodies[0].size[0] = width;
+            // A push of body 0 towards body 1, so that the pairs close.
+            m.bodies[0].velocity[0] = m.bodies[0].velocity[0].abs();
+            (
+                m,
+                Extras {
+                    surfaces,
+                    impact,
+                    ..Extras::default()
+                },
+            )
+        })
+}
+
+fn damping() -> impl Strategy<Value = (Model, Extras)> {
+    (
+        base_model(),
+        prop::option::of((coefficient(), coefficient())),
+        prop::collection::vec(prop::option::of((coefficient(), coefficient())), 0..3),
+    )
+        .prop_map(|(m, damping, body_damping)| {
+            (
+                m,
+                Extras {
+                    damping,
+                    body_damping,
+                    ..Extras::default()
+                },
+            )
+        })
+}
+
+fn impacts() -> impl Strategy<Value = (Model, Extras)> {
+    (base_model(), 0..3u8, 0..3u8).prop_map(|(m, correction, mass)| {
+        (
+            m,
+            Extras {
+                impact: Some((correction, mass)),
+                ..Extras::default()
+            },
+        )
+    })
+}
+
+fuzz!(
+    surface_contacts,
+    surface_contacts_long,
+    100,
+    surfaces(),
+    run_with
+);
+fuzz!(
+    rayleigh_damping,
+    rayleigh_damping_long,
+    100,
+    damping(),
+    run_with
+);
+fuzz!(
+    impact_options,
+    impact_options_long,
+    100,
+    impacts(),
+    run_with
+);

@@ -85,7 +85,11 @@ pub fn check<S: Strategy>(
         };
         let report = format!("{name}: {e}\n{replay}\nminimal input:\n{input}\n");
         let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
-        let file = dir.join(format!("{}-{}.txt", name.replace("::", "-"), seed.unwrap_or(0)));
+        let file = dir.join(format!(
+            "{}-{}.txt",
+            name.replace("::", "-"),
+            seed.unwrap_or(0)
+        ));
         let saved = std::fs::create_dir_all(&dir)
             .and_then(|()| std::fs::write(&file, &report))
             .map_or_else(
@@ -102,7 +106,13 @@ macro_rules! fuzz {
     ($name:ident, $long:ident, $ci:expr, $strategy:expr, $prop:expr) => {
         #[test]
         fn $name() {
-            crate::support::check(concat!(module_path!(), "::", stringify!($name)), $ci, None, $strategy, $prop)
+            crate::support::check(
+                concat!(module_path!(), "::", stringify!($name)),
+                $ci,
+                None,
+                $strategy,
+                $prop,
+            )
         }
         #[test]
         #[ignore = "long fuzz run: FUZZ_CASES=100000 cargo test --release --test fuzz -- --ignored"]

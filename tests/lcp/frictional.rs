@@ -214,7 +214,12 @@ fn underflowing_force_scale_is_refused() {
         1e-300,
     ];
     let q = Mat::from_fn(4, 4, |i, j| m[4 * i + j]);
-    let r = [-3.308638580966369e-96, 5.8753934833879385e-300, 1e-300, 1e-300];
+    let r = [
+        -3.308638580966369e-96,
+        5.8753934833879385e-300,
+        1e-300,
+        1e-300,
+    ];
     let r = Col::from_fn(4, |i| r[i]);
     let mu = [0.0, 1.7885482875087708];
     // Its entries also span more than the floating-point range, which is
@@ -225,7 +230,10 @@ fn underflowing_force_scale_is_refused() {
     let r = Col::from_fn(4, |i| if i == 0 { -1e-96 } else { 0.0 });
     let e = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &mu).unwrap_err();
     let text = e.to_string();
-    assert!(text.contains("force scale") && text.contains("underflows"), "{text}");
+    assert!(
+        text.contains("force scale") && text.contains("underflows"),
+        "{text}"
+    );
     // The same through `set_rhs`, which leaves the problem unchanged.
     let ok = Col::from_fn(4, |i| if i == 0 { -1e-3 } else { 0.0 });
     let mut f = FrictionalContactLcp::new(q.as_ref(), ok.as_ref(), &mu).unwrap();
@@ -253,7 +261,10 @@ fn overflowing_lcp_entry_is_refused() {
     let q = Mat::from_fn(2, 2, |i, j| [[1e300, 1e300], [0.0, 1e300]][i][j]);
     let e = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[1e300]).unwrap_err();
     let text = e.to_string();
-    assert!(text.contains("Qnn - mu Qnt") && text.contains("mu[0] = 1e300"), "{text}");
+    assert!(
+        text.contains("Qnn - mu Qnt") && text.contains("mu[0] = 1e300"),
+        "{text}"
+    );
     let e = FrictionalContactLcp::new(diagonal(1e300).as_ref(), r.as_ref(), &[1e300]).unwrap_err();
     assert!(e.to_string().contains("Qtn - mu Qtt"), "{e}");
     let e = FrictionalContactLcp::new(diagonal(f64::MAX).as_ref(), r.as_ref(), &[0.0]).unwrap_err();
