@@ -15,7 +15,10 @@
 //! FUZZ_CASES=100000 cargo test --release --test fuzz problems_long -- --ignored
 //! ```
 //!
-//! A failure is shrunk by proptest and printed with the minimal input.
+//! A failure is shrunk by proptest and printed with the minimal input; a
+//! long run prints its seed and the command that replays it
+//! (`FUZZ_SEED=<seed>`), and saves the report in
+//! `target/tmp/fuzz-failures/`.
 //! Input classes excluded because of a known defect being fixed elsewhere
 //! say so in a comment where the strategy leaves them out.
 
