@@ -225,7 +225,12 @@ pub(crate) fn check_geometry(coords: &[[f64; 2]; 4]) -> Result<(), GeometryDefec
             // one whose determinant the absolute coordinates change is too
             // far off; both were reported as inverted before.
             return Err(GeometryDefect::Unevaluable(Unevaluable {
-                size: longest_sq.sqrt(),
+                // By `hypot`: the square root of `longest_sq` loses the
+                // last digits of a tiny element's size.
+                size: (0..4).fold(0.0, |m: f64, a| {
+                    let (p, q) = (coords[a], coords[(a + 1) % 4]);
+                    m.max((q[0] - p[0]).hypot(q[1] - p[1]))
+                }),
                 position: coords[0],
                 reason: if finite { TOO_FAR } else { TOO_SMALL },
             }));
