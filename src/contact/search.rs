@@ -32,6 +32,13 @@ fn cell_of(x: f64, cell: f64) -> i64 {
     (x / cell).floor() as i64
 }
 
+/// The number of cells of the range `x0..=x1` by `y0..=y1`, without
+/// overflow (a box of huge or infinite extent spans up to `2^128` cells).
+fn cell_count(x0: i64, y0: i64, x1: i64, y1: i64) -> u128 {
+    let side = |a: i64, b: i64| (i128::from(b) - i128::from(a) + 1).max(0) as u128;
+    side(x0, x1).saturating_mul(side(y0, y1))
+}
+
 fn bucket(ix: i64, iy: i64, mask: usize) -> usize {
     let h = (ix.wrapping_mul(73_856_093) ^ iy.wrapping_mul(19_349_663)) as u64;
     (h as usize) & mask
@@ -67,6 +74,12 @@ impl SegmentGrid {
         )
     }
 
+    /// Whether the cell range spans more cells than there are buckets, so
+    /// that visiting each bucket once is cheaper than visiting each cell.
+    fn is_wide(&self, x0: i64, y0: i64, x1: i64, y1: i64) -> bool {
+        cell_count(x0, y0, x1, y1) > (self.mask as u128) + 1
+    }
+
     /// List the segments `(points[k], points[k + 1])` of a chain.
     pub(crate) fn rebuild(&mut self, points: &[[f64; 2]]) {
         let segments = points.len().saturating_sub(1);
@@ -83,6 +96,14 @@ impl SegmentGrid {
         let mut total = 0;
         for k in 0..segments {
             let (x0, y0, x1, y1) = self.cells(self.boxes[k]);
+            if self.is_wide(x0, y0, x1, y1) {
+                // Every bucket once: a superset of its cells' buckets.
+                for b in 1..self.start.len() {
+                    self.start[b] += 1;
+                }
+                total += self.mask + 1;
+                continue;
+            }
             for ix in x0..=x1 {
                 for iy in y0..=y1 {
                     self.start[bucket(ix, iy, self.mask) + 1] += 1;
@@ -97,6 +118,13 @@ impl SegmentGrid {
         // Fill from the back of each bucket, so `start` ends where it began.
         for k in (0..segments).rev() {
             let (x0, y0, x1, y1) = self.cells(self.boxes[k]);
+            if self.is_wide(x0, y0, x1, y1) {
+                for b in 1..self.start.len() {
+                    self.start[b] -= 1;
+                    self.entries[self.start[b]] = k;
+                }
+                continue;
+            }
             for ix in x0..=x1 {
                 for iy in y0..=y1 {
                     let b = bucket(ix, iy, self.mask) + 1;
@@ -121,9 +149,23 @@ impl SegmentGrid {
         let r = self.cell;
         let grown = [b[0] - r, b[1] - r, b[2] + r, b[3] + r];
         let (x0, y0, x1, y1) = self.cells(grown);
+        // A box spanning more cells than there are buckets (a node or a
+        // segment moved or stretched far beyond the radius, or a box with
+        // an infinite side) visits every bucket once instead of every cell:
+        // the same candidates, in O(segments) rather than O(cells).
+        let wide = self.is_wide(x0, y0, x1, y1);
+        let (x0, y0, x1, y1) = if wide {
+            (0, 0, self.mask as i64, 0)
+        } else {
+            (x0, y0, x1, y1)
+        };
         for ix in x0..=x1 {
             for iy in y0..=y1 {
-                let k = bucket(ix, iy, self.mask);
+                let k = if wide {
+                    ix as usize
+                } else {
+                    bucket(ix, iy, self.mask)
+                };
                 for &s in &self.entries[self.start[k]..self.start[k + 1]] {
                     if self.stamp[s] == self.query {
                         continue;
@@ -205,5 +247,39 @@ mod tests {
             grid.rebuild(&chain);
             assert_eq!(grid.entries.capacity(), capacity);
         }
+    }
+
+    /// Found by the long fuzz run of surface contacts, which hung here: a
+    /// node displaced far beyond the radius made a query box of about
+    /// 1e30 cells, visited one by one. Far boxes, stretched segments and
+    /// infinite boxes now visit each bucket once, with the same answers.
+    #[test]
+    fn huge_boxes_and_stretched_segments_are_searched_in_linear_time() {
+        // A chain of 10 unit segments along y = 0, one of them stretched
+        // to 1e15 (far beyond the radius 0.5).
+        let mut chain: Vec<[f64; 2]> = (0..=10).map(|i| [i as f64, 0.0]).collect();
+        let mut grid = SegmentGrid::new(10, 0.5);
+        grid.rebuild(&chain);
+        let mut out = Vec::new();
+        // A query box of 1e15 x 1e15 meets every segment.
+        grid.candidates([-5e14, -5e14, 5e14, 5e14], &mut out);
+        out.sort_unstable();
+        assert_eq!(out, (0..10).collect::<Vec<_>>());
+        // An infinite box too; a far one meets none.
+        grid.candidates([f64::NEG_INFINITY, -1.0, f64::INFINITY, 1.0], &mut out);
+        assert_eq!(out.len(), 10);
+        grid.candidates([1e15, 1e15, 1e15 + 1.0, 1e15 + 1.0], &mut out);
+        assert!(out.is_empty());
+        // The last node flung to 1e15: its segment is listed in every
+        // bucket and found from both its ends, the others as before.
+        chain[10] = [1e15, 0.0];
+        grid.rebuild(&chain);
+        grid.candidates([1e15, 0.0, 1e15, 0.0], &mut out);
+        assert_eq!(out, vec![9]);
+        grid.candidates([3.0, 0.0, 3.0, 0.0], &mut out);
+        out.sort_unstable();
+        assert_eq!(out, vec![2, 3]);
+        grid.candidates([5e14, 0.1, 5e14, 0.1], &mut out);
+        assert_eq!(out, vec![9]);
     }
 }
