@@ -62,7 +62,7 @@ pub enum IntegratorError {
     },
     /// A Rayleigh damping coefficient (`C = a M + b K` of body `body`) that
     /// is not finite or negative.
-    #[error("body {body}: Rayleigh damping a = {a}, b = {b} is invalid: {hint}")]
+    #[error("body {body}: Rayleigh damping a = {a:e}, b = {b:e} is invalid: {hint}")]
     InvalidRayleighDamping {
         /// The body.
         body: usize,

@@ -161,7 +161,7 @@ pub enum ProblemError {
     },
     /// A body's Rayleigh damping ([`Body::with_rayleigh_damping`]) that is
     /// not finite or negative.
-    #[error("body {body}: Rayleigh damping a = {a}, b = {b} is invalid: {hint}")]
+    #[error("body {body}: Rayleigh damping a = {a:e}, b = {b:e} is invalid: {hint}")]
     InvalidRayleighDamping {
         /// The body.
         body: usize,

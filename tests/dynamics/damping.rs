@@ -392,6 +392,14 @@ fn invalid_damping_is_refused_naming_the_body() {
         );
         assert!(error.to_string().contains("body 1"), "{error}");
     }
+    // The coefficients are printed in scientific notation (a tiny negative
+    // one was a 300-digit decimal).
+    let error = DynamicContactProblem::builder()
+        .body(Body::new(bar(), steel()).with_rayleigh_damping(-1e-300, 0.0))
+        .time_step(1e-6)
+        .build()
+        .unwrap_err();
+    assert!(error.to_string().contains("a = -1e-300"), "{error}");
     // A finite coefficient so large that M* overflows: the error says that
     // the damping may be the cause (it named only the time step and the
     // material).
