@@ -11,7 +11,7 @@
 //!
 //! Sizes are chosen with `CONTACT2D_BENCH_STATIC_ELEMENTS` (comma
 //! separated elements along x; the block has half as many along y;
-//! default `70,224`, about 1e4 and 1e5 DOFs).
+//! default `100,316`: 10,302 and 100,806 DOFs).
 
 use std::hint::black_box;
 
@@ -22,7 +22,7 @@ fn sizes() -> Vec<usize> {
     std::env::var("CONTACT2D_BENCH_STATIC_ELEMENTS")
         .ok()
         .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![70, 224])
+        .unwrap_or_else(|| vec![100, 316])
 }
 
 fn block(nx: usize, contact: bool) -> Simulation {
