@@ -540,6 +540,26 @@ impl StaticSolver {
             &mut self.lcp.matrix,
             &mut self.lcp.q,
         );
+        // A frictionless pair's tangential force is zero and its slip is
+        // free: Tp = Tm = 0, and lambda = max(0, -slip) follows from the
+        // solution. Its tangential rows are taken out of the LCP (an
+        // identity block with q = 0, never basic for z): kept, they form a
+        // degenerate sub-problem (Tm = -Tp) that the elimination couples to
+        // the exchanged normal forces (the C entries 2 Gt of tilted
+        // normals, the B_N entries of the Sp rows), and Lemke's path ended
+        // on a ray (the mortar Hertz block, issue 12).
+        for (j, &mu_j) in mu.iter().enumerate() {
+            if mu_j == 0.0 {
+                for i in [3 * j + 1, 3 * j + 2] {
+                    for c in 0..dim {
+                        self.lcp.matrix[(i, c)] = 0.0;
+                        self.lcp.matrix[(c, i)] = 0.0;
+                    }
+                    self.lcp.matrix[(i, i)] = 1.0;
+                    self.lcp.q[i] = 0.0;
+                }
+            }
+        }
         let force_scale = self.base.force_scale();
         let length_scale = self.base.length_scale();
         self.lcp.blocks = None;
@@ -588,6 +608,7 @@ impl StaticSolver {
         // whose exchanged Tp leaves its Sp and Sm free to grow together):
         // check the pairs' conditions with them, and on failure take them
         // from the rows that carry a force instead.
+        self.frictionless_multipliers(mu);
         let mut check = self.pair_residual();
         if check > 1e-8 {
             self.amplitudes_from_loaded_rows();
@@ -729,6 +750,33 @@ impl StaticSolver {
                 (-w).max(0.0).max(z.min(w).abs())
             })
             .fold(0.0, f64::max)
+    }
+
+    /// The multiplier `lambda_j = max(0, -slip_j)` of every frictionless
+    /// pair (whose tangential rows the LCP left out), so that `zfull`
+    /// solves the pairs' LCP: `Sp = slip + lambda >= 0` with `Tp = 0`, and
+    /// `Tm = 0` with `lambda`.
+    fn frictionless_multipliers(&mut self, mu: &[f64]) {
+        let base = self.base.lcp();
+        let (a, q) = (base.matrix(), base.q());
+        let n = self.zfull.len();
+        let nc = n / 3;
+        for (j, &mu_j) in mu.iter().enumerate() {
+            let (i, l) = (3 * j + 1, 3 * j + 2);
+            if mu_j != 0.0 || a[(i, l)] <= 0.0 {
+                continue;
+            }
+            self.zfull[i] = 0.0;
+            self.zfull[l] = 0.0;
+            let mut slip = q[i];
+            for c in 0..n {
+                slip += a[(i, c)] * self.zfull[c];
+            }
+            for (m, &am) in self.amplitude.iter().enumerate() {
+                slip += am * self.g[(nc + j, m)];
+            }
+            self.zfull[l] = (-slip / a[(i, l)]).max(0.0);
+        }
     }
 
     /// The amplitudes by least squares on the gap and `Sp` rows whose
