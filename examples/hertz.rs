@@ -47,9 +47,9 @@
 //! the block (a smaller, clamped body) plateaus higher. Mortar on the block
 //! is within 0.3 % from n = 10, where node-to-segment is off by 2.4 % in a
 //! (its nodal pressures oscillate about Hertz's curve on the non-matching
-//! mesh). The static solve of the block currently fails at n = 40 with
-//! mortar and at n = 80 (`--fine`) with node-to-segment (Lemke's method
-//! ends on a ray); the example prints the error and goes on. The
+//! mesh). Mortar n = 10 to 40 and node-to-segment n = 5 to 80 (`--fine`)
+//! solve (they used to end on a ray from n = 20 with mortar, issue 12); a
+//! failed solve would be printed and the example would go on. The
 //! times are wall-clock on a machine shared with other jobs.
 //!
 //! ## What it writes

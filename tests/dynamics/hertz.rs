@@ -72,6 +72,26 @@ fn hertz_on_an_elastic_block_with_mortar_within_three_percent() {
     assert!(r.error_a < 0.5 * nts.error_a, "{r:?} {nts:?}");
 }
 
+/// Issue 12: at n = 20 the mortar solve ended on a ray (814 pivots): the
+/// frictionless pairs' tangential rows (`Tm = -Tp`), coupled by the
+/// elimination of the cylinder's vertical mode to the exchanged normal
+/// force, made a degenerate sub-problem that Lemke's path could not cross.
+#[test]
+fn hertz_on_an_elastic_block_with_mortar_at_twenty_elements_solves() {
+    let mortar = Foundation::ElasticBlock {
+        method: SurfaceMethod::Mortar,
+        ratio: 1.3,
+    };
+    let r = model::solve(20, mortar).unwrap();
+    println!(
+        "hertz block, mortar, n=20: a {:.3e} p0 {:.3e}",
+        r.error_a, r.error_p0
+    );
+    assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
+    // Measured 0.006 % and 0.21 %.
+    assert!(r.error_a < 0.03 && r.error_p0 < 0.03, "{r:?}");
+}
+
 #[test]
 fn hertz_cylinder_started_from_equilibrium_stays_at_rest() {
     let (builder, _) = model::builder(5, Foundation::RigidFlat);
