@@ -127,3 +127,48 @@ fn a_larger_block_solves_in_few_pivots() {
     let du = max_diff(&first.displacement, &second.displacement);
     assert!(du <= 1e-11 * max_abs(&first.displacement), "{du:e}");
 }
+
+/// Found by the statics fuzz: a slender column (0.02 x 0.149 m, 6 x 1
+/// elements) that settles onto a plane tilted by -0.194 rad through its
+/// lower corner moves rigidly by millimetres. A second solve computed
+/// `F - K u0` on that rigid motion, whose round-off (eps |K| |u0|) swamped
+/// the elastic forces: it returned `Ok` with the contact forces out of
+/// balance with the weight by 4e-6 (1.2e-4 N sideways). The rigid part of
+/// `u0`, which K annihilates, is now removed first.
+#[test]
+fn a_second_solve_after_a_rigid_settling_still_balances_the_weight() {
+    let (width, height, tilt, mu) = (
+        0.02,
+        0.149_301_029_807_962_92,
+        -0.194_230_317_148_535_48,
+        0.950_537_205_447_122_8,
+    );
+    let mesh = Mesh::rectangle([0.0, 0.0], [width, height], 6, 1).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let material = Isotropic {
+        youngs_modulus: 201_441_433_679.640_2,
+        poissons_ratio: 0.0,
+        density: 1000.0,
+    };
+    let body = Body::new(mesh, Material::plane_strain(material, 1.0).unwrap());
+    let mut builder = DynamicContactProblem::builder();
+    let id = builder.add_body(body);
+    // Through the lower bottom corner (the right one for a negative tilt).
+    let plane = Obstacle::half_plane([width, 0.0], [f64::sin(tilt), f64::cos(tilt)]).unwrap();
+    let mut simulation = builder
+        .rigid_obstacle(plane, id, bottom, mu)
+        .gravity([0.0, -9.81])
+        .time_step(1e-4)
+        .build()
+        .unwrap();
+    let weight = 1000.0 * width * height * 9.81;
+    for solve in ["first", "second", "third"] {
+        let solution = simulation.solve_static().unwrap();
+        let [fx, fy] = solution.contact_resultant(&simulation);
+        let unbalanced = fx.hypot(fy - weight);
+        assert!(
+            unbalanced <= 1e-9 * weight,
+            "{solve} solve: resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
+        );
+    }
+}

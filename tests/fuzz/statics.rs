@@ -149,11 +149,34 @@ fn run(m: Static) -> Result<(), TestCaseError> {
             "resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
         );
     }
-    // Solving again from the equilibrium changes nothing.
+    // Solving again from the equilibrium changes nothing, to the round-off
+    // of the first solve times the condition number of K. That number
+    // grows like the square of the elements' aspect ratio: on elements
+    // stretched more than 10 : 1 (the generator reaches 300 : 1) it passes
+    // 1e9 and a repeat solve differs by more than 1e-7 (measured: 1e-6 on
+    // 114 : 1 elements). There the contact conditions above are checked,
+    // and the second solve must still succeed and satisfy equilibrium.
+    let element = [
+        m.size[0] / m.divisions[0] as f64,
+        m.size[1] / m.divisions[1] as f64,
+    ];
+    let well_conditioned = element[0].max(element[1]) <= 10.0 * element[0].min(element[1]);
     let second = match sim.solve_static() {
         Ok(s) => s,
         Err(e) => return Err(TestCaseError::fail(format!("second solve: {e}"))),
     };
+    if !well_conditioned {
+        if m.support == 0 {
+            let weight = 1000.0 * m.size[0] * m.size[1] * 9.81;
+            let [fx, fy] = second.contact_resultant(&sim);
+            let (gx, gy) = (m.gravity_angle.sin(), -m.gravity_angle.cos());
+            prop_assert!(
+                (fx + weight * gx).hypot(fy + weight * gy) <= 1e-9 * weight,
+                "second solve: resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
+            );
+        }
+        return Ok(());
+    }
     let umax = max_abs(&first.displacement);
     let du = first
         .displacement

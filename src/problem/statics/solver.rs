@@ -245,6 +245,8 @@ pub(crate) struct StaticSolver {
     /// whether a modal load no pair acts on is round-off.
     abs_stiffness: (Vec<usize>, Vec<usize>, Vec<f64>),
     term_size: Vec<f64>,
+    /// `u0` without the rigid-body motion of the free modes.
+    elastic: Vec<f64>,
     /// The pairs' LCP unknowns and the amplitudes of a solution.
     zfull: Vec<f64>,
     amplitude: Vec<f64>,
@@ -362,6 +364,7 @@ impl StaticSolver {
             reduction: Reduction::new(nm, 3 * nc),
             abs_stiffness,
             term_size: vec![0.0; n],
+            elastic: vec![0.0; n],
             reducible: true,
             zfull: vec![0.0; 3 * nc],
             amplitude: vec![0.0; nm],
@@ -429,6 +432,42 @@ impl StaticSolver {
         self.rows_version = contact.rows_version();
     }
 
+    /// `elastic = u0 - R c`, with `c` the least-squares amplitudes of each
+    /// body's free rigid modes in `u0`.
+    fn remove_rigid_motion(&mut self, u0: &[f64]) {
+        self.elastic.copy_from_slice(u0);
+        let mut first = 0;
+        while first < self.modes.len() {
+            let body = self.modes[first].body;
+            let last = (first..self.modes.len())
+                .find(|&k| self.modes[k].body != body)
+                .unwrap_or(self.modes.len())
+                .min(first + 3);
+            let group = &self.modes[first..last];
+            let k = group.len();
+            let (start, len) = (group[0].start, group[0].values.len());
+            let mut gram = [0.0; 9];
+            let mut c = [0.0; 3];
+            for i in 0..k {
+                for j in 0..k {
+                    gram[i * k + j] = crate::kernels::dot(&group[i].values, &group[j].values);
+                }
+                c[i] = crate::kernels::dot(&group[i].values, &u0[start..start + len]);
+            }
+            if solve_small(&mut gram[..k * k], &mut c[..k], k) {
+                for (mode, &ci) in group.iter().zip(&c) {
+                    for (x, &v) in self.elastic[start..start + len]
+                        .iter_mut()
+                        .zip(&mode.values)
+                    {
+                        *x -= ci * v;
+                    }
+                }
+            }
+            first = last;
+        }
+    }
+
     /// `out = K+ (f + E_c g)`, pinned entries zero.
     fn apply_inverse(&mut self, f: &[f64], with_forces: bool, out: &mut [f64]) {
         self.rhs.copy_from_slice(f);
@@ -469,8 +508,15 @@ impl StaticSolver {
             self.rebuild(contact);
         }
         let nc = contact.len();
-        // The out-of-balance load f0 = F - K u0, and x0 = K+ f0.
-        matrices.stiffness_times(u0, &mut self.residual);
+        // The out-of-balance load f0 = F - K u0, and x0 = K+ f0. The free
+        // rigid-body modes are in the null space of K, so K u0 is computed
+        // on u0 without them: on u0 itself its round-off is eps |K| |u0|,
+        // which for a body that has moved rigidly (a block settled onto a
+        // tilted plane) swamps the elastic forces and left a repeat solve
+        // out of balance by 4e-6 of the weight (found by the statics fuzz).
+        self.remove_rigid_motion(u0);
+        let elastic = std::mem::take(&mut self.elastic);
+        matrices.stiffness_times(&elastic, &mut self.residual);
         for (r, &f) in self.residual.iter_mut().zip(load) {
             *r = f - *r;
         }
@@ -490,10 +536,11 @@ impl StaticSolver {
             for (j, t) in self.term_size.iter_mut().enumerate() {
                 *t = load[j].abs()
                     + (cp[j]..cp[j + 1])
-                        .map(|p| av[p] * u0[ri[p]].abs())
+                        .map(|p| av[p] * elastic[ri[p]].abs())
                         .sum::<f64>();
             }
         }
+        self.elastic = elastic;
         let mut load_size = 0.0;
         for (m, mode) in self.modes.iter().enumerate() {
             let (mut h, mut size) = (0.0, 0.0);
