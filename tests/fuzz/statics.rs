@@ -8,6 +8,7 @@
 
 use contact2d::mesh::Edge;
 use contact2d::prelude::*;
+use contact2d::problem::StaticSolution;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
@@ -95,6 +96,26 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
+/// Equilibrium of an unsupported block: the contact forces carry the
+/// weight.
+fn balances_the_weight(
+    m: &Static,
+    sim: &Simulation,
+    solution: &StaticSolution,
+    solve: &str,
+) -> Result<(), TestCaseError> {
+    if m.support == 0 {
+        let weight = 1000.0 * m.size[0] * m.size[1] * 9.81;
+        let [fx, fy] = solution.contact_resultant(sim);
+        let (gx, gy) = (m.gravity_angle.sin(), -m.gravity_angle.cos());
+        prop_assert!(
+            (fx + weight * gx).hypot(fy + weight * gy) <= 1e-9 * weight,
+            "{solve} solve: resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
+        );
+    }
+    Ok(())
+}
+
 fn run(m: Static) -> Result<(), TestCaseError> {
     let mut sim = build(&m);
     let before = sim.displacement().to_vec();
@@ -138,17 +159,7 @@ fn run(m: Static) -> Result<(), TestCaseError> {
             m.mu * pn
         );
     }
-    // Equilibrium of an unsupported block: the contact forces carry the
-    // weight.
-    if m.support == 0 {
-        let weight = 1000.0 * m.size[0] * m.size[1] * 9.81;
-        let [fx, fy] = first.contact_resultant(&sim);
-        let (gx, gy) = (m.gravity_angle.sin(), -m.gravity_angle.cos());
-        prop_assert!(
-            (fx + weight * gx).hypot(fy + weight * gy) <= 1e-9 * weight,
-            "resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
-        );
-    }
+    balances_the_weight(&m, &sim, &first, "first")?;
     // Solving again from the equilibrium changes nothing, to the round-off
     // of the first solve times the condition number of K. That number
     // grows like the square of the elements' aspect ratio: on elements
@@ -165,16 +176,8 @@ fn run(m: Static) -> Result<(), TestCaseError> {
         Ok(s) => s,
         Err(e) => return Err(TestCaseError::fail(format!("second solve: {e}"))),
     };
+    balances_the_weight(&m, &sim, &second, "second")?;
     if !well_conditioned {
-        if m.support == 0 {
-            let weight = 1000.0 * m.size[0] * m.size[1] * 9.81;
-            let [fx, fy] = second.contact_resultant(&sim);
-            let (gx, gy) = (m.gravity_angle.sin(), -m.gravity_angle.cos());
-            prop_assert!(
-                (fx + weight * gx).hypot(fy + weight * gy) <= 1e-9 * weight,
-                "second solve: resultant ({fx:e}, {fy:e}) against the weight {weight:e}"
-            );
-        }
         return Ok(());
     }
     let umax = max_abs(&first.displacement);
