@@ -762,6 +762,18 @@ impl ContactSet {
         }
     }
 
+    /// Row `a` of the stacked `(Dn; Dt)`: the normal row of pair `a` for
+    /// `a < len()`, else the tangent row of pair `a - len()` (the order of
+    /// the `2 nc x 2 nc` operators `Q`, `W`, `H`).
+    pub(crate) fn stacked_row(&self, a: usize) -> ContactRow<'_> {
+        let nc = self.len();
+        if a < nc {
+            self.normal_row(a)
+        } else {
+            self.tangent_row(a - nc)
+        }
+    }
+
     /// Global DOFs of the pair's first node.
     pub fn first_node_dofs(&self, pair: usize) -> &NodeDofs {
         &self.first[pair]

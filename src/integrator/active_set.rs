@@ -297,7 +297,6 @@ impl ActiveSet {
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
     ) -> Result<(), Failure> {
-        let nc = contact.len();
         let na = self.active.len();
         self.active_r.clear();
         self.active_r.extend(self.active.iter().map(|&j| rn[j]));
@@ -311,18 +310,14 @@ impl ActiveSet {
                 .set_rhs(active_r)
                 .map_err(invalid)?;
         } else {
-            let a = &mut self.active_q;
-            self.active_mu.clear();
-            for (k, &j) in self.active.iter().enumerate() {
-                self.active_mu.push(contact.friction()[j]);
-                for (l, &i) in self.active.iter().enumerate() {
-                    a[(k, l)] = q[(j, i)];
-                    a[(k, na + l)] = q[(j, nc + i)];
-                    a[(na + k, na + l)] = q[(nc + j, nc + i)];
-                }
-            }
-            // (The lower-left block Qtn = Qnt^T is not read.)
-            let active_q = a.as_ref().submatrix(0, 0, 2 * na, 2 * na);
+            gather_pairs(
+                q,
+                contact.friction(),
+                &self.active,
+                &mut self.active_q,
+                &mut self.active_mu,
+            );
+            let active_q = self.active_q.as_ref().submatrix(0, 0, 2 * na, 2 * na);
             // The same pairs with new rows (surface contact: the rows move
             // with the sliding at every step): a continuation of the LCP
             // solved last, which Lemke refines from the factor it kept.
@@ -367,6 +362,29 @@ impl ActiveSet {
 /// dimension `dim`; a solver from outside the crate may break it, and the
 /// step reads the solution by index and into the state, so its dimension
 /// and finiteness are checked (`3 nc` values each for `z` and `w`).
+/// The blocks of the pairs `pairs` of a `2 nc x 2 nc` operator (`Q` or
+/// `W`, normal rows then tangent rows) into the leading `2 p x 2 p` of
+/// `out`, with their friction coefficients into `mu`. Only the upper
+/// blocks are written: the frictional LCP reads `Qtn = Qnt^T` from `Qnt`.
+pub(crate) fn gather_pairs(
+    full: &Mat<f64>,
+    friction: &[f64],
+    pairs: &[usize],
+    out: &mut Mat<f64>,
+    mu: &mut Vec<f64>,
+) {
+    let (nc, p) = (friction.len(), pairs.len());
+    mu.clear();
+    for (k, &j) in pairs.iter().enumerate() {
+        mu.push(friction[j]);
+        for (l, &i) in pairs.iter().enumerate() {
+            out[(k, l)] = full[(j, i)];
+            out[(k, p + l)] = full[(j, nc + i)];
+            out[(p + k, p + l)] = full[(nc + j, nc + i)];
+        }
+    }
+}
+
 pub(crate) fn check_solution(
     solver: &'static str,
     dim: usize,

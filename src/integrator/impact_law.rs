@@ -26,7 +26,7 @@ use crate::contact::{ContactSet, ContactSolution, FrictionalContactLcp, PairStat
 use crate::lcp::{LcpError, LcpSolution, LcpSolver, Lemke};
 use crate::linalg::FactorizationError;
 
-use super::active_set::check_solution;
+use super::active_set::{check_solution, gather_pairs};
 use super::error::Failure;
 use super::impulse::ImpulseInputs;
 use super::{IntegratorError, StepOutcome};
@@ -155,18 +155,14 @@ impl ComplementarityImpulses {
         if self.matrix_current && self.assembled == self.in_contact {
             lcp.set_rhs(active_r).map_err(invalid)?;
         } else {
-            let w = inputs.w;
-            let a = &mut self.active_w;
-            self.active_mu.clear();
-            for (k, &j) in self.in_contact.iter().enumerate() {
-                self.active_mu.push(contact.friction()[j]);
-                for (l, &i) in self.in_contact.iter().enumerate() {
-                    a[(k, l)] = w[(j, i)];
-                    a[(k, p + l)] = w[(j, nc + i)];
-                    a[(p + k, p + l)] = w[(nc + j, nc + i)];
-                }
-            }
-            let active_w = a.as_ref().submatrix(0, 0, 2 * p, 2 * p);
+            gather_pairs(
+                inputs.w,
+                contact.friction(),
+                &self.in_contact,
+                &mut self.active_w,
+                &mut self.active_mu,
+            );
+            let active_w = self.active_w.as_ref().submatrix(0, 0, 2 * p, 2 * p);
             lcp.assemble(active_w, active_r, &self.active_mu)
                 .map_err(invalid)?;
             self.assembled.clone_from(&self.in_contact);

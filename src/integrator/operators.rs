@@ -420,7 +420,7 @@ impl PairOperators {
         coefficients: &HCoefficients<'_>,
         a: usize,
     ) {
-        let row = pair_row(contact, a);
+        let row = contact.stacked_row(a);
         let columns = &mut self.columns;
         let t = &mut columns.scratch;
         for (tt, block) in [
@@ -467,7 +467,7 @@ impl PairOperators {
         b: usize,
     ) {
         let size = 2 * contact.len();
-        let entries = pair_row(contact, b).entries();
+        let entries = contact.stacked_row(b).entries();
         let columns = &self.columns;
         let q = &mut self.q.col_as_slice_mut(b)[..size];
         let w = &mut self.w.col_as_slice_mut(b)[..size];
@@ -512,7 +512,7 @@ impl PairOperators {
     ) {
         let columns = &self.columns;
         for b in 0..2 * contact.len() {
-            let entries = pair_row(contact, b).entries();
+            let entries = contact.stacked_row(b).entries();
             let (mut q, mut w) = (0.0, 0.0);
             for &(l, cl) in entries {
                 q += cl * columns.effective[(a, l)];
@@ -544,15 +544,7 @@ impl PairOperators {
         a: usize,
         b: usize,
     ) {
-        let nc = contact.len();
-        let row = |a: usize| {
-            if a < nc {
-                contact.normal_row(a)
-            } else {
-                contact.tangent_row(a - nc)
-            }
-        };
-        let (row_a, row_b) = (row(a), row(b));
+        let (row_a, row_b) = (contact.stacked_row(a), contact.stacked_row(b));
         let (mut q, mut w, mut h) = (0.0, 0.0, 0.0);
         match coefficients {
             HCoefficients::Uniform { mass, effective } => {
@@ -582,16 +574,6 @@ impl PairOperators {
         self.q[(a, b)] = q;
         self.w[(a, b)] = w;
         self.h[(a, b)] = h;
-    }
-}
-
-/// Row `a` of `(Dn; Dt)` on the contact DOFs (`a < nc`: a normal row).
-fn pair_row(contact: &ContactSet, a: usize) -> crate::contact::ContactRow<'_> {
-    let nc = contact.len();
-    if a < nc {
-        contact.normal_row(a)
-    } else {
-        contact.tangent_row(a - nc)
     }
 }
 

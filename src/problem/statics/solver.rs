@@ -403,13 +403,7 @@ impl StaticSolver {
     /// `Q` and `G` from the current rows of `contact`.
     fn rebuild(&mut self, contact: &ContactSet) {
         let nc = contact.len();
-        let row = |a: usize| {
-            if a < nc {
-                contact.normal_row(a)
-            } else {
-                contact.tangent_row(a - nc)
-            }
-        };
+        let row = |a: usize| contact.stacked_row(a);
         for b in 0..2 * nc {
             for a in 0..2 * nc {
                 let mut sum = 0.0;
