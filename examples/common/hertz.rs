@@ -191,13 +191,28 @@ fn cylinder_body(mesh: &Mesh, foundation: Foundation) -> Body {
 /// The problem (not yet built) with `n` elements on Hertz's half-width,
 /// and the cylinder's mesh.
 pub fn builder(n: usize, foundation: Foundation) -> (DynamicContactProblemBuilder, Mesh) {
+    builder_with_friction(n, foundation, 0.0)
+}
+
+/// [`builder`] with the friction coefficient `friction` on the contact
+/// (Hertz's solution is frictionless; a small coefficient changes the
+/// pressure little and exercises the frictional LCP).
+pub fn builder_with_friction(
+    n: usize,
+    foundation: Foundation,
+    friction: f64,
+) -> (DynamicContactProblemBuilder, Mesh) {
     let (mesh, candidates) = cylinder_mesh(n);
     let mut builder = DynamicContactProblem::builder();
     let cylinder = builder.add_body(cylinder_body(&mesh, foundation));
     match foundation {
         Foundation::RigidFlat => {
-            builder =
-                builder.rigid_obstacle(Obstacle::floor(0.0).unwrap(), cylinder, candidates, 0.0)
+            builder = builder.rigid_obstacle(
+                Obstacle::floor(0.0).unwrap(),
+                cylinder,
+                candidates,
+                friction,
+            )
         }
         Foundation::ElasticBlock { method, ratio } => {
             let block_mesh = block_mesh(ratio * A / n as f64);
@@ -212,7 +227,7 @@ pub fn builder(n: usize, foundation: Foundation) -> (DynamicContactProblemBuilde
             builder = builder.surface_contact(
                 Surface::nodes(cylinder, candidates),
                 Surface::edge(block, Edge::Top),
-                0.0,
+                friction,
                 method,
             );
             if method == SurfaceMethod::Mortar {
@@ -234,7 +249,16 @@ pub fn builder(n: usize, foundation: Foundation) -> (DynamicContactProblemBuilde
 /// Solve the static problem with `n` elements on the half-width and
 /// compare with Hertz.
 pub fn solve(n: usize, foundation: Foundation) -> Result<HertzResult, contact2d::Error> {
-    let (builder, _) = builder(n, foundation);
+    solve_with_friction(n, foundation, 0.0)
+}
+
+/// [`solve`] with the friction coefficient `friction` on the contact.
+pub fn solve_with_friction(
+    n: usize,
+    foundation: Foundation,
+    friction: f64,
+) -> Result<HertzResult, contact2d::Error> {
+    let (builder, _) = builder_with_friction(n, foundation, friction);
     let start = Instant::now();
     let mut simulation = builder.build()?;
     let build_seconds = start.elapsed().as_secs_f64();
@@ -244,6 +268,7 @@ pub fn solve(n: usize, foundation: Foundation) -> Result<HertzResult, contact2d:
     // afterwards).
     let contact = simulation.contact();
     let normals = contact.normals().to_vec();
+    let tangents: Vec<[f64; 2]> = (0..contact.len()).map(|j| contact.tangent(j)).collect();
     let weights: Vec<Option<f64>> = (0..contact.len())
         .map(|j| contact.mortar_weight(j))
         .collect();
@@ -266,8 +291,12 @@ pub fn solve(n: usize, foundation: Foundation) -> Result<HertzResult, contact2d:
     }
     let (a, p0) = fit(&pressure);
     // The vertical resultant (a mortar row's normal is the slave surface's,
-    // tilted by up to x / R; friction is zero).
-    let total: f64 = pn.iter().zip(&normals).map(|(p, n)| p * n[1]).sum();
+    // tilted by up to x / R, so with friction its tangent has a vertical
+    // part too).
+    let pt = &solution.contact.tangential_force;
+    let total: f64 = (0..pn.len())
+        .map(|j| pn[j] * normals[j][1] + pt[j] * tangents[j][1])
+        .sum();
     let elements = simulation
         .bodies()
         .iter()

@@ -159,12 +159,23 @@ pub(crate) fn sign(x: f64) -> f64 {
     }
 }
 
+/// A row all of whose terms are below this fraction of its natural size
+/// (see [`residual`]) holds nothing but round-off.
+const ROUND_OFF_ROW: f64 = 1e-14;
+
 /// Scratch space for the residual of [`residual`] without allocation.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct ResidualWork {
     s: Vec<f64>,
     v: Vec<f64>,
     t: Vec<f64>,
+    /// The column weights from the rows with `q_i != 0` alone.
+    anchored: Vec<f64>,
+    /// The natural size of each row, when some row may be round-off
+    /// (and scratch before).
+    natural: Vec<f64>,
+    /// Scratch: `1 / s_k` on the rows with `q_k != 0`.
+    inverse_anchored: Vec<f64>,
 }
 
 impl ResidualWork {
@@ -174,6 +185,9 @@ impl ResidualWork {
             self.s.resize(n, 0.0);
             self.v.resize(n, 0.0);
             self.t.resize(n, 0.0);
+            self.anchored.resize(n, 0.0);
+            self.natural.resize(n, 0.0);
+            self.inverse_anchored.resize(n, 0.0);
         }
     }
 
@@ -195,6 +209,8 @@ impl ResidualWork {
         }
         self.reserve(n);
         let (s, v, t) = (&mut self.s[..n], &mut self.v[..n], &mut self.t[..n]);
+        let (anchored, natural) = (&mut self.anchored[..n], &mut self.natural[..n]);
+        let inverse_anchored = &mut self.inverse_anchored[..n];
         for i in 0..n {
             s[i] = q[i].abs();
             v[i] = q[i];
@@ -217,9 +233,57 @@ impl ResidualWork {
         if s.iter().any(|x| !x.is_finite()) {
             return f64::INFINITY;
         }
+        // v := w - (A z + q), the mismatch, for the end.
+        for i in 0..n {
+            v[i] = w[i] - v[i];
+        }
+        // The column weights t (rows with s > 0) and the anchored weights
+        // (rows with q != 0 only), with `natural` holding 1 / s meanwhile.
+        column_weights(a, q, s, [natural, inverse_anchored], t, anchored, |_| true);
+        // A row with q = 0 whose terms are all round-off (an open pair's
+        // `Tm = mu Pn - Tp` with `Pn` and `Tp` at 1e-35 next to forces of
+        // 1e-4) says nothing about the size of its unknowns, and its value
+        // relative to its own terms is noise. It can only be such a row if
+        // it set some column's weight far above the anchored one, so the
+        // natural sizes are computed only then.
+        let limit = 1.0 / (ROUND_OFF_ROW * n as f64);
+        let suspect = t
+            .iter()
+            .zip(anchored.iter())
+            .any(|(&tj, &aj)| aj > 0.0 && tj > aj * limit);
+        let mut floored = false;
+        if suspect {
+            // natural_i = sum_j |A_ij| / anchored_j: the size of row i's
+            // terms with every unknown at its natural size.
+            natural.fill(0.0);
+            for j in 0..n {
+                if anchored[j] > 0.0 {
+                    let inverse = 1.0 / anchored[j];
+                    let col = a.col(j);
+                    for i in 0..n {
+                        natural[i] += col[i].abs() * inverse;
+                    }
+                }
+            }
+            for i in 0..n {
+                if q[i] == 0.0 && s[i] > 0.0 && s[i] < ROUND_OFF_ROW * natural[i] {
+                    // Measured against the resolution of its natural size.
+                    s[i] = -ROUND_OFF_ROW * natural[i];
+                    floored = true;
+                }
+            }
+        }
+        if floored {
+            // The weights again, without the round-off rows (marked by a
+            // negative s).
+            column_weights(a, q, s, [natural, inverse_anchored], t, anchored, |si| {
+                si > 0.0
+            });
+            s.iter_mut().for_each(|x| *x = x.abs());
+        }
         let mut res: f64 = 0.0;
         for i in 0..n {
-            let mismatch = w[i] - v[i];
+            let mismatch = v[i];
             let e = if s[i] > 0.0 {
                 mismatch.abs() / s[i]
             } else if mismatch != 0.0 {
@@ -228,32 +292,61 @@ impl ResidualWork {
                 0.0
             };
             res = res.max(e);
-            // reuse v as 1 / s
-            v[i] = if s[i] > 0.0 { 1.0 / s[i] } else { 0.0 };
-        }
-        for (j, tj) in t.iter_mut().enumerate() {
-            let mut m: f64 = 0.0;
-            match a.col(j).try_as_col_major() {
-                Some(col) => {
-                    for (c, vk) in col.as_slice().iter().zip(v.iter()) {
-                        m = crate::kernels::fmax(m, c.abs() * vk);
-                    }
-                }
-                None => {
-                    let col = a.col(j);
-                    for k in 0..n {
-                        m = crate::kernels::fmax(m, col[k].abs() * v[k]);
-                    }
-                }
-            }
-            *tj = m;
-        }
-        for i in 0..n {
             let ws = if s[i] > 0.0 { w[i] / s[i] } else { sign(w[i]) };
             let zs = scaled_z(z[i], t[i]);
             res = res.max(zs.min(ws).abs());
         }
         res
+    }
+}
+
+/// `t_j = max_k |A_kj| / s_k` over the rows `k` with `s_k > 0` that
+/// `counts(s_k)` accepts, and `anchored_j` the same over those rows with
+/// `q_k != 0`; `inverse` is scratch.
+fn column_weights(
+    a: MatRef<'_, f64>,
+    q: ColRef<'_, f64>,
+    s: &[f64],
+    inverse: [&mut [f64]; 2],
+    t: &mut [f64],
+    anchored: &mut [f64],
+    counts: impl Fn(f64) -> bool,
+) {
+    let n = s.len();
+    let [inverse, inverse_anchored] = inverse;
+    for i in 0..n {
+        inverse[i] = if s[i] > 0.0 && counts(s[i]) {
+            1.0 / s[i]
+        } else {
+            0.0
+        };
+        inverse_anchored[i] = if q[i] != 0.0 { inverse[i] } else { 0.0 };
+    }
+    for j in 0..n {
+        let (mut m, mut m_anchored) = (0.0f64, 0.0f64);
+        let col = a.col(j);
+        match col.try_as_col_major() {
+            Some(col) => {
+                for ((c, vk), uk) in col
+                    .as_slice()
+                    .iter()
+                    .zip(inverse.iter())
+                    .zip(inverse_anchored.iter())
+                {
+                    m = crate::kernels::fmax(m, c.abs() * vk);
+                    m_anchored = crate::kernels::fmax(m_anchored, c.abs() * uk);
+                }
+            }
+            None => {
+                for k in 0..n {
+                    m = crate::kernels::fmax(m, col[k].abs() * inverse[k]);
+                    m_anchored =
+                        crate::kernels::fmax(m_anchored, col[k].abs() * inverse_anchored[k]);
+                }
+            }
+        }
+        t[j] = m;
+        anchored[j] = m_anchored;
     }
 }
 
@@ -325,5 +418,70 @@ mod tests {
         let mut work = ResidualWork::default();
         let r2 = work.residual(scaled.matrix(), scaled.q(), &zs, &ws);
         assert!((r0 - r2).abs() <= 1e-12 * r0, "{r0} vs {r2}");
+    }
+
+    /// The rows of a carried force `z0` (`w0 = z0 - 1`) and of one pair
+    /// of the frictional LCP: `Sp = 2 Tp + Sm + q1`, `Tm = mu Pn - Tp`
+    /// (`q2 = 0`), `gap = Pn + q3`, with `z = (z0, Tp, Sm, Pn)`.
+    fn one_pair(q: [f64; 4]) -> Lcp {
+        let a = [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 2.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0, 1e-3],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
+        Lcp::new(
+            Mat::from_fn(4, 4, |i, j| a[i][j]),
+            Col::from_fn(4, |i| q[i]),
+        )
+        .unwrap()
+    }
+
+    /// Issue 12: a row with `q = 0` whose terms are all round-off (an open
+    /// pair's `Tm = mu Pn - Tp` with `Pn`, `Tp` at 1e-35 next to forces
+    /// of 1) was judged against those terms alone, and gave its unknowns
+    /// weights of 1e35: the residual was 0.5 for a solution exact to
+    /// round-off, and Lemke's solutions of the Hertz cylinder on a block
+    /// with friction were all rejected (then a ray after 878 pivots).
+    #[test]
+    fn a_row_of_round_off_terms_does_not_count_as_a_violation() {
+        // The pair is open (gap 1, slip 1): Tp = Pn = 0 up to round-off.
+        let lcp = one_pair([-1.0, 1.0, 0.0, 1.0]);
+        let z = [1.0, 1.01e-38, 0.0, 1e-35];
+        let mut w = [0.0; 4];
+        lcp.compute_w(&z, &mut w).unwrap();
+        assert!(w[2] < 0.0, "{w:?}");
+        let r = residual(&lcp, &z, &w);
+        assert!(r < 1e-15, "{r}");
+        // Unchanged by units: rows and columns scaled.
+        let d1 = [1e-6, 3e4, 2e2, 5e-3];
+        let d2 = [7e3, 2e-5, 1e-4, 1e8];
+        let m = Mat::from_fn(4, 4, |i, j| d1[i] * lcp.matrix()[(i, j)] * d2[j]);
+        let q = Col::from_fn(4, |i| d1[i] * lcp.q()[i]);
+        let scaled = Lcp::new(m, q).unwrap();
+        let zs: Vec<f64> = (0..4).map(|j| z[j] / d2[j]).collect();
+        let mut ws = [0.0; 4];
+        scaled.compute_w(&zs, &mut ws).unwrap();
+        assert!(residual(&scaled, &zs, &ws) < 1e-15);
+    }
+
+    /// The same row with terms of physical size that do not cancel is
+    /// still a violation, and an exact solution is still exact.
+    #[test]
+    fn a_row_of_real_terms_with_q_zero_is_still_checked() {
+        // A sticking pair whose friction force exceeds the cone:
+        // Tm = 1e-3 * 1e-3 - 2e-6 < 0, every other row satisfied.
+        let lcp = one_pair([-1.0, -4e-6, 0.0, -1e-3]);
+        let z = [1.0, 2e-6, 0.0, 1e-3];
+        let mut w = [0.0; 4];
+        lcp.compute_w(&z, &mut w).unwrap();
+        assert!(w[0] == 0.0 && w[1] == 0.0 && w[3] == 0.0, "{w:?}");
+        let r = residual(&lcp, &z, &w);
+        assert!(r > 0.1, "{r}");
+        // The solution: sliding on the cone (Tp = mu Pn, Sm = 2e-6).
+        let sliding = [1.0, 1e-6, 2e-6, 1e-3];
+        lcp.compute_w(&sliding, &mut w).unwrap();
+        let r = residual(&lcp, &sliding, &w);
+        assert!(r < 1e-15, "{r} {w:?}");
     }
 }

@@ -92,6 +92,38 @@ fn hertz_on_an_elastic_block_with_mortar_at_twenty_elements_solves() {
     assert!(r.error_a < 0.03 && r.error_p0 < 0.03, "{r:?}");
 }
 
+/// Issue 12: with any friction the same solve (mortar from n = 20,
+/// node-to-segment at n = 80 with mu = 0.01) ended on a ray after 300 to
+/// 2,400 pivots. The LCP was solved after 91 pivots all along; its
+/// verification rejected it because open pairs' `Tm = mu Pn - Tp` rows
+/// hold only round-off (`lcp::residual` now measures such a row against
+/// its natural size). Friction changes Hertz's pressure little (the
+/// tangential tractions of two bodies of the same material vanish).
+#[test]
+fn hertz_on_an_elastic_block_with_friction_solves() {
+    let mortar = Foundation::ElasticBlock {
+        method: SurfaceMethod::Mortar,
+        ratio: 1.3,
+    };
+    let frictionless = model::solve(20, mortar).unwrap();
+    for (n, foundation, friction) in [(20, mortar, 1e-3), (20, mortar, 0.1), (80, BLOCK, 0.01)] {
+        let r = model::solve_with_friction(n, foundation, friction).unwrap();
+        println!(
+            "hertz block n={n} mu={friction}: a {:.3e} p0 {:.3e}",
+            r.error_a, r.error_p0
+        );
+        // The vertical resultant of the normal and tangential forces.
+        assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
+        // Measured: a 0.004 %, p0 0.21 % (mortar, mu = 1e-3); 0.03 %,
+        // 0.09 % (mortar, 0.1); 0.37 %, 0.018 % (node-to-segment, 0.01).
+        assert!(r.error_a < 0.01 && r.error_p0 < 0.01, "{r:?}");
+        if foundation == mortar {
+            let change = (r.p0 - frictionless.p0).abs() / frictionless.p0;
+            assert!(change < 0.1 * friction.max(0.01), "{change}");
+        }
+    }
+}
+
 #[test]
 fn hertz_cylinder_started_from_equilibrium_stays_at_rest() {
     let (builder, _) = model::builder(5, Foundation::RigidFlat);

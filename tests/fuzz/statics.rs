@@ -137,8 +137,14 @@ fn run(m: Static) -> Result<(), TestCaseError> {
         c.normal_force.iter().chain(&c.tangential_force).copied(),
     )?;
     finite("gaps", c.gap.iter().chain(&c.slip).copied())?;
-    // The contact conditions, relative to the solution's own scales.
-    let pmax = max_abs(&c.normal_force).max(max_abs(&c.tangential_force));
+    // The contact conditions, relative to the solution's own scales; the
+    // forces' also to the weight, since a clamped block that hangs clear of
+    // the plane has only round-off forces (`Pt = 4e-33` N with `Pn = 0`
+    // against a weight of 47 N).
+    let weight = 1000.0 * m.size[0] * m.size[1] * 9.81;
+    let pmax = max_abs(&c.normal_force)
+        .max(max_abs(&c.tangential_force))
+        .max(weight);
     let lmax = max_abs(&first.displacement).max(max_abs(&c.gap));
     for j in 0..c.gap.len() {
         let (pn, pt, gap) = (c.normal_force[j], c.tangential_force[j], c.gap[j]);
@@ -186,14 +192,6 @@ fn run(m: Static) -> Result<(), TestCaseError> {
         .iter()
         .zip(&second.displacement)
         .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
-    // Round-off of the first solve times the condition number of K: the
-    // fuzzed meshes include slender clamped beams (aspect ratios up to 50,
-    // condition numbers about 1e9); the well-conditioned blocks of
-    // tests/dynamics/statics_repeat.rs assert 1e-12.
-    prop_assert!(
-        du <= 1e-7 * umax,
-        "second solve moved by {du:e} (|u| {umax:e})"
-    );
     let dp = c
         .normal_force
         .iter()
@@ -209,9 +207,23 @@ fn run(m: Static) -> Result<(), TestCaseError> {
     // plane): the round-off of the displacement, times the stiffness
     // (E per unit thickness), bounds their change.
     let resolution = 1e-12 * m.youngs * lmax;
+    let force_change = 1e-8 * pmax + resolution;
     prop_assert!(
-        dp <= 1e-8 * pmax + resolution,
+        dp <= force_change,
         "second solve changed a force by {dp:e} (max {pmax:e}, resolution {resolution:e})"
+    );
+    // Round-off of the first solve times the condition number of K: the
+    // fuzzed meshes include slender clamped beams (aspect ratios up to 50,
+    // condition numbers about 1e9); the well-conditioned blocks of
+    // tests/dynamics/statics_repeat.rs assert 1e-12. And a sticking pair's
+    // force may change by the round-off allowed above, which moves its node
+    // by that force times the node's compliance, about 1/E per unit
+    // thickness (measured 3.6 / E: a slender pinned beam whose sticking
+    // nodes moved 2e-18 m for 3e-8 N, against |u| = 1.4e-11 m).
+    let moved_by_forces = 10.0 * force_change / m.youngs;
+    prop_assert!(
+        du <= 1e-7 * umax + moved_by_forces,
+        "second solve moved by {du:e} (|u| {umax:e}, by the force change {moved_by_forces:e})"
     );
     Ok(())
 }

@@ -1021,6 +1021,60 @@ impl DotFree for crate::contact::ContactRow<'_> {
 #[cfg(test)]
 mod tests {
     use super::symmetric_eigen;
+    use crate::prelude::*;
+    use crate::problem::StaticSolution;
+
+    /// The fallback of a static solve whose rigid-mode amplitudes were lost
+    /// (`a` is a difference of terms of the transformed LCP's solution;
+    /// when Lemke's method returns an open exchanged pair's `Sp` and `Sm`
+    /// at 1e29 it has no digit left, and the statics fuzz found an `Ok`
+    /// with a 1.3 % penetration before the pairs' check was added; that
+    /// input was not kept). Here the amplitudes are spoiled by hand after
+    /// an exact solve: the pairs' check sees it, and the least squares over
+    /// the rows that carry a force gives them back.
+    #[test]
+    fn spoiled_amplitudes_are_seen_and_recovered_from_the_loaded_rows() {
+        let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
+        let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+        let steel = Material::plane_strain(
+            Isotropic {
+                youngs_modulus: 2.0e11,
+                poissons_ratio: 0.3,
+                density: 7800.0,
+            },
+            1.0,
+        )
+        .unwrap();
+        let mut builder = DynamicContactProblem::builder();
+        let block = builder.add_body(Body::new(mesh, steel));
+        let mut simulation = builder
+            // 1 um below the block: it settles by a rigid motion.
+            .rigid_obstacle(Obstacle::floor(-1e-6).unwrap(), block, bottom, 0.5)
+            .gravity([1.0, -9.81])
+            .time_step(1e-4)
+            .build()
+            .unwrap();
+        let mut solver = super::super::solver_for(&simulation).unwrap();
+        let velocity = vec![0.0; simulation.dof_map.num_free()];
+        let mut solution = StaticSolution::default();
+        simulation
+            .settle(&mut solver, 0.0, &velocity, &mut solution)
+            .unwrap();
+        assert_eq!(solver.amplitude.len(), 3);
+        let exact = solver.amplitude.clone();
+        let size = exact.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        assert!(size > 0.0);
+        assert!(solver.pair_residual() < 1e-12, "{}", solver.pair_residual());
+        for (k, a) in solver.amplitude.iter_mut().enumerate() {
+            *a += [1e-2, -3e-3, 5e-3][k] * size;
+        }
+        assert!(solver.pair_residual() > 1e-4, "{}", solver.pair_residual());
+        solver.amplitudes_from_loaded_rows();
+        assert!(solver.pair_residual() < 1e-12, "{}", solver.pair_residual());
+        for (a, b) in solver.amplitude.iter().zip(&exact) {
+            assert!((a - b).abs() <= 1e-9 * size, "{a:e} vs {b:e}");
+        }
+    }
 
     #[test]
     fn jacobi_finds_the_null_space() {
