@@ -1,7 +1,7 @@
 //! # Hertz: a plane-strain cylinder pressed on a rigid flat and on an elastic block, static
 //!
 //! ```text
-//! cargo run --release --example hertz [-- --out DIR] [--fine] [--mortar]
+//! cargo run --release --example hertz [-- --out DIR] [--fine] [--mortar] [--friction MU]
 //! ```
 //!
 //! ## The model
@@ -52,6 +52,11 @@
 //! failed solve would be printed and the example would go on. The
 //! times are wall-clock on a machine shared with other jobs.
 //!
+//! `--friction MU` puts the friction coefficient `MU` on every contact
+//! (Hertz's solution is frictionless; for two bodies of the same material
+//! friction does not change it, and the computed a and p0 move by the
+//! discretization's 0.1 %: `docs/validation.md`, "With friction").
+//!
 //! ## What it writes
 //!
 //! `out/hertz/`: `convergence.csv` (one line per foundation and mesh),
@@ -70,7 +75,7 @@ use common::plot::{line_chart, LineChart, LineStyle, Series};
 use contact2d::prelude::*;
 
 const USAGE: &str =
-    "usage: [--out DIR] [--fine] [--mortar]   (results go to DIR/hertz/, default out/)";
+    "usage: [--out DIR] [--fine] [--mortar] [--friction MU]   (results go to DIR/hertz/, default out/)";
 
 fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
@@ -92,6 +97,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let mut root = PathBuf::from("out");
     let mut fine = false;
     let mut mortar = false;
+    let mut friction = 0.0;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -103,13 +109,22 @@ fn run() -> Result<(), Box<dyn Error>> {
             }
             "--fine" => fine = true,
             "--mortar" => mortar = true,
+            "--friction" => {
+                friction = args
+                    .next()
+                    .and_then(|v| v.parse::<f64>().ok())
+                    .filter(|v| v.is_finite() && *v >= 0.0)
+                    .ok_or(format!(
+                        "--friction needs a coefficient (a number >= 0); {USAGE}"
+                    ))?
+            }
             other => return Err(format!("unknown argument {other}; {USAGE}").into()),
         }
     }
     println!(
         "Hertz contact of a plane-strain cylinder (R = 1 m, E = 1 Pa, nu = 0.3, a = 0.05 R), \
          static: on a rigid flat and on an elastic block (non-matching mesh, node-to-segment{}), \
-         against Hertz's a, p0 and p(x)",
+         friction coefficient {friction}, against Hertz's a, p0 and p(x)",
         if mortar { " and mortar" } else { "" }
     );
     let directory = root.join("hertz");
@@ -139,11 +154,10 @@ fn run() -> Result<(), Box<dyn Error>> {
         );
         println!("   n   DOFs  elements pairs  error a   error p0   build (s)  solve (s)");
         for &n in meshes {
-            let r = match hertz::solve(n, foundation) {
+            let r = match hertz::solve_with_friction(n, foundation, friction) {
                 Ok(r) => r,
-                // The block's static solves at n = 40 (mortar) and n = 80
-                // (node-to-segment) are known failures (see the module
-                // docs): reported, and the other meshes go on.
+                // A failed solve of the block (none is known) is
+                // reported, and the other meshes go on.
                 Err(error) if name != "rigid" => {
                     println!("{n:4}  the static solve failed: {error}");
                     continue;

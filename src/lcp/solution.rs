@@ -125,6 +125,13 @@ impl LcpSolution {
 /// max_i max( |min(z~_i, w~_i)|,  |w_i - (A z + q)_i| / s_i ).
 /// ```
 ///
+/// A row with `q_i = 0` whose terms are all round-off (`0 < s_i < 1e-14
+/// n_i`, with `n_i = sum_j |A_ij| / a_j` its natural size and `a_j` the
+/// weights `t_j` from the rows with `q_k != 0` alone) is measured against
+/// `1e-14 n_i` and left out of the weights: an open pair's `Tm = mu Pn -
+/// Tp` at 1e-35 is then round-off, not a violation (`docs/lcp.md`, "Rows
+/// of round-off").
+///
 /// It is zero exactly when `z >= 0`, `w >= 0`, `z . w = 0` and
 /// `w = A z + q`, and it is invariant under a change of units: multiplying
 /// `(A, q)` by `s > 0`, or replacing them by `(D1 A D2, D1 q)` with positive

@@ -172,3 +172,41 @@ fn a_second_solve_after_a_rigid_settling_still_balances_the_weight() {
         );
     }
 }
+
+/// Found by the statics fuzz: a tall block held only by contact on a plane
+/// tilted by -0.2 rad, gravity at -0.42 rad, comes to rest on its two
+/// left-most pairs (one slipping on the cone). A second solve from there
+/// ended on a ray after 243 pivots: its free modes were eliminated with
+/// the two end pairs, one of them open at the solution. The pairs that
+/// carried the weight are now taken first.
+#[test]
+fn a_second_solve_of_a_block_resting_on_its_corner_changes_nothing() {
+    let size = [0.06810676373158363, 0.15105759283595135];
+    let (tilt, angle) = (-0.19997114187233078f64, -0.4225728974344906f64);
+    let mesh = Mesh::rectangle([0.0, 0.0], size, 6, 5).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let material = Isotropic {
+        youngs_modulus: 15425519.053028123,
+        poissons_ratio: 0.2554015617960094,
+        density: 1000.0,
+    };
+    let body = Body::new(mesh, Material::plane_strain(material, 1.0).unwrap());
+    let mut builder = DynamicContactProblem::builder();
+    let id = builder.add_body(body);
+    let plane = Obstacle::half_plane([size[0], 0.0], [tilt.sin(), tilt.cos()]).unwrap();
+    let mut simulation = builder
+        .rigid_obstacle(plane, id, bottom, 0.7317579584585654)
+        .gravity([9.81 * angle.sin(), -9.81 * angle.cos()])
+        .time_step(1e-4)
+        .build()
+        .unwrap();
+    let first = simulation.solve_static().unwrap();
+    let forces = &first.contact.normal_force;
+    assert!(forces[0] > 80.0 && forces[1] > 0.5, "{forces:?}");
+    assert!(
+        forces[2..].iter().all(|p| p.abs() < 1e-9 * forces[0]),
+        "{forces:?}"
+    );
+    let second = simulation.solve_static().unwrap();
+    assert_unchanged(&first, &second);
+}

@@ -92,6 +92,31 @@ fn build(m: &Static) -> Simulation {
         .unwrap()
 }
 
+/// `(3 n + 1) eps cond(K)`: the relative round-off of a displacement
+/// solved with a Cholesky factor of the stiffness (`n` free DOFs; the
+/// backward error of the solve is `gamma_{3n+1} |L| |L^T|`, Higham,
+/// *Accuracy and Stability of Numerical Algorithms*, Thm. 10.4), the
+/// condition number on the free DOFs without the body's free rigid modes
+/// (its `free_modes` smallest eigenvalues are zero).
+fn solve_resolution(sim: &Simulation, free_modes: usize) -> f64 {
+    let k = sim.integrator().matrices().stiffness();
+    let n = k.nrows();
+    let mut dense = faer::Mat::<f64>::zeros(n, n);
+    for j in 0..n {
+        for (&i, &v) in k.row_idx_of_col_raw(j).iter().zip(k.val_of_col(j)) {
+            dense[(i, j)] = v;
+        }
+    }
+    let Ok(values) = dense.self_adjoint_eigenvalues(faer::Side::Lower) else {
+        return 1.0;
+    };
+    let largest = values.last().copied().unwrap_or(0.0);
+    match values.get(free_modes) {
+        Some(&smallest) if smallest > 0.0 => (3 * n + 1) as f64 * f64::EPSILON * largest / smallest,
+        _ => 1.0,
+    }
+}
+
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
@@ -118,6 +143,18 @@ fn balances_the_weight(
 
 fn run(m: Static) -> Result<(), TestCaseError> {
     let mut sim = build(&m);
+    // Displacements (and gaps) are resolved to (3 n + 1) eps cond(K) of
+    // their size: 1e-13 on a square-element block, 1e-7 and more on the
+    // slender clamped beams and stretched elements the generator makes
+    // (measured: a gap of 1.2e-7 of the displacement where eps cond(K) is
+    // 1.7e-9, with 48 DOFs).
+    let free_modes = match m.support {
+        0 => 3,
+        1 => 1,
+        _ => 0,
+    };
+    let resolution_u = solve_resolution(&sim, free_modes);
+    let tol_u = 1e-7f64.max(resolution_u);
     let before = sim.displacement().to_vec();
     let first = match sim.solve_static() {
         Ok(s) => s,
@@ -151,12 +188,12 @@ fn run(m: Static) -> Result<(), TestCaseError> {
         prop_assert!(pn >= -1e-9 * pmax, "pair {j}: Pn = {pn:e} (max {pmax:e})");
         // Gaps carry the round-off of the displacement (see below).
         prop_assert!(
-            gap >= -1e-7 * lmax,
-            "pair {j}: gap = {gap:e} (scale {lmax:e})"
+            gap >= -tol_u * lmax,
+            "pair {j}: gap = {gap:e} (scale {lmax:e}, resolution {tol_u:e})"
         );
         prop_assert!(
-            pn == 0.0 || (gap / lmax).min(pn / pmax).abs() <= 1e-7,
-            "pair {j}: gap {gap:e} and Pn {pn:e} both nonzero"
+            pn == 0.0 || (gap / lmax).min(pn / pmax).abs() <= tol_u,
+            "pair {j}: gap {gap:e} and Pn {pn:e} both nonzero (scale {lmax:e}, resolution {tol_u:e})"
         );
         prop_assert!(
             pt.abs() <= m.mu * pn + 1e-9 * pmax,
@@ -167,25 +204,13 @@ fn run(m: Static) -> Result<(), TestCaseError> {
     }
     balances_the_weight(&m, &sim, &first, "first")?;
     // Solving again from the equilibrium changes nothing, to the round-off
-    // of the first solve times the condition number of K. That number
-    // grows like the square of the elements' aspect ratio: on elements
-    // stretched more than 10 : 1 (the generator reaches 300 : 1) it passes
-    // 1e9 and a repeat solve differs by more than 1e-7 (measured: 1e-6 on
-    // 114 : 1 elements). There the contact conditions above are checked,
-    // and the second solve must still succeed and satisfy equilibrium.
-    let element = [
-        m.size[0] / m.divisions[0] as f64,
-        m.size[1] / m.divisions[1] as f64,
-    ];
-    let well_conditioned = element[0].max(element[1]) <= 10.0 * element[0].min(element[1]);
+    // of the first solve: `eps cond(K)` of the displacement, and the forces
+    // to that resolution times the stiffness.
     let second = match sim.solve_static() {
         Ok(s) => s,
         Err(e) => return Err(TestCaseError::fail(format!("second solve: {e}"))),
     };
     balances_the_weight(&m, &sim, &second, "second")?;
-    if !well_conditioned {
-        return Ok(());
-    }
     let umax = max_abs(&first.displacement);
     let du = first
         .displacement
@@ -206,24 +231,21 @@ fn run(m: Static) -> Result<(), TestCaseError> {
     // rigid motion that closes an initial gap (a block settling on a tilted
     // plane): the round-off of the displacement, times the stiffness
     // (E per unit thickness), bounds their change.
-    let resolution = 1e-12 * m.youngs * lmax;
+    let resolution = resolution_u.max(1e-12) * m.youngs * lmax;
     let force_change = 1e-8 * pmax + resolution;
     prop_assert!(
         dp <= force_change,
         "second solve changed a force by {dp:e} (max {pmax:e}, resolution {resolution:e})"
     );
-    // Round-off of the first solve times the condition number of K: the
-    // fuzzed meshes include slender clamped beams (aspect ratios up to 50,
-    // condition numbers about 1e9); the well-conditioned blocks of
-    // tests/dynamics/statics_repeat.rs assert 1e-12. And a sticking pair's
-    // force may change by the round-off allowed above, which moves its node
-    // by that force times the node's compliance, about 1/E per unit
-    // thickness (measured 3.6 / E: a slender pinned beam whose sticking
-    // nodes moved 2e-18 m for 3e-8 N, against |u| = 1.4e-11 m).
+    // A sticking pair's force may change by the round-off allowed above,
+    // which moves its node by that force times the node's compliance,
+    // about 1/E per unit thickness (measured 3.6 / E: a slender pinned
+    // beam whose sticking nodes moved 2e-18 m for 3e-8 N, against
+    // |u| = 1.4e-11 m).
     let moved_by_forces = 10.0 * force_change / m.youngs;
     prop_assert!(
-        du <= 1e-7 * umax + moved_by_forces,
-        "second solve moved by {du:e} (|u| {umax:e}, by the force change {moved_by_forces:e})"
+        du <= tol_u * umax + moved_by_forces,
+        "second solve moved by {du:e} (|u| {umax:e}, resolution {tol_u:e}, by the force change {moved_by_forces:e})"
     );
     Ok(())
 }

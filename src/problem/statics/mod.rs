@@ -300,7 +300,14 @@ fn solver_for(simulation: &Simulation) -> Result<StaticSolver, StaticError> {
         .map(|b| b.mesh().nodes().to_vec())
         .collect();
     let modes = solver::free_rigid_modes(&coordinates, &simulation.dof_map);
-    let solver = StaticSolver::new(simulation.integrator.matrices(), &simulation.contact, modes)?;
+    let mut solver =
+        StaticSolver::new(simulation.integrator.matrices(), &simulation.contact, modes)?;
+    // From a previous solution (a repeat solve, a static solve after
+    // dynamic steps): its loaded pairs hold the free modes.
+    solver.prefer_loaded_pairs(
+        &simulation.contact,
+        &simulation.last_step().contact.normal_force,
+    );
     // A body nothing at all can hold: no pair touches one of its free modes.
     if let Some(mode) = solver.unreachable_mode() {
         return Err(StaticError::Unsupported {

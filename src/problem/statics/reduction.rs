@@ -31,6 +31,12 @@ const NONE: usize = usize::MAX;
 /// decisions on dimensionless mode rows, whose largest entry is about 1).
 const RANK_TOLERANCE: f64 = 1e-9;
 
+/// The smallest relative remainder of a choice of `S` among the previously
+/// loaded pairs (against the best choice's 1 for well-separated pairs): a
+/// worse one would make `B_S`, `C_S` badly conditioned, and the choice
+/// among all candidates is taken instead.
+const PREFERRED_SCORE: f64 = 1e-3;
+
 /// The choice of `S`, the basis of the reachable modal combinations, and
 /// the parts of the principal pivot that depend only on the contact rows.
 #[derive(Debug)]
@@ -88,7 +94,17 @@ impl Reduction {
     /// coefficients: the reachable modal space, the exchanged unknowns and
     /// the fixed parts of the pivot. `false` if no choice of `S` makes
     /// both `B_S` and `C_S` invertible (then nothing is usable).
-    pub(super) fn select(&mut self, g: &Mat<f64>, mu: &[f64]) -> bool {
+    ///
+    /// `loaded[j]`, when given, says that pair `j` carried a normal force
+    /// in the previous solution (a repeat solve, a load step): `S` is then
+    /// chosen among those pairs if they can make a well-conditioned
+    /// choice, so that Lemke's method starts from a basis of the previous
+    /// solution's pairs. Chosen geometrically instead, `S` can hold a pair
+    /// that is open at the solution (a block resting on one corner of a
+    /// tilted plane, `S` the two end pairs): its exchanged `z_S` is zero
+    /// and its `Sp`, `Sm` free, and a repeat solve from that equilibrium
+    /// ended on a ray (found by the statics fuzz).
+    pub(super) fn select(&mut self, g: &Mat<f64>, mu: &[f64], loaded: Option<&[bool]>) -> bool {
         let nc = mu.len();
         let r = g.ncols();
         let n = 3 * nc;
@@ -149,38 +165,65 @@ impl Reduction {
         }
         // 2. S: k candidates whose B and C rows, in the coordinates of V,
         // are both as independent as possible (greedy on the smaller of the
-        // two remainders).
+        // two remainders): among the loaded pairs first, if given and if
+        // they make a choice no worse than `PREFERRED_SCORE`, else among
+        // all.
         let [bk, ck] = &mut self.vec_r;
-        for s in 0..k {
-            let mut best = (0.0, NONE);
-            for i in (0..n).filter(|&i| candidate(i) && self.position[i] == NONE) {
+        let attempts: [Option<&[bool]>; 2] = [loaded, None];
+        let count = if loaded.is_some() { 2 } else { 1 };
+        for (attempt, restrict) in attempts.iter().take(count).enumerate() {
+            let threshold = if restrict.is_some() {
+                PREFERRED_SCORE
+            } else {
+                RANK_TOLERANCE
+            };
+            self.sel.clear();
+            self.position.iter_mut().for_each(|p| *p = NONE);
+            let mut complete = true;
+            for s in 0..k {
+                let mut best = (0.0, NONE);
+                for i in (0..n).filter(|&i| {
+                    candidate(i)
+                        && self.position[i] == NONE
+                        && restrict.is_none_or(|l| l.get(i / 3).copied().unwrap_or(false))
+                }) {
+                    for t in 0..k {
+                        bk[t] = (0..r).map(|m| self.v[(m, t)] * b_of(i, m)).sum();
+                        ck[t] = (0..r).map(|m| self.v[(m, t)] * c_of(i, m)).sum();
+                    }
+                    let nb = remainder_in(bk, &self.eb, s, k);
+                    let nc_ = remainder_in(ck, &self.ec, s, k);
+                    let score = (nb / bmax).min(nc_ / cmax);
+                    if score > best.0 {
+                        best = (score, i);
+                    }
+                }
+                if best.1 == NONE || best.0 <= threshold {
+                    complete = false;
+                    break;
+                }
+                let i = best.1;
                 for t in 0..k {
                     bk[t] = (0..r).map(|m| self.v[(m, t)] * b_of(i, m)).sum();
                     ck[t] = (0..r).map(|m| self.v[(m, t)] * c_of(i, m)).sum();
                 }
                 let nb = remainder_in(bk, &self.eb, s, k);
                 let nc_ = remainder_in(ck, &self.ec, s, k);
-                let score = (nb / bmax).min(nc_ / cmax);
-                if score > best.0 {
-                    best = (score, i);
+                for t in 0..k {
+                    self.eb[(t, s)] = bk[t] / nb;
+                    self.ec[(t, s)] = ck[t] / nc_;
                 }
+                self.position[i] = s;
+                self.sel.push(i);
             }
-            if best.1 == NONE || best.0 <= RANK_TOLERANCE {
+            if complete {
+                break;
+            }
+            if attempt + 1 == count {
+                self.sel.clear();
+                self.position.iter_mut().for_each(|p| *p = NONE);
                 return false;
             }
-            let i = best.1;
-            for t in 0..k {
-                bk[t] = (0..r).map(|m| self.v[(m, t)] * b_of(i, m)).sum();
-                ck[t] = (0..r).map(|m| self.v[(m, t)] * c_of(i, m)).sum();
-            }
-            let nb = remainder_in(bk, &self.eb, s, k);
-            let nc_ = remainder_in(ck, &self.ec, s, k);
-            for t in 0..k {
-                self.eb[(t, s)] = bk[t] / nb;
-                self.ec[(t, s)] = ck[t] / nc_;
-            }
-            self.position[i] = s;
-            self.sel.push(i);
         }
         // 3. B V, C in the reduced modes, the inverses, X.
         for i in 0..n {

@@ -240,6 +240,10 @@ pub(crate) struct StaticSolver {
     /// possible for the current rows.
     reduction: Reduction,
     reducible: bool,
+    /// Per pair, whether it carried a normal force in the solution the
+    /// solve starts from (the choice of the exchanged unknowns prefers
+    /// those pairs), when known.
+    loaded: Option<Vec<bool>>,
     /// `|K|` in compressed columns, and `|F| + |K| |u0|` per free DOF:
     /// the size of the terms of the out-of-balance load, which decides
     /// whether a modal load no pair acts on is round-off.
@@ -366,6 +370,7 @@ impl StaticSolver {
             term_size: vec![0.0; n],
             elastic: vec![0.0; n],
             reducible: true,
+            loaded: None,
             zfull: vec![0.0; 3 * nc],
             amplitude: vec![0.0; nm],
             pair_w: vec![0.0; 3 * nc],
@@ -387,6 +392,21 @@ impl StaticSolver {
 
     /// A free rigid-body mode that no pair's row touches (body and
     /// motion): nothing can ever hold it.
+    /// Start from a solution with these normal forces (per pair): the
+    /// free amplitudes are then eliminated with pairs that carried a force
+    /// in it where possible (see `Reduction::select`). Forces of another
+    /// length, or none above round-off, change nothing.
+    pub(crate) fn prefer_loaded_pairs(&mut self, contact: &ContactSet, normal_force: &[f64]) {
+        let largest = normal_force.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+        if self.modes.is_empty() || normal_force.len() != contact.len() || largest == 0.0 {
+            return;
+        }
+        self.loaded = Some(normal_force.iter().map(|&p| p > 1e-9 * largest).collect());
+        self.reducible = self
+            .reduction
+            .select(&self.g, contact.friction(), self.loaded.as_deref());
+    }
+
     pub(crate) fn unreachable_mode(&self) -> Option<(usize, RigidMotion)> {
         let rows = self.g.nrows();
         self.modes.iter().enumerate().find_map(|(m, mode)| {
@@ -422,7 +442,8 @@ impl StaticSolver {
                     .sum();
             }
         }
-        self.reducible = self.reduction.select(&self.g, contact.friction());
+        let loaded = self.loaded.as_deref().filter(|l| l.len() == nc);
+        self.reducible = self.reduction.select(&self.g, contact.friction(), loaded);
         self.rows_version = contact.rows_version();
     }
 
