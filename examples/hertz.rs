@@ -52,10 +52,14 @@
 //! failed solve would be printed and the example would go on. The
 //! times are wall-clock on a machine shared with other jobs.
 //!
-//! `--friction MU` puts the friction coefficient `MU` on every contact
-//! (Hertz's solution is frictionless; for two bodies of the same material
-//! friction does not change it, and the computed a and p0 move by the
-//! discretization's 0.1 %: `docs/validation.md`, "With friction").
+//! `--friction MU` puts the friction coefficient `MU` on every contact.
+//! Hertz's solution is frictionless. For two bodies of the same material
+//! friction does not change it (the two surfaces' tangential displacements
+//! match), and the block's a and p0 move by the discretization's 0.1 %
+//! (`docs/validation.md`, "With friction"). On the rigid flat it does: the
+//! cylinder's surface would slide outwards and friction holds it back (at
+//! `MU = 0.1` and n = 40, a is 4.9 % and p0 2.8 % from Hertz's), so
+//! there the comparison with Hertz measures friction, not the mesh.
 //!
 //! ## What it writes
 //!
@@ -247,11 +251,18 @@ fn run() -> Result<(), Box<dyn Error>> {
         hertz_curve,
         LineStyle::Dashed,
     ));
+    // With friction the figure says so: Hertz's curve is the frictionless
+    // solution (on the rigid flat friction changes it).
+    let title = if friction > 0.0 {
+        format!("Cylinder's contact pressure, friction {friction} (Hertz: frictionless)")
+    } else {
+        "Hertz: contact pressure of a plane-strain cylinder (n elements on a)".to_string()
+    };
     line_chart(
         &directory.join("pressure"),
         &LineChart {
             labels: [
-                "Hertz: contact pressure of a plane-strain cylinder (n elements on a)",
+                &title,
                 "x / a (a = 0.05 R, Hertz's half-width)",
                 "contact pressure p / p0 (p0 = 2P / (pi a), per case)",
             ],
