@@ -148,30 +148,33 @@ fn check_scales(r: ColRef<'_, f64>, qmax: f64) -> Result<(), LcpError> {
     Ok(())
 }
 
-/// The nonzero entries of `Qnn`, `Qnt`, `Qtt` must not span more than the
-/// floating-point range (`max |Q| / min |Q|` finite): the forces of a
-/// solution grow as `s_L / min |Q|` while the residual measures them in
-/// `s_F = s_L / max |Q|`, so beyond that range the residual of a solution
-/// overflows (found by the long fuzz run: entries 6.6e304 and 2.2e-308 gave
+/// The pairs' own compliances, the nonzero diagonal entries of `Qnn` and
+/// `Qtt`, must not span more than the floating-point range against the
+/// largest entry of `Q` (`max |Q| / Q_jj` finite): the forces of a solution
+/// grow as `s_L / Q_jj` while the residual measures them in `s_F = s_L /
+/// max |Q|`, so beyond that range the residual of a solution overflows
+/// (found by the long fuzz run: entries 6.6e304 and a diagonal 2.2e-308 gave
 /// forces of 3e19 against `s_F = 1.5e-305`, and the round-off of a force
-/// of that size, 4096, measured in `s_F` is infinite).
+/// of that size, 4096, measured in `s_F` is infinite). The couplings
+/// between pairs may be as small as they come: between pairs far apart on
+/// a large mesh they are (1.1e-305 against 1.4e4 on the sliding blocks at
+/// 1e6 DOFs, 6e-311 on the refined plate of `examples/scaling.rs`), and
+/// they make no force grow. (Checking every entry refused those models at
+/// build.)
 fn check_spread(q: MatRef<'_, f64>, nc: usize, qmax: f64) -> Result<(), LcpError> {
     let blocks = [
         ("Qnn", q.submatrix(0, 0, nc, nc)),
-        ("Qnt", q.submatrix(0, nc, nc, nc)),
         ("Qtt", q.submatrix(nc, nc, nc, nc)),
     ];
     for (name, m) in blocks {
         for j in 0..nc {
-            for i in 0..nc {
-                let v = m[(i, j)].abs();
-                if v > 0.0 && !(qmax / v).is_finite() {
-                    return Err(invalid(format!(
-                        "the entries of Q span more than the floating-point range: \
-                         |{name}[({i}, {j})]| = {v:e} against max |Q| = {qmax:e} (an entry \
-                         that should be zero, or inconsistent units)"
-                    )));
-                }
+            let v = m[(j, j)].abs();
+            if v > 0.0 && !(qmax / v).is_finite() {
+                return Err(invalid(format!(
+                    "the entries of Q span more than the floating-point range: \
+                     |{name}[({j}, {j})]| = {v:e} (pair {j}'s own compliance) against max |Q| = \
+                     {qmax:e} (an entry that should be zero, or inconsistent units)"
+                )));
             }
         }
     }

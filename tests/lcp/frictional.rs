@@ -315,3 +315,22 @@ fn q_spanning_the_floating_point_range_is_refused() {
     let r = Col::from_fn(2, |i| [-1.0, 0.0][i]);
     assert!(FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[0.5]).is_ok());
 }
+
+/// A coupling of two pairs far apart on a large mesh is tiny (1.1e-305
+/// against compliances of 1.4e4 on the sliding blocks at 1e6 DOFs): it
+/// makes no force grow, and the model used to be refused at build as
+/// "entries of Q span more than the floating-point range".
+#[test]
+fn tiny_couplings_between_pairs_are_accepted_and_solved() {
+    let (big, tiny) = (1.4e4, 1.1e-305);
+    let q = Mat::from_fn(4, 4, |i, j| match (i, j) {
+        (0, 0) | (2, 2) => big,
+        (1, 1) | (3, 3) => 0.5 * big,
+        (0, 1) | (1, 0) | (2, 3) | (3, 2) => tiny,
+        _ => 0.0,
+    });
+    let r = Col::from_fn(4, |i| [-1.0, -2.0, 0.5, 0.0][i]);
+    let lcp = FrictionalContactLcp::new(q.as_ref(), r.as_ref(), &[0.3, 0.3]).unwrap();
+    let solution = Lemke::new().solve(lcp.lcp(), None).unwrap();
+    assert!(solution.residual() <= 1e-12, "{}", solution.residual());
+}
