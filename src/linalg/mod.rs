@@ -28,6 +28,7 @@ use faer::{Conj, MatMut, Par, Side};
 mod dense;
 mod envelope;
 mod factorization;
+mod ordering;
 
 use std::sync::Arc;
 
@@ -35,6 +36,7 @@ pub(crate) use dense::DenseLu;
 pub use factorization::{Factorization, FactorizationError};
 
 use envelope::{EnvelopeFactor, EnvelopeLayout};
+use ordering::{contact_last_ordering, ContactOrdering};
 
 /// A Cholesky factor with a chosen set of "contact" unknowns
 /// ordered last, so that the solve can be split around them.
@@ -92,66 +94,6 @@ impl std::fmt::Debug for ContactOrderedCholesky {
             .field("factor_nnz", &self.factor_nnz())
             .finish()
     }
-}
-
-/// The ordering of [`ContactOrderedCholesky`]: AMD on the pattern of the
-/// unknowns not in `contact`, then `contact`. Returns (forward, inverse).
-fn contact_last_ordering(
-    pattern: faer::sparse::SymbolicSparseColMatRef<'_, usize>,
-    contact: &[usize],
-) -> Result<(Vec<usize>, Vec<usize>), String> {
-    let n = pattern.nrows();
-    let mut is_contact = vec![false; n];
-    for &c in contact {
-        is_contact[c] = true;
-    }
-    let interior: Vec<usize> = (0..n).filter(|&i| !is_contact[i]).collect();
-    let mut interior_index = vec![usize::MAX; n];
-    for (k, &i) in interior.iter().enumerate() {
-        interior_index[i] = k;
-    }
-    // The pattern restricted to the interior unknowns.
-    let mut col_ptr = Vec::with_capacity(interior.len() + 1);
-    let mut row_idx = Vec::with_capacity(pattern.compute_nnz());
-    col_ptr.push(0);
-    for &j in &interior {
-        for &i in pattern.row_idx_of_col_raw(j) {
-            if interior_index[i] != usize::MAX {
-                row_idx.push(interior_index[i]);
-            }
-        }
-        row_idx[*col_ptr.last().unwrap()..].sort_unstable();
-        col_ptr.push(row_idx.len());
-    }
-    let ni = interior.len();
-    let sub = faer::sparse::SymbolicSparseColMatRef::new_checked(ni, ni, &col_ptr, None, &row_idx);
-    let mut perm = vec![0usize; ni];
-    let mut perm_inv = vec![0usize; ni];
-    if ni > 0 {
-        let mut mem = MemBuffer::try_new(faer::sparse::linalg::amd::order_scratch::<usize>(
-            ni,
-            row_idx.len(),
-        ))
-        .map_err(|_| "out of memory for the ordering".to_string())?;
-        faer::sparse::linalg::amd::order(
-            &mut perm,
-            &mut perm_inv,
-            sub,
-            Default::default(),
-            MemStack::new(&mut mem),
-        )
-        .map_err(|e| format!("{e:?}"))?;
-    }
-    let forward: Vec<usize> = perm
-        .iter()
-        .map(|&k| interior[k])
-        .chain(contact.iter().copied())
-        .collect();
-    let mut inverse = vec![0usize; n];
-    for (k, &i) in forward.iter().enumerate() {
-        inverse[i] = k;
-    }
-    Ok((forward, inverse))
 }
 
 /// The envelope factor is chosen when it stores at most this many times
@@ -600,8 +542,10 @@ enum Structure {
     Envelope(EnvelopeLayout),
 }
 
-/// faer's symbolic analysis with the contact-last AMD ordering; returns
-/// the analysis and the ordering (`forward`).
+/// faer's symbolic analysis with the contact unknowns last: of the
+/// orderings of [`ordering`], the one whose factor stores the fewest
+/// entries (the first on a tie). Returns the analysis and the ordering
+/// (`forward`).
 fn sparse_symbolic(
     matrix: SparseColMatRef<'_, usize, f64>,
     contact: &[usize],
@@ -612,18 +556,32 @@ fn sparse_symbolic(
         reason,
     };
     let n = matrix.nrows();
-    let (forward, inverse) = contact_last_ordering(matrix.symbolic(), contact).map_err(failed)?;
-    // faer chooses between its simplicial (small problems) and supernodal
-    // (large ones) factorizations; both have separate forward and backward
-    // substitutions.
-    let symbolic = factorize_symbolic_cholesky(
-        matrix.symbolic(),
-        Side::Lower,
-        SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&forward, &inverse, n)),
-        Default::default(),
-    )
-    .map_err(|e| failed(format!("{e:?}")))?;
-    Ok((symbolic, forward))
+    let analyse = |forward: &[usize], inverse: &[usize]| {
+        // faer chooses between its simplicial (small problems) and
+        // supernodal (large ones) factorizations; both have separate
+        // forward and backward substitutions.
+        factorize_symbolic_cholesky(
+            matrix.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(forward, inverse, n)),
+            Default::default(),
+        )
+        .map_err(|e| failed(format!("{e:?}")))
+    };
+    let mut best: Option<(SymbolicCholesky<usize>, Vec<usize>)> = None;
+    for strategy in ContactOrdering::ALL {
+        let Some((forward, inverse)) =
+            contact_last_ordering(matrix.symbolic(), contact, strategy).map_err(failed)?
+        else {
+            continue;
+        };
+        let symbolic = analyse(&forward, &inverse)?;
+        match &best {
+            Some((kept, _)) if kept.len_val() <= symbolic.len_val() => {}
+            _ => best = Some((symbolic, forward)),
+        }
+    }
+    best.ok_or_else(|| failed("no ordering applies".into()))
 }
 
 #[cfg(test)]

@@ -267,3 +267,116 @@ fn check_split_solve(
     }
     split
 }
+
+/// The pattern of bilinear quadrilaterals on a `kx x ky` grid of nodes
+/// (each node coupled to its eight neighbours), a Laplacian-like matrix
+/// with a diagonal shift (positive definite).
+fn quad_grid(kx: usize, ky: usize) -> SparseColMat<usize, f64> {
+    let mut t = vec![];
+    let id = |i: usize, j: usize| i + kx * j;
+    for j in 0..ky {
+        for i in 0..kx {
+            t.push(Triplet::new(id(i, j), id(i, j), 8.5));
+            for (di, dj) in [(1, 0), (0, 1), (1, 1)] {
+                if i + di < kx && j + dj < ky {
+                    t.push(Triplet::new(id(i, j), id(i + di, j + dj), -1.0));
+                    t.push(Triplet::new(id(i + di, j + dj), id(i, j), -1.0));
+                }
+            }
+            if i >= 1 && j + 1 < ky {
+                t.push(Triplet::new(id(i, j), id(i - 1, j + 1), -1.0));
+                t.push(Triplet::new(id(i - 1, j + 1), id(i, j), -1.0));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(kx * ky, kx * ky, &t).unwrap()
+}
+
+/// The sliding benchmark's two blocks in miniature (`docs/performance.md`,
+/// "Surface contact"): a `48 r x 6 r` grid of quadrilaterals and a
+/// `32 r x 8 r` one, one unknown per node, with the lower block's top row
+/// and the upper block's bottom row as contact unknowns.
+fn two_blocks(r: usize) -> (SparseColMat<usize, f64>, Vec<usize>) {
+    let (lx, ly, ux, uy) = (48 * r + 1, 6 * r + 1, 32 * r + 1, 8 * r + 1);
+    let a = two_bodies(&quad_grid(lx, ly), &quad_grid(ux, uy));
+    let na = lx * ly;
+    let contact = ((lx * (ly - 1))..na).chain(na..na + ux).collect();
+    (a, contact)
+}
+
+#[test]
+fn contact_faces_last_cost_at_most_1_8_times_the_unconstrained_factor() {
+    // At r = 4 (9,082 unknowns, 322 of them contact): AMD on the other
+    // unknowns alone (the old ordering) stores 2.34 times the entries of
+    // AMD without the constraint; the clique per block 1.52 times.
+    let (a, contact) = two_blocks(4);
+    let unconstrained =
+        ContactOrderedCholesky::with_kind(a.as_ref(), &[], "a", Factorization::Sparse)
+            .unwrap()
+            .factor_nnz();
+    let split = check_split_solve(a, &contact, Factorization::Sparse);
+    let ratio = split.factor_nnz() as f64 / unconstrained as f64;
+    assert!(
+        ratio <= 1.8,
+        "{ratio}: {} / {unconstrained}",
+        split.factor_nnz()
+    );
+}
+
+#[test]
+fn the_kept_ordering_is_the_smallest_candidate() {
+    // The blocks of the benchmark, and two slender rods touching at their
+    // ends (the contact face small against the cross-section).
+    let rods = two_bodies(&quad_grid(16, 161), &quad_grid(16, 81));
+    let rod_contact: Vec<usize> = (160 * 16..161 * 16).chain(161 * 16..162 * 16).collect();
+    for (a, contact) in [two_blocks(2), (rods, rod_contact)] {
+        let kept =
+            ContactOrderedCholesky::with_kind(a.as_ref(), &contact, "a", Factorization::Sparse)
+                .unwrap()
+                .factor_nnz();
+        let mut sizes = vec![];
+        for strategy in ContactOrdering::ALL {
+            if let Some((forward, inverse)) =
+                contact_last_ordering(a.symbolic(), &contact, strategy).unwrap()
+            {
+                // The contact unknowns last, in the order given.
+                assert_eq!(&forward[a.nrows() - contact.len()..], &contact[..]);
+                let symbolic = factorize_symbolic_cholesky(
+                    a.symbolic(),
+                    Side::Lower,
+                    SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(
+                        &forward,
+                        &inverse,
+                        a.nrows(),
+                    )),
+                    Default::default(),
+                )
+                .unwrap();
+                sizes.push(symbolic.len_val());
+            }
+        }
+        assert_eq!(kept, *sizes.iter().min().unwrap(), "{sizes:?}");
+        assert!(kept < sizes[0], "a clique ordering wins here: {sizes:?}");
+    }
+}
+
+#[test]
+fn cliques_above_the_matrix_entries_are_split_into_runs() {
+    // Every unknown of a chain is a contact unknown: one clique would add
+    // 40^2 = 1600 entries to a pattern of 118; runs of 118 / 40 = 2 add
+    // at most 118. The split solve is still exact.
+    let a = laplacian(40);
+    let contact: Vec<usize> = (0..40).rev().collect();
+    assert_eq!(
+        ordering::clique_groups(a.symbolic(), &contact, ContactOrdering::CliqueOverAll),
+        None
+    );
+    let runs =
+        ordering::clique_groups(a.symbolic(), &contact, ContactOrdering::CliquePerBody).unwrap();
+    assert!(runs.iter().all(|run| run.len() <= 2), "{runs:?}");
+    assert!(runs.iter().map(|run| run.len() * run.len()).sum::<usize>() <= 118);
+    let mut covered: Vec<usize> = runs.concat();
+    covered.sort_unstable();
+    assert_eq!(covered, (0..40).collect::<Vec<_>>());
+    check_split_solve(a, &contact, Factorization::Sparse);
+}
