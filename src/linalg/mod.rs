@@ -6,8 +6,11 @@
 //! every step. Two factorizations hold the part before the contact
 //! unknowns ([`Factorization`]):
 //!
-//! - faer's sparse Cholesky (simplicial or supernodal) with its AMD
-//!   ordering on the unknowns that no contact pair touches: the choice for
+//! - faer's sparse Cholesky (simplicial or supernodal) with an AMD
+//!   ordering that leaves the contact unknowns last ([`ordering`]: AMD on
+//!   the other unknowns alone, or on the whole pattern with cliques over the
+//!   contact unknowns so that AMD sees what eliminating next to them costs;
+//!   the one whose factor stores the fewest entries is kept): the choice for
 //!   large meshes. faer's high-level `solve_in_place` allocates its scratch
 //!   space on every call; this wrapper keeps its buffer, so a step does not
 //!   allocate.
@@ -72,8 +75,8 @@ pub(crate) struct ContactOrderedCholesky {
 
 /// Which factorization holds `L11` and `L21`.
 enum Backend {
-    /// faer's general sparse Cholesky (simplicial or supernodal), AMD
-    /// ordering on the interior.
+    /// faer's general sparse Cholesky (simplicial or supernodal), with
+    /// the ordering of [`ordering`].
     Sparse {
         /// Shared by the factors of `M*` and `M` (same pattern).
         symbolic: Arc<SymbolicCholesky<usize>>,

@@ -138,7 +138,15 @@ pub(super) fn clique_groups(
     }
     match strategy {
         ContactOrdering::Interior => None,
-        ContactOrdering::CliqueOverAll => (m * m <= cap).then(|| vec![(0..m).collect()]),
+        ContactOrdering::CliqueOverAll => {
+            // With all contact unknowns in one body this is the clique per
+            // body again: not analysed twice.
+            let component = components(pattern);
+            let one_body = contact
+                .iter()
+                .all(|&c| component[c] == component[contact[0]]);
+            (m * m <= cap && !one_body).then(|| vec![(0..m).collect()])
+        }
         ContactOrdering::CliquePerBody => {
             let component = components(pattern);
             let mut by_component: std::collections::BTreeMap<usize, Vec<usize>> =
