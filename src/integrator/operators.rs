@@ -25,7 +25,7 @@ use faer::Mat;
 
 use crate::assembly::SystemMatrices;
 use crate::contact::ContactSet;
-use crate::linalg::{ContactOrderedCholesky, FactorizationError};
+use crate::linalg::{ContactOrderedCholesky, FactorizationError, Solves};
 
 use super::damping::{Damping, RayleighDamping};
 use super::{IntegratorError, KimKwak};
@@ -101,6 +101,8 @@ impl Operators {
             &contact_dofs,
             "effective (M*)",
             params.factorization(),
+            // Solved with at every step.
+            Solves::Many,
         )?;
         let redistributed = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
         let mass_inverse = match matrices.lumped_mass_diagonal() {

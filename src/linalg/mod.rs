@@ -112,6 +112,22 @@ const ENVELOPE_CERTAIN_ROW: usize = 40;
 /// size grows like `n^1.5` on a 2D mesh): not even laid out in full.
 const ENVELOPE_HOPELESS_ROW: usize = 160;
 
+/// How many solves a factor serves: what its set-up may spend on the
+/// ordering of the sparse factor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Solves {
+    /// Thousands (the integrator's `M*`, one or more per step): every
+    /// candidate ordering of [`ordering`] is analysed and the one whose
+    /// factor stores the fewest entries is kept.
+    Many,
+    /// A few (the static solve): AMD on the other unknowns alone. Another
+    /// candidate costs its AMD run and symbolic analysis, about 0.12 s at
+    /// 1e5 unknowns (measured on the static benchmark's block, 100 806
+    /// DOFs: 15 % of the whole static solve), more than its smaller factor
+    /// saves in one numeric factorization and a few solves.
+    Few,
+}
+
 impl ContactOrderedCholesky {
     /// Analyse and factor `matrix` (symmetric, both triangles stored) with
     /// the unknowns `contact` (distinct, in range) ordered last, in that
@@ -122,12 +138,12 @@ impl ContactOrderedCholesky {
         contact: &[usize],
         name: &'static str,
     ) -> Result<ContactOrderedCholesky, FactorizationError> {
-        Self::with_kind(matrix, contact, name, Factorization::Auto)
+        Self::with_kind(matrix, contact, name, Factorization::Auto, Solves::Many)
     }
 
     /// Analyse and factor `matrix` (symmetric, both triangles stored) with
     /// the unknowns `contact` (distinct, in range) ordered last, in that
-    /// order, with the factorization `kind`.
+    /// order, with the factorization `kind`, for `solves` solves.
     ///
     /// `Auto` lays out the envelope of the reverse Cuthill–McKee ordering
     /// (linear time). If its rows are short on average it is taken at once;
@@ -139,6 +155,7 @@ impl ContactOrderedCholesky {
         contact: &[usize],
         name: &'static str,
         kind: Factorization,
+        solves: Solves,
     ) -> Result<ContactOrderedCholesky, FactorizationError> {
         let n = matrix.nrows();
         let envelope = match kind {
@@ -152,7 +169,7 @@ impl ContactOrderedCholesky {
                 } else if per_row > ENVELOPE_HOPELESS_ROW {
                     None
                 } else {
-                    let symbolic = sparse_symbolic(matrix, contact, name)?;
+                    let symbolic = sparse_symbolic(matrix, contact, name, solves)?;
                     if layout.entries() as f64 <= ENVELOPE_ENTRY_RATIO * symbolic.0.len_val() as f64
                     {
                         Some(layout)
@@ -170,7 +187,7 @@ impl ContactOrderedCholesky {
         let structure = match envelope {
             Some(layout) => Structure::Envelope(layout),
             None => {
-                let (symbolic, forward) = sparse_symbolic(matrix, contact, name)?;
+                let (symbolic, forward) = sparse_symbolic(matrix, contact, name, solves)?;
                 Structure::Sparse(Arc::new(symbolic), forward)
             }
         };
@@ -546,13 +563,14 @@ enum Structure {
 }
 
 /// faer's symbolic analysis with the contact unknowns last: of the
-/// orderings of [`ordering`], the one whose factor stores the fewest
-/// entries (the first on a tie). Returns the analysis and the ordering
-/// (`forward`).
+/// orderings of [`ordering`] that `solves` allows, the one whose factor
+/// stores the fewest entries (the first on a tie). Returns the analysis and
+/// the ordering (`forward`).
 fn sparse_symbolic(
     matrix: SparseColMatRef<'_, usize, f64>,
     contact: &[usize],
     name: &'static str,
+    solves: Solves,
 ) -> Result<(SymbolicCholesky<usize>, Vec<usize>), FactorizationError> {
     let failed = |reason: String| FactorizationError::Failed {
         matrix: name,
@@ -572,7 +590,11 @@ fn sparse_symbolic(
         .map_err(|e| failed(format!("{e:?}")))
     };
     let mut best: Option<(SymbolicCholesky<usize>, Vec<usize>)> = None;
-    for strategy in ContactOrdering::ALL {
+    let candidates: &[ContactOrdering] = match solves {
+        Solves::Many => &ContactOrdering::ALL,
+        Solves::Few => &[ContactOrdering::Interior],
+    };
+    for &strategy in candidates {
         let Some((forward, inverse)) =
             contact_last_ordering(matrix.symbolic(), contact, strategy).map_err(failed)?
         else {

@@ -116,12 +116,22 @@ fn envelope_split_solve_on_grids() {
 fn envelope_and_sparse_factors_agree_and_share_structure() {
     let a = grid_laplacian(20);
     let contact: Vec<usize> = (0..20).collect();
-    let envelope =
-        ContactOrderedCholesky::with_kind(a.as_ref(), &contact, "a", Factorization::Envelope)
-            .unwrap();
-    let sparse =
-        ContactOrderedCholesky::with_kind(a.as_ref(), &contact, "a", Factorization::Sparse)
-            .unwrap();
+    let envelope = ContactOrderedCholesky::with_kind(
+        a.as_ref(),
+        &contact,
+        "a",
+        Factorization::Envelope,
+        Solves::Many,
+    )
+    .unwrap();
+    let sparse = ContactOrderedCholesky::with_kind(
+        a.as_ref(),
+        &contact,
+        "a",
+        Factorization::Sparse,
+        Solves::Many,
+    )
+    .unwrap();
     let (be, bs) = (
         envelope.contact_block_of_inverse(),
         sparse.contact_block_of_inverse(),
@@ -161,9 +171,15 @@ fn envelope_and_sparse_factors_agree_and_share_structure() {
             .collect::<Vec<_>>(),
     )
     .unwrap();
-    let fresh = ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "b", Factorization::Sparse)
-        .unwrap()
-        .contact_block_of_inverse();
+    let fresh = ContactOrderedCholesky::with_kind(
+        b.as_ref(),
+        &contact,
+        "b",
+        Factorization::Sparse,
+        Solves::Many,
+    )
+    .unwrap()
+    .contact_block_of_inverse();
     for shared in [
         ContactOrderedCholesky::with_structure_of(&envelope, b.as_ref(), "b").unwrap(),
         ContactOrderedCholesky::with_structure_of(&sparse, b.as_ref(), "b").unwrap(),
@@ -192,7 +208,8 @@ fn envelope_factor_rejects_an_indefinite_matrix() {
         let b = SparseColMat::try_new_from_triplets(30, 30, &t).unwrap();
         for kind in [Factorization::Envelope, Factorization::Sparse] {
             let e =
-                ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "test", kind).unwrap_err();
+                ContactOrderedCholesky::with_kind(b.as_ref(), &contact, "test", kind, Solves::Many)
+                    .unwrap_err();
             assert_eq!(
                 e,
                 FactorizationError::NotPositiveDefinite { matrix: "test" }
@@ -211,7 +228,8 @@ fn check_split_solve(
     let n = a.nrows();
     let m = contact.len();
     let mut plain = Plain(a.as_ref().sp_cholesky(Side::Lower).unwrap());
-    let mut split = ContactOrderedCholesky::with_kind(a.as_ref(), contact, "test", kind).unwrap();
+    let mut split =
+        ContactOrderedCholesky::with_kind(a.as_ref(), contact, "test", kind, Solves::Many).unwrap();
     assert_eq!(
         split.is_envelope(),
         kind == Factorization::Envelope || (kind == Factorization::Auto && split.is_envelope())
@@ -310,16 +328,35 @@ fn contact_faces_last_cost_at_most_1_8_times_the_unconstrained_factor() {
     // unknowns alone (the old ordering) stores 2.34 times the entries of
     // AMD without the constraint; the clique per block 1.52 times.
     let (a, contact) = two_blocks(4);
-    let unconstrained =
-        ContactOrderedCholesky::with_kind(a.as_ref(), &[], "a", Factorization::Sparse)
-            .unwrap()
-            .factor_nnz();
+    let unconstrained = ContactOrderedCholesky::with_kind(
+        a.as_ref(),
+        &[],
+        "a",
+        Factorization::Sparse,
+        Solves::Many,
+    )
+    .unwrap()
+    .factor_nnz();
+    // A factor for a few solves keeps AMD on the other unknowns alone.
+    let few = ContactOrderedCholesky::with_kind(
+        a.as_ref(),
+        &contact,
+        "a",
+        Factorization::Sparse,
+        Solves::Few,
+    )
+    .unwrap()
+    .factor_nnz();
     let split = check_split_solve(a, &contact, Factorization::Sparse);
     let ratio = split.factor_nnz() as f64 / unconstrained as f64;
     assert!(
         ratio <= 1.8,
         "{ratio}: {} / {unconstrained}",
         split.factor_nnz()
+    );
+    assert!(
+        few as f64 > 2.0 * unconstrained as f64,
+        "{few} / {unconstrained}"
     );
 }
 
@@ -330,10 +367,15 @@ fn the_kept_ordering_is_the_smallest_candidate() {
     let rods = two_bodies(&quad_grid(16, 161), &quad_grid(16, 81));
     let rod_contact: Vec<usize> = (160 * 16..161 * 16).chain(161 * 16..162 * 16).collect();
     for (a, contact) in [two_blocks(2), (rods, rod_contact)] {
-        let kept =
-            ContactOrderedCholesky::with_kind(a.as_ref(), &contact, "a", Factorization::Sparse)
-                .unwrap()
-                .factor_nnz();
+        let kept = ContactOrderedCholesky::with_kind(
+            a.as_ref(),
+            &contact,
+            "a",
+            Factorization::Sparse,
+            Solves::Many,
+        )
+        .unwrap()
+        .factor_nnz();
         let mut sizes = vec![];
         for strategy in ContactOrdering::ALL {
             if let Some((forward, inverse)) =

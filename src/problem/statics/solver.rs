@@ -9,7 +9,7 @@ use crate::assembly::{DofMap, SystemMatrices};
 use crate::contact::{ContactSet, ContactSolution, FrictionalContactLcp, PairStatus};
 use crate::integrator::Factorization;
 use crate::lcp::{next_matrix_version, Lcp, LcpError, LcpSolution, LcpSolver, Lemke};
-use crate::linalg::ContactOrderedCholesky;
+use crate::linalg::{ContactOrderedCholesky, Solves};
 
 use super::reduction::Reduction;
 use super::{RigidMotion, StaticError};
@@ -321,6 +321,9 @@ impl StaticSolver {
             &contact_dofs,
             "stiffness (K, rigid-body modes pinned)",
             Factorization::Auto,
+            // One factorization and a few solves: the search over orderings
+            // costs more set-up than it saves here.
+            Solves::Few,
         )
         .map_err(StaticError::Factorization)?;
         let mut block = factor.contact_block_of_inverse();
