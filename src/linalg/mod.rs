@@ -6,8 +6,11 @@
 //! every step. Two factorizations hold the part before the contact
 //! unknowns ([`Factorization`]):
 //!
-//! - faer's sparse Cholesky (simplicial or supernodal) with its AMD
-//!   ordering on the unknowns that no contact pair touches: the choice for
+//! - faer's sparse Cholesky (simplicial or supernodal) with an AMD
+//!   ordering that leaves the contact unknowns last ([`ordering`]: AMD on
+//!   the other unknowns alone, or on the whole pattern with cliques over the
+//!   contact unknowns so that AMD sees what eliminating next to them costs;
+//!   the one whose factor stores the fewest entries is kept): the choice for
 //!   large meshes. faer's high-level `solve_in_place` allocates its scratch
 //!   space on every call; this wrapper keeps its buffer, so a step does not
 //!   allocate.
@@ -28,6 +31,7 @@ use faer::{Conj, MatMut, Par, Side};
 mod dense;
 mod envelope;
 mod factorization;
+mod ordering;
 
 use std::sync::Arc;
 
@@ -35,6 +39,7 @@ pub(crate) use dense::DenseLu;
 pub use factorization::{Factorization, FactorizationError};
 
 use envelope::{EnvelopeFactor, EnvelopeLayout};
+use ordering::{contact_last_ordering, ContactOrdering};
 
 /// A Cholesky factor with a chosen set of "contact" unknowns
 /// ordered last, so that the solve can be split around them.
@@ -70,8 +75,8 @@ pub(crate) struct ContactOrderedCholesky {
 
 /// Which factorization holds `L11` and `L21`.
 enum Backend {
-    /// faer's general sparse Cholesky (simplicial or supernodal), AMD
-    /// ordering on the interior.
+    /// faer's general sparse Cholesky (simplicial or supernodal), with
+    /// the ordering of [`ordering`].
     Sparse {
         /// Shared by the factors of `M*` and `M` (same pattern).
         symbolic: Arc<SymbolicCholesky<usize>>,
@@ -94,66 +99,6 @@ impl std::fmt::Debug for ContactOrderedCholesky {
     }
 }
 
-/// The ordering of [`ContactOrderedCholesky`]: AMD on the pattern of the
-/// unknowns not in `contact`, then `contact`. Returns (forward, inverse).
-fn contact_last_ordering(
-    pattern: faer::sparse::SymbolicSparseColMatRef<'_, usize>,
-    contact: &[usize],
-) -> Result<(Vec<usize>, Vec<usize>), String> {
-    let n = pattern.nrows();
-    let mut is_contact = vec![false; n];
-    for &c in contact {
-        is_contact[c] = true;
-    }
-    let interior: Vec<usize> = (0..n).filter(|&i| !is_contact[i]).collect();
-    let mut interior_index = vec![usize::MAX; n];
-    for (k, &i) in interior.iter().enumerate() {
-        interior_index[i] = k;
-    }
-    // The pattern restricted to the interior unknowns.
-    let mut col_ptr = Vec::with_capacity(interior.len() + 1);
-    let mut row_idx = Vec::with_capacity(pattern.compute_nnz());
-    col_ptr.push(0);
-    for &j in &interior {
-        for &i in pattern.row_idx_of_col_raw(j) {
-            if interior_index[i] != usize::MAX {
-                row_idx.push(interior_index[i]);
-            }
-        }
-        row_idx[*col_ptr.last().unwrap()..].sort_unstable();
-        col_ptr.push(row_idx.len());
-    }
-    let ni = interior.len();
-    let sub = faer::sparse::SymbolicSparseColMatRef::new_checked(ni, ni, &col_ptr, None, &row_idx);
-    let mut perm = vec![0usize; ni];
-    let mut perm_inv = vec![0usize; ni];
-    if ni > 0 {
-        let mut mem = MemBuffer::try_new(faer::sparse::linalg::amd::order_scratch::<usize>(
-            ni,
-            row_idx.len(),
-        ))
-        .map_err(|_| "out of memory for the ordering".to_string())?;
-        faer::sparse::linalg::amd::order(
-            &mut perm,
-            &mut perm_inv,
-            sub,
-            Default::default(),
-            MemStack::new(&mut mem),
-        )
-        .map_err(|e| format!("{e:?}"))?;
-    }
-    let forward: Vec<usize> = perm
-        .iter()
-        .map(|&k| interior[k])
-        .chain(contact.iter().copied())
-        .collect();
-    let mut inverse = vec![0usize; n];
-    for (k, &i) in forward.iter().enumerate() {
-        inverse[i] = k;
-    }
-    Ok((forward, inverse))
-}
-
 /// The envelope factor is chosen when it stores at most this many times
 /// the entries of the sparse (AMD) factor: its contiguous rows are about
 /// twice as fast per entry (measured in `docs/performance.md`).
@@ -167,6 +112,22 @@ const ENVELOPE_CERTAIN_ROW: usize = 40;
 /// size grows like `n^1.5` on a 2D mesh): not even laid out in full.
 const ENVELOPE_HOPELESS_ROW: usize = 160;
 
+/// How many solves a factor serves: what its set-up may spend on the
+/// ordering of the sparse factor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Solves {
+    /// Thousands (the integrator's `M*`, one or more per step): every
+    /// candidate ordering of [`ordering`] is analysed and the one whose
+    /// factor stores the fewest entries is kept.
+    Many,
+    /// A few (the static solve): AMD on the other unknowns alone. Another
+    /// candidate costs its AMD run and symbolic analysis, about 0.12 s at
+    /// 1e5 unknowns (measured on the static benchmark's block, 100 806
+    /// DOFs: 15 % of the whole static solve), more than its smaller factor
+    /// saves in one numeric factorization and a few solves.
+    Few,
+}
+
 impl ContactOrderedCholesky {
     /// Analyse and factor `matrix` (symmetric, both triangles stored) with
     /// the unknowns `contact` (distinct, in range) ordered last, in that
@@ -177,12 +138,12 @@ impl ContactOrderedCholesky {
         contact: &[usize],
         name: &'static str,
     ) -> Result<ContactOrderedCholesky, FactorizationError> {
-        Self::with_kind(matrix, contact, name, Factorization::Auto)
+        Self::with_kind(matrix, contact, name, Factorization::Auto, Solves::Many)
     }
 
     /// Analyse and factor `matrix` (symmetric, both triangles stored) with
     /// the unknowns `contact` (distinct, in range) ordered last, in that
-    /// order, with the factorization `kind`.
+    /// order, with the factorization `kind`, for `solves` solves.
     ///
     /// `Auto` lays out the envelope of the reverse Cuthill–McKee ordering
     /// (linear time). If its rows are short on average it is taken at once;
@@ -194,6 +155,7 @@ impl ContactOrderedCholesky {
         contact: &[usize],
         name: &'static str,
         kind: Factorization,
+        solves: Solves,
     ) -> Result<ContactOrderedCholesky, FactorizationError> {
         let n = matrix.nrows();
         let envelope = match kind {
@@ -207,7 +169,7 @@ impl ContactOrderedCholesky {
                 } else if per_row > ENVELOPE_HOPELESS_ROW {
                     None
                 } else {
-                    let symbolic = sparse_symbolic(matrix, contact, name)?;
+                    let symbolic = sparse_symbolic(matrix, contact, name, solves)?;
                     if layout.entries() as f64 <= ENVELOPE_ENTRY_RATIO * symbolic.0.len_val() as f64
                     {
                         Some(layout)
@@ -225,7 +187,7 @@ impl ContactOrderedCholesky {
         let structure = match envelope {
             Some(layout) => Structure::Envelope(layout),
             None => {
-                let (symbolic, forward) = sparse_symbolic(matrix, contact, name)?;
+                let (symbolic, forward) = sparse_symbolic(matrix, contact, name, solves)?;
                 Structure::Sparse(Arc::new(symbolic), forward)
             }
         };
@@ -600,30 +562,51 @@ enum Structure {
     Envelope(EnvelopeLayout),
 }
 
-/// faer's symbolic analysis with the contact-last AMD ordering; returns
-/// the analysis and the ordering (`forward`).
+/// faer's symbolic analysis with the contact unknowns last: of the
+/// orderings of [`ordering`] that `solves` allows, the one whose factor
+/// stores the fewest entries (the first on a tie). Returns the analysis and
+/// the ordering (`forward`).
 fn sparse_symbolic(
     matrix: SparseColMatRef<'_, usize, f64>,
     contact: &[usize],
     name: &'static str,
+    solves: Solves,
 ) -> Result<(SymbolicCholesky<usize>, Vec<usize>), FactorizationError> {
     let failed = |reason: String| FactorizationError::Failed {
         matrix: name,
         reason,
     };
     let n = matrix.nrows();
-    let (forward, inverse) = contact_last_ordering(matrix.symbolic(), contact).map_err(failed)?;
-    // faer chooses between its simplicial (small problems) and supernodal
-    // (large ones) factorizations; both have separate forward and backward
-    // substitutions.
-    let symbolic = factorize_symbolic_cholesky(
-        matrix.symbolic(),
-        Side::Lower,
-        SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&forward, &inverse, n)),
-        Default::default(),
-    )
-    .map_err(|e| failed(format!("{e:?}")))?;
-    Ok((symbolic, forward))
+    let analyse = |forward: &[usize], inverse: &[usize]| {
+        // faer chooses between its simplicial (small problems) and
+        // supernodal (large ones) factorizations; both have separate
+        // forward and backward substitutions.
+        factorize_symbolic_cholesky(
+            matrix.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(forward, inverse, n)),
+            Default::default(),
+        )
+        .map_err(|e| failed(format!("{e:?}")))
+    };
+    let mut best: Option<(SymbolicCholesky<usize>, Vec<usize>)> = None;
+    let candidates: &[ContactOrdering] = match solves {
+        Solves::Many => &ContactOrdering::ALL,
+        Solves::Few => &[ContactOrdering::Interior],
+    };
+    for &strategy in candidates {
+        let Some((forward, inverse)) =
+            contact_last_ordering(matrix.symbolic(), contact, strategy).map_err(failed)?
+        else {
+            continue;
+        };
+        let symbolic = analyse(&forward, &inverse)?;
+        match &best {
+            Some((kept, _)) if kept.len_val() <= symbolic.len_val() => {}
+            _ => best = Some((symbolic, forward)),
+        }
+    }
+    best.ok_or_else(|| failed("no ordering applies".into()))
 }
 
 #[cfg(test)]
