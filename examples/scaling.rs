@@ -21,8 +21,10 @@
 //! (`examples/common/sliding.rs`: about `1090 r^2` DOFs and `32 r + 1`
 //! slave nodes, so `r = 3` is 1e4 DOFs and `r = 30` about 1e6 DOFs with
 //! 961 slave nodes), node-to-segment (or mortar with `--mortar`), over
-//! `SURFACE_STEPS` steps of sliding contact (default 30, after 10 steps of
-//! settling). For each size: the mean contact step, the mean plain step
+//! `SURFACE_STEPS` steps of sliding contact (default 30, after
+//! `SURFACE_SETTLE` steps of settling, default 10: at `r = 30` ten steps are
+//! a third of a millisecond, before the block has felt its own weight, so
+//! give it about `3 r` there). For each size: the mean contact step, the mean plain step
 //! of the same two blocks without the pair, their ratio, and the contact
 //! search and row update (`ContactSet::update`, timed on a copy of the
 //! contact set fed the same displacements) as a fraction of the plain step;
@@ -127,7 +129,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map_err(|_| format!("SURFACE_STEPS must be a number, got {s:?}"))?,
             Err(_) => 30,
         };
-        surface_contact(&surface, method, steps)?;
+        let settle = match std::env::var("SURFACE_SETTLE") {
+            Ok(s) => s
+                .parse()
+                .map_err(|_| format!("SURFACE_SETTLE must be a number, got {s:?}"))?,
+            Err(_) => 10,
+        };
+        surface_contact(&surface, method, settle, steps)?;
     }
     Ok(())
 }
@@ -193,11 +201,12 @@ fn surface_run(
 fn surface_contact(
     refinements: &[usize],
     method: SurfaceMethod,
+    settle: usize,
     steps: usize,
 ) -> Result<(), Box<dyn std::error::Error>> {
     println!();
     println!(
-        "Surface contact ({}), mean over {steps} steps of sliding:",
+        "Surface contact ({}), mean over {steps} steps of sliding after {settle} steps of settling:",
         method.name()
     );
     println!();
@@ -209,10 +218,10 @@ fn surface_contact(
         let setup = started.elapsed().as_secs_f64();
         let dofs = contact.displacement().len();
         let pairs = contact.contact().len();
-        let with = surface_run(&mut contact, 10, steps)?;
+        let with = surface_run(&mut contact, settle, steps)?;
         drop(contact);
         let mut plain = sliding::sliding_blocks(r, method, false)?;
-        let without = surface_run(&mut plain, 10, steps)?;
+        let without = surface_run(&mut plain, settle, steps)?;
         drop(plain);
         let n = steps as f64;
         println!(

@@ -8,7 +8,7 @@
 #[non_exhaustive]
 pub enum Factorization {
     /// The envelope factorization where the mesh is small or slender
-    /// enough for it to be the faster (its rows short, or at most 1.5 times
+    /// enough for it to be the faster (its rows short, or at most 1.7 times
     /// the entries of the sparse factor), the sparse one otherwise.
     #[default]
     Auto,
