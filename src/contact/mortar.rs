@@ -173,7 +173,8 @@ impl MortarRows {
             self.integrate_segment(first, last);
             first = last;
         }
-        self.triplets.sort_unstable_by_key(|t| (t.0, t.1));
+        // Generated slave segment by slave segment, so nearly sorted.
+        sort_nearly_sorted(&mut self.triplets, |t| (t.0, t.1));
 
         // Merge into rows, normalized by the weights.
         self.gap.clear();
@@ -367,9 +368,9 @@ impl MortarRows {
                 });
             }
         }
-        self.overlaps.sort_unstable_by(|a, b| {
-            (a.slave_segment, a.master_segment).cmp(&(b.slave_segment, b.master_segment))
-        });
+        // The candidate pairs come slave segment by slave segment (each
+        // segment's masters in the search grid's order): nearly sorted.
+        sort_nearly_sorted(&mut self.overlaps, |o| (o.slave_segment, o.master_segment));
         self.overlaps.dedup_by(|a, b| {
             a.slave_segment == b.slave_segment && a.master_segment == b.master_segment
         });
@@ -562,12 +563,36 @@ impl SlaveSegment {
 fn project_on_master(x: [f64; 2], n: [f64; 2], pa: [f64; 2], pb: [f64; 2]) -> Option<f64> {
     let tangent = sub(pb, pa);
     let denominator = cross(tangent, n);
-    let scale = tangent[0].hypot(tangent[1]) * n[0].hypot(n[1]);
-    if denominator.abs() <= 4.0 * f64::EPSILON * scale {
+    // The lengths in the max norm (within a factor sqrt 2 of the
+    // Euclidean ones, without the two `hypot` calls of every projection):
+    // `8 eps |t|_inf |n|_inf` bounds `4 eps |t| |n|` from above.
+    let scale = tangent[0].abs().max(tangent[1].abs()) * n[0].abs().max(n[1].abs());
+    if denominator.abs() <= 8.0 * f64::EPSILON * scale {
         return None;
     }
     let t = cross(sub(x, pa), n) / denominator;
     t.is_finite().then_some(t)
+}
+
+/// Sort `items` by `key`, stably: an insertion sort, `O(n + inversions)`,
+/// for the mortar's lists, which arrive ordered but for a few neighbours
+/// (a general sort spent a fifth of the contact update at 1e4 DOFs on
+/// them); a list found far from sorted (more than 8 moves per item) is
+/// handed to the general stable sort instead.
+fn sort_nearly_sorted<T: Copy, K: Ord>(items: &mut [T], key: impl Fn(&T) -> K) {
+    let mut moves = 0usize;
+    for i in 1..items.len() {
+        let mut j = i;
+        while j > 0 && key(&items[j - 1]) > key(&items[j]) {
+            items.swap(j - 1, j);
+            j -= 1;
+            moves += 1;
+        }
+        if moves > 8 * items.len() {
+            items.sort_by_key(key);
+            return;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -29,7 +29,18 @@ pub(crate) struct SegmentGrid {
 }
 
 fn cell_of(x: f64, cell: f64) -> i64 {
-    (x / cell).floor() as i64
+    // `floor` without the call to libm's (the target has no rounding
+    // instruction by default, and this ran for every box of every query:
+    // 6 % of a mortar contact's update). The cast saturates, as `floor`'s
+    // did: the same cell for every `x`, NaN included (0).
+    let v = x / cell;
+    let t = v as i64;
+    if (t as f64) > v {
+        // Saturating: below `i64::MIN` the cast already saturated.
+        t.saturating_sub(1)
+    } else {
+        t
+    }
 }
 
 /// The number of cells of the range `x0..=x1` by `y0..=y1`, without
@@ -246,6 +257,38 @@ mod tests {
             }
             grid.rebuild(&chain);
             assert_eq!(grid.entries.capacity(), capacity);
+        }
+    }
+
+    /// The inlined floor of `cell_of` is `floor`, saturating, at every
+    /// magnitude and sign, infinities and NaN included.
+    #[test]
+    fn cells_are_the_floor_of_the_coordinate_over_the_cell() {
+        for x in [
+            0.0,
+            -0.0,
+            0.25,
+            -0.25,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1.5,
+            3.999_999_999_999_999,
+            -1e-300,
+            1e18,
+            -1e18,
+            9.3e18,
+            -9.3e18,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ] {
+            for cell in [0.5, 1.0, 3.0e-3] {
+                assert_eq!(cell_of(x, cell), (x / cell).floor() as i64, "{x} / {cell}");
+            }
         }
     }
 

@@ -253,11 +253,17 @@ impl SurfaceGeometry {
         }
         self.grid.rebuild(&self.master_x);
         let radius = self.grid.radius();
-        for j in 0..self.slave_x.len() {
-            let p = self.slave_x[j];
-            self.grid
-                .candidates([p[0], p[1], p[0], p[1]], &mut self.candidates);
-            self.points[j] = closest_point(p, &self.master_x, &self.candidates, radius);
+        // Mortar pairs take their points from the mortar rows below: the
+        // closest points would be overwritten (they were a third of a
+        // mortar contact's update at 1e4 DOFs).
+        let mortar_rows = self.pairing.method == SurfaceMethod::Mortar && self.mortar.is_some();
+        if !mortar_rows {
+            for j in 0..self.slave_x.len() {
+                let p = self.slave_x[j];
+                self.grid
+                    .candidates([p[0], p[1], p[0], p[1]], &mut self.candidates);
+                self.points[j] = closest_point(p, &self.master_x, &self.candidates, radius);
+            }
         }
         if self.pairing.method == SurfaceMethod::Mortar {
             self.segment_pairs.clear();
