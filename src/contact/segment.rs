@@ -256,8 +256,7 @@ impl SurfaceGeometry {
         // Mortar pairs take their points from the mortar rows below: the
         // closest points would be overwritten (they were a third of a
         // mortar contact's update at 1e4 DOFs).
-        let mortar_rows = self.pairing.method == SurfaceMethod::Mortar && self.mortar.is_some();
-        if !mortar_rows {
+        if self.mortar.is_none() {
             for j in 0..self.slave_x.len() {
                 let p = self.slave_x[j];
                 self.grid

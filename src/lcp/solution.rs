@@ -246,7 +246,7 @@ impl ResidualWork {
         }
         // The column weights t (rows with s > 0) and the anchored weights
         // (rows with q != 0 only), with `natural` holding 1 / s meanwhile.
-        column_weights(a, q, s, [natural, inverse_anchored], t, anchored, |_| true);
+        column_weights(a, q, s, [natural, inverse_anchored], t, anchored);
         // A row with q = 0 whose terms are all round-off (an open pair's
         // `Tm = mu Pn - Tp` with `Pn` and `Tp` at 1e-35 next to forces of
         // 1e-4) says nothing about the size of its unknowns, and its value
@@ -283,9 +283,7 @@ impl ResidualWork {
         if floored {
             // The weights again, without the round-off rows (marked by a
             // negative s).
-            column_weights(a, q, s, [natural, inverse_anchored], t, anchored, |si| {
-                si > 0.0
-            });
+            column_weights(a, q, s, [natural, inverse_anchored], t, anchored);
             s.iter_mut().for_each(|x| *x = x.abs());
         }
         let mut res: f64 = 0.0;
@@ -307,9 +305,9 @@ impl ResidualWork {
     }
 }
 
-/// `t_j = max_k |A_kj| / s_k` over the rows `k` with `s_k > 0` that
-/// `counts(s_k)` accepts, and `anchored_j` the same over those rows with
-/// `q_k != 0`; `inverse` is scratch.
+/// `t_j = max_k |A_kj| / s_k` over the rows `k` with `s_k > 0` (a
+/// round-off row is marked by a negative `s_k`), and `anchored_j` the same
+/// over those rows with `q_k != 0`; `inverse` is scratch.
 fn column_weights(
     a: MatRef<'_, f64>,
     q: ColRef<'_, f64>,
@@ -317,16 +315,11 @@ fn column_weights(
     inverse: [&mut [f64]; 2],
     t: &mut [f64],
     anchored: &mut [f64],
-    counts: impl Fn(f64) -> bool,
 ) {
     let n = s.len();
     let [inverse, inverse_anchored] = inverse;
     for i in 0..n {
-        inverse[i] = if s[i] > 0.0 && counts(s[i]) {
-            1.0 / s[i]
-        } else {
-            0.0
-        };
+        inverse[i] = if s[i] > 0.0 { 1.0 / s[i] } else { 0.0 };
         inverse_anchored[i] = if q[i] != 0.0 { inverse[i] } else { 0.0 };
     }
     for j in 0..n {

@@ -98,7 +98,7 @@ fn build(m: &Static) -> Simulation {
 /// *Accuracy and Stability of Numerical Algorithms*, Thm. 10.4), the
 /// condition number on the free DOFs without the body's free rigid modes
 /// (its `free_modes` smallest eigenvalues are zero).
-fn solve_resolution(sim: &Simulation, free_modes: usize) -> f64 {
+fn solve_resolution(sim: &Simulation, free_modes: usize) -> Result<f64, TestCaseError> {
     let k = sim.integrator().matrices().stiffness();
     let n = k.nrows();
     let mut dense = faer::Mat::<f64>::zeros(n, n);
@@ -107,13 +107,17 @@ fn solve_resolution(sim: &Simulation, free_modes: usize) -> f64 {
             dense[(i, j)] = v;
         }
     }
-    let Ok(values) = dense.self_adjoint_eigenvalues(faer::Side::Lower) else {
-        return 1.0;
-    };
+    let values = dense
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|e| TestCaseError::fail(format!("eigenvalues of K: {e:?}")))?;
     let largest = values.last().copied().unwrap_or(0.0);
     match values.get(free_modes) {
-        Some(&smallest) if smallest > 0.0 => (3 * n + 1) as f64 * f64::EPSILON * largest / smallest,
-        _ => 1.0,
+        Some(&smallest) if smallest > 0.0 => {
+            Ok((3 * n + 1) as f64 * f64::EPSILON * largest / smallest)
+        }
+        other => Err(TestCaseError::fail(format!(
+            "K is not positive definite beyond its {free_modes} rigid modes: {other:?}"
+        ))),
     }
 }
 
@@ -153,7 +157,7 @@ fn run(m: Static) -> Result<(), TestCaseError> {
         1 => 1,
         _ => 0,
     };
-    let resolution_u = solve_resolution(&sim, free_modes);
+    let resolution_u = solve_resolution(&sim, free_modes)?;
     let tol_u = 1e-7f64.max(resolution_u);
     let before = sim.displacement().to_vec();
     let first = match sim.solve_static() {

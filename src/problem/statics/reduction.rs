@@ -169,9 +169,12 @@ impl Reduction {
         // they make a choice no worse than `PREFERRED_SCORE`, else among
         // all.
         let [bk, ck] = &mut self.vec_r;
-        let attempts: [Option<&[bool]>; 2] = [loaded, None];
-        let count = if loaded.is_some() { 2 } else { 1 };
-        for (attempt, restrict) in attempts.iter().take(count).enumerate() {
+        let attempts: &[Option<&[bool]>] = if loaded.is_some() {
+            &[loaded, None]
+        } else {
+            &[None]
+        };
+        for (attempt, restrict) in attempts.iter().enumerate() {
             let threshold = if restrict.is_some() {
                 PREFERRED_SCORE
             } else {
@@ -219,7 +222,7 @@ impl Reduction {
             if complete {
                 break;
             }
-            if attempt + 1 == count {
+            if attempt + 1 == attempts.len() {
                 self.sel.clear();
                 self.position.iter_mut().for_each(|p| *p = NONE);
                 return false;
