@@ -61,6 +61,33 @@ pub(crate) fn axpy(y: &mut [f64], x: &[f64], a: f64) {
     kernel(y, x, a, |a, b, c| a * b + c);
 }
 
+/// `y += a x` and `z += b x` in one pass over `x` (two rows' products
+/// with the same column).
+#[inline]
+pub(crate) fn axpy2(y: &mut [f64], z: &mut [f64], x: &[f64], a: f64, b: f64) {
+    #[inline(always)]
+    fn kernel(
+        y: &mut [f64],
+        z: &mut [f64],
+        x: &[f64],
+        (a, b): (f64, f64),
+        fma: impl Fn(f64, f64, f64) -> f64,
+    ) {
+        for ((yi, zi), xi) in y.iter_mut().zip(z.iter_mut()).zip(x) {
+            *yi = fma(a, *xi, *yi);
+            *zi = fma(b, *xi, *zi);
+        }
+    }
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = fused() {
+        return simd.vectorize(
+            #[inline(always)]
+            move || kernel(y, z, x, (a, b), f64::mul_add),
+        );
+    }
+    kernel(y, z, x, (a, b), |a, b, c| a * b + c);
+}
+
 /// `y += a x` and `ya += aa |x|` (with `aa >= |a|`: the magnitudes of the
 /// terms).
 #[inline]
@@ -145,5 +172,12 @@ mod tests {
             assert!((y[i] - (y1[i] - 3.0 * x[i])).abs() < 1e-15);
             assert!((ya[i] - (0.5 + 3.0 * x[i].abs())).abs() < 1e-15);
         }
+        // The fused pair is two single products, bit for bit.
+        let (mut z, mut y2) = (ya.clone(), y.clone());
+        let (mut z1, mut y3) = (ya.clone(), y.clone());
+        axpy2(&mut y2, &mut z, &x, 0.7, -1.3);
+        axpy(&mut y3, &x, 0.7);
+        axpy(&mut z1, &x, -1.3);
+        assert_eq!((y2, z), (y3, z1));
     }
 }

@@ -319,20 +319,28 @@ impl FrictionalContactLcp {
         let a = &mut self.lcp.matrix;
         for k in 0..nc {
             let muk = mu[k];
-            for j in 0..nc {
-                // column (k, 0): Pn_k
-                a[(3 * j, 3 * k)] = qnn[(j, k)] - qnt[(j, k)] * muk;
-                a[(3 * j + 1, 3 * k)] = qnt[(k, j)] - qtt[(j, k)] * muk;
-                a[(3 * j + 2, 3 * k)] = 0.0;
-                // column (k, 1): Tp_k
-                a[(3 * j, 3 * k + 1)] = 2.0 * qnt[(j, k)];
-                a[(3 * j + 1, 3 * k + 1)] = 2.0 * qtt[(j, k)];
-                a[(3 * j + 2, 3 * k + 1)] = 0.0;
-                // column (k, 2): Sm_k
-                a[(3 * j, 3 * k + 2)] = 0.0;
-                a[(3 * j + 1, 3 * k + 2)] = 0.0;
-                a[(3 * j + 2, 3 * k + 2)] = 0.0;
+            // Column k of Qnn, Qnt, Qtt (contiguous when `q` is stored by
+            // columns, as the integrator's is), and row k of Qnt (strided).
+            let (nn, nt, tt) = (qnn.col(k), qnt.col(k), qtt.col(k));
+            let nt_row = qnt.row(k);
+            // column (k, 0): Pn_k
+            for (j, x) in a.col_as_slice_mut(3 * k).chunks_exact_mut(3).enumerate() {
+                x[0] = nn[j] - nt[j] * muk;
+                x[1] = nt_row[j] - tt[j] * muk;
+                x[2] = 0.0;
             }
+            // column (k, 1): Tp_k
+            for (j, x) in a
+                .col_as_slice_mut(3 * k + 1)
+                .chunks_exact_mut(3)
+                .enumerate()
+            {
+                x[0] = 2.0 * nt[j];
+                x[1] = 2.0 * tt[j];
+                x[2] = 0.0;
+            }
+            // column (k, 2): Sm_k
+            a.col_as_slice_mut(3 * k + 2).fill(0.0);
             a[(3 * k + 2, 3 * k)] = muk;
             a[(3 * k + 2, 3 * k + 1)] = -1.0;
             a[(3 * k + 1, 3 * k + 2)] = 1.0;

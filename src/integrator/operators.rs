@@ -285,40 +285,287 @@ pub(crate) struct PairOperators {
     pub(crate) w: Mat<f64>,
     pub(crate) h: Mat<f64>,
     /// With surface contacts: the products of the blocks with the rows,
-    /// stored transposed (`2 nc x m`): row `a` is `((E_c^T M*^-1 E_c) d_a)^T`
-    /// (and the same for `M^-1`, and for `H`'s per-DOF coefficients under
-    /// damping). Since the blocks are symmetric, entry `(a, b)` of `Q` is
-    /// `d_b . t_a = sum_l c_l(b) T[a, l]` over the (at most six) entries of
-    /// row `b`: a column of `Q` is a few contiguous `y += c x` over columns
-    /// of `T`, and a changed row costs one row of `T` and `O(nc)` entries
+    /// `t_a = (E_c^T M*^-1 E_c) d_a` for every row `a` (and the same for
+    /// `M^-1`, and for `H`'s per-DOF coefficients under damping), each
+    /// a contiguous column. Entry `(a, b)` of `Q` is then
+    /// `d_a . t_b = sum_l c_l(a) t_b[l]` over the (at most six) entries of
+    /// row `a`, so a changed row costs one product and `O(nc)` short sums
     /// instead of `O(nc)` double sums over both rows' entries. Empty without
     /// surfaces (node-to-node and obstacle pairs keep their double sums, bit
     /// for bit).
     columns: RowColumns,
 }
 
-/// The products `blocks * d_a` for every row `a`, transposed (see
-/// [`PairOperators`]); `h` only with damping; `scratch` one product.
+/// The products `blocks * d_a` of every row `a` (see [`PairOperators`]):
+/// the normal rows' in `[0]`, the tangent rows' in `[1]`, column `j` for
+/// pair `j`; `h` only with damping.
 #[derive(Debug)]
 struct RowColumns {
-    effective: Mat<f64>,
-    mass: Mat<f64>,
-    h: Mat<f64>,
-    scratch: Vec<f64>,
+    effective: [Mat<f64>; 2],
+    mass: [Mat<f64>; 2],
+    h: [Mat<f64>; 2],
+    runs: Runs,
+    /// Per stacked row: the runs in which its columns may hold non-zeros.
+    written: Vec<u64>,
+}
+
+/// A block and its per-DOF multipliers (`None`: one), a term of a row's
+/// product.
+type BlockTerm<'a> = (&'a Mat<f64>, Option<&'a [f64]>);
+
+/// Runs of consecutive contact DOFs between which both blocks vanish
+/// exactly: the DOFs of different bodies, which `M*` and `M` never couple.
+/// A column of a block is zero outside its DOF's run, so the product of a
+/// block with a row touches only the runs of the row's entries (two bodies'
+/// DOFs out of all the contact DOFs). Found from the blocks themselves (set-up
+/// only); at most 64 (neighbouring runs are merged beyond that), so that a
+/// row's runs fit in a mask.
+#[derive(Debug, Default)]
+struct Runs {
+    ranges: Vec<std::ops::Range<usize>>,
+    run_of: Vec<u8>,
+}
+
+impl Runs {
+    fn new(blocks: &ContactDofBlocks) -> Runs {
+        let m = blocks.effective.nrows();
+        // reach[i]: one past the last row that must share a run with row i.
+        let mut reach: Vec<usize> = (1..=m).collect();
+        for block in [&blocks.effective, &blocks.mass] {
+            for l in 0..m {
+                let column = block.col_as_slice(l);
+                let Some(first) = column.iter().position(|&x| x != 0.0) else {
+                    continue;
+                };
+                let last = column.iter().rposition(|&x| x != 0.0).unwrap_or(first);
+                let (lo, hi) = (first.min(l), (last + 1).max(l + 1));
+                reach[lo] = reach[lo].max(hi);
+            }
+        }
+        let mut ranges = Vec::new();
+        let (mut start, mut end) = (0, 0);
+        for (i, &r) in reach.iter().enumerate() {
+            end = end.max(r);
+            if end == i + 1 {
+                ranges.push(start..end);
+                start = end;
+            }
+        }
+        if ranges.len() > 64 {
+            // Merge neighbours into at most 64 runs of about `m / 64` DOFs
+            // (a merged run holds zeros, which cost time, not accuracy).
+            let target = m.div_ceil(64);
+            let mut merged: Vec<std::ops::Range<usize>> = Vec::with_capacity(64);
+            for r in ranges {
+                match merged.last_mut() {
+                    Some(last) if last.len() < target => last.end = r.end,
+                    _ => merged.push(r),
+                }
+            }
+            ranges = merged;
+        }
+        let mut run_of = vec![0u8; m];
+        for (k, r) in ranges.iter().enumerate() {
+            run_of[r.clone()].fill(k as u8);
+        }
+        Runs { ranges, run_of }
+    }
+
+    /// The runs of a row's entries.
+    fn mask(&self, entries: &[(usize, f64)]) -> u64 {
+        entries
+            .iter()
+            .fold(0, |mask, &(l, _)| mask | 1 << self.run_of[l])
+    }
+
+    fn range_of(&self, l: usize) -> std::ops::Range<usize> {
+        self.ranges[usize::from(self.run_of[l])].clone()
+    }
+
+    /// Zero the runs of `mask` in `column`.
+    fn clear(&self, column: &mut [f64], mut mask: u64) {
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            column[self.ranges[k].clone()].fill(0.0);
+            mask &= mask - 1;
+        }
+    }
+}
+
+/// The pair blocks of [`pair_values`] with `hi >= lo`, written into the
+/// columns of `lo` of `Q`, `W`, `H` (contiguous).
+fn fill_lower_pair_blocks(
+    [q, w, h]: [&mut Mat<f64>; 3],
+    columns: &RowColumns,
+    contact: &ContactSet,
+    coefficients: &HCoefficients<'_>,
+) {
+    let nc = contact.len();
+    for lo in 0..nc {
+        let [(qn, qt), (wn, wt), (hn, ht)] = [&mut *q, &mut *w, &mut *h].map(|operator| {
+            let (normal, tangent) = operator.as_mut().split_at_col_mut(nc);
+            (
+                contiguous(normal.col_mut(lo)),
+                contiguous(tangent.col_mut(lo)),
+            )
+        });
+        for hi in lo..nc {
+            let values = pair_values(columns, contact, coefficients, lo, hi);
+            for ((normal, tangent), v) in [
+                (&mut *qn, &mut *qt),
+                (&mut *wn, &mut *wt),
+                (&mut *hn, &mut *ht),
+            ]
+            .into_iter()
+            .zip(values)
+            {
+                normal[hi] = v[0];
+                normal[nc + hi] = v[2];
+                if hi > lo {
+                    tangent[hi] = v[1];
+                }
+                tangent[nc + hi] = v[3];
+            }
+        }
+    }
+}
+
+/// The entries of `Q`, `W` and `H` between the rows of pairs `lo` and
+/// `hi >= lo`: entries `(x, y)` and `(y, x)` are both `d_x . t_y`
+/// ([`row_times`]) for the row `x` that comes later in the order (pair,
+/// then normal before tangent) and `y` the earlier one, so the operators
+/// are symmetric bit for bit and each entry has one formula, whether it
+/// is formed in a full rebuild or for a changed pair. Returned for `Q`,
+/// `W`, `H`, each as (row of `hi`, column of `lo`): normal-normal,
+/// normal-tangent, tangent-normal, tangent-tangent (for `hi == lo` the
+/// second is not used: the third stands for it).
+#[inline(always)]
+fn pair_values(
+    columns: &RowColumns,
+    contact: &ContactSet,
+    coefficients: &HCoefficients<'_>,
+    lo: usize,
+    hi: usize,
+) -> [[f64; 4]; 3] {
+    let (te, tm) = (
+        [
+            columns.effective[0].col_as_slice(lo),
+            columns.effective[1].col_as_slice(lo),
+        ],
+        [
+            columns.mass[0].col_as_slice(lo),
+            columns.mass[1].col_as_slice(lo),
+        ],
+    );
+    let (normal, tangent) = (
+        contact.normal_row(hi).entries(),
+        contact.tangent_row(hi).entries(),
+    );
+    // The sums of `row_times`, in the same order, in one pass over the
+    // entries (one gather for both rows when they share their DOFs).
+    let (sn, st) = if same_dofs(normal, tangent) {
+        let (mut sn, mut st) = ([0.0; 4], [0.0; 4]);
+        for (&(l, cn), &(_, ct)) in normal.iter().zip(tangent) {
+            let t = [te[0][l], te[1][l], tm[0][l], tm[1][l]];
+            for k in 0..4 {
+                sn[k] += cn * t[k];
+                st[k] += ct * t[k];
+            }
+        }
+        (sn, st)
+    } else {
+        let sums =
+            |entries: &[(usize, f64)]| [te[0], te[1], tm[0], tm[1]].map(|t| row_times(entries, t));
+        (sums(normal), sums(tangent))
+    };
+    let q = [sn[0], sn[1], st[0], st[1]];
+    let w = [sn[2], sn[3], st[2], st[3]];
+    let h = match coefficients {
+        HCoefficients::Uniform { mass, effective } => {
+            std::array::from_fn(|k| mass * w[k] + effective * q[k])
+        }
+        HCoefficients::PerDof { .. } => {
+            let th = [columns.h[0].col_as_slice(lo), columns.h[1].col_as_slice(lo)];
+            [
+                row_times(normal, th[0]),
+                row_times(normal, th[1]),
+                row_times(tangent, th[0]),
+                row_times(tangent, th[1]),
+            ]
+        }
+    };
+    [q, w, h]
+}
+
+/// Copy the strict lower triangle of a square matrix onto its upper one,
+/// by tiles: each tile above the diagonal is the transpose of its mirror
+/// below (two disjoint blocks, so faer's copy serves).
+fn mirror_lower(mut block: faer::MatMut<'_, f64>) {
+    const TILE: usize = 64;
+    let n = block.nrows();
+    for start in (0..n).step_by(TILE) {
+        let width = TILE.min(n - start);
+        // The diagonal tile, in place.
+        for j in start..start + width {
+            for i in start..j {
+                block[(i, j)] = block[(j, i)];
+            }
+        }
+        // The tiles right of it, from those below it.
+        if start + width < n {
+            let (left, right) = block.as_mut().split_at_col_mut(start + width);
+            let below = left
+                .as_ref()
+                .submatrix(start + width, start, n - start - width, width);
+            right
+                .submatrix_mut(start, 0, width, n - start - width)
+                .copy_from(below.transpose());
+        }
+    }
+}
+
+/// A column of a dense matrix as a slice (faer stores them contiguously).
+fn contiguous(column: faer::ColMut<'_, f64>) -> &mut [f64] {
+    column
+        .try_as_col_major_mut()
+        .expect("a dense matrix's columns are contiguous")
+        .as_slice_mut()
+}
+
+/// Whether two rows have their entries on the same DOFs, in the same
+/// order (a pair's normal and tangent rows, unless one of them left out a
+/// zero product).
+#[inline(always)]
+fn same_dofs(x: &[(usize, f64)], y: &[(usize, f64)]) -> bool {
+    x.len() == y.len() && x.iter().zip(y).all(|(a, b)| a.0 == b.0)
+}
+
+/// `d_a . t`: the sum of row `a`'s entries times the product column `t`,
+/// the one formula for entry `(a, b)` of `Q`, `W`, `H` whether it is
+/// formed with column `b` or with row `a`.
+#[inline(always)]
+fn row_times(entries: &[(usize, f64)], t: &[f64]) -> f64 {
+    let mut sum = 0.0;
+    for &(l, c) in entries {
+        sum += c * t[l];
+    }
+    sum
 }
 
 impl PairOperators {
     pub(crate) fn new(pairs: usize) -> PairOperators {
         let size = 2 * pairs;
+        let empty = || [Mat::zeros(0, 0), Mat::zeros(0, 0)];
         PairOperators {
             q: Mat::zeros(size, size),
             w: Mat::zeros(size, size),
             h: Mat::zeros(size, size),
             columns: RowColumns {
-                effective: Mat::zeros(0, 0),
-                mass: Mat::zeros(0, 0),
-                h: Mat::zeros(0, 0),
-                scratch: Vec::new(),
+                effective: empty(),
+                mass: empty(),
+                h: empty(),
+                runs: Runs::default(),
+                written: Vec::new(),
             },
         }
     }
@@ -341,18 +588,18 @@ impl PairOperators {
             // Allocates at set-up only: the shapes never change afterwards.
             let (m, per_dof) = (blocks.effective.nrows(), damping.is_some());
             let columns = &mut self.columns;
-            if columns.effective.shape() != (2 * nc, m) {
-                columns.effective = Mat::zeros(2 * nc, m);
-                columns.mass = Mat::zeros(2 * nc, m);
-                columns.h = Mat::zeros(2 * nc, if per_dof { m } else { 0 });
-                columns.scratch = vec![0.0; m];
+            if columns.written.len() != 2 * nc || columns.effective[0].nrows() != m {
+                let zeros = |cols| [Mat::zeros(m, cols), Mat::zeros(m, cols)];
+                columns.effective = zeros(nc);
+                columns.mass = zeros(nc);
+                columns.h = zeros(if per_dof { nc } else { 0 });
+                columns.runs = Runs::new(blocks);
+                columns.written = vec![0; 2 * nc];
             }
-            for b in 0..2 * nc {
-                self.set_column(contact, blocks, &coefficients, b);
+            for c in 0..nc {
+                self.set_pair_columns(contact, blocks, &coefficients, c);
             }
-            for b in 0..2 * nc {
-                self.set_operator_column(contact, &coefficients, b);
-            }
+            self.set_all_pair_blocks(contact, &coefficients);
             return;
         }
         for b in 0..2 * nc {
@@ -376,29 +623,24 @@ impl PairOperators {
     ) {
         let nc = contact.len();
         let coefficients = HCoefficients::new(params, dt, damping);
-        if contact.surface_count() > 0 && self.columns.effective.nrows() == 2 * nc {
-            // Every column first, so that each entry below reads current
-            // columns: then it is the value `recompute` gives.
+        if contact.surface_count() > 0 && self.columns.written.len() == 2 * nc {
+            // Every product first, so that each entry below reads current
+            // products: then it is the value `recompute` gives.
             for c in (0..nc).filter(|&c| contact.row_changed(c)) {
-                self.set_column(contact, blocks, &coefficients, c);
-                self.set_column(contact, blocks, &coefficients, nc + c);
+                self.set_pair_columns(contact, blocks, &coefficients, c);
             }
-            // Column `a` of `Q`, `W`, `H` (contiguous) and row `a` (strided)
-            // of each changed pair; with half of the pairs changed or more
-            // (a sliding block changes all of them) every column instead,
-            // which writes each entry once. Every entry is the same dot
-            // product either way.
+            // The entries between each changed pair and every pair; with
+            // half of the pairs changed or more (a sliding block changes all
+            // of them) every entry instead, which forms each once. Every
+            // entry is the same sum either way.
             let changed = (0..nc).filter(|&c| contact.row_changed(c)).count();
             if 2 * changed >= nc {
-                for b in 0..2 * nc {
-                    self.set_operator_column(contact, &coefficients, b);
-                }
+                self.set_all_pair_blocks(contact, &coefficients);
                 return;
             }
             for c in (0..nc).filter(|&c| contact.row_changed(c)) {
-                for a in [c, nc + c] {
-                    self.set_operator_column(contact, &coefficients, a);
-                    self.set_operator_row(contact, &coefficients, a);
+                for j in 0..nc {
+                    self.set_pair_block(contact, &coefficients, c, j);
                 }
             }
             return;
@@ -413,126 +655,152 @@ impl PairOperators {
         }
     }
 
-    /// Row `a` of the row products: `(blocks * d_a)^T` (the blocks are
-    /// symmetric, so their columns `l` of the row's entries are summed).
-    fn set_column(
+    /// The products of pair `c`'s normal and tangent rows with the blocks:
+    /// `t = sum_l c_l blocks[:, l]` over each row's entries, on the runs
+    /// of those entries only (the blocks vanish elsewhere). When both rows
+    /// have their entries on the same DOFs (the usual case: zero products
+    /// are left out of a row, so a face along an axis differs), one pass
+    /// over each column of the blocks serves both.
+    fn set_pair_columns(
         &mut self,
         contact: &ContactSet,
         blocks: &ContactDofBlocks,
         coefficients: &HCoefficients<'_>,
-        a: usize,
+        c: usize,
     ) {
-        let row = contact.stacked_row(a);
+        let nc = contact.len();
+        let rows = [
+            contact.normal_row(c).entries(),
+            contact.tangent_row(c).entries(),
+        ];
         let columns = &mut self.columns;
-        let t = &mut columns.scratch;
-        for (tt, block) in [
-            (&mut columns.effective, &blocks.effective),
-            (&mut columns.mass, &blocks.mass),
+        let runs = &columns.runs;
+        let now = [runs.mask(rows[0]), runs.mask(rows[1])];
+        // Runs written before and not now are cleared; the others take
+        // their first term as a product.
+        let stale = [
+            columns.written[c] & !now[0],
+            columns.written[nc + c] & !now[1],
+        ];
+        columns.written[c] = now[0];
+        columns.written[nc + c] = now[1];
+        let uniform = [(&blocks.effective, None), (&blocks.mass, None)];
+        let per_dof = match coefficients {
+            HCoefficients::PerDof { mass, effective } => Some([
+                (&blocks.effective, Some(*effective)),
+                (&blocks.mass, Some(*mass)),
+            ]),
+            HCoefficients::Uniform { .. } => None,
+        };
+        let targets: [(&mut [Mat<f64>; 2], &[BlockTerm<'_>]); 3] = [
+            (&mut columns.effective, &uniform[..1]),
+            (&mut columns.mass, &uniform[1..]),
+            (&mut columns.h, per_dof.as_ref().map_or(&[][..], |t| &t[..])),
+        ];
+        let same_dofs = same_dofs(rows[0], rows[1]);
+        for (products, terms) in targets {
+            if terms.is_empty() {
+                continue;
+            }
+            let [normal, tangent] = products;
+            let (tn, tt) = (normal.col_as_slice_mut(c), tangent.col_as_slice_mut(c));
+            runs.clear(tn, stale[0]);
+            runs.clear(tt, stale[1]);
+            // The runs of each column that hold a first term.
+            let mut started = [0u64; 2];
+            for &(block, scale) in terms {
+                let scale = |l: usize| scale.map_or(1.0, |s| s[l]);
+                if same_dofs {
+                    for (&(l, cn), &(_, ct)) in rows[0].iter().zip(rows[1]) {
+                        let (range, s) = (runs.range_of(l), scale(l));
+                        let (yn, yt) = (&mut tn[range.clone()], &mut tt[range.clone()]);
+                        let (x, (an, at)) = (&block.col_as_slice(l)[range], (cn * s, ct * s));
+                        let bit = 1 << runs.run_of[l];
+                        if started[0] & bit == 0 {
+                            for ((yn, yt), &x) in yn.iter_mut().zip(yt.iter_mut()).zip(x) {
+                                (*yn, *yt) = (an * x, at * x);
+                            }
+                            started = started.map(|m| m | bit);
+                        } else {
+                            crate::kernels::axpy2(yn, yt, x, an, at);
+                        }
+                    }
+                    continue;
+                }
+                for ((t, row), started) in [(&mut *tn, rows[0]), (&mut *tt, rows[1])]
+                    .into_iter()
+                    .zip(started.iter_mut())
+                {
+                    for &(l, cl) in row {
+                        let range = runs.range_of(l);
+                        let (y, x, a) = (
+                            &mut t[range.clone()],
+                            &block.col_as_slice(l)[range],
+                            cl * scale(l),
+                        );
+                        let bit = 1 << runs.run_of[l];
+                        if *started & bit == 0 {
+                            y.iter_mut().zip(x).for_each(|(y, &x)| *y = a * x);
+                            *started |= bit;
+                        } else {
+                            crate::kernels::axpy(y, x, a);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every entry of `Q`, `W` and `H` (surface contacts): the pair blocks
+    /// of [`pair_values`] with `hi >= lo`, written into the columns of `lo`
+    /// (contiguous), then the other half copied from them.
+    fn set_all_pair_blocks(&mut self, contact: &ContactSet, coefficients: &HCoefficients<'_>) {
+        let nc = contact.len();
+        let (columns, operators) = (&self.columns, [&mut self.q, &mut self.w, &mut self.h]);
+        fill_lower_pair_blocks(operators, columns, contact, coefficients);
+        // Entry (x, y) for the rows x that come before y in the order
+        // (pair, then normal before tangent) is entry (y, x). By blocks:
+        // the normal-normal and tangent-tangent blocks were written on and
+        // below their diagonals, the tangent-normal block on and below its
+        // diagonal, the normal-tangent block below it.
+        for operator in [&mut self.q, &mut self.w, &mut self.h] {
+            let (top, bottom) = operator.as_mut().split_at_row_mut(nc);
+            let (mut normal_normal, mut normal_tangent) = top.split_at_col_mut(nc);
+            let (mut tangent_normal, mut tangent_tangent) = bottom.split_at_col_mut(nc);
+            tangent_normal.copy_from_strict_triangular_upper(normal_tangent.as_ref().transpose());
+            normal_tangent.copy_from_triangular_upper(tangent_normal.as_ref().transpose());
+            mirror_lower(normal_normal.as_mut());
+            mirror_lower(tangent_tangent.as_mut());
+        }
+    }
+
+    /// The entries of `Q`, `W` and `H` between the rows of the changed pair
+    /// `c` and those of pair `j`, written at both places.
+    fn set_pair_block(
+        &mut self,
+        contact: &ContactSet,
+        coefficients: &HCoefficients<'_>,
+        c: usize,
+        j: usize,
+    ) {
+        let nc = contact.len();
+        let (lo, hi) = (c.min(j), c.max(j));
+        let values = pair_values(&self.columns, contact, coefficients, lo, hi);
+        let places = [(hi, lo), (hi, nc + lo), (nc + hi, lo), (nc + hi, nc + lo)];
+        for (operator, v) in [
+            (&mut self.q, values[0]),
+            (&mut self.w, values[1]),
+            (&mut self.h, values[2]),
         ] {
-            // The first term as a product (what `axpy` gives it from zero).
-            match row.entries().split_first() {
-                Some((&(l, cl), rest)) => {
-                    for (x, &v) in t.iter_mut().zip(block.col_as_slice(l)) {
-                        *x = cl * v;
-                    }
-                    for &(l, cl) in rest {
-                        crate::kernels::axpy(t, block.col_as_slice(l), cl);
-                    }
+            for (k, &(x, y)) in places.iter().enumerate() {
+                // Within one pair the tangent row comes after the normal
+                // row: its entry (tangent, normal) stands for both.
+                if hi == lo && k == 1 {
+                    continue;
                 }
-                None => t.fill(0.0),
+                operator[(x, y)] = v[k];
+                operator[(y, x)] = v[k];
             }
-            for (l, &v) in t.iter().enumerate() {
-                tt[(a, l)] = v;
-            }
-        }
-        if let HCoefficients::PerDof { mass, effective } = coefficients {
-            t.iter_mut().for_each(|x| *x = 0.0);
-            for &(l, cl) in row.entries() {
-                crate::kernels::axpy(t, blocks.effective.col_as_slice(l), cl * effective[l]);
-                crate::kernels::axpy(t, blocks.mass.col_as_slice(l), cl * mass[l]);
-            }
-            for (l, &v) in t.iter().enumerate() {
-                columns.h[(a, l)] = v;
-            }
-        }
-    }
-
-    /// Column `b` of `Q`, `W` and `H`: `sum_l c_l(b) T[:, l]` over the
-    /// entries of row `b`, in contiguous `y += c x` loops (plain products
-    /// and sums, no fused multiply-add, so that
-    /// [`set_operator_row`](Self::set_operator_row) gives each entry bit
-    /// for bit).
-    fn set_operator_column(
-        &mut self,
-        contact: &ContactSet,
-        coefficients: &HCoefficients<'_>,
-        b: usize,
-    ) {
-        let size = 2 * contact.len();
-        let entries = contact.stacked_row(b).entries();
-        let columns = &self.columns;
-        let q = &mut self.q.col_as_slice_mut(b)[..size];
-        let w = &mut self.w.col_as_slice_mut(b)[..size];
-        q.fill(0.0);
-        w.fill(0.0);
-        for &(l, cl) in entries {
-            let (te, tw) = (
-                &columns.effective.col_as_slice(l)[..size],
-                &columns.mass.col_as_slice(l)[..size],
-            );
-            for ((qa, wa), (&e, &m)) in q.iter_mut().zip(w.iter_mut()).zip(te.iter().zip(tw)) {
-                *qa += cl * e;
-                *wa += cl * m;
-            }
-        }
-        let h = &mut self.h.col_as_slice_mut(b)[..size];
-        match coefficients {
-            HCoefficients::Uniform { mass, effective } => {
-                for ((ha, &qa), &wa) in h.iter_mut().zip(q.iter()).zip(w.iter()) {
-                    *ha = mass * wa + effective * qa;
-                }
-            }
-            HCoefficients::PerDof { .. } => {
-                h.fill(0.0);
-                for &(l, cl) in entries {
-                    for (ha, &t) in h.iter_mut().zip(&columns.h.col_as_slice(l)[..size]) {
-                        *ha += cl * t;
-                    }
-                }
-            }
-        }
-    }
-
-    /// Row `a` of `Q`, `W` and `H`: each entry `(a, b)` the sum that
-    /// [`set_operator_column`](Self::set_operator_column) forms for it,
-    /// in the same order.
-    fn set_operator_row(
-        &mut self,
-        contact: &ContactSet,
-        coefficients: &HCoefficients<'_>,
-        a: usize,
-    ) {
-        let columns = &self.columns;
-        for b in 0..2 * contact.len() {
-            let entries = contact.stacked_row(b).entries();
-            let (mut q, mut w) = (0.0, 0.0);
-            for &(l, cl) in entries {
-                q += cl * columns.effective[(a, l)];
-                w += cl * columns.mass[(a, l)];
-            }
-            let h = match coefficients {
-                HCoefficients::Uniform { mass, effective } => mass * w + effective * q,
-                HCoefficients::PerDof { .. } => {
-                    let mut h = 0.0;
-                    for &(l, cl) in entries {
-                        h += cl * columns.h[(a, l)];
-                    }
-                    h
-                }
-            };
-            self.q[(a, b)] = q;
-            self.w[(a, b)] = w;
-            self.h[(a, b)] = h;
         }
     }
 
@@ -612,13 +880,15 @@ mod tests {
     use super::*;
     use crate::contact::{BodyNode, Friction, NodeDofs, SurfaceMethod, SurfacePairing};
 
-    /// Rebuilding the rows and columns of the changed pairs gives exactly
-    /// the operators a full rebuild gives.
-    #[test]
-    fn partial_rebuild_equals_full_rebuild() {
-        let slave = [[0.1, 0.01], [0.5, 0.01], [0.9, 0.01]];
-        let master = [[1.2, 0.0], [0.8, 0.0], [0.4, 0.0], [0.0, 0.0]];
-        let dofs = |n: BodyNode| {
+    /// A slave chain of three nodes over a master chain of four, `tilt`
+    /// radians from the horizontal (0: the rows' normal and tangent parts
+    /// lie on different DOFs, since zero products are left out).
+    fn chains(tilt: f64) -> ContactSet {
+        let (c, s) = (tilt.cos(), tilt.sin());
+        let rotate = |[x, y]: [f64; 2]| [c * x - s * y, s * x + c * y];
+        let slave = [[0.1, 0.01], [0.5, 0.01], [0.9, 0.01]].map(rotate);
+        let master = [[1.2, 0.0], [0.8, 0.0], [0.4, 0.0], [0.0, 0.0]].map(rotate);
+        let dofs = move |n: BodyNode| {
             let (offset, x) = if n.body == 0 {
                 (0, slave[n.node])
             } else {
@@ -639,18 +909,28 @@ mod tests {
             friction: Friction::coulomb(0.3).unwrap(),
             method: SurfaceMethod::NodeToSegment,
         }];
-        let mut contact = ContactSet::with_surfaces(
+        ContactSet::with_surfaces(
             Vec::new(),
             surfaces,
             Vec::new(),
             |b| [3, 4].get(b).copied(),
             dofs,
         )
-        .unwrap();
-        let m = contact.contact_dofs().len();
-        assert_eq!(m, 14);
-        // Symmetric positive definite blocks with distinct entries.
-        let b = Mat::from_fn(m, m, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0);
+        .unwrap()
+    }
+
+    /// Symmetric positive definite blocks with distinct entries on the 14
+    /// contact DOFs (slave DOFs 0..6, master DOFs 6..14); with `by_body`
+    /// zero between the two bodies' DOFs, as `M*` and `M` give them.
+    fn blocks(by_body: bool) -> ContactDofBlocks {
+        let m = 14;
+        let b = Mat::from_fn(m, m, |i, j| {
+            if by_body && (i < 6) != (j < 6) {
+                0.0
+            } else {
+                ((i * 7 + j * 3) % 11) as f64 / 11.0
+            }
+        });
         let spd = |shift: f64| {
             let mut a = &b * b.transpose();
             for i in 0..m {
@@ -658,40 +938,136 @@ mod tests {
             }
             a
         };
-        let blocks = ContactDofBlocks {
+        ContactDofBlocks {
             effective: spd(1.0),
             mass: spd(2.0),
-        };
-        let params = KimKwak::new(0.3025, 0.6).unwrap();
-        let mut u = vec![0.0; 14];
-        assert!(contact.update(&u));
-        let mut partial = PairOperators::new(contact.len());
-        partial.recompute(&contact, &blocks, &params, 1e-3, None);
-        // Slave node 1 slides onto the next master segment.
-        u[2] = -0.2;
-        assert!(contact.update(&u));
-        assert!(!contact.row_changed(0) && contact.row_changed(1) && !contact.row_changed(2));
-        partial.recompute_changed(&contact, &blocks, &params, 1e-3, None);
-        let mut full = PairOperators::new(contact.len());
-        full.recompute(&contact, &blocks, &params, 1e-3, None);
-        assert_eq!(partial.q, full.q);
-        assert_eq!(partial.w, full.w);
-        assert_eq!(partial.h, full.h);
-        // The products with the row columns are the double sums over both
-        // rows' entries, to round-off.
-        let coefficients = HCoefficients::new(&params, 1e-3, None);
-        let mut sums = PairOperators::new(contact.len());
-        for a in 0..2 * contact.len() {
-            for b in 0..2 * contact.len() {
-                sums.set_entry(&contact, &blocks, &coefficients, a, b);
+        }
+    }
+
+    /// Rebuilding the rows and columns of the changed pairs gives exactly
+    /// the operators a full rebuild gives, and both are the double sums
+    /// over the rows' entries to round-off: with blocks that couple the
+    /// bodies (one run) and blocks that do not (a run per body), with the
+    /// rows' normal and tangent parts on different DOFs and on the same.
+    #[test]
+    fn partial_rebuild_equals_full_rebuild() {
+        for (tilt, by_body) in [(0.0, false), (0.0, true), (0.3, false), (0.3, true)] {
+            let mut contact = chains(tilt);
+            let m = contact.contact_dofs().len();
+            assert_eq!(m, 14);
+            let blocks = blocks(by_body);
+            let runs = Runs::new(&blocks);
+            // One run over all 14 DOFs, or one per body.
+            let ends: Vec<usize> = runs.ranges.iter().map(|r| r.end).collect();
+            assert_eq!(ends, if by_body { vec![6, 14] } else { vec![14] });
+            assert_eq!(runs.ranges[0].start, 0);
+            let params = KimKwak::new(0.3025, 0.6).unwrap();
+            let mut u = vec![0.0; 14];
+            assert!(contact.update(&u));
+            let mut partial = PairOperators::new(contact.len());
+            partial.recompute(&contact, &blocks, &params, 1e-3, None);
+            // Slave node 1 slides onto the next master segment.
+            let (c, s) = (tilt.cos(), tilt.sin());
+            u[2] = -0.2 * c;
+            u[3] = -0.2 * s;
+            assert!(contact.update(&u));
+            assert!(!contact.row_changed(0) && contact.row_changed(1) && !contact.row_changed(2));
+            partial.recompute_changed(&contact, &blocks, &params, 1e-3, None);
+            let mut full = PairOperators::new(contact.len());
+            full.recompute(&contact, &blocks, &params, 1e-3, None);
+            assert_eq!(partial.q, full.q);
+            assert_eq!(partial.w, full.w);
+            assert_eq!(partial.h, full.h);
+            // Symmetric bit for bit.
+            for operator in [&full.q, &full.w, &full.h] {
+                assert_eq!(operator, &operator.transpose().to_owned());
+            }
+            // The fused products are taken exactly when both rows of a pair
+            // have their entries on the same DOFs.
+            let same = |j: usize| {
+                same_dofs(
+                    contact.normal_row(j).entries(),
+                    contact.tangent_row(j).entries(),
+                )
+            };
+            assert_eq!((0..3).all(same), tilt != 0.0);
+            let coefficients = HCoefficients::new(&params, 1e-3, None);
+            let mut sums = PairOperators::new(contact.len());
+            for a in 0..2 * contact.len() {
+                for b in 0..2 * contact.len() {
+                    sums.set_entry(&contact, &blocks, &coefficients, a, b);
+                }
+            }
+            for (fast, slow) in [(&full.q, &sums.q), (&full.w, &sums.w), (&full.h, &sums.h)] {
+                let scale = slow.norm_max();
+                assert!(scale > 0.0);
+                assert!((fast - slow).norm_max() <= 1e-14 * scale);
+            }
+            // The moved node's row is on the new segment (master nodes 2, 3).
+            assert_eq!(contact.master_point(1).unwrap().0.segment, 2);
+        }
+    }
+
+    /// A slave node that slides off the end of the master has empty rows:
+    /// the products it wrote before are cleared, and its rows and columns
+    /// of the operators vanish, in the partial rebuild as in the full one.
+    #[test]
+    fn a_row_that_loses_its_master_clears_its_products() {
+        for tilt in [0.0, 0.3] {
+            let mut contact = chains(tilt);
+            let blocks = blocks(true);
+            let params = KimKwak::new(0.3025, 0.6).unwrap();
+            let mut u = vec![0.0; 14];
+            assert!(contact.update(&u));
+            let mut partial = PairOperators::new(contact.len());
+            partial.recompute(&contact, &blocks, &params, 1e-3, None);
+            assert!(partial.q[(2, 2)] > 0.0);
+            // Slave node 2 (at 0.9 along the master, which ends at 1.2).
+            let (c, s) = (tilt.cos(), tilt.sin());
+            u[4] = 0.5 * c;
+            u[5] = 0.5 * s;
+            assert!(contact.update(&u));
+            assert!(contact.row_changed(2) && !contact.row_changed(0));
+            assert!(contact.normal_row(2).entries().is_empty());
+            partial.recompute_changed(&contact, &blocks, &params, 1e-3, None);
+            let mut full = PairOperators::new(contact.len());
+            full.recompute(&contact, &blocks, &params, 1e-3, None);
+            assert_eq!(partial.q, full.q);
+            assert_eq!(partial.w, full.w);
+            for operator in [&partial.q, &partial.w, &partial.h] {
+                for a in [2, 5] {
+                    for b in 0..6 {
+                        assert_eq!(operator[(a, b)], 0.0);
+                        assert_eq!(operator[(b, a)], 0.0);
+                    }
+                }
+            }
+            for written in &partial.columns.written[2..3] {
+                assert_eq!(*written, 0);
+            }
+            for products in [&partial.columns.effective, &partial.columns.mass] {
+                for t in products {
+                    assert!(t.col_as_slice(2).iter().all(|&x| x == 0.0));
+                }
             }
         }
-        for (fast, slow) in [(&full.q, &sums.q), (&full.w, &sums.w), (&full.h, &sums.h)] {
-            let scale = slow.norm_max();
-            assert!(scale > 0.0);
-            assert!((fast - slow).norm_max() <= 1e-14 * scale);
+    }
+
+    /// The tiled mirror copies the strict lower triangle onto the upper one
+    /// and leaves the lower one (and the diagonal) as it was, on sizes
+    /// below, at and above one tile and between tiles.
+    #[test]
+    fn the_tiled_mirror_copies_the_lower_triangle() {
+        for n in [0, 1, 5, 63, 64, 65, 150] {
+            let lower = |i: usize, j: usize| (i * 1000 + j) as f64;
+            let mut a = Mat::from_fn(n, n, |i, j| if i >= j { lower(i, j) } else { -1.0 });
+            mirror_lower(a.as_mut());
+            for j in 0..n {
+                for i in 0..n {
+                    let expected = if i >= j { lower(i, j) } else { lower(j, i) };
+                    assert_eq!(a[(i, j)], expected, "n = {n}, ({i}, {j})");
+                }
+            }
         }
-        // The moved node's row is on the new segment (master nodes 2, 3).
-        assert_eq!(contact.master_point(1).unwrap().0.segment, 2);
     }
 }
