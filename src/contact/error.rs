@@ -27,6 +27,24 @@ pub enum ContactError {
     /// A friction coefficient that is negative or not finite.
     #[error("friction coefficient must be finite and non-negative, got {0}")]
     InvalidFriction(f64),
+    /// A friction coefficient above
+    /// [`Friction::MAX_COEFFICIENT`](super::Friction::MAX_COEFFICIENT),
+    /// where the round-off of the frictional LCP swamps the slip of a
+    /// sticking pair (see there). Such a coefficient usually means "this
+    /// pair never slips", which a physical coefficient such as 10 already
+    /// gives.
+    #[error(
+        "friction coefficient {mu:e} is above {limit}, the largest the frictional LCP resolves \
+         (its round-off grows as mu^2 and misreads sticking pairs from about 6e2); a pair that \
+         must never slip needs only mu above its largest |Pt| / Pn: give a physical \
+         coefficient such as 10 (no real dry contact exceeds about 10)"
+    )]
+    FrictionTooLarge {
+        /// The coefficient given.
+        mu: f64,
+        /// The largest coefficient accepted.
+        limit: f64,
+    },
     /// A pair refers to a body that does not exist.
     #[error("contact pair {pair}: body {body} does not exist ({bodies} bodies)")]
     UnknownBody {

@@ -124,6 +124,45 @@ fn invalid_pairs_are_errors() {
     assert!(Friction::coulomb(f64::NAN).is_err());
 }
 
+/// A coefficient above the limit, where the frictional LCP no longer
+/// resolves a sticking pair (`Friction::MAX_COEFFICIENT`), is refused with
+/// the limit and the hint; the limit itself and physical coefficients are
+/// accepted; negative and non-finite ones are still `InvalidFriction`.
+#[test]
+fn friction_above_the_limit_is_refused_with_the_limit() {
+    let limit = Friction::MAX_COEFFICIENT;
+    assert_eq!(limit, 100.0);
+    for mu in [0.0, 0.4, 10.0, limit] {
+        assert_eq!(Friction::coulomb(mu).unwrap().coefficient(), mu);
+    }
+    // The next coefficient above the limit, and what "never slips" is
+    // typed as.
+    let above = limit * (1.0 + f64::EPSILON);
+    assert!(above > limit);
+    for mu in [above, 1e3, 1e7, 1e10, f64::MAX] {
+        let error = Friction::coulomb(mu).unwrap_err();
+        assert_eq!(error, ContactError::FrictionTooLarge { mu, limit });
+        let message = error.to_string();
+        assert!(
+            message.contains(&format!("{mu:e}")) && message.contains("above 100"),
+            "{message}"
+        );
+        assert!(message.contains("such as 10"), "{message}");
+    }
+    for mu in [
+        -0.1,
+        -0.0 - 1e-300,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ] {
+        assert!(
+            matches!(Friction::coulomb(mu), Err(ContactError::InvalidFriction(_))),
+            "{mu}"
+        );
+    }
+}
+
 /// Obstacles written into the value directly (possible inside the
 /// crate only) and repeated pairs are refused by the contact set itself.
 #[test]

@@ -321,3 +321,175 @@ fn restoring_a_checkpoint_replays_the_same_steps() {
         assert!((sim.energies().total() - e.total()).abs() <= 1e-12 * e.total());
     }
 }
+
+/// A friction coefficient above `Friction::MAX_COEFFICIENT` (what users
+/// type for "never slips", 1e10, or just above the limit) is refused by
+/// `build` for every kind of contact request, naming the request (its
+/// number and builder method), the coefficient and the limit. Before the
+/// limit, 1e10 was accepted and the first step failed ("the impulse
+/// system is singular"), and 1e4 to 1e7 diverged or failed steps later.
+#[test]
+fn friction_above_the_limit_is_refused_naming_the_request() {
+    let limit = Friction::MAX_COEFFICIENT;
+    let floor = || Obstacle::floor(0.0).unwrap();
+    let second = || {
+        let mesh = Mesh::rectangle([0.0, 0.04], [0.08, 0.04], 4, 2).unwrap();
+        Body::new(mesh, *plate_body().material())
+    };
+    type Request = fn(
+        contact2d::problem::DynamicContactProblemBuilder,
+        f64,
+    ) -> contact2d::problem::DynamicContactProblemBuilder;
+    let requests: [(&str, Request); 4] = [
+        ("rigid_obstacle", |b, mu| {
+            b.rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, [0], mu)
+        }),
+        ("node_to_node", |b, mu| {
+            b.node_to_node(1, 0, vec![(0, 14)], [0.0, 1.0], mu)
+        }),
+        ("coincident_nodes", |b, mu| {
+            b.coincident_nodes(1, 0, [0.0, 1.0], mu)
+        }),
+        ("surface_contact", |b, mu| {
+            b.surface_contact(
+                Surface::edge(BodyId::new(1), Edge::Bottom),
+                Surface::edge(BodyId::new(0), Edge::Top),
+                mu,
+                SurfaceMethod::NodeToSegment,
+            )
+        }),
+    ];
+    for (method, request) in requests {
+        // Request 0 is valid; the coefficient under test is request 1's.
+        let with = |mu: f64| {
+            build(|b| {
+                request(
+                    b.body(plate_body())
+                        .body(second())
+                        .rigid_obstacle(floor(), 0, [1], 0.3),
+                    mu,
+                )
+            })
+        };
+        // The limit and a physical coefficient are accepted.
+        for mu in [10.0, limit] {
+            let simulation = with(mu).unwrap_or_else(|e| panic!("{method}, mu = {mu}: {e}"));
+            assert!(simulation.contact().friction().contains(&mu), "{method}");
+        }
+        for mu in [limit * (1.0 + f64::EPSILON), 1e3, 1e10] {
+            let err = with(mu);
+            let message = err.as_ref().map(|_| ()).unwrap_err().to_string();
+            assert!(
+                matches!(
+                    err,
+                    Err(Error::Problem(ProblemError::InvalidContactRequest {
+                        request: 1,
+                        method: m,
+                        error: contact2d::contact::ContactError::FrictionTooLarge { mu: got, limit: l },
+                    })) if m == method && got == mu && l == limit
+                ),
+                "{method}, mu = {mu}: {message}"
+            );
+            assert!(
+                message.starts_with(&format!(
+                    "contact request 1 ({method}): friction coefficient {mu:e} is above 100"
+                )),
+                "{message}"
+            );
+            assert!(message.contains("such as 10"), "{message}");
+        }
+        // Negative and non-finite coefficients are still `InvalidFriction`.
+        for mu in [-0.1, f64::NAN, f64::INFINITY] {
+            assert!(
+                matches!(
+                    with(mu),
+                    Err(Error::Problem(ProblemError::InvalidContactRequest {
+                        request: 1,
+                        error: contact2d::contact::ContactError::InvalidFriction(_),
+                        ..
+                    }))
+                ),
+                "{method}, mu = {mu}"
+            );
+        }
+    }
+}
+
+/// At the limit the frictional LCP still resolves sticking pairs: Example 2
+/// with `mu = Friction::MAX_COEFFICIENT` steps through its impact with
+/// verified LCPs whose residual is at round-off, its pairs stick and it
+/// ends as with `mu = 10` (both stick everywhere the plate touches); a
+/// static solve of a pressed, sheared steel block at the limit finds every
+/// pair sticking, as at `mu = 10` (measured before the limit: from
+/// `mu = 6.3e2` the round-off labelled pairs as slipping, from 1.0e4 the
+/// static solve failed).
+#[test]
+fn friction_at_the_limit_sticks_in_dynamics_and_statics() {
+    let limit = Friction::MAX_COEFFICIENT;
+    let run = |mu: f64| {
+        let mut sim = paper::oblique_plate(mu).unwrap().build().unwrap();
+        let (mut contact_steps, mut stick) = (0, 0);
+        for _ in 0..40 {
+            let step = sim.step().unwrap();
+            assert!(
+                step.lcp_residual <= 1e-9,
+                "mu = {mu}: {}",
+                step.lcp_residual
+            );
+            let status = &step.contact.status;
+            contact_steps += usize::from(status.iter().any(|s| *s != PairStatus::Open));
+            stick += status.iter().filter(|s| **s == PairStatus::Stick).count();
+        }
+        assert!(
+            contact_steps >= 10 && stick >= 10,
+            "mu = {mu}: {contact_steps} {stick}"
+        );
+        assert!(sim.energies().kinetic + sim.energies().elastic <= sim.energies().initial);
+        sim.displacement().to_vec()
+    };
+    let (at_limit, physical) = (run(limit), run(10.0));
+    let scale = physical.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let difference = at_limit
+        .iter()
+        .zip(&physical)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    // Measured: 9.3e-3 (pairs slip briefly at the impact with mu = 10).
+    assert!(difference <= 2e-2 * scale, "{difference:e} of {scale:e}");
+
+    let statics = |mu: f64| {
+        let steel = Material::plane_stress(
+            Isotropic {
+                youngs_modulus: 2.1e11,
+                poissons_ratio: 0.3,
+                density: 7800.0,
+            },
+            0.01,
+        )
+        .unwrap();
+        let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
+        let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+        let block = Body::new(mesh, steel)
+            .with_load(Load::pressure(Edge::Top, 1e6))
+            .with_load(Load::traction(Edge::Left, [1e5, 0.0]));
+        let mut sim = build(|b| {
+            b.body(block)
+                .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, mu)
+        })
+        .unwrap();
+        let solution = sim.solve_static().unwrap();
+        let c = &solution.contact;
+        assert!(
+            c.status.iter().all(|s| *s == PairStatus::Stick),
+            "mu = {mu}: {:?}",
+            c.status
+        );
+        sim.displacement().to_vec()
+    };
+    let (at_limit, physical) = (statics(limit), statics(10.0));
+    let scale = physical.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    // Both stick everywhere: the same solution, to the round-off friction
+    // adds (measured 3.1e-10 of the largest displacement at the limit).
+    for (a, b) in at_limit.iter().zip(&physical) {
+        assert!((a - b).abs() <= 1e-9 * scale, "{a:e} against {b:e}");
+    }
+}

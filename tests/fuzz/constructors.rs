@@ -271,7 +271,10 @@ fuzz!(
         }
         if let Ok(friction) = Friction::coulomb(mu) {
             let c = friction.coefficient();
-            prop_assert!(c.is_finite() && c >= 0.0, "friction {c}");
+            prop_assert!(
+                c.is_finite() && (0.0..=Friction::MAX_COEFFICIENT).contains(&c),
+                "friction {c}"
+            );
         }
         Ok(())
     }
