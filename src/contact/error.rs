@@ -35,7 +35,7 @@ pub enum ContactError {
     /// gives.
     #[error(
         "friction coefficient {mu:e} is above {limit}, the largest the frictional LCP resolves \
-         (its round-off grows as mu^2 and misreads sticking pairs from about 6e2); a pair that \
+         (its round-off grows with mu and misreads sticking pairs from about 6e2); a pair that \
          must never slip needs only mu above its largest |Pt| / Pn: give a physical \
          coefficient such as 10 (no real dry contact exceeds about 10)"
     )]

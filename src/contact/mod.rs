@@ -95,10 +95,11 @@ impl Friction {
     /// Why there is a limit: the LCP (eq. 61) carries `mu Qnt`, `mu Qtt`
     /// beside `Qnn`, `Qtt`, and the friction forces `Tp`, `Tm` of a
     /// sticking pair are both about `mu Pn / 2` while their difference
-    /// `Pt` is of the size of `Pn`: the solution loses the digits of `mu`
+    /// `Pt` is of the size of `Pn`: a solution can lose the digits of `mu`
     /// twice (the basis' condition and the cancellation), so the round-off
-    /// of a sticking pair's slip grows as `eps mu^2` of the length scale.
-    /// That slip is read against the classification tolerance, `1e-9` of
+    /// of a sticking pair's slip grows as `eps mu` to `eps mu^2` of the
+    /// length scale (`eps mu` for one pair, about `eps mu^2` in the static
+    /// solves measured). That slip is read against the classification tolerance, `1e-9` of
     /// the length scale ([`FrictionalContactLcp::status_tolerance`]), so
     /// `eps mu^2` must stay well below `1e-9`: `mu` well below
     /// `(1e-9 / eps)^(1/2) = 2.1e3`. Measured (`docs/theory.md`, section
@@ -106,9 +107,11 @@ impl Friction {
     /// 9e-7 of the displacement at `mu` = 10, 100, 1e3 and 1e4; static
     /// solves label sticking pairs as slipping from `mu = 6.3e2` (a factor
     /// 6.3 above the limit) and fail from `1.0e4` (100); time steps fail
-    /// from `1e7` to `1e9` with the complementarity impact law and from
-    /// `1e8` with the paper's (whose impulses can add energy at much smaller
-    /// coefficients, see `docs/theory.md`, section 5).
+    /// from `1e9` with the complementarity impact law, and with the
+    /// paper's from `1e4` (a state no longer finite, after 60 to 200 steps)
+    /// and at the first step from `1e8` (the impulse system singular). The
+    /// paper's impulses can also add energy at much smaller coefficients
+    /// (`docs/theory.md`, section 5).
     pub const MAX_COEFFICIENT: f64 = 100.0;
 
     /// Coulomb friction with coefficient `0 <= mu <=`
