@@ -105,8 +105,8 @@ impl Friction {
     /// `(1e-9 / eps)^(1/2) = 2.1e3`. Measured (`docs/theory.md`, section
     /// 4): the slip round-off of a static solve is 5e-13, 3e-10, 1e-8 and
     /// 9e-7 of the displacement at `mu` = 10, 100, 1e3 and 1e4; static
-    /// solves label sticking pairs as slipping from `mu = 6.3e2` (a factor
-    /// 6.3 above the limit) and fail from `1.0e4` (100); time steps fail
+    /// solves label sticking pairs as slipping from `mu = 6.5e2` (a factor
+    /// 6.5 above the limit) and fail from `1.0e4` (100); time steps fail
     /// from `1e9` with the complementarity impact law, and with the
     /// paper's from `1e4` (a state no longer finite, after 60 to 200 steps)
     /// and at the first step from `1e8` (the impulse system singular). The

@@ -421,7 +421,7 @@ fn friction_above_the_limit_is_refused_naming_the_request() {
 /// ends as with `mu = 10` (both stick everywhere the plate touches); a
 /// static solve of a pressed, sheared steel block at the limit finds every
 /// pair sticking, as at `mu = 10` (measured before the limit: from
-/// `mu = 6.3e2` the round-off labelled pairs as slipping, from 1.0e4 the
+/// `mu = 6.5e2` the round-off labelled pairs as slipping, from 1.0e4 the
 /// static solve failed).
 #[test]
 fn friction_at_the_limit_sticks_in_dynamics_and_statics() {
