@@ -53,6 +53,7 @@
 //! [`ContactSolution`].
 
 mod error;
+mod friction;
 mod frictional_lcp;
 mod mortar;
 mod obstacle;
@@ -62,6 +63,8 @@ mod surface;
 mod surface_rows;
 
 pub use error::ContactError;
+
+pub use friction::Friction;
 
 pub use obstacle::{Obstacle, Projection};
 
@@ -75,42 +78,6 @@ pub use surface_rows::MasterShares;
 
 pub(crate) use obstacle::unit as unit_normal;
 use obstacle::{dot, sub, unit};
-
-/// A Coulomb friction coefficient, validated (finite, non-negative).
-///
-/// Where the problem builder takes a friction coefficient it takes
-/// `impl Into<f64>`: either a `Friction`, checked where it is made, or a
-/// bare coefficient, checked when the problem is built (the error then
-/// names the builder call it came from).
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
-pub struct Friction(f64);
-
-impl Friction {
-    /// Coulomb friction with coefficient `mu >= 0`.
-    pub fn coulomb(mu: f64) -> Result<Friction, ContactError> {
-        if mu.is_finite() && mu >= 0.0 {
-            Ok(Friction(mu))
-        } else {
-            Err(ContactError::InvalidFriction(mu))
-        }
-    }
-
-    /// No friction (`mu = 0`).
-    pub fn frictionless() -> Friction {
-        Friction(0.0)
-    }
-
-    /// The coefficient `mu`.
-    pub fn coefficient(self) -> f64 {
-        self.0
-    }
-}
-
-impl From<Friction> for f64 {
-    fn from(friction: Friction) -> f64 {
-        friction.0
-    }
-}
 
 /// A body of a problem, named by its index in the order the bodies were
 /// added (the first body is 0).
