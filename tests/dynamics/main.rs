@@ -9,7 +9,6 @@ mod factorization;
 mod failed_steps;
 mod filter;
 mod free_flight;
-mod friction_limit;
 mod hertz;
 mod impact_laws;
 mod initial_adjustment;
