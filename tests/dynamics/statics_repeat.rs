@@ -210,3 +210,70 @@ fn a_second_solve_of_a_block_resting_on_its_corner_changes_nothing() {
     let second = simulation.solve_static().unwrap();
     assert_unchanged(&first, &second);
 }
+
+/// Found by the statics fuzz (`statics_long`): a tall block (0.110 x
+/// 0.246 m, 3 x 3 elements, E = 1.7e10, mu = 0.83) held only by its four
+/// contact pairs settles onto a plane tilted by -0.127 rad (gravity at
+/// -0.259 rad) and rests on three of them, two slipping. The first solve
+/// exchanged the `Tp` of the fourth pair, open at the solution, whose `Sp`
+/// and `Sm` Lemke's method returned at 2.2e8: the recovered solution left
+/// the first pair 9.3e-12 m inside the plane (3e-10 of the rigid motion,
+/// within the pairs' check), and the second solve closed that gap and
+/// changed a force by 3.1e-2 N (the largest 112 N). The same increment is
+/// now solved again with `S` among the loaded pairs: the gaps are 2e-18 m
+/// (eps |u|), and the second solve changes the forces by 2e-8 N, the gaps'
+/// round-off times the stiffness (`eps |u| E` is 1.1e-7 N).
+#[test]
+fn a_second_solve_of_a_tall_block_on_a_tilted_plane_changes_nothing() {
+    let size = [0.10999502123755882, 0.24636210533536596];
+    let (tilt, angle) = (-0.12717117181880166f64, -0.25917133921144236f64);
+    let mesh = Mesh::rectangle([0.0, 0.0], size, 3, 3).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let material = Isotropic {
+        youngs_modulus: 16891233395.024057,
+        poissons_ratio: 0.44190441569496436,
+        density: 1000.0,
+    };
+    let body = Body::new(mesh, Material::plane_strain(material, 1.0).unwrap());
+    let mut builder = DynamicContactProblem::builder();
+    let id = builder.add_body(body);
+    let plane = Obstacle::half_plane([size[0], 0.0], [tilt.sin(), tilt.cos()]).unwrap();
+    let mut simulation = builder
+        .rigid_obstacle(plane, id, bottom, 0.8332123737776188)
+        .gravity([9.81 * angle.sin(), -9.81 * angle.cos()])
+        .time_step(1e-4)
+        .build()
+        .unwrap();
+    let first = simulation.solve_static().unwrap();
+    let c = &first.contact;
+    // Resting on pairs 0 to 2, the outer two slipping on
+    // the cone; the gaps of the loaded pairs closed to round-off of the
+    // rigid motion.
+    let u = max_abs(&first.displacement);
+    let p = max_abs(&c.normal_force);
+    assert!(c.normal_force[3].abs() <= 1e-12 * p, "{:?}", c.normal_force);
+    for j in 0..3 {
+        assert!(c.normal_force[j] > 20.0, "{:?}", c.normal_force);
+        assert!(c.gap[j].abs() <= 1e-15 * u, "pair {j}: gap {:e}", c.gap[j]);
+    }
+    for j in [0, 2] {
+        let (pt, pn) = (
+            c.tangential_force[j].abs(),
+            0.8332123737776188 * c.normal_force[j],
+        );
+        assert!((pt - pn).abs() <= 1e-12 * pn, "pair {j}: {pt} {pn}");
+    }
+    let second = simulation.solve_static().unwrap();
+    for (a, b) in [
+        (&c.normal_force, &second.contact.normal_force),
+        (&c.tangential_force, &second.contact.tangential_force),
+    ] {
+        let d = max_diff(a, b);
+        assert!(d <= 1e-9 * p, "a force changed by {d:e} (max {p:e})");
+    }
+    let du = max_diff(&first.displacement, &second.displacement);
+    assert!(
+        du <= 1e-12 * u,
+        "displacement changed by {du:e} (|u| {u:e})"
+    );
+}

@@ -391,6 +391,12 @@ impl Reduction {
         }
     }
 
+    /// The exchanged unknowns `S` (LCP indices, `3 j` for `Pn_j`, `3 j + 1`
+    /// for `Tp_j`).
+    pub(super) fn exchanged(&self) -> &[usize] {
+        &self.sel
+    }
+
     /// Whether LCP unknown `i` is one of the exchanged ones (its value in
     /// the transformed LCP is `w_i`, and its row is a force).
     pub(super) fn is_exchanged(&self, i: usize) -> bool {

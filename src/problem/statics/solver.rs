@@ -244,6 +244,9 @@ pub(crate) struct StaticSolver {
     /// solve starts from (the choice of the exchanged unknowns prefers
     /// those pairs), when known.
     loaded: Option<Vec<bool>>,
+    /// The loaded pairs of a solution while `S` is chosen again from them
+    /// (`reselect_loaded`), and the previous preference after.
+    spare_loaded: Vec<bool>,
     /// `|K|` in compressed columns, and `|F| + |K| |u0|` per free DOF:
     /// the size of the terms of the out-of-balance load, which decides
     /// whether a modal load no pair acts on is round-off.
@@ -374,6 +377,7 @@ impl StaticSolver {
             elastic: vec![0.0; n],
             reducible: true,
             loaded: None,
+            spare_loaded: Vec::with_capacity(nc),
             zfull: vec![0.0; 3 * nc],
             amplitude: vec![0.0; nm],
             pair_w: vec![0.0; 3 * nc],
@@ -597,53 +601,32 @@ impl StaticSolver {
         let dim = 3 * nc;
         self.lcp.matrix.resize_with(dim, dim, |_, _| 0.0);
         self.lcp.q.resize_with(dim, |_| 0.0);
-        let base = self.base.lcp();
-        self.reduction.transform(
-            base.matrix(),
-            base.q(),
-            &self.h,
-            &mut self.lcp.matrix,
-            &mut self.lcp.q,
-        );
-        // A frictionless pair's tangential force is zero and its slip is
-        // free: Tp = Tm = 0, and lambda = max(0, -slip) follows from the
-        // solution. Its tangential rows are taken out of the LCP (an
-        // identity block with q = 0, never basic for z): kept, they form a
-        // degenerate sub-problem (Tm = -Tp) that the elimination couples to
-        // the exchanged normal forces (the C entries 2 Gt of tilted
-        // normals, the B_N entries of the Sp rows), and Lemke's path ended
-        // on a ray (the mortar Hertz block, issue 12).
-        for (j, &mu_j) in mu.iter().enumerate() {
-            if mu_j == 0.0 {
-                for i in [3 * j + 1, 3 * j + 2] {
-                    for c in 0..dim {
-                        self.lcp.matrix[(i, c)] = 0.0;
-                        self.lcp.matrix[(c, i)] = 0.0;
-                    }
-                    self.lcp.matrix[(i, i)] = 1.0;
-                    self.lcp.q[i] = 0.0;
-                }
-            }
-        }
-        let force_scale = self.base.force_scale();
-        let length_scale = self.base.length_scale();
-        self.lcp.blocks = None;
-        let covering = self.lcp.covering.get_or_insert_with(Vec::new);
-        covering.clear();
-        for i in 0..dim {
-            // The row of an exchanged unknown is its force.
-            covering.push(if i % 3 == 2 || self.reduction.is_exchanged(i) {
-                force_scale
-            } else {
-                length_scale
-            });
-        }
-        self.lcp.matrix_version = next_matrix_version();
         // Warm started from the previous increment's basis (the same
         // unknowns while the rows do not change): an increment that
         // changes no status costs one factorization and no pivot.
         let warm = self.solution.dim() == dim;
-        if let Err(error) = solver.solve_into(&self.lcp, &mut self.solution, warm) {
+        let mut outcome = self.reduced_solve(mu, solver, warm);
+        // An exchanged `Tp` of a pair that ends open leaves that pair's
+        // `Sp` and `Sm` free to grow together: the basis is singular in
+        // exact arithmetic, and Lemke's method returned them at 2e8 (a
+        // slip of 1e-3), which cost every recovered unknown eps 2e8 and
+        // left a weight-carrying pair 9e-12 m inside the plane, 3e-10 of
+        // the rigid motion, within the pairs' check but 1e-4 of the
+        // largest force once the next solve closed it (a tall block
+        // settling onto a tilted plane, found by the statics fuzz). The
+        // same increment is solved again with `S` among the pairs that
+        // carry a force in that solution; the first result stands if no
+        // such choice exists or the second solve fails.
+        if outcome.is_ok() && self.exchanges_an_open_tangent() && self.reselect_loaded(mu) {
+            outcome = self.reduced_solve(mu, solver, false);
+            if outcome.is_ok() {
+                self.keep_reselection();
+            } else {
+                self.restore_selection(mu);
+                outcome = self.reduced_solve(mu, solver, false);
+            }
+        }
+        if let Err(error) = outcome {
             let result = match error {
                 LcpError::RayTermination { .. } | LcpError::PivotLimit { .. } => {
                     let all: Vec<usize> = (0..self.modes.len()).collect();
@@ -662,37 +645,6 @@ impl StaticSolver {
             };
             restore(self, f0, x0);
             return Err(result);
-        }
-        // The pairs' unknowns and the amplitudes, forces, then
-        // dU = K+ (f0 + D^T P) + R a.
-        self.reduction
-            .recover(self.solution.z(), &mut self.zfull, &mut self.amplitude);
-        // The amplitudes come from a difference of terms of the
-        // transformed LCP's solution, which can be ruined when that
-        // solution is far larger than its physical content (an open pair
-        // whose exchanged Tp leaves its Sp and Sm free to grow together):
-        // check the pairs' conditions with them, and on failure take them
-        // from the rows that carry a force instead.
-        self.frictionless_multipliers(mu);
-        let mut check = self.pair_residual();
-        if check > 1e-8 {
-            self.amplitudes_from_loaded_rows();
-            check = self.pair_residual();
-        }
-        if check > 1e-8 {
-            let error = LcpError::Unverified {
-                residual: check,
-                tolerance: 1e-8,
-                detail: "the rigid-mode amplitudes recovered from the static LCP's solution \
-                         do not satisfy the pairs' conditions"
-                    .to_string(),
-            };
-            restore(self, f0, x0);
-            return Err(StaticError::Lcp {
-                time,
-                error,
-                lcp: Box::new(self.lcp.clone()),
-            });
         }
         let z = &self.zfull;
         self.forces.iter_mut().for_each(|g| *g = 0.0);
@@ -741,8 +693,8 @@ impl StaticSolver {
             }
         }
         // Gaps after the increment and slips of the increment, from dU.
-        let sl = length_scale;
-        let sf = force_scale;
+        let sl = self.base.length_scale();
+        let sf = self.base.force_scale();
         let tol = self.base.status_tolerance();
         for j in 0..nc {
             let gap = contact.gap0()[j] + contact.normal_row(j).dot_free(&self.contact_dofs, &du);
@@ -768,6 +720,134 @@ impl StaticSolver {
             return Err(self.not_in_equilibrium(time, &all, &self.h.clone(), None));
         }
         Ok(())
+    }
+
+    /// The transformed LCP of the current choice of `S` (from the pairs'
+    /// LCP in `self.base` and the modal loads `self.h`) into `self.lcp`,
+    /// solved, and the pairs' unknowns and the amplitudes recovered into
+    /// `self.zfull`, `self.amplitude` and checked against the pairs'
+    /// conditions.
+    fn reduced_solve(
+        &mut self,
+        mu: &[f64],
+        solver: &mut dyn LcpSolver,
+        warm: bool,
+    ) -> Result<(), LcpError> {
+        let dim = self.lcp.q.nrows();
+        let base = self.base.lcp();
+        self.reduction.transform(
+            base.matrix(),
+            base.q(),
+            &self.h,
+            &mut self.lcp.matrix,
+            &mut self.lcp.q,
+        );
+        // A frictionless pair's tangential force is zero and its slip is
+        // free: Tp = Tm = 0, and lambda = max(0, -slip) follows from the
+        // solution. Its tangential rows are taken out of the LCP (an
+        // identity block with q = 0, never basic for z): kept, they form a
+        // degenerate sub-problem (Tm = -Tp) that the elimination couples to
+        // the exchanged normal forces (the C entries 2 Gt of tilted
+        // normals, the B_N entries of the Sp rows), and Lemke's path ended
+        // on a ray (the mortar Hertz block, issue 12).
+        for (j, &mu_j) in mu.iter().enumerate() {
+            if mu_j == 0.0 {
+                for i in [3 * j + 1, 3 * j + 2] {
+                    for c in 0..dim {
+                        self.lcp.matrix[(i, c)] = 0.0;
+                        self.lcp.matrix[(c, i)] = 0.0;
+                    }
+                    self.lcp.matrix[(i, i)] = 1.0;
+                    self.lcp.q[i] = 0.0;
+                }
+            }
+        }
+        let force_scale = self.base.force_scale();
+        let length_scale = self.base.length_scale();
+        self.lcp.blocks = None;
+        let covering = self.lcp.covering.get_or_insert_with(Vec::new);
+        covering.clear();
+        for i in 0..dim {
+            // The row of an exchanged unknown is its force.
+            covering.push(if i % 3 == 2 || self.reduction.is_exchanged(i) {
+                force_scale
+            } else {
+                length_scale
+            });
+        }
+        self.lcp.matrix_version = next_matrix_version();
+        solver.solve_into(&self.lcp, &mut self.solution, warm)?;
+        // The pairs' unknowns and the amplitudes, forces, then
+        // dU = K+ (f0 + D^T P) + R a.
+        self.reduction
+            .recover(self.solution.z(), &mut self.zfull, &mut self.amplitude);
+        // The amplitudes come from a difference of terms of the
+        // transformed LCP's solution, which can be ruined when that
+        // solution is far larger than its physical content (an open pair
+        // whose exchanged Tp leaves its Sp and Sm free to grow together):
+        // check the pairs' conditions with them, and on failure take them
+        // from the rows that carry a force instead.
+        self.frictionless_multipliers(mu);
+        let mut check = self.pair_residual();
+        if check > 1e-8 {
+            self.amplitudes_from_loaded_rows();
+            check = self.pair_residual();
+        }
+        if check > 1e-8 {
+            return Err(LcpError::Unverified {
+                residual: check,
+                tolerance: 1e-8,
+                detail: "the rigid-mode amplitudes recovered from the static LCP's solution \
+                         do not satisfy the pairs' conditions"
+                    .to_string(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether `S` holds the `Tp` of a pair that carries no normal force
+    /// in the recovered solution (`self.zfull`).
+    fn exchanges_an_open_tangent(&self) -> bool {
+        let largest = (0..self.zfull.len() / 3).fold(0.0f64, |m, j| m.max(self.zfull[3 * j]));
+        self.reduction
+            .exchanged()
+            .iter()
+            .any(|&i| i % 3 == 1 && self.zfull[i - 1] <= 1e-9 * largest)
+    }
+
+    /// `S` chosen again among the pairs that carry a normal force in the
+    /// recovered solution (written to `self.spare_loaded`); `true` if that
+    /// choice holds no `Tp` of an open pair, else the previous choice is
+    /// restored and `false`.
+    fn reselect_loaded(&mut self, mu: &[f64]) -> bool {
+        let nc = self.zfull.len() / 3;
+        let largest = (0..nc).fold(0.0f64, |m, j| m.max(self.zfull[3 * j]));
+        let mut fresh = std::mem::take(&mut self.spare_loaded);
+        fresh.clear();
+        fresh.extend((0..nc).map(|j| self.zfull[3 * j] > 1e-9 * largest));
+        let chosen = self.reduction.select(&self.g, mu, Some(&fresh));
+        self.spare_loaded = fresh;
+        if chosen && !self.exchanges_an_open_tangent() {
+            return true;
+        }
+        self.restore_selection(mu);
+        false
+    }
+
+    /// `S` as chosen from the preferred pairs `self.loaded` (before
+    /// [`reselect_loaded`](Self::reselect_loaded)).
+    fn restore_selection(&mut self, mu: &[f64]) {
+        let nc = mu.len();
+        let loaded = self.loaded.as_deref().filter(|l| l.len() == nc);
+        self.reducible = self.reduction.select(&self.g, mu, loaded);
+    }
+
+    /// After a solve with the choice of [`reselect_loaded`](Self::reselect_loaded):
+    /// its pairs become the preferred ones of later choices (the rows'
+    /// rebuild, the next increments).
+    fn keep_reselection(&mut self) {
+        let fresh = std::mem::take(&mut self.spare_loaded);
+        self.spare_loaded = self.loaded.replace(fresh).unwrap_or_default();
     }
 
     /// `w = A z + B a + q` of the pairs' LCP at the recovered unknowns
