@@ -221,7 +221,7 @@ fn a_second_solve_of_a_block_resting_on_its_corner_changes_nothing() {
 /// within the pairs' check), and the second solve closed that gap and
 /// changed a force by 3.1e-2 N (the largest 112 N). The same increment is
 /// now solved again with `S` among the loaded pairs: the gaps are 2e-18 m
-/// (eps |u|), and the second solve changes the forces by 2e-8 N, the gaps'
+/// (eps |u|), and the second solve changes the forces by 4e-8 N, the gaps'
 /// round-off times the stiffness (`eps |u| E` is 1.1e-7 N).
 #[test]
 fn a_second_solve_of_a_tall_block_on_a_tilted_plane_changes_nothing() {
