@@ -372,3 +372,65 @@ fn a_penetrating_body_with_each_impact_law() {
         assert!(gap >= -1e-9 * 0.002, "{impact:?}: {gap}");
     }
 }
+
+/// A steel block (0.2 x 0.1 m, 8 x 4 elements) pressed by 1 MPa, landing
+/// at (0.5, -0.5) m/s on a rigid floor with friction `mu`, under gravity
+/// (the block of `friction_limit.rs`), with the complementarity law.
+fn landing_block(mu: f64) -> Simulation {
+    let steel = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 2.1e11,
+            poissons_ratio: 0.3,
+            density: 7800.0,
+        },
+        0.01,
+    )
+    .unwrap();
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let block = Body::new(mesh, steel)
+        .with_load(Load::pressure(Edge::Top, 1e6))
+        .with_initial_velocity([0.5, -0.5]);
+    DynamicContactProblem::builder()
+        .body(block)
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, mu)
+        .integrator(
+            KimKwak::trapezoidal().with_impact_correction(ImpactCorrection::Complementarity),
+        )
+        .time_step(1e-5)
+        .gravity([0.0, -9.81])
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn the_complementarity_law_lands_a_sliding_block_at_every_friction() {
+    // Before the fix, steps failed ("unverified solution: residual 1")
+    // at step 171 for mu = 0.2, 2 for 0.5, 133 for 1: the impulse LCP of
+    // pairs in persistent contact had normal rows of round-off (1e-16
+    // m/s) next to sliding velocities of 0.1 m/s, and Lemke's method
+    // could not resolve the sign of the round-off.
+    for mu in [0.2, 0.5, 1.0] {
+        let mut sim = landing_block(mu);
+        let initial = sim.initial_energy();
+        let (mut impulses, mut largest_gain) = (0, f64::NEG_INFINITY);
+        for k in 1..=200 {
+            let outcome = sim
+                .step()
+                .unwrap_or_else(|e| panic!("mu = {mu}, step {k}: {e}"));
+            assert!(
+                outcome.normal_impulse.iter().all(|&phi| phi >= 0.0),
+                "mu = {mu}, step {k}: {:?}",
+                outcome.normal_impulse
+            );
+            if outcome.normal_impulse.iter().any(|&phi| phi != 0.0) {
+                impulses += 1;
+            }
+            largest_gain = largest_gain.max(outcome.impulse_energy_change / initial);
+        }
+        eprintln!(
+            "mu = {mu}: {impulses} steps with impulses, largest impulse energy change {largest_gain:e} of the initial energy"
+        );
+        assert!(largest_gain <= 1e-12, "mu = {mu}: {largest_gain:e}");
+    }
+}
