@@ -132,8 +132,16 @@ impl ComplementarityImpulses {
                 .iter()
                 .map(|&j| inputs.tangential_velocity[j]),
         );
-        // As for the paper's law: in persistent contact the right-hand side
-        // is round-off of the state, and so would be the impulses.
+        // As for the paper's law: in persistent contact the normal
+        // velocities are round-off of the state (the previous step made
+        // them vanish), and so are the tangential ones of sticking pairs.
+        // Such an entry has no sign: it is set to zero. Kept, it gave the
+        // LCP rows of 1e-16 m/s next to sliding velocities of 0.1 m/s: the
+        // exact solution exists (impulses of round-off, 1e-18), but Lemke's
+        // method in double precision resolves rows only down to about
+        // 1e-12 of the largest `|r|` and ended with the sign of the
+        // round-off wrong (residual 1, a failed step: a block sliding on a
+        // floor with mu = 0.01 to 2, Example 1 refined 8 times).
         let mut state_scale: f64 = 0.0;
         for (l, &d) in inputs.contact_dofs.iter().enumerate() {
             state_scale = state_scale
@@ -141,11 +149,14 @@ impl ComplementarityImpulses {
                 .max(inputs.displacement[d].abs() / dt);
         }
         let negligible = 1e3 * f64::EPSILON * state_scale;
-        if self.active_r.iter().all(|r| r.abs() <= negligible) {
-            return Ok(false);
+        for r in &mut self.active_r {
+            if r.abs() <= negligible {
+                *r = 0.0;
+            }
         }
         // Nothing approaches: `I = 0` solves the LCP (with `Phi = 0` the
-        // Coulomb bound forces `Psi = 0`, and `c_n = Rn >= 0`).
+        // Coulomb bound forces `Psi = 0`, and `c_n = Rn >= 0`), whatever
+        // the pairs slide at.
         if self.active_r[..p].iter().all(|&r| r >= 0.0) {
             return Ok(false);
         }
