@@ -409,7 +409,10 @@ fn the_complementarity_law_lands_a_sliding_block_at_every_friction() {
     // at step 171 for mu = 0.2, 2 for 0.5, 133 for 1: the impulse LCP of
     // pairs in persistent contact had normal rows of round-off (1e-16
     // m/s) next to sliding velocities of 0.1 m/s, and Lemke's method
-    // could not resolve the sign of the round-off.
+    // could not resolve the sign of the round-off. Skipping the LCP only
+    // when every normal row is round-off is not enough: mu = 0.5 then
+    // fails at step 124, an LCP with approaching pairs and pairs of
+    // round-off rows together.
     for mu in [0.2, 0.5, 1.0] {
         let mut sim = landing_block(mu);
         let initial = sim.initial_energy();
