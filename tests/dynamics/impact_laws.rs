@@ -375,7 +375,8 @@ fn a_penetrating_body_with_each_impact_law() {
 
 /// A steel block (0.2 x 0.1 m, 8 x 4 elements) pressed by 1 MPa, landing
 /// at (0.5, -0.5) m/s on a rigid floor with friction `mu`, under gravity
-/// (the block of `friction_limit.rs`), with the complementarity law.
+/// (the block of the friction thresholds, `docs/theory.md` section 4), with
+/// the complementarity law.
 fn landing_block(mu: f64) -> Simulation {
     let steel = Material::plane_stress(
         Isotropic {

@@ -173,6 +173,41 @@ fn a_second_solve_after_a_rigid_settling_still_balances_the_weight() {
     }
 }
 
+/// A block (plane strain, density 1000) held only by its bottom pairs on a
+/// plane through its bottom right corner tilted by `tilt`, under gravity
+/// at `gravity_angle` from the vertical: the statics fuzz's model.
+struct TiltedBlock {
+    size: [f64; 2],
+    divisions: [usize; 2],
+    youngs_modulus: f64,
+    poissons_ratio: f64,
+    mu: f64,
+    tilt: f64,
+    gravity_angle: f64,
+}
+
+fn block_on_tilted_plane(b: TiltedBlock) -> Simulation {
+    let mesh = Mesh::rectangle([0.0, 0.0], b.size, b.divisions[0], b.divisions[1]).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let material = Isotropic {
+        youngs_modulus: b.youngs_modulus,
+        poissons_ratio: b.poissons_ratio,
+        density: 1000.0,
+    };
+    let body = Body::new(mesh, Material::plane_strain(material, 1.0).unwrap());
+    let mut builder = DynamicContactProblem::builder();
+    let id = builder.add_body(body);
+    let normal = [b.tilt.sin(), b.tilt.cos()];
+    let plane = Obstacle::half_plane([b.size[0], 0.0], normal).unwrap();
+    let g = [9.81 * b.gravity_angle.sin(), -9.81 * b.gravity_angle.cos()];
+    builder
+        .rigid_obstacle(plane, id, bottom, b.mu)
+        .gravity(g)
+        .time_step(1e-4)
+        .build()
+        .unwrap()
+}
+
 /// Found by the statics fuzz: a tall block held only by contact on a plane
 /// tilted by -0.2 rad, gravity at -0.42 rad, comes to rest on its two
 /// left-most pairs (one slipping on the cone). A second solve from there
@@ -181,25 +216,15 @@ fn a_second_solve_after_a_rigid_settling_still_balances_the_weight() {
 /// carried the weight are now taken first.
 #[test]
 fn a_second_solve_of_a_block_resting_on_its_corner_changes_nothing() {
-    let size = [0.06810676373158363, 0.15105759283595135];
-    let (tilt, angle) = (-0.19997114187233078f64, -0.4225728974344906f64);
-    let mesh = Mesh::rectangle([0.0, 0.0], size, 6, 5).unwrap();
-    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
-    let material = Isotropic {
+    let mut simulation = block_on_tilted_plane(TiltedBlock {
+        size: [0.06810676373158363, 0.15105759283595135],
+        divisions: [6, 5],
         youngs_modulus: 15425519.053028123,
         poissons_ratio: 0.2554015617960094,
-        density: 1000.0,
-    };
-    let body = Body::new(mesh, Material::plane_strain(material, 1.0).unwrap());
-    let mut builder = DynamicContactProblem::builder();
-    let id = builder.add_body(body);
-    let plane = Obstacle::half_plane([size[0], 0.0], [tilt.sin(), tilt.cos()]).unwrap();
-    let mut simulation = builder
-        .rigid_obstacle(plane, id, bottom, 0.7317579584585654)
-        .gravity([9.81 * angle.sin(), -9.81 * angle.cos()])
-        .time_step(1e-4)
-        .build()
-        .unwrap();
+        mu: 0.7317579584585654,
+        tilt: -0.19997114187233078,
+        gravity_angle: -0.4225728974344906,
+    });
     let first = simulation.solve_static().unwrap();
     let forces = &first.contact.normal_force;
     assert!(forces[0] > 80.0 && forces[1] > 0.5, "{forces:?}");
@@ -225,25 +250,15 @@ fn a_second_solve_of_a_block_resting_on_its_corner_changes_nothing() {
 /// round-off times the stiffness (`eps |u| E` is 1.1e-7 N).
 #[test]
 fn a_second_solve_of_a_tall_block_on_a_tilted_plane_changes_nothing() {
-    let size = [0.10999502123755882, 0.24636210533536596];
-    let (tilt, angle) = (-0.12717117181880166f64, -0.25917133921144236f64);
-    let mesh = Mesh::rectangle([0.0, 0.0], size, 3, 3).unwrap();
-    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
-    let material = Isotropic {
+    let mut simulation = block_on_tilted_plane(TiltedBlock {
+        size: [0.10999502123755882, 0.24636210533536596],
+        divisions: [3, 3],
         youngs_modulus: 16891233395.024057,
         poissons_ratio: 0.44190441569496436,
-        density: 1000.0,
-    };
-    let body = Body::new(mesh, Material::plane_strain(material, 1.0).unwrap());
-    let mut builder = DynamicContactProblem::builder();
-    let id = builder.add_body(body);
-    let plane = Obstacle::half_plane([size[0], 0.0], [tilt.sin(), tilt.cos()]).unwrap();
-    let mut simulation = builder
-        .rigid_obstacle(plane, id, bottom, 0.8332123737776188)
-        .gravity([9.81 * angle.sin(), -9.81 * angle.cos()])
-        .time_step(1e-4)
-        .build()
-        .unwrap();
+        mu: 0.8332123737776188,
+        tilt: -0.12717117181880166,
+        gravity_angle: -0.25917133921144236,
+    });
     let first = simulation.solve_static().unwrap();
     let c = &first.contact;
     // Resting on pairs 0 to 2, the outer two slipping on
