@@ -160,6 +160,7 @@ mod free_motion;
 mod impact_law;
 mod impulse;
 mod operators;
+mod pair_operators;
 mod parameters;
 pub(crate) mod state;
 mod step;
