@@ -753,4 +753,4 @@ impl ContactSet {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

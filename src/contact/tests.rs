@@ -226,17 +226,22 @@ fn body_ids_and_friction_convert() {
     assert_eq!(f64::from(Friction::frictionless()), 0.0);
 }
 
-/// A slave chain of three nodes at `y = 0.01` over a master chain (right
-/// to left, body below) of `master.len()` nodes, as a mortar contact.
-fn mortar_set(master: &[[f64; 2]]) -> ContactSet {
-    let slave = [[0.1, 0.01], [0.5, 0.01], [0.9, 0.01]];
-    let master = master.to_vec();
-    let nm = master.len();
+/// A slave chain (body 0, nodes in order) over a master chain (body 1),
+/// one surface contact between them, every DOF free (the slave's DOFs
+/// first). Shared with the tests of the integrator's pair operators.
+pub(crate) fn chain_contact(
+    slave: &[[f64; 2]],
+    master: &[[f64; 2]],
+    friction: Friction,
+    method: SurfaceMethod,
+) -> ContactSet {
+    let (slave, master) = (slave.to_vec(), master.to_vec());
+    let (ns, nm) = (slave.len(), master.len());
     let dofs = move |n: BodyNode| {
         let (offset, x) = if n.body == 0 {
             (0, slave[n.node])
         } else {
-            (3, master[n.node])
+            (ns, master[n.node])
         };
         let g = 2 * (offset + n.node);
         NodeDofs {
@@ -247,20 +252,32 @@ fn mortar_set(master: &[[f64; 2]]) -> ContactSet {
     };
     let surfaces = vec![SurfacePairing {
         slave_body: 0,
-        slave: vec![0, 1, 2],
+        slave: (0..ns).collect(),
         master_body: 1,
         master: (0..nm).collect(),
-        friction: Friction::frictionless(),
-        method: SurfaceMethod::Mortar,
+        friction,
+        method,
     }];
     ContactSet::with_surfaces(
         Vec::new(),
         surfaces,
         Vec::new(),
-        |b| [3, nm].get(b).copied(),
+        |b| [ns, nm].get(b).copied(),
         dofs,
     )
     .unwrap()
+}
+
+/// A slave chain of three nodes at `y = 0.01` over a master chain (right
+/// to left, body below) of `master.len()` nodes, as a mortar contact.
+fn mortar_set(master: &[[f64; 2]]) -> ContactSet {
+    let slave = [[0.1, 0.01], [0.5, 0.01], [0.9, 0.01]];
+    chain_contact(
+        &slave,
+        master,
+        Friction::frictionless(),
+        SurfaceMethod::Mortar,
+    )
 }
 
 #[test]

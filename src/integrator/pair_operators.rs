@@ -632,7 +632,8 @@ impl<'a> HCoefficients<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::{BodyNode, Friction, NodeDofs, SurfaceMethod, SurfacePairing};
+    use crate::contact::tests::chain_contact;
+    use crate::contact::{Friction, SurfaceMethod};
 
     /// A slave chain of three nodes over a master chain of four, `tilt`
     /// radians from the horizontal (0: the rows' normal and tangent parts
@@ -642,35 +643,8 @@ mod tests {
         let rotate = |[x, y]: [f64; 2]| [c * x - s * y, s * x + c * y];
         let slave = [[0.1, 0.01], [0.5, 0.01], [0.9, 0.01]].map(rotate);
         let master = [[1.2, 0.0], [0.8, 0.0], [0.4, 0.0], [0.0, 0.0]].map(rotate);
-        let dofs = move |n: BodyNode| {
-            let (offset, x) = if n.body == 0 {
-                (0, slave[n.node])
-            } else {
-                (3, master[n.node])
-            };
-            let g = 2 * (offset + n.node);
-            NodeDofs {
-                reference: x,
-                global: [g, g + 1],
-                free: [Some(g), Some(g + 1)],
-            }
-        };
-        let surfaces = vec![SurfacePairing {
-            slave_body: 0,
-            slave: vec![0, 1, 2],
-            master_body: 1,
-            master: vec![0, 1, 2, 3],
-            friction: Friction::coulomb(0.3).unwrap(),
-            method: SurfaceMethod::NodeToSegment,
-        }];
-        ContactSet::with_surfaces(
-            Vec::new(),
-            surfaces,
-            Vec::new(),
-            |b| [3, 4].get(b).copied(),
-            dofs,
-        )
-        .unwrap()
+        let friction = Friction::coulomb(0.3).unwrap();
+        chain_contact(&slave, &master, friction, SurfaceMethod::NodeToSegment)
     }
 
     /// Symmetric positive definite blocks with distinct entries on the 14

@@ -378,20 +378,8 @@ fn a_penetrating_body_with_each_impact_law() {
 /// (the block of the friction thresholds, `docs/theory.md` section 4), with
 /// the complementarity law.
 fn landing_block(mu: f64) -> Simulation {
-    let steel = Material::plane_stress(
-        Isotropic {
-            youngs_modulus: 2.1e11,
-            poissons_ratio: 0.3,
-            density: 7800.0,
-        },
-        0.01,
-    )
-    .unwrap();
-    let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
-    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
-    let block = Body::new(mesh, steel)
-        .with_load(Load::pressure(Edge::Top, 1e6))
-        .with_initial_velocity([0.5, -0.5]);
+    let (block, bottom) = crate::pressed_block::pressed_block();
+    let block = block.with_initial_velocity([0.5, -0.5]);
     DynamicContactProblem::builder()
         .body(block)
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, mu)

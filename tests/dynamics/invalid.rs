@@ -457,20 +457,8 @@ fn friction_at_the_limit_sticks_in_dynamics_and_statics() {
     assert!(difference <= 2e-2 * scale, "{difference:e} of {scale:e}");
 
     let statics = |mu: f64| {
-        let steel = Material::plane_stress(
-            Isotropic {
-                youngs_modulus: 2.1e11,
-                poissons_ratio: 0.3,
-                density: 7800.0,
-            },
-            0.01,
-        )
-        .unwrap();
-        let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
-        let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
-        let block = Body::new(mesh, steel)
-            .with_load(Load::pressure(Edge::Top, 1e6))
-            .with_load(Load::traction(Edge::Left, [1e5, 0.0]));
+        let (block, bottom) = crate::pressed_block::pressed_block();
+        let block = block.with_load(Load::traction(Edge::Left, [1e5, 0.0]));
         let mut sim = build(|b| {
             b.body(block)
                 .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, mu)

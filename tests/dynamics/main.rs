@@ -17,6 +17,7 @@ mod loads;
 mod motion;
 mod patch_contact;
 mod plate;
+mod pressed_block;
 mod quickstart;
 mod results;
 mod rods;
