@@ -50,6 +50,10 @@ pub enum Error {
     /// A time step that failed; the simulation is still at its last good state.
     #[error(transparent)]
     Step(Box<crate::integrator::StepError>),
+    /// An exact reference solution that cannot be set up: see
+    /// [`crate::reference::ReferenceError`].
+    #[error(transparent)]
+    Reference(#[from] crate::reference::ReferenceError),
 }
 
 impl From<crate::integrator::IntegratorError> for Error {

@@ -203,8 +203,8 @@ pub fn rod_impact_refined(
             [-1.0, 0.0],
             Friction::coulomb(FRICTION)?,
         )
-        .integrator(integrator)
-        .time_step(TIME_STEP / r as f64))
+        .with_integrator(integrator)
+        .with_time_step(TIME_STEP / r as f64))
 }
 
 /// Example 2 with friction coefficient `mu` (the paper's runs: 0, 0.1, 0.4).
@@ -245,8 +245,8 @@ pub fn oblique_plate_refined(
     debug_assert_eq!(plate, BODY);
     Ok(builder
         .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, mu)
-        .integrator(KimKwak::trapezoidal())
-        .time_step(TIME_STEP / r as f64))
+        .with_integrator(KimKwak::trapezoidal())
+        .with_time_step(TIME_STEP / r as f64))
 }
 
 /// Example 3.
@@ -284,8 +284,8 @@ pub fn round_plate() -> Result<DynamicContactProblemBuilder, Error> {
             bottom,
             Friction::coulomb(FRICTION)?,
         )
-        .integrator(KimKwak::trapezoidal())
-        .time_step(TIME_STEP))
+        .with_integrator(KimKwak::trapezoidal())
+        .with_time_step(TIME_STEP))
 }
 
 #[cfg(test)]

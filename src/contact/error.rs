@@ -75,6 +75,21 @@ pub enum ContactError {
         /// The obstacle index.
         obstacle: usize,
     },
+    /// A pair given to [`ContactSet::new`](super::ContactSet::new) with a
+    /// [`Counterpart::Surface`](super::Counterpart::Surface): surface pairs
+    /// are made by the contact search from the surfaces given beside the
+    /// pairs, and are not given one by one.
+    #[error(
+        "contact pair {pair}: a surface counterpart (surface {surface}) cannot be given as a \
+         pair; give the surfaces to ContactSet::new (or use the builder's surface_contact), \
+         which makes their pairs"
+    )]
+    SurfacePairGiven {
+        /// The pair.
+        pair: usize,
+        /// The surface index it named.
+        surface: usize,
+    },
     /// A node-to-node pair between two nodes of one body.
     #[error("contact pair {pair}: both nodes belong to body {body}")]
     SameBody {
@@ -171,6 +186,7 @@ impl ContactError {
             ContactError::UnknownBody { pair, .. }
             | ContactError::UnknownNode { pair, .. }
             | ContactError::UnknownObstacle { pair, .. }
+            | ContactError::SurfacePairGiven { pair, .. }
             | ContactError::SameBody { pair, .. }
             | ContactError::DuplicatePair { pair, .. }
             | ContactError::NotOnBoundary { pair, .. }

@@ -124,10 +124,10 @@ fn check_rhs(nc: usize, r: ColRef<'_, f64>) -> Result<(), LcpError> {
 /// must be a positive normal number (it is the covering vector's force
 /// entry, which Lemke's method needs positive, and the divisor of the
 /// residual's forces): refuse `r` and `Q` whose magnitudes are so far apart
-/// that it overflows, or underflows to zero or to a subnormal number (found
-/// by the long fuzz run: `max |r| = 3e-96` with `max |Q| = 1e300` gave
-/// `s_F = 0`, and a solution Lemke's method accepted had an infinite
-/// frictional residual).
+/// that it overflows, or underflows to zero or to a subnormal number
+/// (`max |r| = 3e-96` with `max |Q| = 1e300` gives `s_F = 0`, and a
+/// solution Lemke's method accepts then has an infinite frictional
+/// residual).
 fn check_scales(r: ColRef<'_, f64>, qmax: f64) -> Result<(), LcpError> {
     let rmax = (0..r.nrows()).fold(0.0f64, |m, i| m.max(r[i].abs()));
     let sl = if rmax > 0.0 { rmax } else { 1.0 };
@@ -153,14 +153,13 @@ fn check_scales(r: ColRef<'_, f64>, qmax: f64) -> Result<(), LcpError> {
 /// largest entry of `Q` (`max |Q| / Q_jj` finite): the forces of a solution
 /// grow as `s_L / Q_jj` while the residual measures them in `s_F = s_L /
 /// max |Q|`, so beyond that range the residual of a solution overflows
-/// (found by the long fuzz run: entries 6.6e304 and a diagonal 2.2e-308 gave
-/// forces of 3e19 against `s_F = 1.5e-305`, and the round-off of a force
-/// of that size, 4096, measured in `s_F` is infinite). The couplings
-/// between pairs may be as small as they come: between pairs far apart on
-/// a large mesh they are (1.1e-305 against 1.4e4 on the sliding blocks at
-/// 1e6 DOFs, 6e-311 on the refined plate of `examples/scaling.rs`), and
-/// they make no force grow. (Checking every entry refused those models at
-/// build.)
+/// (entries of 6.6e304 with a diagonal of 2.2e-308 give forces of 3e19
+/// against `s_F = 1.5e-305`, and the round-off of a force of that size
+/// measured in `s_F` is infinite). The couplings between pairs are not
+/// checked: they may be as small as they come (between pairs far apart on
+/// a large mesh, 1.1e-305 against 1.4e4 on the sliding blocks at 1e6
+/// DOFs, 6e-311 on the refined plate of `examples/scaling.rs`), and they
+/// make no force grow, so checking them would refuse sound models.
 fn check_spread(q: MatRef<'_, f64>, nc: usize, qmax: f64) -> Result<(), LcpError> {
     let blocks = [
         ("Qnn", q.submatrix(0, 0, nc, nc)),

@@ -61,6 +61,7 @@ mod search;
 mod segment;
 mod surface;
 mod surface_rows;
+mod vector;
 
 pub use error::ContactError;
 
@@ -76,8 +77,8 @@ pub use segment::{MasterPoint, END_TOLERANCE};
 pub use surface::{Surface, SurfaceMethod};
 pub use surface_rows::MasterShares;
 
-pub(crate) use obstacle::unit as unit_normal;
-use obstacle::{dot, sub, unit};
+pub(crate) use vector::unit as unit_normal;
+use vector::{dot, sub, unit};
 
 /// A body of a problem, named by its index in the order the bodies were
 /// added (the first body is 0).
@@ -295,9 +296,10 @@ fn next_rows_version() -> u64 {
 }
 
 impl ContactSet {
-    /// Check the pairs and prepare their geometry. `node_dofs` describes a
-    /// body node, or returns `None` if it does not exist; `node_count`
-    /// gives the number of nodes of a body (`None` if no such body).
+    /// Check the pairs and prepare their geometry. `node_count` gives the
+    /// number of nodes of a body (`None` if no such body); `node_dofs`
+    /// describes a body node, and is called only for nodes that
+    /// `node_count` says exist.
     pub fn new(
         pairs: Vec<ContactPair>,
         obstacles: Vec<Obstacle>,
@@ -365,11 +367,7 @@ impl ContactSet {
                     None
                 }
                 Counterpart::Surface { surface } => {
-                    // Surface pairs are made from `surfaces` below.
-                    return Err(ContactError::UnknownObstacle {
-                        pair: j,
-                        obstacle: surface,
-                    });
+                    return Err(ContactError::SurfacePairGiven { pair: j, surface });
                 }
                 Counterpart::Node { node, normal } => {
                     if node.body == pair.node.body {

@@ -35,7 +35,7 @@
 //! [`MortarRows::compute`] allocates nothing once [`MortarRows::new`] has
 //! reserved its storage for the bound documented there.
 
-use super::obstacle::{dot, sub};
+use super::vector::{cross, dot, sub, CANCELLED_NORMALS};
 
 /// Gauss-Legendre abscissa of the 2-point rule on `[-1, 1]` (`1 / sqrt 3`).
 const GAUSS: f64 = 0.577_350_269_189_625_8;
@@ -314,7 +314,7 @@ impl MortarRows {
             // Two unit normals cancel only where the chain folds back on
             // itself (a 180 degree corner): no direction is preferred, take
             // the first segment's.
-            let normal = if length > 1e-8 {
+            let normal = if length > CANCELLED_NORMALS {
                 [sum[0] / length, sum[1] / length]
             } else {
                 before
@@ -436,11 +436,6 @@ impl MortarRows {
             }
         }
     }
-}
-
-/// `a x b` (the z component).
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
 }
 
 /// A slave segment with its interpolated normal field: position

@@ -1,5 +1,6 @@
 //! Rigid obstacles: a half-plane, or a polyline of segments.
 
+use super::vector::{dot, norm, sub, unit};
 use super::ContactError;
 
 /// A rigid, fixed obstacle that nodes of a body can touch.
@@ -146,8 +147,8 @@ fn check_polyline(points: &[[f64; 2]]) -> Result<(), ContactError> {
     for w in points.windows(2) {
         let length = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
         // The projection divides by the squared length of a segment: it
-        // must be finite (the long fuzz run found a NaN gap for a segment
-        // from (-1.8e308, 1.8e308) to (1.8e308, 1.8e308)).
+        // must be finite, or the gap is NaN (a segment from
+        // (-1.8e308, 1.8e308) to (1.8e308, 1.8e308)).
         if !length.is_finite() {
             return Err(ContactError::DegeneratePolyline {
                 reason: "a polyline segment is so long (beyond about 1e154) that its \
@@ -221,28 +222,6 @@ fn segment_normal(points: &[[f64; 2]], k: usize) -> [f64; 2] {
     let d = sub(points[k + 1], points[k]);
     let length = norm(d);
     [-d[1] / length, d[0] / length]
-}
-
-/// A unit vector along `v`, or an error if it is zero or not finite.
-pub(crate) fn unit(v: [f64; 2], what: &'static str) -> Result<[f64; 2], ContactError> {
-    check_point(what, v)?;
-    let length = norm(v);
-    if length == 0.0 || !length.is_finite() {
-        return Err(ContactError::ZeroNormal { what });
-    }
-    Ok([v[0] / length, v[1] / length])
-}
-
-pub(crate) fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-pub(crate) fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-fn norm(a: [f64; 2]) -> f64 {
-    a[0].hypot(a[1])
 }
 
 #[cfg(test)]

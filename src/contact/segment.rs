@@ -41,6 +41,7 @@
 
 use super::mortar::MortarRows;
 use super::search::SegmentGrid;
+use super::vector::CANCELLED_NORMALS;
 use super::{Friction, NodeDofs, SurfaceMethod};
 
 /// A projection outside a master chain's end segment by at most this
@@ -149,7 +150,8 @@ pub(crate) fn closest_point(
             let (n1, n2) = (normal_of(s), normal_of(other));
             let sum = [n1[0] + n2[0], n1[1] + n2[1]];
             let l = sum[0].hypot(sum[1]);
-            let n = if l > 1e-12 {
+            // Two unit normals cancel only at a corner that folds back.
+            let n = if l > CANCELLED_NORMALS {
                 [sum[0] / l, sum[1] / l]
             } else {
                 n1

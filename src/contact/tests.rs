@@ -109,6 +109,19 @@ fn invalid_pairs_are_errors() {
         make(bad_obstacle),
         Err(ContactError::UnknownObstacle { .. })
     ));
+    let surface_pair = ContactPair {
+        counterpart: Counterpart::Surface { surface: 0 },
+        ..base
+    };
+    let error = make(surface_pair).unwrap_err();
+    assert_eq!(
+        error,
+        ContactError::SurfacePairGiven {
+            pair: 0,
+            surface: 0
+        }
+    );
+    assert!(error.to_string().contains("surface_contact"), "{error}");
     let same_body = ContactPair {
         counterpart: Counterpart::Node {
             node: BodyNode { body: 0, node: 1 },

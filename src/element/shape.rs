@@ -208,7 +208,7 @@ pub(crate) fn check_geometry(coords: &[[f64; 2]; 4]) -> Result<(), GeometryDefec
     }
     // The element kernels evaluate J from the absolute coordinates. Far
     // from the origin for its size (corners at x = 1.8e15 with edges of
-    // 0.25, found by the long fuzz run) their round-off changes det J or
+    // 0.25) their round-off changes det J or
     // makes it vanish, and for an element smaller than about 1e-154 the
     // inverse 1 / det J overflows: both gave NaN stiffnesses. Refuse what
     // the kernels cannot evaluate: their gradients must be finite and

@@ -82,9 +82,16 @@ impl KimKwak {
 
     /// Numerical damping `gamma > 1/2` with `beta = (gamma + 1/2)^2 / 4`
     /// (for `gamma = 0.6`: `beta = 0.3025`, the paper's damped run).
-    pub fn with_numerical_damping(gamma: f64) -> Result<KimKwak, IntegratorError> {
+    pub fn numerically_damped(gamma: f64) -> Result<KimKwak, IntegratorError> {
         let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
         KimKwak::new(beta, gamma)
+    }
+
+    /// Renamed [`numerically_damped`](Self::numerically_damped): it is a
+    /// constructor, not a setting.
+    #[deprecated(since = "0.2.0", note = "renamed `numerically_damped`")]
+    pub fn with_numerical_damping(gamma: f64) -> Result<KimKwak, IntegratorError> {
+        KimKwak::numerically_damped(gamma)
     }
 
     /// Choose the impact correction (default: [`ImpactCorrection::Paper`]).

@@ -6,6 +6,8 @@ use crate::mesh::Mesh;
 
 use super::loads::{Load, Motion};
 use super::ProblemError;
+use crate::integrator::IntegratorError;
+use crate::Error;
 
 #[derive(Clone, Debug, PartialEq)]
 enum NodalField {
@@ -14,6 +16,13 @@ enum NodalField {
 }
 
 impl NodalField {
+    fn to_vec(&self, nodes: usize) -> Vec<f64> {
+        match self {
+            NodalField::Uniform(v) => v.repeat(nodes),
+            NodalField::PerNode(values) => values.clone(),
+        }
+    }
+
     fn write_into(&self, out: &mut [f64]) {
         match self {
             NodalField::Uniform(v) => {
@@ -100,7 +109,7 @@ impl Body {
     /// ([`Energies::damping_work`](super::Energies::damping_work)).
     /// `a = b = 0` is the undamped body, bit for bit. Checked by
     /// [`build`](super::DynamicContactProblemBuilder::build): `a` and `b`
-    /// finite and non-negative ([`ProblemError::InvalidRayleighDamping`]).
+    /// finite and non-negative ([`IntegratorError::InvalidRayleighDamping`]).
     ///
     /// ```
     /// use contact2d::prelude::*;
@@ -253,7 +262,40 @@ impl Body {
         &self.motions
     }
 
-    pub(crate) fn validate(&self, index: usize) -> Result<(), ProblemError> {
+    /// The initial velocity of every node, `[vx0, vy0, vx1, vy1, ...]`
+    /// (zero unless set by [`with_initial_velocity`](Self::with_initial_velocity)
+    /// or [`with_initial_velocity_field`](Self::with_initial_velocity_field);
+    /// a field of the wrong length is returned as given, and refused by
+    /// the build).
+    pub fn initial_velocity(&self) -> Vec<f64> {
+        self.initial_velocity.to_vec(self.mesh.num_nodes())
+    }
+
+    /// The initial displacement of every node, `[ux0, uy0, ...]` (zero
+    /// unless set by [`with_initial_displacement_field`](Self::with_initial_displacement_field)).
+    pub fn initial_displacement(&self) -> Vec<f64> {
+        self.initial_displacement.to_vec(self.mesh.num_nodes())
+    }
+
+    /// The nodes whose both components are prescribed to zero (by
+    /// [`with_fixed_nodes`](Self::with_fixed_nodes), or by two
+    /// [`with_prescribed_displacement`](Self::with_prescribed_displacement)
+    /// calls), in increasing order.
+    pub fn fixed_nodes(&self) -> Vec<usize> {
+        let mut fixed: Vec<usize> = self
+            .prescribed
+            .iter()
+            .filter(|&&(node, component, value)| {
+                component == 0 && value == 0.0 && self.prescribed.contains(&(node, 1, 0.0))
+            })
+            .map(|&(node, _, _)| node)
+            .collect();
+        fixed.sort_unstable();
+        fixed.dedup();
+        fixed
+    }
+
+    pub(crate) fn validate(&self, index: usize) -> Result<(), Error> {
         // A mesh always has elements: `Mesh::new` refuses an empty one.
         let nodes = self.mesh.num_nodes();
         self.initial_displacement
@@ -266,18 +308,20 @@ impl Body {
                     body: index,
                     node,
                     component,
-                });
+                }
+                .into());
             }
             if !value.is_finite() {
                 return Err(ProblemError::NonFinite {
                     body: index,
                     field: "prescribed displacement",
-                });
+                }
+                .into());
             }
         }
         if let Some([a, b]) = self.rayleigh_damping {
             crate::integrator::check_rayleigh_coefficients(a, b).map_err(|hint| {
-                ProblemError::InvalidRayleighDamping {
+                IntegratorError::InvalidRayleighDamping {
                     body: index,
                     a,
                     b,
@@ -286,7 +330,7 @@ impl Body {
             })?;
             if a != 0.0 || b != 0.0 {
                 if let Some(motion) = (0..self.motions.len()).next() {
-                    return Err(ProblemError::InvalidMotion {
+                    return Err(Error::from(ProblemError::InvalidMotion {
                         body: index,
                         motion,
                         message: "a body with Rayleigh damping cannot have a prescribed \
@@ -294,16 +338,17 @@ impl Body {
                                   freedom are not in the scheme); fix the nodes, or drop the \
                                   damping"
                             .into(),
-                    });
+                    }));
                 }
             }
         }
-        if let Some(g) = self.gravity {
-            if !g.iter().all(|v| v.is_finite()) {
-                return Err(ProblemError::NonFinite {
-                    body: index,
-                    field: "gravity",
-                });
+        if let Some(acceleration) = self.gravity {
+            if !acceleration.iter().all(|v| v.is_finite()) {
+                return Err(ProblemError::InvalidGravity {
+                    body: Some(index),
+                    acceleration,
+                }
+                .into());
             }
         }
         Ok(())

@@ -69,22 +69,46 @@ pub(crate) struct MotionDriver {
     reaction: Vec<f64>,
 }
 
+/// A degree of freedom that a prescribed motion drives.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MovingDof {
+    pub(crate) body: usize,
+    pub(crate) node: usize,
+    /// 0 = x, 1 = y.
+    pub(crate) component: usize,
+    /// The motion's amplitude in this component.
+    pub(crate) amplitude: f64,
+    pub(crate) kind: MotionKind,
+    /// The index of the motion's time function.
+    pub(crate) time: usize,
+}
+
 impl MotionDriver {
-    /// The moving DOFs `(body, node, component, amplitude, kind, time)`,
-    /// prescribed to zero in `dof_map` by the caller, and the couplings of
-    /// the elements touching them.
+    /// The moving DOFs, prescribed to zero in `dof_map` by the caller, and
+    /// the couplings of the elements touching them.
     pub(crate) fn new(
         bodies: &[Body],
         dof_map: &DofMap,
         mass: MassMatrix,
         massless: &[Vec<bool>],
-        moving: &[(usize, usize, usize, f64, MotionKind, usize)],
+        moving: &[MovingDof],
         times: Vec<TimeFunction>,
         dt: f64,
     ) -> Result<MotionDriver, Error> {
         let mut index_of = vec![usize::MAX; dof_map.num_dofs()];
         let mut driven = Vec::with_capacity(moving.len());
-        for (p, &(body, node, component, amplitude, kind, time)) in moving.iter().enumerate() {
+        for (
+            p,
+            &MovingDof {
+                body,
+                node,
+                component,
+                amplitude,
+                kind,
+                time,
+            },
+        ) in moving.iter().enumerate()
+        {
             let global = dof_map.global_dof(body, node, component)?;
             index_of[global] = p;
             driven.push(Driven {
