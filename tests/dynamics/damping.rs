@@ -386,7 +386,10 @@ fn invalid_damping_is_refused_naming_the_body() {
         assert!(
             matches!(
                 error,
-                contact2d::Error::Problem(ProblemError::InvalidRayleighDamping { body: 1, .. })
+                contact2d::Error::Integrator(IntegratorError::InvalidRayleighDamping {
+                    body: 1,
+                    ..
+                })
             ),
             "{error:?}"
         );

@@ -136,6 +136,36 @@ fn invalid_descriptions_are_errors() {
         err,
         Err(Error::Problem(ProblemError::NonFinite { .. }))
     ));
+    // Gravity that is not finite: a body's names the body, the builder's
+    // names none.
+    let err = build(|b| b.body(plate_body().with_gravity([0.0, f64::NAN])));
+    assert!(
+        matches!(
+            &err,
+            Err(Error::Problem(ProblemError::InvalidGravity {
+                body: Some(0),
+                ..
+            }))
+        ),
+        "{err:?}"
+    );
+    assert!(err
+        .unwrap_err()
+        .to_string()
+        .starts_with("body 0: the gravity"));
+    let err = build(|b| b.body(plate_body()).with_gravity([f64::INFINITY, 0.0]));
+    assert!(
+        matches!(
+            &err,
+            Err(Error::Problem(ProblemError::InvalidGravity {
+                body: None,
+                ..
+            }))
+        ),
+        "{err:?}"
+    );
+    let message = err.unwrap_err().to_string();
+    assert!(!message.contains("body"), "{message}");
     // A prescribed displacement of a node that does not exist, or of a third component.
     let err = build(|b| b.body(plate_body().with_prescribed_displacement(15, 0, 0.0)));
     assert!(matches!(
