@@ -171,6 +171,50 @@ pub enum ContactError {
         /// The body.
         body: usize,
     },
+    /// A surface contact whose surfaces face the same way where they
+    /// overlap (every slave node over the master surface has an outward
+    /// normal within 90 degrees of the master's there): they cannot touch
+    /// without one body passing through the other. One of them is likely
+    /// the other side of its body.
+    #[error(
+        "surface contact: the slave surface of body {slave_body} faces the same way as the \
+         master surface of body {master_body} where they overlap (mean outward normals \
+         [{:.3}, {:.3}] and [{:.3}, {:.3}]), so they cannot touch; contact needs the two faces \
+         that meet{hint}", slave_normal[0], slave_normal[1], master_normal[0], master_normal[1]
+    )]
+    SurfacesFaceSameWay {
+        /// The slave surface's body.
+        slave_body: usize,
+        /// The master surface's body.
+        master_body: usize,
+        /// The mean outward normal of the overlapping slave nodes.
+        slave_normal: [f64; 2],
+        /// The mean outward normal of the master surface under them.
+        master_normal: [f64; 2],
+        /// What is likely meant (the other side of a surface given by an edge).
+        hint: String,
+    },
+    /// A surface contact whose surfaces lie back to back: every slave node
+    /// over the master surface is behind it (on the side of the master
+    /// body) without being inside the master body, so the slave surface
+    /// faces away from the master's and they cannot touch. Likely a wrong
+    /// side of one or both bodies.
+    #[error(
+        "surface contact: the slave surface of body {slave_body} lies behind the master surface \
+         of body {master_body} (every slave node over it is on the master body's side of it, \
+         {distance:.3e} away or more, outside the body), so the surfaces face away from each \
+         other and cannot touch; contact needs the two faces that meet{hint}"
+    )]
+    SurfacesBackToBack {
+        /// The slave surface's body.
+        slave_body: usize,
+        /// The master surface's body.
+        master_body: usize,
+        /// The smallest distance of an overlapping slave node behind the master surface.
+        distance: f64,
+        /// What is likely meant (the other side of a surface given by an edge).
+        hint: String,
+    },
     /// A pair whose node cannot move: all its degrees of freedom are prescribed.
     #[error("contact pair {pair}: neither member has a free degree of freedom")]
     Immovable {

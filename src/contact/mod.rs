@@ -644,6 +644,14 @@ impl ContactSet {
         Some((point, s.pairing.master_body, &s.pairing.master))
     }
 
+    /// Surface contact `surface`'s bodies and chains, and the number of its
+    /// first pair (its pairs are numbered on from it, slave node after
+    /// slave node in chain order).
+    pub(crate) fn surface_pairing(&self, surface: usize) -> (&SurfacePairing, usize) {
+        let s = &self.surfaces[surface];
+        (&s.pairing, s.first_pair)
+    }
+
     /// The search radius of surface contact `surface`: the longest segment
     /// of its two chains (reference configuration).
     pub fn search_radius(&self, surface: usize) -> f64 {

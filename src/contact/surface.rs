@@ -102,6 +102,25 @@ impl Surface {
         self.body
     }
 
+    /// The edge of a structured mesh the surface was made from by
+    /// [`Surface::edge`], if it was.
+    pub fn structured_edge(&self) -> Option<Edge> {
+        match self.chain {
+            Chain::Edge(edge) => Some(edge),
+            _ => None,
+        }
+    }
+
+    /// How the surface was given, as the call that made it (for messages).
+    pub(crate) fn describe(&self) -> String {
+        let body = self.body.index();
+        match &self.chain {
+            Chain::Edge(edge) => format!("Surface::edge({body}, Edge::{edge:?})"),
+            Chain::Nodes(nodes) => format!("Surface::nodes({body}, [{} nodes])", nodes.len()),
+            Chain::NodeSet(name) => format!("Surface::node_set({body}, \"{name}\")"),
+        }
+    }
+
     /// The chain on `mesh` (the body's), ordered counterclockwise.
     pub(crate) fn resolve(&self, mesh: &Mesh) -> Result<Vec<usize>, ContactError> {
         let body = self.body.index();

@@ -6,7 +6,7 @@
 //! velocity stay as given, so the body starts unstrained and with the
 //! kinetic energy it was given, touching instead of overlapping.
 
-use super::validate::Penetration;
+use super::penetration::Penetration;
 use super::{Body, ProblemError, Simulation};
 use crate::contact::{BodyNode, ContactSet, Counterpart};
 use crate::mesh::MeshError;

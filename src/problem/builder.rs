@@ -11,7 +11,7 @@
 //! (`start_from_equilibrium`).
 
 use super::results::wave_transit_time;
-use super::{setup, validate, Body, BodyId, ProblemError, Simulation};
+use super::{facing, penetration, setup, Body, BodyId, ProblemError, Simulation};
 use crate::contact::{Obstacle, Surface, SurfaceMethod};
 use crate::integrator::{Integrator, KimKwak};
 use crate::lcp::{LcpSolver, Lemke};
@@ -462,8 +462,27 @@ impl DynamicContactProblemBuilder {
             loads: compiled,
         } = products;
         contact.update(&displacement_all);
+        facing::check_facing(
+            &bodies,
+            &contact,
+            &pairs,
+            &request_of_pair,
+            &dof_map,
+            &displacement_all,
+        )
+        .map_err(|(request, error)| ProblemError::InvalidContactRequest {
+            request,
+            method: pairs[request].method(),
+            error,
+        })?;
         if !allow_initial_penetration {
-            let penetrating = validate::initial_penetrations(&bodies, &contact, &request_of_pair);
+            let penetrating = penetration::initial_penetrations(
+                &bodies,
+                &contact,
+                &request_of_pair,
+                &dof_map,
+                &displacement_all,
+            );
             if !penetrating.is_empty() {
                 return Err(ProblemError::InitialPenetration { pairs: penetrating }.into());
             }

@@ -2,7 +2,7 @@
 //! [`DynamicContactProblemBuilder::build`](super::DynamicContactProblemBuilder::build)
 //! refuses.
 
-use super::validate::{self, Penetration};
+use super::penetration::{self, Penetration};
 use crate::contact::ContactError;
 use crate::mesh::MeshError;
 
@@ -124,7 +124,7 @@ pub enum ProblemError {
     /// below `-1e-9` times the element size (smaller gaps are round-off of
     /// bodies placed touching). Refused unless
     /// [`DynamicContactProblemBuilder::allow_initial_penetration`](super::DynamicContactProblemBuilder::allow_initial_penetration) is called.
-    #[error("{}", validate::penetration_message(pairs))]
+    #[error("{}", penetration::penetration_message(pairs))]
     InitialPenetration {
         /// Every penetrating pair, in pair order.
         pairs: Vec<Penetration>,

@@ -33,9 +33,11 @@ mod body;
 mod builder;
 mod energies;
 mod error;
+mod facing;
 mod loads;
 mod motion;
 mod observation;
+mod penetration;
 pub mod results;
 mod setup;
 mod simulation;
@@ -51,10 +53,10 @@ pub use energies::Energies;
 pub use error::ProblemError;
 pub use loads::{Load, Motion, MotionKind, Region, TimeFunction};
 pub use observation::Observation;
+pub use penetration::{PenetratedCounterpart, Penetration};
 pub use results::{wave_transit_time, WaveTransit};
 pub use simulation::{Checkpoint, Simulation, SimulationError};
 pub use statics::{QuasiStatic, RigidMode, RigidMotion, StaticError, StaticSolution};
-pub use validate::Penetration;
 
 /// The entry point of the high-level API; see the [module documentation](self).
 #[derive(Debug)]

@@ -7,7 +7,9 @@
 
 use super::loads::{self, CompiledLoad};
 use super::motion::{MotionDriver, MovingDof};
-use super::{adjust, validate, Body, InitialAdjustment, Load, PairRequest, ProblemError};
+use super::{
+    adjust, penetration, validate, Body, InitialAdjustment, Load, PairRequest, ProblemError,
+};
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{ContactSet, Counterpart, Obstacle};
 use crate::integrator::{IntegratorError, RayleighDamping};
@@ -181,8 +183,13 @@ pub(super) fn adjust_initial_penetrations(
     products: &mut MeshProducts,
 ) -> Result<Vec<InitialAdjustment>, Error> {
     products.contact.update(displacement);
-    let penetrating =
-        validate::initial_penetrations(bodies, &products.contact, &products.request_of_pair);
+    let penetrating = penetration::initial_penetrations(
+        bodies,
+        &products.contact,
+        &products.request_of_pair,
+        dof_map,
+        displacement,
+    );
     let moves = adjust::adjust_penetrations(bodies, &products.contact, &penetrating)?;
     *products = mesh_products(bodies, requests, dof_map)?;
     Ok(moves)

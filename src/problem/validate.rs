@@ -10,55 +10,6 @@ use crate::contact::{
 use crate::mesh::coincident_boundary_nodes;
 use crate::Error;
 
-/// Gaps at `t = 0` down to `-INITIAL_GAP_TOLERANCE` times the element size
-/// are round-off (the paper's bodies start touching with gaps of 1e-17 m on
-/// elements of 3 mm); below that a pair starts penetrating.
-pub(super) const INITIAL_GAP_TOLERANCE: f64 = 1e-9;
-
-/// A pair that starts inside its counterpart, as reported by
-/// [`ProblemError::InitialPenetration`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Penetration {
-    /// The pair's number.
-    pub pair: usize,
-    /// The contact request that made it, counted from 0.
-    pub request: usize,
-    /// Its first node.
-    pub node: BodyNode,
-    /// How deep the node is inside (`-gap0 > 0`), in length units.
-    pub depth: f64,
-}
-
-/// The message of [`ProblemError::InitialPenetration`]: the deepest pair,
-/// then the pairs in order (at most five).
-pub(super) fn penetration_message(pairs: &[Penetration]) -> String {
-    let listed: Vec<String> = pairs
-        .iter()
-        .take(5)
-        .map(|p| {
-            format!(
-                "pair {} (request {}, node {} of body {}) by {:.3e}",
-                p.pair, p.request, p.node.node, p.node.body, p.depth
-            )
-        })
-        .collect();
-    let more = if pairs.len() > 5 {
-        format!(" and {} more", pairs.len() - 5)
-    } else {
-        String::new()
-    };
-    let deepest = pairs.iter().map(|p| p.depth).fold(0.0_f64, f64::max);
-    format!(
-        "{} contact pair(s) start inside their counterpart, at most {deepest:.3e} deep: {}{more}; \
-         move the bodies apart (or to a touching position), call \
-         adjust_initial_penetration() to move the nodes onto their counterparts \
-         without strain or energy, or allow_initial_penetration() to let the first \
-         step push the nodes out",
-        pairs.len(),
-        listed.join(", ")
-    )
-}
-
 /// A contact error about pair `j` (or request `index`) as an error of the
 /// request that made it.
 fn in_request(requests: &[PairRequest], request: usize, error: ContactError) -> Error {
@@ -347,39 +298,4 @@ pub(super) fn check_pair_geometry(
         }
     }
     Ok(())
-}
-
-/// The pairs whose gap at `t = 0` ([`ContactSet::gap0`], after the first
-/// update) is below `-INITIAL_GAP_TOLERANCE` times the smaller element size
-/// of their bodies.
-pub(super) fn initial_penetrations(
-    bodies: &[Body],
-    contact: &ContactSet,
-    request_of_pair: &[usize],
-) -> Vec<Penetration> {
-    let size = |body: usize| bodies[body].mesh().characteristic_length();
-    contact
-        .pairs()
-        .iter()
-        .zip(contact.gap0())
-        .enumerate()
-        .filter_map(|(j, (pair, &gap))| {
-            let h = match pair.counterpart {
-                Counterpart::Obstacle(_) => size(pair.node.body),
-                Counterpart::Node { node, .. } => size(pair.node.body).min(size(node.body)),
-                Counterpart::Surface { .. } => {
-                    let master = contact
-                        .master_point(j)
-                        .map_or(pair.node.body, |(_, b, _)| b);
-                    size(pair.node.body).min(size(master))
-                }
-            };
-            (gap < -INITIAL_GAP_TOLERANCE * h).then_some(Penetration {
-                pair: j,
-                request: request_of_pair[j],
-                node: pair.node,
-                depth: -gap,
-            })
-        })
-        .collect()
 }

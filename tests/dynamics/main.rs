@@ -25,6 +25,7 @@ mod round;
 mod statics;
 mod statics_pairs;
 mod statics_repeat;
+mod surface_mistakes;
 mod surfaces;
 #[path = "../support/two_blocks.rs"]
 mod two_blocks;
