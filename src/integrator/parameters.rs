@@ -36,7 +36,7 @@ pub enum ImpactCorrection {
 /// ```
 /// use contact2d::integrator::{ImpactCorrection, KimKwak};
 /// let undamped = KimKwak::trapezoidal();
-/// let damped = KimKwak::with_numerical_damping(0.6).unwrap();
+/// let damped = KimKwak::numerically_damped(0.6).unwrap();
 /// assert!((damped.beta() - 0.3025).abs() < 1e-15); // (0.6 + 0.5)^2 / 4, rounded
 /// let paper = KimKwak::new(0.3025, 0.6).unwrap();  // the paper's numbers, exactly
 /// assert!(KimKwak::new(0.2, 0.5).is_err()); // 2 beta < gamma
