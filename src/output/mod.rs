@@ -10,6 +10,9 @@
 //! | [`VtkSeries`] | `<name>_NNNN.vtu`, `<name>.pvd` | saved step: the deformed bodies |
 //! | [`Recorder`] | all of the above in one directory | |
 //!
+//! [`Progress`] reports how far a long run has come and how fast it goes
+//! (steps, time, rate, time left) for the observer to show.
+//!
 //! Every writer takes the simulation *state*, so the natural use is to
 //! write the initial state once and then every completed step:
 //!
@@ -37,10 +40,12 @@
 //! simulation computes them (`n dt`, a product).
 
 mod csv;
+mod progress;
 mod recorder;
 mod vtk;
 
 pub use csv::{HistoryWriter, PairsWriter, Probe, ProbesWriter};
+pub use progress::{Progress, ProgressReport};
 pub use recorder::{Recorder, VtkOutput};
 pub use vtk::VtkSeries;
 

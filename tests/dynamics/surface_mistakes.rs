@@ -52,12 +52,13 @@ fn surfaces_back_to_back_are_refused_with_the_other_sides() {
     let error = build_stacked(Edge::Top, Edge::Bottom, 0.0).unwrap_err();
     let contact2d::Error::Problem(ProblemError::InvalidContactRequest {
         request: 0,
-        error: ContactError::SurfacesBackToBack {
-            slave_body: 1,
-            master_body: 0,
-            distance,
-            ..
-        },
+        error:
+            ContactError::SurfacesBackToBack {
+                slave_body: 1,
+                master_body: 0,
+                distance,
+                ..
+            },
         ..
     }) = &error
     else {
@@ -68,7 +69,10 @@ fn surfaces_back_to_back_are_refused_with_the_other_sides() {
     assert!((distance - 0.8).abs() < 1e-12, "{distance}");
     let message = error.to_string();
     assert!(message.contains("face away"), "{message}");
-    assert!(message.contains("Surface::edge(1, Edge::Bottom)"), "{message}");
+    assert!(
+        message.contains("Surface::edge(1, Edge::Bottom)"),
+        "{message}"
+    );
     assert!(message.contains("Surface::edge(0, Edge::Top)"), "{message}");
 }
 
@@ -90,7 +94,10 @@ fn surfaces_facing_the_same_way_are_refused() {
     };
     assert!((slave_normal[1] - 1.0).abs() < 1e-12 && (master_normal[1] - 1.0).abs() < 1e-12);
     let message = error.to_string();
-    assert!(message.contains("Surface::edge(1, Edge::Bottom)"), "{message}");
+    assert!(
+        message.contains("Surface::edge(1, Edge::Bottom)"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -117,7 +124,9 @@ fn a_start_deeper_than_the_search_radius_is_initial_penetration() {
     let contact2d::Error::Problem(ProblemError::InitialPenetration { pairs }) = &error else {
         panic!("{error:?}");
     };
-    assert!(pairs.iter().all(|p| p.counterpart == PenetratedCounterpart::Surface));
+    assert!(pairs
+        .iter()
+        .all(|p| p.counterpart == PenetratedCounterpart::Surface));
 }
 
 #[test]
@@ -144,6 +153,9 @@ fn a_reversed_obstacle_normal_is_named_in_the_penetration_message() {
         .build()
         .unwrap_err();
     let message = error.to_string();
-    assert!(message.contains("normal may point the wrong way"), "{message}");
+    assert!(
+        message.contains("normal may point the wrong way"),
+        "{message}"
+    );
     assert!(message.contains("adjust_initial_penetration"), "{message}");
 }
