@@ -644,6 +644,29 @@ impl ContactSet {
         Some((point, s.pairing.master_body, &s.pairing.master))
     }
 
+    /// The geometric gap of surface pair `pair` on the displacement
+    /// `displacement` (over all DOFs, as [`update`](Self::update) takes
+    /// it): the signed distance of its slave node from the master surface,
+    /// along the master normal at the closest point (negative inside),
+    /// whatever the search radius. `None` for other pairs and beyond the
+    /// master surface's ends.
+    ///
+    /// This is the penetration a user can see, unlike the pairs'
+    /// [`gap0`](Self::gap0) and the reported end-of-step gap, which are
+    /// the linearised gaps of the contact rows: zero by construction for a
+    /// loaded pair, and for a mortar pair weighted over the slave node's
+    /// support. Mortar's nodal penetrations are larger than
+    /// node-to-segment's by design (the mortar condition holds on average
+    /// over each slave node's support, not at the node; see
+    /// `docs/theory.md`, section 8).
+    pub fn geometric_gap(&self, pair: usize, displacement: &[f64]) -> Option<f64> {
+        let Counterpart::Surface { surface } = self.pairs.get(pair)?.counterpart else {
+            return None;
+        };
+        let s = &self.surfaces[surface];
+        s.geometric_gap(pair - s.first_pair, displacement)
+    }
+
     /// Surface contact `surface`'s bodies and chains, and the number of its
     /// first pair (its pairs are numbered on from it, slave node after
     /// slave node in chain order).

@@ -238,6 +238,29 @@ impl SurfaceGeometry {
         (&self.slave_x, &self.master_x)
     }
 
+    /// The geometric gap of slave node `i` against the master chain on
+    /// `X + displacement` (over all DOFs): the signed distance along the
+    /// master normal at its closest point, whatever the search radius and
+    /// the pair method (`None` beyond the ends of the master chain).
+    /// Allocates the master chain's positions: a query, not for the step.
+    pub(crate) fn geometric_gap(&self, i: usize, displacement: &[f64]) -> Option<f64> {
+        let position = |d: &NodeDofs| {
+            [
+                d.reference[0] + displacement[d.global[0]],
+                d.reference[1] + displacement[d.global[1]],
+            ]
+        };
+        let master: Vec<[f64; 2]> = self.master_dofs.iter().map(position).collect();
+        let segments: Vec<usize> = (0..master.len().saturating_sub(1)).collect();
+        closest_point(
+            position(&self.slave_dofs[i]),
+            &master,
+            &segments,
+            f64::INFINITY,
+        )
+        .map(|p| p.gap)
+    }
+
     /// Positions on `X + u`, the grid, and every slave node's closest
     /// master point (no allocation).
     pub(crate) fn update(&mut self, displacement: &[f64]) {

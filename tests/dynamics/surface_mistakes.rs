@@ -159,3 +159,42 @@ fn a_reversed_obstacle_normal_is_named_in_the_penetration_message() {
     );
     assert!(message.contains("adjust_initial_penetration"), "{message}");
 }
+
+/// The geometric gap of surface pairs: the distance a user sees, whatever
+/// the method and the search radius (the rows' linearised gap of a loaded
+/// pair is zero by construction).
+#[test]
+fn geometric_gap_measures_the_overlap_of_surface_pairs() {
+    for method in [SurfaceMethod::Mortar, SurfaceMethod::NodeToSegment] {
+        // The upper block 4 mm into the lower, by its initial displacement.
+        let (builder, lower, upper) = stacked(0.3, 0.3);
+        let mut bodies = builder.bodies().to_vec();
+        let nodes = bodies[1].mesh().num_nodes();
+        let down: Vec<f64> = (0..nodes).flat_map(|_| [0.0, -0.004]).collect();
+        bodies[1] = bodies[1].clone().with_initial_displacement_field(down);
+        let mut builder = DynamicContactProblem::builder();
+        for body in bodies {
+            builder.add_body(body);
+        }
+        let simulation = builder
+            .surface_contact(
+                Surface::edge(upper, Edge::Bottom),
+                Surface::edge(lower, Edge::Top),
+                0.0,
+                method,
+            )
+            .with_time_step(1e-3)
+            .allow_initial_penetration()
+            .build()
+            .unwrap();
+        let contact = simulation.contact();
+        for j in 0..contact.len() {
+            let gap = contact.geometric_gap(j, simulation.displacement()).unwrap();
+            assert!((gap + 0.004).abs() < 1e-15, "{method:?} pair {j}: {gap}");
+        }
+        assert_eq!(
+            contact.geometric_gap(contact.len(), simulation.displacement()),
+            None
+        );
+    }
+}
