@@ -9,11 +9,11 @@
 //! `G = A[R^c, S]`. Keys of the ratio test are variables: `i < n` the basic
 //! `w_i`, `n + j` the basic `z_j`, `2n` the artificial `z0`.
 
+use super::factor::SharedFactor;
 use super::path::{BasisRepresentation, Terminal};
 use super::ratio::{inverse_column_magnitudes, ratio_test, RatioTolerances, Ties};
 use super::scaling::ScaledProblem;
-use super::verify::SharedFactor;
-use super::{grow_square, NONE};
+use super::storage::{grow_square, NONE};
 use crate::kernels;
 
 /// At most this many rank-one updates of the basis inverse before a warm

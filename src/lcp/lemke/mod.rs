@@ -1,32 +1,51 @@
 //! Lemke's complementary pivoting method with a lexicographic ratio test.
 //!
 //! See the [module documentation](super) for the method. This folder holds
-//! the solver object and its attempts (here), the equilibration of the
-//! problem (`scaling.rs`), the ratio test and its lexicographic rule
-//! (`ratio.rs`), the path of almost complementary bases written once for
-//! both basis representations (`path.rs`), the representations themselves
-//! ([`LemkeVariant`]: `tableau.rs`, `block_basis.rs`), and the polish,
-//! verification and repair of a terminal basis (`verify.rs`).
+//! the solver object, its settings and the order of its attempts (here);
+//! the workspace and the runs it makes, with the repair of a terminal
+//! basis that fails verification (`work.rs`); the verification of a
+//! terminal basis (`verify.rs`); the path of almost complementary bases,
+//! written once for both basis representations (`path.rs`); the
+//! representations themselves ([`LemkeVariant`]: `tableau.rs`,
+//! `block_basis.rs`); the ratio test and its lexicographic rule
+//! (`ratio.rs`); the equilibration of the problem (`scaling.rs`); the
+//! dense factorization that the verification and the block basis share
+//! (`factor.rs`); and the conventions of the dense workspaces
+//! (`storage.rs`).
+//!
+//! The files import one another along a DAG (an arrow: "imports"); no
+//! file imports this one or one that imports it:
+//!
+//! ```text
+//! mod.rs -> work.rs -> verify.rs -> block_basis.rs -> path.rs -> ratio.rs
+//!                   \-> tableau.rs --/       |   \        \----> scaling.rs
+//!                                            |    \-> storage.rs
+//!                                            \------> factor.rs
+//! ```
+//!
+//! In full: `path` uses `ratio`, `scaling`, `factor`; `tableau` and
+//! `block_basis` use `path`, `ratio`, `scaling`, `factor`, `storage`;
+//! `verify` uses `block_basis`, `path`, `scaling`, `factor`; `work` uses
+//! all of these; `mod.rs` uses `work`, `path`, `ratio`, `block_basis`.
+//! `ratio`, `scaling`, `factor` and `storage` are leaves.
 
 mod block_basis;
+mod factor;
 mod path;
 mod ratio;
 mod scaling;
+mod storage;
 mod tableau;
 mod verify;
+mod work;
 
 use std::fmt;
 
 use super::{Lcp, LcpError, LcpSolution, LcpSolver};
-use block_basis::{BlockBasis, WarmCover};
-use path::{follow_path, BasisRepresentation, Options, Outcome, Terminal};
-use ratio::{RatioTolerances, Ties};
-use scaling::ScaledProblem;
-use tableau::Tableau;
-use verify::{SharedFactor, Verification};
-
-/// "No position": a variable that is not in a list.
-const NONE: usize = usize::MAX;
+use block_basis::WarmCover;
+use path::{Options, Outcome};
+use ratio::RatioTolerances;
+use work::Work;
 
 /// How Lemke's method represents the basis inverse.
 ///
@@ -501,7 +520,11 @@ impl LcpSolver for Lemke {
         }
         Err(match first_err.expect("at least one attempt") {
             Failure::Ray { pivots } => LcpError::RayTermination { pivots },
-            Failure::Unverified { residual } => Work::unverified(residual, tol),
+            Failure::Unverified { residual } => LcpError::Unverified {
+                residual,
+                tolerance: tol,
+                detail: "Lemke's method terminated but the solution failed verification".into(),
+            },
             Failure::Singular { pivots, residual } => LcpError::Unverified {
                 residual,
                 tolerance: tol,
@@ -520,114 +543,6 @@ enum Failure {
     Unverified { residual: f64 },
     /// A numerically singular basis after `pivots` pivots of its attempt.
     Singular { pivots: usize, residual: f64 },
-}
-
-/// The solver's workspace, one part per concept; each grows to the
-/// largest dimension seen.
-#[derive(Default)]
-struct Work {
-    /// The dimension of the current problem.
-    n: usize,
-    /// The largest dimension reserved.
-    cap: usize,
-    problem: ScaledProblem,
-    ties: Ties,
-    tableau: Tableau,
-    block: BlockBasis,
-    terminal: Terminal,
-    factor: SharedFactor,
-    check: Verification,
-}
-
-/// Grow a square workspace to `cap x cap` (never shrinks).
-fn grow_square(v: &mut Vec<f64>, cap: usize) {
-    if v.len() < cap * cap {
-        v.resize(cap * cap, 0.0);
-    }
-}
-
-impl Work {
-    fn reserve(&mut self, n: usize) {
-        self.n = n;
-        self.problem.n = n;
-        if n <= self.cap && self.cap > 0 {
-            return;
-        }
-        let cap = n.max(self.cap);
-        self.cap = cap;
-        // The inverse of the representation in use is grown when it first
-        // runs (`grow_square`), so that only one n x n inverse is held.
-        self.problem.reserve(cap);
-        self.ties.reserve(cap);
-        self.tableau.reserve(cap);
-        self.block.reserve(cap);
-        self.terminal.reserve(cap);
-        self.reserve_verification(cap);
-    }
-
-    /// Copy and equilibrate the problem; a new matrix invalidates what was
-    /// derived from the previous one (the block basis's inverse and the
-    /// polished factor).
-    fn scale(&mut self, lcp: &Lcp, covering: Option<&[f64]>, carry: bool) {
-        if self.problem.scale(lcp, covering, carry) {
-            self.block.invalidate_inverse();
-            self.factor.forget();
-        }
-    }
-
-    /// A cold run with the dense tableau.
-    fn run_dense(&mut self, options: &Options) -> Outcome {
-        // The verification must not use the block basis's inverse after a
-        // run that ended in another basis.
-        self.block.invalidate_inverse();
-        self.tableau.start(&self.problem, self.cap);
-        follow_path(
-            &mut self.tableau,
-            &self.problem,
-            &mut self.factor,
-            &mut self.ties,
-            &mut self.terminal,
-            options,
-        )
-    }
-
-    /// A cold run with the block basis.
-    fn run_block(&mut self, options: &Options) -> Outcome {
-        self.block.start_cold(&self.problem, self.cap);
-        self.follow_block(options)
-    }
-
-    /// A run of the block basis from the complementary basis of the
-    /// terminal set (see [`BlockBasis::start_warm`]).
-    fn run_block_warm(&mut self, options: &Options, cover: WarmCover) -> Outcome {
-        if !self.block.start_warm(
-            &mut self.problem,
-            self.cap,
-            &self.terminal.set,
-            &mut self.factor,
-            cover,
-        ) {
-            return Outcome::Singular { pivots: 0 };
-        }
-        self.follow_block(options)
-    }
-
-    /// The path from the block basis as it stands; a feasible basis is a
-    /// solution without a pivot.
-    fn follow_block(&mut self, options: &Options) -> Outcome {
-        if self.block.feasible() {
-            self.block.collect(self.n, &mut self.terminal);
-            return Outcome::Solved { pivots: 0 };
-        }
-        follow_path(
-            &mut self.block,
-            &self.problem,
-            &mut self.factor,
-            &mut self.ties,
-            &mut self.terminal,
-            options,
-        )
-    }
 }
 
 #[cfg(test)]

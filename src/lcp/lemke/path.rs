@@ -4,9 +4,9 @@
 //! Variables are numbered `w_i = i`, `z_j = n + j` and `z0 = 2n`; the
 //! complement of `w_i` is `z_i` and vice versa.
 
+use super::factor::SharedFactor;
 use super::ratio::{RatioTolerances, Ties};
 use super::scaling::ScaledProblem;
-use super::verify::SharedFactor;
 
 /// The options of one run.
 #[derive(Clone, Copy)]

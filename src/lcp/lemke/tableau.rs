@@ -2,11 +2,11 @@
 //! the explicit `n x n` inverse `B^-1`, updated by a Gauss–Jordan pivot.
 //! Keys of the ratio test are the rows of the tableau.
 
+use super::factor::SharedFactor;
 use super::path::{BasisRepresentation, Terminal};
 use super::ratio::{inverse_column_magnitudes, ratio_test, RatioTolerances, Ties};
 use super::scaling::ScaledProblem;
-use super::verify::SharedFactor;
-use super::{grow_square, NONE};
+use super::storage::{grow_square, NONE};
 use crate::kernels;
 
 /// The classic tableau: `B^-1`, the basic variable of each row and the
