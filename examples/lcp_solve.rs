@@ -100,21 +100,17 @@ fn main() -> ExitCode {
     let Some(file) = file else {
         return print_invalid(&usage());
     };
-    let solver: Result<Box<dyn LcpSolver>, LcpError> = match solver_name.as_str() {
-        "lemke" => Lemke::new()
-            .with_pivot_limit(pivot_limit)
-            .map(|s| Box::new(s) as Box<dyn LcpSolver>),
-        "pgs" => match max_iterations {
+    let mut solver: Box<dyn LcpSolver> = match solver_name.as_str() {
+        "lemke" => Box::new(Lemke::new().with_pivot_limit(pivot_limit)),
+        "pgs" => Box::new(match max_iterations {
             Some(m) => Pgs::new().with_max_iterations(m),
-            None => Ok(Pgs::new()),
-        }
-        .map(|s| Box::new(s) as Box<dyn LcpSolver>),
+            None => Pgs::new(),
+        }),
         other => return print_invalid(&format!("unknown solver {other:?}; {}", usage())),
     };
-    let mut solver = match solver {
-        Ok(s) => s,
-        Err(e) => return print_invalid(&e.to_string()),
-    };
+    if let Err(e) = solver.check_settings() {
+        return print_invalid(&e.to_string());
+    }
     let format = format.unwrap_or_else(|| {
         if file.ends_with(".dat") {
             "siconos"
@@ -123,6 +119,12 @@ fn main() -> ExitCode {
         }
         .to_string()
     });
+    if !matches!(format.as_str(), "json" | "siconos" | "fc2d") {
+        return print_invalid(&format!(
+            "unknown format {format:?} (json, siconos or fc2d); {}",
+            usage()
+        ));
+    }
     let read = |f: std::fs::File| -> Result<Lcp, LcpError> {
         let f = std::io::BufReader::new(f);
         match format.as_str() {
@@ -134,10 +136,7 @@ fn main() -> ExitCode {
                     .lcp()
                     .clone())
             }
-            "json" => read_lcp_json(f),
-            other => Err(LcpError::InvalidParameter {
-                reason: format!("unknown format {other:?} (json, siconos or fc2d)"),
-            }),
+            _ => read_lcp_json(f),
         }
     };
     let lcp: Lcp = match std::fs::File::open(&file)
@@ -197,6 +196,7 @@ fn main() -> ExitCode {
                     iterations,
                     residual,
                 } => (Some(*iterations), Some(*residual)),
+                LcpError::SingularBasis { pivots, residual } => (Some(*pivots), Some(*residual)),
                 LcpError::Unverified { residual, .. } => (None, Some(*residual)),
                 _ => (None, None),
             };

@@ -453,7 +453,8 @@ impl FrictionalContactLcp {
     pub fn set_status_tolerance(&mut self, tol: f64) -> Result<(), LcpError> {
         if !(tol > 0.0 && tol < 1.0) {
             return Err(LcpError::InvalidParameter {
-                reason: format!("the status tolerance must be in (0, 1), got {tol}"),
+                name: "FrictionalContactLcp::status_tolerance",
+                value: tol,
             });
         }
         self.status_tolerance = tol;

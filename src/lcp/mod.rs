@@ -189,11 +189,17 @@ pub enum LcpError {
         /// What is wrong.
         reason: String,
     },
-    /// A solver option is out of range.
-    #[error("invalid solver parameter: {reason}")]
+    /// A solver setting is out of range (found by
+    /// [`LcpSolver::check_settings`], which every solve of [`Lemke`] and
+    /// [`Pgs`] runs first). The setting's `with_` method documents its range.
+    #[error("invalid solver setting {name} = {value:e}: out of its range (see the documentation of its `with_` method)")]
     InvalidParameter {
-        /// What is wrong.
-        reason: String,
+        /// The setting, as `Type::setting` (`"Lemke::tolerance"`,
+        /// `"Pgs::max_iterations"`, ...).
+        name: &'static str,
+        /// Its value (a count as `f64`; for a vector, its first entry out
+        /// of range).
+        value: f64,
     },
     /// Lemke's method ended on an unbounded ray: no solution is reachable
     /// (for copositive-plus `A`, the LCP has no solution).
@@ -201,6 +207,19 @@ pub enum LcpError {
     RayTermination {
         /// Pivots made before the ray was found.
         pivots: usize,
+    },
+    /// Lemke's method: the basis became numerically singular (the
+    /// refactorization of the block basis failed), and every retry failed
+    /// too, on a ray or in another singular basis. A round-off failure of
+    /// the solver, not a property of the problem: the problem is usually
+    /// degenerate or badly scaled: rescale it, or turn retries on if they
+    /// are off ([`Lemke::with_retry`]).
+    #[error("Lemke's method: the basis became numerically singular after {pivots} pivots (residual of the last point {residual:e}); the problem is likely degenerate or badly scaled")]
+    SingularBasis {
+        /// Pivots of the attempt that ended in the singular basis.
+        pivots: usize,
+        /// Residual of the last almost complementary point (ignoring `z0`).
+        residual: f64,
     },
     /// Lemke's method reached its pivot limit.
     #[error("pivot limit reached after {pivots} pivots (residual {residual:e})")]
@@ -289,6 +308,19 @@ pub trait LcpSolver: std::fmt::Debug + Send {
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError>;
+
+    /// Check every setting of the solver: `Ok` if each is in its range,
+    /// else [`LcpError::InvalidParameter`] naming the first that is not.
+    /// [`DynamicContactProblemBuilder::build`](crate::problem::DynamicContactProblemBuilder::build)
+    /// calls it, so that a bad setting is refused before the first step,
+    /// and the solvers of this crate call it at the start of every solve.
+    /// The default (a solver without settings to check) is `Ok`.
+    ///
+    /// # Errors
+    /// [`LcpError::InvalidParameter`].
+    fn check_settings(&self) -> Result<(), LcpError> {
+        Ok(())
+    }
 
     /// Grow the solver's workspaces for problems of dimension up to `dim`,
     /// so that later solves of such problems do not allocate (a time

@@ -33,7 +33,10 @@ const SNAP: f64 = 1e-13;
 /// starts the sweeps from the previous `z` (clamped to `z >= 0`).
 ///
 /// Defaults: relaxation 1 (plain Gauss–Seidel), tolerance `1e-12`,
-/// 10 000 sweeps.
+/// 10 000 sweeps. Each `with_*` returns the solver and never fails; every
+/// setting has a getter of its bare name, and the values are checked by
+/// [`check_settings`](LcpSolver::check_settings) and at the start of every
+/// solve ([`LcpError::InvalidParameter`]).
 pub struct Pgs {
     relaxation: f64,
     tolerance: f64,
@@ -68,46 +71,29 @@ impl Pgs {
         Self::default()
     }
 
-    /// The relaxation factor `omega` (default 1).
-    ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] unless `0 < omega < 2`.
-    pub fn with_relaxation(mut self, omega: f64) -> Result<Self, LcpError> {
-        if !(omega > 0.0 && omega < 2.0) {
-            return Err(LcpError::InvalidParameter {
-                reason: format!("the relaxation must be in (0, 2), got {omega}"),
-            });
-        }
+    /// The relaxation factor `omega` (default 1). Must be in `(0, 2)`
+    /// ([`LcpError::InvalidParameter`] with `name = "Pgs::relaxation"` from
+    /// [`check_settings`](LcpSolver::check_settings) and every solve).
+    pub fn with_relaxation(mut self, omega: f64) -> Self {
         self.relaxation = omega;
-        Ok(self)
+        self
     }
 
     /// The tolerance on the [residual](super::residual) (default `1e-12`).
-    ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
-    pub fn with_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
-        if !(tol > 0.0 && tol < 1.0) {
-            return Err(LcpError::InvalidParameter {
-                reason: format!("the tolerance must be in (0, 1), got {tol}"),
-            });
-        }
+    /// Must be in `(0, 1)` ([`LcpError::InvalidParameter`] with
+    /// `name = "Pgs::tolerance"` from
+    /// [`check_settings`](LcpSolver::check_settings) and every solve).
+    pub fn with_tolerance(mut self, tol: f64) -> Self {
         self.tolerance = tol;
-        Ok(self)
+        self
     }
 
-    /// The largest number of sweeps (default 10 000).
-    ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] if `max` is zero.
-    pub fn with_max_iterations(mut self, max: usize) -> Result<Self, LcpError> {
-        if max == 0 {
-            return Err(LcpError::InvalidParameter {
-                reason: "the iteration limit must be positive".into(),
-            });
-        }
+    /// The largest number of sweeps (default 10 000). Must be positive
+    /// ([`LcpError::InvalidParameter`] with `name = "Pgs::max_iterations"`
+    /// from [`check_settings`](LcpSolver::check_settings) and every solve).
+    pub fn with_max_iterations(mut self, max: usize) -> Self {
         self.max_iterations = max;
-        Ok(self)
+        self
     }
 
     /// The relaxation factor.
@@ -162,12 +148,37 @@ impl LcpSolver for Pgs {
         "pgs"
     }
 
+    /// Every setting in its range: the relaxation in `(0, 2)`, the
+    /// tolerance in `(0, 1)`, at least one sweep.
+    fn check_settings(&self) -> Result<(), LcpError> {
+        if !(self.relaxation > 0.0 && self.relaxation < 2.0) {
+            return Err(LcpError::InvalidParameter {
+                name: "Pgs::relaxation",
+                value: self.relaxation,
+            });
+        }
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(LcpError::InvalidParameter {
+                name: "Pgs::tolerance",
+                value: self.tolerance,
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(LcpError::InvalidParameter {
+                name: "Pgs::max_iterations",
+                value: 0.0,
+            });
+        }
+        Ok(())
+    }
+
     fn solve_into(
         &mut self,
         lcp: &Lcp,
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError> {
+        self.check_settings()?;
         let n = lcp.dim();
         let a = lcp.matrix();
         let q = lcp.q();

@@ -50,8 +50,9 @@ impl LcpSolver for FailOnRequest {
         warm_start: bool,
     ) -> Result<(), LcpError> {
         if self.fail.load(Ordering::Relaxed) {
-            return Err(LcpError::InvalidParameter {
-                reason: "asked to fail".into(),
+            return Err(LcpError::IterationLimit {
+                iterations: 0,
+                residual: f64::INFINITY,
             });
         }
         self.lemke.solve_into(lcp, solution, warm_start)

@@ -254,7 +254,7 @@ fn bodies_and_friction_by_name_or_by_number_give_the_same_problem() {
 #[test]
 fn a_failed_step_carries_its_lcp_and_keeps_the_last_good_state() {
     // PGS with one sweep cannot solve the frictional LCP of the impact.
-    let solver = Pgs::default().with_max_iterations(1).unwrap();
+    let solver = Pgs::default().with_max_iterations(1);
     let mut sim = paper::oblique_plate(0.4)
         .unwrap()
         .solver(solver)

@@ -7,7 +7,7 @@ use contact2d::assembly::{
     element_stress, von_mises,
 };
 use contact2d::contact::FrictionalContactLcp;
-use contact2d::lcp::{Lcp, LemkeVariant};
+use contact2d::lcp::{Lcp, LcpError, LemkeVariant};
 use contact2d::mesh::Edge;
 use contact2d::prelude::*;
 use faer::{Col, Mat};
@@ -346,32 +346,54 @@ fn solve_all(lcp: &Lcp, options: &([f64; 6], [usize; 2], [bool; 4])) -> Result<(
             })
     };
     // The solvers are not `Clone`: each option is tried on a fresh one,
-    // and the accepted ones are applied together.
+    // the accepted ones are applied together, and a solver given every
+    // option, accepted or not, must refuse to solve if one was refused.
     let n = lcp.dim();
-    let lemke_options: [&dyn Fn(Lemke) -> Result<Lemke, _>; 5] = [
+    let lemke_options: [&dyn Fn(Lemke) -> Lemke; 5] = [
         &|l| l.with_pivot_limit(flags[0].then_some(limits[0])),
         &|l| l.with_tolerance(x[0]),
         &|l| l.with_pivot_tolerance(x[1]),
         &|l| l.with_degeneracy_tolerance(x[2]),
         &|l| l.with_covering_vector(vec![x[3]; n]),
     ];
-    let mut lemke = base();
+    let (mut lemke, mut lemke_refused) = (base(), false);
+    let mut lemke_all = base();
     for option in lemke_options {
-        if option(base()).is_ok() {
-            lemke = option(lemke)
-                .map_err(|e| TestCaseError::fail(format!("option refused twice: {e}")))?;
+        match option(base()).check_settings() {
+            Ok(()) => lemke = option(lemke),
+            Err(LcpError::InvalidParameter { .. }) => lemke_refused = true,
+            Err(e) => return Err(TestCaseError::fail(format!("not InvalidParameter: {e}"))),
         }
+        lemke_all = option(lemke_all);
     }
-    let pgs_options: [&dyn Fn(Pgs) -> Result<Pgs, _>; 3] = [
+    prop_assert!(lemke.check_settings().is_ok());
+    let pgs_options: [&dyn Fn(Pgs) -> Pgs; 3] = [
         &|p| p.with_relaxation(x[4]),
         &|p| p.with_tolerance(x[5]),
         &|p| p.with_max_iterations(limits[1]),
     ];
-    let mut pgs = Pgs::new();
+    let (mut pgs, mut pgs_refused) = (Pgs::new(), false);
+    let mut pgs_all = Pgs::new();
     for option in pgs_options {
-        if option(Pgs::new()).is_ok() {
-            pgs = option(pgs)
-                .map_err(|e| TestCaseError::fail(format!("option refused twice: {e}")))?;
+        match option(Pgs::new()).check_settings() {
+            Ok(()) => pgs = option(pgs),
+            Err(LcpError::InvalidParameter { .. }) => pgs_refused = true,
+            Err(e) => return Err(TestCaseError::fail(format!("not InvalidParameter: {e}"))),
+        }
+        pgs_all = option(pgs_all);
+    }
+    prop_assert!(pgs.check_settings().is_ok());
+    let refusing: [(&mut dyn LcpSolver, bool); 2] =
+        [(&mut lemke_all, lemke_refused), (&mut pgs_all, pgs_refused)];
+    for (solver, refused) in refusing {
+        if refused {
+            prop_assert!(
+                matches!(
+                    solver.solve(lcp, None),
+                    Err(LcpError::InvalidParameter { .. })
+                ),
+                "a solver with a refused setting solved"
+            );
         }
     }
     let solvers: [&mut dyn LcpSolver; 2] = [&mut lemke, &mut pgs];

@@ -140,7 +140,6 @@ fn murty_file_matches() {
 fn pivot_limit_reports_residual() {
     let err = Lemke::new()
         .with_pivot_limit(Some(10))
-        .unwrap()
         .solve(&murty(8), None)
         .unwrap_err();
     match err {
@@ -353,20 +352,22 @@ fn custom_covering_vector() {
     for v in VARIANTS {
         let sol = Lemke::new()
             .with_covering_vector(d.clone())
-            .unwrap()
             .with_variant(v)
             .solve(&lcp, None)
             .unwrap();
         assert_solves(&lcp, &sol, 1e-10);
         assert!(rel_diff(sol.z(), base.z()) < 1e-10);
     }
-    assert!(Lemke::new().with_covering_vector(vec![1.0, 0.0]).is_err());
+    assert!(Lemke::new()
+        .with_covering_vector(vec![1.0, 0.0])
+        .check_settings()
+        .is_err());
     assert!(Lemke::new()
         .with_covering_vector(vec![1.0, f64::NAN])
+        .check_settings()
         .is_err());
     let wrong = Lemke::new()
         .with_covering_vector(vec![1.0; 3])
-        .unwrap()
         .solve(&lcp, None);
     assert!(matches!(wrong, Err(LcpError::InvalidProblem { .. })));
 }
@@ -484,8 +485,11 @@ fn boxed_trait_object() {
         let sol = s.solve(&lcp, None).unwrap();
         assert_solves(&lcp, &sol, 1e-12);
     }
-    assert!(Lemke::new().with_tolerance(0.0).is_err());
-    assert!(Lemke::new().with_pivot_tolerance(2.0).is_err());
+    assert!(Lemke::new().with_tolerance(0.0).check_settings().is_err());
+    assert!(Lemke::new()
+        .with_pivot_tolerance(2.0)
+        .check_settings()
+        .is_err());
 }
 
 /// Positive semidefinite (rank-deficient, plus a skew part) problems with a
@@ -590,7 +594,7 @@ proptest! {
         let solvers: Vec<Box<dyn LcpSolver>> = vec![
             Box::new(Lemke::new()),
             Box::new(Lemke::new().with_variant(LemkeVariant::Dense)),
-            Box::new(contact2d::lcp::Pgs::new().with_max_iterations(100).unwrap()),
+            Box::new(contact2d::lcp::Pgs::new().with_max_iterations(100)),
         ];
         for mut s in solvers {
             if let Ok(sol) = s.solve(&lcp, None) {

@@ -27,7 +27,7 @@ proptest! {
         let mut rng = Rng(seed);
         let f = frictional(nc, &mut rng, 0.2);
         let l = Lemke::new().solve(f.lcp(), None).unwrap();
-        match Pgs::new().with_max_iterations(2000).unwrap().solve(f.lcp(), None) {
+        match Pgs::new().with_max_iterations(2000).solve(f.lcp(), None) {
             Ok(p) => {
                 assert_solves(f.lcp(), &p, 1e-10);
                 let (mut cl, mut cp) = (ContactSolution::default(), ContactSolution::default());
@@ -91,7 +91,7 @@ fn scalar_pgs_rejects_non_positive_diagonal() {
 fn iteration_limit_reports_residual() {
     let mut rng = Rng(4);
     let lcp = lcp_with(spd(30, &mut rng, 0.001), &mut rng);
-    let mut s = Pgs::new().with_max_iterations(3).unwrap();
+    let mut s = Pgs::new().with_max_iterations(3);
     let mut sol = LcpSolution::new();
     match s.solve_into(&lcp, &mut sol, false) {
         Err(LcpError::IterationLimit {
@@ -109,20 +109,19 @@ fn iteration_limit_reports_residual() {
 
 #[test]
 fn relaxation_and_options() {
-    assert!(Pgs::new().with_relaxation(0.0).is_err());
-    assert!(Pgs::new().with_relaxation(2.0).is_err());
-    assert!(Pgs::new().with_relaxation(f64::NAN).is_err());
-    assert!(Pgs::new().with_tolerance(0.0).is_err());
-    assert!(Pgs::new().with_max_iterations(0).is_err());
+    assert!(Pgs::new().with_relaxation(0.0).check_settings().is_err());
+    assert!(Pgs::new().with_relaxation(2.0).check_settings().is_err());
+    assert!(Pgs::new()
+        .with_relaxation(f64::NAN)
+        .check_settings()
+        .is_err());
+    assert!(Pgs::new().with_tolerance(0.0).check_settings().is_err());
+    assert!(Pgs::new().with_max_iterations(0).check_settings().is_err());
     let mut rng = Rng(8);
     let lcp = lcp_with(spd(20, &mut rng, 0.5), &mut rng);
     let l = Lemke::new().solve(&lcp, None).unwrap();
     for omega in [0.6, 1.0, 1.4] {
-        let p = Pgs::new()
-            .with_relaxation(omega)
-            .unwrap()
-            .solve(&lcp, None)
-            .unwrap();
+        let p = Pgs::new().with_relaxation(omega).solve(&lcp, None).unwrap();
         assert!(rel_diff(l.z(), p.z()) < 1e-9, "omega {omega}");
     }
 }

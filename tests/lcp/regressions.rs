@@ -273,11 +273,7 @@ fn frictional_lcps_with_roundoff_rt_agree_with_block_pgs() {
                 assert!((cl.slip[j] - exact_slip).abs() <= 1e-12 * sl, "case {case}");
             }
         }
-        match Pgs::new()
-            .with_max_iterations(2000)
-            .unwrap()
-            .solve(lcp, None)
-        {
+        match Pgs::new().with_max_iterations(2000).solve(lcp, None) {
             Ok(p) => {
                 assert_solves(lcp, &p, 1e-10);
                 let mut cp = ContactSolution::default();

@@ -68,7 +68,6 @@ fn murty_12_solves_with_a_raised_limit() {
     ));
     let s = Lemke::new()
         .with_pivot_limit(Some(1 << 13))
-        .unwrap()
         .solve(&lcp, None)
         .unwrap();
     eprintln!("murty 12: {} pivots", s.pivots());

@@ -13,21 +13,22 @@
 //! (`factor.rs`); and the conventions of the dense workspaces
 //! (`storage.rs`).
 //!
-//! The files import one another along a DAG (an arrow: "imports"); no
-//! file imports this one or one that imports it:
+//! The files import one another along a DAG, in layers: a file imports
+//! only files of the layers below its own, and no file imports this one.
 //!
 //! ```text
-//! mod.rs -> work.rs -> verify.rs -> block_basis.rs -> path.rs -> ratio.rs
-//!                   \-> tableau.rs --/       |   \        \----> scaling.rs
-//!                                            |    \-> storage.rs
-//!                                            \------> factor.rs
+//! mod.rs                                   (the solver, its attempts)
+//! work.rs                                  (the runs, the repair)
+//! verify.rs                                (the verification)
+//! tableau.rs, block_basis.rs               (the representations)
+//! path.rs                                  (the path)
+//! ratio.rs, scaling.rs, factor.rs, storage.rs   (leaves)
 //! ```
 //!
 //! In full: `path` uses `ratio`, `scaling`, `factor`; `tableau` and
 //! `block_basis` use `path`, `ratio`, `scaling`, `factor`, `storage`;
 //! `verify` uses `block_basis`, `path`, `scaling`, `factor`; `work` uses
-//! all of these; `mod.rs` uses `work`, `path`, `ratio`, `block_basis`.
-//! `ratio`, `scaling`, `factor` and `storage` are leaves.
+//! all of these but `storage`; `mod.rs` uses `work`, `path`, `ratio`, `block_basis`.
 
 mod block_basis;
 mod factor;
@@ -75,7 +76,11 @@ pub enum LemkeVariant {
 /// [residual](super::residual) (default `1e-9`), the relative pivot and
 /// degeneracy tolerances (both `1e-11` by default), the basis
 /// representation ([`LemkeVariant`]) and whether failed runs are retried
-/// ([`with_retry`](Self::with_retry)).
+/// ([`with_retry`](Self::with_retry)). Each `with_*` returns the solver
+/// and never fails; every setting has a getter of its bare name, and the
+/// values are checked by [`check_settings`](LcpSolver::check_settings) and
+/// at the start of every solve ([`LcpError::InvalidParameter`], which names
+/// the setting and its value).
 ///
 /// The solver keeps its workspace between calls; it allocates only when a
 /// problem is larger than every problem it has been
@@ -159,13 +164,13 @@ impl fmt::Debug for Lemke {
     }
 }
 
-fn check_tolerance(name: &str, tol: f64) -> Result<f64, LcpError> {
-    if tol.is_finite() && tol > 0.0 && tol < 1.0 {
-        Ok(tol)
+/// `Ok` if `value` is a tolerance, finite and in `(0, 1)`; else the error
+/// that names the setting.
+fn check_tolerance(name: &'static str, value: f64) -> Result<(), LcpError> {
+    if value.is_finite() && value > 0.0 && value < 1.0 {
+        Ok(())
     } else {
-        Err(LcpError::InvalidParameter {
-            reason: format!("{name} must be in (0, 1), got {tol}"),
-        })
+        Err(LcpError::InvalidParameter { name, value })
     }
 }
 
@@ -178,19 +183,14 @@ impl Lemke {
     /// Use the covering vector `d` (in the units of `q`; every entry finite
     /// and positive; its length must match the problems solved).
     ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] if an entry is not finite and positive.
-    pub fn with_covering_vector(mut self, d: Vec<f64>) -> Result<Self, LcpError> {
-        if let Some(i) = d.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(LcpError::InvalidParameter {
-                reason: format!(
-                    "covering vector entries must be finite and positive, d[{i}] = {}",
-                    d[i]
-                ),
-            });
-        }
+    /// The entries are checked by [`check_settings`](LcpSolver::check_settings)
+    /// and by every solve ([`LcpError::InvalidParameter`] with
+    /// `name = "Lemke::covering_vector"` and the first entry that is not
+    /// finite and positive); the length by every solve
+    /// ([`LcpError::InvalidProblem`]).
+    pub fn with_covering_vector(mut self, d: Vec<f64>) -> Self {
         self.covering = Some(d);
-        Ok(self)
+        self
     }
 
     /// Use the default covering vector (all ones in the equilibrated problem).
@@ -199,58 +199,63 @@ impl Lemke {
         self
     }
 
-    /// Stop with [`LcpError::PivotLimit`] after `limit` pivots (`None`: the
-    /// default `max(1000, 50 n)`). The limit applies to each attempt; a
-    /// problem with `q >= 0`, or a warm start whose basis solves the new
-    /// problem, needs no pivot.
+    /// Bound the pivots of each run of Lemke's method by `limit` (`None`:
+    /// the default `max(1000, 50 n)` for a problem of dimension `n`, see
+    /// [`pivot_limit_for`](Self::pivot_limit_for)).
     ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] for `Some(0)`: every problem that
-    /// needs a pivot would fail (as [`Pgs::with_max_iterations`](super::Pgs::with_max_iterations)
-    /// refuses 0 sweeps).
-    pub fn with_pivot_limit(mut self, limit: Option<usize>) -> Result<Self, LcpError> {
-        if limit == Some(0) {
-            return Err(LcpError::InvalidParameter {
-                reason: "the pivot limit must be at least 1 (None: the default \
-                         max(1000, 50 n))"
-                    .into(),
-            });
-        }
+    /// A run is either the pivoting from a warm start's basis (see
+    /// [`with_warm_pivoting`](Self::with_warm_pivoting)) or one attempt from
+    /// the cold start together with the repairs of its terminal basis,
+    /// which share what is left of its limit. A cold attempt that reaches
+    /// the limit ends the solve with [`LcpError::PivotLimit`]: the limit is
+    /// final, and the remaining attempts of [`with_retry`](Self::with_retry)
+    /// are not made (each would start over with as many pivots to make). A
+    /// warm-start run that reaches it falls back to the cold start, as on
+    /// any other failure of that run. The pivots reported (in the solution
+    /// or in the error) are the total over all runs, so they exceed the
+    /// limit when an earlier attempt ended on a ray or in a basis that
+    /// failed verification. A problem with `q >= 0`, or a warm start whose
+    /// basis solves the new problem, needs no pivot.
+    ///
+    /// `Some(0)` is refused by [`check_settings`](LcpSolver::check_settings)
+    /// and by every solve ([`LcpError::InvalidParameter`] with
+    /// `name = "Lemke::pivot_limit"`): every problem that needs a pivot
+    /// would fail.
+    pub fn with_pivot_limit(mut self, limit: Option<usize>) -> Self {
         self.pivot_limit = limit;
-        Ok(self)
+        self
     }
 
     /// The largest [residual](super::residual) accepted as a solution
-    /// (default `1e-9`).
-    ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
-    pub fn with_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
-        self.tolerance = check_tolerance("tolerance", tol)?;
-        Ok(self)
+    /// (default `1e-9`). Must be finite and in `(0, 1)`
+    /// ([`LcpError::InvalidParameter`] with `name = "Lemke::tolerance"`
+    /// from [`check_settings`](LcpSolver::check_settings) and every solve).
+    pub fn with_tolerance(mut self, tol: f64) -> Self {
+        self.tolerance = tol;
+        self
     }
 
     /// An entry `d_i` of the entering column takes part in the ratio test
     /// only if `d_i > tol * sum_k |terms of d_i|` (the magnitudes of the
     /// products that were added up to compute `d_i`; default `1e-11`).
-    ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
-    pub fn with_pivot_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
-        self.pivot_tolerance = check_tolerance("pivot tolerance", tol)?;
-        Ok(self)
+    /// Must be finite and in `(0, 1)` ([`LcpError::InvalidParameter`] with
+    /// `name = "Lemke::pivot_tolerance"` from
+    /// [`check_settings`](LcpSolver::check_settings) and every solve).
+    pub fn with_pivot_tolerance(mut self, tol: f64) -> Self {
+        self.pivot_tolerance = tol;
+        self
     }
 
     /// Rows whose ratio `x_i / d_i` is within a relative `tol` of the
     /// minimum tie in the ratio test and are separated by the
     /// lexicographic rule (default `1e-11`); the tied rows that do not
     /// leave are set to exactly zero, so the degeneracy stays exact.
-    ///
-    /// # Errors
-    /// [`LcpError::InvalidParameter`] unless `0 < tol < 1`.
-    pub fn with_degeneracy_tolerance(mut self, tol: f64) -> Result<Self, LcpError> {
-        self.degeneracy_tolerance = check_tolerance("degeneracy tolerance", tol)?;
-        Ok(self)
+    /// Must be finite and in `(0, 1)` ([`LcpError::InvalidParameter`] with
+    /// `name = "Lemke::degeneracy_tolerance"` from
+    /// [`check_settings`](LcpSolver::check_settings) and every solve).
+    pub fn with_degeneracy_tolerance(mut self, tol: f64) -> Self {
+        self.degeneracy_tolerance = tol;
+        self
     }
 
     /// Choose the basis representation (default [`LemkeVariant::Basis`]).
@@ -266,7 +271,9 @@ impl Lemke {
     /// problem; last, these runs again with every nonzero entry of a column
     /// of the basis inverse counted as a pivot candidate (for entries that
     /// span hundreds of orders of magnitude; see `docs/lcp.md`) (default
-    /// `true`). The reported pivot count is the total over all runs.
+    /// `true`). The reported pivot count is the total over all runs; a run
+    /// that reaches the [pivot limit](Self::with_pivot_limit) is not
+    /// retried.
     pub fn with_retry(mut self, retry: bool) -> Self {
         self.retry = retry;
         self
@@ -288,8 +295,13 @@ impl Lemke {
         self.covering.as_deref()
     }
 
-    /// The pivot limit for a problem of dimension `n`.
-    pub fn pivot_limit(&self, n: usize) -> usize {
+    /// The pivot limit as set (`None`: the default, `max(1000, 50 n)`).
+    pub fn pivot_limit(&self) -> Option<usize> {
+        self.pivot_limit
+    }
+
+    /// The pivot limit applied to an LCP of dimension `n`.
+    pub fn pivot_limit_for(&self, n: usize) -> usize {
         self.pivot_limit
             .unwrap_or_else(|| 1000usize.max(n.saturating_mul(50)))
     }
@@ -299,9 +311,29 @@ impl Lemke {
         self.tolerance
     }
 
+    /// The relative pivot tolerance of the ratio test.
+    pub fn pivot_tolerance(&self) -> f64 {
+        self.pivot_tolerance
+    }
+
+    /// The relative degeneracy tolerance of the ratio test.
+    pub fn degeneracy_tolerance(&self) -> f64 {
+        self.degeneracy_tolerance
+    }
+
     /// The basis representation.
     pub fn variant(&self) -> LemkeVariant {
         self.variant
+    }
+
+    /// Whether failed runs are retried.
+    pub fn retry(&self) -> bool {
+        self.retry
+    }
+
+    /// Whether a warm start pivots from the previous basis.
+    pub fn warm_pivoting(&self) -> bool {
+        self.warm_pivoting
     }
 }
 
@@ -324,12 +356,40 @@ impl LcpSolver for Lemke {
         "lemke"
     }
 
+    /// Every setting in its range: the three tolerances finite and in
+    /// `(0, 1)`, the pivot limit not `Some(0)`, the covering vector's
+    /// entries finite and positive.
+    fn check_settings(&self) -> Result<(), LcpError> {
+        check_tolerance("Lemke::tolerance", self.tolerance)?;
+        check_tolerance("Lemke::pivot_tolerance", self.pivot_tolerance)?;
+        check_tolerance("Lemke::degeneracy_tolerance", self.degeneracy_tolerance)?;
+        if self.pivot_limit == Some(0) {
+            return Err(LcpError::InvalidParameter {
+                name: "Lemke::pivot_limit",
+                value: 0.0,
+            });
+        }
+        if let Some(&value) = self
+            .covering
+            .iter()
+            .flatten()
+            .find(|v| !(v.is_finite() && **v > 0.0))
+        {
+            return Err(LcpError::InvalidParameter {
+                name: "Lemke::covering_vector",
+                value,
+            });
+        }
+        Ok(())
+    }
+
     fn solve_into(
         &mut self,
         lcp: &Lcp,
         solution: &mut LcpSolution,
         warm_start: bool,
     ) -> Result<(), LcpError> {
+        self.check_settings()?;
         let n = lcp.dim();
         if let Some(c) = &self.covering {
             if c.len() != n {
@@ -341,7 +401,7 @@ impl LcpSolver for Lemke {
                 });
             }
         }
-        let limit = self.pivot_limit(n);
+        let limit = self.pivot_limit_for(n);
         let w = &mut self.work;
         w.reserve(n);
         w.factor.factorizations = 0;
@@ -525,11 +585,7 @@ impl LcpSolver for Lemke {
                 tolerance: tol,
                 detail: "Lemke's method terminated but the solution failed verification".into(),
             },
-            Failure::Singular { pivots, residual } => LcpError::Unverified {
-                residual,
-                tolerance: tol,
-                detail: format!("the basis became numerically singular after {pivots} pivots"),
-            },
+            Failure::Singular { pivots, residual } => LcpError::SingularBasis { pivots, residual },
         })
     }
 }
