@@ -139,6 +139,10 @@
 //! documentation, "(eq. N)", refer to the paper as corrected in
 //! [`docs::theory`].
 
+// Memory safety is the compiler's: the dense kernels reach AVX2 + FMA
+// through pulp's safe dispatch (src/kernels.rs), and nothing else needs
+// `unsafe`.
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 // Finite-element and LCP code is index arithmetic on several arrays at once
 // (entry `2a + i` of an element matrix couples to `2b + j`; row `i` of a

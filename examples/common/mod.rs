@@ -11,4 +11,7 @@
 
 pub mod hertz;
 pub mod model;
-pub mod plot;
+/// The figures, from the unpublished workspace member `figures/`
+/// (`contact2d-figures`), so that the published crate ships no plotting
+/// code and no font.
+pub use contact2d_figures as plot;

@@ -1,13 +1,19 @@
-//! Figures for the examples (line charts, contact-status maps, deformed
-//! meshes), each written as `<stem>.svg` and `<stem>.png` with plotters.
-//! Legends sit in a band outside the data, so they never hide it; mesh
-//! panels are true scale and share one colour bar.
+//! Figures for the examples of contact2d (line charts, contact-status
+//! maps, deformed meshes), each written as `<stem>.svg` and `<stem>.png`
+//! with plotters. Legends sit in a band outside the data, so they never
+//! hide it; mesh panels are true scale and share one colour bar.
 //!
-//! Text uses the embedded DejaVu Sans (`DejaVuSans.ttf` beside this file,
-//! licence in `DejaVuSans-LICENSE.txt`) so that figures look the same on
-//! every machine. plotters' bitmap backend neither anti-aliases lines nor
+//! An unpublished member of the workspace (`publish = false`): the
+//! examples reach it as a path-only dev-dependency of contact2d, so the
+//! published crate carries neither this code, nor plotters, nor the font.
+//!
+//! Text uses the embedded DejaVu Sans (`fonts/DejaVuSans.ttf` in this
+//! crate, licence in `fonts/DejaVuSans-LICENSE.txt`) so that figures look
+//! the same on every machine. plotters' bitmap backend neither anti-aliases lines nor
 //! places glyphs between pixels, so the PNG is drawn at [`SUPERSAMPLE`]
 //! times its size and averaged down. Invalid input is an error, not a panic.
+
+#![forbid(unsafe_code)]
 
 use std::error::Error;
 use std::path::{Path, PathBuf};
@@ -59,7 +65,7 @@ fn status_legend(sample: Sample) -> Vec<(&'static str, RGBColor, Sample)> {
 }
 
 const FAMILY: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("DejaVuSans.ttf");
+static FONT_BYTES: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
 const TITLE_PX: f64 = 22.0;
 const LABEL_PX: f64 = 17.0;
 const TICK_PX: f64 = 14.0;
