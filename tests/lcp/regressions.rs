@@ -240,11 +240,14 @@ fn frictional_lcps_with_roundoff_rt_agree_with_block_pgs() {
             let sol = match solver.solve(lcp, None) {
                 Ok(sol) => sol,
                 // Without retry, a single run may still fail (about 1 in
-                // 5000 of these problems, on a ray or unverified, never
-                // with a wrong Ok); the retries then solve it.
-                Err(LcpError::RayTermination { .. } | LcpError::Unverified { .. })
-                    if label.ends_with("retry false") =>
-                {
+                // 5000 of these problems, on a ray, in a singular basis or
+                // unverified, never with a wrong Ok); the retries then
+                // solve it.
+                Err(
+                    LcpError::RayTermination { .. }
+                    | LcpError::SingularBasis { .. }
+                    | LcpError::Unverified { .. },
+                ) if label.ends_with("retry false") => {
                     failed += 1;
                     continue;
                 }
