@@ -9,9 +9,10 @@
 //!
 //! Text uses the embedded DejaVu Sans (`fonts/DejaVuSans.ttf` in this
 //! crate, licence in `fonts/DejaVuSans-LICENSE.txt`) so that figures look
-//! the same on every machine. plotters' bitmap backend neither anti-aliases lines nor
-//! places glyphs between pixels, so the PNG is drawn at `SUPERSAMPLE`
-//! times its size and averaged down. Invalid input is an error, not a panic.
+//! the same on every machine. plotters' bitmap backend neither
+//! anti-aliases lines nor places glyphs between pixels, so the PNG is
+//! drawn at `SUPERSAMPLE` times its size and averaged down. Invalid input
+//! is an error, not a panic.
 
 #![forbid(unsafe_code)]
 
