@@ -422,7 +422,13 @@ impl DynamicContactProblemBuilder {
             adjust_initial_penetration,
             start_from_equilibrium,
         } = self;
-        let (mut bodies, dt) = setup::checked_bodies(bodies, rayleigh_damping, time_step, gravity)?;
+        let (mut bodies, dt) = setup::checked_bodies(
+            bodies,
+            rayleigh_damping,
+            time_step,
+            gravity,
+            solver.as_deref(),
+        )?;
         let requests = setup::Requests {
             obstacles: &obstacles,
             pairs: &pairs,

@@ -13,16 +13,18 @@ use super::{
 use crate::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
 use crate::contact::{ContactSet, Counterpart, Obstacle};
 use crate::integrator::{IntegratorError, RayleighDamping};
+use crate::lcp::LcpSolver;
 use crate::Error;
 
 /// The bodies with the builder's Rayleigh damping given to those that have
-/// none of their own, each checked; the time step and the builder's
-/// gravity checked.
+/// none of their own, each checked; the time step, the builder's gravity
+/// and the solver's settings ([`LcpSolver::check_settings`]) checked.
 pub(super) fn checked_bodies(
     bodies: Vec<Body>,
     rayleigh_damping: Option<[f64; 2]>,
     time_step: Option<f64>,
     gravity: Option<[f64; 2]>,
+    solver: Option<&dyn LcpSolver>,
 ) -> Result<(Vec<Body>, f64), Error> {
     let bodies: Vec<Body> = bodies
         .into_iter()
@@ -49,6 +51,9 @@ pub(super) fn checked_bodies(
             }
             .into());
         }
+    }
+    if let Some(solver) = solver {
+        solver.check_settings()?;
     }
     Ok((bodies, dt))
 }

@@ -511,3 +511,30 @@ fn friction_at_the_limit_sticks_in_dynamics_and_statics() {
         assert!((a - b).abs() <= 1e-9 * scale, "{a:e} against {b:e}");
     }
 }
+
+/// A solver setting out of range is refused when the problem is built,
+/// naming the setting, not at the first step that solves an LCP.
+#[test]
+fn solver_settings_are_checked_at_build() {
+    let error = build(|b| {
+        b.body(plate_body())
+            .with_solver(Lemke::new().with_tolerance(-1.0))
+    })
+    .unwrap_err();
+    assert!(
+        matches!(
+            error,
+            Error::Lcp(contact2d::lcp::LcpError::InvalidParameter {
+                name: "Lemke::tolerance",
+                ..
+            })
+        ),
+        "{error:?}"
+    );
+    let error = build(|b| {
+        b.body(plate_body())
+            .with_solver(Pgs::new().with_max_iterations(0))
+    })
+    .unwrap_err();
+    assert!(error.to_string().contains("Pgs::max_iterations"), "{error}");
+}
