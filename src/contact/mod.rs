@@ -285,9 +285,12 @@ pub struct ContactSet {
     /// changes them (a clone shares it, having the same rows), so that the
     /// operators derived from the rows know when to be rebuilt.
     rows_version: u64,
+    /// See [`ContactSet::identity`].
+    identity: u64,
 }
 
-/// A value never handed out before, for [`ContactSet::rows_version`].
+/// A value never handed out before, for [`ContactSet::rows_version`] and
+/// [`ContactSet::identity`].
 fn next_rows_version() -> u64 {
     use std::sync::atomic::{AtomicU64, Ordering};
     static NEXT: AtomicU64 = AtomicU64::new(1);
@@ -519,6 +522,7 @@ impl ContactSet {
             previous_rows_version: version,
             updated_once: false,
             rows_version: version,
+            identity: next_rows_version(),
         })
     }
 
@@ -664,6 +668,14 @@ impl ContactSet {
     /// current while the version it was built for is.
     pub fn rows_version(&self) -> u64 {
         self.rows_version
+    }
+
+    /// Identifies this set among all built (a clone shares it: the same
+    /// pairs on the same degrees of freedom), so that an
+    /// [`Integrator`](crate::integrator::Integrator) refuses a set other
+    /// than the one whose pairs it prepared its operators for.
+    pub fn identity(&self) -> u64 {
+        self.identity
     }
 
     /// Number of pairs.

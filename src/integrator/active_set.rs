@@ -24,7 +24,7 @@ enum Solve {
 
 /// The pairs of the LCP being solved, the LCP restricted to them, and its
 /// solution.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct ActiveSet {
     /// The pairs of the LCP being solved, ascending, and a mask of them.
     active: Vec<usize>,

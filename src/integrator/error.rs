@@ -181,6 +181,21 @@ pub enum StepError {
         /// The number of free degrees of freedom.
         expected: usize,
     },
+    /// The contact set given to [`Integrator::step`](super::Integrator::step)
+    /// is not the one the integrator was built with (nor a clone of it):
+    /// its operators `Q`, `W`, `H` and the contact degrees of freedom
+    /// belong to that set's pairs. The step was not taken.
+    #[error("step {step} (from t = {time:.6e}) failed: the contact set given (identity {found}) is not the one the integrator was built with (identity {expected}): pass the same set (or a clone of it) at every step")]
+    ForeignContactSet {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The [`ContactSet::identity`](crate::contact::ContactSet::identity) of the set given.
+        found: u64,
+        /// That of the set the integrator was built with.
+        expected: u64,
+    },
     /// A load returned a value that is not finite.
     #[error("step {step} (from t = {time:.6e}) failed: the load at t = {load_time:.6e} is {value} at body {body}, node {node}, {} component (global DOF {dof})", component_name(*.component))]
     NonFiniteLoad {
@@ -254,7 +269,8 @@ impl StepError {
             | StepError::NonFiniteState { step, .. }
             | StepError::InvalidSolution { step, .. }
             | StepError::NonFiniteLoad { step, .. }
-            | StepError::LoadLength { step, .. } => *step,
+            | StepError::LoadLength { step, .. }
+            | StepError::ForeignContactSet { step, .. } => *step,
         }
     }
 
@@ -267,7 +283,8 @@ impl StepError {
             | StepError::NonFiniteState { time, .. }
             | StepError::InvalidSolution { time, .. }
             | StepError::NonFiniteLoad { time, .. }
-            | StepError::LoadLength { time, .. } => *time,
+            | StepError::LoadLength { time, .. }
+            | StepError::ForeignContactSet { time, .. } => *time,
         }
     }
 

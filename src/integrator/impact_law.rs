@@ -32,7 +32,7 @@ use super::impulse::ImpulseInputs;
 use super::{IntegratorError, StepOutcome};
 
 /// The LCP of the complementarity impact law, kept across steps.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct ComplementarityImpulses {
     /// The pairs in contact after the first LCP, ascending.
     in_contact: Vec<usize>,
@@ -51,7 +51,27 @@ pub(crate) struct ComplementarityImpulses {
     /// it switch between two matrices twice a step, which discards what it
     /// keeps of the contact LCP's (its scaling and polished factor) and
     /// allocates.
-    solver: Lemke,
+    solver: ImpulseSolver,
+}
+
+/// The impulse LCP's own [`Lemke`], copied with what it keeps between
+/// solves ([`LcpSolver::save_state`]), so that a checkpoint's copy
+/// repeats its solves bit for bit.
+#[derive(Debug, Default)]
+struct ImpulseSolver(Lemke);
+
+impl Clone for ImpulseSolver {
+    fn clone(&self) -> Self {
+        let mut copy = ImpulseSolver::default();
+        copy.clone_from(self);
+        copy
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        if let Some(state) = source.0.save_state() {
+            self.0.restore_state(&state);
+        }
+    }
 }
 
 impl ComplementarityImpulses {
@@ -67,7 +87,7 @@ impl ComplementarityImpulses {
             matrix_current: false,
             solution: LcpSolution::new(),
             impulses: ContactSolution::default(),
-            solver: Lemke::default(),
+            solver: ImpulseSolver::default(),
         };
         if nc > 0 {
             let zeros = vec![0.0; 2 * nc];
@@ -81,7 +101,7 @@ impl ComplementarityImpulses {
                     })?;
             this.lcp = Some(lcp);
             this.solution.reserve(3 * nc);
-            this.solver.reserve(3 * nc);
+            this.solver.0.reserve(3 * nc);
             let s = &mut this.impulses;
             for v in [
                 &mut s.normal_force,
@@ -179,7 +199,7 @@ impl ComplementarityImpulses {
             self.assembled.clone_from(&self.in_contact);
             self.matrix_current = true;
         }
-        let solver = &mut self.solver;
+        let solver = &mut self.solver.0;
         solver
             .solve_into(lcp.lcp(), &mut self.solution, warm_start)
             .map_err(|source| Failure::Lcp {

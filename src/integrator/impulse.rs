@@ -67,7 +67,7 @@ pub(crate) struct ImpulseInputs<'a> {
 
 /// The impact correction of a step: eqs. 65-67 for the pairs in contact,
 /// solved with the kept [`ImpulseSystem`].
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct Impulses {
     /// The pairs in contact after the first LCP.
     in_contact: Vec<usize>,
@@ -228,7 +228,7 @@ pub(crate) enum PairClass {
 }
 
 /// The factored impulse system and its low-rank correction.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct ImpulseSystem {
     nc: usize,
     /// The factor of `A0`, valid for `base` when `factored`.

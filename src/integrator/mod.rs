@@ -156,17 +156,20 @@
 mod active_set;
 mod damping;
 mod error;
+mod formed_on_request;
 mod free_motion;
 mod impact_law;
 mod impulse;
 mod operators;
 mod pair_operators;
 mod parameters;
-pub(crate) mod state;
+mod state;
 mod step;
 
 pub(crate) use damping::check_coefficients as check_rayleigh_coefficients;
 pub use damping::RayleighDamping;
 pub use error::{IntegratorError, NonFiniteEntry, StepError};
+pub(crate) use formed_on_request::FormedOnRequest;
 pub use parameters::{Factorization, ImpactCorrection, KimKwak};
+pub(crate) use step::SavedIntegrator;
 pub use step::{Integrator, StepOutcome};

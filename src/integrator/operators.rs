@@ -159,6 +159,17 @@ impl Operators {
         self.rows_version = contact.rows_version();
         true
     }
+
+    /// Make `Q`, `W`, `H` those of `contact`'s rows if they are not (after
+    /// going back to a checkpoint): formed afresh, which gives the values
+    /// any sequence of partial rebuilds gives.
+    pub(crate) fn rebuild_for(&mut self, contact: &ContactSet, params: &KimKwak, dt: f64) {
+        if contact.rows_version() != self.rows_version {
+            self.pairs
+                .recompute(contact, &self.blocks, params, dt, self.damping.as_ref());
+            self.rows_version = contact.rows_version();
+        }
+    }
 }
 
 /// Before `M*` is formed and factored: `K` and `M` finite, and `2/dt^2 M`

@@ -3,7 +3,7 @@
 //! `K U`, `M V` (and `K V`) the next step needs, and the storage of the end
 //! of the step being computed (solution procedure, step 4).
 
-use std::cell::{Cell, OnceCell, RefCell};
+use std::cell::RefCell;
 
 use faer::Mat;
 
@@ -12,6 +12,7 @@ use crate::contact::ContactSet;
 use crate::linalg::ContactOrderedCholesky;
 
 use super::damping::Damping;
+use super::formed_on_request::FormedOnRequest;
 use super::operators::MassInverse;
 use super::{KimKwak, NonFiniteEntry, StepOutcome};
 
@@ -20,80 +21,6 @@ use super::{KimKwak, NonFiniteEntry, StepOutcome};
 /// the updates save one of the two or three sparse products per step, and
 /// the recomputation keeps their round-off from accumulating over long runs.
 const EXACT_PRODUCTS_INTERVAL: usize = 64;
-
-/// A vector formed on the first request after it was forgotten, and kept
-/// until it is forgotten again, in storage reused from one forming to the
-/// next (so that forming it does not allocate). Used for the velocity of
-/// the lazy representation and for the velocity a
-/// [`Simulation`](crate::problem::Simulation) scatters to all DOFs.
-pub(crate) struct FormedOnRequest {
-    formed: OnceCell<Vec<f64>>,
-    /// The storage of `formed` between uses.
-    spare: Cell<Vec<f64>>,
-}
-
-impl FormedOnRequest {
-    /// Not formed yet, with storage for `len` values.
-    pub(crate) fn with_capacity(len: usize) -> FormedOnRequest {
-        FormedOnRequest {
-            formed: OnceCell::new(),
-            spare: Cell::new(Vec::with_capacity(len)),
-        }
-    }
-
-    /// Formed already, as `values`.
-    pub(crate) fn formed(values: Vec<f64>) -> FormedOnRequest {
-        FormedOnRequest {
-            formed: OnceCell::from(values),
-            spare: Cell::new(Vec::new()),
-        }
-    }
-
-    /// The vector, formed now by `form` (which sizes and fills the storage
-    /// it is given) if it was forgotten.
-    pub(crate) fn get_or_form(&self, form: impl FnOnce(&mut Vec<f64>)) -> &[f64] {
-        self.formed.get_or_init(|| {
-            let mut values = self.spare.take();
-            form(&mut values);
-            values
-        })
-    }
-
-    /// Forget the vector (what it was formed from changed), keeping its
-    /// storage.
-    pub(crate) fn forget(&mut self) {
-        if let Some(values) = self.formed.take() {
-            self.spare.set(values);
-        }
-    }
-
-    /// The vector, if formed, handed over (it is forgotten).
-    pub(crate) fn take(&mut self) -> Option<Vec<f64>> {
-        self.formed.take()
-    }
-
-    /// Storage to form the vector in next time.
-    pub(crate) fn keep_storage(&mut self, storage: Vec<f64>) {
-        self.spare.set(storage);
-    }
-
-    /// Formed as a copy of `values` (in the kept storage).
-    pub(crate) fn set(&mut self, values: &[f64]) {
-        self.forget();
-        let mut storage = self.spare.take();
-        storage.clear();
-        storage.extend_from_slice(values);
-        self.formed = OnceCell::from(storage);
-    }
-}
-
-impl std::fmt::Debug for FormedOnRequest {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FormedOnRequest")
-            .field("formed", &self.formed.get().is_some())
-            .finish()
-    }
-}
 
 /// The velocity `V`, or, with the lazy representation, `W` and `p` in
 /// `V = W - M^-1 E_c p` (`p` on the contact DOFs).
@@ -193,6 +120,37 @@ impl Velocity {
             energy -= dot(&self.pending_impulse, &self.end_contact_velocity);
         }
         0.5 * energy
+    }
+}
+
+/// What the next steps read of a [`State`]: the state itself in the
+/// representation the steps keep it in (`W` and `p` for the lazy
+/// velocity, and whether `V` was formed from them), the products updated
+/// from step to step and the count of steps since they were formed
+/// exactly. Restoring it makes the next steps those that followed it, bit
+/// for bit (recomputing the products instead would not: the updates and
+/// the products differ in round-off).
+#[derive(Clone, Debug)]
+pub(crate) struct SavedState {
+    step_count: usize,
+    displacement: Vec<f64>,
+    velocity_base: Vec<f64>,
+    pending: bool,
+    pending_impulse: Vec<f64>,
+    end_contact_velocity: Vec<f64>,
+    /// Whether `V` had been formed from `W` and `p` (the next step then
+    /// continues from it, see [`Velocity::settle`]).
+    velocity_formed: bool,
+    stiffness_displacement: Vec<f64>,
+    mass_velocity: Vec<f64>,
+    stiffness_velocity: Vec<f64>,
+    steps_since_exact_products: usize,
+}
+
+impl SavedState {
+    /// The step count saved.
+    pub(crate) fn step_count(&self) -> usize {
+        self.step_count
     }
 }
 
@@ -341,6 +299,46 @@ impl State {
         self.displacement.copy_from_slice(displacement);
         self.velocity.set(velocity);
         self.exact_products(matrices);
+    }
+
+    /// Everything the next steps read, without forming anything.
+    pub(crate) fn save(&self) -> SavedState {
+        let v = &self.velocity;
+        SavedState {
+            step_count: self.step_count,
+            displacement: self.displacement.clone(),
+            velocity_base: v.base.clone(),
+            pending: v.pending,
+            pending_impulse: v.pending_impulse.clone(),
+            end_contact_velocity: v.end_contact_velocity.clone(),
+            velocity_formed: v.pending && v.formed.is_formed(),
+            stiffness_displacement: self.stiffness_displacement.clone(),
+            mass_velocity: self.mass_velocity.clone(),
+            stiffness_velocity: self.stiffness_velocity.clone(),
+            steps_since_exact_products: self.steps_since_exact_products,
+        }
+    }
+
+    /// Go back to `saved` (of this state); returns whether the velocity
+    /// had been formed (the caller forms it again: the next step continues
+    /// from it).
+    pub(crate) fn restore(&mut self, saved: &SavedState) -> bool {
+        self.step_count = saved.step_count;
+        self.displacement.copy_from_slice(&saved.displacement);
+        let v = &mut self.velocity;
+        v.base.copy_from_slice(&saved.velocity_base);
+        v.pending = saved.pending;
+        v.pending_impulse.copy_from_slice(&saved.pending_impulse);
+        v.end_contact_velocity
+            .copy_from_slice(&saved.end_contact_velocity);
+        v.formed.forget();
+        self.stiffness_displacement
+            .copy_from_slice(&saved.stiffness_displacement);
+        self.mass_velocity.copy_from_slice(&saved.mass_velocity);
+        self.stiffness_velocity
+            .copy_from_slice(&saved.stiffness_velocity);
+        self.steps_since_exact_products = saved.steps_since_exact_products;
+        saved.velocity_formed
     }
 
     /// At the start of a step: continue from a velocity formed on request.

@@ -15,7 +15,7 @@ use super::free_motion::FreeMotion;
 use super::impact_law::ComplementarityImpulses;
 use super::impulse::{ImpulseInputs, Impulses};
 use super::operators::Operators;
-use super::state::{dot, State};
+use super::state::{dot, SavedState, State};
 use super::{
     Factorization, ImpactCorrection, IntegratorError, KimKwak, RayleighDamping, StepError,
 };
@@ -108,6 +108,11 @@ impl StepOutcome {
 /// it.
 #[derive(Debug)]
 pub struct Integrator {
+    /// Identifies this integrator among all, for the checkpoints of its
+    /// state ([`Integrator::save`]).
+    identity: u64,
+    /// The [`ContactSet::identity`] of the set it was built with.
+    contact_identity: u64,
     params: KimKwak,
     dt: f64,
     matrices: SystemMatrices,
@@ -222,6 +227,8 @@ impl Integrator {
         let active_set = ActiveSet::new(nc, &operators.pairs.q)?;
         let complementarity = ComplementarityImpulses::new(nc, &operators.pairs.w)?;
         Ok(Integrator {
+            identity: next_identity(),
+            contact_identity: contact.identity(),
             params,
             dt,
             prescribed_energy,
@@ -321,6 +328,39 @@ impl Integrator {
         Ok(())
     }
 
+    /// Everything the next steps depend on besides the matrices, which
+    /// never change: the state as the steps keep it (see
+    /// [`SavedState`]), the pair filter's memory of the contact episode,
+    /// the LCPs as last assembled with their warm starts, and the impulse
+    /// system's kept factor. The contact operators `Q`, `W`, `H` are not
+    /// saved: [`restore`](Self::restore) forms them again from the contact
+    /// rows (the same sums, so the same values).
+    pub(crate) fn save(&self) -> SavedIntegrator {
+        SavedIntegrator {
+            integrator: self.identity,
+            state: self.state.save(),
+            active_set: self.active_set.clone(),
+            impulses: self.impulses.clone(),
+            complementarity: self.complementarity.clone(),
+        }
+    }
+
+    /// Go back to `saved` (of this integrator: see
+    /// [`SavedIntegrator::is_of`]), with `contact` the contact set as it
+    /// was then (its rows are those the saved LCPs were assembled from).
+    pub(crate) fn restore(&mut self, saved: &SavedIntegrator, contact: &ContactSet) {
+        debug_assert!(saved.is_of(self));
+        if self.state.restore(&saved.state) {
+            // The velocity had been formed: form it again, as the next
+            // step continues from it.
+            self.velocity();
+        }
+        self.active_set.clone_from(&saved.active_set);
+        self.impulses.clone_from(&saved.impulses);
+        self.complementarity.clone_from(&saved.complementarity);
+        self.operators.rebuild_for(contact, &self.params, self.dt);
+    }
+
     /// The last LCP solved (after a step with impulses, the second one),
     /// for example to record the sequence of a run or to replay one with
     /// another solver; `None` before the first LCP.
@@ -383,10 +423,8 @@ impl Integrator {
     /// returned something that is not a solution, the impulse system is
     /// singular, or the new state is not finite; [`StepError::LoadLength`]
     /// if a load vector's length is not the number of free degrees of
-    /// freedom.
-    ///
-    /// # Panics
-    /// If `contact` is not the set the integrator was built with.
+    /// freedom; [`StepError::ForeignContactSet`] if `contact` is not the
+    /// set the integrator was built with (or a clone of it).
     pub fn step(
         &mut self,
         contact: &ContactSet,
@@ -396,6 +434,14 @@ impl Integrator {
         outcome: &mut StepOutcome,
     ) -> Result<(), StepError> {
         let (step, time) = (self.state.step_count + 1, self.time());
+        if contact.identity() != self.contact_identity {
+            return Err(StepError::ForeignContactSet {
+                step,
+                time,
+                found: contact.identity(),
+                expected: self.contact_identity,
+            });
+        }
         let expected = self.state.displacement.len();
         for (which, found) in [("start", load_start.len()), ("end", load_end.len())] {
             if found != expected {
@@ -601,4 +647,34 @@ fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {
     to.gap.clone_from(&from.gap);
     to.slip.clone_from(&from.slip);
     to.status.clone_from(&from.status);
+}
+
+/// A value never handed out before, for [`Integrator`]'s identity.
+fn next_identity() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// What [`Integrator::save`] saves.
+#[derive(Clone, Debug)]
+pub(crate) struct SavedIntegrator {
+    /// The identity of the integrator saved.
+    integrator: u64,
+    state: SavedState,
+    active_set: ActiveSet,
+    impulses: Impulses,
+    complementarity: ComplementarityImpulses,
+}
+
+impl SavedIntegrator {
+    /// Whether this is a state of `integrator`.
+    pub(crate) fn is_of(&self, integrator: &Integrator) -> bool {
+        self.integrator == integrator.identity
+    }
+
+    /// The step count saved.
+    pub(crate) fn step_count(&self) -> usize {
+        self.state.step_count()
+    }
 }

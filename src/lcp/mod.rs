@@ -262,6 +262,30 @@ pub enum LcpError {
     },
 }
 
+/// What an [`LcpSolver`] keeps between solves, saved by
+/// [`LcpSolver::save_state`] and given back to
+/// [`LcpSolver::restore_state`]; opaque, and shared by its clones.
+#[derive(Clone)]
+pub struct SolverState(std::sync::Arc<dyn std::any::Any + Send + Sync>);
+
+impl SolverState {
+    /// Wrap a solver's own state (for implementors of [`LcpSolver`]).
+    pub fn new<T: std::any::Any + Send + Sync>(state: T) -> SolverState {
+        SolverState(std::sync::Arc::new(state))
+    }
+
+    /// The state, if it is a `T`.
+    pub fn downcast_ref<T: std::any::Any>(&self) -> Option<&T> {
+        self.0.downcast_ref::<T>()
+    }
+}
+
+impl std::fmt::Debug for SolverState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SolverState").finish_non_exhaustive()
+    }
+}
+
 /// A solver for linear complementarity problems.
 ///
 /// The trait is object safe, so solvers can be chosen at run time and held
@@ -296,6 +320,28 @@ pub trait LcpSolver: std::fmt::Debug + Send {
     /// default does nothing.
     fn reserve(&mut self, dim: usize) {
         let _ = dim;
+    }
+
+    /// What this solver keeps from one solve to the next and later solves
+    /// depend on (beyond the [`LcpSolution`] they are warm started from),
+    /// to go back to with [`restore_state`](Self::restore_state): a
+    /// simulation's [`Checkpoint`](crate::problem::Checkpoint) holds it,
+    /// so that a run continued from the checkpoint repeats the solves that
+    /// followed it bit for bit. [`Lemke`] keeps its equilibration and
+    /// factors across solves of the same matrix and of its continuations.
+    /// `None` (the default): the solver keeps nothing a later result
+    /// depends on.
+    fn save_state(&self) -> Option<SolverState> {
+        None
+    }
+
+    /// Go back to a state [`save_state`](Self::save_state) of a solver of
+    /// the same type saved. Returns `false` (and changes nothing) if
+    /// `state` is not one this solver saves; the default keeps nothing and
+    /// returns `false`.
+    fn restore_state(&mut self, state: &SolverState) -> bool {
+        let _ = state;
+        false
     }
 
     /// Solve `lcp` into a new [`LcpSolution`] (allocates), optionally warm

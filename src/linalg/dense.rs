@@ -21,6 +21,35 @@ pub(crate) struct DenseLu {
     m: usize,
 }
 
+/// A copy with the same factor (and scratch of the same size, so that the
+/// copy solves and factors without allocating as the original does).
+impl Clone for DenseLu {
+    fn clone(&self) -> Self {
+        let mut copy = DenseLu {
+            lu: self.lu.clone(),
+            perm: self.perm.clone(),
+            perm_inv: self.perm_inv.clone(),
+            scratch: None,
+            scratch_dim: 0,
+            m: self.m,
+        };
+        if self.scratch.is_some() {
+            copy.reserve(self.scratch_dim);
+        }
+        copy
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.lu.clone_from(&source.lu);
+        self.perm.clone_from(&source.perm);
+        self.perm_inv.clone_from(&source.perm_inv);
+        self.m = source.m;
+        if source.scratch.is_some() {
+            self.reserve(source.scratch_dim);
+        }
+    }
+}
+
 impl std::fmt::Debug for DenseLu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("DenseLu")

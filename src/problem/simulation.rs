@@ -2,9 +2,9 @@
 
 use crate::assembly::DofMap;
 use crate::contact::ContactSet;
-use crate::integrator::state::FormedOnRequest;
-use crate::integrator::{Integrator, StepError, StepOutcome};
-use crate::lcp::LcpSolver;
+use crate::integrator::SavedIntegrator;
+use crate::integrator::{FormedOnRequest, Integrator, StepError, StepOutcome};
+use crate::lcp::{LcpSolver, SolverState};
 use crate::Error;
 
 use super::results::BodyMass;
@@ -45,6 +45,16 @@ pub enum SimulationError {
         /// This simulation's.
         expected: f64,
     },
+    /// [`Simulation::restore`] with a checkpoint of another simulation of
+    /// the same problem: a checkpoint holds what its simulation kept
+    /// between steps (the LCPs' warm starts and factors), which another
+    /// simulation's next steps do not start from; restore it into the
+    /// simulation that took it.
+    #[error("restore: the checkpoint (of step {step}) was taken by another simulation; restore it into the simulation that took it")]
+    CheckpointOfAnotherSimulation {
+        /// The step count of the checkpoint.
+        step: usize,
+    },
     /// A load returned a value that is not finite at `t = 0`, when the
     /// simulation was built (at a later time the step reports it:
     /// [`StepError::NonFiniteLoad`]).
@@ -81,27 +91,36 @@ use super::loads::CompiledLoad;
 use super::motion::MotionDriver;
 
 /// A saved state of a [`Simulation`], to go back to with
-/// [`Simulation::restore`]: the step count, displacement and velocity, the
-/// loads at the current time, the energies and works, and the last step's
-/// report.
+/// [`Simulation::restore`]: everything the next steps depend on, so that
+/// a run continued from it repeats the steps that followed it bit for
+/// bit. That is the state (displacement and velocity, in the
+/// representation the steps keep them in), the products with it that the
+/// steps update, the loads at the current time, the energies and works,
+/// the last step's report, the contact geometry, the pair filter's memory,
+/// the LCPs as last assembled with their warm starts, the impulse
+/// system's factor and what the LCP solver keeps between solves
+/// ([`LcpSolver::save_state`]). Its size is that of a few vectors of the
+/// degrees of freedom and of the dense contact data (the LCPs of the
+/// pairs); the matrices of the bodies are not copied.
 #[derive(Clone, Debug)]
 pub struct Checkpoint {
-    step_index: usize,
     displacement: Vec<f64>,
-    velocity: Vec<f64>,
-    free_displacement: Vec<f64>,
-    free_velocity: Vec<f64>,
+    /// The velocity of all DOFs, if it had been formed.
+    velocity: Option<Vec<f64>>,
     load_start: Vec<f64>,
     motion: Option<(Vec<f64>, Vec<f64>)>,
     outcome: StepOutcome,
     energies: Energies,
     time_step: f64,
+    contact: ContactSet,
+    integrator: SavedIntegrator,
+    solver: Option<SolverState>,
 }
 
 impl Checkpoint {
-    /// The time of the saved state.
+    /// The number of steps completed when the state was saved.
     pub fn step_count(&self) -> usize {
-        self.step_index
+        self.integrator.step_count()
     }
 }
 
@@ -436,33 +455,38 @@ impl Simulation {
         Ok(())
     }
 
-    /// Save the current state.
+    /// Save the current state (see [`Checkpoint`]); nothing is formed or
+    /// changed, so a run that takes checkpoints is the run that does not.
     pub fn checkpoint(&self) -> Checkpoint {
         Checkpoint {
-            step_index: self.step_count(),
             displacement: self.displacement.clone(),
-            velocity: self.velocity().to_vec(),
-            free_displacement: self.integrator.displacement().to_vec(),
-            free_velocity: self.integrator.velocity().to_vec(),
+            velocity: self.velocity.is_formed().then(|| self.velocity().to_vec()),
             load_start: self.load_start.clone(),
             motion: self.motion.as_ref().map(|m| (m.u.clone(), m.v.clone())),
             outcome: self.outcome.clone(),
             energies: self.energies,
             time_step: self.time_step(),
+            contact: self.contact.clone(),
+            integrator: self.integrator.save(),
+            solver: self.solver.save_state(),
         }
     }
 
-    /// Go back to a saved state of this simulation (the loads are
-    /// re-evaluated from their functions at later times, so a load with
-    /// internal state of its own is not rewound). This is also the way to
-    /// continue after a failed [`step`](Self::step) from a state before
-    /// the failure.
+    /// Go back to a state of this simulation saved by
+    /// [`checkpoint`](Self::checkpoint): the steps that follow are those
+    /// that followed the checkpoint, bit for bit (the loads are evaluated
+    /// again from their functions, so a load with internal state of its
+    /// own is not rewound). This is also the way to continue after a
+    /// failed [`step`](Self::step) from a state before the failure.
     ///
     /// # Errors
     /// [`SimulationError::ForeignCheckpoint`] if the checkpoint comes from
     /// a simulation of another problem (another number of degrees of
     /// freedom, free degrees of freedom or contact pairs, or another time
-    /// step); the simulation is then unchanged.
+    /// step), [`SimulationError::CheckpointOfAnotherSimulation`] if it
+    /// comes from another simulation of the same problem (what that one
+    /// kept between steps is not this one's); the simulation is then
+    /// unchanged.
     pub fn restore(&mut self, checkpoint: &Checkpoint) -> Result<(), Error> {
         let checks = [
             (
@@ -472,13 +496,13 @@ impl Simulation {
             ),
             (
                 "number of free degrees of freedom",
-                checkpoint.free_displacement.len(),
-                self.integrator.displacement().len(),
+                checkpoint.load_start.len(),
+                self.load_start.len(),
             ),
             (
                 "number of contact pairs",
-                checkpoint.outcome.contact.normal_force.len(),
-                self.outcome.contact.normal_force.len(),
+                checkpoint.contact.len(),
+                self.contact.len(),
             ),
         ];
         for (what, found, expected) in checks {
@@ -499,14 +523,23 @@ impl Simulation {
             }
             .into());
         }
-        // First, so that a checkpoint of the wrong size changes nothing.
-        self.integrator.set_state(
-            checkpoint.step_index,
-            &checkpoint.free_displacement,
-            &checkpoint.free_velocity,
-        )?;
+        if !checkpoint.integrator.is_of(&self.integrator) {
+            return Err(SimulationError::CheckpointOfAnotherSimulation {
+                step: checkpoint.step_count(),
+            }
+            .into());
+        }
+        self.contact.clone_from(&checkpoint.contact);
+        self.integrator
+            .restore(&checkpoint.integrator, &self.contact);
+        if let Some(state) = &checkpoint.solver {
+            self.solver.restore_state(state);
+        }
         self.displacement.copy_from_slice(&checkpoint.displacement);
-        self.velocity.set(&checkpoint.velocity);
+        match &checkpoint.velocity {
+            Some(velocity) => self.velocity.set(velocity),
+            None => self.velocity.forget(),
+        }
         self.load_start.copy_from_slice(&checkpoint.load_start);
         if let (Some(motion), Some((u, v))) = (&mut self.motion, &checkpoint.motion) {
             motion.u.copy_from_slice(u);

@@ -460,13 +460,26 @@ fn restore_refuses_a_checkpoint_of_another_problem() {
         "{err}"
     );
     assert_eq!(other_dt.step_count(), 0);
-    // A checkpoint of the same problem restores.
+    // A checkpoint of another simulation of the same problem is refused
+    // too: what that simulation kept between steps is not this one's.
     let saved = plate.checkpoint();
     finer.step().unwrap();
     let mut twin = paper::oblique_plate(0.4).unwrap().build().unwrap();
-    twin.restore(&saved).unwrap();
-    assert_eq!(twin.displacement(), u.as_slice());
-    assert_eq!(twin.step_count(), 1);
+    let err = twin.restore(&saved).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Simulation(SimulationError::CheckpointOfAnotherSimulation { step: 1 })
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("another simulation"), "{err}");
+    assert_eq!(twin.step_count(), 0);
+    // The simulation that took it restores it.
+    plate.step().unwrap();
+    plate.restore(&saved).unwrap();
+    assert_eq!(plate.displacement(), u.as_slice());
+    assert_eq!(plate.step_count(), 1);
 }
 
 #[test]
@@ -624,4 +637,95 @@ fn a_time_that_overflows_is_an_error_and_the_last_good_time_stays() {
     }
     let message = refused.expect("a step whose end time overflows was accepted");
     assert!(message.contains("time at the end of the step"), "{message}");
+}
+
+/// `Integrator::step` refuses a contact set other than the one it was
+/// built with, even one of the same size (the same count of contact DOFs:
+/// the old blocks would give a wrong `Q` without a word), and accepts a
+/// clone of it. Regression: the docs said it panics; nothing checked it.
+#[test]
+fn the_bare_integrator_refuses_another_contact_set() {
+    use contact2d::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
+    use contact2d::contact::{BodyNode, ContactPair, ContactSet, Counterpart, NodeDofs};
+    use contact2d::integrator::{Integrator, KimKwak};
+    use contact2d::lcp::Lemke;
+    use contact2d::material::{Isotropic, Material};
+    use contact2d::mesh::Mesh;
+    let mesh = Mesh::rectangle([0.0, 0.001], [1.0, 0.5], 2, 1).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1e6,
+            poissons_ratio: 0.25,
+            density: 1000.0,
+        },
+        0.01,
+    )
+    .unwrap();
+    let dofs = DofMap::new(&[mesh.num_nodes()]);
+    let body = BodyRef::new(&mesh, &material);
+    let matrices = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
+    let n = dofs.num_free();
+    let nodes = mesh.num_nodes();
+    let coordinates = mesh.nodes().to_vec();
+    // One node on a floor: node 0, or node 1 (two contact DOFs each).
+    let on_floor = |node: usize| {
+        let mut set = ContactSet::new(
+            vec![ContactPair {
+                node: BodyNode { body: 0, node },
+                counterpart: Counterpart::Obstacle(0),
+                friction: Friction::coulomb(0.3).unwrap(),
+            }],
+            vec![Obstacle::floor(0.0).unwrap()],
+            |b| (b == 0).then_some(nodes),
+            |n| NodeDofs {
+                reference: coordinates[n.node],
+                global: [2 * n.node, 2 * n.node + 1],
+                free: [Some(2 * n.node), Some(2 * n.node + 1)],
+            },
+        )
+        .unwrap();
+        set.update(&vec![0.0; n]);
+        set
+    };
+    let (own, other) = (on_floor(0), on_floor(1));
+    assert_eq!(own.contact_dofs().len(), other.contact_dofs().len());
+    assert_ne!(own.identity(), other.identity());
+    let mut integ = Integrator::new(
+        KimKwak::default(),
+        1e-4,
+        matrices,
+        &own,
+        vec![0.0; n],
+        vec![0.0; n],
+    )
+    .unwrap();
+    let (mut solver, mut outcome) = (Lemke::new(), StepOutcome::default());
+    let loads = vec![0.0; n];
+    let err = integ
+        .step(&other, &loads, &loads, &mut solver, &mut outcome)
+        .unwrap_err();
+    let StepError::ForeignContactSet {
+        step: 1,
+        found,
+        expected,
+        ..
+    } = err
+    else {
+        panic!("{err}")
+    };
+    assert_eq!((found, expected), (other.identity(), own.identity()));
+    assert!(
+        err.to_string()
+            .contains("not the one the integrator was built with"),
+        "{err}"
+    );
+    assert_eq!(integ.step_count(), 0);
+    // The set it was built with, and a clone of it, step.
+    integ
+        .step(&own, &loads, &loads, &mut solver, &mut outcome)
+        .unwrap();
+    integ
+        .step(&own.clone(), &loads, &loads, &mut solver, &mut outcome)
+        .unwrap();
+    assert_eq!(integ.step_count(), 2);
 }

@@ -290,38 +290,6 @@ fn a_failed_step_carries_its_lcp_and_keeps_the_last_good_state() {
     assert_eq!(sim.step_count(), 0);
 }
 
-#[test]
-fn restoring_a_checkpoint_replays_the_same_steps() {
-    let mut sim = paper::oblique_plate(0.1).unwrap().build().unwrap();
-    for _ in 0..6 {
-        sim.step().unwrap();
-    }
-    let saved = sim.checkpoint();
-    let mut first = vec![];
-    for _ in 0..6 {
-        sim.step().unwrap();
-        first.push((
-            sim.displacement().to_vec(),
-            sim.last_step().contact.normal_force.clone(),
-            sim.energies(),
-        ));
-    }
-    sim.restore(&saved).unwrap();
-    assert_eq!(sim.step_count(), 6);
-    for (u, pn, e) in &first {
-        sim.step().unwrap();
-        let scale = u.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        for (a, b) in sim.displacement().iter().zip(u) {
-            assert!((a - b).abs() <= 1e-12 * scale);
-        }
-        let force_scale = pn.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        for (a, b) in sim.last_step().contact.normal_force.iter().zip(pn) {
-            assert!((a - b).abs() <= 1e-10 * force_scale);
-        }
-        assert!((sim.energies().total() - e.total()).abs() <= 1e-12 * e.total());
-    }
-}
-
 /// A friction coefficient above `Friction::MAX_COEFFICIENT` (what users
 /// type for "never slips", 1e10, or just above the limit) is refused by
 /// `build` for every kind of contact request, naming the request (its

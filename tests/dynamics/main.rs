@@ -19,6 +19,7 @@ mod patch_contact;
 mod plate;
 mod pressed_block;
 mod quickstart;
+mod restore;
 mod results;
 mod rods;
 mod round;

@@ -34,7 +34,7 @@ pub(super) enum WarmCover {
 }
 
 /// The block basis and its basic values.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct BlockBasis {
     /// The dimension of the problem.
     n: usize,

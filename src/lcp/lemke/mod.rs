@@ -305,6 +305,20 @@ impl LcpSolver for Lemke {
         "lemke"
     }
 
+    fn save_state(&self) -> Option<super::SolverState> {
+        Some(super::SolverState::new(self.work.clone()))
+    }
+
+    fn restore_state(&mut self, state: &super::SolverState) -> bool {
+        match state.downcast_ref::<Work>() {
+            Some(work) => {
+                self.work.clone_from(work);
+                true
+            }
+            None => false,
+        }
+    }
+
     fn solve_into(
         &mut self,
         lcp: &Lcp,
@@ -524,7 +538,7 @@ enum Failure {
 
 /// The solver's workspace, one part per concept; each grows to the
 /// largest dimension seen.
-#[derive(Default)]
+#[derive(Clone, Default)]
 struct Work {
     /// The dimension of the current problem.
     n: usize,

@@ -41,7 +41,7 @@ impl Outcome {
 
 /// Where a run ended: the basic z (without `z0`) and their values in the
 /// equilibrated problem, for the verification.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct Terminal {
     /// The indices `j` of the basic `z_j`.
     pub(super) set: Vec<usize>,

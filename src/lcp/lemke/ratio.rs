@@ -56,7 +56,7 @@ pub(super) fn inverse_column_magnitudes(
 
 /// The rows that tie in a ratio test and the workspace of the
 /// lexicographic rule that separates them. Grows to the largest dimension.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct Ties {
     /// `(key, |d|)` of the rows attaining the minimum ratio.
     pub(super) tied: Vec<(usize, f64)>,

@@ -12,7 +12,7 @@ const RUIZ_SWEEPS: usize = 2;
 const RUIZ_TOL: f64 = 0.1;
 
 /// The equilibrated problem, kept between solves of the same matrix.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct ScaledProblem {
     /// The dimension.
     pub(super) n: usize,

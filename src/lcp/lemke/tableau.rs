@@ -11,7 +11,7 @@ use crate::kernels;
 
 /// The classic tableau: `B^-1`, the basic variable of each row and the
 /// basic values.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct Tableau {
     /// The dimension of the problem.
     n: usize,

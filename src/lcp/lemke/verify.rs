@@ -19,7 +19,7 @@ const REPAIR_ROUNDS: usize = 3;
 /// a terminal basis) and the refactorization of the block basis (its `F`),
 /// with what it holds: a warm start from the basis polished last time, of
 /// the same matrix, reuses the factor.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct SharedFactor {
     lu: DenseLu,
     /// The matrix version of the basis whose block `lu` holds (factored by
@@ -63,7 +63,7 @@ impl SharedFactor {
 }
 
 /// The buffers of the verification. Grow to the largest dimension.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct Verification {
     /// The right-hand side and solution of the polish, and its refinement.
     rhs: Vec<f64>,
