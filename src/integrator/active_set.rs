@@ -1,16 +1,17 @@
 //! The contact LCP of a step (eq. 61) restricted to the pairs that can
-//! close (the pair filter, [`KimKwak::with_pair_filter`]), extended and
+//! close (the pair filter, [`KimKwak::with_pair_filter`](super::KimKwak::with_pair_filter)), extended and
 //! solved again while an excluded pair would penetrate, so that the result
 //! is a solution of the LCP over all pairs.
 
 use faer::{ColRef, Mat};
 
-use crate::contact::{ContactSet, ContactSolution, FrictionalContactLcp, PairStatus};
+use crate::contact::{ContactSolution, FrictionalContactLcp, PairStatus};
 use crate::lcp::{Lcp, LcpError, LcpSolution, LcpSolver};
 use crate::linalg::FactorizationError;
 
+use super::context::StepContext;
 use super::error::Failure;
-use super::{IntegratorError, KimKwak, StepOutcome};
+use super::{IntegratorError, StepOutcome};
 
 /// Which of a step's two LCPs is solved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,76 +129,46 @@ impl ActiveSet {
     /// Solve the first LCP of a step (the free motion's `rn`, `rt`) and
     /// write the result for all pairs into [`first`](Self::first). With the
     /// pair filter, the LCP is solved for the pairs that can close and
-    /// extended (and checked) as described at [`KimKwak::with_pair_filter`].
-    #[allow(clippy::too_many_arguments)]
+    /// extended (and checked) as described at [`KimKwak::with_pair_filter`](super::KimKwak::with_pair_filter).
     pub(crate) fn solve_first(
         &mut self,
-        contact: &ContactSet,
-        q: &Mat<f64>,
-        rn: &[f64],
-        rt: &[f64],
-        params: &KimKwak,
+        ctx: &StepContext<'_>,
+        rhs: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
     ) -> Result<(), Failure> {
         let mut first = std::mem::take(&mut self.first);
-        let solved = self.solve_into(
-            Solve::First,
-            contact,
-            q,
-            rn,
-            rt,
-            params,
-            solver,
-            outcome,
-            &mut first,
-        );
+        let solved = self.solve_into(Solve::First, ctx, rhs, solver, outcome, &mut first);
         self.first = first;
         solved
     }
 
     /// Solve the second LCP of a step (after the impulses), starting from
     /// the first one's pairs and solution, into `out`.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_second(
         &mut self,
-        contact: &ContactSet,
-        q: &Mat<f64>,
-        rn: &[f64],
-        rt: &[f64],
-        params: &KimKwak,
+        ctx: &StepContext<'_>,
+        rhs: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
         out: &mut ContactSolution,
     ) -> Result<(), Failure> {
-        self.solve_into(
-            Solve::Second,
-            contact,
-            q,
-            rn,
-            rt,
-            params,
-            solver,
-            outcome,
-            out,
-        )
+        self.solve_into(Solve::Second, ctx, rhs, solver, outcome, out)
     }
 
-    /// Solve the LCP for `rn`, `rt` and write the result for all pairs
-    /// into `out`.
-    #[allow(clippy::too_many_arguments)]
+    /// Solve the LCP for `rhs = [Rn, Rt]` and write the result for all
+    /// pairs into `out`.
     fn solve_into(
         &mut self,
         which: Solve,
-        contact: &ContactSet,
-        q: &Mat<f64>,
-        rn: &[f64],
-        rt: &[f64],
-        params: &KimKwak,
+        ctx: &StepContext<'_>,
+        rhs: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
         out: &mut ContactSolution,
     ) -> Result<(), Failure> {
+        let (contact, q, params) = (ctx.contact, &ctx.pairs.q, ctx.params);
+        let [rn, rt] = rhs;
         let nc = contact.len();
         if which == Solve::First {
             // The pairs that can close; within a contact episode the set only
@@ -237,7 +208,7 @@ impl ActiveSet {
                 }
                 return Ok(());
             }
-            self.solve_active(which, contact, q, rn, rt, params, solver, outcome)?;
+            self.solve_active(which, ctx, rhs, solver, outcome)?;
             let lcp = self.lcp.as_ref().expect("solved above");
             lcp.contact_solution(&self.solution, &mut self.active_solution);
             let reduced = &self.active_solution;
@@ -285,18 +256,16 @@ impl ActiveSet {
 
     /// Assemble (or update the right-hand side of) the LCP of the active
     /// pairs and solve it.
-    #[allow(clippy::too_many_arguments)]
     fn solve_active(
         &mut self,
         which: Solve,
-        contact: &ContactSet,
-        q: &Mat<f64>,
-        rn: &[f64],
-        rt: &[f64],
-        params: &KimKwak,
+        ctx: &StepContext<'_>,
+        rhs: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
     ) -> Result<(), Failure> {
+        let (contact, q, params) = (ctx.contact, &ctx.pairs.q, ctx.params);
+        let [rn, rt] = rhs;
         let na = self.active.len();
         self.active_r.clear();
         self.active_r.extend(self.active.iter().map(|&j| rn[j]));

@@ -3,14 +3,14 @@
 //! the end-of-step gaps and slips `Rn`, `Rt` (eqs. 52-54) and the pairs'
 //! velocities `Dn V1`, `Dt V1` (eqs. 65-66).
 
+use faer::Mat;
+
 use crate::assembly::SystemMatrices;
-use crate::contact::ContactSet;
 use crate::linalg::ContactOrderedCholesky;
 
-use super::damping::Damping;
-use super::operators::Operators;
+use super::context::StepContext;
+use super::split_solve::ForwardHalf;
 use super::state::State;
-use super::KimKwak;
 
 /// The free solution's right-hand side and its contact quantities.
 #[derive(Debug)]
@@ -52,22 +52,20 @@ impl FreeMotion {
     /// backward half follows once the contact forces are known, in
     /// [`State::advance`]). `r = -K U1 + F* + (dt M* - C - gamma dt K) V1` is
     /// written with the products already at hand (`C V1 = A M V1 + B K V1`
-    /// with damping, which vanishes for `gamma = 1/2`).
+    /// with damping, which vanishes for `gamma = 1/2`); `loads` are
+    /// `F(t_n)`, `F(t_n + dt)`.
     ///
     /// # Panics
     /// If a load vector's length is not the number of free DOFs.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn solve(
+    pub(crate) fn solve<'f>(
         &mut self,
+        ctx: &StepContext<'_>,
         state: &State,
         matrices: &SystemMatrices,
-        params: &KimKwak,
-        dt: f64,
-        load_start: &[f64],
-        load_end: &[f64],
-        effective: &mut ContactOrderedCholesky,
-        damping: Option<&Damping>,
-    ) {
+        [load_start, load_end]: [&[f64]; 2],
+        effective: &'f mut ContactOrderedCholesky,
+    ) -> ForwardHalf<'f> {
+        let (params, dt, damping) = (ctx.params, ctx.dt, ctx.damping);
         let n = state.displacement.len();
         let (beta, gamma) = (params.beta(), params.gamma());
         let velocity_stiffness = dt * (2.0 * beta - gamma);
@@ -105,19 +103,22 @@ impl FreeMotion {
                 rhs[i] += c * cv;
             }
         }
-        effective.forward(&self.rhs);
+        ForwardHalf::start(effective, &self.rhs)
     }
 
-    /// `Rn`, `Rt`, `Dn V1` and `Dt V1` for every pair, after
-    /// [`solve`](Self::solve).
-    pub(crate) fn at_pairs(&mut self, contact: &ContactSet, operators: &Operators, state: &State) {
+    /// `Rn`, `Rt`, `Dn V1` and `Dt V1` for every pair, from the forward
+    /// half of [`solve`](Self::solve); `mass_block` is `(M^-1)_cc`.
+    pub(crate) fn at_pairs(
+        &mut self,
+        ctx: &StepContext<'_>,
+        half: &ForwardHalf<'_>,
+        mass_block: &Mat<f64>,
+        state: &State,
+    ) {
+        let contact = ctx.contact;
         // x_c = (M*^-1 r)_c from the trailing block of the factor.
-        operators.effective.contact_solution(&mut self.contact_free);
-        state.contact_velocity(
-            &operators.contact_dofs,
-            &operators.blocks.mass,
-            &mut self.contact_velocity,
-        );
+        half.contact_solution(&mut self.contact_free);
+        state.contact_velocity(ctx.contact_dofs, mass_block, &mut self.contact_velocity);
         for (j, &gap0) in contact.gap0().iter().enumerate() {
             self.rn[j] = contact.normal_row(j).dot(&self.contact_free) + gap0;
             self.rt[j] = contact.tangent_row(j).dot(&self.contact_free);

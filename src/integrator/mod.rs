@@ -149,11 +149,17 @@
 //! through an impact.
 
 // The parts of the integrator, each owning its data: the settings
-// (`parameters`), the state (`state`), the factored matrices and contact
-// operators (`operators`), the free motion (`free_motion`), the contact LCP
-// over the pairs that can close (`active_set`), the impact correction
-// (`impulse`), and the step that puts them together (`step`).
+// (`parameters`), the state (`state`, with `formed_on_request`), the
+// factored matrices and contact operators (`operators`, `pair_operators`),
+// the read-only data of a step passed to every stage (`context`), the free
+// motion (`free_motion`) and the split solve it starts (`split_solve`), the
+// contact LCP over the pairs that can close (`active_set`), the impact
+// correction (`correction`, by the paper's law in `impulse` or the
+// complementarity law in `impact_law`), and the step that puts them
+// together (`step`).
 mod active_set;
+mod context;
+mod correction;
 mod damping;
 mod error;
 mod formed_on_request;
@@ -163,6 +169,7 @@ mod impulse;
 mod operators;
 mod pair_operators;
 mod parameters;
+mod split_solve;
 mod state;
 mod step;
 

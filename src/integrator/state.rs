@@ -8,13 +8,13 @@ use std::cell::RefCell;
 use faer::Mat;
 
 use crate::assembly::SystemMatrices;
-use crate::contact::ContactSet;
-use crate::linalg::ContactOrderedCholesky;
 
+use super::context::StepContext;
 use super::damping::Damping;
 use super::formed_on_request::FormedOnRequest;
 use super::operators::MassInverse;
-use super::{KimKwak, NonFiniteEntry, StepOutcome};
+use super::split_solve::ForwardHalf;
+use super::{NonFiniteEntry, StepOutcome};
 
 /// How often (in steps) `K U`, `M V` and `K V` are recomputed as products
 /// instead of updated from the increment (see [`State::next_products`]):
@@ -378,21 +378,24 @@ impl State {
     }
 
     /// Step 4: `U3` and `V3` (or `W3`, `p3`) from the contact forces and
-    /// impulses of `outcome`. `effective` holds the forward half of the
-    /// solve of `M* x = r`; the contact term enters before its backward
-    /// half. Returns whether any impulse is nonzero.
-    #[allow(clippy::too_many_arguments)]
+    /// impulses of `outcome`: the contact term enters the solve of
+    /// `M* x = r` after its forward half (`half`), and the backward half
+    /// gives the increment. Returns whether any impulse is nonzero.
     pub(crate) fn advance(
         &mut self,
-        contact: &ContactSet,
+        ctx: &StepContext<'_>,
         outcome: &StepOutcome,
-        effective: &mut ContactOrderedCholesky,
+        half: ForwardHalf<'_>,
         mass_inverse: &mut MassInverse,
-        contact_dofs: &[usize],
-        params: &KimKwak,
-        dt: f64,
-        damping: Option<&Damping>,
     ) -> bool {
+        let StepContext {
+            contact,
+            params,
+            dt,
+            damping,
+            contact_dofs,
+            ..
+        } = *ctx;
         let n = self.displacement.len();
         let nc = contact.len();
         // With damping the impulses' coefficients are per DOF, applied below.
@@ -434,12 +437,10 @@ impl State {
             }
         }
         // U3 = U1 + M*^-1 (r + D^T (P + (gamma/(beta dt)) I)) + dt (1 - gamma/(2 beta)) M^-1 D^T I:
-        // the correction enters between the two halves of the solve.
-        if nc > 0 {
-            effective.add_contact_rhs(&self.contact_forces);
-        }
-        // The backward half gives U3 - U1 (without the impulses' M^-1 term).
-        effective.backward(&mut self.increment);
+        // the correction enters between the two halves of the solve, and
+        // the backward half gives U3 - U1 (without the impulses' M^-1 term).
+        half.with_contact_term((nc > 0).then_some(&self.contact_forces[..]))
+            .backward(&mut self.increment);
         let lazy = self.velocity.lazy;
         // Loops over slices taken first: indexing `self.x[i]` makes the
         // compiler reload every vector's address at each entry.
@@ -520,17 +521,20 @@ impl State {
     /// Every [`EXACT_PRODUCTS_INTERVAL`] steps the products are recomputed
     /// (`M V3 = M W3 - E_c p3` for the lazy velocity), which bounds the
     /// drift of the updates.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn next_products(
         &mut self,
+        ctx: &StepContext<'_>,
         matrices: &SystemMatrices,
         rhs: &[f64],
-        contact_dofs: &[usize],
-        params: &KimKwak,
-        dt: f64,
         any_impulse: bool,
-        damping: Option<&Damping>,
     ) {
+        let StepContext {
+            params,
+            dt,
+            damping,
+            contact_dofs,
+            ..
+        } = *ctx;
         let n = self.displacement.len();
         let beta = params.beta();
         let lazy = self.velocity.lazy;
@@ -668,12 +672,8 @@ impl State {
     }
 
     /// Work of the contact forces of `outcome` over the step, `P . D (U3 - U1)`.
-    pub(crate) fn contact_work(
-        &mut self,
-        contact: &ContactSet,
-        contact_dofs: &[usize],
-        outcome: &StepOutcome,
-    ) -> f64 {
+    pub(crate) fn contact_work(&mut self, ctx: &StepContext<'_>, outcome: &StepOutcome) -> f64 {
+        let (contact, contact_dofs) = (ctx.contact, ctx.contact_dofs);
         let nc = contact.len();
         let mut contact_work = 0.0;
         if nc > 0 {
@@ -699,13 +699,11 @@ impl State {
     /// to round-off. After [`next_products`](Self::next_products).
     pub(crate) fn damping_work(
         &self,
+        ctx: &StepContext<'_>,
         damping: &Damping,
-        contact_dofs: &[usize],
-        params: &KimKwak,
-        dt: f64,
         any_impulse: bool,
     ) -> f64 {
-        let gamma = params.gamma();
+        let (contact_dofs, dt, gamma) = (ctx.contact_dofs, ctx.dt, ctx.params.gamma());
         let (kx, mx) = (
             &self.damping_stiffness_increment,
             &self.damping_mass_increment,

@@ -2,7 +2,8 @@
 //! to 4, put together from the parts that own their data: the state
 //! ([`State`]), the operators ([`Operators`]), the free motion
 //! ([`FreeMotion`]), the contact LCP ([`ActiveSet`]) and the impact
-//! correction ([`Impulses`]).
+//! correction ([`ImpactLaws`]), each given the step's read-only data as
+//! one [`StepContext`].
 
 use crate::assembly::SystemMatrices;
 use crate::contact::ContactSet;
@@ -10,15 +11,13 @@ use crate::contact::ContactSolution;
 use crate::lcp::{Lcp, LcpSolver};
 
 use super::active_set::ActiveSet;
+use super::context::StepContext;
+use super::correction::{copy_contact_solution, ImpactLaws};
 use super::error::Failure;
 use super::free_motion::FreeMotion;
-use super::impact_law::ComplementarityImpulses;
-use super::impulse::{ImpulseInputs, Impulses};
 use super::operators::Operators;
 use super::state::{dot, SavedState, State};
-use super::{
-    Factorization, ImpactCorrection, IntegratorError, KimKwak, RayleighDamping, StepError,
-};
+use super::{Factorization, IntegratorError, KimKwak, RayleighDamping, StepError};
 
 /// What one step produced, in storage reused from step to step.
 #[derive(Clone, Debug, Default)]
@@ -47,7 +46,7 @@ pub struct StepOutcome {
     /// degrees of freedom.
     pub elastic_energy: f64,
     /// Number of LCPs solved (0 without pairs, 1, or 2 with an impulse;
-    /// with [`ImpactCorrection::Complementarity`] the impulses are an LCP
+    /// with [`ImpactCorrection::Complementarity`](super::ImpactCorrection::Complementarity) the impulses are an LCP
     /// too, so 3).
     pub lcp_solves: usize,
     /// Lemke pivots, summed over the LCPs of the step.
@@ -122,9 +121,8 @@ pub struct Integrator {
     state: State,
     free: FreeMotion,
     active_set: ActiveSet,
-    impulses: Impulses,
-    /// The complementarity impact law's LCP.
-    complementarity: ComplementarityImpulses,
+    /// Steps 2-3: the impact correction.
+    impact: ImpactLaws,
     /// The report of the step being computed; swapped with the caller's
     /// on success, so that a failed step leaves the last good report as
     /// it leaves the state.
@@ -225,7 +223,9 @@ impl Integrator {
         );
         state.exact_products(&matrices);
         let active_set = ActiveSet::new(nc, &operators.pairs.q)?;
-        let complementarity = ComplementarityImpulses::new(nc, &operators.pairs.w)?;
+        // Massless contact nodes (the redistributed mass) take no impulse.
+        let massless = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
+        let impact = ImpactLaws::new(nc, &operators.pairs.w, params.impact_correction(), massless)?;
         Ok(Integrator {
             identity: next_identity(),
             contact_identity: contact.identity(),
@@ -235,8 +235,7 @@ impl Integrator {
             state,
             free: FreeMotion::new(n, m, nc),
             active_set,
-            impulses: Impulses::new(nc),
-            complementarity,
+            impact,
             scratch: StepOutcome::with_pairs(nc),
             operators,
             matrices,
@@ -340,8 +339,7 @@ impl Integrator {
             integrator: self.identity,
             state: self.state.save(),
             active_set: self.active_set.clone(),
-            impulses: self.impulses.clone(),
-            complementarity: self.complementarity.clone(),
+            impact: self.impact.clone(),
         }
     }
 
@@ -356,8 +354,7 @@ impl Integrator {
             self.velocity();
         }
         self.active_set.clone_from(&saved.active_set);
-        self.impulses.clone_from(&saved.impulses);
-        self.complementarity.clone_from(&saved.complementarity);
+        self.impact.clone_from(&saved.impact);
         self.operators.rebuild_for(contact, &self.params, self.dt);
     }
 
@@ -467,7 +464,7 @@ impl Integrator {
             });
         }
         let mut scratch = std::mem::take(&mut self.scratch);
-        let result = self.solution_procedure(contact, load_start, load_end, solver, &mut scratch);
+        let result = self.solution_procedure(contact, [load_start, load_end], solver, &mut scratch);
         if result.is_ok() {
             std::mem::swap(outcome, &mut scratch);
         }
@@ -476,87 +473,98 @@ impl Integrator {
     }
 
     /// The solution procedure of the paper, steps 1 to 4, then the products
-    /// and energies of the end of the step.
+    /// and energies of the end of the step (`loads`: `F(t_n)`,
+    /// `F(t_n + dt)`).
     fn solution_procedure(
         &mut self,
         contact: &ContactSet,
-        load_start: &[f64],
-        load_end: &[f64],
+        loads: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
     ) -> Result<(), Failure> {
-        let (params, dt, nc) = (self.params, self.dt, contact.len());
-        outcome.start(nc);
+        outcome.start(contact.len());
         self.state.settle_velocity();
-        if self.operators.update(contact, &params, dt) {
+        if self.operators.update(contact, &self.params, self.dt) {
             self.active_set.matrix_changed();
-            self.impulses.matrix_changed();
-            self.complementarity.matrix_changed();
+            self.impact.matrix_changed();
             outcome.operators_rebuilt = true;
         }
+        let Integrator {
+            params,
+            dt,
+            matrices,
+            operators,
+            state,
+            free,
+            active_set,
+            impact,
+            ..
+        } = self;
+        let Operators {
+            effective,
+            mass_inverse,
+            contact_dofs,
+            blocks,
+            pairs,
+            damping,
+            ..
+        } = operators;
+        let ctx = StepContext {
+            contact,
+            params,
+            dt: *dt,
+            damping: damping.as_ref(),
+            contact_dofs,
+            pairs,
+        };
 
         // Step 1: the free motion, and the LCP of the contact forces.
-        let (effective, damping) = (&mut self.operators.effective, &self.operators.damping);
-        let (state, matrices) = (&self.state, &self.matrices);
-        self.free.solve(
-            state,
-            matrices,
-            &params,
-            dt,
-            load_start,
-            load_end,
-            effective,
-            damping.as_ref(),
-        );
-        if nc > 0 {
-            self.free.at_pairs(contact, &self.operators, &self.state);
-            let (free, q) = (&self.free, &self.operators.pairs.q);
-            self.active_set
-                .solve_first(contact, q, &free.rn, &free.rt, &params, solver, outcome)?;
-            // Steps 2-3: the impulses and the second LCP.
-            self.impact_correction(contact, solver, outcome)?;
-        } else {
+        let half = free.solve(&ctx, state, matrices, loads, effective);
+        if contact.is_empty() {
             copy_contact_solution(&ContactSolution::default(), &mut outcome.contact);
+        } else {
+            free.at_pairs(&ctx, &half, &blocks.mass, state);
+            active_set.solve_first(&ctx, [&free.rn, &free.rt], solver, outcome)?;
+            // Steps 2-3: the impulses and the second LCP.
+            impact.correct(&ctx, active_set, free, &state.displacement, solver, outcome)?;
         }
 
         // Step 4: U3 and V3, and the products the next step needs.
-        let operators = &mut self.operators;
-        let any_impulse = self.state.advance(
-            contact,
-            outcome,
-            &mut operators.effective,
-            operators.mass_inverse.get_mut(),
-            &operators.contact_dofs,
-            &params,
-            dt,
-            operators.damping.as_ref(),
-        );
-        self.state.next_products(
-            &self.matrices,
-            &self.free.rhs,
-            &self.operators.contact_dofs,
-            &params,
-            dt,
-            any_impulse,
-            self.operators.damping.as_ref(),
-        );
+        let any_impulse = state.advance(&ctx, outcome, half, mass_inverse.get_mut());
+        state.next_products(&ctx, matrices, &free.rhs, any_impulse);
 
-        // Energies and works.
+        self.finish_report(contact, any_impulse, outcome)?;
+        self.state.commit();
+        self.active_set.record_closed(&outcome.contact.status);
+        Ok(())
+    }
+
+    /// The energies and works of the end of the step into `outcome`, and
+    /// the check that the new state is finite.
+    fn finish_report(
+        &mut self,
+        contact: &ContactSet,
+        any_impulse: bool,
+        outcome: &mut StepOutcome,
+    ) -> Result<(), Failure> {
         let operators = &self.operators;
+        let ctx = StepContext {
+            contact,
+            params: &self.params,
+            dt: self.dt,
+            damping: operators.damping.as_ref(),
+            contact_dofs: &operators.contact_dofs,
+            pairs: &operators.pairs,
+        };
         outcome.kinetic_energy = self
             .state
-            .next_kinetic_energy(&operators.contact_dofs, &operators.blocks.mass);
+            .next_kinetic_energy(ctx.contact_dofs, &operators.blocks.mass);
         let (u3, ku3) = self.state.next_displacement();
         outcome.elastic_energy = self.elastic_energy_of(u3, ku3);
         outcome.external_work = dot(&self.free.load_star, &self.state.increment);
-        outcome.contact_work = self
-            .state
-            .contact_work(contact, &operators.contact_dofs, outcome);
-        outcome.damping_work = match &operators.damping {
-            Some(damping) => {
-                self.state
-                    .damping_work(damping, &operators.contact_dofs, &params, dt, any_impulse)
-            }
+        outcome.contact_work = self.state.contact_work(&ctx, outcome);
+        outcome.damping_work = match ctx.damping {
+            Some(damping) => self.state.damping_work(&ctx, damping, any_impulse),
             None => 0.0,
         };
         // A non-finite entry of U3 or V3 makes a dot product with it
@@ -582,71 +590,8 @@ impl Integrator {
                 });
             }
         }
-
-        self.state.commit();
-        self.active_set.record_closed(&outcome.contact.status);
         Ok(())
     }
-
-    /// Steps 2-3 after the first LCP: the impulses of eqs. 65-67 (with
-    /// [`ImpactCorrection::Paper`]) and, if any is nonzero, the second LCP
-    /// with the right-hand side they shift; `outcome.contact` gets the
-    /// step's final contact solution.
-    fn impact_correction(
-        &mut self,
-        contact: &ContactSet,
-        solver: &mut dyn LcpSolver,
-        outcome: &mut StepOutcome,
-    ) -> Result<(), Failure> {
-        let inputs = ImpulseInputs {
-            first: self.active_set.first(),
-            w: &self.operators.pairs.w,
-            normal_velocity: &self.free.normal_velocity,
-            tangential_velocity: &self.free.tangential_velocity,
-            contact_velocity: &self.free.contact_velocity,
-            contact_dofs: &self.operators.contact_dofs,
-            displacement: &self.state.displacement,
-            dt: self.dt,
-        };
-        // Massless contact nodes (the redistributed mass) take no impulse.
-        let massless = self.matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
-        let impulses = match self.params.impact_correction() {
-            _ if massless => false,
-            ImpactCorrection::Paper => self.impulses.solve(contact, &inputs, outcome)?,
-            ImpactCorrection::Complementarity => {
-                self.complementarity
-                    .solve(contact, &inputs, self.params.warm_start(), outcome)?
-            }
-            ImpactCorrection::None => false,
-        };
-        if !impulses {
-            copy_contact_solution(self.active_set.first(), &mut outcome.contact);
-            return Ok(());
-        }
-        let (free, pairs) = (&mut self.free, &self.operators.pairs);
-        Impulses::shift_lcp_rhs(&pairs.h, outcome, &mut free.rn, &mut free.rt);
-        let mut contact_out = std::mem::take(&mut outcome.contact);
-        let solved = self.active_set.solve_second(
-            contact,
-            &pairs.q,
-            &free.rn,
-            &free.rt,
-            &self.params,
-            solver,
-            outcome,
-            &mut contact_out,
-        );
-        outcome.contact = contact_out;
-        solved
-    }
-}
-
-fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {
-    to.normal_force.clone_from(&from.normal_force);
-    to.tangential_force.clone_from(&from.tangential_force);
-    to.gap.clone_from(&from.gap);
-    to.slip.clone_from(&from.slip);
-    to.status.clone_from(&from.status);
 }
 
 /// A value never handed out before, for [`Integrator`]'s identity.
@@ -663,8 +608,7 @@ pub(crate) struct SavedIntegrator {
     integrator: u64,
     state: SavedState,
     active_set: ActiveSet,
-    impulses: Impulses,
-    complementarity: ComplementarityImpulses,
+    impact: ImpactLaws,
 }
 
 impl SavedIntegrator {
