@@ -7,7 +7,6 @@ use faer::{ColRef, Mat};
 
 use crate::contact::{ContactSolution, FrictionalContactLcp, PairStatus};
 use crate::lcp::{Lcp, LcpError, LcpSolution, LcpSolver};
-use crate::linalg::FactorizationError;
 
 use super::context::StepContext;
 use super::error::Failure;
@@ -80,9 +79,10 @@ impl ActiveSet {
             ColRef::from_slice(&zeros),
             &zeros[..nc],
         )
-        .map_err(|e| FactorizationError::Failed {
-            matrix: "contact operators",
-            reason: e.to_string(),
+        .map_err(|source| IntegratorError::ContactLcp {
+            lcp: "contact LCP",
+            operator: "Q",
+            source,
         })?;
         self.lcp = Some(lcp);
         self.lcp_matrix_current = false;

@@ -52,15 +52,15 @@ impl RayleighDamping {
     /// # Errors
     /// [`IntegratorError::InvalidRayleighDamping`] if a coefficient is not
     /// finite or negative (naming the body), and
-    /// [`IntegratorError::StateLength`] if there is not one pair of
+    /// [`IntegratorError::RayleighDampingLength`] if there is not one pair of
     /// coefficients per body of `dofs`.
     pub fn per_body(
         dofs: &DofMap,
         coefficients: &[[f64; 2]],
     ) -> Result<RayleighDamping, IntegratorError> {
         if coefficients.len() != dofs.num_bodies() {
-            return Err(IntegratorError::StateLength {
-                what: "list of Rayleigh damping coefficients (one per body)",
+            return Err(IntegratorError::RayleighDampingLength {
+                what: "pairs of coefficients (one per body)",
                 found: coefficients.len(),
                 expected: dofs.num_bodies(),
             });

@@ -73,8 +73,36 @@ pub enum IntegratorError {
         /// What is wrong, and what is likely meant.
         hint: &'static str,
     },
-    /// `M*` or `M` could not be factored (or the contact operators could
-    /// not be prepared). [`crate::Error`] reports it as
+    /// A [`RayleighDamping`](super::RayleighDamping) that does not fit the
+    /// structure: not one pair of coefficients per body
+    /// ([`RayleighDamping::per_body`](super::RayleighDamping::per_body)),
+    /// or made for another number of free degrees of freedom than the
+    /// matrices given to
+    /// [`Integrator::new_with_damping`](super::Integrator::new_with_damping).
+    #[error("the Rayleigh damping has {found} {what}, the structure has {expected}: make it with RayleighDamping::per_body for the same DofMap, one [a, b] per body")]
+    RayleighDampingLength {
+        /// What was counted (`"pairs of coefficients (one per body)"`,
+        /// `"free degrees of freedom"`).
+        what: &'static str,
+        /// The damping's count.
+        found: usize,
+        /// The structure's.
+        expected: usize,
+    },
+    /// The LCP of the contact forces or of the complementarity law's
+    /// impulses could not be prepared from the pairs' operator (`Q` or
+    /// `W`): its entries are not finite, or its scale overflows (a
+    /// material or time step far out of scale).
+    #[error("the {lcp} could not be prepared from the operator {operator} of the pairs: {source}")]
+    ContactLcp {
+        /// `"contact LCP"` or `"impulse LCP"`.
+        lcp: &'static str,
+        /// `"Q"` or `"W"`.
+        operator: &'static str,
+        /// The LCP constructor's error.
+        source: LcpError,
+    },
+    /// `M*` or `M` could not be factored. [`crate::Error`] reports it as
     /// [`crate::Error::Factorization`].
     #[error(transparent)]
     Factorization(#[from] FactorizationError),

@@ -24,7 +24,6 @@ use faer::{ColRef, Mat};
 
 use crate::contact::{ContactSet, ContactSolution, FrictionalContactLcp, PairStatus};
 use crate::lcp::{LcpError, LcpSolution, LcpSolver, Lemke};
-use crate::linalg::FactorizationError;
 
 use super::active_set::{check_solution, gather_pairs};
 use super::error::Failure;
@@ -95,9 +94,10 @@ impl ComplementarityImpulses {
             // storage.
             let lcp =
                 FrictionalContactLcp::new(w.as_ref(), ColRef::from_slice(&zeros), &zeros[..nc])
-                    .map_err(|e| FactorizationError::Failed {
-                        matrix: "impulse operator W",
-                        reason: e.to_string(),
+                    .map_err(|source| IntegratorError::ContactLcp {
+                        lcp: "impulse LCP",
+                        operator: "W",
+                        source,
                     })?;
             this.lcp = Some(lcp);
             this.solution.reserve(3 * nc);

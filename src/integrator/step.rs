@@ -153,8 +153,9 @@ impl Integrator {
     /// ([`StepOutcome::damping_work`]). See `docs/theory.md`, section 3.
     ///
     /// # Errors
-    /// As [`Integrator::new`], and [`IntegratorError::StateLength`] if
-    /// `damping` is not for `matrices`' free degrees of freedom.
+    /// As [`Integrator::new`], and
+    /// [`IntegratorError::RayleighDampingLength`] if `damping` is not for
+    /// `matrices`' free degrees of freedom.
     pub fn new_with_damping(
         params: KimKwak,
         dt: f64,
@@ -167,8 +168,8 @@ impl Integrator {
         if let Some(damping) = damping {
             let found = damping.mass_coefficients().len();
             if found != matrices.num_free() {
-                return Err(IntegratorError::StateLength {
-                    what: "Rayleigh damping",
+                return Err(IntegratorError::RayleighDampingLength {
+                    what: "free degrees of freedom",
                     found,
                     expected: matrices.num_free(),
                 });

@@ -180,7 +180,7 @@ pub use siconos::{
 pub use solution::{residual, LcpSolution};
 
 /// Errors from LCP construction and solution.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum LcpError {
     /// The problem data are invalid (shapes, non-finite entries, blocks).

@@ -434,6 +434,10 @@ fn invalid_damping_is_refused_naming_the_body() {
     let dofs = DofMap::new(&[4]);
     assert!(matches!(
         RayleighDamping::per_body(&dofs, &[[1.0, 0.0], [1.0, 0.0]]),
-        Err(IntegratorError::StateLength { .. })
+        Err(IntegratorError::RayleighDampingLength {
+            found: 2,
+            expected: 1,
+            ..
+        })
     ));
 }
