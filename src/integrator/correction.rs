@@ -16,7 +16,7 @@ use super::impulse::{ImpulseInputs, Impulses};
 use super::{ImpactCorrection, IntegratorError, StepOutcome};
 
 /// The impact laws with what each keeps across steps, and which one runs.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub(crate) struct ImpactLaws {
     /// [`ImpactCorrection::Paper`]: eqs. 65-67 with the kept factor.
     paper: Impulses,
@@ -41,6 +41,28 @@ impl ImpactLaws {
             law,
             massless,
         })
+    }
+
+    /// What the law that runs keeps across steps (the other's storage is
+    /// never used).
+    pub(crate) fn save(&self) -> SavedImpactLaw {
+        match self.law {
+            _ if self.massless => SavedImpactLaw::Nothing,
+            ImpactCorrection::Paper => SavedImpactLaw::Paper(Box::new(self.paper.clone())),
+            ImpactCorrection::Complementarity => {
+                SavedImpactLaw::Complementarity(Box::new(self.complementarity.clone()))
+            }
+            ImpactCorrection::None => SavedImpactLaw::Nothing,
+        }
+    }
+
+    /// Go back to what [`save`](Self::save) saved.
+    pub(crate) fn restore(&mut self, saved: &SavedImpactLaw) {
+        match saved {
+            SavedImpactLaw::Paper(paper) => self.paper.clone_from(paper),
+            SavedImpactLaw::Complementarity(law) => self.complementarity.clone_from(law),
+            SavedImpactLaw::Nothing => {}
+        }
     }
 
     /// `W` changed: what the laws derived from it is formed afresh.
@@ -93,6 +115,15 @@ impl ImpactLaws {
         outcome.contact = contact_out;
         solved
     }
+}
+
+/// What [`ImpactLaws::save`] saves: the state of the law that runs.
+#[derive(Clone, Debug)]
+pub(crate) enum SavedImpactLaw {
+    Paper(Box<Impulses>),
+    Complementarity(Box<ComplementarityImpulses>),
+    /// No impulses are ever computed (no law, or massless contact nodes).
+    Nothing,
 }
 
 /// `to = from`, in `to`'s storage.

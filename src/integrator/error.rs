@@ -165,8 +165,9 @@ pub enum StepError {
         time: f64,
         /// The first quantity of the end of the step found not finite
         /// (`"the kinetic energy"`, `"the elastic energy"`, `"the work of
-        /// the loads"`, `"the work of the contact forces"`, `"the time at
-        /// the end of the step"`).
+        /// the loads"`, `"the work of the contact forces"`, `"the work of
+        /// the damping forces"`, `"the energy change of the impulses"`,
+        /// `"the time at the end of the step"`).
         quantity: &'static str,
         /// Its value.
         value: f64,

@@ -155,13 +155,12 @@ impl ComplementarityImpulses {
         // As for the paper's law: in persistent contact the normal
         // velocities are round-off of the state (the previous step made
         // them vanish), and so are the tangential ones of sticking pairs.
-        // Such an entry has no sign: it is set to zero. Kept, it gave the
-        // LCP rows of 1e-16 m/s next to sliding velocities of 0.1 m/s: the
-        // exact solution exists (impulses of round-off, 1e-18), but Lemke's
-        // method in double precision resolves rows only down to about
-        // 1e-12 of the largest `|r|` and ended with the sign of the
-        // round-off wrong (residual 1, a failed step: a block sliding on a
-        // floor with mu = 0.01 to 2, Example 1 refined 8 times).
+        // Such an entry has no sign: it is set to zero. Lemke's method in
+        // double precision resolves the rows of an LCP only down to about
+        // 1e-12 of its largest `|r|`, so a row of round-off (1e-16 m/s)
+        // beside sliding velocities (0.1 m/s) would ask it for a sign it
+        // cannot resolve, and a wrong sign fails the verification (the
+        // exact impulses are themselves of round-off).
         let mut state_scale: f64 = 0.0;
         for (l, &d) in inputs.contact_dofs.iter().enumerate() {
             state_scale = state_scale

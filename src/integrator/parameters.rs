@@ -25,9 +25,15 @@ pub enum ImpactCorrection {
     /// paper's eq. 65 sets to zero), `|Psi| <= mu Phi` with stick/slip
     /// complementarity on `Dt V1+`. It never pulls and never adds kinetic
     /// energy (`docs/theory.md`); then the second LCP, as for
-    /// [`Paper`](Self::Paper). The impulse LCP is solved by Lemke's method
-    /// (a solver of its own, so that the step's solver keeps what it
-    /// derived from the contact LCP's matrix).
+    /// [`Paper`](Self::Paper).
+    ///
+    /// The impulse LCP is always solved by a [`Lemke`](crate::lcp::Lemke)
+    /// of its own with the default settings, whatever solver was given to
+    /// [`DynamicContactProblemBuilder::solver`](crate::problem::DynamicContactProblemBuilder::solver)
+    /// or to [`Integrator::step`](super::Integrator::step) (which solves
+    /// the contact LCPs): the impulse LCP is small and Lemke's method is
+    /// exact, and the step's solver keeps what it derived from the contact
+    /// LCP's matrix.
     Complementarity,
 }
 

@@ -12,7 +12,7 @@ use crate::lcp::{Lcp, LcpSolver};
 
 use super::active_set::ActiveSet;
 use super::context::StepContext;
-use super::correction::{copy_contact_solution, ImpactLaws};
+use super::correction::{copy_contact_solution, ImpactLaws, SavedImpactLaw};
 use super::error::Failure;
 use super::free_motion::FreeMotion;
 use super::operators::Operators;
@@ -340,7 +340,7 @@ impl Integrator {
             integrator: self.identity,
             state: self.state.save(),
             active_set: self.active_set.clone(),
-            impact: self.impact.clone(),
+            impact: self.impact.save(),
         }
     }
 
@@ -355,7 +355,7 @@ impl Integrator {
             self.velocity();
         }
         self.active_set.clone_from(&saved.active_set);
-        self.impact.clone_from(&saved.impact);
+        self.impact.restore(&saved.impact);
         self.operators.rebuild_for(contact, &self.params, self.dt);
     }
 
@@ -609,7 +609,7 @@ pub(crate) struct SavedIntegrator {
     integrator: u64,
     state: SavedState,
     active_set: ActiveSet,
-    impact: ImpactLaws,
+    impact: SavedImpactLaw,
 }
 
 impl SavedIntegrator {

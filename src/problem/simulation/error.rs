@@ -63,8 +63,8 @@ pub enum SimulationError {
     },
     /// The energy of the initial state is not finite (its kinetic or
     /// elastic energy, or the momentum, overflows): initial velocities or
-    /// displacements far out of scale. Found by the long fuzz run
-    /// (a velocity of 1.8e308 built and gave infinite energies).
+    /// displacements far out of scale (a velocity near `f64::MAX` is
+    /// finite, its kinetic energy is not).
     #[error("the initial state's energy is not finite (kinetic {kinetic:e}, elastic {elastic:e}): initial velocities or displacements far out of scale (wrong units?)")]
     NonFiniteInitialEnergy {
         /// The kinetic energy at t = 0.
