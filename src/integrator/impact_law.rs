@@ -24,7 +24,6 @@ use faer::{ColRef, Mat};
 
 use crate::contact::{ContactSet, ContactSolution, FrictionalContactLcp, PairStatus};
 use crate::lcp::{LcpError, LcpSolution, LcpSolver, Lemke};
-use crate::linalg::FactorizationError;
 
 use super::active_set::{check_solution, gather_pairs};
 use super::error::Failure;
@@ -32,7 +31,7 @@ use super::impulse::ImpulseInputs;
 use super::{IntegratorError, StepOutcome};
 
 /// The LCP of the complementarity impact law, kept across steps.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub(crate) struct ComplementarityImpulses {
     /// The pairs in contact after the first LCP, ascending.
     in_contact: Vec<usize>,
@@ -51,7 +50,27 @@ pub(crate) struct ComplementarityImpulses {
     /// it switch between two matrices twice a step, which discards what it
     /// keeps of the contact LCP's (its scaling and polished factor) and
     /// allocates.
-    solver: Lemke,
+    solver: ImpulseSolver,
+}
+
+/// The impulse LCP's own [`Lemke`], copied with what it keeps between
+/// solves ([`LcpSolver::save_state`]), so that a checkpoint's copy
+/// repeats its solves bit for bit.
+#[derive(Debug, Default)]
+struct ImpulseSolver(Lemke);
+
+impl Clone for ImpulseSolver {
+    fn clone(&self) -> Self {
+        let mut copy = ImpulseSolver::default();
+        copy.clone_from(self);
+        copy
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        if let Some(state) = source.0.save_state() {
+            self.0.restore_state(&state);
+        }
+    }
 }
 
 impl ComplementarityImpulses {
@@ -67,7 +86,7 @@ impl ComplementarityImpulses {
             matrix_current: false,
             solution: LcpSolution::new(),
             impulses: ContactSolution::default(),
-            solver: Lemke::default(),
+            solver: ImpulseSolver::default(),
         };
         if nc > 0 {
             let zeros = vec![0.0; 2 * nc];
@@ -75,13 +94,14 @@ impl ComplementarityImpulses {
             // storage.
             let lcp =
                 FrictionalContactLcp::new(w.as_ref(), ColRef::from_slice(&zeros), &zeros[..nc])
-                    .map_err(|e| FactorizationError::Failed {
-                        matrix: "impulse operator W",
-                        reason: e.to_string(),
+                    .map_err(|source| IntegratorError::ContactLcp {
+                        lcp: "impulse LCP",
+                        operator: "W",
+                        source,
                     })?;
             this.lcp = Some(lcp);
             this.solution.reserve(3 * nc);
-            this.solver.reserve(3 * nc);
+            this.solver.0.reserve(3 * nc);
             let s = &mut this.impulses;
             for v in [
                 &mut s.normal_force,
@@ -135,13 +155,12 @@ impl ComplementarityImpulses {
         // As for the paper's law: in persistent contact the normal
         // velocities are round-off of the state (the previous step made
         // them vanish), and so are the tangential ones of sticking pairs.
-        // Such an entry has no sign: it is set to zero. Kept, it gave the
-        // LCP rows of 1e-16 m/s next to sliding velocities of 0.1 m/s: the
-        // exact solution exists (impulses of round-off, 1e-18), but Lemke's
-        // method in double precision resolves rows only down to about
-        // 1e-12 of the largest `|r|` and ended with the sign of the
-        // round-off wrong (residual 1, a failed step: a block sliding on a
-        // floor with mu = 0.01 to 2, Example 1 refined 8 times).
+        // Such an entry has no sign: it is set to zero. Lemke's method in
+        // double precision resolves the rows of an LCP only down to about
+        // 1e-12 of its largest `|r|`, so a row of round-off (1e-16 m/s)
+        // beside sliding velocities (0.1 m/s) would ask it for a sign it
+        // cannot resolve, and a wrong sign fails the verification (the
+        // exact impulses are themselves of round-off).
         let mut state_scale: f64 = 0.0;
         for (l, &d) in inputs.contact_dofs.iter().enumerate() {
             state_scale = state_scale
@@ -179,7 +198,7 @@ impl ComplementarityImpulses {
             self.assembled.clone_from(&self.in_contact);
             self.matrix_current = true;
         }
-        let solver = &mut self.solver;
+        let solver = &mut self.solver.0;
         solver
             .solve_into(lcp.lcp(), &mut self.solution, warm_start)
             .map_err(|source| Failure::Lcp {
