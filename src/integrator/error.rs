@@ -245,6 +245,26 @@ pub enum StepError {
         /// The value.
         value: f64,
     },
+    /// A prescribed [`Motion`](crate::problem::Motion) whose value at the
+    /// end of the step is not finite (its time function at that time). The
+    /// step was not taken.
+    #[error("step {step} (from t = {time:.6e}) failed: the prescribed motion at t = {motion_time:.6e} is {value} at body {body}, node {node}, {} component: its time function is not finite there", component_name(*.component))]
+    NonFiniteMotion {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The time the motion was evaluated at (the end of the step).
+        motion_time: f64,
+        /// The body.
+        body: usize,
+        /// The driven node of the body.
+        node: usize,
+        /// The driven component (0 = x, 1 = y).
+        component: usize,
+        /// The value.
+        value: f64,
+    },
 }
 
 /// Where a non-finite value of a state was found: the free degree of
@@ -298,6 +318,7 @@ impl StepError {
             | StepError::NonFiniteState { step, .. }
             | StepError::InvalidSolution { step, .. }
             | StepError::NonFiniteLoad { step, .. }
+            | StepError::NonFiniteMotion { step, .. }
             | StepError::LoadLength { step, .. }
             | StepError::ForeignContactSet { step, .. } => *step,
         }
@@ -312,6 +333,7 @@ impl StepError {
             | StepError::NonFiniteState { time, .. }
             | StepError::InvalidSolution { time, .. }
             | StepError::NonFiniteLoad { time, .. }
+            | StepError::NonFiniteMotion { time, .. }
             | StepError::LoadLength { time, .. }
             | StepError::ForeignContactSet { time, .. } => *time,
         }

@@ -11,6 +11,7 @@
 //! (`start_from_equilibrium`).
 
 use super::results::wave_transit_time;
+use super::simulation::SimulationParts;
 use super::{facing, penetration, setup, Body, BodyId, ProblemError, Simulation};
 use crate::contact::{Obstacle, Surface, SurfaceMethod};
 use crate::integrator::{Integrator, KimKwak};
@@ -508,20 +509,19 @@ impl DynamicContactProblemBuilder {
             displacement,
             velocity,
         )?;
-        let solver = solver.unwrap_or_else(|| Box::new(Lemke::default()));
-        let mut simulation = Simulation::new(
+        let mut simulation = Simulation::new(SimulationParts {
             bodies,
             dof_map,
             contact,
-            stepper,
-            solver,
+            integrator: stepper,
+            solver: solver.unwrap_or_else(|| Box::new(Lemke::default())),
             loads,
             compiled,
-            driver,
-            displacement_all,
-            velocity_all,
-        )?;
-        simulation.initial_adjustments = initial_adjustments;
+            motion: driver,
+            displacement: displacement_all,
+            velocity: velocity_all,
+            initial_adjustments,
+        })?;
         if start_from_equilibrium {
             simulation.start_from_equilibrium()?;
         }

@@ -227,14 +227,16 @@ impl MotionDriver {
     }
 
     /// The moving DOFs at `t1 = t0 + dt` and the end load for the
-    /// integrator, `load_end + G / gamma`.
+    /// integrator, `load_end + G / gamma`. A motion that is not finite at
+    /// `t1` is returned as its global DOF and value (the caller reports it
+    /// as a failed step); nothing is committed before [`finish`](Self::finish).
     pub(crate) fn prepare(
         &mut self,
         t0: f64,
         t1: f64,
         params: &KimKwak,
         load_end: &[f64],
-    ) -> Result<(), Error> {
+    ) -> Result<(), (usize, f64)> {
         let dt = t1 - t0;
         for (p, d) in self.driven.iter().enumerate() {
             let g = &self.times[d.time];
@@ -246,11 +248,7 @@ impl MotionDriver {
                 }
             };
             if !next.is_finite() {
-                return Err(ProblemError::NonFinite {
-                    body: d.body,
-                    field: "prescribed motion",
-                }
-                .into());
+                return Err((d.global, next));
             }
             self.u_next[p] = next;
             // Eq. 43 on the moving DOFs.

@@ -250,3 +250,48 @@ fn bad_motions_are_refused() {
     let error = build(|b| b.with_prescribed_motion(Motion::velocity("left", [f64::NAN, 0.0])));
     assert!(error.to_string().contains("not finite"), "{error}");
 }
+
+/// A motion whose time function is not finite during the run is a failed
+/// step with its step, time, body and node, and the simulation keeps its
+/// last good state (it was `ProblemError::NonFinite` with body only).
+#[test]
+fn a_motion_that_is_not_finite_during_the_run_is_a_failed_step() {
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.02], 10, 2).unwrap();
+    // Finite until t = 2.5e-4, then NaN.
+    let shape = TimeFunction::custom(|t| if t < 2.5e-4 { t } else { f64::NAN });
+    let body = Body::new(mesh, bar_material()).with_prescribed_motion(
+        Motion::displacement(Edge::Right, [1e-3, 0.0]).with_time_function(shape),
+    );
+    let mut simulation = DynamicContactProblem::builder()
+        .body(body)
+        .with_time_step(1e-4)
+        .build()
+        .unwrap();
+    simulation.step().unwrap();
+    simulation.step().unwrap();
+    let before = simulation.displacement().to_vec();
+    let error = simulation.step().unwrap_err();
+    let Error::Step(step_error) = &error else {
+        panic!("{error:?}");
+    };
+    let contact2d::integrator::StepError::NonFiniteMotion {
+        step,
+        time,
+        motion_time,
+        body,
+        node,
+        component,
+        value,
+    } = **step_error
+    else {
+        panic!("{error:?}");
+    };
+    assert_eq!((step, body, component), (3, 0, 0));
+    assert!((time - 2e-4).abs() < 1e-18 && (motion_time - 3e-4).abs() < 1e-18);
+    assert!(value.is_nan());
+    // The first driven node of the right edge (i = 10 on the bottom row).
+    assert_eq!(node, 10);
+    assert!(error.to_string().contains("prescribed motion"), "{error}");
+    assert_eq!(simulation.step_count(), 2);
+    assert_eq!(simulation.displacement(), &before[..]);
+}

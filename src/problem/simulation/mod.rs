@@ -16,7 +16,7 @@ use crate::lcp::LcpSolver;
 use crate::Error;
 
 use super::results::BodyMass;
-use super::{Body, Energies, LoadFunction, Observation};
+use super::{Body, Energies, InitialAdjustment, LoadFunction, Observation};
 
 /// Where a non-finite load value was found: `(global DOF, value)`.
 pub(super) struct NonFiniteLoadValue(pub(super) usize, pub(super) f64);
@@ -65,20 +65,39 @@ impl std::fmt::Debug for Simulation {
     }
 }
 
+/// What the builder made a simulation from, at `t = 0`.
+pub(in crate::problem) struct SimulationParts {
+    pub(in crate::problem) bodies: Vec<Body>,
+    pub(in crate::problem) dof_map: DofMap,
+    pub(in crate::problem) contact: ContactSet,
+    pub(in crate::problem) integrator: Integrator,
+    pub(in crate::problem) solver: Box<dyn LcpSolver>,
+    /// The builder's load functions.
+    pub(in crate::problem) loads: Vec<LoadFunction>,
+    /// The bodies' loads and gravity, compiled.
+    pub(in crate::problem) compiled: Vec<CompiledLoad>,
+    pub(in crate::problem) motion: Option<MotionDriver>,
+    /// The displacement and velocity over all DOFs.
+    pub(in crate::problem) displacement: Vec<f64>,
+    pub(in crate::problem) velocity: Vec<f64>,
+    pub(in crate::problem) initial_adjustments: Vec<InitialAdjustment>,
+}
+
 impl Simulation {
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn new(
-        bodies: Vec<Body>,
-        dof_map: DofMap,
-        contact: ContactSet,
-        integrator: Integrator,
-        solver: Box<dyn LcpSolver>,
-        loads: Vec<LoadFunction>,
-        compiled: Vec<CompiledLoad>,
-        motion: Option<MotionDriver>,
-        displacement: Vec<f64>,
-        velocity: Vec<f64>,
-    ) -> Result<Simulation, Error> {
+    pub(in crate::problem) fn new(parts: SimulationParts) -> Result<Simulation, Error> {
+        let SimulationParts {
+            bodies,
+            dof_map,
+            contact,
+            integrator,
+            solver,
+            loads,
+            compiled,
+            motion,
+            displacement,
+            velocity,
+            initial_adjustments,
+        } = parts;
         let mut solver = solver;
         // The largest LCP: three unknowns per pair.
         solver.reserve(3 * contact.len());
@@ -110,7 +129,7 @@ impl Simulation {
             energies: Energies::default(),
             initial_energy: 0.0,
             body_masses,
-            initial_adjustments: Vec::new(),
+            initial_adjustments,
         };
         if let Err(NonFiniteLoadValue(dof, value)) = simulation.evaluate_loads(0.0, true) {
             let (body, node, component) = simulation.locate(dof);
@@ -237,7 +256,21 @@ impl Simulation {
             .into());
         }
         if let Some(motion) = &mut self.motion {
-            motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)?;
+            if let Err((dof, value)) =
+                motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)
+            {
+                let (body, node, component) = self.locate(dof);
+                return Err(StepError::NonFiniteMotion {
+                    step: self.step_count() + 1,
+                    time: t_start,
+                    motion_time: t_end,
+                    body,
+                    node,
+                    component,
+                    value,
+                }
+                .into());
+            }
             motion
                 .u_prev
                 .copy_from_slice(self.integrator.displacement());
