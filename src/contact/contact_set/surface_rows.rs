@@ -209,7 +209,7 @@ impl ContactSet {
     pub fn master_shares(&self, pair: usize) -> Option<MasterShares<'_>> {
         if !matches!(
             self.pairs.get(pair)?.counterpart,
-            super::Counterpart::Surface { .. }
+            super::super::Counterpart::Surface { .. }
         ) {
             return None;
         }
