@@ -42,8 +42,8 @@ fn block(nx: usize, contact: bool) -> Simulation {
         builder.add_body(body.with_fixed_nodes(bottom));
     }
     builder
-        .gravity([0.0, -9.81])
-        .time_step(1e-5)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-5)
         .build()
         .unwrap()
 }

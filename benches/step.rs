@@ -61,7 +61,7 @@ fn free_plate(refinement: usize) -> Simulation {
     .unwrap();
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
-        .time_step(TIME_STEP / refinement as f64)
+        .with_time_step(TIME_STEP / refinement as f64)
         .build()
         .unwrap()
 }

@@ -88,7 +88,7 @@ fn solve(options: &Options, method: SurfaceMethod) -> Result<Simulation, Box<dyn
             Friction::frictionless(),
             method,
         )
-        .time_step(1e-3);
+        .with_time_step(1e-3);
     let mut simulation = options.apply(builder)?.build()?;
     simulation.solve_static()?;
     Ok(simulation)

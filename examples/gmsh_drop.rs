@@ -76,7 +76,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let builder = DynamicContactProblem::builder()
         .body(body)
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, arc, Friction::coulomb(0.3)?)
-        .time_step(2e-4);
+        .with_time_step(2e-4);
     let mut simulation = options.apply(builder)?.build()?;
     let weight = material.density()
         * 0.5

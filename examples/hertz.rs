@@ -273,7 +273,10 @@ fn run() -> Result<(), Box<dyn Error>> {
     // Static versus dynamic: started from equilibrium, the cylinder stays.
     let (builder, _) = hertz::builder(10, Foundation::RigidFlat);
     let dt = builder.suggested_time_step().ok_or("no body")?;
-    let mut simulation = builder.time_step(dt).start_from_equilibrium().build()?;
+    let mut simulation = builder
+        .with_time_step(dt)
+        .start_from_equilibrium()
+        .build()?;
     println!(
         "\ndynamics from equilibrium (rigid flat, n = 10, dt = {dt:.3e} s, the wave transit time \
          of the smallest element), constant load:"

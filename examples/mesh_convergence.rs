@@ -78,7 +78,7 @@ fn rods(
     let c = (rods::YOUNGS_MODULUS / ((1.0 - nu * nu) * rods::DENSITY)).sqrt();
     Ok(builder
         .node_to_node(a, b, pairs, [-1.0, 0.0], 0.0)
-        .time_step(h / c))
+        .with_time_step(h / c))
 }
 
 /// Example 1 refined `r` times: (times, mean face stress) and the summary

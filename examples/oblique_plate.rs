@@ -87,7 +87,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     for mu in plate::FRICTIONS {
         let run = format!("mu{mu:.1}");
         let directory = root.join(&run);
-        let builder = paper::oblique_plate_refined(mu, refinement)?.time_step(dt);
+        let builder = paper::oblique_plate_refined(mu, refinement)?.with_time_step(dt);
         let mut simulation = options.apply(builder)?.build()?;
         let mass = simulation.momentum()[0] / plate::INITIAL_VELOCITY[0];
         let mut recorder = Recorder::new(

@@ -104,7 +104,7 @@ fn run() -> Result<(), Box<dyn Error>> {
 
     for (run, integrator) in runs {
         let directory = root.join(run);
-        let builder = paper::rod_impact_refined(integrator, refinement)?.time_step(dt);
+        let builder = paper::rod_impact_refined(integrator, refinement)?.with_time_step(dt);
         let mut simulation = options.apply(builder)?.build()?;
 
         // Rod 2's (body 1) face node (0, j) is the partner of pair j.

@@ -90,7 +90,7 @@ fn free_plate(refinement: usize) -> Result<Simulation, Error> {
     )?;
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(plate::INITIAL_VELOCITY))
-        .time_step(plate::TIME_STEP / refinement as f64)
+        .with_time_step(plate::TIME_STEP / refinement as f64)
         .build()
 }
 

@@ -20,7 +20,7 @@ fn pivots(
     warm: bool,
 ) -> Result<(Vec<usize>, Vec<f64>), Error> {
     let settings = builder.integrator_settings().with_warm_start(warm);
-    let mut simulation = builder.integrator(settings).build()?;
+    let mut simulation = builder.with_integrator(settings).build()?;
     let t_end = steps as f64 * simulation.time_step();
     let mut per_step = Vec::with_capacity(steps);
     let mut forces = Vec::new();

@@ -29,9 +29,9 @@
 //! let plate = builder.add_body(plate);
 //! let mut simulation = builder
 //!     .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, Friction::coulomb(0.4)?)
-//!     .integrator(KimKwak::trapezoidal()) // beta = 1/4, gamma = 1/2
-//!     .time_step(0.005)
-//!     .solver(Lemke::default())
+//!     .with_integrator(KimKwak::trapezoidal()) // beta = 1/4, gamma = 1/2
+//!     .with_time_step(0.005)
+//!     .with_solver(Lemke::default())
 //!     .build()?;
 //!
 //! // 40 steps; the observer sees the simulation after each one.

@@ -243,7 +243,7 @@ pub fn builder_with_friction(
             }
         }
     }
-    (builder.time_step(1.0), mesh)
+    (builder.with_time_step(1.0), mesh)
 }
 
 /// Solve the static problem with `n` elements on the half-width and

@@ -132,10 +132,10 @@ impl Options {
             .with_impact_correction(self.impact)
             .with_mass_matrix(self.mass);
         let builder = match self.damping {
-            Some((a, b)) => builder.rayleigh_damping(a, b),
+            Some((a, b)) => builder.with_rayleigh_damping(a, b),
             None => builder,
         };
-        Ok(builder.integrator(settings))
+        Ok(builder.with_integrator(settings))
     }
 
     /// The time step of a run refined by the options: `paper_dt / R_time`

@@ -51,7 +51,7 @@ pub fn sliding_blocks(r: usize, method: SurfaceMethod, contact: bool) -> Result<
         );
     }
     builder
-        .gravity([0.0, -9.81])
-        .time_step(1e-3 / r as f64)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-3 / r as f64)
         .build()
 }

@@ -227,7 +227,7 @@ mod tests {
         assert!(KimKwak::new(0.24, 0.5).is_err());
         assert!(KimKwak::new(f64::NAN, 0.5).is_err());
         assert!(KimKwak::new(0.25, f64::INFINITY).is_err());
-        assert!(KimKwak::with_numerical_damping(0.4).is_err());
+        assert!(KimKwak::numerically_damped(0.4).is_err());
     }
 
     #[test]

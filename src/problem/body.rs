@@ -124,13 +124,13 @@ impl Body {
     /// let bar = Body::new(mesh.clone(), material).with_rayleigh_damping(a, b);
     /// let mut simulation = DynamicContactProblem::builder()
     ///     .body(bar)
-    ///     .time_step(1e-6)
+    ///     .with_time_step(1e-6)
     ///     .build()?;
     /// simulation.step()?;
     /// assert_eq!(simulation.energies().damping_work, 0.0); // at rest
     ///
     /// let bad = Body::new(mesh, material).with_rayleigh_damping(-1.0, 0.0);
-    /// let error = DynamicContactProblem::builder().body(bad).time_step(1e-6).build();
+    /// let error = DynamicContactProblem::builder().body(bad).with_time_step(1e-6).build();
     /// assert!(error.unwrap_err().to_string().contains("body 0"));
     /// # Ok(()) }
     /// ```

@@ -17,8 +17,8 @@
 //! let plate = builder.add_body(plate);
 //! let mut simulation = builder
 //!     .rigid_obstacle(Obstacle::floor(0.0)?, plate, bottom, Friction::coulomb(0.4)?)
-//!     .integrator(KimKwak::trapezoidal())
-//!     .time_step(0.005)
+//!     .with_integrator(KimKwak::trapezoidal())
+//!     .with_time_step(0.005)
 //!     .build()?;
 //!
 //! simulation.run_until(0.2, |s| {

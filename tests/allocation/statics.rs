@@ -26,8 +26,8 @@ fn quasi_static_increments_do_not_allocate() {
     let block = builder.add_body(body);
     let simulation = builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.8)
-        .gravity([0.0, -9.81])
-        .time_step(1e-3)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let mut steps = QuasiStatic::new(simulation).unwrap();

@@ -30,7 +30,7 @@ fn with(
         .integrator_settings()
         .with_impact_correction(impact)
         .with_mass_matrix(mass);
-    builder.integrator(settings).build().unwrap()
+    builder.with_integrator(settings).build().unwrap()
 }
 
 #[test]
@@ -112,7 +112,7 @@ fn steps_with_body_loads_and_prescribed_motion_do_not_allocate() {
     let mut simulation = DynamicContactProblem::builder()
         .body(body)
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.3)
-        .time_step(2e-5)
+        .with_time_step(2e-5)
         .build()
         .unwrap();
     for _ in 0..20 {
@@ -159,8 +159,8 @@ fn damped_steps_do_not_allocate() {
         let mut simulation = DynamicContactProblem::builder()
             .body(body)
             .rigid_obstacle(wall, 0, left, 0.2)
-            .integrator(integrator)
-            .time_step(5e-6)
+            .with_integrator(integrator)
+            .with_time_step(5e-6)
             .build()
             .unwrap();
         for _ in 0..5 {

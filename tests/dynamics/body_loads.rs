@@ -36,7 +36,7 @@ fn body_gravity_changes_momentum_by_m_g_t() {
     let m = mass(&material);
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_gravity([0.5, G]))
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     for _ in 0..200 {
@@ -64,21 +64,21 @@ fn builder_gravity_is_the_manual_body_force_and_a_body_gravity_overrides_it() {
     let manual = DynamicContactProblem::builder()
         .body(Body::new(mesh.clone(), material))
         .body(Body::new(mesh.clone(), material))
-        .load(move |_, f| {
+        .with_load(move |_, f| {
             f[..n].copy_from_slice(&weight);
             f[n..].copy_from_slice(&weight);
         });
     let builder = DynamicContactProblem::builder()
-        .gravity([0.0, G])
+        .with_gravity([0.0, G])
         .body(Body::new(mesh.clone(), material))
         // Its own gravity replaces the builder's: here the same value.
         .body(Body::new(mesh.clone(), material).with_gravity([0.0, G]));
     let moon = DynamicContactProblem::builder()
-        .gravity([0.0, G])
+        .with_gravity([0.0, G])
         .body(Body::new(mesh.clone(), material).with_gravity([0.0, -1.62]));
-    let mut manual = manual.time_step(1e-3).build().unwrap();
-    let mut builder = builder.time_step(1e-3).build().unwrap();
-    let mut moon = moon.time_step(1e-3).build().unwrap();
+    let mut manual = manual.with_time_step(1e-3).build().unwrap();
+    let mut builder = builder.with_time_step(1e-3).build().unwrap();
+    let mut moon = moon.with_time_step(1e-3).build().unwrap();
     for _ in 0..50 {
         manual.step().unwrap();
         builder.step().unwrap();
@@ -103,7 +103,7 @@ fn a_ramped_pressure_on_an_edge_gives_its_resultant_times_the_ramp_integral() {
     let thickness = material.thickness();
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_load(Load::pressure(Edge::Top, p).ramped(0.0, t1)))
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     // Resultant: -p times the top's length 0.08 times the thickness, in y.
@@ -130,7 +130,7 @@ fn a_ramped_pressure_on_an_edge_gives_its_resultant_times_the_ramp_integral() {
     let (mesh, material) = plate(0.0);
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_load(Load::pressure("right", p)))
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     sim.step().unwrap();
@@ -155,7 +155,7 @@ fn traction_nodal_force_and_body_force_on_named_sets_and_edge_sets() {
         );
     let mut sim = DynamicContactProblem::builder()
         .body(body)
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let mut expected = [0.0, 0.0];
@@ -221,7 +221,7 @@ fn bad_loads_are_refused_with_what_and_where() {
                     .with_load(Load::body_force([0.0, 1.0]))
                     .with_load(load),
             )
-            .time_step(1e-3)
+            .with_time_step(1e-3)
             .build()
             .unwrap_err()
     };
@@ -253,7 +253,7 @@ fn bad_loads_are_refused_with_what_and_where() {
     let (mesh, material) = plate(0.0);
     let error = DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_gravity([0.0, f64::INFINITY]))
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap_err();
     assert!(error.to_string().contains("gravity"), "{error}");
@@ -271,7 +271,7 @@ fn a_time_function_that_returns_nan_fails_the_step_and_changes_nothing() {
     }));
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_load(load))
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     sim.step().unwrap();

@@ -106,8 +106,8 @@ fn measured_damping_ratio(k: usize, a: f64, b: f64, periods: usize) -> (f64, f64
     let dt = 2.0 * PI / omega / 100.0;
     let mut sim = DynamicContactProblem::builder()
         .body(body)
-        .integrator(KimKwak::trapezoidal())
-        .time_step(dt)
+        .with_integrator(KimKwak::trapezoidal())
+        .with_time_step(dt)
         .build()
         .unwrap();
     let mut end = vec![sim.displacement()[0]];
@@ -172,8 +172,8 @@ fn bar_on_wall(integrator: KimKwak, damping: Option<(f64, f64)>) -> Simulation {
     DynamicContactProblem::builder()
         .body(body)
         .rigid_obstacle(wall, 0, left, 0.2)
-        .integrator(integrator)
-        .time_step(dt)
+        .with_integrator(integrator)
+        .with_time_step(dt)
         .build()
         .unwrap()
 }
@@ -380,7 +380,7 @@ fn invalid_damping_is_refused_naming_the_body() {
         let error = DynamicContactProblem::builder()
             .body(Body::new(bar(), steel()))
             .body(Body::new(bar(), steel()).with_rayleigh_damping(a, b))
-            .time_step(1e-6)
+            .with_time_step(1e-6)
             .build()
             .unwrap_err();
         assert!(
@@ -399,7 +399,7 @@ fn invalid_damping_is_refused_naming_the_body() {
     // one was a 300-digit decimal).
     let error = DynamicContactProblem::builder()
         .body(Body::new(bar(), steel()).with_rayleigh_damping(-1e-300, 0.0))
-        .time_step(1e-6)
+        .with_time_step(1e-6)
         .build()
         .unwrap_err();
     assert!(error.to_string().contains("a = -1e-300"), "{error}");
@@ -408,7 +408,7 @@ fn invalid_damping_is_refused_naming_the_body() {
     // material).
     let error = DynamicContactProblem::builder()
         .body(Body::new(bar(), steel()).with_rayleigh_damping(0.0, 1e300))
-        .time_step(1e-6)
+        .with_time_step(1e-6)
         .build()
         .unwrap_err();
     assert!(
@@ -423,7 +423,7 @@ fn invalid_damping_is_refused_naming_the_body() {
         .with_prescribed_motion(Motion::velocity(Edge::Left, [1.0, 0.0]).only_x());
     let error = DynamicContactProblem::builder()
         .body(driven)
-        .time_step(1e-6)
+        .with_time_step(1e-6)
         .build()
         .unwrap_err();
     assert!(

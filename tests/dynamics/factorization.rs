@@ -19,7 +19,7 @@ fn compare(
         let settings = builder
             .integrator_settings()
             .with_factorization(factorization);
-        builder.integrator(settings).build().unwrap()
+        builder.with_integrator(settings).build().unwrap()
     };
     let mut envelope = with_factorization(Factorization::Envelope);
     let mut sparse = with_factorization(Factorization::Sparse);

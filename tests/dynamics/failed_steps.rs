@@ -111,7 +111,7 @@ fn a_failed_step_keeps_the_last_good_report_and_a_retry_continues_bit_identicall
     };
     let mut sim = paper::oblique_plate(0.4)
         .unwrap()
-        .solver(solver)
+        .with_solver(solver)
         .build()
         .unwrap();
     let mut twin = paper::oblique_plate(0.4).unwrap().build().unwrap();
@@ -163,8 +163,8 @@ fn a_state_that_overflows_is_an_error_and_the_last_good_state_stays() {
     // No contact pair: nothing but the energies can see the blow-up.
     let mut sim = DynamicContactProblem::builder()
         .body(plate_body(0.0))
-        .time_step(1e-3)
-        .load(|_, f| f[1] = 1e300)
+        .with_time_step(1e-3)
+        .with_load(|_, f| f[1] = 1e300)
         .build()
         .unwrap();
     let mut last_good = None;
@@ -219,8 +219,8 @@ fn a_non_finite_entry_of_the_state_is_located_by_body_node_and_component() {
     let mut sim = DynamicContactProblem::builder()
         .body(plate_body(0.0))
         .body(plate_body(1.0))
-        .time_step(1.0)
-        .load(|_, f| f[30 + 2 * 7] = 1e308)
+        .with_time_step(1.0)
+        .with_load(|_, f| f[30 + 2 * 7] = 1e308)
         .build()
         .unwrap();
     let err = (0..10)
@@ -278,8 +278,8 @@ fn a_solver_that_returns_no_solution_is_named_and_nothing_moves() {
     for (name, found) in [("lazy", "0 values"), ("truncating", "3 values")] {
         let builder = paper::oblique_plate(0.4).unwrap();
         let builder = match name {
-            "lazy" => builder.solver(Lazy),
-            _ => builder.solver(Truncating),
+            "lazy" => builder.with_solver(Lazy),
+            _ => builder.with_solver(Truncating),
         };
         let mut sim = builder.build().unwrap();
         let u = sim.displacement().to_vec();
@@ -315,8 +315,8 @@ fn a_non_finite_load_names_the_step_time_body_node_and_component() {
     let mut sim = DynamicContactProblem::builder()
         .body(plate_body(0.0))
         .body(plate_body(1.0))
-        .time_step(1e-3)
-        .load(|t, f| f[39] = if t > 2.5e-3 { f64::NAN } else { 1.0 })
+        .with_time_step(1e-3)
+        .with_load(|t, f| f[39] = if t > 2.5e-3 { f64::NAN } else { 1.0 })
         .build()
         .unwrap();
     sim.step().unwrap();
@@ -352,8 +352,8 @@ fn a_non_finite_load_names_the_step_time_body_node_and_component() {
     // At t = 0, when the simulation is built.
     let err = DynamicContactProblem::builder()
         .body(plate_body(0.0))
-        .time_step(1e-3)
-        .load(|_, f| f[2] = f64::INFINITY)
+        .with_time_step(1e-3)
+        .with_load(|_, f| f[2] = f64::INFINITY)
         .build()
         .unwrap_err();
     assert!(
@@ -372,7 +372,7 @@ fn a_non_finite_load_names_the_step_time_body_node_and_component() {
     // fuzz run: it built, with infinite energies).
     let err = DynamicContactProblem::builder()
         .body(plate_body(0.0).with_initial_velocity([f64::MAX, f64::MAX]))
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap_err();
     assert!(
@@ -446,7 +446,7 @@ fn restore_refuses_a_checkpoint_of_another_problem() {
     // The same mesh with another time step.
     let mut other_dt = paper::oblique_plate(0.4)
         .unwrap()
-        .time_step(1e-4)
+        .with_time_step(1e-4)
         .build()
         .unwrap();
     let err = other_dt.restore(&plate.checkpoint()).unwrap_err();
@@ -487,7 +487,7 @@ fn restore_refuses_a_checkpoint_of_another_problem() {
 fn scales_that_overflow_say_what_is_likely_wrong() {
     let err = DynamicContactProblem::builder()
         .body(plate_body(0.0))
-        .time_step(1e-300)
+        .with_time_step(1e-300)
         .build()
         .unwrap_err();
     assert!(
@@ -621,7 +621,7 @@ fn a_time_that_overflows_is_an_error_and_the_last_good_time_stays() {
         .with_initial_velocity([f64::MIN_POSITIVE, 0.0]);
     let mut simulation = DynamicContactProblem::builder()
         .body(body)
-        .time_step(f64::MAX)
+        .with_time_step(f64::MAX)
         .build()
         .unwrap();
     let mut refused = None;

@@ -17,7 +17,7 @@ struct Record {
 
 fn record(builder: DynamicContactProblemBuilder, steps: usize, filter: bool) -> Record {
     let settings = builder.integrator_settings().with_pair_filter(filter);
-    let mut simulation = builder.integrator(settings).build().unwrap();
+    let mut simulation = builder.with_integrator(settings).build().unwrap();
     let t_end = steps as f64 * simulation.time_step();
     let mut r = Record {
         displacement: vec![],

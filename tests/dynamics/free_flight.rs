@@ -34,8 +34,8 @@ fn tumbling_plate(integrator: KimKwak) -> Simulation {
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity_field(velocity))
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.3)
-        .integrator(integrator)
-        .time_step(0.002)
+        .with_integrator(integrator)
+        .with_time_step(0.002)
         .build()
         .unwrap()
 }

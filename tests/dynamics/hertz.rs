@@ -129,7 +129,7 @@ fn hertz_cylinder_started_from_equilibrium_stays_at_rest() {
     let (builder, _) = model::builder(5, Foundation::RigidFlat);
     let dt = builder.suggested_time_step().unwrap();
     let mut simulation = builder
-        .time_step(dt)
+        .with_time_step(dt)
         .start_from_equilibrium()
         .build()
         .unwrap();

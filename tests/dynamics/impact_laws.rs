@@ -34,12 +34,12 @@ fn bar(impact: ImpactCorrection, mass: MassMatrix) -> Simulation {
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity([-V0, 0.0]))
         .rigid_obstacle(wall, 0, left, 0.0)
-        .integrator(
+        .with_integrator(
             KimKwak::trapezoidal()
                 .with_impact_correction(impact)
                 .with_mass_matrix(mass),
         )
-        .time_step(dt)
+        .with_time_step(dt)
         .build()
         .unwrap()
 }
@@ -164,7 +164,7 @@ fn rods_release(impact: ImpactCorrection, mass: MassMatrix) -> (f64, f64, f64) {
         .integrator_settings()
         .with_impact_correction(impact)
         .with_mass_matrix(mass);
-    let mut sim = builder.integrator(settings).build().unwrap();
+    let mut sim = builder.with_integrator(settings).build().unwrap();
     let p0 = sim.momentum()[0];
     let half = 0.5 * rods::bar_theory_stress() * rods::WIDTH * rods::THICKNESS;
     let (mut release, mut unloading, mut drift) = (None, None, 0.0_f64);
@@ -231,7 +231,7 @@ fn example_2_rebounds_faster_with_redistributed_mass() {
     let rebound_and_pressure = |mass: MassMatrix| {
         let builder = paper::oblique_plate(0.0).unwrap();
         let settings = builder.integrator_settings().with_mass_matrix(mass);
-        let mut sim = builder.integrator(settings).build().unwrap();
+        let mut sim = builder.with_integrator(settings).build().unwrap();
         let m = sim.momentum()[0] / plate::INITIAL_VELOCITY[0];
         let mut impulse = 0.0;
         for _ in 0..plate::STEPS {
@@ -298,7 +298,7 @@ fn example_3_has_no_closing_spikes_with_redistributed_mass() {
     let settings = builder
         .integrator_settings()
         .with_mass_matrix(MassMatrix::Redistributed);
-    let mut sim = builder.integrator(settings).build().unwrap();
+    let mut sim = builder.with_integrator(settings).build().unwrap();
     let initial = sim.initial_energy();
     let mut forces: Vec<Vec<f64>> = vec![];
     let mut last_total = initial;
@@ -341,8 +341,8 @@ fn sunk_plate_energy(impact: ImpactCorrection) -> (f64, f64) {
     let mut sim = DynamicContactProblem::builder()
         .body(plate)
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.0)
-        .integrator(KimKwak::trapezoidal().with_impact_correction(impact))
-        .time_step(1e-3)
+        .with_integrator(KimKwak::trapezoidal().with_impact_correction(impact))
+        .with_time_step(1e-3)
         .allow_initial_penetration()
         .build()
         .unwrap();
@@ -383,11 +383,11 @@ fn landing_block(mu: f64) -> Simulation {
     DynamicContactProblem::builder()
         .body(block)
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, mu)
-        .integrator(
+        .with_integrator(
             KimKwak::trapezoidal().with_impact_correction(ImpactCorrection::Complementarity),
         )
-        .time_step(1e-5)
-        .gravity([0.0, -9.81])
+        .with_time_step(1e-5)
+        .with_gravity([0.0, -9.81])
         .build()
         .unwrap()
 }

@@ -28,8 +28,8 @@ fn sunk_plate(depth: f64, velocity: [f64; 2], mass: MassMatrix) -> DynamicContac
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity(velocity))
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.0)
-        .integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
-        .time_step(1e-3)
+        .with_integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
+        .with_time_step(1e-3)
 }
 
 /// The largest `|E(t) / E(0) - 1|` over `steps` steps (E = kinetic +
@@ -159,7 +159,7 @@ fn a_node_to_node_pair_is_adjusted_onto_its_partner() {
     let b = builder.add_body(Body::new(right, material));
     let simulation = builder
         .node_to_node(a, b, pairs, [-1.0, 0.0], 0.0)
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .adjust_initial_penetration()
         .build()
         .unwrap();

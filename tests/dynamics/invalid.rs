@@ -28,7 +28,7 @@ fn build(
         contact2d::problem::DynamicContactProblemBuilder,
     ) -> contact2d::problem::DynamicContactProblemBuilder,
 ) -> Result<Simulation, Error> {
-    f(DynamicContactProblem::builder().time_step(1e-3)).build()
+    f(DynamicContactProblem::builder().with_time_step(1e-3)).build()
 }
 
 #[test]
@@ -45,7 +45,7 @@ fn invalid_descriptions_are_errors() {
     ));
     for dt in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         assert!(matches!(
-            build(|b| b.body(plate_body()).time_step(dt)),
+            build(|b| b.body(plate_body()).with_time_step(dt)),
             Err(Error::Integrator(IntegratorError::InvalidTimeStep(_)))
         ));
     }
@@ -211,7 +211,7 @@ fn invalid_descriptions_are_errors() {
     // Loads that return non-finite values are refused at the step that sees them.
     let mut sim = build(|b| {
         b.body(plate_body())
-            .load(|t, f| f[1] = if t > 0.0 { f64::NAN } else { 0.0 })
+            .with_load(|t, f| f[1] = if t > 0.0 { f64::NAN } else { 0.0 })
     })
     .unwrap();
     assert!(matches!(
@@ -225,7 +225,7 @@ fn invalid_descriptions_are_errors() {
 fn bodies_and_friction_by_name_or_by_number_give_the_same_problem() {
     let falling = || plate_body().with_initial_velocity([0.1, -0.1]);
     let bottom = falling().mesh().edge_nodes(Edge::Bottom).unwrap();
-    let mut builder = DynamicContactProblem::builder().time_step(1e-3);
+    let mut builder = DynamicContactProblem::builder().with_time_step(1e-3);
     let plate = builder.add_body(falling());
     assert_eq!(plate, BodyId::new(0));
     let mut named = builder
@@ -287,7 +287,7 @@ fn a_failed_step_carries_its_lcp_and_keeps_the_last_good_state() {
     let solver = Pgs::default().with_max_iterations(1);
     let mut sim = paper::oblique_plate(0.4)
         .unwrap()
-        .solver(solver)
+        .with_solver(solver)
         .build()
         .unwrap();
     let before = sim.displacement().to_vec();

@@ -42,12 +42,12 @@ fn gravity_in_free_flight_changes_momentum_exactly() {
     let ramp = 0.5;
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity([0.3, 0.0]))
-        .load(move |t, f| {
+        .with_load(move |t, f| {
             for (fi, wi) in f.iter_mut().zip(&weight) {
                 *fi = wi * (1.0 + ramp * t);
             }
         })
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let p0 = sim.momentum();
@@ -82,11 +82,11 @@ fn a_block_settles_on_the_wall_and_the_contact_carries_its_weight() {
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material))
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom.clone(), 0.3)
-        .load(move |_, f| f.copy_from_slice(&weight))
+        .with_load(move |_, f| f.copy_from_slice(&weight))
         // Numerical damping removes the vibration the sudden load starts; with
         // dt near a tenth of the lowest period (about 0.05 s) it acts fast.
-        .integrator(KimKwak::new(0.3025, 0.6).unwrap())
-        .time_step(1e-2)
+        .with_integrator(KimKwak::new(0.3025, 0.6).unwrap())
+        .with_time_step(1e-2)
         .build()
         .unwrap();
     sim.run_until(4.0, |_| {}).unwrap();
@@ -147,7 +147,7 @@ fn a_prestretched_bar_at_its_static_solution_stays_at_rest() {
     }
     let mut sim = DynamicContactProblem::builder()
         .body(body)
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let strain_energy = 0.5 * 1.0e4 * (delta / length).powi(2) * length * 0.02 * 0.01;
@@ -186,8 +186,8 @@ fn sliding_down_a_polyline_valley_rebuilds_operators_and_keeps_the_energy_balanc
     let mut sim = DynamicContactProblem::builder()
         .body(Body::new(mesh, material))
         .rigid_obstacle(valley, 0, bottom, 0.0)
-        .load(move |_, f| f.copy_from_slice(&weight))
-        .time_step(1e-3)
+        .with_load(move |_, f| f.copy_from_slice(&weight))
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let mut rebuilt = 0;

@@ -56,8 +56,8 @@ fn a_bar_end_driven_at_constant_speed_follows_bar_theory() {
             .with_prescribed_motion(Motion::velocity(Edge::Left, [v, 0.0]).only_x());
         let mut sim = DynamicContactProblem::builder()
             .body(body)
-            .integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
-            .time_step(0.5 * h / c)
+            .with_integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
+            .with_time_step(0.5 * h / c)
             .build()
             .unwrap();
         let t_end = 0.6 * LENGTH / c;
@@ -131,8 +131,8 @@ fn energy_balance_closes_with_a_driven_column_hitting_the_floor() {
         let mut sim = DynamicContactProblem::builder()
             .body(body)
             .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.0)
-            .integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
-            .time_step(2e-5)
+            .with_integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
+            .with_time_step(2e-5)
             .build()
             .unwrap();
         let (mut largest, mut scale, mut impulses, mut contact) = (0.0_f64, 0.0_f64, 0, 0);
@@ -169,7 +169,7 @@ fn a_prescribed_displacement_is_followed_exactly_and_checkpoints_rewind_it() {
         );
     let mut sim = DynamicContactProblem::builder()
         .body(body)
-        .time_step(1e-4)
+        .with_time_step(1e-4)
         .build()
         .unwrap();
     let mut checkpoint = None;
@@ -204,7 +204,7 @@ fn bad_motions_are_refused() {
         let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.02], 10, 2).unwrap();
         DynamicContactProblem::builder()
             .body(body(Body::new(mesh, material)))
-            .time_step(1e-4)
+            .with_time_step(1e-4)
             .build()
             .unwrap_err()
     };

@@ -58,7 +58,7 @@ pub(crate) fn patch_test(method: SurfaceMethod) -> (Simulation, BodyId, BodyId) 
             Friction::frictionless(),
             method,
         )
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     sim.solve_static().unwrap();

@@ -25,7 +25,7 @@ fn the_quickstart_model_runs_and_balances_its_energy() -> Result<(), contact2d::
     let mut simulation = DynamicContactProblem::builder()
         .body(body)
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, arc, 0.3)
-        .time_step(2e-4)
+        .with_time_step(2e-4)
         .build()?;
     let mut touched = false;
     let mut worst: f64 = 0.0;

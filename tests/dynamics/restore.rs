@@ -133,7 +133,7 @@ fn surface_contact_replays_from_checkpoints() {
             || {
                 two_blocks::sliding_block(3.0, 0.2, method)
                     .0
-                    .integrator(KimKwak::with_numerical_damping(0.9).unwrap())
+                    .with_integrator(KimKwak::numerically_damped(0.9).unwrap())
             },
             &CHECKPOINTS,
             200,
@@ -150,7 +150,7 @@ fn the_complementarity_impact_law_replays_from_checkpoints() {
             let settings = builder
                 .integrator_settings()
                 .with_impact_correction(ImpactCorrection::Complementarity);
-            builder.integrator(settings)
+            builder.with_integrator(settings)
         },
         &CHECKPOINTS,
         200,
@@ -177,14 +177,14 @@ fn a_start_from_equilibrium_replays_from_checkpoints() {
         let g = 9.81;
         builder
             .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.8)
-            .gravity([g * a.sin(), -g * a.cos()])
-            .load(move |t, f| {
+            .with_gravity([g * a.sin(), -g * a.cos()])
+            .with_load(move |t, f| {
                 let push = 40.0 * (t - 0.05).max(0.0);
                 for &node in &top {
                     f[2 * node] += push;
                 }
             })
-            .time_step(1e-3)
+            .with_time_step(1e-3)
             .start_from_equilibrium()
     };
     replays("a block from equilibrium", build, &CHECKPOINTS, 200);

@@ -47,8 +47,8 @@ fn rigid_rectangle(mass: MassMatrix, rotating: bool) -> Simulation {
     .unwrap();
     DynamicContactProblem::builder()
         .body(Body::new(mesh, material).with_initial_velocity_field(velocity))
-        .integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
-        .time_step(1e-4)
+        .with_integrator(KimKwak::trapezoidal().with_mass_matrix(mass))
+        .with_time_step(1e-4)
         .build()
         .unwrap()
 }

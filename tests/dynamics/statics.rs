@@ -45,8 +45,8 @@ fn block_on_slope_nu(
     let block = builder.add_body(body);
     builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, mu)
-        .gravity([G * a.sin(), -G * a.cos()])
-        .time_step(1e-3)
+        .with_gravity([G * a.sin(), -G * a.cos()])
+        .with_time_step(1e-3)
 }
 
 fn weight(size: [f64; 2]) -> f64 {
@@ -291,7 +291,11 @@ fn an_unsupported_body_names_the_body_and_the_motion() {
     let mut builder = DynamicContactProblem::builder();
     builder.add_body(held);
     builder.add_body(floating);
-    let mut simulation = builder.gravity([0.0, -G]).time_step(1e-3).build().unwrap();
+    let mut simulation = builder
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-3)
+        .build()
+        .unwrap();
     let error = simulation.solve_static().unwrap_err();
     let Error::Static(error) = error else {
         panic!("{error}")
@@ -324,8 +328,8 @@ fn quasi_static_push_sticks_then_slides() {
     let block = builder.add_body(body);
     let simulation = builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.5)
-        .gravity([0.0, -G])
-        .time_step(1e-3)
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let mut steps = QuasiStatic::new(simulation).unwrap();
@@ -377,7 +381,11 @@ fn cantilever(gap: Option<f64>, tip_force: f64) -> (f64, f64) {
         let stop = Obstacle::floor(-D / 2.0 - gap).unwrap();
         builder = builder.rigid_obstacle(stop, beam, vec![tip], 0.0);
     }
-    let mut simulation = builder.gravity([0.0, -G]).time_step(1e-4).build().unwrap();
+    let mut simulation = builder
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-4)
+        .build()
+        .unwrap();
     let solution = simulation.solve_static().unwrap();
     let deflection = -solution.body_displacement(0).unwrap()[2 * tip + 1];
     let force = solution

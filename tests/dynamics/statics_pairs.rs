@@ -44,8 +44,8 @@ fn stacked_blocks_interface_forces_carry_the_upper_weight() {
         let mut simulation = builder
             .rigid_obstacle(Obstacle::floor(0.0).unwrap(), lower, bottom, mu)
             .coincident_nodes(upper, lower, [0.0, 1.0], mu)
-            .gravity([0.0, -G])
-            .time_step(1e-3)
+            .with_gravity([0.0, -G])
+            .with_time_step(1e-3)
             .build()
             .unwrap();
         let solution = simulation.solve_static().unwrap();
@@ -93,8 +93,8 @@ fn a_pinned_block_has_its_rotation_held_by_contact() {
         let block = builder.add_body(Body::new(mesh, material()).with_fixed_nodes([pin]));
         let mut simulation = builder
             .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, mu)
-            .gravity([0.0, -G])
-            .time_step(1e-3)
+            .with_gravity([0.0, -G])
+            .with_time_step(1e-3)
             .build()
             .unwrap();
         let solution = simulation.solve_static().unwrap();

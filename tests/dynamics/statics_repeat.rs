@@ -22,8 +22,8 @@ fn block(nx: usize, mu: f64) -> Simulation {
     let id = builder.add_body(body);
     builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), id, bottom, mu)
-        .gravity([0.0, -9.81])
-        .time_step(1e-5)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-5)
         .build()
         .unwrap()
 }
@@ -157,8 +157,8 @@ fn a_second_solve_after_a_rigid_settling_still_balances_the_weight() {
     let plane = Obstacle::half_plane([width, 0.0], [f64::sin(tilt), f64::cos(tilt)]).unwrap();
     let mut simulation = builder
         .rigid_obstacle(plane, id, bottom, mu)
-        .gravity([0.0, -9.81])
-        .time_step(1e-4)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-4)
         .build()
         .unwrap();
     let weight = 1000.0 * width * height * 9.81;
@@ -202,8 +202,8 @@ fn block_on_tilted_plane(b: TiltedBlock) -> Simulation {
     let g = [9.81 * b.gravity_angle.sin(), -9.81 * b.gravity_angle.cos()];
     builder
         .rigid_obstacle(plane, id, bottom, b.mu)
-        .gravity(g)
-        .time_step(1e-4)
+        .with_gravity(g)
+        .with_time_step(1e-4)
         .build()
         .unwrap()
 }

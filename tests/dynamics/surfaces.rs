@@ -151,9 +151,9 @@ fn settled_stack(interface: Interface) -> (Simulation, BodyId, Settled) {
         ),
     };
     let mut sim = builder
-        .gravity([0.0, -G])
-        .integrator(KimKwak::with_numerical_damping(0.9).unwrap())
-        .time_step(1e-2)
+        .with_gravity([0.0, -G])
+        .with_integrator(KimKwak::numerically_damped(0.9).unwrap())
+        .with_time_step(1e-2)
         .build()
         .unwrap();
     sim.run_until(5.0, |_| {}).unwrap();
@@ -262,7 +262,7 @@ fn rods_with(surface: bool) -> Simulation {
             rods::FRICTION,
             SurfaceMethod::NodeToSegment,
         )
-        .time_step(rods::TIME_STEP)
+        .with_time_step(rods::TIME_STEP)
         .build()
         .unwrap()
 }
@@ -313,8 +313,8 @@ fn slave_nodes_beyond_the_master_are_not_in_contact() {
             0.5,
             SurfaceMethod::NodeToSegment,
         )
-        .gravity([0.0, -G])
-        .time_step(2e-3)
+        .with_gravity([0.0, -G])
+        .with_time_step(2e-3)
         .build()
         .unwrap();
     // Slave nodes at x = 0.6, 0.76, 0.92 are over the master; 1.08.. not.
@@ -339,7 +339,7 @@ fn slave_nodes_beyond_the_master_are_not_in_contact() {
 }
 
 fn build_error(builder: DynamicContactProblemBuilder) -> String {
-    let err = builder.time_step(1e-3).build().unwrap_err();
+    let err = builder.with_time_step(1e-3).build().unwrap_err();
     err.to_string()
 }
 
@@ -405,7 +405,7 @@ fn bad_surfaces_are_errors() {
             -1.0,
             SurfaceMethod::NodeToSegment,
         )
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap_err();
     assert!(
@@ -428,7 +428,7 @@ fn sliding_block(
     method: SurfaceMethod,
 ) -> (Simulation, BodyId) {
     let (builder, upper) = two_blocks::sliding_block(v0, mu, method);
-    (builder.integrator(integrator).build().unwrap(), upper)
+    (builder.with_integrator(integrator).build().unwrap(), upper)
 }
 
 #[test]
@@ -443,7 +443,7 @@ fn large_sliding_with_mortar_decelerates_at_mu_g_with_a_continuous_normal_force(
 
 fn large_sliding(method: SurfaceMethod) {
     let (mu, v0) = (0.2, 3.0);
-    let integrator = KimKwak::with_numerical_damping(0.9).unwrap();
+    let integrator = KimKwak::numerically_damped(0.9).unwrap();
     let (mut sim, upper) = sliding_block(integrator, v0, mu, method);
     let mass = sim.body_mass(upper).unwrap();
     let x_start = sim.body_centre_of_mass(upper).unwrap()[0];
@@ -551,8 +551,8 @@ fn a_gmsh_physical_curve_is_a_contact_surface() {
             0.3,
             SurfaceMethod::NodeToSegment,
         )
-        .gravity([0.0, -G])
-        .time_step(5e-4)
+        .with_gravity([0.0, -G])
+        .with_time_step(5e-4)
         .build()
         .unwrap();
     // One pair per node of the physical curve.
@@ -589,7 +589,7 @@ fn sliding_steps_refine_kept_factors_and_match_cold_solves() {
     use contact2d::lcp::{LcpSolver, Lemke};
     // As in the large sliding test: damping for the landing's transient,
     // then steady sliding (from t = 0.2 s).
-    let integrator = KimKwak::with_numerical_damping(0.9).unwrap();
+    let integrator = KimKwak::numerically_damped(0.9).unwrap();
     let (mut sim, _) = sliding_block(integrator, 3.0, 0.2, SurfaceMethod::NodeToSegment);
     for _ in 0..200 {
         sim.step().unwrap();

@@ -26,7 +26,7 @@ fn plate_at(origin: [f64; 2]) -> Body {
 }
 
 fn build(f: impl FnOnce(DynamicContactProblemBuilder) -> DynamicContactProblemBuilder) -> Error {
-    f(DynamicContactProblem::builder().time_step(1e-3))
+    f(DynamicContactProblem::builder().with_time_step(1e-3))
         .build()
         .expect_err("the description is invalid")
 }
@@ -86,7 +86,7 @@ fn repeated_nodes_and_pairs_are_refused_naming_the_node_and_the_request() {
     // A node against two different obstacles is a corner, not a duplicate.
     let wall = Obstacle::half_plane([0.0, 0.0], [1.0, 0.0]).unwrap();
     assert!(DynamicContactProblem::builder()
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .body(plate_at([0.0, 0.0]))
         .rigid_obstacle(floor(), 0, [0, 1], 0.1)
         .rigid_obstacle(wall, 0, [0], 0.1)
@@ -150,7 +150,7 @@ fn a_body_that_starts_inside_an_obstacle_is_refused_unless_allowed() {
         "{message}"
     );
     // Opting in builds it, and the first step pushes the nodes out.
-    let mut sim = sunk(DynamicContactProblem::builder().time_step(1e-3))
+    let mut sim = sunk(DynamicContactProblem::builder().with_time_step(1e-3))
         .allow_initial_penetration()
         .build()
         .unwrap();
@@ -167,9 +167,11 @@ fn a_body_that_starts_inside_an_obstacle_is_refused_unless_allowed() {
         let bottom = plate.mesh().edge_nodes(Edge::Bottom).unwrap();
         b.body(plate).rigid_obstacle(floor(), 0, bottom, 0.1)
     };
-    assert!(touching(DynamicContactProblem::builder().time_step(1e-3))
-        .build()
-        .is_ok());
+    assert!(
+        touching(DynamicContactProblem::builder().with_time_step(1e-3))
+            .build()
+            .is_ok()
+    );
     // An initial displacement field that pushes a node through counts too.
     let err = build(|b| {
         let mut u = vec![0.0; 30];
@@ -217,7 +219,7 @@ fn a_node_to_node_normal_must_point_out_of_the_second_body() {
         let message = err.to_string();
         assert!(message.contains("points into body 1"), "{message}");
     }
-    let mut sim = side_by_side(DynamicContactProblem::builder().time_step(1e-3))
+    let mut sim = side_by_side(DynamicContactProblem::builder().with_time_step(1e-3))
         .coincident_nodes(0, 1, [-1.0, 0.0], 0.1)
         .build()
         .unwrap();
@@ -240,7 +242,7 @@ fn a_node_to_node_normal_must_point_out_of_the_second_body() {
     // Rod 0's right face (nodes 10, 21, 32) against rod 1's left face (0, 11, 22).
     let face = vec![(10, 0), (21, 11), (32, 22)];
     let err = DynamicContactProblem::builder()
-        .time_step(1e-6)
+        .with_time_step(1e-6)
         .body(rod(-0.1))
         .body(rod(0.0))
         .node_to_node(0, 1, face.clone(), [1.0, 0.0], 0.1)
@@ -252,7 +254,7 @@ fn a_node_to_node_normal_must_point_out_of_the_second_body() {
         "{error:?}"
     );
     assert!(DynamicContactProblem::builder()
-        .time_step(1e-6)
+        .with_time_step(1e-6)
         .body(rod(-0.1))
         .body(rod(0.0))
         .node_to_node(0, 1, face, [-1.0, 0.0], 0.1)
@@ -352,7 +354,7 @@ fn requests_are_named_in_every_error() {
 #[test]
 fn accessors_with_an_unknown_body_or_node_answer_none() {
     let sim = DynamicContactProblem::builder()
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .body(plate_at([0.0, 0.0]))
         .build()
         .unwrap();

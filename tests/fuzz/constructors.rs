@@ -288,7 +288,7 @@ fuzz!(
     |(beta, gamma)| {
         for k in [
             KimKwak::new(beta, gamma),
-            KimKwak::with_numerical_damping(gamma),
+            KimKwak::numerically_damped(gamma),
         ]
         .into_iter()
         .flatten()

@@ -227,7 +227,7 @@ fn model(wild: bool) -> impl Strategy<Value = Model> {
 /// constructor already refused its numbers (that is their property, fuzzed
 /// in `constructors`).
 fn builder(m: &Model, x: &Extras) -> Option<DynamicContactProblemBuilder> {
-    let mut b = DynamicContactProblem::builder().time_step(m.dt);
+    let mut b = DynamicContactProblem::builder().with_time_step(m.dt);
     let mut bottoms = Vec::new();
     for (index, s) in m.bodies.iter().enumerate() {
         let mesh = Mesh::rectangle(s.origin, s.size, s.divisions.0, s.divisions.1).ok()?;
@@ -277,7 +277,7 @@ fn builder(m: &Model, x: &Extras) -> Option<DynamicContactProblemBuilder> {
         );
     }
     if let Some((a, c)) = x.damping {
-        b = b.rayleigh_damping(a, c);
+        b = b.with_rayleigh_damping(a, c);
     }
     for p in &m.pairs {
         b = match p {
@@ -303,7 +303,7 @@ fn builder(m: &Model, x: &Extras) -> Option<DynamicContactProblemBuilder> {
         };
     }
     for &(dof, a, w) in &m.loads {
-        b = b.load(move |t, f| {
+        b = b.with_load(move |t, f| {
             let n = f.len();
             if n > 0 {
                 f[dof % n] += a * (w * t).cos();
@@ -351,8 +351,8 @@ fn builder(m: &Model, x: &Extras) -> Option<DynamicContactProblemBuilder> {
             1 => Factorization::Sparse,
             _ => Factorization::Envelope,
         });
-    b = b.integrator(k);
-    Some(if m.pgs { b.solver(Pgs::new()) } else { b })
+    b = b.with_integrator(k);
+    Some(if m.pgs { b.with_solver(Pgs::new()) } else { b })
 }
 
 fn finite_state(sim: &Simulation) -> Result<(), TestCaseError> {

@@ -86,8 +86,8 @@ fn build(m: &Static) -> Simulation {
     let g = 9.81;
     builder
         .rigid_obstacle(obstacle, id, pairs, m.mu)
-        .gravity([g * m.gravity_angle.sin(), -g * m.gravity_angle.cos()])
-        .time_step(1e-4)
+        .with_gravity([g * m.gravity_angle.sin(), -g * m.gravity_angle.cos()])
+        .with_time_step(1e-4)
         .build()
         .unwrap()
 }

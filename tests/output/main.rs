@@ -280,8 +280,8 @@ fn surface_pairs_are_written_without_lying() {
             0.3,
             SurfaceMethod::NodeToSegment,
         )
-        .gravity([0.0, -9.81])
-        .time_step(2e-3)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(2e-3)
         .build()
         .unwrap();
     for _ in 0..20 {

@@ -36,7 +36,7 @@ fn block(mu: f64, push: f64) -> QuasiStatic {
     let id = builder.add_body(body);
     let simulation = builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), id, pairs, mu)
-        .time_step(1e-3)
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     QuasiStatic::new(simulation).unwrap()

@@ -79,7 +79,7 @@ pub fn sliding_block(
             mu,
             method,
         )
-        .gravity([0.0, -G])
-        .time_step(1e-3);
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-3);
     (builder, upper)
 }
