@@ -32,11 +32,15 @@ mod dense;
 mod envelope;
 mod factorization;
 mod ordering;
+mod small;
+mod symmetric_eigen;
 
 use std::sync::Arc;
 
 pub(crate) use dense::DenseLu;
 pub use factorization::{Factorization, FactorizationError};
+pub(crate) use small::{invert_small, solve_small_system};
+pub(crate) use symmetric_eigen::symmetric_eigen_3x3;
 
 use envelope::{EnvelopeFactor, EnvelopeLayout};
 use ordering::{contact_last_ordering, ContactOrdering};

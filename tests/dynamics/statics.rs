@@ -466,3 +466,45 @@ fn incline_mu_08_where_the_bonded_solution_is_admissible_every_pair_sticks() {
         );
     }
 }
+
+/// A frictionless floor and gravity tilted by 10 degrees: the downhill
+/// part of the weight is a load that no pair can act on, the physics of
+/// `NotInEquilibrium` (decided before any LCP is formed, so none is
+/// attached), never the numerical `NumericalImbalance`.
+#[test]
+fn a_load_along_a_frictionless_floor_drives_a_rigid_motion() {
+    let size = [0.1, 0.05];
+    let mut simulation = block_on_slope(10.0, 0.0, size, [8, 4]).build().unwrap();
+    let before = simulation.displacement().to_vec();
+    let Error::Static(error) = simulation.solve_static().unwrap_err() else {
+        panic!()
+    };
+    let StaticError::NotInEquilibrium {
+        body,
+        motion,
+        unbalanced_force,
+        unbalanced_moment,
+        ..
+    } = &*error
+    else {
+        panic!("{error}")
+    };
+    assert_eq!(*body, 0);
+    assert_eq!(motion.dominant(), RigidMode::TranslationX);
+    // No contact force has a part along the floor: the whole downhill
+    // weight w sin(10 deg) is unbalanced.
+    let w = weight(size);
+    let expected = w * 10f64.to_radians().sin();
+    assert!(
+        (unbalanced_force[0] - expected).abs() < 1e-9 * w,
+        "{unbalanced_force:?} vs {expected}"
+    );
+    assert!(unbalanced_force[1].abs() < 1e-9 * w, "{unbalanced_force:?}");
+    assert!(
+        unbalanced_moment.abs() < 1e-9 * w * size[0],
+        "{unbalanced_moment}"
+    );
+    assert!(error.lcp().is_none());
+    assert!(error.to_string().contains("would move"), "{error}");
+    assert_eq!(simulation.displacement(), &before[..]);
+}

@@ -5,7 +5,7 @@
 //! from the LCP, not split as `a+ - a-`).
 
 use contact2d::prelude::*;
-use contact2d::problem::{QuasiStatic, StaticSolution};
+use contact2d::problem::{QuasiStatic, StaticError, StaticSolution};
 
 /// A steel block 0.2 x 0.1 m (plane strain) on a floor under gravity, no
 /// support.
@@ -291,4 +291,98 @@ fn a_second_solve_of_a_tall_block_on_a_tilted_plane_changes_nothing() {
         du <= 1e-12 * u,
         "displacement changed by {du:e} (|u| {u:e})"
     );
+}
+
+/// A rubber block on a sticking floor (mu = 0.8) pushed sideways by a
+/// traction that grows with the pseudo-time: the friction limit is passed
+/// after `t = 0.78`.
+fn pushed_block() -> Simulation {
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.1, 0.05], 8, 4).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let rubber = Isotropic {
+        youngs_modulus: 1e7,
+        poissons_ratio: 0.3,
+        density: 2000.0,
+    };
+    // Weight 0.981 N, friction limit 0.785 N, push 2000 t Pa on 0.05 x
+    // 0.01 m: 1 N at t = 1.
+    let body = Body::new(mesh, Material::plane_stress(rubber, 0.01).unwrap())
+        .with_load(Load::traction(Edge::Left, [2000.0, 0.0]).ramped(0.0, 1.0));
+    let mut builder = DynamicContactProblem::builder();
+    let block = builder.add_body(body);
+    builder
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.8)
+        .gravity([0.0, -9.81])
+        .time_step(1e-3)
+        .build()
+        .unwrap()
+}
+
+/// Every number of two static solutions, bit for bit.
+fn assert_identical(a: &StaticSolution, b: &StaticSolution) {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    assert_eq!(bits(&a.displacement), bits(&b.displacement));
+    for (x, y) in [
+        (&a.contact.normal_force, &b.contact.normal_force),
+        (&a.contact.tangential_force, &b.contact.tangential_force),
+        (&a.contact.gap, &b.contact.gap),
+        (&a.contact.slip, &b.contact.slip),
+    ] {
+        assert_eq!(bits(x), bits(y));
+    }
+    assert_eq!(a.contact.status, b.contact.status);
+    assert_eq!(
+        [
+            a.elastic_energy,
+            a.load_work,
+            a.friction_work,
+            a.lcp_residual
+        ]
+        .map(f64::to_bits),
+        [
+            b.elastic_energy,
+            b.load_work,
+            b.friction_work,
+            b.lcp_residual
+        ]
+        .map(f64::to_bits)
+    );
+    assert_eq!(
+        (a.lcp_dimension, a.lcp_pivots),
+        (b.lcp_dimension, b.lcp_pivots)
+    );
+}
+
+/// A failed increment leaves the quasi-static driver's solver as it was:
+/// the warm start and the pairs it prefers are those of the last good
+/// increment, so the next increment is bit for bit the one a driver that
+/// never failed computes, after a good increment and on a fresh driver.
+/// (The solver's buffers are no longer taken out and put back around a
+/// solve, which lost them on a missed return path.)
+#[test]
+fn a_failed_increment_leaves_the_solver_as_it_was() {
+    let expect_not_in_equilibrium = |result: Result<&StaticSolution, Error>| match result {
+        Err(Error::Static(e)) if matches!(*e, StaticError::NotInEquilibrium { .. }) => {}
+        other => panic!("{other:?}"),
+    };
+    // After a good increment.
+    let mut never_failed = QuasiStatic::new(pushed_block()).unwrap();
+    never_failed.step_to(0.0).unwrap();
+    let expected = never_failed.step_to(0.5).unwrap().clone();
+    let mut failed = QuasiStatic::new(pushed_block()).unwrap();
+    failed.step_to(0.0).unwrap();
+    expect_not_in_equilibrium(failed.step_to(1.0));
+    expect_not_in_equilibrium(failed.step_to(0.9));
+    let after_failure = failed.step_to(0.5).unwrap();
+    assert_identical(after_failure, &expected);
+    assert_eq!(
+        failed.simulation().displacement(),
+        never_failed.simulation().displacement()
+    );
+    // On a fresh driver: the first increment fails.
+    let mut fresh = QuasiStatic::new(pushed_block()).unwrap();
+    let expected = fresh.step_to(0.5).unwrap().clone();
+    let mut failed = QuasiStatic::new(pushed_block()).unwrap();
+    expect_not_in_equilibrium(failed.step_to(1.0));
+    assert_identical(failed.step_to(0.5).unwrap(), &expected);
 }

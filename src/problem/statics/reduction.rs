@@ -24,12 +24,18 @@
 
 use faer::Mat;
 
+use crate::linalg::invert_small;
+
 /// "No position".
 const NONE: usize = usize::MAX;
 
 /// Relative size below which a direction counts as not reached (rank
 /// decisions on dimensionless mode rows, whose largest entry is about 1).
 const RANK_TOLERANCE: f64 = 1e-9;
+
+/// The singularity test of the inversions of `B_S V` and `V^T C_S`,
+/// relative to their largest entry.
+const PIVOT_TOLERANCE: f64 = 1e-12;
 
 /// The smallest relative remainder of a choice of `S` among the previously
 /// loaded pairs (against the best choice's 1 for well-separated pairs): a
@@ -102,8 +108,8 @@ impl Reduction {
     /// solution's pairs. Chosen geometrically instead, `S` can hold a pair
     /// that is open at the solution (a block resting on one corner of a
     /// tilted plane, `S` the two end pairs): its exchanged `z_S` is zero
-    /// and its `Sp`, `Sm` free, and a repeat solve from that equilibrium
-    /// ended on a ray (found by the statics fuzz).
+    /// and its `Sp`, `Sm` free: the basis of that equilibrium is
+    /// degenerate, and Lemke's path from it can end on a ray.
     pub(super) fn select(&mut self, g: &Mat<f64>, mu: &[f64], loaded: Option<&[bool]>) -> bool {
         let nc = mu.len();
         let r = g.ncols();
@@ -242,8 +248,8 @@ impl Reduction {
                 self.c_inv[(t, s)] = self.x[(t, self.sel[s])];
             }
         }
-        if !invert(&mut self.b_inv, k, &mut self.scratch)
-            || !invert(&mut self.c_inv, k, &mut self.scratch)
+        if !invert_small(&mut self.b_inv, k, &mut self.scratch, PIVOT_TOLERANCE)
+            || !invert_small(&mut self.c_inv, k, &mut self.scratch, PIVOT_TOLERANCE)
         {
             self.k = 0;
             self.sel.clear();
@@ -430,57 +436,4 @@ fn remainder_in(x: &mut [f64], e: &Mat<f64>, s: usize, k: usize) -> f64 {
         }
     }
     x[..k].iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// Invert the leading `k x k` block of `a` in place (Gauss-Jordan with
-/// partial pivoting, `scratch` at least `k x 2k`); `false` if a pivot is
-/// below `1e-12` of the largest entry (numerically singular).
-fn invert(a: &mut Mat<f64>, k: usize, scratch: &mut Mat<f64>) -> bool {
-    let largest = (0..k)
-        .flat_map(|i| (0..k).map(move |j| (i, j)))
-        .fold(0.0f64, |m, (i, j)| m.max(a[(i, j)].abs()));
-    if largest == 0.0 {
-        return k == 0;
-    }
-    for i in 0..k {
-        for j in 0..k {
-            scratch[(i, j)] = a[(i, j)];
-            scratch[(i, k + j)] = if i == j { 1.0 } else { 0.0 };
-        }
-    }
-    for col in 0..k {
-        let p = (col..k)
-            .max_by(|&x, &y| scratch[(x, col)].abs().total_cmp(&scratch[(y, col)].abs()))
-            .unwrap_or(col);
-        if scratch[(p, col)].abs() <= 1e-12 * largest {
-            return false;
-        }
-        if p != col {
-            for j in 0..2 * k {
-                let t = scratch[(p, j)];
-                scratch[(p, j)] = scratch[(col, j)];
-                scratch[(col, j)] = t;
-            }
-        }
-        let d = scratch[(col, col)];
-        for j in 0..2 * k {
-            scratch[(col, j)] /= d;
-        }
-        for i in 0..k {
-            if i != col {
-                let f = scratch[(i, col)];
-                if f != 0.0 {
-                    for j in 0..2 * k {
-                        scratch[(i, j)] -= f * scratch[(col, j)];
-                    }
-                }
-            }
-        }
-    }
-    for i in 0..k {
-        for j in 0..k {
-            a[(i, j)] = scratch[(i, k + j)];
-        }
-    }
-    true
 }

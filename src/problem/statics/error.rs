@@ -1,0 +1,143 @@
+//! Why a static solve failed: [`StaticError`], one variant per failure.
+
+use crate::lcp::{Lcp, LcpError};
+use crate::linalg::FactorizationError;
+use crate::Error;
+
+use super::super::BodyId;
+use super::RigidMotion;
+
+/// Why a static solve failed; the simulation (or quasi-static driver) is
+/// unchanged.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StaticError {
+    /// A body has a rigid-body motion that no support and no contact pair
+    /// restrains at all: its equilibrium is not defined. Fix a node, add
+    /// contact pairs, or use the dynamics.
+    #[error("static solve: body {body} is held by no support and no contact pair against {motion}; fix nodes or add contact pairs")]
+    Unsupported {
+        /// The body.
+        body: usize,
+        /// The motion nothing restrains.
+        motion: RigidMotion,
+    },
+    /// The loads on a body have a resultant that no contact forces inside
+    /// the friction cones balance (a block on an incline steeper than its
+    /// friction angle, a load along a frictionless support): there is no
+    /// static solution, the body would move.
+    #[error("static solve at t = {time:e}: body {body} is not in equilibrium: an unbalanced force ({:.4e}, {:.4e}) and moment {unbalanced_moment:.4e} (about the body's centroid) remain that no contact forces within the friction cones can balance; it would move: {motion}", unbalanced_force[0], unbalanced_force[1])]
+    NotInEquilibrium {
+        /// The (pseudo-)time of the loads.
+        time: f64,
+        /// The body.
+        body: usize,
+        /// The motion the unbalanced load drives.
+        motion: RigidMotion,
+        /// The unbalanced force resultant.
+        unbalanced_force: [f64; 2],
+        /// The unbalanced moment about the body's centroid.
+        unbalanced_moment: f64,
+        /// The LCP of the solve (the free rigid-mode amplitudes eliminated).
+        lcp: Option<Box<Lcp>>,
+    },
+    /// A numerical failure, not a property of the model: the LCP was
+    /// solved, but the contact forces recovered from its solution leave a
+    /// free rigid-body mode of a body out of balance by more than the
+    /// solver's own tolerance. The transformed LCP holds that equilibrium
+    /// exactly, so the loads can be balanced and round-off has spoiled the
+    /// recovery (badly scaled units, slender or stretched elements, an
+    /// ill-conditioned choice of the pairs that eliminate the rigid-body
+    /// amplitudes). Try the other LCP solver, reach the load in
+    /// [`QuasiStatic`](super::QuasiStatic) increments, or rescale the
+    /// model; the LCP is kept for replay.
+    #[error("static solve at t = {time:e}: numerical failure (round-off, not a motion of the body): the contact forces of the solution leave body {body}'s free rigid-body {motion} out of balance by {residual:.3e} of the load and force terms, above the tolerance {tolerance:.0e}; the loads can be balanced, so try the other LCP solver (Lemke or Pgs), QuasiStatic increments towards the load, or units that bring the stiffness and the lengths nearer 1")]
+    NumericalImbalance {
+        /// The (pseudo-)time of the loads.
+        time: f64,
+        /// The body whose mode is out of balance.
+        body: usize,
+        /// The mode out of balance.
+        motion: RigidMotion,
+        /// The imbalance, relative to the terms of the mode's load and of
+        /// the contact forces on it.
+        residual: f64,
+        /// The largest relative imbalance accepted.
+        tolerance: f64,
+        /// The LCP of the solve (the free rigid-mode amplitudes
+        /// eliminated).
+        lcp: Box<Lcp>,
+    },
+    /// The solver failed on a problem that has a solution (rigidly the
+    /// loads can be balanced), or whose lack of one could not be confirmed
+    /// (the distance of the loads to the friction cones could not be
+    /// measured); the LCP is kept for replay.
+    #[error("static solve at t = {time:e}: the LCP solver failed: {error}")]
+    Lcp {
+        /// The (pseudo-)time of the loads.
+        time: f64,
+        /// The solver's error.
+        error: LcpError,
+        /// The LCP.
+        lcp: Box<Lcp>,
+    },
+    /// The stiffness with the rigid-body modes pinned could not be factored.
+    #[error("static solve: {0}")]
+    Factorization(FactorizationError),
+    /// A load is not finite at the time of the solve.
+    #[error("static solve at t = {time:e}: the load is {value} at global DOF {dof}")]
+    NonFiniteLoad {
+        /// The (pseudo-)time.
+        time: f64,
+        /// The degree of freedom.
+        dof: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A pseudo-time that is not finite or goes back.
+    #[error("quasi-static step_to({time}): the time must be finite and not before the current time {current}")]
+    InvalidTime {
+        /// The time asked for.
+        time: f64,
+        /// The driver's current time.
+        current: f64,
+    },
+}
+
+impl StaticError {
+    /// The LCP of the failed solve, when one was formed (to write with
+    /// [`write_lcp_json`](crate::lcp::write_lcp_json) and replay).
+    pub fn lcp(&self) -> Option<&Lcp> {
+        match self {
+            StaticError::NotInEquilibrium { lcp, .. } => lcp.as_deref(),
+            StaticError::Lcp { lcp, .. } | StaticError::NumericalImbalance { lcp, .. } => Some(lcp),
+            _ => None,
+        }
+    }
+
+    /// The body the error is about, if any.
+    pub fn body(&self) -> Option<BodyId> {
+        match self {
+            StaticError::Unsupported { body, .. }
+            | StaticError::NotInEquilibrium { body, .. }
+            | StaticError::NumericalImbalance { body, .. } => Some(BodyId::new(*body)),
+            _ => None,
+        }
+    }
+
+    /// The rigid motion the error is about, if any.
+    pub fn motion(&self) -> Option<&RigidMotion> {
+        match self {
+            StaticError::Unsupported { motion, .. }
+            | StaticError::NotInEquilibrium { motion, .. }
+            | StaticError::NumericalImbalance { motion, .. } => Some(motion),
+            _ => None,
+        }
+    }
+}
+
+impl From<StaticError> for Error {
+    fn from(error: StaticError) -> Error {
+        Error::Static(Box::new(error))
+    }
+}
