@@ -353,12 +353,14 @@ fn assert_identical(a: &StaticSolution, b: &StaticSolution) {
     );
 }
 
-/// A failed increment leaves the quasi-static driver's solver as it was:
-/// the warm start and the pairs it prefers are those of the last good
-/// increment, so the next increment is bit for bit the one a driver that
-/// never failed computes, after a good increment and on a fresh driver.
-/// (The solver's buffers are no longer taken out and put back around a
-/// solve, which lost them on a missed return path.)
+/// A failed increment leaves the quasi-static driver usable and as it was:
+/// the next increment is bit for bit the one a driver that never failed
+/// computes, after a good increment and on a fresh driver. (The solver's
+/// buffers were once taken out and put back around a solve, where one
+/// missed return path would have lost them; here the failures end on a
+/// ray, which writes no LCP solution. A failure after the LCP's solution
+/// was written, which must restore the warm start, is the unit test
+/// `a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was`.)
 #[test]
 fn a_failed_increment_leaves_the_solver_as_it_was() {
     let expect_not_in_equilibrium = |result: Result<&StaticSolution, Error>| match result {

@@ -633,4 +633,83 @@ mod tests {
         assert!(error.to_string().contains("numerical failure"), "{error}");
         assert!(error.lcp().is_some());
     }
+
+    /// An LCP solver that accepts any problem with a made-up solution
+    /// (every unknown 1, every `z` basic): the static solve's own check of
+    /// the pairs' conditions refuses it after it has been written.
+    #[derive(Debug)]
+    struct MadeUp;
+
+    impl crate::lcp::LcpSolver for MadeUp {
+        fn name(&self) -> &'static str {
+            "made-up"
+        }
+
+        fn solve_into(
+            &mut self,
+            lcp: &crate::lcp::Lcp,
+            solution: &mut crate::lcp::LcpSolution,
+            _warm_start: bool,
+        ) -> Result<(), crate::lcp::LcpError> {
+            let n = lcp.q.nrows();
+            solution.z = vec![1.0; n];
+            solution.w = vec![1.0; n];
+            solution.basic = vec![true; n];
+            solution.pivots = 7;
+            Ok(())
+        }
+    }
+
+    /// A solve that fails after its LCP solver wrote a solution (here one
+    /// the pairs' check refuses) leaves the static solver as it was: the
+    /// repeat solve that follows (warm started from the last good
+    /// solution) is bit for bit that of a solver that never failed. Without
+    /// the restore, it is warm started from the refused solution, and its
+    /// displacement differs in the last bits.
+    #[test]
+    fn a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was() {
+        let (mut never_failed, mut solver) = settled_block();
+        let (mut failed, mut failing) = settled_block();
+        let error = failing
+            .solve(
+                failed.integrator.matrices(),
+                &failed.contact,
+                failed.integrator.displacement(),
+                &mut MadeUp,
+                0.0,
+            )
+            .unwrap_err();
+        assert!(
+            matches!(&error, StaticError::Lcp { error, .. }
+                if matches!(error, crate::lcp::LcpError::Unverified { .. })),
+            "{error:?}"
+        );
+        let velocity = vec![0.0; never_failed.dof_map.num_free()];
+        let (mut expected, mut after_failure) =
+            (StaticSolution::default(), StaticSolution::default());
+        never_failed
+            .settle(&mut solver, 0.0, &velocity, &mut expected)
+            .unwrap();
+        failed
+            .settle(&mut failing, 0.0, &velocity, &mut after_failure)
+            .unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+        assert_eq!(
+            bits(&after_failure.displacement),
+            bits(&expected.displacement)
+        );
+        assert_eq!(
+            bits(&after_failure.contact.normal_force),
+            bits(&expected.contact.normal_force)
+        );
+        assert_eq!(
+            bits(&after_failure.contact.tangential_force),
+            bits(&expected.contact.tangential_force)
+        );
+        assert_eq!(after_failure.lcp_pivots, expected.lcp_pivots);
+        assert_eq!(
+            after_failure.lcp_residual.to_bits(),
+            expected.lcp_residual.to_bits()
+        );
+    }
 }
