@@ -38,6 +38,23 @@ pub struct ContactSolution {
     pub status: Vec<PairStatus>,
 }
 
+impl ContactSolution {
+    /// `self = from`, in `self`'s storage (the derived `clone_from`
+    /// allocates anew): no allocation once `self` has room for `from`'s
+    /// pairs.
+    pub fn copy_from(&mut self, from: &ContactSolution) {
+        fn copy<T: Copy>(to: &mut Vec<T>, from: &[T]) {
+            to.clear();
+            to.extend_from_slice(from);
+        }
+        copy(&mut self.normal_force, &from.normal_force);
+        copy(&mut self.tangential_force, &from.tangential_force);
+        copy(&mut self.gap, &from.gap);
+        copy(&mut self.slip, &from.slip);
+        copy(&mut self.status, &from.status);
+    }
+}
+
 /// The frictional contact LCP of eq. 61 (`docs/theory.md`) for `nc` pairs.
 ///
 /// # The data

@@ -4,7 +4,6 @@
 
 use faer::Mat;
 
-use crate::contact::ContactSolution;
 use crate::lcp::LcpSolver;
 
 use super::active_set::ActiveSet;
@@ -105,7 +104,7 @@ impl ImpactLaws {
             ImpactCorrection::None => false,
         };
         if !impulses {
-            copy_contact_solution(active_set.first(), &mut outcome.contact);
+            outcome.contact.copy_from(active_set.first());
             return Ok(());
         }
         Impulses::shift_lcp_rhs(&pairs.h, outcome, &mut free.rn, &mut free.rt);
@@ -124,13 +123,4 @@ pub(crate) enum SavedImpactLaw {
     Complementarity(Box<ComplementarityImpulses>),
     /// No impulses are ever computed (no law, or massless contact nodes).
     Nothing,
-}
-
-/// `to = from`, in `to`'s storage.
-pub(crate) fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {
-    to.normal_force.clone_from(&from.normal_force);
-    to.tangential_force.clone_from(&from.tangential_force);
-    to.gap.clone_from(&from.gap);
-    to.slip.clone_from(&from.slip);
-    to.status.clone_from(&from.status);
 }

@@ -12,7 +12,7 @@ use crate::lcp::{Lcp, LcpSolver};
 
 use super::active_set::ActiveSet;
 use super::context::StepContext;
-use super::correction::{copy_contact_solution, ImpactLaws, SavedImpactLaw};
+use super::correction::{ImpactLaws, SavedImpactLaw};
 use super::error::Failure;
 use super::free_motion::FreeMotion;
 use super::operators::Operators;
@@ -522,7 +522,7 @@ impl Integrator {
         // Step 1: the free motion, and the LCP of the contact forces.
         let half = free.solve(&ctx, state, matrices, loads, effective);
         if contact.is_empty() {
-            copy_contact_solution(&ContactSolution::default(), &mut outcome.contact);
+            outcome.contact.copy_from(&ContactSolution::default());
         } else {
             free.at_pairs(&ctx, &half, &blocks.mass, state);
             active_set.solve_first(&ctx, [&free.rn, &free.rt], solver, outcome)?;

@@ -5,6 +5,7 @@ use faer::{Col, Mat};
 use super::problem::compute_w;
 use super::solution::ResidualWork;
 use super::{Lcp, LcpError, LcpSolution, LcpSolver, Lemke};
+use crate::linalg::solve_small_system;
 
 /// Largest block solved by enumerating its complementary bases; larger
 /// blocks are solved by a nested [`Lemke`].
@@ -428,9 +429,10 @@ pub(crate) fn solve_small(k: usize, a: &[f64], q: &[f64], z: &mut [f64]) -> bool
 }
 
 /// Solve `A[S,S] z_S = -q_S` (S given by `mask`) by Gaussian elimination
-/// with partial pivoting; `z_i = max(z_i, 0)` clamps round-off. Returns
-/// `false` if the block is numerically singular or `z_S` has a clearly
-/// negative entry.
+/// with partial pivoting ([`solve_small_system`], a pivot at most
+/// `16 eps` of the largest entry being singular); `z_i = max(z_i, 0)`
+/// clamps round-off. Returns `false` if the block is numerically singular
+/// or `z_S` is not finite.
 fn basis_solution(k: usize, a: &[f64], q: &[f64], mask: u32, z: &mut [f64; ENUM_MAX]) -> bool {
     let mut idx = [0usize; ENUM_MAX];
     let mut m = 0;
@@ -438,43 +440,16 @@ fn basis_solution(k: usize, a: &[f64], q: &[f64], mask: u32, z: &mut [f64; ENUM_
         idx[slot] = i;
         m += 1;
     }
-    let mut f = [[0.0f64; ENUM_MAX + 1]; ENUM_MAX];
-    let mut amax: f64 = 0.0;
+    let mut block = [0.0f64; ENUM_MAX * ENUM_MAX];
+    let mut sol = [0.0f64; ENUM_MAX];
     for r in 0..m {
         for c in 0..m {
-            f[r][c] = a[idx[r] + idx[c] * k];
-            amax = amax.max(f[r][c].abs());
+            block[r * m + c] = a[idx[r] + idx[c] * k];
         }
-        f[r][m] = -q[idx[r]];
+        sol[r] = -q[idx[r]];
     }
-    if amax == 0.0 {
+    if !solve_small_system(&mut block, &mut sol, m, 16.0 * f64::EPSILON) {
         return false;
-    }
-    let floor = 16.0 * f64::EPSILON * amax;
-    for c in 0..m {
-        let p = (c..m)
-            .max_by(|&x, &y| f[x][c].abs().total_cmp(&f[y][c].abs()))
-            .unwrap_or(c);
-        if f[p][c].abs() <= floor {
-            return false;
-        }
-        f.swap(c, p);
-        for r in (c + 1)..m {
-            let l = f[r][c] / f[c][c];
-            if l != 0.0 {
-                for cc in c..=m {
-                    f[r][cc] -= l * f[c][cc];
-                }
-            }
-        }
-    }
-    let mut sol = [0.0f64; ENUM_MAX];
-    for r in (0..m).rev() {
-        let mut s = f[r][m];
-        for c in (r + 1)..m {
-            s -= f[r][c] * sol[c];
-        }
-        sol[r] = s / f[r][r];
     }
     *z = [0.0; ENUM_MAX];
     for r in 0..m {

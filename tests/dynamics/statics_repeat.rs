@@ -312,8 +312,8 @@ fn pushed_block() -> Simulation {
     let block = builder.add_body(body);
     builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.8)
-        .gravity([0.0, -9.81])
-        .time_step(1e-3)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-3)
         .build()
         .unwrap()
 }

@@ -5,6 +5,7 @@
 mod checkpoint;
 mod error;
 mod queries;
+pub(in crate::problem) mod statics;
 
 pub use checkpoint::Checkpoint;
 pub use error::SimulationError;

@@ -4,7 +4,8 @@
 use crate::Error;
 
 use super::super::{Observation, Simulation};
-use super::{solver_for, StaticError, StaticSolution, StaticSolver};
+use super::{StaticError, StaticSolution, StaticSolver};
+use crate::problem::simulation::statics::solver_for;
 
 /// Quasi-static load stepping: the loads of the problem evaluated at a
 /// sequence of pseudo-times `t_0 < t_1 < ...`, one static increment per
@@ -40,7 +41,7 @@ use super::{solver_for, StaticError, StaticSolution, StaticSolver};
 /// let block = builder.add_body(block);
 /// let simulation = builder
 ///     .rigid_obstacle(Obstacle::floor(0.0)?, block, bottom, Friction::coulomb(0.5)?)
-///     .time_step(1e-5)
+///     .with_time_step(1e-5)
 ///     .build()?;
 /// let mut steps = QuasiStatic::new(simulation)?;
 /// steps.run(&[0.0, 0.5, 1.0], |_| ())?;

@@ -38,7 +38,7 @@ pub struct StaticSolution {
     /// The LCP's dimensionless residual.
     pub lcp_residual: f64,
     /// Per body, its range of global DOFs (set by the first increment).
-    pub(super) body_ranges: Vec<Range<usize>>,
+    pub(in crate::problem) body_ranges: Vec<Range<usize>>,
 }
 
 impl StaticSolution {

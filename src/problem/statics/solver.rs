@@ -514,9 +514,10 @@ fn dot_free(row: ContactRow<'_>, contact_dofs: &[usize], x: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::super::balance;
-    use super::super::{solver_for, StaticError, StaticSolution};
+    use super::super::{StaticError, StaticSolution};
     use super::StaticSolver;
     use crate::prelude::*;
+    use crate::problem::simulation::statics::solver_for;
 
     /// A steel block 1 um above a floor with friction, under gravity with a
     /// sideways part that friction holds, settled by one static solve: a
@@ -537,8 +538,8 @@ mod tests {
         let block = builder.add_body(Body::new(mesh, steel));
         let mut simulation = builder
             .rigid_obstacle(Obstacle::floor(-1e-6).unwrap(), block, bottom, 0.5)
-            .gravity([1.0, -9.81])
-            .time_step(1e-4)
+            .with_gravity([1.0, -9.81])
+            .with_time_step(1e-4)
             .build()
             .unwrap();
         let mut solver = solver_for(&simulation).unwrap();
