@@ -65,7 +65,7 @@ fn triplet_assembly(
     let mut k = Vec::with_capacity(64 * mesh.num_elements());
     let mut m = Vec::with_capacity(64 * mesh.num_elements());
     for conn in mesh.elements() {
-        let coords = conn.map(|i| mesh.nodes()[i]);
+        let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[conn[a]]);
         let ke = element_stiffness(&coords, mat).unwrap();
         let me = element_consistent_mass(&coords, mat).unwrap();
         for p in 0..8 {
@@ -117,7 +117,7 @@ impl ArgsortAssembly {
         mat: &Material,
     ) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
         for (e, conn) in mesh.elements().iter().enumerate() {
-            let coords = conn.map(|i| mesh.nodes()[i]);
+            let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[conn[a]]);
             let ke = element_stiffness(&coords, mat).unwrap();
             let me = element_consistent_mass(&coords, mat).unwrap();
             for p in 0..8 {

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use contact2d::assembly::{element_stress, von_mises};
+use contact2d::assembly::{element_stress_at_centroid, von_mises};
 use contact2d::prelude::*;
 use contact2d::problem::DynamicContactProblemBuilder;
 
@@ -207,13 +207,16 @@ pub fn output_root() -> Result<PathBuf, String> {
     Ok(Options::from_args()?.root)
 }
 
-/// The elements of a body as quadrilaterals, displaced by `displacement`
-/// (two values per node) times `scale`.
+/// The elements of a body as quadrilaterals of their corners (a
+/// triangle's last corner repeated), displaced by `displacement` (two
+/// values per node) times `scale`.
 pub fn element_outlines(mesh: &Mesh, displacement: &[f64], scale: f64) -> Vec<[[f64; 2]; 4]> {
     mesh.elements()
         .iter()
         .map(|element| {
-            element.map(|n| {
+            let corners = element.corners();
+            std::array::from_fn(|a| {
+                let n = corners[a.min(corners.len() - 1)];
                 let p = mesh.nodes()[n];
                 [
                     p[0] + scale * displacement[2 * n],
@@ -230,12 +233,12 @@ pub fn von_mises_field(mesh: &Mesh, material: &Material, displacement: &[f64]) -
         .map(|e| {
             let coords = mesh.element_coordinates(e).expect("element exists");
             let element = mesh.elements()[e];
-            let mut local = [0.0; 8];
-            for (a, &n) in element.iter().enumerate() {
-                local[2 * a] = displacement[2 * n];
-                local[2 * a + 1] = displacement[2 * n + 1];
-            }
-            element_stress(&coords, material, &local)
+            let local: Vec<f64> = element
+                .nodes()
+                .iter()
+                .flat_map(|&n| [displacement[2 * n], displacement[2 * n + 1]])
+                .collect();
+            element_stress_at_centroid(element.kind(), &coords, material, &local)
                 .map(|s| von_mises(s, material))
                 .unwrap_or(f64::NAN)
         })

@@ -41,6 +41,16 @@ pub enum AssemblyError {
         /// The element within the body's mesh.
         element: usize,
     },
+    /// The redistributed mass is defined for bilinear quadrilaterals only.
+    #[error("element {element} of body {body} is a {kind} element: the redistributed mass is defined for bilinear quadrilaterals (Q4) only; use the lumped or the consistent mass")]
+    RedistributedNeedsQuadrilaterals {
+        /// The body.
+        body: usize,
+        /// The element.
+        element: usize,
+        /// Its kind.
+        kind: crate::element::ElementKind,
+    },
     /// [`MassMatrix::Redistributed`](super::MassMatrix::Redistributed)
     /// asked of [`SystemMatrices::assemble`](super::SystemMatrices::assemble),
     /// which does not know the contact nodes.

@@ -8,16 +8,21 @@
 //! f_a = t  integral along the edge of  N_a t_s ds          (traction t_s, force / area)
 //! ```
 //!
-//! The area integral uses the 2x2 Gauss rule; the edge integral uses the
-//! two-point rule on each segment, exact for tractions up to quadratic in
+//! The area integral uses the element kind's quadrature (2x2 Gauss for Q4,
+//! see [`ElementKind::quadrature`]); the edge integral uses the
+//! three-point rule along a quadratic edge and the two-point rule on each
+//! straight segment, exact for tractions up to quadratic in
 //! the arc length (so a constant traction `t_s` on a segment of length `L`
 //! gives `t t_s L / 2` at each end, and Timoshenko's parabolic shear is
 //! integrated exactly).
 
 use super::AssemblyError;
-use crate::element::{jacobian_determinant, shape_functions, GAUSS_2X2, GAUSS_LINE_2};
+use crate::element::{
+    jacobian_determinant, shape_functions, ElementKind, GAUSS_2X2, GAUSS_LINE_2, GAUSS_LINE_3,
+    MAX_NODES,
+};
 use crate::material::Material;
-use crate::mesh::Mesh;
+use crate::mesh::{Element, Mesh};
 
 fn check_load_len(mesh: &Mesh, load: &[f64]) -> Result<(), AssemblyError> {
     let expected = 2 * mesh.num_nodes();
@@ -53,7 +58,11 @@ pub fn add_body_force(
     }
     let t = material.thickness();
     for conn in mesh.elements() {
-        let coords = conn.map(|n| mesh.nodes()[n]);
+        if conn.kind() != ElementKind::Quadrilateral4 {
+            add_element_body_force(mesh, conn, t, body_force, load);
+            continue;
+        }
+        let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[conn[a]]);
         for &([xi, eta], w) in &GAUSS_2X2 {
             let f = t * w * jacobian_determinant(&coords, xi, eta);
             let n = shape_functions(xi, eta);
@@ -66,6 +75,72 @@ pub fn add_body_force(
     Ok(())
 }
 
+/// The body force on one element of a kind other than Q4, by the kind's
+/// quadrature.
+fn add_element_body_force(
+    mesh: &Mesh,
+    element: &Element,
+    thickness: f64,
+    body_force: [f64; 2],
+    load: &mut [f64],
+) {
+    let kind = element.kind();
+    let mut coords = [[0.0; 2]; MAX_NODES];
+    for (c, &n) in coords.iter_mut().zip(element) {
+        *c = mesh.nodes()[n];
+    }
+    let coords = &coords[..kind.node_count()];
+    for &([xi, eta], w) in kind.quadrature() {
+        let f = thickness * w * kind.jacobian_determinant(coords, xi, eta);
+        let n = kind.shape_functions(xi, eta);
+        for (a, &node) in element.nodes().iter().enumerate() {
+            load[2 * node] += f * n[a] * body_force[0];
+            load[2 * node + 1] += f * n[a] * body_force[1];
+        }
+    }
+}
+
+/// The consistent nodal forces on the quadratic edge `a-m-b` (ends `a`,
+/// `b`, middle `m`) of a traction that depends on the position and the
+/// outward unit normal (to the right of `a -> b`), by the three-point Gauss
+/// rule along the curved edge `x(s) = N_a(s) x_a + N_m(s) x_m + N_b(s) x_b`
+/// with `N_a = s (s - 1) / 2`, `N_m = 1 - s^2`, `N_b = s (s + 1) / 2`:
+/// `(a, m, b)` and their forces. A traction polynomial of degree up to
+/// three along a straight edge is integrated exactly.
+pub(crate) fn quadratic_edge_forces(
+    nodes: &[[f64; 2]],
+    [a, m, b]: [usize; 3],
+    thickness: f64,
+    traction: &dyn Fn([f64; 2], [f64; 2]) -> [f64; 2],
+) -> Result<[[f64; 2]; 3], AssemblyError> {
+    let (p, q, r) = (nodes[a], nodes[m], nodes[b]);
+    let mut f = [[0.0; 2]; 3];
+    for &(s, w) in &GAUSS_LINE_3 {
+        let n = [0.5 * s * (s - 1.0), 1.0 - s * s, 0.5 * s * (s + 1.0)];
+        let dn = [s - 0.5, -2.0 * s, s + 0.5];
+        let x = [
+            n[0] * p[0] + n[1] * q[0] + n[2] * r[0],
+            n[0] * p[1] + n[1] * q[1] + n[2] * r[1],
+        ];
+        let tangent = [
+            dn[0] * p[0] + dn[1] * q[0] + dn[2] * r[0],
+            dn[0] * p[1] + dn[1] * q[1] + dn[2] * r[1],
+        ];
+        let jacobian = tangent[0].hypot(tangent[1]);
+        let normal = [tangent[1] / jacobian, -tangent[0] / jacobian];
+        let ts = traction(x, normal);
+        if ts.iter().any(|v| !v.is_finite()) {
+            return Err(AssemblyError::NonFinite { what: "traction" });
+        }
+        for (fk, nk) in f.iter_mut().zip(n) {
+            for c in 0..2 {
+                fk[c] += thickness * w * jacobian * nk * ts[c];
+            }
+        }
+    }
+    Ok(f)
+}
+
 /// Add the consistent nodal forces of a uniform traction (force per unit
 /// area of the boundary surface; multiplied by the thickness here) acting on
 /// the chain of boundary nodes `edge_nodes` into `load` (body-local DOFs,
@@ -74,7 +149,10 @@ pub fn add_body_force(
 /// Each consecutive pair of `edge_nodes` must be a boundary edge of the mesh
 /// (in either direction), e.g. the output of
 /// [`Mesh::edge_nodes`](crate::mesh::Mesh::edge_nodes). The forces sum to
-/// `traction` times `t` times the chain's length.
+/// `traction` times `t` times the chain's length. On a quadratic mesh the
+/// chain may list the ends of the edges only, or the middle nodes too
+/// (`a, m, b, ...`); the middle nodes get their share either way, and the
+/// edges are integrated as the curves their three nodes define.
 ///
 /// ```
 /// use contact2d::assembly::add_edge_traction;
@@ -147,13 +225,31 @@ pub fn add_edge_traction_field(
     // Compute everything first so that `load` is untouched on error.
     let t = material.thickness();
     let mut forces = Vec::with_capacity(edge_nodes.len() - 1);
-    for pair in edge_nodes.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        if boundary.binary_search(&[a.min(b), a.max(b)]).is_err() {
+    let mut quadratic = Vec::new();
+    let mut k = 0;
+    while k + 1 < edge_nodes.len() {
+        let (a, b) = (edge_nodes[k], edge_nodes[k + 1]);
+        k += 1;
+        let is_edge = |a: usize, b: usize| boundary.binary_search(&[a.min(b), a.max(b)]).is_ok();
+        // A chain listing middle nodes: `a, m, b` with `a-b` an edge whose
+        // middle is `m`.
+        let (b, middle) = match edge_nodes.get(k + 1) {
+            Some(&c) if !is_edge(a, b) && is_edge(a, c) && mesh.edge_middle(a, c) == Some(b) => {
+                k += 1;
+                (c, Some(b))
+            }
+            _ => (b, mesh.edge_middle(a, b)),
+        };
+        if !is_edge(a, b) {
             return Err(AssemblyError::NotABoundaryEdge {
                 first: a,
                 second: b,
             });
+        }
+        if let Some(m) = middle {
+            let f = quadratic_edge_forces(mesh.nodes(), [a, m, b], t, &|x, _| traction(x))?;
+            quadratic.push(([a, m, b], f));
+            continue;
         }
         let (p, q) = (mesh.nodes()[a], mesh.nodes()[b]);
         let half_length = 0.5 * ((q[0] - p[0]).hypot(q[1] - p[1]));
@@ -178,6 +274,13 @@ pub fn add_edge_traction_field(
         for c in 0..2 {
             load[2 * a + c] += fa[c];
             load[2 * b + c] += fb[c];
+        }
+    }
+    for (nodes, f) in quadratic {
+        for (n, fk) in nodes.into_iter().zip(f) {
+            for c in 0..2 {
+                load[2 * n + c] += fk[c];
+            }
         }
     }
     Ok(())
@@ -220,7 +323,7 @@ mod tests {
             .elements()
             .iter()
             .map(|c| {
-                let p = c.map(|n| mesh.nodes()[n]);
+                let p: Vec<[f64; 2]> = c.nodes().iter().map(|&n| mesh.nodes()[n]).collect();
                 // shoelace
                 0.5 * (0..4)
                     .map(|a| p[a][0] * p[(a + 1) % 4][1] - p[(a + 1) % 4][0] * p[a][1])

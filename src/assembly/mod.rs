@@ -77,6 +77,7 @@ mod blocks;
 mod dof_map;
 mod element;
 mod error;
+mod kinds;
 mod load;
 mod redistributed;
 mod system;
@@ -86,6 +87,11 @@ pub use element::{
     element_consistent_mass, element_lumped_mass, element_stiffness, element_stress, von_mises,
 };
 pub use error::AssemblyError;
+pub use kinds::{
+    element_consistent_mass_matrix, element_lumped_mass_diagonal, element_stiffness_matrix,
+    element_stress_at_centroid,
+};
+pub(crate) use load::quadratic_edge_forces;
 pub use load::{add_body_force, add_edge_traction, add_edge_traction_field};
 pub use redistributed::element_redistributed_mass;
 // The reference element lives in `crate::element` (below `mesh`, which

@@ -3,12 +3,12 @@
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 
 use super::blocks::PairedBlocks;
-use super::element::stiffness_and_mass;
+use super::kinds::{kind_stiffness_and_mass, lumped_diagonal, MAX_DOFS};
 use super::redistributed::redistribute_scalar_mass;
 use super::{AssemblyError, DofMap};
-use crate::element::{check_geometry, GeometryDefect};
+use crate::element::{check_element, ElementKind, GeometryDefect, MAX_NODES};
 use crate::material::Material;
-use crate::mesh::Mesh;
+use crate::mesh::{Element, Mesh};
 
 /// Which mass matrix to assemble.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -108,11 +108,12 @@ pub struct SystemMatrices {
     /// For the redistributed mass: per body, per node, whether it is a
     /// contact node (carries no mass).
     massless: Option<Vec<Vec<bool>>>,
-    /// For each element of each body in turn, 64 positions in the value
-    /// arrays, entry `8 q + p` for element-matrix entry `(p, q)`.
+    /// For each element of each body in turn, `(2n)^2` positions in the
+    /// value arrays (`n` its number of nodes), entry `2n q + p` for
+    /// element-matrix entry `(p, q)`.
     positions: Vec<u32>,
     /// Connectivity assembled, per body, to check `reassemble`.
-    connectivity: Vec<Vec<[usize; 4]>>,
+    connectivity: Vec<Vec<Element>>,
     prescribed_load: Vec<f64>,
     prescribed_energy: f64,
     /// `K` by 2 x 2 node blocks when the pattern allows (every node free).
@@ -139,16 +140,16 @@ fn check_bodies(bodies: &[BodyRef<'_>], dofs: &DofMap) -> Result<(), AssemblyErr
     Ok(())
 }
 
-/// Free indices of the eight DOFs of an element (`usize::MAX` for
-/// prescribed ones) and their global DOFs.
+/// Free indices of the `2n` DOFs of an element (`usize::MAX` for
+/// prescribed ones) and their global DOFs; entries past `2n` are unused.
 fn element_dofs(
-    conn: &[usize; 4],
+    conn: &[usize],
     offset: usize,
     free_of_global: &[usize],
-) -> ([usize; 8], [usize; 8]) {
-    let mut global = [0; 8];
-    let mut free = [0; 8];
-    for a in 0..4 {
+) -> ([usize; MAX_DOFS], [usize; MAX_DOFS]) {
+    let mut global = [0; MAX_DOFS];
+    let mut free = [0; MAX_DOFS];
+    for a in 0..conn.len() {
         for c in 0..2 {
             let g = 2 * (offset + conn[a]) + c;
             global[2 * a + c] = g;
@@ -191,7 +192,7 @@ fn build_pattern(bodies: &[BodyRef<'_>], dofs: &DofMap) -> (Vec<usize>, Vec<usiz
         for node in 0..nn {
             neighbours.clear();
             for &e in &elements_of[start[node]..start[node + 1]] {
-                neighbours.extend_from_slice(&mesh.elements()[e]);
+                neighbours.extend_from_slice(mesh.elements()[e].nodes());
             }
             neighbours.sort_unstable();
             neighbours.dedup();
@@ -282,20 +283,25 @@ impl SystemMatrices {
             return Err(AssemblyError::TooLarge { nnz });
         }
         let free_of_global = dofs.free_of_global();
-        let num_elements: usize = bodies.iter().map(|b| b.mesh.num_elements()).sum();
-        let mut positions = Vec::with_capacity(64 * num_elements);
+        let num_entries: usize = bodies
+            .iter()
+            .flat_map(|b| b.mesh.elements())
+            .map(|e| 4 * e.nodes().len() * e.nodes().len())
+            .sum();
+        let mut positions = Vec::with_capacity(num_entries);
         let mut offset = 0;
         for body in bodies {
             for conn in body.mesh.elements() {
-                let (free, _) = element_dofs(conn, offset, free_of_global);
-                for &col in &free {
+                let size = 2 * conn.nodes().len();
+                let (free, _) = element_dofs(conn.nodes(), offset, free_of_global);
+                for &col in &free[..size] {
                     if col == usize::MAX {
-                        positions.extend_from_slice(&[NOT_FREE; 8]);
+                        positions.extend(std::iter::repeat_n(NOT_FREE, size));
                         continue;
                     }
                     let (lo, hi) = (col_ptr[col], col_ptr[col + 1]);
                     let rows = &row_idx[lo..hi];
-                    for &row in &free {
+                    for &row in &free[..size] {
                         let pos = if row == usize::MAX {
                             NOT_FREE
                         } else {
@@ -357,14 +363,25 @@ impl SystemMatrices {
         for (body, b) in bodies.iter().enumerate() {
             if let Some(massless) = &self.massless {
                 for (element, conn) in b.mesh.elements().iter().enumerate() {
-                    if conn.iter().all(|&n| massless[body][n]) {
+                    if conn.kind() != ElementKind::Quadrilateral4 {
+                        return Err(AssemblyError::RedistributedNeedsQuadrilaterals {
+                            body,
+                            element,
+                            kind: conn.kind(),
+                        });
+                    }
+                    if conn.nodes().iter().all(|&n| massless[body][n]) {
                         return Err(AssemblyError::MasslessElement { body, element });
                     }
                 }
             }
-            for element in 0..b.mesh.num_elements() {
-                let coords = b.mesh.element_coordinates(element).unwrap_or_default();
-                if let Err(defect) = check_geometry(&coords) {
+            let nodes = b.mesh.nodes();
+            for (element, conn) in b.mesh.elements().iter().enumerate() {
+                let mut coords = [[0.0; 2]; MAX_NODES];
+                for (c, &n) in coords.iter_mut().zip(conn) {
+                    *c = nodes[n];
+                }
+                if let Err(defect) = check_element(conn.kind(), &coords[..conn.nodes().len()]) {
                     let jacobian = match defect {
                         GeometryDefect::Jacobian(j) => j,
                         // Meshes are validated when built (this is not
@@ -387,7 +404,8 @@ impl SystemMatrices {
             l.fill(0.0);
         }
         let free_of_global = self.dofs.free_of_global();
-        let (mut k, mut m) = ([[0.0; 8]; 8], [[0.0; 4]; 4]);
+        let mut k = [[0.0; MAX_DOFS]; MAX_DOFS];
+        let mut m = [[0.0; MAX_NODES]; MAX_NODES];
         let mut offset = 0;
         let mut base = 0;
         for (body_index, body) in bodies.iter().enumerate() {
@@ -395,18 +413,32 @@ impl SystemMatrices {
             let (t, rho) = (body.material.thickness(), body.material.density());
             let nodes = body.mesh.nodes();
             for conn in body.mesh.elements() {
-                let coords = conn.map(|n| nodes[n]);
-                stiffness_and_mass(&coords, &d, t, rho, &mut k, &mut m);
-                if let Some(massless) = &self.massless {
-                    let massless = conn.map(|n| massless[body_index][n]);
-                    redistribute_scalar_mass(&coords, massless, &mut m)
-                        .expect("elements with all nodes massless were refused above");
+                let kind = conn.kind();
+                let count = conn.nodes().len();
+                let size = 2 * count;
+                let mut coords = [[0.0; 2]; MAX_NODES];
+                for (c, &n) in coords.iter_mut().zip(conn) {
+                    *c = nodes[n];
                 }
-                let pos = &self.positions[base..base + 64];
-                let (free, global) = element_dofs(conn, offset, free_of_global);
-                for q in 0..8 {
-                    for p in 0..8 {
-                        let at = pos[8 * q + p];
+                kind_stiffness_and_mass(kind, &coords[..count], &d, t, rho, &mut k, &mut m);
+                if let Some(massless) = &self.massless {
+                    // Q4 only: other kinds were refused above.
+                    let corners = [coords[0], coords[1], coords[2], coords[3]];
+                    let massless: [bool; 4] =
+                        std::array::from_fn(|a| massless[body_index][conn[a]]);
+                    let mut m4: [[f64; 4]; 4] =
+                        std::array::from_fn(|a| std::array::from_fn(|b| m[a][b]));
+                    redistribute_scalar_mass(&corners, massless, &mut m4)
+                        .expect("elements with all nodes massless were refused above");
+                    for a in 0..4 {
+                        m[a][..4].copy_from_slice(&m4[a]);
+                    }
+                }
+                let pos = &self.positions[base..base + size * size];
+                let (free, global) = element_dofs(conn.nodes(), offset, free_of_global);
+                for q in 0..size {
+                    for p in 0..size {
+                        let at = pos[size * q + p];
                         if at != NOT_FREE {
                             let at = at as usize;
                             self.stiffness[at] += k[p][q];
@@ -425,15 +457,15 @@ impl SystemMatrices {
                     }
                 }
                 if let Some(lumped) = self.lumped.as_mut() {
-                    for p in 0..8 {
+                    let diagonal = lumped_diagonal(kind, &m);
+                    for p in 0..size {
                         if free[p] != usize::MAX {
-                            let row_sum: f64 = m[p / 2].iter().sum();
-                            lumped[free[p]] += row_sum;
-                            self.mass[pos[9 * p] as usize] += row_sum;
+                            lumped[free[p]] += diagonal[p / 2];
+                            self.mass[pos[(size + 1) * p] as usize] += diagonal[p / 2];
                         }
                     }
                 }
-                base += 64;
+                base += size * size;
             }
             offset += body.mesh.num_nodes();
         }

@@ -12,7 +12,7 @@ fn dense(bodies: &[BodyRef<'_>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let mut offset = 0;
     for b in bodies {
         for conn in b.mesh.elements() {
-            let coords = conn.map(|i| b.mesh.nodes()[i]);
+            let coords: [[f64; 2]; 4] = std::array::from_fn(|a| b.mesh.nodes()[conn[a]]);
             let ke = element_stiffness(&coords, b.material).unwrap();
             let me = element_consistent_mass(&coords, b.material).unwrap();
             for p in 0..8 {
@@ -213,7 +213,7 @@ fn reassemble_and_combinations() {
     let other = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 3, 2).unwrap(); // same node count
     assert_eq!(other.num_nodes(), a.num_nodes());
     let mut swapped = other.clone();
-    swapped = Mesh::new(swapped.nodes().to_vec(), {
+    swapped = Mesh::from_elements(swapped.nodes().to_vec(), {
         let mut e = other.elements().to_vec();
         e.swap(0, 1);
         e

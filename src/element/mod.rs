@@ -60,10 +60,16 @@
 //! }
 //! ```
 
+mod kind;
+mod kind_shape;
 mod quadrature;
 mod shape;
 
-pub use quadrature::{GAUSS_2X2, GAUSS_ABSCISSA, GAUSS_LINE_2};
+pub use kind::{ElementKind, MAX_NODES};
+pub(crate) use kind_shape::{check_element, kind_gradients};
+pub use quadrature::{
+    GAUSS_2X2, GAUSS_3X3, GAUSS_ABSCISSA, GAUSS_LINE_2, GAUSS_LINE_3, TRIANGLE_3, TRIANGLE_6,
+};
 pub(crate) use shape::{check_geometry, physical_gradients, GeometryDefect};
 pub use shape::{
     jacobian, jacobian_determinant, shape_function_derivatives, shape_functions, CORNERS,

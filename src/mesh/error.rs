@@ -176,6 +176,53 @@ pub enum MeshError {
         /// The name.
         name: String,
     },
+    /// An element was given the wrong number of nodes for its kind.
+    #[error("a {kind} element has {expected} nodes, but {found} were given")]
+    WrongNodeCount {
+        /// The element's kind.
+        kind: crate::element::ElementKind,
+        /// The kind's number of nodes.
+        expected: usize,
+        /// The number given.
+        found: usize,
+    },
+    /// Linear and quadratic elements in one mesh: their shared edges would
+    /// not be compatible (a quadratic edge's middle node would have no
+    /// counterpart).
+    #[error(
+        "element {element} is a {kind} element, but element 0 is {first}: a mesh may mix \
+         triangles and quadrilaterals of one order only (T3 with Q4, or T6 with Q8 and Q9); \
+         convert the whole mesh to one order (in Gmsh `Mesh.ElementOrder`)"
+    )]
+    MixedOrders {
+        /// The first element of the other order.
+        element: usize,
+        /// Its kind.
+        kind: crate::element::ElementKind,
+        /// The kind of element 0.
+        first: crate::element::ElementKind,
+    },
+    /// Two quadratic elements share the corners of an edge but not its
+    /// middle node: the displacement would not be continuous across it.
+    #[error(
+        "elements {first} and {second} share the edge from node {from} to node {to} but not \
+         its middle node ({first_middle} and {second_middle}): quadratic elements must share \
+         the middle nodes of their common edges"
+    )]
+    MismatchedMiddleNode {
+        /// The element listed first.
+        first: usize,
+        /// The element listed second.
+        second: usize,
+        /// One end of the edge.
+        from: usize,
+        /// The other end.
+        to: usize,
+        /// The middle node in the first element.
+        first_middle: usize,
+        /// The middle node in the second element.
+        second_middle: usize,
+    },
     /// A Gmsh file could not be read or is not a mesh this crate accepts.
     #[error(transparent)]
     Gmsh(#[from] crate::mesh::GmshError),

@@ -1,6 +1,6 @@
 //! Structured mesh generators.
 
-use super::{Mesh, MeshError};
+use super::{Element, Mesh, MeshError};
 
 /// Check the divisions of a structured grid and return its node and element
 /// counts: both at least one, and every count (including the 64-entry
@@ -47,7 +47,7 @@ fn structured(
     for j in 0..ny {
         for i in 0..nx {
             let n0 = j * row + i;
-            elements.push([n0, n0 + 1, n0 + row + 1, n0 + row]);
+            elements.push(Element::quadrilateral([n0, n0 + 1, n0 + row + 1, n0 + row]));
         }
     }
     Mesh::validated(nodes, elements, Some((nx, ny)))

@@ -1,7 +1,9 @@
-//! Meshes of bilinear quadrilaterals (Q4).
+//! Meshes of triangles and quadrilaterals, linear or quadratic.
 //!
-//! A [`Mesh`] is a list of node coordinates and a list of elements, each
-//! element four node numbers in **counter-clockwise** order. Node `i` of a
+//! A [`Mesh`] is a list of node coordinates and a list of [`Element`]s, each
+//! element of one [`ElementKind`] (T3, Q4, T6, Q8, Q9) with its node numbers,
+//! corners in **counter-clockwise** order. A mesh mixes kinds of one order
+//! only: T3 with Q4, or T6 with Q8 and Q9. Node `i` of a
 //! mesh carries the degrees of freedom `2 i` (x) and `2 i + 1` (y) of its
 //! body (see [`crate::assembly::DofMap`] for several bodies).
 //!
@@ -22,9 +24,11 @@
 //! - [`Mesh::structured`]: a structured `nx x ny` grid with node `(i, j)`
 //!   wherever a given function of `i` and `j` puts it (the two generators
 //!   above are special cases).
-//! - [`Mesh::new`]: any nodes and connectivity.
-//! - [`Mesh::from_gmsh`] and [`Mesh::from_gmsh_bytes`]: the quadrilaterals
-//!   of a Gmsh `.msh` 4.1 file, with its physical groups as node sets and its
+//! - [`Mesh::new`]: any nodes and Q4 connectivity; [`Mesh::from_elements`]:
+//!   any nodes and elements of any kinds of one order.
+//! - [`Mesh::from_gmsh`] and [`Mesh::from_gmsh_bytes`]: the triangles and
+//!   quadrilaterals (linear or quadratic) of a Gmsh `.msh` file (MSH 2.2, 4.0
+//!   or 4.1), with its physical groups as node sets and its
 //!   physical curves also as edge sets ([`Mesh::edge_set`]).
 //! - [`Mesh::translated`], [`Mesh::rotated`], [`Mesh::scaled`],
 //!   [`Mesh::stretched`] and [`Mesh::mirrored`]: a moved copy of a mesh.
@@ -68,6 +72,7 @@
 //! ```
 
 mod edge_sets;
+mod element;
 mod error;
 mod generate;
 mod gmsh;
@@ -76,11 +81,12 @@ mod transform;
 
 use std::collections::BTreeMap;
 
+pub use element::{EdgeNodes, Element};
 pub use error::MeshError;
 pub use gmsh::GmshError;
 pub use query::coincident_boundary_nodes;
 
-use crate::element::{check_geometry, GeometryDefect};
+use crate::element::{check_element, GeometryDefect, MAX_NODES};
 
 /// An element edge shorter than this fraction of the element's longest
 /// edge means two corners coincide (see [`MeshError::CollapsedEdge`]).
@@ -115,30 +121,37 @@ impl Edge {
     pub const ALL: [Edge; 4] = [Edge::Bottom, Edge::Right, Edge::Top, Edge::Left];
 }
 
-/// A validated mesh of bilinear quadrilaterals: nodes, counter-clockwise
-/// elements, named node sets, and the grid size of structured meshes.
+/// A validated mesh: nodes, counter-clockwise elements of one order (see
+/// [`Element`] and [`ElementKind`]), named node sets, and the grid size of
+/// structured meshes.
 ///
 /// See the [module documentation](self) for numbering and validation.
 #[derive(Clone, Debug)]
 pub struct Mesh {
     nodes: Vec<[f64; 2]>,
-    elements: Vec<[usize; 4]>,
+    elements: Vec<Element>,
     node_sets: BTreeMap<String, Vec<usize>>,
     /// Named ordered chains of element edges (see [`Mesh::edge_set`]).
     edge_sets: BTreeMap<String, Vec<[usize; 2]>>,
     structured: Option<(usize, usize)>,
     characteristic_length: f64,
+    /// `(min end, max end, middle)` of every quadratic edge, sorted: the
+    /// middle node of an edge given by its ends (empty for linear meshes).
+    middles: Vec<(usize, usize, usize)>,
 }
 
-/// Refuse two elements that traverse an edge in the same direction (the
-/// fuzz run found a duplicated element: every edge then interior, no
-/// boundary at all). Sorting the directed edges is `O(E log E)`, once per
-/// mesh.
-fn overlapping_elements(elements: &[[usize; 4]]) -> Result<(), MeshError> {
+/// Refuse two elements that traverse an edge in the same direction (a
+/// duplicated element has every edge interior, no boundary at all).
+/// Sorting the directed edges is `O(E log E)`, once per mesh.
+fn overlapping_elements(elements: &[Element]) -> Result<(), MeshError> {
     let mut edges: Vec<(usize, usize, usize)> = elements
         .iter()
         .enumerate()
-        .flat_map(|(e, c)| (0..4).map(move |k| (c[k], c[(k + 1) % 4], e)))
+        .flat_map(|(e, c)| {
+            let corners = c.corners();
+            let n = corners.len();
+            (0..n).map(move |k| (corners[k], corners[(k + 1) % n], e))
+        })
         .collect();
     edges.sort_unstable();
     for pair in edges.windows(2) {
@@ -154,8 +167,43 @@ fn overlapping_elements(elements: &[[usize; 4]]) -> Result<(), MeshError> {
     Ok(())
 }
 
+/// The middle nodes of the quadratic edges, sorted by their ends; refuse
+/// two elements that share an edge's ends but not its middle node.
+fn edge_middles(elements: &[Element]) -> Result<Vec<(usize, usize, usize)>, MeshError> {
+    let mut middles: Vec<(usize, usize, usize, usize)> = Vec::new();
+    for (e, element) in elements.iter().enumerate() {
+        for k in 0..element.corners().len() {
+            let edge = element.edge(k);
+            if let Some(m) = edge.middle() {
+                let [a, b] = edge.ends();
+                middles.push((a.min(b), a.max(b), m, e));
+            }
+        }
+    }
+    middles.sort_unstable_by_key(|&(a, b, _, e)| (a, b, e));
+    for pair in middles.windows(2) {
+        let ((a, b, m, e), (c, d, n, f)) = (pair[0], pair[1]);
+        if (a, b) == (c, d) && m != n {
+            return Err(MeshError::MismatchedMiddleNode {
+                first: e,
+                second: f,
+                from: a,
+                to: b,
+                first_middle: m,
+                second_middle: n,
+            });
+        }
+    }
+    let mut unique: Vec<(usize, usize, usize)> =
+        middles.into_iter().map(|(a, b, m, _)| (a, b, m)).collect();
+    unique.dedup();
+    Ok(unique)
+}
+
 impl Mesh {
-    /// A mesh from node coordinates and counter-clockwise connectivity.
+    /// A mesh of bilinear quadrilaterals (Q4) from node coordinates and
+    /// counter-clockwise connectivity ([`Mesh::from_elements`] takes
+    /// elements of any kind).
     ///
     /// # Errors
     /// The first problem found, in this order: [`MeshError::EmptyMesh`],
@@ -177,12 +225,39 @@ impl Mesh {
     /// ));
     /// ```
     pub fn new(nodes: Vec<[f64; 2]>, elements: Vec<[usize; 4]>) -> Result<Mesh, MeshError> {
+        let elements = elements.into_iter().map(Element::quadrilateral).collect();
+        Mesh::validated(nodes, elements, None)
+    }
+
+    /// A mesh of elements of any kinds of one order: linear triangles and
+    /// quadrilaterals (T3, Q4), or quadratic ones (T6, Q8, Q9).
+    ///
+    /// # Errors
+    /// As [`Mesh::new`], and [`MeshError::MixedOrders`] for linear and
+    /// quadratic elements together (after the element checks),
+    /// [`MeshError::MismatchedMiddleNode`] for two quadratic elements that
+    /// share an edge but not its middle node (after the overlap check).
+    ///
+    /// ```
+    /// use contact2d::element::ElementKind;
+    /// use contact2d::mesh::{Element, Mesh};
+    /// // A unit square split into two linear triangles.
+    /// let nodes = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    /// let mesh = Mesh::from_elements(
+    ///     nodes,
+    ///     vec![Element::triangle([0, 1, 2]), Element::triangle([0, 2, 3])],
+    /// )
+    /// .unwrap();
+    /// assert_eq!(mesh.boundary_edges(), [[0, 1], [1, 2], [2, 3], [3, 0]]);
+    /// assert_eq!(mesh.elements()[1].kind(), ElementKind::Triangle3);
+    /// ```
+    pub fn from_elements(nodes: Vec<[f64; 2]>, elements: Vec<Element>) -> Result<Mesh, MeshError> {
         Mesh::validated(nodes, elements, None)
     }
 
     pub(crate) fn validated(
         nodes: Vec<[f64; 2]>,
-        elements: Vec<[usize; 4]>,
+        elements: Vec<Element>,
         structured: Option<(usize, usize)>,
     ) -> Result<Mesh, MeshError> {
         if nodes.is_empty() || elements.is_empty() {
@@ -198,8 +273,10 @@ impl Mesh {
         let mut referenced = vec![false; num_nodes];
         let mut shortest = f64::INFINITY;
         let mut collapsed = None;
+        let mut coords = [[0.0; 2]; MAX_NODES];
         for (element, conn) in elements.iter().enumerate() {
-            for (k, &node) in conn.iter().enumerate() {
+            let all = conn.nodes();
+            for (k, &node) in all.iter().enumerate() {
                 if node >= num_nodes {
                     return Err(MeshError::NodeOutOfRange {
                         element,
@@ -207,12 +284,13 @@ impl Mesh {
                         num_nodes,
                     });
                 }
-                if conn[..k].contains(&node) {
+                if all[..k].contains(&node) {
                     return Err(MeshError::DuplicateNodeInElement { element, node });
                 }
+                coords[k] = nodes[node];
+                referenced[node] = true;
             }
-            let coords = conn.map(|n| nodes[n]);
-            match check_geometry(&coords) {
+            match check_element(conn.kind(), &coords[..all.len()]) {
                 Ok(()) => {}
                 Err(GeometryDefect::Jacobian(jacobian)) => {
                     return Err(MeshError::InvertedElement { element, jacobian })
@@ -230,15 +308,17 @@ impl Mesh {
                     return Err(MeshError::NonFiniteCoordinate { node: conn[0] })
                 }
             }
+            let corners = conn.corners();
+            let n = corners.len();
             // `hypot`, not the sum of squares: an edge of 1e-160 must not
             // underflow to a zero length scale.
-            let lengths: [f64; 4] = std::array::from_fn(|a| {
-                let (p, q) = (coords[a], coords[(a + 1) % 4]);
-                (q[0] - p[0]).hypot(q[1] - p[1])
-            });
+            let distance = |p: [f64; 2], q: [f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]);
+            let mut lengths = [0.0; 4];
+            for (a, l) in lengths.iter_mut().enumerate().take(n) {
+                *l = distance(coords[a], coords[(a + 1) % n]);
+            }
             let longest = lengths.iter().fold(0.0_f64, |m, &l| m.max(l));
-            for a in 0..4 {
-                referenced[conn[a]] = true;
+            for a in 0..n {
                 // det J > 0 at the Gauss points does not exclude two
                 // coincident corners (a collapsed quadrilateral). Reported
                 // after every element's Jacobian, so that curves that cross
@@ -246,19 +326,39 @@ impl Mesh {
                 if collapsed.is_none() && lengths[a] <= COLLAPSED_EDGE * longest {
                     collapsed = Some(MeshError::CollapsedEdge {
                         element,
-                        from: conn[a],
-                        to: conn[(a + 1) % 4],
+                        from: corners[a],
+                        to: corners[(a + 1) % n],
                         length: lengths[a],
                         ratio: lengths[a] / longest,
                     });
                 }
-                shortest = shortest.min(lengths[a]);
+                // The node spacing: along a quadratic edge, the distances
+                // to its middle node.
+                let local = conn.kind().edge(a);
+                shortest = match local.get(2) {
+                    Some(&m) => shortest
+                        .min(distance(coords[local[0]], coords[m]))
+                        .min(distance(coords[m], coords[local[1]])),
+                    None => shortest.min(lengths[a]),
+                };
             }
         }
         if let Some(e) = collapsed {
             return Err(e);
         }
+        let first = elements[0].kind();
+        if let Some(element) = elements
+            .iter()
+            .position(|e| e.kind().order() != first.order())
+        {
+            return Err(MeshError::MixedOrders {
+                element,
+                kind: elements[element].kind(),
+                first,
+            });
+        }
         overlapping_elements(&elements)?;
+        let middles = edge_middles(&elements)?;
         if let Some(node) = referenced.iter().position(|&r| !r) {
             return Err(MeshError::UnreferencedNode { node });
         }
@@ -269,6 +369,7 @@ impl Mesh {
             edge_sets: BTreeMap::new(),
             structured,
             characteristic_length: shortest,
+            middles,
         };
         if structured.is_some() {
             for edge in Edge::ALL {
@@ -284,17 +385,33 @@ impl Mesh {
         &self.nodes
     }
 
-    /// Element connectivity, four node numbers counter-clockwise per element.
-    pub fn elements(&self) -> &[[usize; 4]] {
+    /// The elements, each its kind and its node numbers (corners
+    /// counter-clockwise first).
+    pub fn elements(&self) -> &[Element] {
         &self.elements
     }
 
-    /// The corner coordinates of element `element`, or `None` if it does not
-    /// exist.
-    pub fn element_coordinates(&self, element: usize) -> Option<[[f64; 2]; 4]> {
+    /// The order of the mesh's elements: 1 (T3, Q4) or 2 (T6, Q8, Q9).
+    pub fn order(&self) -> usize {
+        self.elements[0].kind().order()
+    }
+
+    /// The coordinates of the nodes of element `element`, in its node order,
+    /// or `None` if it does not exist.
+    pub fn element_coordinates(&self, element: usize) -> Option<Vec<[f64; 2]>> {
         self.elements
             .get(element)
-            .map(|conn| conn.map(|n| self.nodes[n]))
+            .map(|conn| conn.nodes().iter().map(|&n| self.nodes[n]).collect())
+    }
+
+    /// The middle node of the quadratic element edge with ends `a` and `b`
+    /// (in either order); `None` for a linear mesh or if `a-b` is no edge.
+    pub fn edge_middle(&self, a: usize, b: usize) -> Option<usize> {
+        let key = (a.min(b), a.max(b));
+        self.middles
+            .binary_search_by(|&(p, q, _)| (p, q).cmp(&key))
+            .ok()
+            .map(|k| self.middles[k].2)
     }
 
     /// Number of nodes.
@@ -368,8 +485,9 @@ impl Mesh {
         self.node_sets.keys().map(String::as_str)
     }
 
-    /// The length of the shortest element edge. It is the mesh size that
-    /// matters for tolerances (coincident nodes) and for explicit stability
+    /// The length of the shortest element edge (for quadratic elements the
+    /// shortest distance between an edge's middle node and an end, the node
+    /// spacing). It is the mesh size that matters for tolerances (coincident nodes) and for explicit stability
     /// estimates; for Example 1's square elements it is `h = 0.1 / 30`.
     pub fn characteristic_length(&self) -> f64 {
         self.characteristic_length

@@ -34,17 +34,20 @@ impl Mesh {
     }
 
     /// The boundary edges: element edges used by exactly one element, each
-    /// as `[first, second]` in its element's counter-clockwise orientation
-    /// (so the body lies to the left of `first -> second` and the outward
-    /// normal points to the right), ordered by element and then by local
-    /// edge (`0-1, 1-2, 2-3, 3-0`).
+    /// as `[first, second]` (its end nodes; [`Mesh::edge_middle`] gives the
+    /// middle node of a quadratic edge) in its element's counter-clockwise
+    /// orientation (so the body lies to the left of `first -> second` and
+    /// the outward normal points to the right), ordered by element and then
+    /// by local edge (`0-1, 1-2, 2-3, 3-0`).
     pub fn boundary_edges(&self) -> Vec<[usize; 2]> {
         // (min, max, element, local edge) sorted, then runs of length one.
         let mut edges: Vec<(usize, usize, usize, usize)> =
             Vec::with_capacity(4 * self.elements.len());
         for (e, conn) in self.elements.iter().enumerate() {
-            for k in 0..4 {
-                let (a, b) = (conn[k], conn[(k + 1) % 4]);
+            let corners = conn.corners();
+            let n = corners.len();
+            for k in 0..n {
+                let (a, b) = (corners[k], corners[(k + 1) % n]);
                 edges.push((a.min(b), a.max(b), e, k));
             }
         }
@@ -66,17 +69,20 @@ impl Mesh {
         boundary.sort_unstable();
         boundary
             .into_iter()
-            .map(|(e, k)| [self.elements[e][k], self.elements[e][(k + 1) % 4]])
+            .map(|(e, k)| self.elements[e].edge(k).ends())
             .collect()
     }
 
-    /// Nodes on the boundary (on an edge of [`Mesh::boundary_edges`]), in
-    /// increasing order.
+    /// Nodes on the boundary (on an edge of [`Mesh::boundary_edges`],
+    /// middle nodes of quadratic edges included), in increasing order.
     pub fn boundary_nodes(&self) -> Vec<usize> {
         let mut on = vec![false; self.nodes.len()];
         for [a, b] in self.boundary_edges() {
             on[a] = true;
             on[b] = true;
+            if let Some(m) = self.edge_middle(a, b) {
+                on[m] = true;
+            }
         }
         (0..on.len()).filter(|&n| on[n]).collect()
     }

@@ -30,7 +30,7 @@
 //! # Ok(()) }
 //! ```
 
-use super::{Mesh, MeshError};
+use super::{Element, Mesh, MeshError};
 
 fn finite(argument: &'static str, values: &[f64]) -> Result<(), MeshError> {
     if values.iter().all(|v| v.is_finite()) {
@@ -54,7 +54,7 @@ impl Mesh {
     ) -> Result<Mesh, MeshError> {
         let nodes = self.nodes.iter().map(|&p| map(p)).collect();
         let (elements, structured) = if reflects {
-            let reversed = self.elements.iter().map(|&[a, b, c, d]| [a, d, c, b]);
+            let reversed = self.elements.iter().map(Element::reversed);
             (reversed.collect(), None)
         } else {
             (self.elements.clone(), self.structured)

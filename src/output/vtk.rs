@@ -29,8 +29,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::{push_number, OutputError};
-use crate::assembly::{element_stress, von_mises};
+use crate::assembly::{element_stress_at_centroid, von_mises};
 use crate::contact::{Counterpart, PairStatus};
+use crate::element::MAX_NODES;
 use crate::problem::Simulation;
 
 /// Writes `<name>_0000.vtu`, `<name>_0001.vtu`, ... and `<name>.pvd` in a
@@ -243,14 +244,16 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
         let u = simulation.body_displacement(b).unwrap_or_default();
         for (e, element) in body.mesh().elements().iter().enumerate() {
             let coords = body.mesh().element_coordinates(e).expect("element exists");
-            let mut local = [0.0; 8];
-            for (a, &n) in element.iter().enumerate() {
+            let mut local = [0.0; 2 * MAX_NODES];
+            for (a, &n) in element.nodes().iter().enumerate() {
                 local[2 * a] = u[2 * n];
                 local[2 * a + 1] = u[2 * n + 1];
             }
             // Elements were validated when the problem was built, so this
             // only fails for a non-finite displacement.
-            let s = element_stress(&coords, body.material(), &local).unwrap_or([f64::NAN; 3]);
+            let local = &local[..2 * element.nodes().len()];
+            let s = element_stress_at_centroid(element.kind(), &coords, body.material(), local)
+                .unwrap_or([f64::NAN; 3]);
             stresses.push((s, von_mises(s, body.material()), b));
         }
     }
@@ -313,7 +316,7 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
                 b.mesh()
                     .elements()
                     .iter()
-                    .flat_map(move |e| e.map(|n| n + offset))
+                    .flat_map(move |e| e.nodes().iter().map(move |n| n + offset))
             })
             .map(|n| n.to_string()),
     );
@@ -322,14 +325,23 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
         "Int64",
         "offsets",
         1,
-        (1..=cells).map(|k| (4 * k).to_string()),
+        bodies
+            .iter()
+            .flat_map(|b| b.mesh().elements())
+            .scan(0, |end, e| {
+                *end += e.nodes().len();
+                Some(end.to_string())
+            }),
     );
     data_array(
         out,
         "UInt8",
         "types",
         1,
-        (0..cells).map(|_| "9".to_string()),
+        bodies
+            .iter()
+            .flat_map(|b| b.mesh().elements())
+            .map(|e| e.kind().vtk_cell_type().to_string()),
     );
     out.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
 }

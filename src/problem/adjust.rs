@@ -101,7 +101,9 @@ pub(super) fn adjust_penetrations(
                 MeshError::OverlappingElements { first, .. } => Some(first),
                 _ => None,
             };
-            let corners = element.and_then(|e| mesh.elements().get(e));
+            let corners = element
+                .and_then(|e| mesh.elements().get(e))
+                .map(|e| e.nodes());
             let culprit = adjustments
                 .iter()
                 .filter(|a| a.node.body == b)

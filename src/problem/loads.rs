@@ -26,7 +26,7 @@
 
 use std::sync::Arc;
 
-use crate::assembly::add_body_force;
+use crate::assembly::{add_body_force, quadratic_edge_forces};
 use crate::material::Material;
 use crate::mesh::{Edge, Mesh};
 
@@ -376,6 +376,17 @@ impl Load {
         let surface = |region: &Region, traction: &dyn Fn([f64; 2]) -> [f64; 2], f: &mut [f64]| {
             let t = material.thickness();
             for [a, b] in region.segments(mesh)? {
+                if let Some(m) = mesh.edge_middle(a, b) {
+                    // A quadratic edge: its normal turns along it.
+                    let forces =
+                        quadratic_edge_forces(mesh.nodes(), [a, m, b], t, &|_, n| traction(n))
+                            .map_err(|e| e.to_string())?;
+                    for (node, force) in [a, m, b].into_iter().zip(forces) {
+                        f[2 * node] += force[0];
+                        f[2 * node + 1] += force[1];
+                    }
+                    continue;
+                }
                 let (p, q) = (mesh.nodes()[a], mesh.nodes()[b]);
                 let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
                 let length = dx.hypot(dy);

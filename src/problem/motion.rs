@@ -11,8 +11,8 @@
 use std::collections::BTreeMap;
 
 use crate::assembly::{
-    element_consistent_mass, element_lumped_mass, element_redistributed_mass, element_stiffness,
-    DofMap, MassMatrix,
+    element_consistent_mass_matrix, element_lumped_mass_diagonal, element_redistributed_mass,
+    element_stiffness_matrix, DofMap, MassMatrix,
 };
 use crate::integrator::{Integrator, KimKwak, StepOutcome};
 use crate::Error;
@@ -124,21 +124,29 @@ impl MotionDriver {
             let mesh = body.mesh();
             let material = body.material();
             for (element, conn) in mesh.elements().iter().enumerate() {
-                let global: [usize; 8] = std::array::from_fn(|l| {
-                    dof_map
-                        .global_dof(b, conn[l / 2], l % 2)
-                        .expect("element nodes exist")
-                });
+                let (kind, nodes) = (conn.kind(), conn.nodes());
+                let global: Vec<usize> = (0..2 * nodes.len())
+                    .map(|l| {
+                        dof_map
+                            .global_dof(b, nodes[l / 2], l % 2)
+                            .expect("element nodes exist")
+                    })
+                    .collect();
                 if global.iter().all(|&g| index_of[g] == usize::MAX) {
                     continue;
                 }
-                let coords = conn.map(|n| mesh.nodes()[n]);
-                let k = element_stiffness(&coords, material)?;
-                let m: [[f64; 8]; 8] = match mass {
-                    MassMatrix::Consistent => element_consistent_mass(&coords, material)?,
-                    // (Elements with four contact nodes were refused.)
+                let coords = mesh.element_coordinates(element).expect("element exists");
+                let k = element_stiffness_matrix(kind, &coords, material)?;
+                let m: Vec<Vec<f64>> = match mass {
+                    MassMatrix::Consistent => {
+                        element_consistent_mass_matrix(kind, &coords, material)?
+                    }
+                    // (Elements with four contact nodes were refused, and
+                    // so were kinds other than Q4.)
                     MassMatrix::Redistributed => {
-                        element_redistributed_mass(&coords, material, conn.map(|n| massless[b][n]))
+                        let corners: [[f64; 2]; 4] = std::array::from_fn(|a| coords[a]);
+                        let massless = std::array::from_fn(|a| massless[b][nodes[a]]);
+                        element_redistributed_mass(&corners, material, massless)
                             .map_err(|e| match e {
                                 crate::assembly::AssemblyError::MasslessElement { .. } => {
                                     crate::assembly::AssemblyError::MasslessElement {
@@ -148,12 +156,19 @@ impl MotionDriver {
                                 }
                                 other => other,
                             })?
+                            .iter()
+                            .map(|row| row.to_vec())
+                            .collect()
                     }
                     MassMatrix::Lumped => {
-                        let d = element_lumped_mass(&coords, material)?;
-                        std::array::from_fn(|i| {
-                            std::array::from_fn(|j| if i == j { d[i] } else { 0.0 })
-                        })
+                        let d = element_lumped_mass_diagonal(kind, &coords, material)?;
+                        (0..d.len())
+                            .map(|i| {
+                                (0..d.len())
+                                    .map(|j| if i == j { d[i] } else { 0.0 })
+                                    .collect()
+                            })
+                            .collect()
                     }
                 };
                 for (lq, &gq) in global.iter().enumerate() {

@@ -33,7 +33,10 @@
 //! scheme conserves the total linear momentum of free bodies without
 //! external loads exactly (the contact impulses are equal and opposite).
 
-use crate::assembly::{element_consistent_mass, element_redistributed_mass, MassMatrix};
+use crate::assembly::{
+    element_consistent_mass_matrix, element_lumped_mass_diagonal, element_redistributed_mass,
+    MassMatrix,
+};
 use crate::contact::BodyId;
 
 use super::Body;
@@ -57,26 +60,46 @@ impl BodyMass {
     /// when the problem's matrices were assembled, so a failure here is
     /// impossible and reads as a zero element).
     /// `massless`: for the redistributed mass, the contact nodes.
-    pub(crate) fn new(body: &Body, kind: MassMatrix, massless: Option<&[bool]>) -> BodyMass {
+    pub(crate) fn new(
+        body: &Body,
+        kind_of_mass: MassMatrix,
+        massless: Option<&[bool]>,
+    ) -> BodyMass {
         let mesh = body.mesh();
         let n = mesh.num_nodes();
         let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(16 * mesh.num_elements());
         for (e, element) in mesh.elements().iter().enumerate() {
             let coords = mesh.element_coordinates(e).expect("element exists");
-            let m = match massless {
-                Some(massless) => element_redistributed_mass(
-                    &coords,
-                    body.material(),
-                    element.map(|n| massless[n]),
-                ),
-                None => element_consistent_mass(&coords, body.material()),
+            let (kind, nodes) = (element.kind(), element.nodes());
+            let m: Result<Vec<Vec<f64>>, _> = match massless {
+                // (Kinds other than Q4 were refused with the redistributed mass.)
+                Some(massless) => {
+                    let corners: [[f64; 2]; 4] = std::array::from_fn(|a| coords[a]);
+                    let massless = std::array::from_fn(|a| massless[nodes[a]]);
+                    element_redistributed_mass(&corners, body.material(), massless)
+                        .map(|m| m.iter().map(|row| row.to_vec()).collect())
+                }
+                // The HRZ lumping of quadratic kinds is not the row sums of
+                // their consistent mass.
+                None if kind.order() > 1 && kind_of_mass == MassMatrix::Lumped => {
+                    element_lumped_mass_diagonal(kind, &coords, body.material()).map(|d| {
+                        (0..d.len())
+                            .map(|i| {
+                                (0..d.len())
+                                    .map(|j| if i == j { d[i] } else { 0.0 })
+                                    .collect()
+                            })
+                            .collect()
+                    })
+                }
+                None => element_consistent_mass_matrix(kind, &coords, body.material()),
             };
             let Ok(m) = m else {
                 continue;
             };
-            for a in 0..4 {
-                for b in 0..4 {
-                    entries.push((element[a], element[b], m[2 * a][2 * b]));
+            for a in 0..nodes.len() {
+                for b in 0..nodes.len() {
+                    entries.push((nodes[a], nodes[b], m[2 * a][2 * b]));
                 }
             }
         }
@@ -84,7 +107,7 @@ impl BodyMass {
         for &(a, _, value) in &entries {
             nodal[a] += value;
         }
-        let (row_start, columns, values) = match kind {
+        let (row_start, columns, values) = match kind_of_mass {
             MassMatrix::Lumped => ((0..=n).collect(), (0..n).collect(), nodal.clone()),
             MassMatrix::Consistent | MassMatrix::Redistributed => {
                 entries.sort_by_key(|&(a, b, _)| (a, b));

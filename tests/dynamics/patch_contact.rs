@@ -117,9 +117,9 @@ pub(crate) fn field_error(sim: &Simulation) -> f64 {
         let u = sim.body_displacement(b).unwrap();
         let mesh = body.mesh();
         for e in mesh.elements() {
-            let coords = e.map(|n| mesh.nodes()[n]);
+            let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[e[a]]);
             let mut ue = [0.0; 8];
-            for (a, &n) in e.iter().enumerate() {
+            for (a, &n) in e.nodes().iter().enumerate() {
                 ue[2 * a] = u[2 * n];
                 ue[2 * a + 1] = u[2 * n + 1];
             }

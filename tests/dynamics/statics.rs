@@ -187,9 +187,9 @@ fn stresses(simulation: &Simulation) -> Vec<([f64; 2], [f64; 3])> {
     mesh.elements()
         .iter()
         .map(|e| {
-            let coords = e.map(|n| mesh.nodes()[n]);
+            let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[e[a]]);
             let mut ue = [0.0; 8];
-            for (a, &n) in e.iter().enumerate() {
+            for (a, &n) in e.nodes().iter().enumerate() {
                 ue[2 * a] = u[2 * n];
                 ue[2 * a + 1] = u[2 * n + 1];
             }

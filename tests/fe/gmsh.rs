@@ -262,17 +262,17 @@ fn hand_written_files() {
         gmsh_error(Mesh::from_gmsh_bytes(lifted.as_bytes())),
         GmshError::ThreeDimensional { .. }
     ));
-    let old = ok.replace("4.1 0 8", "2.2 0 8");
+    let old = ok.replace("4.1 0 8", "3.0 0 8");
     assert_eq!(
         gmsh_error(Mesh::from_gmsh_bytes(old.as_bytes())),
         GmshError::UnsupportedVersion {
-            version: "2.2".into()
+            version: "3.0".into()
         }
     );
     let no_quads = ok.replace("2 1 3 1\n1 1 2 3 4\n", "2 1 1 1\n1 1 2\n");
     assert_eq!(
         gmsh_error(Mesh::from_gmsh_bytes(no_quads.as_bytes())),
-        GmshError::NoQuadrilaterals
+        GmshError::NoSurfaceElements
     );
     let missing = gmsh_error(Mesh::from_gmsh(mesh_path("no such file")));
     assert!(matches!(missing, GmshError::Io { .. }));

@@ -70,7 +70,7 @@ fn displacement_patch(
         .elements()
         .iter()
         .map(|conn| {
-            let coords = conn.map(|n| mesh.nodes()[n]);
+            let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[conn[a]]);
             let mut ue = [0.0; 8];
             for a in 0..4 {
                 ue[2 * a] = u[2 * conn[a]];
@@ -168,7 +168,7 @@ fn macneal_harder_traction_patch() {
         assert!((u[2 * n + 1] + nu * s / e * p[1]).abs() <= 1e-12 * scale);
     }
     for conn in mesh.elements() {
-        let coords = conn.map(|n| mesh.nodes()[n]);
+        let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[conn[a]]);
         let ue: [f64; 8] = std::array::from_fn(|k| u[2 * conn[k / 2] + k % 2]);
         let sigma = element_stress(&coords, &mat, &ue).unwrap();
         assert!((sigma[0] - s).abs() <= 1e-10 * s);
@@ -198,7 +198,7 @@ proptest! {
                 k += 2;
             }
         }
-        let mesh = Mesh::new(nodes, base.elements().to_vec()).unwrap();
+        let mesh = Mesh::from_elements(nodes, base.elements().to_vec()).unwrap();
         let mat = Material::plane_stress(Isotropic { youngs_modulus: 5.0e3, poissons_ratio: nu, density: 1.0 }, 0.2).unwrap();
         let g = [[grad[0], grad[1]], [grad[2], grad[3]]];
         let (err, stresses) = displacement_patch(&mesh, &mat, u0, g);

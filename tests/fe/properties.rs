@@ -187,7 +187,7 @@ fn jittered_mesh(nx: usize, ny: usize, jitter: &[f64]) -> Mesh {
             k += 2;
         }
     }
-    Mesh::new(nodes, base.elements().to_vec()).unwrap()
+    Mesh::from_elements(nodes, base.elements().to_vec()).unwrap()
 }
 
 proptest! {
@@ -219,7 +219,7 @@ proptest! {
 
         // consistent mass sums to rho t A in each direction; lumped is the row sum
         let area: f64 = (0..mesh.num_elements())
-            .map(|e| quad_area(&mesh.element_coordinates(e).unwrap()))
+            .map(|e| quad_area(&mesh.element_coordinates(e).unwrap().try_into().unwrap()))
             .sum();
         let total = mat.density() * mat.thickness() * area;
         let ones_x: Vec<f64> = (0..r.len()).map(|g| if g % 2 == 0 { 1.0 } else { 0.0 }).collect();

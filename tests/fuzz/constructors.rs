@@ -4,7 +4,7 @@
 
 use contact2d::assembly::{
     add_body_force, element_consistent_mass, element_lumped_mass, element_stiffness,
-    element_stress, von_mises,
+    element_stiffness_matrix, element_stress, von_mises,
 };
 use contact2d::contact::FrictionalContactLcp;
 use contact2d::lcp::{Lcp, LemkeVariant};
@@ -33,7 +33,8 @@ pub fn usable_mesh(mesh: &Mesh) -> Result<(), TestCaseError> {
     for e in 0..mesh.num_elements() {
         let coords = mesh.element_coordinates(e).unwrap();
         let material = steel();
-        let k = element_stiffness(&coords, &material)
+        let kind = mesh.elements()[e].kind();
+        let k = element_stiffness_matrix(kind, &coords, &material)
             .map_err(|e| TestCaseError::fail(format!("valid element refused: {e}")))?;
         finite("element stiffness", k.iter().flatten().copied())?;
     }

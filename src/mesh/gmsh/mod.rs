@@ -1,4 +1,4 @@
-//! Reading Gmsh `.msh` files (format 4.1, ASCII or binary): see
+//! Reading Gmsh `.msh` files (format 2.2, 4.0 or 4.1, ASCII or binary): see
 //! [`Mesh::from_gmsh`] for what is read and how.
 //!
 //! The reader (in `parse.rs`) is this crate's own, about 400 lines:
@@ -10,19 +10,19 @@ use std::collections::{BTreeMap, HashMap};
 
 mod parse;
 
-use super::{Mesh, MeshError};
-use parse::{element_type, parse, MshFile, LINE, POINT, QUADRILATERAL};
+use super::{Element, Mesh, MeshError};
+use crate::element::{ElementKind, MAX_NODES};
+use parse::{element_dimension, element_type, parse, MshFile, LINE, POINT, QUADRATIC_LINE};
 
-/// How to get first-order quadrilaterals out of Gmsh, appended to the
+/// What the reader takes and how to get it out of Gmsh, appended to the
 /// refusal of other element types.
-const RECOMBINE_HINT: &str = "contact2d reads only 4-node quadrilaterals (lines and points are \
-allowed for physical groups). Make Gmsh recombine the mesh into first-order quadrilaterals: in \
-the .geo file `Mesh.RecombineAll = 1;` (or `Recombine Surface{...};` for each surface), \
-`Mesh.ElementOrder = 1;`, and `Mesh.SubdivisionAlgorithm = 1;` if triangles remain; on the \
-command line `-setnumber Mesh.RecombineAll 1 -setnumber Mesh.SubdivisionAlgorithm 1 -order 1`; \
-in the Python API `gmsh.option.setNumber(\"Mesh.RecombineAll\", 1)`, \
-`gmsh.option.setNumber(\"Mesh.SubdivisionAlgorithm\", 1)` and `gmsh.model.mesh.setOrder(1)` \
-(or `gmsh.model.mesh.setRecombine(2, tag)` per surface) before `gmsh.model.mesh.generate(2)`";
+const ORDER_HINT: &str = "contact2d reads 3- and 6-node triangles and 4-, 8- and 9-node \
+quadrilaterals (Gmsh types 2, 9, 3, 16 and 10; lines and points are allowed for physical \
+groups). Mesh with elements of order 1 or 2: in the .geo file `Mesh.ElementOrder = 1;` (or 2), \
+on the command line `-order 1` (or 2), in the Python API `gmsh.model.mesh.setOrder(1)` (or 2) \
+after `gmsh.model.mesh.generate(2)`; for third-order and higher elements, or incomplete \
+elements other than the 8-node quadrilateral, lower the order (`Mesh.SecondOrderIncomplete` \
+only matters for quadrilaterals)";
 
 /// Why a Gmsh file could not be read, or why its mesh is not one this
 /// crate accepts.
@@ -37,7 +37,7 @@ pub enum GmshError {
         /// The operating system's message.
         message: String,
     },
-    /// The content is not a well-formed MSH 4.1 file (truncated, a wrong
+    /// The content is not a well-formed MSH file (truncated, a wrong
     /// number, a missing section end...).
     #[error("malformed .msh file at byte {offset}: {message}")]
     Malformed {
@@ -46,15 +46,17 @@ pub enum GmshError {
         /// What was expected.
         message: String,
     },
-    /// A format version other than 4.1.
-    #[error("MSH format version {version} is not supported: save the mesh as MSH 4.1 (`Mesh.MshFileVersion = 4.1;`, or `-format msh41` on the command line)")]
+    /// A format version other than 2.2, 4.0 and 4.1.
+    #[error("MSH format version {version} is not supported: save the mesh as MSH 4.1, 4.0 or 2.2 (`Mesh.MshFileVersion = 4.1;`, or `-format msh41` on the command line)")]
     UnsupportedVersion {
         /// The version in the file's header.
         version: String,
     },
-    /// The file has elements other than 4-node quadrilaterals, 2-node lines
-    /// and points. The message says how to make Gmsh recombine the mesh.
-    #[error("the file has {count} {name} elements (Gmsh element type {gmsh_type}). {hint}", hint = RECOMBINE_HINT)]
+    /// The file has elements of a type the crate cannot use (anything but
+    /// triangles and quadrilaterals of order 1 or 2, lines and points). The
+    /// message says which element kinds are read and how to get them from
+    /// Gmsh.
+    #[error("the file has {count} {name} elements (Gmsh element type {gmsh_type}). {hint}", hint = ORDER_HINT)]
     UnsupportedElements {
         /// Gmsh's name of the element type, e.g. `"3-node triangle"`.
         name: &'static str,
@@ -70,12 +72,17 @@ pub enum GmshError {
         /// What was found.
         reason: String,
     },
-    /// The file has no 4-node quadrilaterals.
-    #[error("the file has no 4-node quadrilaterals (with physical groups, Gmsh saves only the elements of physical groups: add a `Physical Surface`, or set `Mesh.SaveAll = 1;`)")]
+    /// Never returned any more: a file without surface elements is
+    /// [`GmshError::NoSurfaceElements`].
+    #[deprecated(note = "a file without surface elements is GmshError::NoSurfaceElements")]
+    #[error("the file has no 4-node quadrilaterals")]
     NoQuadrilaterals,
-    /// A physical group has a node, or a line whose two nodes are not an
-    /// edge of a quadrilateral, outside the quadrilateral mesh.
-    #[error("physical group {group:?} has a node or line outside the quadrilateral mesh (Gmsh node {node_tag})")]
+    /// The file has no triangles or quadrilaterals.
+    #[error("the file has no triangles or quadrilaterals (with physical groups, Gmsh saves only the elements of physical groups: add a `Physical Surface`, or set `Mesh.SaveAll = 1;`)")]
+    NoSurfaceElements,
+    /// A physical group has a node, or a line whose end nodes are not an
+    /// edge of an element, outside the mesh of surface elements.
+    #[error("physical group {group:?} has a node or line outside the mesh of triangles and quadrilaterals (Gmsh node {node_tag})")]
     GroupOutsideMesh {
         /// The node set name the group would have had.
         group: String,
@@ -96,24 +103,28 @@ fn group_name(file: &MshFile, dimension: i32, tag: i32) -> String {
 }
 
 /// Refuse what the crate does not model: element types other than
-/// quadrilaterals, lines and points, and anything three-dimensional.
+/// triangles and quadrilaterals of order 1 or 2, lines and points, and
+/// anything three-dimensional.
 fn check_supported(file: &MshFile) -> Result<(), GmshError> {
     if file.volumes > 0 {
         return Err(GmshError::ThreeDimensional {
             reason: format!("{} volume entities", file.volumes),
         });
     }
-    if let Some(block) = file.blocks.iter().find(|b| b.dimension == 3) {
+    if let Some(block) = file
+        .blocks
+        .iter()
+        .find(|b| b.dimension == 3 || element_dimension(b.gmsh_type) == 3)
+    {
         let (name, _) = element_type(block.gmsh_type).unwrap_or(("volume", 0));
         return Err(GmshError::ThreeDimensional {
             reason: format!("{name} elements"),
         });
     }
-    if let Some(block) = file
-        .blocks
-        .iter()
-        .find(|b| ![QUADRILATERAL, LINE, POINT].contains(&b.gmsh_type))
-    {
+    if let Some(block) = file.blocks.iter().find(|b| {
+        ElementKind::from_gmsh_type(b.gmsh_type).is_none()
+            && ![LINE, QUADRATIC_LINE, POINT].contains(&b.gmsh_type)
+    }) {
         let (name, per_element) = element_type(block.gmsh_type).unwrap_or(("unknown", 1));
         let count = file
             .blocks
@@ -135,11 +146,12 @@ fn check_supported(file: &MshFile) -> Result<(), GmshError> {
     Ok(())
 }
 
-/// Twice the signed area of a quadrilateral (positive counter-clockwise).
-fn twice_signed_area(p: &[[f64; 2]; 4]) -> f64 {
-    (0..4)
+/// Twice the signed area of the polygon of an element's corners (positive
+/// counter-clockwise).
+fn twice_signed_area(p: &[[f64; 2]]) -> f64 {
+    (0..p.len())
         .map(|a| {
-            let (q, r) = (p[a], p[(a + 1) % 4]);
+            let (q, r) = (p[a], p[(a + 1) % p.len()]);
             q[0] * r[1] - r[0] * q[1]
         })
         .sum()
@@ -168,24 +180,29 @@ fn build(file: &MshFile) -> Result<Mesh, MeshError> {
                 ),
             })
     };
-    // Quadrilaterals with file node indices, then the used nodes renumbered
-    // in file order.
-    let mut quads = Vec::new();
-    for block in file.blocks.iter().filter(|b| b.gmsh_type == QUADRILATERAL) {
-        for tags in block.nodes.chunks_exact(4) {
-            let mut quad = [0; 4];
-            for (node, &tag) in quad.iter_mut().zip(tags) {
+    // Surface elements with file node indices, then the used nodes
+    // renumbered in file order.
+    let mut surface = Vec::new();
+    for block in &file.blocks {
+        let Some(kind) = ElementKind::from_gmsh_type(block.gmsh_type) else {
+            continue;
+        };
+        for tags in block.nodes.chunks_exact(kind.node_count()) {
+            let mut element = [0; MAX_NODES];
+            for (node, &tag) in element.iter_mut().zip(tags) {
                 *node = file_index(tag)?;
             }
-            quads.push(quad);
+            surface.push((kind, element));
         }
     }
-    if quads.is_empty() {
-        return Err(GmshError::NoQuadrilaterals.into());
+    if surface.is_empty() {
+        return Err(GmshError::NoSurfaceElements.into());
     }
     let mut number = vec![usize::MAX; file.node_tags.len()];
-    for &k in quads.iter().flatten() {
-        number[k] = 0;
+    for (kind, element) in &surface {
+        for &k in &element[..kind.node_count()] {
+            number[k] = 0;
+        }
     }
     let mut nodes = Vec::new();
     for (k, n) in number.iter_mut().enumerate() {
@@ -195,18 +212,21 @@ fn build(file: &MshFile) -> Result<Mesh, MeshError> {
             nodes.push([p[0], p[1]]);
         }
     }
-    let elements: Vec<[usize; 4]> = quads
-        .iter()
-        .map(|quad| {
-            let e = quad.map(|k| number[k]);
-            if twice_signed_area(&e.map(|n| nodes[n])) < 0.0 {
-                [e[0], e[3], e[2], e[1]]
-            } else {
-                e
-            }
-        })
-        .collect();
-    let mut mesh = Mesh::new(nodes, elements)?;
+    let mut elements = Vec::with_capacity(surface.len());
+    for (kind, element) in &surface {
+        let local: Vec<usize> = element[..kind.node_count()]
+            .iter()
+            .map(|&k| number[k])
+            .collect();
+        let element = Element::new(*kind, &local)?;
+        let corners: Vec<[f64; 2]> = element.corners().iter().map(|&n| nodes[n]).collect();
+        elements.push(if twice_signed_area(&corners) < 0.0 {
+            element.reversed()
+        } else {
+            element
+        });
+    }
+    let mut mesh = Mesh::from_elements(nodes, elements)?;
     add_groups(file, &mut mesh, &position, &number)?;
     Ok(mesh)
 }
@@ -262,16 +282,20 @@ fn add_groups(
     // Undirected element edge -> (oriented edge, number of elements using it).
     let mut edges: HashMap<(usize, usize), ([usize; 2], usize)> = HashMap::new();
     for e in mesh.elements() {
-        for a in 0..4 {
-            let (p, q) = (e[a], e[(a + 1) % 4]);
+        for k in 0..e.corners().len() {
+            let [p, q] = e.edge(k).ends();
             edges.entry((p.min(q), p.max(q))).or_insert(([p, q], 0)).1 += 1;
         }
     }
     // Per group: its node set and, for curves, its edges curve by curve.
     let mut groups: BTreeMap<(i32, i32), Group> = BTreeMap::new();
     for block in &file.blocks {
-        let Some(tags) = file.entity_groups.get(&(block.dimension, block.entity)) else {
-            continue;
+        let tags = match &block.groups {
+            Some(tags) => tags,
+            None => match file.entity_groups.get(&(block.dimension, block.entity)) {
+                Some(tags) => tags,
+                None => continue,
+            },
         };
         for &tag in tags {
             let key = (block.dimension, tag);
@@ -287,15 +311,19 @@ fn add_groups(
                     .ok_or_else(|| outside(node_tag))
             };
             let group = groups.entry(key).or_default();
-            if block.gmsh_type != LINE {
-                for &node_tag in &block.nodes {
-                    group.nodes.push(mesh_node(node_tag)?);
+            let per_line = match block.gmsh_type {
+                LINE => 2,
+                QUADRATIC_LINE => 3,
+                _ => {
+                    for &node_tag in &block.nodes {
+                        group.nodes.push(mesh_node(node_tag)?);
+                    }
+                    continue;
                 }
-                continue;
-            }
-            let mut curve = Vec::with_capacity(block.nodes.len() / 2);
+            };
+            let mut curve = Vec::with_capacity(block.nodes.len() / per_line);
             let mut reverse = None;
-            for pair in block.nodes.chunks_exact(2) {
+            for pair in block.nodes.chunks_exact(per_line) {
                 let (p, q) = (mesh_node(pair[0])?, mesh_node(pair[1])?);
                 let Some(&(oriented, uses)) = edges.get(&(p.min(q), p.max(q))) else {
                     return Err(outside(pair[1]).into());
@@ -327,9 +355,15 @@ fn add_groups(
             let edges = joined(group.curves);
             let mut seen = vec![false; mesh.num_nodes()];
             let mut nodes = Vec::new();
-            for &n in edges.iter().flatten() {
-                if !std::mem::replace(&mut seen[n], true) {
-                    nodes.push(n);
+            for &[p, q] in &edges {
+                // A quadratic edge's middle node lies between its ends.
+                for n in [Some(p), mesh.edge_middle(p, q), Some(q)]
+                    .into_iter()
+                    .flatten()
+                {
+                    if !std::mem::replace(&mut seen[n], true) {
+                        nodes.push(n);
+                    }
                 }
             }
             mesh.add_edge_set(&name, edges)?;

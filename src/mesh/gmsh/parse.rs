@@ -1,7 +1,16 @@
-//! The MSH 4.1 sections this crate reads, ASCII or binary, into plain
-//! lists: `$MeshFormat`, `$PhysicalNames`, `$Entities`, `$Nodes` and
-//! `$Elements` (other sections are skipped). Every read is bounds-checked, so
-//! a truncated or corrupted file is an error, never a panic.
+//! The MSH sections this crate reads, in format 2.2, 4.0 or 4.1, ASCII or
+//! binary, into plain lists: `$MeshFormat`, `$PhysicalNames`, `$Entities`
+//! (4.x), `$Nodes` and `$Elements` (other sections are skipped). Every read
+//! is bounds-checked, so a truncated or corrupted file is an error, never a
+//! panic.
+//!
+//! The versions differ in layout, not in content: 2.2 lists nodes and
+//! elements one by one, each element with its physical and elementary tags;
+//! 4.x lists them in blocks per entity, with the physical tags in
+//! `$Entities`. 4.0 puts a node's tag beside its coordinates, writes tags as
+//! 4-byte integers and an entity's tag before its dimension, and gives
+//! points a bounding box; 4.1 lists a block's tags before its coordinates
+//! and writes tags as 8-byte integers.
 
 use std::collections::HashMap;
 
@@ -52,14 +61,34 @@ pub(super) fn element_type(gmsh_type: i32) -> Option<(&'static str, usize)> {
 }
 
 pub(super) const LINE: i32 = 1;
-pub(super) const QUADRILATERAL: i32 = 3;
+pub(super) const QUADRATIC_LINE: i32 = 8;
 pub(super) const POINT: i32 = 15;
+
+/// The dimension of a Gmsh element type's shape: 0 points, 1 lines, 2
+/// triangles and quadrilaterals, 3 solids.
+pub(super) fn element_dimension(gmsh_type: i32) -> i32 {
+    match gmsh_type {
+        15 => 0,
+        1 | 8 | 26 | 27 | 28 => 1,
+        2 | 3 | 9 | 10 | 16 | 20..=25 | 36..=38 => 2,
+        _ => 3,
+    }
+}
+
+/// The format versions read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Version {
+    V22,
+    V40,
+    V41,
+}
 
 /// The bytes of a file and a position in them, with the number readers of
 /// the file's encoding.
 struct Reader<'a> {
     data: &'a [u8],
     pos: usize,
+    version: Version,
     binary: bool,
     /// Binary numbers in the other byte order than this machine's.
     swap: bool,
@@ -140,6 +169,27 @@ impl<'a> Reader<'a> {
         }
     }
 
+    /// A node or element tag: 8 bytes in binary 4.1 files, 4 in older ones.
+    fn tag(&mut self, what: &str) -> Result<u64, GmshError> {
+        if self.binary && self.version != Version::V41 {
+            let tag = self.int(what)?;
+            match u64::try_from(tag) {
+                Ok(tag) => Ok(tag),
+                Err(_) => self.malformed(format!("{what} {tag} is negative")),
+            }
+        } else {
+            self.size(what)
+        }
+    }
+
+    /// A count that 2.2 binary files still write in ASCII.
+    fn ascii_count(&mut self, what: &str) -> Result<usize, GmshError> {
+        let binary = std::mem::replace(&mut self.binary, false);
+        let n = self.count(what);
+        self.binary = binary;
+        n
+    }
+
     fn int(&mut self, what: &str) -> Result<i32, GmshError> {
         if self.binary {
             Ok(i32::from_ne_bytes(self.bytes(what)?))
@@ -181,6 +231,9 @@ pub(super) struct ElementBlock {
     pub(super) dimension: i32,
     pub(super) entity: i32,
     pub(super) gmsh_type: i32,
+    /// The block's physical tags when the file gives them with the
+    /// elements (2.2); `None` when `$Entities` gives them (4.x).
+    pub(super) groups: Option<Vec<i32>>,
     /// The node tags of each element, `nodes_per_element` in a row.
     pub(super) nodes: Vec<u64>,
 }
@@ -203,6 +256,7 @@ pub(super) fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
     let mut r = Reader {
         data,
         pos: 0,
+        version: Version::V41,
         binary: false,
         swap: false,
     };
@@ -210,9 +264,12 @@ pub(super) fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
         return r.malformed("expected $MeshFormat at the start");
     }
     let version: String = r.ascii("the format version")?;
-    if version != "4.1" {
-        return Err(GmshError::UnsupportedVersion { version });
-    }
+    r.version = match version.as_str() {
+        "2.2" => Version::V22,
+        "4" | "4.0" => Version::V40,
+        "4.1" => Version::V41,
+        _ => return Err(GmshError::UnsupportedVersion { version }),
+    };
     let file_type: i32 = r.ascii("the file type (0 or 1)")?;
     let data_size: i32 = r.ascii("the data size")?;
     if data_size != 8 || !(file_type == 0 || file_type == 1) {
@@ -257,8 +314,10 @@ pub(super) fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
         let binary = std::mem::replace(&mut r.binary, file_type == 1 && name != "PhysicalNames");
         match name.as_str() {
             "PhysicalNames" => physical_names(&mut r, &mut file)?,
-            "Entities" => entities(&mut r, &mut file)?,
+            "Entities" if r.version != Version::V22 => entities(&mut r, &mut file)?,
+            "Nodes" if r.version == Version::V22 => nodes_22(&mut r, &mut file)?,
             "Nodes" => nodes(&mut r, &mut file)?,
+            "Elements" if r.version == Version::V22 => elements_22(&mut r, &mut file)?,
             "Elements" => elements(&mut r, &mut file)?,
             "PartitionedEntities" => {
                 return r.malformed("partitioned meshes are not read: save the mesh unpartitioned")
@@ -318,8 +377,14 @@ fn entities(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
     for (dimension, &count) in counts.iter().enumerate() {
         for _ in 0..count {
             let tag = r.int("an entity tag")?;
-            // A point has its coordinates, other entities their bounding box.
-            r.skip_doubles(if dimension == 0 { 3 } else { 6 }, "an entity's box")?;
+            // A point has its coordinates (its bounding box in 4.0), other
+            // entities their bounding box.
+            let box_size = if dimension == 0 && r.version == Version::V41 {
+                3
+            } else {
+                6
+            };
+            r.skip_doubles(box_size, "an entity's box")?;
             let num_groups = r.count("a number of physical tags")?;
             let mut groups = Vec::with_capacity(num_groups.min(64));
             for _ in 0..num_groups {
@@ -340,31 +405,51 @@ fn entities(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
 fn nodes(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
     let num_blocks = r.count("the number of node blocks")?;
     let num_nodes = r.count("the number of nodes")?;
-    r.size("the smallest node tag")?;
-    r.size("the largest node tag")?;
+    if r.version == Version::V41 {
+        r.size("the smallest node tag")?;
+        r.size("the largest node tag")?;
+    }
     file.node_tags.reserve(num_nodes);
     file.coordinates.reserve(num_nodes);
     for _ in 0..num_blocks {
-        let dimension = r.int("a node block's entity dimension")?;
-        r.int("a node block's entity tag")?;
+        let dimension = if r.version == Version::V41 {
+            let dimension = r.int("a node block's entity dimension")?;
+            r.int("a node block's entity tag")?;
+            dimension
+        } else {
+            r.int("a node block's entity tag")?;
+            r.int("a node block's entity dimension")?
+        };
         let parametric = r.int("a node block's parametric flag")?;
         let n = r.count("a node block's size")?;
-        for _ in 0..n {
-            let tag = r.size("a node tag")?;
-            file.node_tags.push(tag);
-        }
         let extra = if parametric == 1 {
             dimension.clamp(0, 3) as usize
         } else {
             0
         };
-        for _ in 0..n {
+        let coordinates = |r: &mut Reader, file: &mut MshFile| {
             let mut p = [0.0; 3];
             for x in &mut p {
                 *x = r.double("a node coordinate")?;
             }
             r.skip_doubles(extra, "a parametric coordinate")?;
             file.coordinates.push(p);
+            Ok::<(), GmshError>(())
+        };
+        if r.version == Version::V41 {
+            for _ in 0..n {
+                let tag = r.tag("a node tag")?;
+                file.node_tags.push(tag);
+            }
+            for _ in 0..n {
+                coordinates(r, file)?;
+            }
+        } else {
+            for _ in 0..n {
+                let tag = r.tag("a node tag")?;
+                file.node_tags.push(tag);
+                coordinates(r, file)?;
+            }
         }
     }
     if file.node_tags.len() != num_nodes {
@@ -376,14 +461,118 @@ fn nodes(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
     Ok(())
 }
 
+/// `$Nodes` of a 2.2 file: the count (ASCII even in binary files), then
+/// each node's tag and coordinates.
+fn nodes_22(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
+    let n = r.ascii_count("the number of nodes")?;
+    if r.binary {
+        r.line();
+    }
+    file.node_tags.reserve(n);
+    file.coordinates.reserve(n);
+    for _ in 0..n {
+        let tag = r.tag("a node tag")?;
+        file.node_tags.push(tag);
+        let mut p = [0.0; 3];
+        for x in &mut p {
+            *x = r.double("a node coordinate")?;
+        }
+        file.coordinates.push(p);
+    }
+    Ok(())
+}
+
+/// `$Elements` of a 2.2 file: the count (ASCII even in binary files), then
+/// each element's tag, type, tags (physical first, elementary second) and
+/// nodes; in binary files, elements come in runs of one type and one
+/// number of tags, each run after a header of three integers. Consecutive
+/// elements of one type and the same tags make one block.
+fn elements_22(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
+    let n = r.ascii_count("the number of elements")?;
+    if r.binary {
+        r.line();
+    }
+    let mut read = 0;
+    // The current binary run: its type, its remaining elements, its number of tags.
+    let mut run = (0, 0, 0);
+    while read < n {
+        let (gmsh_type, num_tags) = if r.binary {
+            if run.1 == 0 {
+                let gmsh_type = r.int("an element type")?;
+                let count = r.int("a number of elements")?;
+                let num_tags = r.int("a number of element tags")?;
+                let (Ok(count), Ok(num_tags)) = (usize::try_from(count), usize::try_from(num_tags))
+                else {
+                    return r.malformed("a negative count in an element header");
+                };
+                if count == 0 {
+                    return r.malformed("an element header for no elements");
+                }
+                run = (gmsh_type, count, num_tags);
+            }
+            run.1 -= 1;
+            r.int("an element tag")?;
+            (run.0, run.2)
+        } else {
+            r.size("an element tag")?;
+            let gmsh_type = r.int("an element type")?;
+            let num_tags = r.count("a number of element tags")?;
+            (gmsh_type, num_tags)
+        };
+        let Some((_, per_element)) = element_type(gmsh_type) else {
+            return r.malformed(format!("unknown element type {gmsh_type}"));
+        };
+        let mut tags = [0; 2];
+        for k in 0..num_tags {
+            let tag = r.int("an element's tag")?;
+            if k < 2 {
+                tags[k] = tag;
+            }
+        }
+        let [physical, entity] = tags;
+        let dimension = element_dimension(gmsh_type);
+        let groups = if physical != 0 {
+            vec![physical]
+        } else {
+            vec![]
+        };
+        let same = file.blocks.last().is_some_and(|b| {
+            (b.gmsh_type, b.entity, b.groups.as_deref()) == (gmsh_type, entity, Some(&groups[..]))
+        });
+        if !same {
+            file.blocks.push(ElementBlock {
+                dimension,
+                entity,
+                gmsh_type,
+                groups: Some(groups),
+                nodes: Vec::new(),
+            });
+        }
+        let block = file.blocks.last_mut().expect("a block was pushed");
+        for _ in 0..per_element {
+            let tag = r.tag("an element's node tag")?;
+            block.nodes.push(tag);
+        }
+        read += 1;
+    }
+    Ok(())
+}
+
 fn elements(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
     let num_blocks = r.count("the number of element blocks")?;
     r.count("the number of elements")?;
-    r.size("the smallest element tag")?;
-    r.size("the largest element tag")?;
+    if r.version == Version::V41 {
+        r.size("the smallest element tag")?;
+        r.size("the largest element tag")?;
+    }
     for _ in 0..num_blocks {
-        let dimension = r.int("an element block's entity dimension")?;
-        let entity = r.int("an element block's entity tag")?;
+        let (dimension, entity) = if r.version == Version::V41 {
+            let dimension = r.int("an element block's entity dimension")?;
+            (dimension, r.int("an element block's entity tag")?)
+        } else {
+            let entity = r.int("an element block's entity tag")?;
+            (r.int("an element block's entity dimension")?, entity)
+        };
         let gmsh_type = r.int("an element type")?;
         let n = r.count("an element block's size")?;
         let Some((_, per_element)) = element_type(gmsh_type) else {
@@ -391,15 +580,16 @@ fn elements(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
         };
         let mut nodes = Vec::with_capacity(n.saturating_mul(per_element).min(r.data.len()));
         for _ in 0..n {
-            r.size("an element tag")?;
+            r.tag("an element tag")?;
             for _ in 0..per_element {
-                nodes.push(r.size("an element's node tag")?);
+                nodes.push(r.tag("an element's node tag")?);
             }
         }
         file.blocks.push(ElementBlock {
             dimension,
             entity,
             gmsh_type,
+            groups: None,
             nodes,
         });
     }
