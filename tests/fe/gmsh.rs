@@ -1,6 +1,7 @@
 //! Gmsh import against meshes made by the real Gmsh (4.15.2, files and
 //! `.geo` scripts in `tests/data/gmsh/`), and mesh transforms of them.
 
+use contact2d::element::ElementKind;
 use contact2d::mesh::{GmshError, Mesh, MeshError};
 
 /// The path of a test mesh.
@@ -16,11 +17,13 @@ fn bytes(name: &str) -> Vec<u8> {
     std::fs::read(mesh_path(name)).unwrap()
 }
 
-/// Twice the signed area of element `e` (positive counter-clockwise).
+/// Twice the signed area of the corner polygon of element `e` (positive
+/// counter-clockwise; the element's area if its edges are straight).
 fn twice_area(mesh: &Mesh, e: usize) -> f64 {
     let p = mesh.element_coordinates(e).unwrap();
-    (0..4)
-        .map(|a| p[a][0] * p[(a + 1) % 4][1] - p[(a + 1) % 4][0] * p[a][1])
+    let n = mesh.elements()[e].corners().len();
+    (0..n)
+        .map(|a| p[a][0] * p[(a + 1) % n][1] - p[(a + 1) % n][0] * p[a][1])
         .sum()
 }
 
@@ -34,8 +37,9 @@ fn area(mesh: &Mesh) -> f64 {
 fn all_counter_clockwise(mesh: &Mesh) -> bool {
     (0..mesh.num_elements()).all(|e| {
         let p = mesh.element_coordinates(e).unwrap();
-        (0..4).all(|a| {
-            let (o, q, r) = (p[a], p[(a + 1) % 4], p[(a + 2) % 4]);
+        let n = mesh.elements()[e].corners().len();
+        (0..n).all(|a| {
+            let (o, q, r) = (p[a], p[(a + 1) % n], p[(a + 2) % n]);
             (q[0] - o[0]) * (r[1] - q[1]) - (q[1] - o[1]) * (r[0] - q[0]) > 0.0
         })
     })
@@ -196,37 +200,113 @@ fn clockwise_square_and_unused_node() {
 }
 
 #[test]
-fn triangles_and_higher_order_are_refused_with_a_recipe() {
-    let e = gmsh_error(Mesh::from_gmsh(mesh_path("triangles")));
-    assert_eq!(
-        e,
-        GmshError::UnsupportedElements {
-            name: "3-node triangle",
-            gmsh_type: 2,
-            count: 14
+fn triangles_and_second_order_meshes_are_read() {
+    let triangles = read("triangles");
+    assert_eq!(triangles.num_elements(), 14);
+    assert!(triangles
+        .elements()
+        .iter()
+        .all(|e| e.kind() == ElementKind::Triangle3));
+    assert!((area(&triangles) - 1.0).abs() < 1e-12);
+    assert!(all_counter_clockwise(&triangles));
+    // A recombined second-order mesh: its boundary lines are 3-node lines
+    // (type 8), which are read for the physical groups, not refused.
+    let quad9 = read("quad9");
+    assert_eq!(quad9.num_elements(), 6);
+    assert!(quad9
+        .elements()
+        .iter()
+        .all(|e| e.kind() == ElementKind::Quadrilateral9));
+    assert!((area(&quad9) - 1.0).abs() < 1e-12);
+    assert!(all_counter_clockwise(&quad9));
+}
+
+#[test]
+fn every_msh_version_ascii_and_binary_reads_the_same_disk() {
+    let reference = read("disk_msh41");
+    assert!(reference
+        .elements()
+        .iter()
+        .all(|e| e.kind() == ElementKind::Triangle3));
+    let rim = reference.edge_set("rim").unwrap();
+    assert!(is_boundary_chain(&reference, rim));
+    assert_eq!(rim.len(), reference.boundary_edges().len());
+    assert_eq!(rim.first().unwrap()[0], rim.last().unwrap()[1]);
+    // The inscribed polygon of the circle of radius 0.05.
+    let polygon = 0.5 * rim.len() as f64 * 0.05f64.powi(2) * (std::f64::consts::TAU / rim.len() as f64).sin();
+    assert!((area(&reference) - polygon).abs() < 1e-6 * polygon, "{}", area(&reference));
+    for name in [
+        "disk_msh41_binary",
+        "disk_msh40",
+        "disk_msh40_binary",
+        "disk_msh22",
+        "disk_msh22_binary",
+    ] {
+        let mesh = read(name);
+        assert_eq!(mesh.nodes(), reference.nodes(), "{name}");
+        assert_eq!(mesh.elements(), reference.elements(), "{name}");
+        for set in ["rim", "disk"] {
+            assert_eq!(mesh.node_set(set), reference.node_set(set), "{name} {set}");
         }
-    );
+        assert_eq!(mesh.edge_set("rim"), Some(rim), "{name}");
+    }
+}
+
+#[test]
+fn quadratic_and_mixed_meshes_are_read_with_their_middle_nodes_in_the_groups() {
+    use ElementKind::*;
+    for (name, kinds) in [
+        ("plate_t6", &[Triangle6][..]),
+        ("plate_q9", &[Quadrilateral9]),
+        ("plate_q8", &[Quadrilateral8]),
+        ("plate_t3_q4", &[Triangle3, Quadrilateral4]),
+        ("plate_t6_q9", &[Triangle6, Quadrilateral9]),
+        ("plate_t6_msh22_binary", &[Triangle6]),
+    ] {
+        let mesh = read(name);
+        let mut found: Vec<ElementKind> = mesh.elements().iter().map(|e| e.kind()).collect();
+        found.sort();
+        found.dedup();
+        assert_eq!(found, kinds, "{name}");
+        assert!((area(&mesh) - 2.0).abs() < 1e-12, "{name}");
+        assert!(all_counter_clockwise(&mesh), "{name}");
+        let bottom = mesh.edge_set("bottom").unwrap();
+        assert!(is_boundary_chain(&mesh, bottom), "{name}");
+        // The node set runs along the edge, middle nodes between the ends.
+        let nodes = mesh.node_set("bottom").unwrap();
+        assert_eq!(nodes.len(), mesh.order() * bottom.len() + 1, "{name}");
+        assert!(nodes.iter().all(|&n| mesh.nodes()[n][1] == 0.0), "{name}");
+        assert!(
+            nodes.windows(2).all(|w| mesh.nodes()[w[0]][0] < mesh.nodes()[w[1]][0]),
+            "{name}"
+        );
+    }
+    let ascii = read("plate_t6");
+    let binary = read("plate_t6_msh22_binary");
+    assert_eq!(ascii.nodes(), binary.nodes());
+    assert_eq!(ascii.elements(), binary.elements());
+}
+
+#[test]
+fn third_order_elements_are_refused_with_a_recipe() {
+    let e = gmsh_error(Mesh::from_gmsh(mesh_path("plate_t10")));
+    let GmshError::UnsupportedElements {
+        name, gmsh_type, ..
+    } = e.clone()
+    else {
+        panic!("{e:?}");
+    };
+    assert_eq!((name, gmsh_type), ("10-node third-order triangle", 21));
     let message = e.to_string();
     for recipe in [
-        "14 3-node triangle",
-        "Mesh.RecombineAll = 1;",
-        "Recombine Surface{...};",
+        "10-node third-order triangle",
+        "3- and 6-node triangles and 4-, 8- and 9-node quadrilaterals",
         "Mesh.ElementOrder = 1;",
-        "-setnumber Mesh.RecombineAll 1",
-        "gmsh.option.setNumber(\"Mesh.RecombineAll\", 1)",
+        "-order 1",
         "gmsh.model.mesh.setOrder(1)",
     ] {
         assert!(message.contains(recipe), "{recipe} not in: {message}");
     }
-    let e = gmsh_error(Mesh::from_gmsh(mesh_path("quad9")));
-    assert_eq!(
-        e,
-        GmshError::UnsupportedElements {
-            name: "9-node second-order quadrilateral",
-            gmsh_type: 10,
-            count: 6
-        }
-    );
 }
 
 /// A one-square ASCII file; `z` is the last node's z and `extra` goes into

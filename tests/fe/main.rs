@@ -3,8 +3,10 @@
 //! elements, loads and degrees of freedom.
 
 mod cantilever;
+mod disk_drop;
 mod gmsh;
 mod invalid;
+mod kinds;
 mod patch;
 mod properties;
 mod support;
