@@ -6,9 +6,15 @@ use contact2d::prelude::*;
 
 #[test]
 fn a_triangle_mesh_disk_dropped_on_a_floor_closes_its_energy_balance() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/gmsh/disk_msh41.msh");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/gmsh/disk_msh41.msh"
+    );
     // Radius 0.05 centred at y = 0.06: lowest point 0.1 mm above the floor.
-    let mesh = Mesh::from_gmsh(path).unwrap().translated([0.0, -0.0099]).unwrap();
+    let mesh = Mesh::from_gmsh(path)
+        .unwrap()
+        .translated([0.0, -0.0099])
+        .unwrap();
     let rim = mesh.node_set("rim").unwrap().to_vec();
     let rubber = Isotropic {
         youngs_modulus: 1e6,
@@ -19,7 +25,12 @@ fn a_triangle_mesh_disk_dropped_on_a_floor_closes_its_energy_balance() {
     let body = Body::new(mesh, material).with_gravity([0.0, -9.81]);
     let mut simulation = DynamicContactProblem::builder()
         .body(body)
-        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, rim, Friction::coulomb(0.3).unwrap())
+        .rigid_obstacle(
+            Obstacle::floor(0.0).unwrap(),
+            0,
+            rim,
+            Friction::coulomb(0.3).unwrap(),
+        )
         .with_time_step(2e-4)
         .build()
         .unwrap();
@@ -40,5 +51,8 @@ fn a_triangle_mesh_disk_dropped_on_a_floor_closes_its_energy_balance() {
         })
         .unwrap();
     assert!(touched, "the disk never reached the floor");
-    assert!(worst < 1e-9, "energy balance error {worst:e} of the work of gravity");
+    assert!(
+        worst < 1e-9,
+        "energy balance error {worst:e} of the work of gravity"
+    );
 }

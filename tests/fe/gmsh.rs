@@ -52,6 +52,15 @@ fn is_boundary_chain(mesh: &Mesh, edges: &[[usize; 2]]) -> bool {
     edges.windows(2).all(|w| w[0][1] == w[1][0]) && edges.iter().all(|e| boundary.contains(e))
 }
 
+/// The same nodes up to the 16 digits of an ASCII file.
+fn same_nodes(a: &Mesh, b: &Mesh) -> bool {
+    a.num_nodes() == b.num_nodes()
+        && a.nodes().iter().zip(b.nodes()).all(|(p, q)| {
+            (p[0] - q[0]).abs() <= 1e-15 * p[0].abs().max(1.0)
+                && (p[1] - q[1]).abs() <= 1e-15 * p[1].abs().max(1.0)
+        })
+}
+
 fn gmsh_error(result: Result<Mesh, MeshError>) -> GmshError {
     match result {
         Err(MeshError::Gmsh(e)) => e,
@@ -233,8 +242,13 @@ fn every_msh_version_ascii_and_binary_reads_the_same_disk() {
     assert_eq!(rim.len(), reference.boundary_edges().len());
     assert_eq!(rim.first().unwrap()[0], rim.last().unwrap()[1]);
     // The inscribed polygon of the circle of radius 0.05.
-    let polygon = 0.5 * rim.len() as f64 * 0.05f64.powi(2) * (std::f64::consts::TAU / rim.len() as f64).sin();
-    assert!((area(&reference) - polygon).abs() < 1e-6 * polygon, "{}", area(&reference));
+    let polygon =
+        0.5 * rim.len() as f64 * 0.05f64.powi(2) * (std::f64::consts::TAU / rim.len() as f64).sin();
+    assert!(
+        (area(&reference) - polygon).abs() < 1e-6 * polygon,
+        "{}",
+        area(&reference)
+    );
     for name in [
         "disk_msh41_binary",
         "disk_msh40",
@@ -243,7 +257,7 @@ fn every_msh_version_ascii_and_binary_reads_the_same_disk() {
         "disk_msh22_binary",
     ] {
         let mesh = read(name);
-        assert_eq!(mesh.nodes(), reference.nodes(), "{name}");
+        assert!(same_nodes(&mesh, &reference), "{name}");
         assert_eq!(mesh.elements(), reference.elements(), "{name}");
         for set in ["rim", "disk"] {
             assert_eq!(mesh.node_set(set), reference.node_set(set), "{name} {set}");
@@ -277,13 +291,15 @@ fn quadratic_and_mixed_meshes_are_read_with_their_middle_nodes_in_the_groups() {
         assert_eq!(nodes.len(), mesh.order() * bottom.len() + 1, "{name}");
         assert!(nodes.iter().all(|&n| mesh.nodes()[n][1] == 0.0), "{name}");
         assert!(
-            nodes.windows(2).all(|w| mesh.nodes()[w[0]][0] < mesh.nodes()[w[1]][0]),
+            nodes
+                .windows(2)
+                .all(|w| mesh.nodes()[w[0]][0] < mesh.nodes()[w[1]][0]),
             "{name}"
         );
     }
     let ascii = read("plate_t6");
     let binary = read("plate_t6_msh22_binary");
-    assert_eq!(ascii.nodes(), binary.nodes());
+    assert!(same_nodes(&ascii, &binary));
     assert_eq!(ascii.elements(), binary.elements());
 }
 

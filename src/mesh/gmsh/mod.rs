@@ -121,10 +121,22 @@ fn check_supported(file: &MshFile) -> Result<(), GmshError> {
             reason: format!("{name} elements"),
         });
     }
-    if let Some(block) = file.blocks.iter().find(|b| {
-        ElementKind::from_gmsh_type(b.gmsh_type).is_none()
-            && ![LINE, QUADRATIC_LINE, POINT].contains(&b.gmsh_type)
-    }) {
+    // The surface elements are named before the lines of their boundary:
+    // they are what the user meshed and has to change.
+    if let Some(block) = file
+        .blocks
+        .iter()
+        .filter(|b| {
+            ElementKind::from_gmsh_type(b.gmsh_type).is_none()
+                && ![LINE, QUADRATIC_LINE, POINT].contains(&b.gmsh_type)
+        })
+        .max_by_key(|b| {
+            (
+                element_dimension(b.gmsh_type),
+                std::cmp::Reverse(b.gmsh_type),
+            )
+        })
+    {
         let (name, per_element) = element_type(block.gmsh_type).unwrap_or(("unknown", 1));
         let count = file
             .blocks
