@@ -1,4 +1,4 @@
-//! Bilinear quadrilateral elements and the global sparse matrices `K`, `M`.
+//! Element matrices of every element kind and the global sparse matrices `K`, `M`.
 //!
 //! This module turns two-dimensional elastic bodies ([`crate::mesh::Mesh`] plus
 //! [`crate::material::Material`]) into the linear system of structural
@@ -14,13 +14,17 @@
 //! |---|---|
 //! | reference element (from [`crate::element`]) | [`shape_functions`], [`shape_function_derivatives`], [`jacobian`], [`jacobian_determinant`] |
 //! | quadrature (from [`crate::element`]) | [`GAUSS_2X2`], [`GAUSS_LINE_2`] |
-//! | element matrices | [`element_stiffness`], [`element_consistent_mass`], [`element_lumped_mass`], [`element_stress`], [`von_mises`] |
+//! | element matrices (Q4) | [`element_stiffness`], [`element_consistent_mass`], [`element_lumped_mass`], [`element_stress`], [`von_mises`] |
+//! | element matrices (any [`ElementKind`](crate::element::ElementKind)) | [`element_stiffness_matrix`], [`element_consistent_mass_matrix`], [`element_lumped_mass_diagonal`], [`element_stress_at_centroid`] |
 //! | loads | [`add_body_force`], [`add_edge_traction`], [`add_edge_traction_field`] |
 //! | numbering | [`DofMap`]: several bodies, prescribed displacements, free numbering |
 //! | global matrices | [`SystemMatrices`]: `K` and `M` on one shared `faer` sparsity pattern |
 //!
 //! # The element
 //!
+//! Every element kind of [`crate::element`] is assembled (T3, Q4, T6, Q8,
+//! Q9: see `docs/finite-elements.md`, section 11, and the `kinds` functions
+//! above); this section describes Q4, the element of the paper's examples.
 //! The four-node isoparametric quadrilateral (Q4) interpolates each
 //! displacement component bilinearly in the reference coordinates,
 //! `u(xi, eta) = sum_a N_a(xi, eta) u_a` (see [`shape_functions`] for the

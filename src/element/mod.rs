@@ -1,6 +1,17 @@
-//! The bilinear quadrilateral (Q4) reference element: shape functions, the
-//! isoparametric map and its Jacobian, the Gauss rules, and the element
-//! validity check.
+//! Reference elements: the element kinds ([`ElementKind`]: T3, Q4, T6, Q8,
+//! Q9) with their shape functions, nodes, edges, quadrature and validity
+//! check, and the bilinear quadrilateral's (Q4) free functions, which the
+//! rest of this documentation describes.
+//!
+//! Every kind has, as methods of [`ElementKind`], its shape functions and
+//! their derivatives ([`ElementKind::shape_functions`],
+//! [`ElementKind::shape_function_derivatives`]), its nodes on the reference
+//! element ([`ElementKind::reference_nodes`]; Gmsh's and VTK's numbering),
+//! its edges and their local nodes ([`ElementKind::edge`]: two for linear
+//! kinds, three for quadratic ones), its quadrature
+//! ([`ElementKind::quadrature`]) and `det J` ([`ElementKind::jacobian_determinant`]).
+//! For Q4 these are the functions below, bit for bit. The formulas are in
+//! `docs/finite-elements.md`, section 11.
 //!
 //! This module is pure geometry and numerics on one element. It imports
 //! nothing from the rest of the crate, so that both [`crate::mesh`] (which

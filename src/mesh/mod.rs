@@ -1,7 +1,7 @@
 //! Meshes of triangles and quadrilaterals, linear or quadratic.
 //!
 //! A [`Mesh`] is a list of node coordinates and a list of [`Element`]s, each
-//! element of one [`ElementKind`] (T3, Q4, T6, Q8, Q9) with its node numbers,
+//! element of one [`ElementKind`](crate::element::ElementKind) (T3, Q4, T6, Q8, Q9) with its node numbers,
 //! corners in **counter-clockwise** order. A mesh mixes kinds of one order
 //! only: T3 with Q4, or T6 with Q8 and Q9. Node `i` of a
 //! mesh carries the degrees of freedom `2 i` (x) and `2 i + 1` (y) of its
@@ -122,7 +122,7 @@ impl Edge {
 }
 
 /// A validated mesh: nodes, counter-clockwise elements of one order (see
-/// [`Element`] and [`ElementKind`]), named node sets, and the grid size of
+/// [`Element`] and [`ElementKind`](crate::element::ElementKind)), named node sets, and the grid size of
 /// structured meshes.
 ///
 /// See the [module documentation](self) for numbering and validation.

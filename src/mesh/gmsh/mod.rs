@@ -391,35 +391,39 @@ fn add_groups(
 }
 
 impl Mesh {
-    /// The quadrilateral mesh of a Gmsh `.msh` file (format 4.1, ASCII or
+    /// The mesh of a Gmsh `.msh` file (format 2.2, 4.0 or 4.1, ASCII or
     /// binary), with its physical groups as node sets and its physical
     /// curves also as edge sets. [`Mesh::from_gmsh_bytes`] reads the same
     /// content from memory. What is read:
     ///
-    /// - **Elements.** All 4-node quadrilaterals of the file (Gmsh type 3), in
-    ///   file order, form one mesh. Gmsh numbers a surface's quadrilaterals
-    ///   clockwise when the surface's normal points along `-z` (a curve loop
-    ///   given clockwise): such elements are reversed (`[a, b, c, d]` becomes
-    ///   `[a, d, c, b]`), not rejected. Lines (type 1) and points (type 15) are
-    ///   read for the physical groups only. Any other element type is refused
-    ///   with [`GmshError::UnsupportedElements`], whose message says how to make
-    ///   Gmsh produce first-order quadrilaterals; volume elements, volume
+    /// - **Elements.** All triangles and quadrilaterals of the file, linear
+    ///   or quadratic (Gmsh types 2, 3, 9, 16 and 10: T3, Q4, T6, Q8 and Q9,
+    ///   see [`ElementKind`]), in file order, form one mesh; kinds of one
+    ///   order may be mixed. Gmsh numbers a surface's elements clockwise when
+    ///   the surface's normal points along `-z` (a curve loop given
+    ///   clockwise): such elements are reversed ([`Element::reversed`]), not
+    ///   rejected. Lines (types 1 and 8) and points (type 15) are read for the
+    ///   physical groups only. Any other element type is refused with
+    ///   [`GmshError::UnsupportedElements`], naming the surface elements
+    ///   before the lines of their boundary, whose message says how to make
+    ///   Gmsh produce elements of order 1 or 2; volume elements, volume
     ///   entities and nodes off the plane `z = 0` with
     ///   [`GmshError::ThreeDimensional`].
-    /// - **Nodes.** Those used by a quadrilateral, renumbered `0, 1, ...` in
+    /// - **Nodes.** Those used by an element, renumbered `0, 1, ...` in
     ///   the order of the file's `$Nodes` section; nodes used by no
-    ///   quadrilateral (the centre of a circle, say) are dropped.
+    ///   element (the centre of a circle, say) are dropped.
     /// - **Physical groups**, as node sets ([`Mesh::node_set`]). A group named
     ///   in `$PhysicalNames` goes under its name; an unnamed one under
     ///   `"physical point N"`, `"physical curve N"` or `"physical surface N"`
     ///   for its dimension and tag `N`. A physical surface holds the nodes of its
-    ///   quadrilaterals and a physical point its nodes, both in increasing node
+    ///   elements and a physical point its nodes, both in increasing node
     ///   number. A physical curve holds the nodes of its edges in the order of
-    ///   its edge set.
+    ///   its edge set, each quadratic edge's middle node between its ends.
+    ///   (MSH 2.2 files give an element's physical group as its first tag.)
     /// - **Physical curves**, also as edge sets ([`Mesh::edge_set`], same name):
     ///   the group's line elements as `[first, second]` node pairs, along each
     ///   curve in Gmsh's order. An edge on the boundary of the mesh is oriented
-    ///   like its quadrilateral, counter-clockwise, so the body is on its left
+    ///   like its element, counter-clockwise, so the body is on its left
     ///   and the outward normal on its right; if that reverses a curve's first
     ///   boundary edge, the whole curve's list is reversed too, so it stays an
     ///   ordered chain (edges inside the mesh keep Gmsh's direction otherwise).
@@ -428,7 +432,7 @@ impl Mesh {
     ///   otherwise.
     ///
     /// A physical group with a node or line that is not part of the
-    /// quadrilateral mesh is refused ([`GmshError::GroupOutsideMesh`]). Other
+    /// mesh is refused ([`GmshError::GroupOutsideMesh`]). Other
     /// sections (`$Periodic`, `$NodeData`, ...) are skipped. Partitioned files
     /// are not read.
     ///
@@ -445,9 +449,9 @@ impl Mesh {
     ///
     /// # Errors
     /// [`MeshError::Gmsh`] with a [`GmshError`] for a file that cannot be
-    /// read, is malformed or truncated, or holds triangles, higher-order or
+    /// read, is malformed or truncated, or holds third-order (or higher) or
     /// three-dimensional elements; any other [`MeshError`] if the
-    /// quadrilaterals do not form a valid mesh (a degenerate element, say),
+    /// elements do not form a valid mesh (a degenerate element, say),
     /// or if two physical groups have the same name.
     pub fn from_gmsh(path: impl AsRef<std::path::Path>) -> Result<Mesh, MeshError> {
         let path = path.as_ref();
