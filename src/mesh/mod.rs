@@ -495,6 +495,9 @@ impl Mesh {
 }
 
 #[cfg(test)]
+mod element_tests;
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

@@ -303,7 +303,12 @@ pub(super) fn check_pair_geometry(
                 let d = [x[q][0] - x[p][0], x[q][1] - x[p][1]];
                 let length = d[0].hypot(d[1]);
                 let outward = [d[1] / length, -d[0] / length];
-                for k in [p, q] {
+                // A quadratic edge's middle node is on the boundary too (its
+                // chord's normal stands for the curve's).
+                for k in [Some(p), Some(q), mesh.edge_middle(p, q)]
+                    .into_iter()
+                    .flatten()
+                {
                     sums[k].0[0] += outward[0];
                     sums[k].0[1] += outward[1];
                     sums[k].1 = true;
