@@ -67,6 +67,43 @@ pub struct Isotropic {
     pub density: f64,
 }
 
+/// Poisson's ratio above which a plane-strain material counts as nearly
+/// incompressible: [`VolumetricIntegration::Automatic`] then integrates the
+/// bilinear quadrilateral's volumetric stiffness selectively. At `nu = 0.4`
+/// the standard element's error in a thick-walled cylinder is still about
+/// one per cent on a modest mesh, and below it the two formulations differ
+/// little; keeping the standard one there keeps the results of every
+/// ordinary model as they always were.
+pub const NEARLY_INCOMPRESSIBLE: f64 = 0.4;
+
+/// How the bilinear quadrilateral (Q4) integrates its stiffness: the
+/// remedy for volumetric locking of nearly incompressible materials
+/// (rubber: `nu = 0.49` to `0.4999`).
+///
+/// The stiffness splits as `D = lambda' m m^T + D_s` with `m = (1, 1, 0)`,
+/// `lambda' = D_12` (Lame's `lambda` in plane strain) and `D_s = G diag(2, 2,
+/// 1)`. Selective reduced integration integrates the shear part `D_s` with
+/// the 2x2 rule and the volumetric part `lambda' m m^T` with the one-point
+/// rule at the centroid, so the element has one volumetric constraint
+/// instead of four and does not lock as `nu -> 1/2`; it still passes the
+/// patch test and has no spurious zero-energy mode (the shear part alone
+/// has rank 5). See `docs/theory.md` for the derivation. Other element
+/// kinds are always integrated fully (the quadratic ones are the other
+/// remedy for locking).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VolumetricIntegration {
+    /// Selective in plane strain when `nu > NEARLY_INCOMPRESSIBLE` (0.4),
+    /// full otherwise: the right choice without knowing the word "locking".
+    #[default]
+    Automatic,
+    /// Full 2x2 integration of the whole stiffness: the standard Q4.
+    Full,
+    /// Selective reduced integration of the volumetric part, whatever the
+    /// material (in plane stress the volumetric part is `E nu / (1 - nu^2)`,
+    /// which does not grow, so there it changes little).
+    Selective,
+}
+
 /// A validated linear elastic isotropic material with density and thickness.
 ///
 /// ```
@@ -87,6 +124,7 @@ pub struct Material {
     density: f64,
     thickness: f64,
     condition: PlaneCondition,
+    volumetric_integration: VolumetricIntegration,
 }
 
 /// An invalid material parameter; each variant carries the rejected value.
@@ -173,6 +211,7 @@ impl Material {
             density,
             thickness,
             condition,
+            volumetric_integration: VolumetricIntegration::Automatic,
         };
         // Every derived quantity must be finite too, or the assembly and the
         // time step fail later with a message that does not say why.
@@ -236,6 +275,41 @@ impl Material {
     /// As [`Material::plane_stress`].
     pub fn plane_strain(parameters: Isotropic, thickness: f64) -> Result<Material, MaterialError> {
         Material::new(parameters, thickness, PlaneCondition::PlaneStrain)
+    }
+
+    /// The same material with the bilinear quadrilateral's stiffness
+    /// integrated as `choice` says (default [`VolumetricIntegration::Automatic`]).
+    ///
+    /// ```
+    /// use contact2d::material::{Isotropic, Material, VolumetricIntegration};
+    /// let rubber = Isotropic { youngs_modulus: 5e6, poissons_ratio: 0.499, density: 1100.0 };
+    /// let seal = Material::plane_strain(rubber, 1.0).unwrap();
+    /// assert!(seal.integrates_volume_selectively());
+    /// let standard = seal.with_volumetric_integration(VolumetricIntegration::Full);
+    /// assert!(!standard.integrates_volume_selectively());
+    /// ```
+    pub fn with_volumetric_integration(mut self, choice: VolumetricIntegration) -> Material {
+        self.volumetric_integration = choice;
+        self
+    }
+
+    /// The volumetric-integration setting.
+    pub fn volumetric_integration(&self) -> VolumetricIntegration {
+        self.volumetric_integration
+    }
+
+    /// Whether bilinear quadrilaterals of this material integrate their
+    /// volumetric stiffness selectively: the setting, with `Automatic`
+    /// resolved (plane strain and `nu > NEARLY_INCOMPRESSIBLE`).
+    pub fn integrates_volume_selectively(&self) -> bool {
+        match self.volumetric_integration {
+            VolumetricIntegration::Full => false,
+            VolumetricIntegration::Selective => true,
+            VolumetricIntegration::Automatic => {
+                self.condition == PlaneCondition::PlaneStrain
+                    && self.poissons_ratio > NEARLY_INCOMPRESSIBLE
+            }
+        }
     }
 
     /// The bulk parameters `E`, `nu`, `rho` this material was built from.

@@ -82,6 +82,40 @@ pub(crate) fn stiffness_and_mass(
     }
 }
 
+/// As [`stiffness_and_mass`], with the volumetric part of the stiffness
+/// (`lambda' m m^T`, `lambda' = D_12`, `m = (1, 1, 0)`) integrated by the
+/// one-point rule at the centroid and the rest by 2x2 Gauss: selective
+/// reduced integration (see [`crate::material::VolumetricIntegration`]).
+pub(crate) fn selective_stiffness_and_mass(
+    coords: &[[f64; 2]; 4],
+    d: &[[f64; 3]; 3],
+    thickness: f64,
+    density: f64,
+    k: &mut [[f64; 8]; 8],
+    m: &mut [[f64; 4]; 4],
+) {
+    let lambda = d[0][1];
+    let mut shear = *d;
+    for row in shear.iter_mut().take(2) {
+        row[0] -= lambda;
+        row[1] -= lambda;
+    }
+    stiffness_and_mass(coords, &shear, thickness, density, k, m);
+    // lambda' (div u)^2 at the centroid, weight 4 (the reference area):
+    // K_pq += 4 t det J lambda' dN_a/dx_i dN_b/dx_j for p = 2a + i, q = 2b + j.
+    let (g, det) = physical_gradients(coords, 0.0, 0.0);
+    let f = 4.0 * det * thickness * lambda;
+    for p in 0..8 {
+        for q in p..8 {
+            let v = f * g[p % 2][p / 2] * g[q % 2][q / 2];
+            k[p][q] += v;
+            if q != p {
+                k[q][p] += v;
+            }
+        }
+    }
+}
+
 /// The element stiffness matrix
 ///
 /// ```text
@@ -89,7 +123,9 @@ pub(crate) fn stiffness_and_mass(
 ///     ~ t  sum_g  w_g  B(xi_g)^T D B(xi_g)  det J(xi_g)
 /// ```
 ///
-/// by 2x2 Gauss quadrature (full integration), with `t` the thickness, `D`
+/// by 2x2 Gauss quadrature (full integration; for a material that
+/// [integrates the volume selectively](Material::integrates_volume_selectively),
+/// the volumetric part at the centroid), with `t` the thickness, `D`
 /// the [constitutive matrix](Material::constitutive_matrix) and the
 /// strain–displacement matrix `B = [B_0 B_1 B_2 B_3]`,
 ///
@@ -112,7 +148,12 @@ pub fn element_stiffness(
 ) -> Result<[[f64; 8]; 8], AssemblyError> {
     check(coords)?;
     let (mut k, mut m) = ([[0.0; 8]; 8], [[0.0; 4]; 4]);
-    stiffness_and_mass(
+    let kernel = if material.integrates_volume_selectively() {
+        selective_stiffness_and_mass
+    } else {
+        stiffness_and_mass
+    };
+    kernel(
         coords,
         &material.constitutive_matrix(),
         material.thickness(),

@@ -24,7 +24,8 @@
 //! positive for every node because every diagonal entry is.
 
 use super::element::{
-    check, element_consistent_mass, element_lumped_mass, element_stress, stiffness_and_mass,
+    check, element_consistent_mass, element_lumped_mass, element_stress,
+    selective_stiffness_and_mass, stiffness_and_mass,
 };
 use super::AssemblyError;
 use crate::element::{check_element, kind_gradients, ElementKind, GeometryDefect, MAX_NODES};
@@ -60,13 +61,16 @@ fn check_kind(kind: ElementKind, coords: &[[f64; 2]]) -> Result<(), AssemblyErro
 
 /// Stiffness (`2n x 2n`, upper-left block of `k`) and scalar consistent
 /// mass (`n x n`, per direction) of a valid element with `n` nodes; entries
-/// outside those blocks are zero. Q4 by [`stiffness_and_mass`], bit for bit.
+/// outside those blocks are zero. Q4 by [`stiffness_and_mass`], bit for bit,
+/// or by [`selective_stiffness_and_mass`] if `selective`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn kind_stiffness_and_mass(
     kind: ElementKind,
     coords: &[[f64; 2]],
     d: &[[f64; 3]; 3],
     thickness: f64,
     density: f64,
+    selective: bool,
     k: &mut [[f64; MAX_DOFS]; MAX_DOFS],
     m: &mut [[f64; MAX_NODES]; MAX_NODES],
 ) {
@@ -75,7 +79,12 @@ pub(crate) fn kind_stiffness_and_mass(
     if kind == ElementKind::Quadrilateral4 {
         let corners = [coords[0], coords[1], coords[2], coords[3]];
         let (mut k4, mut m4) = ([[0.0; 8]; 8], [[0.0; 4]; 4]);
-        stiffness_and_mass(&corners, d, thickness, density, &mut k4, &mut m4);
+        let kernel = if selective {
+            selective_stiffness_and_mass
+        } else {
+            stiffness_and_mass
+        };
+        kernel(&corners, d, thickness, density, &mut k4, &mut m4);
         for p in 0..8 {
             k[p][..8].copy_from_slice(&k4[p]);
         }
@@ -200,6 +209,7 @@ fn matrices(
         &material.constitutive_matrix(),
         material.thickness(),
         material.density(),
+        material.integrates_volume_selectively(),
         &mut k,
         &mut m,
     );

@@ -411,6 +411,7 @@ impl SystemMatrices {
         for (body_index, body) in bodies.iter().enumerate() {
             let d = body.material.constitutive_matrix();
             let (t, rho) = (body.material.thickness(), body.material.density());
+            let selective = body.material.integrates_volume_selectively();
             let nodes = body.mesh.nodes();
             for conn in body.mesh.elements() {
                 let kind = conn.kind();
@@ -420,7 +421,16 @@ impl SystemMatrices {
                 for (c, &n) in coords.iter_mut().zip(conn) {
                     *c = nodes[n];
                 }
-                kind_stiffness_and_mass(kind, &coords[..count], &d, t, rho, &mut k, &mut m);
+                kind_stiffness_and_mass(
+                    kind,
+                    &coords[..count],
+                    &d,
+                    t,
+                    rho,
+                    selective,
+                    &mut k,
+                    &mut m,
+                );
                 if let Some(massless) = &self.massless {
                     // Q4 only: other kinds were refused above.
                     let corners = [coords[0], coords[1], coords[2], coords[3]];

@@ -7,6 +7,7 @@ mod disk_drop;
 mod gmsh;
 mod invalid;
 mod kinds;
+mod locking;
 mod patch;
 mod properties;
 mod support;

@@ -1,0 +1,158 @@
+//! Nearly incompressible materials: the thick-walled cylinder under
+//! internal pressure in plane strain (Lame's solution) with the default
+//! (automatic) volumetric integration and with the standard Q4, and the
+//! selectively integrated Q4's patch test.
+
+use crate::kinds::{grid, Fill};
+use crate::support::solve_static;
+use contact2d::assembly::{
+    add_edge_traction_field, element_stiffness, element_stress, BodyRef, DofMap, MassMatrix,
+    SystemMatrices,
+};
+use contact2d::element::ElementKind;
+use contact2d::material::{Isotropic, Material, VolumetricIntegration};
+use contact2d::mesh::{Edge, Mesh};
+
+const A: f64 = 1.0;
+const B: f64 = 2.0;
+const PRESSURE: f64 = 1.0;
+const E: f64 = 1000.0;
+
+/// Lame: `u_r(a) = (1 + nu)/E ((1 - 2 nu) C1 a + C2 / a)` with
+/// `C1 = p a^2 / (b^2 - a^2)`, `C2 = p a^2 b^2 / (b^2 - a^2)` (plane strain).
+fn exact_inner_displacement(nu: f64) -> f64 {
+    let c1 = PRESSURE * A * A / (B * B - A * A);
+    let c2 = PRESSURE * A * A * B * B / (B * B - A * A);
+    (1.0 + nu) / E * ((1.0 - 2.0 * nu) * c1 * A + c2 / A)
+}
+
+/// The quarter ring on 8 (radial) x 16 (circumferential) Q4 elements; the
+/// mean radial displacement of the inner surface relative to Lame's.
+fn cylinder_error(material: &Material) -> f64 {
+    let (nr, nt) = (8, 16);
+    let mesh = Mesh::structured(nr, nt, |i, j| {
+        let r = A + (B - A) * i as f64 / nr as f64;
+        let theta = std::f64::consts::FRAC_PI_2 * j as f64 / nt as f64;
+        [r * theta.cos(), r * theta.sin()]
+    })
+    .unwrap();
+    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    // Symmetry: no normal displacement on the two straight edges.
+    for n in mesh.edge_nodes(Edge::Bottom).unwrap() {
+        dofs.prescribe(0, n, 1, 0.0).unwrap();
+    }
+    for n in mesh.edge_nodes(Edge::Top).unwrap() {
+        dofs.prescribe(0, n, 0, 0.0).unwrap();
+    }
+    let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, material)], &dofs, MassMatrix::Lumped)
+        .unwrap();
+    let inner = mesh.edge_nodes(Edge::Left).unwrap();
+    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let push = |x: [f64; 2]| {
+        let r = x[0].hypot(x[1]);
+        [PRESSURE * x[0] / r, PRESSURE * x[1] / r]
+    };
+    add_edge_traction_field(&mesh, material, &inner, push, &mut load).unwrap();
+    let mut f = vec![0.0; sys.num_free()];
+    dofs.gather(&load, &mut f);
+    let u_free = solve_static(&sys, &f);
+    let mut u = vec![0.0; dofs.num_dofs()];
+    dofs.scatter(&u_free, &mut u);
+    let radial: f64 = inner
+        .iter()
+        .map(|&n| {
+            let x = mesh.nodes()[n];
+            (u[2 * n] * x[0] + u[2 * n + 1] * x[1]) / x[0].hypot(x[1])
+        })
+        .sum::<f64>()
+        / inner.len() as f64;
+    let exact = exact_inner_displacement(material.poissons_ratio());
+    (radial - exact) / exact
+}
+
+fn plane_strain(nu: f64) -> Material {
+    Material::plane_strain(
+        Isotropic {
+            youngs_modulus: E,
+            poissons_ratio: nu,
+            density: 1.0,
+        },
+        1.0,
+    )
+    .unwrap()
+}
+
+#[test]
+fn thick_cylinder_is_within_two_per_cent_with_the_defaults_and_the_standard_q4_locks() {
+    let mut table = Vec::new();
+    for nu in [0.3, 0.49, 0.4999] {
+        let default = cylinder_error(&plane_strain(nu));
+        let full = cylinder_error(
+            &plane_strain(nu).with_volumetric_integration(VolumetricIntegration::Full),
+        );
+        let selective = cylinder_error(
+            &plane_strain(nu).with_volumetric_integration(VolumetricIntegration::Selective),
+        );
+        table.push((nu, default, full, selective));
+        assert!(default.abs() < 0.02, "nu = {nu}: default error {default}");
+        assert!(
+            selective.abs() < 0.02,
+            "nu = {nu}: selective error {selective}"
+        );
+    }
+    eprintln!("nu, default, standard Q4, selective: {table:?}");
+    // nu = 0.3 keeps the standard element (bit for bit).
+    assert_eq!(table[0].1, table[0].2);
+    // The standard element locks at nu = 0.4999: far too stiff.
+    assert!(table[2].2 < -0.2, "standard Q4 at 0.4999: {}", table[2].2);
+}
+
+#[test]
+fn selective_q4_passes_the_patch_test_and_keeps_three_rigid_modes() {
+    let material = plane_strain(0.4999);
+    assert!(material.integrates_volume_selectively());
+    let map = |[s, t]: [f64; 2]| {
+        let bump = (std::f64::consts::PI * s).sin() * (std::f64::consts::PI * t).sin();
+        [2.0 * s + 0.2 * bump, t + 0.1 * bump * (2.0 * s).cos()]
+    };
+    let mesh = grid(Fill::Only(ElementKind::Quadrilateral4), 4, 3, map);
+    let exact = |p: [f64; 2]| [1e-3 + 2e-3 * p[0] - 1e-3 * p[1], 3e-3 * p[1] + 5e-4 * p[0]];
+    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    for n in mesh.boundary_nodes() {
+        let u = exact(mesh.nodes()[n]);
+        dofs.prescribe(0, n, 0, u[0]).unwrap();
+        dofs.prescribe(0, n, 1, u[1]).unwrap();
+    }
+    let sys =
+        SystemMatrices::assemble(&[BodyRef::new(&mesh, &material)], &dofs, MassMatrix::Lumped)
+            .unwrap();
+    let u_free = solve_static(&sys, sys.prescribed_load());
+    let mut u = vec![0.0; dofs.num_dofs()];
+    dofs.scatter(&u_free, &mut u);
+    let d = material.constitutive_matrix();
+    let strain = [2e-3, 3e-3, -1e-3 + 5e-4];
+    let stress: Vec<f64> = (0..3)
+        .map(|r| (0..3).map(|c| d[r][c] * strain[c]).sum())
+        .collect();
+    for (e, element) in mesh.elements().iter().enumerate() {
+        let coords: [[f64; 2]; 4] = mesh.element_coordinates(e).unwrap().try_into().unwrap();
+        for a in 0..4 {
+            let x = exact(coords[a]);
+            let n = element[a];
+            assert!((u[2 * n] - x[0]).abs() < 1e-12 && (u[2 * n + 1] - x[1]).abs() < 1e-12);
+        }
+        let ue: [f64; 8] = std::array::from_fn(|i| u[2 * element[i / 2] + i % 2]);
+        let s = element_stress(&coords, &material, &ue).unwrap();
+        for c in 0..3 {
+            assert!(
+                (s[c] - stress[c]).abs() < 1e-8 * stress[0].abs(),
+                "{s:?} vs {stress:?}"
+            );
+        }
+        // Rank 5: the rigid motions are its only zero-energy modes.
+        let k = element_stiffness(&coords, &material).unwrap();
+        let eigenvalues = crate::support::eigenvalues8(&k);
+        assert!(eigenvalues[2].abs() < 1e-9 * eigenvalues[7]);
+        assert!(eigenvalues[3] > 1e-6 * eigenvalues[7], "{eigenvalues:?}");
+    }
+}
