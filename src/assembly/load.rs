@@ -315,6 +315,30 @@ mod tests {
     }
 
     #[test]
+    fn quadratic_edges_share_tractions_and_pressures_exactly() {
+        // A straight edge: 1/6, 2/3, 1/6 of the resultant t L ts.
+        let straight = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+        let f = quadratic_edge_forces(&straight, [0, 1, 2], 0.5, &|_, _| [0.0, -3.0]).unwrap();
+        for (fk, share) in f.iter().zip([1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0]) {
+            assert!((fk[1] + 3.0 * share).abs() < 1e-15 && fk[0] == 0.0, "{f:?}");
+        }
+        // A curved edge under a pressure p: the resultant is -p t times the
+        // chord turned to the right, whatever the curve.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let arc = [[1.0, 0.0], [h, h], [0.0, 1.0]];
+        let (p, t) = (2.0, 0.5);
+        let f = quadratic_edge_forces(&arc, [0, 1, 2], t, &|_, n| [-p * n[0], -p * n[1]]).unwrap();
+        for c in 0..2 {
+            let total: f64 = f.iter().map(|fk| fk[c]).sum();
+            assert!((total + p * t).abs() < 1e-14, "{f:?}");
+        }
+        assert!(matches!(
+            quadratic_edge_forces(&arc, [0, 1, 2], t, &|_, _| [f64::NAN, 0.0]),
+            Err(AssemblyError::NonFinite { .. })
+        ));
+    }
+
+    #[test]
     fn body_force_sums_to_weight() {
         let (mesh, mat) = setup();
         let mut load = vec![0.0; 2 * mesh.num_nodes()];

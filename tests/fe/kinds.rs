@@ -7,8 +7,8 @@
 
 use crate::support::solve_static;
 use contact2d::assembly::{
-    add_edge_traction_field, element_stress_at_centroid, BodyRef, DofMap, MassMatrix,
-    SystemMatrices,
+    add_body_force, add_edge_traction_field, element_stress_at_centroid, BodyRef, DofMap,
+    MassMatrix, SystemMatrices,
 };
 use contact2d::element::{ElementKind, GAUSS_3X3, TRIANGLE_6};
 use contact2d::material::{Isotropic, Material};
@@ -240,6 +240,41 @@ fn lumped_masses_are_positive_and_sum_to_the_mass_for_every_kind() {
             (total - mass).abs() < 1e-12 * mass,
             "{fill:?}: {total} vs {mass}"
         );
+    }
+}
+
+#[test]
+fn body_forces_sum_to_the_weight_and_edge_chains_may_list_middle_nodes() {
+    let mat = material(0.3);
+    for fill in FILLS {
+        let mesh = grid(fill, 3, 2, |[s, t]| [2.0 * s + 0.3 * t, t + 0.1 * s]);
+        let mut load = vec![0.0; 2 * mesh.num_nodes()];
+        add_body_force(&mesh, &mat, [1.0, -2.0], &mut load).unwrap();
+        let volume = mat.thickness() * 1.97;
+        let fx: f64 = load.iter().step_by(2).sum();
+        let fy: f64 = load.iter().skip(1).step_by(2).sum();
+        assert!(
+            (fx - volume).abs() < 1e-13 && (fy + 2.0 * volume).abs() < 1e-13,
+            "{fill:?}"
+        );
+        // The bottom edge (t = 0), with and without its middle nodes.
+        let mut bottom: Vec<usize> = (0..mesh.num_nodes())
+            .filter(|&n| (mesh.nodes()[n][1] - 0.05 * mesh.nodes()[n][0]).abs() < 1e-14)
+            .collect();
+        bottom.sort_by(|&a, &b| mesh.nodes()[a][0].total_cmp(&mesh.nodes()[b][0]));
+        let ends: Vec<usize> = bottom.iter().copied().step_by(fill.order()).collect();
+        let traction = |x: [f64; 2]| [x[0], 1.0];
+        let mut all = vec![0.0; 2 * mesh.num_nodes()];
+        add_edge_traction_field(&mesh, &mat, &bottom, traction, &mut all).unwrap();
+        let mut corners = vec![0.0; 2 * mesh.num_nodes()];
+        add_edge_traction_field(&mesh, &mat, &ends, traction, &mut corners).unwrap();
+        assert_eq!(all, corners, "{fill:?}");
+        // The resultant of ts = (x, 1) along the chord from (0, 0) to (2, 0.1).
+        let length = 2.0f64.hypot(0.1);
+        let fy: f64 = all.iter().skip(1).step_by(2).sum();
+        let fx: f64 = all.iter().step_by(2).sum();
+        assert!((fy - mat.thickness() * length).abs() < 1e-13, "{fill:?}");
+        assert!((fx - mat.thickness() * length).abs() < 1e-13, "{fill:?}");
     }
 }
 
