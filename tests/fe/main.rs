@@ -6,6 +6,7 @@ mod cantilever;
 mod disk_drop;
 mod gmsh;
 mod invalid;
+mod kind_statics;
 mod kinds;
 mod locking;
 mod patch;
