@@ -105,6 +105,17 @@ impl Surface {
     /// The chain on `mesh` (the body's), ordered counterclockwise.
     pub(crate) fn resolve(&self, mesh: &Mesh) -> Result<Vec<usize>, ContactError> {
         let body = self.body.index();
+        if mesh.order() > 1 {
+            // Quadratic edges are curved three-node segments, which the
+            // node-to-segment and mortar rows do not model.
+            return Err(ContactError::InvalidSurface {
+                body,
+                reason: "surface contact on quadratic meshes (T6, Q8, Q9) is not supported: \
+                         use a rigid obstacle or node-to-node pairs on this body, or a \
+                         linear mesh (T3, Q4)"
+                    .to_owned(),
+            });
+        }
         let edges = mesh.boundary_edges();
         let forward: HashSet<(usize, usize)> = edges.iter().map(|&[a, b]| (a, b)).collect();
         match &self.chain {

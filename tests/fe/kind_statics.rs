@@ -60,3 +60,37 @@ fn plates_of_every_kind_rest_on_a_floor_in_equilibrium() {
         );
     }
 }
+
+#[test]
+fn surface_contact_on_a_quadratic_mesh_is_refused_with_the_alternatives() {
+    let path = format!(
+        "{}/tests/data/gmsh/plate_q9.msh",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let lower = Mesh::from_gmsh(&path).unwrap();
+    let upper = lower.translated([0.0, 1.0]).unwrap();
+    let rubber = Isotropic {
+        youngs_modulus: 1e6,
+        poissons_ratio: 0.3,
+        density: 1000.0,
+    };
+    let material = Material::plane_strain(rubber, 0.01).unwrap();
+    let mut builder = DynamicContactProblem::builder();
+    let lower = builder.add_body(Body::new(lower, material));
+    let upper = builder.add_body(Body::new(upper, material));
+    let error = builder
+        .surface_contact(
+            Surface::node_set(upper, "bottom"),
+            Surface::node_set(lower, "top"),
+            Friction::coulomb(0.3).unwrap(),
+            SurfaceMethod::Mortar,
+        )
+        .with_time_step(1e-3)
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
+    for part in ["quadratic meshes", "rigid obstacle", "node-to-node"] {
+        assert!(error.contains(part), "{part} not in: {error}");
+    }
+}
