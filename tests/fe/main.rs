@@ -3,8 +3,12 @@
 //! elements, loads and degrees of freedom.
 
 mod cantilever;
+mod disk_drop;
 mod gmsh;
 mod invalid;
+mod kind_statics;
+mod kinds;
+mod locking;
 mod patch;
 mod properties;
 mod support;
