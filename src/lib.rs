@@ -82,6 +82,7 @@
 //! - The examples (`cargo run --release --example oblique_plate`, and
 //!   `rod_impact`, `round_plate`) are narrated programs that rebuild the
 //!   paper's three problems ([`paper`]) and draw its figures.
+//! - From Python: `pip install ./python` ([docs/python.md](https://github.com/contact2d/contact2d/blob/main/docs/python.md)).
 //!
 //! ## Limitations
 //!
