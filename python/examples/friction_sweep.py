@@ -59,11 +59,11 @@ def figure(results, path):
         mu = [r["mu"] for r in rows]
         top.plot(mu, [r["vy"] for r in rows], style, label=label)
         bottom.plot(mu, [r["slant"] for r in rows], style, label=label)
-    top.axhline(0.1, color="grey", lw=0.8, ls=":", label="elastic rebound (0.1 m/s)")
-    top.set_ylabel("rebound velocity $v_y$ at t = 0.2 s (m/s)")
-    bottom.set_ylabel("slant of the bottom edge at t = 0.2 s (degrees)")
+    top.axhline(0.1, color="grey", lw=0.8, ls=":", label="incoming vertical speed (0.1 m/s)")
+    top.set_ylabel("rebound velocity $v_y$ of the\ncentre of mass at t = 0.2 s (m/s)")
+    bottom.set_ylabel("slant of the bottom edge\nat t = 0.2 s (degrees, + = ccw)")
     bottom.set_xlabel("friction coefficient $\\mu$")
-    top.set_title("Example 2 (Kim & Kwak 1996): plate thrown at (0.1, -0.1) m/s on a rigid floor")
+    top.set_title("Example 2 (Kim & Kwak 1996): a plate thrown at (0.1, -0.1) m/s\nonto a rigid floor, 17 friction coefficients, two impact laws", fontsize=10)
     for axis in (top, bottom):
         axis.grid(alpha=0.3)
         axis.legend(loc="best", fontsize=8)

@@ -126,15 +126,21 @@ def test_static_error(steel):
 
 
 def test_factorization_error(steel):
-    """A prescribed motion with start_from_equilibrium on a body that has
-    no stiffness against it is refused by the factorization or the
-    statics; any contact2d.Error subclass will do, never a panic."""
-    mesh = c2d.Mesh.rectangle((0.0, 0.0), (1.0, 1.0), 1, 1)
-    problem = c2d.Problem(time_step=1e-4)
+    """A time step so large that (2/dt^2) M vanishes against 2 beta K: M* of
+    a free body is singular."""
+    mesh = c2d.Mesh.rectangle((0.0, 0.0), (1.0, 1.0), 2, 2)
+    problem = c2d.Problem(time_step=1e200)
     problem.add_body(c2d.Body(mesh, steel))
-    with pytest.raises(c2d.Error):
-        problem.build(start_from_equilibrium=True)
-    assert issubclass(c2d.FactorizationError, RuntimeError)
+    expect(c2d.FactorizationError, RuntimeError, problem.build, "not positive definite")
+
+
+def test_assembly_error(steel):
+    """The redistributed mass of an element whose four nodes are all contact nodes."""
+    mesh = c2d.Mesh.rectangle((0.0, 0.0), (1.0, 1.0), 1, 1)
+    problem = c2d.Problem(time_step=1e-3, integrator=c2d.KimKwak.trapezoidal(mass_matrix="redistributed"))
+    body = problem.add_body(c2d.Body(mesh, steel))
+    problem.rigid_obstacle(c2d.Obstacle.floor(0.0), body, [0, 1, 2, 3])
+    expect(c2d.AssemblyError, ValueError, problem.build, "all four nodes")
 
 
 def test_output_error(tmp_path):
