@@ -74,7 +74,7 @@ def sweep(
             n_workers=_workers(),
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",
         )
         owned.append(cluster)
         client = distributed.Client(cluster)

@@ -98,7 +98,9 @@ pub fn number(value: f64, what: &str) -> PyResult<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(input_error(format!("{what}: {value} is not a finite number")))
+        Err(input_error(format!(
+            "{what}: {value} is not a finite number"
+        )))
     }
 }
 

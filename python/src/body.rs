@@ -187,7 +187,13 @@ fn motion(
             )))
         }
     };
-    let inner = timed(inner, ramp, smooth_step, Motion::ramped, Motion::smooth_step)?;
+    let inner = timed(
+        inner,
+        ramp,
+        smooth_step,
+        Motion::ramped,
+        Motion::smooth_step,
+    )?;
     Ok(PyMotion { inner })
 }
 
@@ -294,9 +300,9 @@ impl PyBody {
         }
         if let Some(u) = initial_displacement {
             body = match arrays::nodal_values(u, nodes, "Body: initial_displacement")? {
-                NodalValues::Uniform(u) => body.with_initial_displacement_field(
-                    (0..nodes).flat_map(|_| u).collect(),
-                ),
+                NodalValues::Uniform(u) => {
+                    body.with_initial_displacement_field((0..nodes).flat_map(|_| u).collect())
+                }
                 NodalValues::Field(u) => body.with_initial_displacement_field(u),
             };
         }

@@ -8,7 +8,7 @@ use crate::settings::{PyLemke, PyPgs};
 
 /// `KimKwak` with numerical damping `gamma`.
 pub fn numerically_damped(gamma: f64) -> Result<KimKwak, IntegratorError> {
-    KimKwak::with_numerical_damping(gamma)
+    KimKwak::numerically_damped(gamma)
 }
 
 /// `lemke` with the numeric settings of `s`.

@@ -108,4 +108,3 @@ impl PySurface {
         format!("{:?}", self.inner)
     }
 }
-

@@ -55,7 +55,13 @@ impl PyMaterial {
         density: f64,
         thickness: f64,
     ) -> PyResult<Self> {
-        made("plane_stress", youngs_modulus, poissons_ratio, density, thickness)
+        made(
+            "plane_stress",
+            youngs_modulus,
+            poissons_ratio,
+            density,
+            thickness,
+        )
     }
 
     /// Material.plane_strain(*, youngs_modulus, poissons_ratio, density, thickness)
@@ -70,7 +76,13 @@ impl PyMaterial {
         density: f64,
         thickness: f64,
     ) -> PyResult<Self> {
-        made("plane_strain", youngs_modulus, poissons_ratio, density, thickness)
+        made(
+            "plane_strain",
+            youngs_modulus,
+            poissons_ratio,
+            density,
+            thickness,
+        )
     }
 
     /// Young's modulus.
@@ -152,7 +164,13 @@ impl PyMaterial {
         density: f64,
         thickness: f64,
     ) -> PyResult<Self> {
-        made(condition, youngs_modulus, poissons_ratio, density, thickness)
+        made(
+            condition,
+            youngs_modulus,
+            poissons_ratio,
+            density,
+            thickness,
+        )
     }
 
     fn __eq__(&self, other: &Self) -> bool {

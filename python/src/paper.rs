@@ -17,7 +17,12 @@ use crate::problem::{PyProblem, Request};
 use crate::settings::PyKimKwak;
 use crate::simulation::PySimulation;
 
-fn material(youngs_modulus: f64, poissons_ratio: f64, density: f64, thickness: f64) -> PyResult<Material> {
+fn material(
+    youngs_modulus: f64,
+    poissons_ratio: f64,
+    density: f64,
+    thickness: f64,
+) -> PyResult<Material> {
     Material::plane_stress(
         Isotropic {
             youngs_modulus,
@@ -45,7 +50,8 @@ pub fn rod_impact(integrator: Option<PyKimKwak>, refinement: i64) -> PyResult<Py
     let (n1x, ny) = (ELEMENTS_1.0 * r, ELEMENTS_1.1 * r);
     let n2x = ELEMENTS_2.0 * r;
     let dy = WIDTH / ny as f64;
-    let rod1 = Mesh::structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy]).or_raise()?;
+    let rod1 = Mesh::structured(n1x, ny, |i, j| [(i as f64 - n1x as f64) * h, j as f64 * dy])
+        .or_raise()?;
     let rod2 = Mesh::structured(n2x, ny, |i, j| [i as f64 * h, j as f64 * dy]).or_raise()?;
     let steel = material(YOUNGS_MODULUS, POISSONS_RATIO, DENSITY, THICKNESS)?;
     let pairs = rod1
@@ -146,7 +152,11 @@ pub fn _rust_paper_simulation(py: Python<'_>, name: &str, mu: f64) -> PyResult<P
         "rod_impact" => contact2d::paper::rod_impact(KimKwak::trapezoidal()),
         "oblique_plate" => contact2d::paper::oblique_plate(mu),
         "round_plate" => contact2d::paper::round_plate(),
-        other => return Err(crate::errors::input_error(format!("no paper problem {other:?}"))),
+        other => {
+            return Err(crate::errors::input_error(format!(
+                "no paper problem {other:?}"
+            )))
+        }
     }
     .or_raise()?;
     let simulation = py.detach(move || builder.build()).or_raise()?;
@@ -158,7 +168,10 @@ pub fn constants(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("PLATE_STEPS", plate::STEPS)?;
     module.add("PLATE_TIME_STEP", plate::TIME_STEP)?;
     module.add("PLATE_POINT_A", plate::POINT_A)?;
-    module.add("PLATE_INITIAL_VELOCITY", (plate::INITIAL_VELOCITY[0], plate::INITIAL_VELOCITY[1]))?;
+    module.add(
+        "PLATE_INITIAL_VELOCITY",
+        (plate::INITIAL_VELOCITY[0], plate::INITIAL_VELOCITY[1]),
+    )?;
     module.add("PLATE_WIDTH", plate::WIDTH)?;
     module.add("PLATE_HEIGHT", plate::HEIGHT)?;
     module.add("ROD_STEPS", rods::STEPS)?;

@@ -122,17 +122,17 @@ impl PyProblem {
             };
         }
         if let Some(g) = self.gravity {
-            builder = builder.gravity(g);
+            builder = builder.with_gravity(g);
         }
         if let Some([a, b]) = self.rayleigh_damping {
-            builder = builder.rayleigh_damping(a, b);
+            builder = builder.with_rayleigh_damping(a, b);
         }
-        builder = builder.integrator(self.integrator);
+        builder = builder.with_integrator(self.integrator);
         if let Some(dt) = self.time_step {
-            builder = builder.time_step(dt);
+            builder = builder.with_time_step(dt);
         }
         if let Some(solver) = &self.solver {
-            builder = builder.boxed_solver(solver.boxed()?);
+            builder = builder.with_boxed_solver(solver.boxed()?);
         }
         if self.allow_initial_penetration {
             builder = builder.allow_initial_penetration();

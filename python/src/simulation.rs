@@ -67,9 +67,19 @@ fn status_code(status: PairStatus) -> i8 {
 }
 
 /// The per-pair arrays of a contact solution into `dict`.
-fn contact_arrays(py: Python<'_>, contact: &ContactSolution, dict: &Bound<'_, PyDict>) -> PyResult<()> {
-    dict.set_item("normal_force", arrays::vector_array(py, &contact.normal_force))?;
-    dict.set_item("tangential_force", arrays::vector_array(py, &contact.tangential_force))?;
+fn contact_arrays(
+    py: Python<'_>,
+    contact: &ContactSolution,
+    dict: &Bound<'_, PyDict>,
+) -> PyResult<()> {
+    dict.set_item(
+        "normal_force",
+        arrays::vector_array(py, &contact.normal_force),
+    )?;
+    dict.set_item(
+        "tangential_force",
+        arrays::vector_array(py, &contact.tangential_force),
+    )?;
     dict.set_item("gap", arrays::vector_array(py, &contact.gap))?;
     dict.set_item("slip", arrays::vector_array(py, &contact.slip))?;
     let status: Vec<i8> = contact.status.iter().map(|&s| status_code(s)).collect();
@@ -87,7 +97,9 @@ impl PySimulation {
     /// The simulation. Nothing panics while holding the lock, but a
     /// poisoned lock is taken over rather than turned into a panic.
     pub fn lock(&self) -> MutexGuard<'_, Simulation> {
-        self.inner.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        self.inner
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     fn body_index(simulation: &Simulation, body: i64) -> PyResult<usize> {
@@ -235,12 +247,7 @@ impl PySimulation {
         let body = Self::body_index(&simulation, body)?;
         let u = simulation.body_displacement(body).expect("checked body");
         let nodes = simulation.bodies()[body].mesh().nodes();
-        let x: Vec<f64> = nodes
-            .iter()
-            .flatten()
-            .zip(u)
-            .map(|(x, u)| x + u)
-            .collect();
+        let x: Vec<f64> = nodes.iter().flatten().zip(u).map(|(x, u)| x + u).collect();
         Ok(arrays::nodal_array(py, &x))
     }
 
@@ -260,8 +267,14 @@ impl PySimulation {
         let o = simulation.last_step();
         let dict = PyDict::new(py);
         contact_arrays(py, &o.contact, &dict)?;
-        dict.set_item("normal_impulse", arrays::vector_array(py, &o.normal_impulse))?;
-        dict.set_item("tangential_impulse", arrays::vector_array(py, &o.tangential_impulse))?;
+        dict.set_item(
+            "normal_impulse",
+            arrays::vector_array(py, &o.normal_impulse),
+        )?;
+        dict.set_item(
+            "tangential_impulse",
+            arrays::vector_array(py, &o.tangential_impulse),
+        )?;
         dict.set_item("kinetic_energy", o.kinetic_energy)?;
         dict.set_item("elastic_energy", o.elastic_energy)?;
         dict.set_item("external_work", o.external_work)?;
@@ -323,7 +336,11 @@ impl PySimulation {
     }
 
     /// body_momentum(body) -> (2,) float64 array.
-    fn body_momentum<'py>(&self, py: Python<'py>, body: i64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn body_momentum<'py>(
+        &self,
+        py: Python<'py>,
+        body: i64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let simulation = self.lock();
         let body = Self::body_index(&simulation, body)?;
         let p = simulation.body_momentum(body).expect("checked body");
@@ -346,7 +363,9 @@ impl PySimulation {
     fn body_angular_momentum(&self, body: i64) -> PyResult<f64> {
         let simulation = self.lock();
         let body = Self::body_index(&simulation, body)?;
-        Ok(simulation.body_angular_momentum(body).expect("checked body"))
+        Ok(simulation
+            .body_angular_momentum(body)
+            .expect("checked body"))
     }
 
     /// solve_static() -> dict
@@ -361,7 +380,10 @@ impl PySimulation {
         let solution = py.detach(|| self.lock().solve_static()).or_raise()?;
         let dict = PyDict::new(py);
         contact_arrays(py, &solution.contact, &dict)?;
-        dict.set_item("displacement", arrays::vector_array(py, &solution.displacement))?;
+        dict.set_item(
+            "displacement",
+            arrays::vector_array(py, &solution.displacement),
+        )?;
         dict.set_item("elastic_energy", solution.elastic_energy)?;
         dict.set_item("load_work", solution.load_work)?;
         dict.set_item("friction_work", solution.friction_work)?;

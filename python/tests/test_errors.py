@@ -156,7 +156,7 @@ def test_input_errors_name_the_argument():
         (lambda: c2d.Mesh(SQUARE, [[0, 1, 2]]), "elements"),
         (lambda: c2d.Mesh(SQUARE, [[0.0, 1.5, 2.0, 3.0]]), "integers"),
         (lambda: c2d.Mesh(SQUARE, [[0, -1, 2, 3]]), "elements"),
-        (lambda: c2d.Mesh(np.array(SQUARE) * np.inf, [[0, 1, 2, 3]]), "finite"),
+        (lambda: c2d.Mesh([[0, 0], [1, 0], [1, np.inf], [0, 1]], [[0, 1, 2, 3]]), "finite"),
         (lambda: c2d.Mesh("abc", [[0, 1, 2, 3]]), "nodes"),
         (lambda: c2d.Mesh.rectangle((0, 0), (1, 1), -2, 1), "nx"),
         (lambda: c2d.Mesh.rectangle((0, 0), (1, 1), 2, 2).edge_nodes("middle"), "middle"),
