@@ -284,7 +284,7 @@ fn bodies_and_friction_by_name_or_by_number_give_the_same_problem() {
 #[test]
 fn a_failed_step_carries_its_lcp_and_keeps_the_last_good_state() {
     // PGS with one sweep cannot solve the frictional LCP of the impact.
-    let solver = Pgs::default().with_max_iterations(1).unwrap();
+    let solver = Pgs::default().with_max_iterations(1);
     let mut sim = paper::oblique_plate(0.4)
         .unwrap()
         .solver(solver)
@@ -510,4 +510,31 @@ fn friction_at_the_limit_sticks_in_dynamics_and_statics() {
     for (a, b) in at_limit.iter().zip(&physical) {
         assert!((a - b).abs() <= 1e-9 * scale, "{a:e} against {b:e}");
     }
+}
+
+/// A solver setting out of range is refused when the problem is built,
+/// naming the setting, not at the first step that solves an LCP.
+#[test]
+fn solver_settings_are_checked_at_build() {
+    let error = build(|b| {
+        b.body(plate_body())
+            .with_solver(Lemke::new().with_tolerance(-1.0))
+    })
+    .unwrap_err();
+    assert!(
+        matches!(
+            error,
+            Error::Lcp(contact2d::lcp::LcpError::InvalidParameter {
+                name: "Lemke::tolerance",
+                ..
+            })
+        ),
+        "{error:?}"
+    );
+    let error = build(|b| {
+        b.body(plate_body())
+            .with_solver(Pgs::new().with_max_iterations(0))
+    })
+    .unwrap_err();
+    assert!(error.to_string().contains("Pgs::max_iterations"), "{error}");
 }

@@ -52,12 +52,13 @@ fn surfaces_back_to_back_are_refused_with_the_other_sides() {
     let error = build_stacked(Edge::Top, Edge::Bottom, 0.0).unwrap_err();
     let contact2d::Error::Problem(ProblemError::InvalidContactRequest {
         request: 0,
-        error: ContactError::SurfacesBackToBack {
-            slave_body: 1,
-            master_body: 0,
-            distance,
-            ..
-        },
+        error:
+            ContactError::SurfacesBackToBack {
+                slave_body: 1,
+                master_body: 0,
+                distance,
+                ..
+            },
         ..
     }) = &error
     else {
@@ -68,7 +69,10 @@ fn surfaces_back_to_back_are_refused_with_the_other_sides() {
     assert!((distance - 0.8).abs() < 1e-12, "{distance}");
     let message = error.to_string();
     assert!(message.contains("face away"), "{message}");
-    assert!(message.contains("Surface::edge(1, Edge::Bottom)"), "{message}");
+    assert!(
+        message.contains("Surface::edge(1, Edge::Bottom)"),
+        "{message}"
+    );
     assert!(message.contains("Surface::edge(0, Edge::Top)"), "{message}");
 }
 
@@ -90,7 +94,10 @@ fn surfaces_facing_the_same_way_are_refused() {
     };
     assert!((slave_normal[1] - 1.0).abs() < 1e-12 && (master_normal[1] - 1.0).abs() < 1e-12);
     let message = error.to_string();
-    assert!(message.contains("Surface::edge(1, Edge::Bottom)"), "{message}");
+    assert!(
+        message.contains("Surface::edge(1, Edge::Bottom)"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -117,7 +124,9 @@ fn a_start_deeper_than_the_search_radius_is_initial_penetration() {
     let contact2d::Error::Problem(ProblemError::InitialPenetration { pairs }) = &error else {
         panic!("{error:?}");
     };
-    assert!(pairs.iter().all(|p| p.counterpart == PenetratedCounterpart::Surface));
+    assert!(pairs
+        .iter()
+        .all(|p| p.counterpart == PenetratedCounterpart::Surface));
 }
 
 #[test]
@@ -144,6 +153,48 @@ fn a_reversed_obstacle_normal_is_named_in_the_penetration_message() {
         .build()
         .unwrap_err();
     let message = error.to_string();
-    assert!(message.contains("normal may point the wrong way"), "{message}");
+    assert!(
+        message.contains("normal may point the wrong way"),
+        "{message}"
+    );
     assert!(message.contains("adjust_initial_penetration"), "{message}");
+}
+
+/// The geometric gap of surface pairs: the distance a user sees, whatever
+/// the method and the search radius (the rows' linearised gap of a loaded
+/// pair is zero by construction).
+#[test]
+fn geometric_gap_measures_the_overlap_of_surface_pairs() {
+    for method in [SurfaceMethod::Mortar, SurfaceMethod::NodeToSegment] {
+        // The upper block 4 mm into the lower, by its initial displacement.
+        let (builder, lower, upper) = stacked(0.3, 0.3);
+        let mut bodies = builder.bodies().to_vec();
+        let nodes = bodies[1].mesh().num_nodes();
+        let down: Vec<f64> = (0..nodes).flat_map(|_| [0.0, -0.004]).collect();
+        bodies[1] = bodies[1].clone().with_initial_displacement_field(down);
+        let mut builder = DynamicContactProblem::builder();
+        for body in bodies {
+            builder.add_body(body);
+        }
+        let simulation = builder
+            .surface_contact(
+                Surface::edge(upper, Edge::Bottom),
+                Surface::edge(lower, Edge::Top),
+                0.0,
+                method,
+            )
+            .with_time_step(1e-3)
+            .allow_initial_penetration()
+            .build()
+            .unwrap();
+        let contact = simulation.contact();
+        for j in 0..contact.len() {
+            let gap = contact.geometric_gap(j, simulation.displacement()).unwrap();
+            assert!((gap + 0.004).abs() < 1e-15, "{method:?} pair {j}: {gap}");
+        }
+        assert_eq!(
+            contact.geometric_gap(contact.len(), simulation.displacement()),
+            None
+        );
+    }
 }
