@@ -46,7 +46,7 @@ def rebound(mu, impact, refinement):
     return {"mu": mu, "impact": impact, "vx": velocity[0], "vy": velocity[1], "slant": slant}
 
 
-def figure(results, path):
+def figure(results, path, refinement):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -63,7 +63,11 @@ def figure(results, path):
     top.set_ylabel("rebound velocity $v_y$ of the\ncentre of mass at t = 0.2 s (m/s)")
     bottom.set_ylabel("slant of the bottom edge\nat t = 0.2 s (degrees, + = ccw)")
     bottom.set_xlabel("friction coefficient $\\mu$")
-    top.set_title("Example 2 (Kim & Kwak 1996): a plate thrown at (0.1, -0.1) m/s\nonto a rigid floor, 17 friction coefficients, two impact laws", fontsize=10)
+    top.set_title(
+        "Example 2 (Kim & Kwak 1996): a plate thrown at (0.1, -0.1) m/s onto a rigid floor,\n"
+        f"{16 * refinement} x {8 * refinement} elements, time step {5 / refinement:.3g} ms, two impact laws",
+        fontsize=10,
+    )
     for axis in (top, bottom):
         axis.grid(alpha=0.3)
         axis.legend(loc="best", fontsize=8)
@@ -119,7 +123,7 @@ def main():
         writer = csv.DictWriter(file, fieldnames=list(serial[0]))
         writer.writeheader()
         writer.writerows(serial)
-    figure(serial, out / "friction_sweep.png")
+    figure(serial, out / "friction_sweep.png", options.refinement)
 
     print(f"Example 2 over mu = 0 .. 0.8 ({options.points} points) x 2 impact laws, refinement {options.refinement}")
     for row in serial:

@@ -107,6 +107,8 @@ def figure(results, path):
     n = [r["n"] for r in results]
     axis.loglog(n, [abs(r["error_a"]) for r in results], "o-", label="half-width $a$")
     axis.loglog(n, [abs(r["error_p0"]) for r in results], "s--", label="peak pressure $p_0$")
+    axis.set_xticks(n, [str(k) for k in n])
+    axis.minorticks_off()
     axis.set_xlabel("elements across Hertz's half-width, $n = a / h$")
     axis.set_ylabel("relative error against Hertz (-)")
     axis.set_title("Hertz contact on a rigid flat (plane strain), static")

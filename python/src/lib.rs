@@ -7,7 +7,7 @@
 
 mod arrays;
 mod body;
-mod compat;
+mod checked;
 mod contact;
 mod errors;
 mod material;

@@ -158,7 +158,7 @@ impl PyKimKwak {
         pair_filter: bool,
     ) -> PyResult<Self> {
         with_options(
-            crate::compat::numerically_damped(gamma).or_raise()?,
+            crate::checked::numerically_damped(gamma).or_raise()?,
             impact_correction,
             mass_matrix,
             factorization,
@@ -291,7 +291,7 @@ impl PyLemke {
             "dense" => LemkeVariant::Dense,
             _ => LemkeVariant::Basis,
         };
-        crate::compat::lemke(
+        crate::checked::lemke(
             Lemke::new()
                 .with_variant(variant)
                 .with_retry(self.retry)
@@ -374,7 +374,7 @@ pub struct PyPgs {
 impl PyPgs {
     /// The solver with these settings.
     pub fn solver(&self) -> PyResult<Pgs> {
-        crate::compat::pgs(Pgs::new(), self).or_raise()
+        crate::checked::pgs(Pgs::new(), self).or_raise()
     }
 }
 
