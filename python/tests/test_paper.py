@@ -45,11 +45,16 @@ def reference_directories():
 def test_example_2_equals_the_rust_example(mu, tmp_path):
     run_example_2(mu, tmp_path)
     for reference in reference_directories():
-        for table in ["history.csv", "probes.csv"]:
+        for table in ["history.csv", "probes.csv", "pairs.csv"]:
+            if not (reference / f"mu{mu}" / table).exists():
+                assert table == "pairs.csv"  # not kept in tests/data
+                continue
             expected = read(reference / f"mu{mu}" / table)
             found = read(tmp_path / table)
             assert found[0] == expected[0]  # the header
-            assert len(found) == len(expected) == c2d.paper.PLATE_STEPS + 2
+            assert len(found) == len(expected)
+            if table != "pairs.csv":
+                assert len(found) == c2d.paper.PLATE_STEPS + 2  # header, t = 0, 40 steps
             # The same text, so the same numbers to the last digit written
             # (17 significant digits: round-trip).
             assert found == expected, f"{reference / table} differs"
