@@ -10,14 +10,13 @@ import contact2d as c2d
 from conftest import assert_same, state
 
 
-def long_run():
-    """Example 3 refined in time: 30000 steps, some seconds of stepping."""
-    problem = c2d.paper.round_plate()
-    return problem.build(), 3e-1
+def long_run(t_end):
+    """Example 3 run on to t_end (100 steps per ms, 7 us to 50 us a step)."""
+    return c2d.paper.round_plate().build(), t_end
 
 
 def test_other_threads_run_while_a_simulation_steps():
-    simulation, t_end = long_run()
+    simulation, t_end = long_run(0.3)  # 30 000 steps: 0.2 s or more
     worker = threading.Thread(target=simulation.run_until, args=(t_end,))
     worker.start()
     # Python work that needs the interpreter lock: if run_until held it for
@@ -45,14 +44,14 @@ def test_two_simulations_step_in_two_threads_with_the_same_results():
 
 
 def test_ctrl_c_stops_run_until_and_leaves_a_valid_simulation():
-    simulation, t_end = long_run()
-    timer = threading.Timer(0.2, _thread.interrupt_main)
+    simulation, t_end = long_run(30.0)  # 3 million steps: 20 s or more
+    timer = threading.Timer(0.05, _thread.interrupt_main)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         simulation.run_until(t_end)
     timer.join()
     stopped_at = simulation.step_count
-    assert 0 < stopped_at < 30_000
+    assert 0 < stopped_at < 3_000_000
     # Valid: it goes on to the same state as a run never interrupted.
     simulation.run_until(3e-3 if stopped_at < 300 else simulation.time + 3e-3)
     reference = c2d.paper.round_plate().build()
