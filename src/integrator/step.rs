@@ -2,7 +2,8 @@
 //! to 4, put together from the parts that own their data: the state
 //! ([`State`]), the operators ([`Operators`]), the free motion
 //! ([`FreeMotion`]), the contact LCP ([`ActiveSet`]) and the impact
-//! correction ([`Impulses`]).
+//! correction ([`ImpactLaws`]), each given the step's read-only data as
+//! one [`StepContext`].
 
 use crate::assembly::SystemMatrices;
 use crate::contact::ContactSet;
@@ -10,15 +11,13 @@ use crate::contact::ContactSolution;
 use crate::lcp::{Lcp, LcpSolver};
 
 use super::active_set::ActiveSet;
+use super::context::StepContext;
+use super::correction::{copy_contact_solution, ImpactLaws, SavedImpactLaw};
 use super::error::Failure;
 use super::free_motion::FreeMotion;
-use super::impact_law::ComplementarityImpulses;
-use super::impulse::{ImpulseInputs, Impulses};
 use super::operators::Operators;
-use super::state::{dot, State};
-use super::{
-    Factorization, ImpactCorrection, IntegratorError, KimKwak, RayleighDamping, StepError,
-};
+use super::state::{dot, SavedState, State};
+use super::{Factorization, IntegratorError, KimKwak, RayleighDamping, StepError};
 
 /// What one step produced, in storage reused from step to step.
 #[derive(Clone, Debug, Default)]
@@ -47,7 +46,7 @@ pub struct StepOutcome {
     /// degrees of freedom.
     pub elastic_energy: f64,
     /// Number of LCPs solved (0 without pairs, 1, or 2 with an impulse;
-    /// with [`ImpactCorrection::Complementarity`] the impulses are an LCP
+    /// with [`ImpactCorrection::Complementarity`](super::ImpactCorrection::Complementarity) the impulses are an LCP
     /// too, so 3).
     pub lcp_solves: usize,
     /// Lemke pivots, summed over the LCPs of the step.
@@ -108,6 +107,11 @@ impl StepOutcome {
 /// it.
 #[derive(Debug)]
 pub struct Integrator {
+    /// Identifies this integrator among all, for the checkpoints of its
+    /// state ([`Integrator::save`]).
+    identity: u64,
+    /// The [`ContactSet::identity`] of the set it was built with.
+    contact_identity: u64,
     params: KimKwak,
     dt: f64,
     matrices: SystemMatrices,
@@ -117,9 +121,8 @@ pub struct Integrator {
     state: State,
     free: FreeMotion,
     active_set: ActiveSet,
-    impulses: Impulses,
-    /// The complementarity impact law's LCP.
-    complementarity: ComplementarityImpulses,
+    /// Steps 2-3: the impact correction.
+    impact: ImpactLaws,
     /// The report of the step being computed; swapped with the caller's
     /// on success, so that a failed step leaves the last good report as
     /// it leaves the state.
@@ -150,8 +153,9 @@ impl Integrator {
     /// ([`StepOutcome::damping_work`]). See `docs/theory.md`, section 3.
     ///
     /// # Errors
-    /// As [`Integrator::new`], and [`IntegratorError::StateLength`] if
-    /// `damping` is not for `matrices`' free degrees of freedom.
+    /// As [`Integrator::new`], and
+    /// [`IntegratorError::RayleighDampingLength`] if `damping` is not for
+    /// `matrices`' free degrees of freedom.
     pub fn new_with_damping(
         params: KimKwak,
         dt: f64,
@@ -164,8 +168,8 @@ impl Integrator {
         if let Some(damping) = damping {
             let found = damping.mass_coefficients().len();
             if found != matrices.num_free() {
-                return Err(IntegratorError::StateLength {
-                    what: "Rayleigh damping",
+                return Err(IntegratorError::RayleighDampingLength {
+                    what: "free degrees of freedom",
                     found,
                     expected: matrices.num_free(),
                 });
@@ -220,16 +224,19 @@ impl Integrator {
         );
         state.exact_products(&matrices);
         let active_set = ActiveSet::new(nc, &operators.pairs.q)?;
-        let complementarity = ComplementarityImpulses::new(nc, &operators.pairs.w)?;
+        // Massless contact nodes (the redistributed mass) take no impulse.
+        let massless = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
+        let impact = ImpactLaws::new(nc, &operators.pairs.w, params.impact_correction(), massless)?;
         Ok(Integrator {
+            identity: next_identity(),
+            contact_identity: contact.identity(),
             params,
             dt,
             prescribed_energy,
             state,
             free: FreeMotion::new(n, m, nc),
             active_set,
-            impulses: Impulses::new(nc),
-            complementarity,
+            impact,
             scratch: StepOutcome::with_pairs(nc),
             operators,
             matrices,
@@ -321,6 +328,37 @@ impl Integrator {
         Ok(())
     }
 
+    /// Everything the next steps depend on besides the matrices, which
+    /// never change: the state as the steps keep it (see
+    /// [`SavedState`]), the pair filter's memory of the contact episode,
+    /// the LCPs as last assembled with their warm starts, and the impulse
+    /// system's kept factor. The contact operators `Q`, `W`, `H` are not
+    /// saved: [`restore`](Self::restore) forms them again from the contact
+    /// rows (the same sums, so the same values).
+    pub(crate) fn save(&self) -> SavedIntegrator {
+        SavedIntegrator {
+            integrator: self.identity,
+            state: self.state.save(),
+            active_set: self.active_set.clone(),
+            impact: self.impact.save(),
+        }
+    }
+
+    /// Go back to `saved` (of this integrator: see
+    /// [`SavedIntegrator::is_of`]), with `contact` the contact set as it
+    /// was then (its rows are those the saved LCPs were assembled from).
+    pub(crate) fn restore(&mut self, saved: &SavedIntegrator, contact: &ContactSet) {
+        debug_assert!(saved.is_of(self));
+        if self.state.restore(&saved.state) {
+            // The velocity had been formed: form it again, as the next
+            // step continues from it.
+            self.velocity();
+        }
+        self.active_set.clone_from(&saved.active_set);
+        self.impact.restore(&saved.impact);
+        self.operators.rebuild_for(contact, &self.params, self.dt);
+    }
+
     /// The last LCP solved (after a step with impulses, the second one),
     /// for example to record the sequence of a run or to replay one with
     /// another solver; `None` before the first LCP.
@@ -383,10 +421,8 @@ impl Integrator {
     /// returned something that is not a solution, the impulse system is
     /// singular, or the new state is not finite; [`StepError::LoadLength`]
     /// if a load vector's length is not the number of free degrees of
-    /// freedom.
-    ///
-    /// # Panics
-    /// If `contact` is not the set the integrator was built with.
+    /// freedom; [`StepError::ForeignContactSet`] if `contact` is not the
+    /// set the integrator was built with (or a clone of it).
     pub fn step(
         &mut self,
         contact: &ContactSet,
@@ -396,6 +432,14 @@ impl Integrator {
         outcome: &mut StepOutcome,
     ) -> Result<(), StepError> {
         let (step, time) = (self.state.step_count + 1, self.time());
+        if contact.identity() != self.contact_identity {
+            return Err(StepError::ForeignContactSet {
+                step,
+                time,
+                found: contact.identity(),
+                expected: self.contact_identity,
+            });
+        }
         let expected = self.state.displacement.len();
         for (which, found) in [("start", load_start.len()), ("end", load_end.len())] {
             if found != expected {
@@ -421,7 +465,7 @@ impl Integrator {
             });
         }
         let mut scratch = std::mem::take(&mut self.scratch);
-        let result = self.solution_procedure(contact, load_start, load_end, solver, &mut scratch);
+        let result = self.solution_procedure(contact, [load_start, load_end], solver, &mut scratch);
         if result.is_ok() {
             std::mem::swap(outcome, &mut scratch);
         }
@@ -430,87 +474,98 @@ impl Integrator {
     }
 
     /// The solution procedure of the paper, steps 1 to 4, then the products
-    /// and energies of the end of the step.
+    /// and energies of the end of the step (`loads`: `F(t_n)`,
+    /// `F(t_n + dt)`).
     fn solution_procedure(
         &mut self,
         contact: &ContactSet,
-        load_start: &[f64],
-        load_end: &[f64],
+        loads: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
         outcome: &mut StepOutcome,
     ) -> Result<(), Failure> {
-        let (params, dt, nc) = (self.params, self.dt, contact.len());
-        outcome.start(nc);
+        outcome.start(contact.len());
         self.state.settle_velocity();
-        if self.operators.update(contact, &params, dt) {
+        if self.operators.update(contact, &self.params, self.dt) {
             self.active_set.matrix_changed();
-            self.impulses.matrix_changed();
-            self.complementarity.matrix_changed();
+            self.impact.matrix_changed();
             outcome.operators_rebuilt = true;
         }
+        let Integrator {
+            params,
+            dt,
+            matrices,
+            operators,
+            state,
+            free,
+            active_set,
+            impact,
+            ..
+        } = self;
+        let Operators {
+            effective,
+            mass_inverse,
+            contact_dofs,
+            blocks,
+            pairs,
+            damping,
+            ..
+        } = operators;
+        let ctx = StepContext {
+            contact,
+            params,
+            dt: *dt,
+            damping: damping.as_ref(),
+            contact_dofs,
+            pairs,
+        };
 
         // Step 1: the free motion, and the LCP of the contact forces.
-        let (effective, damping) = (&mut self.operators.effective, &self.operators.damping);
-        let (state, matrices) = (&self.state, &self.matrices);
-        self.free.solve(
-            state,
-            matrices,
-            &params,
-            dt,
-            load_start,
-            load_end,
-            effective,
-            damping.as_ref(),
-        );
-        if nc > 0 {
-            self.free.at_pairs(contact, &self.operators, &self.state);
-            let (free, q) = (&self.free, &self.operators.pairs.q);
-            self.active_set
-                .solve_first(contact, q, &free.rn, &free.rt, &params, solver, outcome)?;
-            // Steps 2-3: the impulses and the second LCP.
-            self.impact_correction(contact, solver, outcome)?;
-        } else {
+        let half = free.solve(&ctx, state, matrices, loads, effective);
+        if contact.is_empty() {
             copy_contact_solution(&ContactSolution::default(), &mut outcome.contact);
+        } else {
+            free.at_pairs(&ctx, &half, &blocks.mass, state);
+            active_set.solve_first(&ctx, [&free.rn, &free.rt], solver, outcome)?;
+            // Steps 2-3: the impulses and the second LCP.
+            impact.correct(&ctx, active_set, free, &state.displacement, solver, outcome)?;
         }
 
         // Step 4: U3 and V3, and the products the next step needs.
-        let operators = &mut self.operators;
-        let any_impulse = self.state.advance(
-            contact,
-            outcome,
-            &mut operators.effective,
-            operators.mass_inverse.get_mut(),
-            &operators.contact_dofs,
-            &params,
-            dt,
-            operators.damping.as_ref(),
-        );
-        self.state.next_products(
-            &self.matrices,
-            &self.free.rhs,
-            &self.operators.contact_dofs,
-            &params,
-            dt,
-            any_impulse,
-            self.operators.damping.as_ref(),
-        );
+        let any_impulse = state.advance(&ctx, outcome, half, mass_inverse.get_mut());
+        state.next_products(&ctx, matrices, &free.rhs, any_impulse);
 
-        // Energies and works.
+        self.finish_report(contact, any_impulse, outcome)?;
+        self.state.commit();
+        self.active_set.record_closed(&outcome.contact.status);
+        Ok(())
+    }
+
+    /// The energies and works of the end of the step into `outcome`, and
+    /// the check that the new state is finite.
+    fn finish_report(
+        &mut self,
+        contact: &ContactSet,
+        any_impulse: bool,
+        outcome: &mut StepOutcome,
+    ) -> Result<(), Failure> {
         let operators = &self.operators;
+        let ctx = StepContext {
+            contact,
+            params: &self.params,
+            dt: self.dt,
+            damping: operators.damping.as_ref(),
+            contact_dofs: &operators.contact_dofs,
+            pairs: &operators.pairs,
+        };
         outcome.kinetic_energy = self
             .state
-            .next_kinetic_energy(&operators.contact_dofs, &operators.blocks.mass);
+            .next_kinetic_energy(ctx.contact_dofs, &operators.blocks.mass);
         let (u3, ku3) = self.state.next_displacement();
         outcome.elastic_energy = self.elastic_energy_of(u3, ku3);
         outcome.external_work = dot(&self.free.load_star, &self.state.increment);
-        outcome.contact_work = self
-            .state
-            .contact_work(contact, &operators.contact_dofs, outcome);
-        outcome.damping_work = match &operators.damping {
-            Some(damping) => {
-                self.state
-                    .damping_work(damping, &operators.contact_dofs, &params, dt, any_impulse)
-            }
+        outcome.contact_work = self.state.contact_work(&ctx, outcome);
+        outcome.damping_work = match ctx.damping {
+            Some(damping) => self.state.damping_work(&ctx, damping, any_impulse),
             None => 0.0,
         };
         // A non-finite entry of U3 or V3 makes a dot product with it
@@ -536,69 +591,35 @@ impl Integrator {
                 });
             }
         }
-
-        self.state.commit();
-        self.active_set.record_closed(&outcome.contact.status);
         Ok(())
-    }
-
-    /// Steps 2-3 after the first LCP: the impulses of eqs. 65-67 (with
-    /// [`ImpactCorrection::Paper`]) and, if any is nonzero, the second LCP
-    /// with the right-hand side they shift; `outcome.contact` gets the
-    /// step's final contact solution.
-    fn impact_correction(
-        &mut self,
-        contact: &ContactSet,
-        solver: &mut dyn LcpSolver,
-        outcome: &mut StepOutcome,
-    ) -> Result<(), Failure> {
-        let inputs = ImpulseInputs {
-            first: self.active_set.first(),
-            w: &self.operators.pairs.w,
-            normal_velocity: &self.free.normal_velocity,
-            tangential_velocity: &self.free.tangential_velocity,
-            contact_velocity: &self.free.contact_velocity,
-            contact_dofs: &self.operators.contact_dofs,
-            displacement: &self.state.displacement,
-            dt: self.dt,
-        };
-        // Massless contact nodes (the redistributed mass) take no impulse.
-        let massless = self.matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
-        let impulses = match self.params.impact_correction() {
-            _ if massless => false,
-            ImpactCorrection::Paper => self.impulses.solve(contact, &inputs, outcome)?,
-            ImpactCorrection::Complementarity => {
-                self.complementarity
-                    .solve(contact, &inputs, self.params.warm_start(), outcome)?
-            }
-            ImpactCorrection::None => false,
-        };
-        if !impulses {
-            copy_contact_solution(self.active_set.first(), &mut outcome.contact);
-            return Ok(());
-        }
-        let (free, pairs) = (&mut self.free, &self.operators.pairs);
-        Impulses::shift_lcp_rhs(&pairs.h, outcome, &mut free.rn, &mut free.rt);
-        let mut contact_out = std::mem::take(&mut outcome.contact);
-        let solved = self.active_set.solve_second(
-            contact,
-            &pairs.q,
-            &free.rn,
-            &free.rt,
-            &self.params,
-            solver,
-            outcome,
-            &mut contact_out,
-        );
-        outcome.contact = contact_out;
-        solved
     }
 }
 
-fn copy_contact_solution(from: &ContactSolution, to: &mut ContactSolution) {
-    to.normal_force.clone_from(&from.normal_force);
-    to.tangential_force.clone_from(&from.tangential_force);
-    to.gap.clone_from(&from.gap);
-    to.slip.clone_from(&from.slip);
-    to.status.clone_from(&from.status);
+/// A value never handed out before, for [`Integrator`]'s identity.
+fn next_identity() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// What [`Integrator::save`] saves.
+#[derive(Clone, Debug)]
+pub(crate) struct SavedIntegrator {
+    /// The identity of the integrator saved.
+    integrator: u64,
+    state: SavedState,
+    active_set: ActiveSet,
+    impact: SavedImpactLaw,
+}
+
+impl SavedIntegrator {
+    /// Whether this is a state of `integrator`.
+    pub(crate) fn is_of(&self, integrator: &Integrator) -> bool {
+        self.integrator == integrator.identity
+    }
+
+    /// The step count saved.
+    pub(crate) fn step_count(&self) -> usize {
+        self.state.step_count()
+    }
 }

@@ -11,7 +11,7 @@ use crate::linalg::DenseLu;
 /// a terminal basis) and the refactorization of the block basis (its `F`),
 /// with what it holds: a warm start from the basis polished last time, of
 /// the same matrix, reuses the factor.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct SharedFactor {
     lu: DenseLu,
     /// The matrix version of the basis whose block `lu` holds (factored by
