@@ -407,10 +407,10 @@ impl PyProblem {
 
     fn __repr__(&self) -> String {
         format!(
-            "Problem({} bodies, {} contact requests, time_step={:?})",
+            "Problem({} bodies, {} contact requests, time_step={})",
             self.bodies.len(),
             self.requests.len(),
-            self.time_step
+            crate::settings::py_option(self.time_step)
         )
     }
 }

@@ -239,6 +239,14 @@ impl PyKimKwak {
     }
 }
 
+/// `None` or the value, as Python writes it.
+pub fn py_option<T: std::fmt::Debug>(value: Option<T>) -> String {
+    match value {
+        Some(v) => format!("{v:?}"),
+        None => "None".to_owned(),
+    }
+}
+
 fn py_bool(value: bool) -> &'static str {
     if value {
         "True"
@@ -347,7 +355,20 @@ impl PyLemke {
     }
 
     fn __repr__(&self) -> String {
-        format!("{self:?}")
+        format!(
+            "Lemke(pivot_limit={}, tolerance={}, pivot_tolerance={}, degeneracy_tolerance={}, covering_vector={}, variant={:?}, retry={}, warm_pivoting={})",
+            py_option(self.pivot_limit),
+            py_option(self.tolerance),
+            py_option(self.pivot_tolerance),
+            py_option(self.degeneracy_tolerance),
+            match &self.covering_vector {
+                Some(d) => format!("{d:?}"),
+                None => "None".to_owned(),
+            },
+            self.variant,
+            py_bool(self.retry),
+            py_bool(self.warm_pivoting)
+        )
     }
 }
 
@@ -399,7 +420,12 @@ impl PyPgs {
     }
 
     fn __repr__(&self) -> String {
-        format!("{self:?}")
+        format!(
+            "Pgs(relaxation={}, tolerance={}, max_iterations={})",
+            py_option(self.relaxation),
+            py_option(self.tolerance),
+            py_option(self.max_iterations)
+        )
     }
 }
 
