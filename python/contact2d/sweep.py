@@ -74,7 +74,7 @@ def sweep(
             n_workers=_workers(),
             threads_per_worker=1,
             processes=True,
-            dashboard_address=":0",
+            dashboard_address="127.0.0.1:0",
         )
         owned.append(cluster)
         client = distributed.Client(cluster)

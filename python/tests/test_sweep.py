@@ -30,7 +30,7 @@ POINTS = [{"mu": mu, "impact": impact} for mu in (0.0, 0.3, 0.8) for impact in (
 @pytest.fixture(scope="module")
 def cluster():
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0"
     ) as cluster:
         yield cluster
 
