@@ -1,6 +1,7 @@
 """Steps run with the interpreter lock released; Ctrl-C stops a long run."""
 
 import _thread
+import signal
 import threading
 
 import numpy as np
@@ -43,7 +44,16 @@ def test_two_simulations_step_in_two_threads_with_the_same_results():
         assert_same(state(s), state(serial))
 
 
-def test_ctrl_c_stops_run_until_and_leaves_a_valid_simulation():
+@pytest.fixture
+def ctrl_c_raises():
+    """Python's own SIGINT handler, which a process started in the
+    background (SIGINT ignored, as CI may start it) does not install."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_ctrl_c_stops_run_until_and_leaves_a_valid_simulation(ctrl_c_raises):
     simulation, t_end = long_run(30.0)  # 3 million steps: 20 s or more
     timer = threading.Timer(0.05, _thread.interrupt_main)
     timer.start()
