@@ -339,7 +339,7 @@ impl DynamicContactProblemBuilder {
     /// [`Simulation::initial_adjustments`] lists the moves. Surface pairs
     /// are not moved (still refused, or accepted with
     /// [`allow_initial_penetration`](Self::allow_initial_penetration)), and
-    /// a prescribed [`Motion`]'s value at `t = 0` is not counted.
+    /// a prescribed [`Motion`](super::Motion)'s value at `t = 0` is not counted.
     ///
     /// ```
     /// use contact2d::prelude::*;
@@ -400,7 +400,7 @@ impl DynamicContactProblemBuilder {
     /// ```
     ///
     /// # Errors (from [`build`](Self::build))
-    /// The static solve's: [`StaticError`] as [`Error::Static`].
+    /// The static solve's: [`StaticError`](super::StaticError) as [`Error::Static`].
     pub fn start_from_equilibrium(mut self) -> Self {
         self.start_from_equilibrium = true;
         self

@@ -82,8 +82,8 @@ impl Simulation {
     /// state. The step count and the time are unchanged.
     ///
     /// Costs one factorization of the stiffness and one LCP (use
-    /// [`QuasiStatic`] for many solves on the same factorization).
-    /// Degrees of freedom driven by a [`Motion`](super::Motion) are held
+    /// [`QuasiStatic`](crate::problem::QuasiStatic) for many solves on the same factorization).
+    /// Degrees of freedom driven by a [`Motion`](crate::problem::Motion) are held
     /// where they are; the contact geometry is that of the current state
     /// (small displacements).
     ///
