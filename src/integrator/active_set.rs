@@ -118,6 +118,15 @@ impl ActiveSet {
         self.lcp.as_ref().map(|l| l.lcp())
     }
 
+    /// Whether a pair that was open at the end of the previous step is
+    /// closed in `status` (an impact).
+    pub(crate) fn any_closing(&self, status: &[PairStatus]) -> bool {
+        status
+            .iter()
+            .zip(&self.was_closed)
+            .any(|(status, &closed)| *status != PairStatus::Open && !closed)
+    }
+
     /// At the end of a step: the pairs closed by its final solution.
     pub(crate) fn record_closed(&mut self, status: &[PairStatus]) {
         for (closed, status) in self.was_closed.iter_mut().zip(status) {

@@ -95,6 +95,25 @@ impl RayleighDamping {
         &self.stiffness
     }
 
+    /// This damping with `extra` added to every `b` (`extra = 0`: a copy;
+    /// `None`: `C = extra K` on `free` degrees of freedom).
+    pub(crate) fn with_added_stiffness(
+        damping: Option<&RayleighDamping>,
+        extra: f64,
+        free: usize,
+    ) -> RayleighDamping {
+        match damping {
+            Some(d) => RayleighDamping {
+                mass: d.mass.clone(),
+                stiffness: d.stiffness.iter().map(|b| b + extra).collect(),
+            },
+            None => RayleighDamping {
+                mass: vec![0.0; free],
+                stiffness: vec![extra; free],
+            },
+        }
+    }
+
     /// Whether `C = 0` (then the integrator runs the undamped scheme,
     /// bit for bit).
     pub fn is_zero(&self) -> bool {

@@ -73,6 +73,17 @@ pub enum IntegratorError {
         /// What is wrong, and what is likely meant.
         hint: &'static str,
     },
+    /// A setting of [`KimKwak`](super::KimKwak) that is out of its range,
+    /// found when the integrator is built.
+    #[error("the integrator setting {name} = {value:e} is invalid: {hint}")]
+    InvalidSetting {
+        /// The setting (its `with_` method's name without `with_`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The valid range, and what is likely meant.
+        hint: &'static str,
+    },
     /// `M*` or `M` could not be factored (or the contact operators could
     /// not be prepared). [`crate::Error`] reports it as
     /// [`crate::Error::Factorization`].

@@ -168,5 +168,5 @@ mod step;
 pub(crate) use damping::check_coefficients as check_rayleigh_coefficients;
 pub use damping::RayleighDamping;
 pub use error::{IntegratorError, NonFiniteEntry, StepError};
-pub use parameters::{Factorization, ImpactCorrection, KimKwak};
+pub use parameters::{Factorization, ImpactCorrection, KimKwak, DEFAULT_HIGH_FREQUENCY_DAMPING};
 pub use step::{Integrator, StepOutcome};

@@ -53,6 +53,8 @@ pub struct KimKwak {
     factorization: Factorization,
     warm_start: bool,
     pair_filter: bool,
+    high_frequency_damping: f64,
+    persistent_contact_impulses: bool,
 }
 
 impl KimKwak {
@@ -71,6 +73,8 @@ impl KimKwak {
             factorization: Factorization::default(),
             warm_start: true,
             pair_filter: true,
+            high_frequency_damping: 0.0,
+            persistent_contact_impulses: true,
         })
     }
 
@@ -146,6 +150,61 @@ impl KimKwak {
         self
     }
 
+    /// Stiffness-proportional damping `C = ratio dt K` on every body, on
+    /// top of any Rayleigh damping of its own (default of
+    /// [`KimKwak::default`]: [`DEFAULT_HIGH_FREQUENCY_DAMPING`]; 0 for
+    /// [`new`](Self::new), [`trapezoidal`](Self::trapezoidal) and
+    /// [`numerically_damped`](Self::numerically_damped)).
+    ///
+    /// A mode of frequency `omega` gets the damping ratio
+    /// `ratio omega dt / 2`: with `ratio = 0.1`, 1.6 % at 20 steps per
+    /// period, 0.3 % at 100, so that the modes the time step cannot
+    /// resolve (which the undamped trapezoidal rule keeps forever, and
+    /// which make contacts chatter open and shut) die out in a few steps,
+    /// while rigid-body motion and quasi-static deformation are untouched
+    /// (`K` does not see them) and the rule stays second-order accurate
+    /// for every fixed `C`. Its work is reported with the other damping
+    /// forces' ([`StepOutcome::damping_work`](super::StepOutcome::damping_work)),
+    /// so the energy balance closes. Checked when the integrator is built:
+    /// a ratio that is negative or not finite is refused
+    /// ([`IntegratorError::InvalidSetting`]). See `docs/theory.md`,
+    /// "Chatter, creep and the defaults".
+    pub fn with_high_frequency_damping(mut self, ratio: f64) -> KimKwak {
+        self.high_frequency_damping = ratio;
+        self
+    }
+
+    /// Whether a step in which no pair closes still computes the impact
+    /// correction of the pairs in persistent contact (`true` for
+    /// [`new`](Self::new), [`trapezoidal`](Self::trapezoidal) and
+    /// [`numerically_damped`](Self::numerically_damped): the paper's
+    /// procedure; `false` for [`KimKwak::default`]).
+    ///
+    /// With `false`, the correction (steps 2-3) runs only in a step where
+    /// some pair that was open at the end of the previous step is in
+    /// contact after the first LCP, i.e. at an impact; a step whose pairs
+    /// all stay closed (or open) solves one LCP. In persistent contact the
+    /// paper's correction only answers the normal velocity that the
+    /// moving rows (sliding surfaces) and the trapezoidal rule leave at
+    /// the pairs, with impulses that can pull and add energy
+    /// (`docs/theory.md`, "Chatter, creep and the defaults").
+    pub fn with_persistent_contact_impulses(mut self, persistent: bool) -> KimKwak {
+        self.persistent_contact_impulses = persistent;
+        self
+    }
+
+    /// The ratio of the stiffness-proportional damping `C = ratio dt K`
+    /// (see [`with_high_frequency_damping`](Self::with_high_frequency_damping)).
+    pub fn high_frequency_damping(&self) -> f64 {
+        self.high_frequency_damping
+    }
+
+    /// Whether steps without a closing pair compute the impact correction
+    /// (see [`with_persistent_contact_impulses`](Self::with_persistent_contact_impulses)).
+    pub fn persistent_contact_impulses(&self) -> bool {
+        self.persistent_contact_impulses
+    }
+
     /// `beta`.
     pub fn beta(&self) -> f64 {
         self.beta
@@ -203,9 +262,37 @@ impl KimKwak {
     }
 }
 
+/// The ratio of [`KimKwak::default`]'s stiffness-proportional damping
+/// `C = ratio dt K` (see [`KimKwak::with_high_frequency_damping`]).
+pub const DEFAULT_HIGH_FREQUENCY_DAMPING: f64 = 0.1;
+
+/// The settings that serve users (the builder's): the trapezoidal rule
+/// with
+/// [`with_high_frequency_damping`](KimKwak::with_high_frequency_damping)`(`[`DEFAULT_HIGH_FREQUENCY_DAMPING`]`)`,
+/// the [`ImpactCorrection::Complementarity`] law and no impact correction
+/// in steps where no pair closes
+/// ([`with_persistent_contact_impulses`](KimKwak::with_persistent_contact_impulses)`(false)`):
+/// bodies come to rest after an impact where they should, and no impulse
+/// adds energy. [`KimKwak::trapezoidal`] is the paper's scheme, exactly.
+///
+/// ```
+/// use contact2d::integrator::{ImpactCorrection, KimKwak};
+/// let default = KimKwak::default();
+/// assert_eq!((default.beta(), default.gamma()), (0.25, 0.5));
+/// assert_eq!(default.high_frequency_damping(), 0.1);
+/// assert_eq!(default.impact_correction(), ImpactCorrection::Complementarity);
+/// assert!(!default.persistent_contact_impulses());
+/// let paper = KimKwak::trapezoidal();
+/// assert_eq!(paper.high_frequency_damping(), 0.0);
+/// assert_eq!(paper.impact_correction(), ImpactCorrection::Paper);
+/// assert!(paper.persistent_contact_impulses());
+/// ```
 impl Default for KimKwak {
     fn default() -> Self {
         KimKwak::trapezoidal()
+            .with_high_frequency_damping(DEFAULT_HIGH_FREQUENCY_DAMPING)
+            .with_impact_correction(ImpactCorrection::Complementarity)
+            .with_persistent_contact_impulses(false)
     }
 }
 

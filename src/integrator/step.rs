@@ -6,7 +6,7 @@
 
 use crate::assembly::SystemMatrices;
 use crate::contact::ContactSet;
-use crate::contact::ContactSolution;
+use crate::contact::{ContactSolution, PairStatus};
 use crate::lcp::{Lcp, LcpSolver};
 
 use super::active_set::ActiveSet;
@@ -175,6 +175,19 @@ impl Integrator {
             return Err(IntegratorError::InvalidTimeStep(dt));
         }
         let n = matrices.num_free();
+        // The scheme's own stiffness-proportional damping joins the
+        // bodies' Rayleigh damping: one C, one M*, one reported work.
+        let ratio = params.high_frequency_damping();
+        if !(ratio.is_finite() && ratio >= 0.0) {
+            return Err(IntegratorError::InvalidSetting {
+                name: "high_frequency_damping",
+                value: ratio,
+                hint: "the ratio must be finite and non-negative (0: none; the default is 0.1)",
+            });
+        }
+        let combined =
+            (ratio > 0.0).then(|| RayleighDamping::with_added_stiffness(damping, ratio * dt, n));
+        let damping = combined.as_ref().or(damping);
         for (what, found) in [
             ("initial displacement", displacement.len()),
             ("initial velocity", velocity.len()),
@@ -319,6 +332,15 @@ impl Integrator {
         self.state
             .set(step_count, displacement, velocity, &self.matrices);
         Ok(())
+    }
+
+    /// Take `status` (a step's final pair status, for example a
+    /// checkpoint's) as the status at the end of the previous step: which
+    /// pairs were closed decides whether the next step has an impact
+    /// ([`KimKwak::with_persistent_contact_impulses`]) and which pairs
+    /// its LCP keeps. [`set_state`](Self::set_state) leaves it as it was.
+    pub fn set_contact_status(&mut self, status: &[PairStatus]) {
+        self.active_set.record_closed(status);
     }
 
     /// The last LCP solved (after a step with impulses, the second one),
@@ -564,8 +586,13 @@ impl Integrator {
         };
         // Massless contact nodes (the redistributed mass) take no impulse.
         let massless = self.matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
+        // Without an impact (no pair closes), the pairs in persistent
+        // contact take no impulse unless the settings ask for the paper's
+        // procedure.
+        let no_impact = !self.params.persistent_contact_impulses()
+            && !self.active_set.any_closing(&inputs.first.status);
         let impulses = match self.params.impact_correction() {
-            _ if massless => false,
+            _ if massless || no_impact => false,
             ImpactCorrection::Paper => self.impulses.solve(contact, &inputs, outcome)?,
             ImpactCorrection::Complementarity => {
                 self.complementarity

@@ -512,6 +512,8 @@ impl Simulation {
             motion.u.copy_from_slice(u);
             motion.v.copy_from_slice(v);
         }
+        self.integrator
+            .set_contact_status(&checkpoint.outcome.contact.status);
         self.outcome.clone_from(&checkpoint.outcome);
         self.energies = checkpoint.energies;
         Ok(())
