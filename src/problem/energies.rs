@@ -40,7 +40,9 @@ pub struct Energies {
     pub prescribed_work: f64,
     /// Work of the Rayleigh damping forces
     /// ([`Body::with_rayleigh_damping`](super::Body::with_rayleigh_damping))
-    /// since `t = 0`: negative, minus the energy damping dissipated (zero
+    /// and of the integrator's high-frequency damping
+    /// ([`KimKwak::with_high_frequency_damping`](crate::integrator::KimKwak::with_high_frequency_damping),
+    /// on by default) since `t = 0`: negative, minus the energy damping dissipated (zero
     /// without damping). Evaluated as the scheme's damping force times the
     /// displacement increment of each step, so that the balance closes to
     /// round-off with the trapezoidal rule.

@@ -179,7 +179,8 @@ fn traction_nodal_force_and_body_force_on_named_sets_and_edge_sets() {
         }
     }
     let e = sim.energies();
-    let balance = e.total() - sim.initial_energy() - e.external_work;
+    // (The default integrator's high-frequency damping does work too.)
+    let balance = e.total() - sim.initial_energy() - e.external_work - e.damping_work;
     assert!(balance.abs() <= 1e-12 * e.total().abs(), "{balance}");
 }
 

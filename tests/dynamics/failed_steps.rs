@@ -606,8 +606,11 @@ fn a_time_that_overflows_is_an_error_and_the_last_good_time_stays() {
     let body = Body::new(mesh, material)
         .with_fixed_nodes(left)
         .with_initial_velocity([f64::MIN_POSITIVE, 0.0]);
+    // Undamped: the default high-frequency damping C = 0.1 dt K would
+    // overflow at the first step, before the time does.
     let mut simulation = DynamicContactProblem::builder()
         .body(body)
+        .with_integrator(KimKwak::trapezoidal())
         .time_step(f64::MAX)
         .build()
         .unwrap();

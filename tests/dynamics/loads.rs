@@ -199,7 +199,8 @@ fn sliding_down_a_polyline_valley_rebuilds_operators_and_keeps_the_energy_balanc
             - s.initial_energy()
             - e.external_work
             - e.contact_work
-            - e.impulse_energy_change;
+            - e.impulse_energy_change
+            - e.damping_work;
         worst = worst.max(balance.abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
         assert!(s.last_step().lcp_residual < 1e-9);
     })

@@ -5,6 +5,7 @@
 
 mod body_loads;
 mod damping;
+mod defaults;
 mod factorization;
 mod failed_steps;
 mod filter;

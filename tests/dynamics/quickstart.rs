@@ -38,7 +38,8 @@ fn the_quickstart_model_runs_and_balances_its_energy() -> Result<(), contact2d::
             - e.external_work
             - e.contact_work
             - e.impulse_energy_change
-            - e.prescribed_work;
+            - e.prescribed_work
+            - e.damping_work;
         worst = worst.max(residual.abs() / e.external_work.abs().max(1e-300));
     })?;
     // ---

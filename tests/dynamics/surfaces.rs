@@ -262,6 +262,8 @@ fn rods_with(surface: bool) -> Simulation {
             rods::FRICTION,
             SurfaceMethod::NodeToSegment,
         )
+        // The paper's scheme, as `paper::rod_impact` is given above.
+        .with_integrator(KimKwak::trapezoidal())
         .time_step(rods::TIME_STEP)
         .build()
         .unwrap()
