@@ -236,9 +236,12 @@ impl DynamicContactProblemBuilder {
         self
     }
 
-    /// The integrator and its settings (default: [`KimKwak::trapezoidal`]):
-    /// the scheme, the mass matrix, the factorization, warm starts and the
-    /// pair filter.
+    /// The integrator and its settings (default: [`KimKwak::default`], the
+    /// trapezoidal rule with a high-frequency damping and the
+    /// complementarity impact law at impacts only, so that bodies come to
+    /// rest and no impulse adds energy; [`KimKwak::trapezoidal`] is the
+    /// paper's scheme): the scheme, the mass matrix, the factorization,
+    /// warm starts and the pair filter.
     pub fn with_integrator(mut self, integrator: KimKwak) -> Self {
         self.integrator = integrator;
         self
