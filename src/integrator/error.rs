@@ -84,8 +84,36 @@ pub enum IntegratorError {
         /// The valid range, and what is likely meant.
         hint: &'static str,
     },
-    /// `M*` or `M` could not be factored (or the contact operators could
-    /// not be prepared). [`crate::Error`] reports it as
+    /// A [`RayleighDamping`](super::RayleighDamping) that does not fit the
+    /// structure: not one pair of coefficients per body
+    /// ([`RayleighDamping::per_body`](super::RayleighDamping::per_body)),
+    /// or made for another number of free degrees of freedom than the
+    /// matrices given to
+    /// [`Integrator::new_with_damping`](super::Integrator::new_with_damping).
+    #[error("the Rayleigh damping has {found} {what}, the structure has {expected}: make it with RayleighDamping::per_body for the same DofMap, one [a, b] per body")]
+    RayleighDampingLength {
+        /// What was counted (`"pairs of coefficients (one per body)"`,
+        /// `"free degrees of freedom"`).
+        what: &'static str,
+        /// The damping's count.
+        found: usize,
+        /// The structure's.
+        expected: usize,
+    },
+    /// The LCP of the contact forces or of the complementarity law's
+    /// impulses could not be prepared from the pairs' operator (`Q` or
+    /// `W`): its entries are not finite, or its scale overflows (a
+    /// material or time step far out of scale).
+    #[error("the {lcp} could not be prepared from the operator {operator} of the pairs: {source}")]
+    ContactLcp {
+        /// `"contact LCP"` or `"impulse LCP"`.
+        lcp: &'static str,
+        /// `"Q"` or `"W"`.
+        operator: &'static str,
+        /// The LCP constructor's error.
+        source: LcpError,
+    },
+    /// `M*` or `M` could not be factored. [`crate::Error`] reports it as
     /// [`crate::Error::Factorization`].
     #[error(transparent)]
     Factorization(#[from] FactorizationError),
@@ -148,8 +176,9 @@ pub enum StepError {
         time: f64,
         /// The first quantity of the end of the step found not finite
         /// (`"the kinetic energy"`, `"the elastic energy"`, `"the work of
-        /// the loads"`, `"the work of the contact forces"`, `"the time at
-        /// the end of the step"`).
+        /// the loads"`, `"the work of the contact forces"`, `"the work of
+        /// the damping forces"`, `"the energy change of the impulses"`,
+        /// `"the time at the end of the step"`).
         quantity: &'static str,
         /// Its value.
         value: f64,
@@ -192,6 +221,21 @@ pub enum StepError {
         /// The number of free degrees of freedom.
         expected: usize,
     },
+    /// The contact set given to [`Integrator::step`](super::Integrator::step)
+    /// is not the one the integrator was built with (nor a clone of it):
+    /// its operators `Q`, `W`, `H` and the contact degrees of freedom
+    /// belong to that set's pairs. The step was not taken.
+    #[error("step {step} (from t = {time:.6e}) failed: the contact set given (identity {found}) is not the one the integrator was built with (identity {expected}): pass the same set (or a clone of it) at every step")]
+    ForeignContactSet {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The [`ContactSet::identity`](crate::contact::ContactSet::identity) of the set given.
+        found: u64,
+        /// That of the set the integrator was built with.
+        expected: u64,
+    },
     /// A load returned a value that is not finite.
     #[error("step {step} (from t = {time:.6e}) failed: the load at t = {load_time:.6e} is {value} at body {body}, node {node}, {} component (global DOF {dof})", component_name(*.component))]
     NonFiniteLoad {
@@ -209,6 +253,26 @@ pub enum StepError {
         component: usize,
         /// The degree of freedom in the global numbering.
         dof: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A prescribed [`Motion`](crate::problem::Motion) whose value at the
+    /// end of the step is not finite (its time function at that time). The
+    /// step was not taken.
+    #[error("step {step} (from t = {time:.6e}) failed: the prescribed motion at t = {motion_time:.6e} is {value} at body {body}, node {node}, {} component: its time function is not finite there", component_name(*.component))]
+    NonFiniteMotion {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The time the motion was evaluated at (the end of the step).
+        motion_time: f64,
+        /// The body.
+        body: usize,
+        /// The driven node of the body.
+        node: usize,
+        /// The driven component (0 = x, 1 = y).
+        component: usize,
         /// The value.
         value: f64,
     },
@@ -265,7 +329,9 @@ impl StepError {
             | StepError::NonFiniteState { step, .. }
             | StepError::InvalidSolution { step, .. }
             | StepError::NonFiniteLoad { step, .. }
-            | StepError::LoadLength { step, .. } => *step,
+            | StepError::NonFiniteMotion { step, .. }
+            | StepError::LoadLength { step, .. }
+            | StepError::ForeignContactSet { step, .. } => *step,
         }
     }
 
@@ -278,7 +344,9 @@ impl StepError {
             | StepError::NonFiniteState { time, .. }
             | StepError::InvalidSolution { time, .. }
             | StepError::NonFiniteLoad { time, .. }
-            | StepError::LoadLength { time, .. } => *time,
+            | StepError::NonFiniteMotion { time, .. }
+            | StepError::LoadLength { time, .. }
+            | StepError::ForeignContactSet { time, .. } => *time,
         }
     }
 

@@ -3,97 +3,24 @@
 //! `K U`, `M V` (and `K V`) the next step needs, and the storage of the end
 //! of the step being computed (solution procedure, step 4).
 
-use std::cell::{Cell, OnceCell, RefCell};
+use std::cell::RefCell;
 
 use faer::Mat;
 
 use crate::assembly::SystemMatrices;
-use crate::contact::ContactSet;
-use crate::linalg::ContactOrderedCholesky;
 
+use super::context::StepContext;
 use super::damping::Damping;
+use super::formed_on_request::FormedOnRequest;
 use super::operators::MassInverse;
-use super::{KimKwak, NonFiniteEntry, StepOutcome};
+use super::split_solve::ForwardHalf;
+use super::{NonFiniteEntry, StepOutcome};
 
 /// How often (in steps) `K U`, `M V` and `K V` are recomputed as products
 /// instead of updated from the increment (see [`State::next_products`]):
 /// the updates save one of the two or three sparse products per step, and
 /// the recomputation keeps their round-off from accumulating over long runs.
 const EXACT_PRODUCTS_INTERVAL: usize = 64;
-
-/// A vector formed on the first request after it was forgotten, and kept
-/// until it is forgotten again, in storage reused from one forming to the
-/// next (so that forming it does not allocate). Used for the velocity of
-/// the lazy representation and for the velocity a
-/// [`Simulation`](crate::problem::Simulation) scatters to all DOFs.
-pub(crate) struct FormedOnRequest {
-    formed: OnceCell<Vec<f64>>,
-    /// The storage of `formed` between uses.
-    spare: Cell<Vec<f64>>,
-}
-
-impl FormedOnRequest {
-    /// Not formed yet, with storage for `len` values.
-    pub(crate) fn with_capacity(len: usize) -> FormedOnRequest {
-        FormedOnRequest {
-            formed: OnceCell::new(),
-            spare: Cell::new(Vec::with_capacity(len)),
-        }
-    }
-
-    /// Formed already, as `values`.
-    pub(crate) fn formed(values: Vec<f64>) -> FormedOnRequest {
-        FormedOnRequest {
-            formed: OnceCell::from(values),
-            spare: Cell::new(Vec::new()),
-        }
-    }
-
-    /// The vector, formed now by `form` (which sizes and fills the storage
-    /// it is given) if it was forgotten.
-    pub(crate) fn get_or_form(&self, form: impl FnOnce(&mut Vec<f64>)) -> &[f64] {
-        self.formed.get_or_init(|| {
-            let mut values = self.spare.take();
-            form(&mut values);
-            values
-        })
-    }
-
-    /// Forget the vector (what it was formed from changed), keeping its
-    /// storage.
-    pub(crate) fn forget(&mut self) {
-        if let Some(values) = self.formed.take() {
-            self.spare.set(values);
-        }
-    }
-
-    /// The vector, if formed, handed over (it is forgotten).
-    pub(crate) fn take(&mut self) -> Option<Vec<f64>> {
-        self.formed.take()
-    }
-
-    /// Storage to form the vector in next time.
-    pub(crate) fn keep_storage(&mut self, storage: Vec<f64>) {
-        self.spare.set(storage);
-    }
-
-    /// Formed as a copy of `values` (in the kept storage).
-    pub(crate) fn set(&mut self, values: &[f64]) {
-        self.forget();
-        let mut storage = self.spare.take();
-        storage.clear();
-        storage.extend_from_slice(values);
-        self.formed = OnceCell::from(storage);
-    }
-}
-
-impl std::fmt::Debug for FormedOnRequest {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FormedOnRequest")
-            .field("formed", &self.formed.get().is_some())
-            .finish()
-    }
-}
 
 /// The velocity `V`, or, with the lazy representation, `W` and `p` in
 /// `V = W - M^-1 E_c p` (`p` on the contact DOFs).
@@ -193,6 +120,37 @@ impl Velocity {
             energy -= dot(&self.pending_impulse, &self.end_contact_velocity);
         }
         0.5 * energy
+    }
+}
+
+/// What the next steps read of a [`State`]: the state itself in the
+/// representation the steps keep it in (`W` and `p` for the lazy
+/// velocity, and whether `V` was formed from them), the products updated
+/// from step to step and the count of steps since they were formed
+/// exactly. Restoring it makes the next steps those that followed it, bit
+/// for bit (recomputing the products instead would not: the updates and
+/// the products differ in round-off).
+#[derive(Clone, Debug)]
+pub(crate) struct SavedState {
+    step_count: usize,
+    displacement: Vec<f64>,
+    velocity_base: Vec<f64>,
+    pending: bool,
+    pending_impulse: Vec<f64>,
+    end_contact_velocity: Vec<f64>,
+    /// Whether `V` had been formed from `W` and `p` (the next step then
+    /// continues from it, see [`Velocity::settle`]).
+    velocity_formed: bool,
+    stiffness_displacement: Vec<f64>,
+    mass_velocity: Vec<f64>,
+    stiffness_velocity: Vec<f64>,
+    steps_since_exact_products: usize,
+}
+
+impl SavedState {
+    /// The step count saved.
+    pub(crate) fn step_count(&self) -> usize {
+        self.step_count
     }
 }
 
@@ -343,6 +301,46 @@ impl State {
         self.exact_products(matrices);
     }
 
+    /// Everything the next steps read, without forming anything.
+    pub(crate) fn save(&self) -> SavedState {
+        let v = &self.velocity;
+        SavedState {
+            step_count: self.step_count,
+            displacement: self.displacement.clone(),
+            velocity_base: v.base.clone(),
+            pending: v.pending,
+            pending_impulse: v.pending_impulse.clone(),
+            end_contact_velocity: v.end_contact_velocity.clone(),
+            velocity_formed: v.pending && v.formed.is_formed(),
+            stiffness_displacement: self.stiffness_displacement.clone(),
+            mass_velocity: self.mass_velocity.clone(),
+            stiffness_velocity: self.stiffness_velocity.clone(),
+            steps_since_exact_products: self.steps_since_exact_products,
+        }
+    }
+
+    /// Go back to `saved` (of this state); returns whether the velocity
+    /// had been formed (the caller forms it again: the next step continues
+    /// from it).
+    pub(crate) fn restore(&mut self, saved: &SavedState) -> bool {
+        self.step_count = saved.step_count;
+        self.displacement.copy_from_slice(&saved.displacement);
+        let v = &mut self.velocity;
+        v.base.copy_from_slice(&saved.velocity_base);
+        v.pending = saved.pending;
+        v.pending_impulse.copy_from_slice(&saved.pending_impulse);
+        v.end_contact_velocity
+            .copy_from_slice(&saved.end_contact_velocity);
+        v.formed.forget();
+        self.stiffness_displacement
+            .copy_from_slice(&saved.stiffness_displacement);
+        self.mass_velocity.copy_from_slice(&saved.mass_velocity);
+        self.stiffness_velocity
+            .copy_from_slice(&saved.stiffness_velocity);
+        self.steps_since_exact_products = saved.steps_since_exact_products;
+        saved.velocity_formed
+    }
+
     /// At the start of a step: continue from a velocity formed on request.
     pub(crate) fn settle_velocity(&mut self) {
         self.velocity.settle();
@@ -380,21 +378,24 @@ impl State {
     }
 
     /// Step 4: `U3` and `V3` (or `W3`, `p3`) from the contact forces and
-    /// impulses of `outcome`. `effective` holds the forward half of the
-    /// solve of `M* x = r`; the contact term enters before its backward
-    /// half. Returns whether any impulse is nonzero.
-    #[allow(clippy::too_many_arguments)]
+    /// impulses of `outcome`: the contact term enters the solve of
+    /// `M* x = r` after its forward half (`half`), and the backward half
+    /// gives the increment. Returns whether any impulse is nonzero.
     pub(crate) fn advance(
         &mut self,
-        contact: &ContactSet,
+        ctx: &StepContext<'_>,
         outcome: &StepOutcome,
-        effective: &mut ContactOrderedCholesky,
+        half: ForwardHalf<'_>,
         mass_inverse: &mut MassInverse,
-        contact_dofs: &[usize],
-        params: &KimKwak,
-        dt: f64,
-        damping: Option<&Damping>,
     ) -> bool {
+        let StepContext {
+            contact,
+            params,
+            dt,
+            damping,
+            contact_dofs,
+            ..
+        } = *ctx;
         let n = self.displacement.len();
         let nc = contact.len();
         // With damping the impulses' coefficients are per DOF, applied below.
@@ -436,12 +437,10 @@ impl State {
             }
         }
         // U3 = U1 + M*^-1 (r + D^T (P + (gamma/(beta dt)) I)) + dt (1 - gamma/(2 beta)) M^-1 D^T I:
-        // the correction enters between the two halves of the solve.
-        if nc > 0 {
-            effective.add_contact_rhs(&self.contact_forces);
-        }
-        // The backward half gives U3 - U1 (without the impulses' M^-1 term).
-        effective.backward(&mut self.increment);
+        // the correction enters between the two halves of the solve, and
+        // the backward half gives U3 - U1 (without the impulses' M^-1 term).
+        half.with_contact_term((nc > 0).then_some(&self.contact_forces[..]))
+            .backward(&mut self.increment);
         let lazy = self.velocity.lazy;
         // Loops over slices taken first: indexing `self.x[i]` makes the
         // compiler reload every vector's address at each entry.
@@ -522,17 +521,20 @@ impl State {
     /// Every [`EXACT_PRODUCTS_INTERVAL`] steps the products are recomputed
     /// (`M V3 = M W3 - E_c p3` for the lazy velocity), which bounds the
     /// drift of the updates.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn next_products(
         &mut self,
+        ctx: &StepContext<'_>,
         matrices: &SystemMatrices,
         rhs: &[f64],
-        contact_dofs: &[usize],
-        params: &KimKwak,
-        dt: f64,
         any_impulse: bool,
-        damping: Option<&Damping>,
     ) {
+        let StepContext {
+            params,
+            dt,
+            damping,
+            contact_dofs,
+            ..
+        } = *ctx;
         let n = self.displacement.len();
         let beta = params.beta();
         let lazy = self.velocity.lazy;
@@ -670,12 +672,8 @@ impl State {
     }
 
     /// Work of the contact forces of `outcome` over the step, `P . D (U3 - U1)`.
-    pub(crate) fn contact_work(
-        &mut self,
-        contact: &ContactSet,
-        contact_dofs: &[usize],
-        outcome: &StepOutcome,
-    ) -> f64 {
+    pub(crate) fn contact_work(&mut self, ctx: &StepContext<'_>, outcome: &StepOutcome) -> f64 {
+        let (contact, contact_dofs) = (ctx.contact, ctx.contact_dofs);
         let nc = contact.len();
         let mut contact_work = 0.0;
         if nc > 0 {
@@ -701,13 +699,11 @@ impl State {
     /// to round-off. After [`next_products`](Self::next_products).
     pub(crate) fn damping_work(
         &self,
+        ctx: &StepContext<'_>,
         damping: &Damping,
-        contact_dofs: &[usize],
-        params: &KimKwak,
-        dt: f64,
         any_impulse: bool,
     ) -> f64 {
-        let gamma = params.gamma();
+        let (contact_dofs, dt, gamma) = (ctx.contact_dofs, ctx.dt, ctx.params.gamma());
         let (kx, mx) = (
             &self.damping_stiffness_increment,
             &self.damping_mass_increment,

@@ -383,6 +383,20 @@ impl LcpSolver for Lemke {
         Ok(())
     }
 
+    fn save_state(&self) -> Option<super::SolverState> {
+        Some(super::SolverState::new(self.work.clone()))
+    }
+
+    fn restore_state(&mut self, state: &super::SolverState) -> bool {
+        match state.downcast_ref::<Work>() {
+            Some(work) => {
+                self.work.clone_from(work);
+                true
+            }
+            None => false,
+        }
+    }
+
     fn solve_into(
         &mut self,
         lcp: &Lcp,

@@ -19,7 +19,7 @@ use crate::kernels;
 
 /// The buffers of the verification and the candidate it last computed.
 /// Grow to the largest dimension.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct Verification {
     /// The right-hand side and solution of the polish, and its refinement.
     rhs: Vec<f64>,

@@ -21,7 +21,7 @@ const REPAIR_ROUNDS: usize = 3;
 
 /// The solver's workspace, one part per concept; each grows to the
 /// largest dimension seen.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct Work {
     /// The dimension of the current problem.
     pub(super) n: usize,

@@ -1,109 +1,28 @@
-//! A running simulation: state, stepping, energies.
+//! A running simulation: the type, its construction and its stepping;
+//! checkpoints (`checkpoint`), what it tells of its state (`queries`), the
+//! requests it refuses (`error`).
+
+mod checkpoint;
+mod error;
+mod queries;
+
+pub use checkpoint::Checkpoint;
+pub use error::SimulationError;
 
 use crate::assembly::DofMap;
 use crate::contact::ContactSet;
-use crate::integrator::state::FormedOnRequest;
-use crate::integrator::{Integrator, StepError, StepOutcome};
+use crate::integrator::{FormedOnRequest, Integrator, StepError, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
 use super::results::BodyMass;
-use super::{Body, BodyId, Energies, LoadFunction, Observation};
-
-/// A request to a running [`Simulation`] that cannot be carried out; the
-/// simulation is unchanged.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum SimulationError {
-    /// [`Simulation::run_until`] with an end time that is not finite.
-    #[error("run_until: the end time {t_end} is not finite")]
-    NonFiniteEndTime {
-        /// The end time given.
-        t_end: f64,
-    },
-    /// [`Simulation::run_until`] with an end time before the current time
-    /// (by more than round-off): the simulation cannot go back; restore a
-    /// [`Checkpoint`] for that.
-    #[error("run_until: the end time {t_end:e} is before the current time {time:e} (step {step}); restore a checkpoint to go back")]
-    EndTimeBeforeNow {
-        /// The end time given.
-        t_end: f64,
-        /// The current time.
-        time: f64,
-        /// The current step count.
-        step: usize,
-    },
-    /// [`Simulation::restore`] with a checkpoint of a simulation of another
-    /// problem: another number of degrees of freedom (all, or free), of
-    /// contact pairs, or another time step.
-    #[error("restore: the checkpoint comes from another problem: its {what} is {found}, this simulation's is {expected}")]
-    ForeignCheckpoint {
-        /// What differs (`"number of degrees of freedom"`, `"time step"`, ...).
-        what: &'static str,
-        /// The checkpoint's.
-        found: f64,
-        /// This simulation's.
-        expected: f64,
-    },
-    /// A load returned a value that is not finite at `t = 0`, when the
-    /// simulation was built (at a later time the step reports it:
-    /// [`StepError::NonFiniteLoad`]).
-    #[error("the load at t = 0 is {value} at body {body}, node {node}, {} component (global DOF {dof})", if *.component == 0 { "x" } else { "y" })]
-    NonFiniteInitialLoad {
-        /// The body.
-        body: usize,
-        /// The node of the body.
-        node: usize,
-        /// The component (0 = x, 1 = y).
-        component: usize,
-        /// The degree of freedom in the global numbering.
-        dof: usize,
-        /// The value.
-        value: f64,
-    },
-    /// The energy of the initial state is not finite (its kinetic or
-    /// elastic energy, or the momentum, overflows): initial velocities or
-    /// displacements far out of scale. Found by the long fuzz run
-    /// (a velocity of 1.8e308 built and gave infinite energies).
-    #[error("the initial state's energy is not finite (kinetic {kinetic:e}, elastic {elastic:e}): initial velocities or displacements far out of scale (wrong units?)")]
-    NonFiniteInitialEnergy {
-        /// The kinetic energy at t = 0.
-        kinetic: f64,
-        /// The elastic energy at t = 0.
-        elastic: f64,
-    },
-}
+use super::{Body, Energies, InitialAdjustment, LoadFunction, Observation};
 
 /// Where a non-finite load value was found: `(global DOF, value)`.
 pub(super) struct NonFiniteLoadValue(pub(super) usize, pub(super) f64);
 
 use super::loads::CompiledLoad;
 use super::motion::MotionDriver;
-
-/// A saved state of a [`Simulation`], to go back to with
-/// [`Simulation::restore`]: the step count, displacement and velocity, the
-/// loads at the current time, the energies and works, and the last step's
-/// report.
-#[derive(Clone, Debug)]
-pub struct Checkpoint {
-    step_index: usize,
-    displacement: Vec<f64>,
-    velocity: Vec<f64>,
-    free_displacement: Vec<f64>,
-    free_velocity: Vec<f64>,
-    load_start: Vec<f64>,
-    motion: Option<(Vec<f64>, Vec<f64>)>,
-    outcome: StepOutcome,
-    energies: Energies,
-    time_step: f64,
-}
-
-impl Checkpoint {
-    /// The time of the saved state.
-    pub fn step_count(&self) -> usize {
-        self.step_index
-    }
-}
 
 /// A simulation built by [`DynamicContactProblem::builder`](super::DynamicContactProblem::builder).
 pub struct Simulation {
@@ -146,20 +65,39 @@ impl std::fmt::Debug for Simulation {
     }
 }
 
+/// What the builder made a simulation from, at `t = 0`.
+pub(in crate::problem) struct SimulationParts {
+    pub(in crate::problem) bodies: Vec<Body>,
+    pub(in crate::problem) dof_map: DofMap,
+    pub(in crate::problem) contact: ContactSet,
+    pub(in crate::problem) integrator: Integrator,
+    pub(in crate::problem) solver: Box<dyn LcpSolver>,
+    /// The builder's load functions.
+    pub(in crate::problem) loads: Vec<LoadFunction>,
+    /// The bodies' loads and gravity, compiled.
+    pub(in crate::problem) compiled: Vec<CompiledLoad>,
+    pub(in crate::problem) motion: Option<MotionDriver>,
+    /// The displacement and velocity over all DOFs.
+    pub(in crate::problem) displacement: Vec<f64>,
+    pub(in crate::problem) velocity: Vec<f64>,
+    pub(in crate::problem) initial_adjustments: Vec<InitialAdjustment>,
+}
+
 impl Simulation {
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn new(
-        bodies: Vec<Body>,
-        dof_map: DofMap,
-        contact: ContactSet,
-        integrator: Integrator,
-        solver: Box<dyn LcpSolver>,
-        loads: Vec<LoadFunction>,
-        compiled: Vec<CompiledLoad>,
-        motion: Option<MotionDriver>,
-        displacement: Vec<f64>,
-        velocity: Vec<f64>,
-    ) -> Result<Simulation, Error> {
+    pub(in crate::problem) fn new(parts: SimulationParts) -> Result<Simulation, Error> {
+        let SimulationParts {
+            bodies,
+            dof_map,
+            contact,
+            integrator,
+            solver,
+            loads,
+            compiled,
+            motion,
+            displacement,
+            velocity,
+            initial_adjustments,
+        } = parts;
         let mut solver = solver;
         // The largest LCP: three unknowns per pair.
         solver.reserve(3 * contact.len());
@@ -191,7 +129,7 @@ impl Simulation {
             energies: Energies::default(),
             initial_energy: 0.0,
             body_masses,
-            initial_adjustments: Vec::new(),
+            initial_adjustments,
         };
         if let Err(NonFiniteLoadValue(dof, value)) = simulation.evaluate_loads(0.0, true) {
             let (body, node, component) = simulation.locate(dof);
@@ -318,7 +256,21 @@ impl Simulation {
             .into());
         }
         if let Some(motion) = &mut self.motion {
-            motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)?;
+            if let Err((dof, value)) =
+                motion.prepare(t_start, t_end, self.integrator.params(), &self.load_end)
+            {
+                let (body, node, component) = self.locate(dof);
+                return Err(StepError::NonFiniteMotion {
+                    step: self.step_count() + 1,
+                    time: t_start,
+                    motion_time: t_end,
+                    body,
+                    node,
+                    component,
+                    value,
+                }
+                .into());
+            }
             motion
                 .u_prev
                 .copy_from_slice(self.integrator.displacement());
@@ -434,317 +386,6 @@ impl Simulation {
             }
         }
         Ok(())
-    }
-
-    /// Save the current state.
-    pub fn checkpoint(&self) -> Checkpoint {
-        Checkpoint {
-            step_index: self.step_count(),
-            displacement: self.displacement.clone(),
-            velocity: self.velocity().to_vec(),
-            free_displacement: self.integrator.displacement().to_vec(),
-            free_velocity: self.integrator.velocity().to_vec(),
-            load_start: self.load_start.clone(),
-            motion: self.motion.as_ref().map(|m| (m.u.clone(), m.v.clone())),
-            outcome: self.outcome.clone(),
-            energies: self.energies,
-            time_step: self.time_step(),
-        }
-    }
-
-    /// Go back to a saved state of this simulation (the loads are
-    /// re-evaluated from their functions at later times, so a load with
-    /// internal state of its own is not rewound). This is also the way to
-    /// continue after a failed [`step`](Self::step) from a state before
-    /// the failure.
-    ///
-    /// # Errors
-    /// [`SimulationError::ForeignCheckpoint`] if the checkpoint comes from
-    /// a simulation of another problem (another number of degrees of
-    /// freedom, free degrees of freedom or contact pairs, or another time
-    /// step); the simulation is then unchanged.
-    pub fn restore(&mut self, checkpoint: &Checkpoint) -> Result<(), Error> {
-        let checks = [
-            (
-                "number of degrees of freedom",
-                checkpoint.displacement.len(),
-                self.displacement.len(),
-            ),
-            (
-                "number of free degrees of freedom",
-                checkpoint.free_displacement.len(),
-                self.integrator.displacement().len(),
-            ),
-            (
-                "number of contact pairs",
-                checkpoint.outcome.contact.normal_force.len(),
-                self.outcome.contact.normal_force.len(),
-            ),
-        ];
-        for (what, found, expected) in checks {
-            if found != expected {
-                return Err(SimulationError::ForeignCheckpoint {
-                    what,
-                    found: found as f64,
-                    expected: expected as f64,
-                }
-                .into());
-            }
-        }
-        if checkpoint.time_step != self.time_step() {
-            return Err(SimulationError::ForeignCheckpoint {
-                what: "time step",
-                found: checkpoint.time_step,
-                expected: self.time_step(),
-            }
-            .into());
-        }
-        // First, so that a checkpoint of the wrong size changes nothing.
-        self.integrator.set_state(
-            checkpoint.step_index,
-            &checkpoint.free_displacement,
-            &checkpoint.free_velocity,
-        )?;
-        self.displacement.copy_from_slice(&checkpoint.displacement);
-        self.velocity.set(&checkpoint.velocity);
-        self.load_start.copy_from_slice(&checkpoint.load_start);
-        if let (Some(motion), Some((u, v))) = (&mut self.motion, &checkpoint.motion) {
-            motion.u.copy_from_slice(u);
-            motion.v.copy_from_slice(v);
-        }
-        self.integrator
-            .set_contact_status(&checkpoint.outcome.contact.status);
-        self.outcome.clone_from(&checkpoint.outcome);
-        self.energies = checkpoint.energies;
-        Ok(())
-    }
-
-    /// The integrator, mutably (for tests).
-    #[cfg(test)]
-    pub(crate) fn integrator_mut(&mut self) -> &mut Integrator {
-        &mut self.integrator
-    }
-
-    /// Number of completed steps.
-    pub fn step_count(&self) -> usize {
-        self.integrator.step_count()
-    }
-
-    /// Current time `n dt` (computed as a product, never accumulated).
-    pub fn time(&self) -> f64 {
-        self.integrator.time()
-    }
-
-    /// The time step.
-    pub fn time_step(&self) -> f64 {
-        self.integrator.time_step()
-    }
-
-    /// Displacement of all degrees of freedom (global numbering).
-    pub fn displacement(&self) -> &[f64] {
-        &self.displacement
-    }
-
-    /// Velocity of all degrees of freedom (global numbering).
-    ///
-    /// After a step with impact impulses this costs one backward
-    /// substitution with the factor of `M` on the first call (see
-    /// [`Integrator::velocity`]); it is free otherwise, and steps never
-    /// form it unless asked.
-    pub fn velocity(&self) -> &[f64] {
-        self.velocity.get_or_form(|velocity| {
-            velocity.resize(self.dof_map.num_dofs(), 0.0);
-            self.dof_map
-                .scatter_homogeneous(self.integrator.velocity(), velocity);
-            if let Some(motion) = &self.motion {
-                motion.write(&motion.v, velocity);
-            }
-        })
-    }
-
-    /// Displacement of one body's nodes, `[ux0, uy0, ux1, ...]`, or `None`
-    /// if `body` is not a body of the problem.
-    pub fn body_displacement(&self, body: impl Into<BodyId>) -> Option<&[f64]> {
-        let range = self.body_range(body.into())?;
-        Some(&self.displacement[range])
-    }
-
-    /// Velocity of one body's nodes, or `None` if `body` is not a body of
-    /// the problem.
-    pub fn body_velocity(&self, body: impl Into<BodyId>) -> Option<&[f64]> {
-        let range = self.body_range(body.into())?;
-        Some(&self.velocity()[range])
-    }
-
-    /// The global degrees of freedom of a body, if it exists.
-    fn body_range(&self, body: BodyId) -> Option<std::ops::Range<usize>> {
-        (body.index() < self.bodies.len()).then(|| self.dof_map.body_dof_range(body.index()))
-    }
-
-    /// One body of the problem, or `None` if it does not exist.
-    pub fn body(&self, body: impl Into<BodyId>) -> Option<&Body> {
-        self.bodies.get(body.into().index())
-    }
-
-    /// Displacement of a node, or `None` if it does not exist.
-    pub fn node_displacement(&self, body: impl Into<BodyId>, node: usize) -> Option<[f64; 2]> {
-        let x = self.global_dof(body, node, 0)?;
-        Some([self.displacement[x], self.displacement[x + 1]])
-    }
-
-    /// Velocity of a node, or `None` if it does not exist.
-    pub fn node_velocity(&self, body: impl Into<BodyId>, node: usize) -> Option<[f64; 2]> {
-        let x = self.global_dof(body, node, 0)?;
-        let velocity = self.velocity();
-        Some([velocity[x], velocity[x + 1]])
-    }
-
-    /// Global degree-of-freedom number of a node's component (0 = x, 1 = y).
-    pub fn global_dof(
-        &self,
-        body: impl Into<BodyId>,
-        node: usize,
-        component: usize,
-    ) -> Option<usize> {
-        let body = body.into().index();
-        if body >= self.bodies.len() || node >= self.bodies[body].mesh().num_nodes() {
-            return None;
-        }
-        self.dof_map.global_dof(body, node, component).ok()
-    }
-
-    /// The bodies.
-    pub fn bodies(&self) -> &[Body] {
-        &self.bodies
-    }
-
-    /// The degree-of-freedom map.
-    pub fn dof_map(&self) -> &DofMap {
-        &self.dof_map
-    }
-
-    /// The contact pairs and their geometry at the start of the last step.
-    pub fn contact(&self) -> &ContactSet {
-        &self.contact
-    }
-
-    /// What the last step produced (before the first step: every pair
-    /// open with its initial gap, no force).
-    pub fn last_step(&self) -> &StepOutcome {
-        &self.outcome
-    }
-
-    /// Energies of the current state and works since `t = 0`.
-    pub fn energies(&self) -> Energies {
-        self.energies
-    }
-
-    /// `kinetic + elastic` at `t = 0`.
-    pub fn initial_energy(&self) -> f64 {
-        self.initial_energy
-    }
-
-    /// Linear momentum `sum over nodes of (M V)` in x and y (all bodies),
-    /// over the free degrees of freedom: the momentum the scheme conserves.
-    /// With prescribed nodes it leaves out their rows of `M V`; the
-    /// momentum of each body as a whole, prescribed nodes included, is
-    /// [`Simulation::body_momentum`].
-    pub fn momentum(&self) -> [f64; 2] {
-        let mass_velocity = self.integrator.mass_velocity();
-        let mut p = [0.0, 0.0];
-        for (free, &mv) in mass_velocity.iter().enumerate() {
-            p[self.dof_map.global_of_free(free) % 2] += mv;
-        }
-        p
-    }
-
-    /// The index of `body`, if it is a body of the problem.
-    fn body_index(&self, body: BodyId) -> Option<usize> {
-        let index = body.index();
-        (index < self.bodies.len()).then_some(index)
-    }
-
-    /// The mass of `body`, `rho t area`, kg (the sum of its mass matrix's
-    /// entries in one direction; see [`results`](super::results)).
-    /// `None` if `body` is not a body of the problem (as for every per-body
-    /// accessor).
-    pub fn body_mass(&self, body: impl Into<BodyId>) -> Option<f64> {
-        let b = self.body_index(body.into())?;
-        Some(self.body_masses[b].total())
-    }
-
-    /// The linear momentum of `body`, `integral rho t v dA`, kg m/s:
-    /// `sum_b m_b v_b` with `m_b` the row sums of its mass matrix, exact
-    /// for the consistent and the lumped mass (see
-    /// [`results`](super::results)). Prescribed nodes count with their
-    /// velocity, so for a free body without loads it is conserved.
-    /// `None` if `body` is not a body of the problem (as for every per-body
-    /// accessor).
-    pub fn body_momentum(&self, body: impl Into<BodyId>) -> Option<[f64; 2]> {
-        let b = self.body_index(body.into())?;
-        let velocity = &self.velocity()[self.dof_map.body_dof_range(b)];
-        Some(self.body_masses[b].momentum(velocity))
-    }
-
-    /// The centre of mass of `body` in the current configuration (nodes at
-    /// `X + u`), m.
-    /// `None` if `body` is not a body of the problem (as for every per-body
-    /// accessor).
-    pub fn body_centre_of_mass(&self, body: impl Into<BodyId>) -> Option<[f64; 2]> {
-        let b = self.body_index(body.into())?;
-        let displacement = &self.displacement[self.dof_map.body_dof_range(b)];
-        Some(self.body_masses[b].centre_of_mass(self.bodies[b].mesh().nodes(), displacement))
-    }
-
-    /// The angular momentum of `body` about the origin, kg m^2/s
-    /// (counter-clockwise positive): `integral rho t (x × v) dA` in the
-    /// current configuration, `sum_ab M_ab (x_a × v_b)` over its mass
-    /// matrix (see [`results`](super::results)).
-    /// `None` if `body` is not a body of the problem (as for every per-body
-    /// accessor).
-    pub fn body_angular_momentum(&self, body: impl Into<BodyId>) -> Option<f64> {
-        self.body_angular_momentum_about(body, [0.0, 0.0])
-    }
-
-    /// The angular momentum of `body` about `point`, kg m^2/s:
-    /// `integral rho t ((x - point) × v) dA`; about the centre of mass
-    /// ([`Simulation::body_centre_of_mass`]) it is the spin `I omega` of a
-    /// rigid rotation.
-    /// `None` if `body` is not a body of the problem (as for every per-body
-    /// accessor).
-    pub fn body_angular_momentum_about(
-        &self,
-        body: impl Into<BodyId>,
-        point: [f64; 2],
-    ) -> Option<f64> {
-        let b = self.body_index(body.into())?;
-        let range = self.dof_map.body_dof_range(b);
-        Some(self.body_masses[b].angular_momentum(
-            self.bodies[b].mesh().nodes(),
-            &self.displacement[range.clone()],
-            &self.velocity()[range],
-            point,
-        ))
-    }
-
-    /// The energy balance's residual now, J ([`Energies::residual`]).
-    pub fn energy_residual(&self) -> f64 {
-        self.energies.residual()
-    }
-
-    /// The last LCP the simulation solved (see [`Integrator::last_lcp`]).
-    pub fn last_lcp(&self) -> Option<&crate::lcp::Lcp> {
-        self.integrator.last_lcp()
-    }
-
-    /// The integrator (its parameters and factor statistics).
-    pub fn integrator(&self) -> &Integrator {
-        &self.integrator
-    }
-
-    /// The LCP solver.
-    pub fn solver(&self) -> &dyn LcpSolver {
-        self.solver.as_ref()
     }
 }
 
