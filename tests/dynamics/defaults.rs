@@ -193,7 +193,10 @@ fn an_invalid_high_frequency_damping_is_refused_at_build() {
     for ratio in [-0.1, f64::NAN, f64::INFINITY] {
         let (builder, _) =
             incline_builder(Some(KimKwak::default().with_high_frequency_damping(ratio)));
-        let message = builder.build().err().expect("refused").to_string();
+        let message = match builder.build() {
+            Ok(_) => panic!("high_frequency_damping = {ratio} was accepted"),
+            Err(error) => error.to_string(),
+        };
         assert!(message.contains("high_frequency_damping"), "{message}");
     }
 }
