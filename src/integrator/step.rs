@@ -151,9 +151,14 @@ impl Integrator {
     /// `(2/dt^2) M + (2 gamma/dt) C + 2 beta K`, factored once as before;
     /// each step reports the damping forces' work
     /// ([`StepOutcome::damping_work`]). See `docs/theory.md`, section 3.
+    /// The settings' high-frequency damping
+    /// ([`KimKwak::with_high_frequency_damping`], on in
+    /// [`KimKwak::default`]) is added to `C` as `ratio dt K`, here as in
+    /// [`Integrator::new`].
     ///
     /// # Errors
-    /// As [`Integrator::new`], and
+    /// [`IntegratorError::InvalidSetting`] if that ratio is negative or
+    /// not finite; as [`Integrator::new`], and
     /// [`IntegratorError::RayleighDampingLength`] if `damping` is not for
     /// `matrices`' free degrees of freedom.
     pub fn new_with_damping(
