@@ -45,8 +45,8 @@ fn block_on_slope_nu(
     let block = builder.add_body(body);
     builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, mu)
-        .gravity([G * a.sin(), -G * a.cos()])
-        .time_step(1e-3)
+        .with_gravity([G * a.sin(), -G * a.cos()])
+        .with_time_step(1e-3)
 }
 
 fn weight(size: [f64; 2]) -> f64 {
@@ -291,7 +291,11 @@ fn an_unsupported_body_names_the_body_and_the_motion() {
     let mut builder = DynamicContactProblem::builder();
     builder.add_body(held);
     builder.add_body(floating);
-    let mut simulation = builder.gravity([0.0, -G]).time_step(1e-3).build().unwrap();
+    let mut simulation = builder
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-3)
+        .build()
+        .unwrap();
     let error = simulation.solve_static().unwrap_err();
     let Error::Static(error) = error else {
         panic!("{error}")
@@ -324,8 +328,8 @@ fn quasi_static_push_sticks_then_slides() {
     let block = builder.add_body(body);
     let simulation = builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.5)
-        .gravity([0.0, -G])
-        .time_step(1e-3)
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-3)
         .build()
         .unwrap();
     let mut steps = QuasiStatic::new(simulation).unwrap();
@@ -377,7 +381,11 @@ fn cantilever(gap: Option<f64>, tip_force: f64) -> (f64, f64) {
         let stop = Obstacle::floor(-D / 2.0 - gap).unwrap();
         builder = builder.rigid_obstacle(stop, beam, vec![tip], 0.0);
     }
-    let mut simulation = builder.gravity([0.0, -G]).time_step(1e-4).build().unwrap();
+    let mut simulation = builder
+        .with_gravity([0.0, -G])
+        .with_time_step(1e-4)
+        .build()
+        .unwrap();
     let solution = simulation.solve_static().unwrap();
     let deflection = -solution.body_displacement(0).unwrap()[2 * tip + 1];
     let force = solution
@@ -465,4 +473,46 @@ fn incline_mu_08_where_the_bonded_solution_is_admissible_every_pair_sticks() {
             "pair {j}"
         );
     }
+}
+
+/// A frictionless floor and gravity tilted by 10 degrees: the downhill
+/// part of the weight is a load that no pair can act on, the physics of
+/// `NotInEquilibrium` (decided before any LCP is formed, so none is
+/// attached), never the numerical `NumericalImbalance`.
+#[test]
+fn a_load_along_a_frictionless_floor_drives_a_rigid_motion() {
+    let size = [0.1, 0.05];
+    let mut simulation = block_on_slope(10.0, 0.0, size, [8, 4]).build().unwrap();
+    let before = simulation.displacement().to_vec();
+    let Error::Static(error) = simulation.solve_static().unwrap_err() else {
+        panic!()
+    };
+    let StaticError::NotInEquilibrium {
+        body,
+        motion,
+        unbalanced_force,
+        unbalanced_moment,
+        ..
+    } = &*error
+    else {
+        panic!("{error}")
+    };
+    assert_eq!(*body, 0);
+    assert_eq!(motion.dominant(), RigidMode::TranslationX);
+    // No contact force has a part along the floor: the whole downhill
+    // weight w sin(10 deg) is unbalanced.
+    let w = weight(size);
+    let expected = w * 10f64.to_radians().sin();
+    assert!(
+        (unbalanced_force[0] - expected).abs() < 1e-9 * w,
+        "{unbalanced_force:?} vs {expected}"
+    );
+    assert!(unbalanced_force[1].abs() < 1e-9 * w, "{unbalanced_force:?}");
+    assert!(
+        unbalanced_moment.abs() < 1e-9 * w * size[0],
+        "{unbalanced_moment}"
+    );
+    assert!(error.lcp().is_none());
+    assert!(error.to_string().contains("would move"), "{error}");
+    assert_eq!(simulation.displacement(), &before[..]);
 }

@@ -5,7 +5,7 @@
 //! from the LCP, not split as `a+ - a-`).
 
 use contact2d::prelude::*;
-use contact2d::problem::{QuasiStatic, StaticSolution};
+use contact2d::problem::{QuasiStatic, StaticError, StaticSolution};
 
 /// A steel block 0.2 x 0.1 m (plane strain) on a floor under gravity, no
 /// support.
@@ -22,8 +22,8 @@ fn block(nx: usize, mu: f64) -> Simulation {
     let id = builder.add_body(body);
     builder
         .rigid_obstacle(Obstacle::floor(0.0).unwrap(), id, bottom, mu)
-        .gravity([0.0, -9.81])
-        .time_step(1e-5)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-5)
         .build()
         .unwrap()
 }
@@ -157,8 +157,8 @@ fn a_second_solve_after_a_rigid_settling_still_balances_the_weight() {
     let plane = Obstacle::half_plane([width, 0.0], [f64::sin(tilt), f64::cos(tilt)]).unwrap();
     let mut simulation = builder
         .rigid_obstacle(plane, id, bottom, mu)
-        .gravity([0.0, -9.81])
-        .time_step(1e-4)
+        .with_gravity([0.0, -9.81])
+        .with_time_step(1e-4)
         .build()
         .unwrap();
     let weight = 1000.0 * width * height * 9.81;
@@ -202,8 +202,8 @@ fn block_on_tilted_plane(b: TiltedBlock) -> Simulation {
     let g = [9.81 * b.gravity_angle.sin(), -9.81 * b.gravity_angle.cos()];
     builder
         .rigid_obstacle(plane, id, bottom, b.mu)
-        .gravity(g)
-        .time_step(1e-4)
+        .with_gravity(g)
+        .with_time_step(1e-4)
         .build()
         .unwrap()
 }
@@ -291,4 +291,100 @@ fn a_second_solve_of_a_tall_block_on_a_tilted_plane_changes_nothing() {
         du <= 1e-12 * u,
         "displacement changed by {du:e} (|u| {u:e})"
     );
+}
+
+/// A rubber block on a sticking floor (mu = 0.8) pushed sideways by a
+/// traction that grows with the pseudo-time: the friction limit is passed
+/// after `t = 0.78`.
+fn pushed_block() -> Simulation {
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.1, 0.05], 8, 4).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let rubber = Isotropic {
+        youngs_modulus: 1e7,
+        poissons_ratio: 0.3,
+        density: 2000.0,
+    };
+    // Weight 0.981 N, friction limit 0.785 N, push 2000 t Pa on 0.05 x
+    // 0.01 m: 1 N at t = 1.
+    let body = Body::new(mesh, Material::plane_stress(rubber, 0.01).unwrap())
+        .with_load(Load::traction(Edge::Left, [2000.0, 0.0]).ramped(0.0, 1.0));
+    let mut builder = DynamicContactProblem::builder();
+    let block = builder.add_body(body);
+    builder
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.8)
+        .gravity([0.0, -9.81])
+        .time_step(1e-3)
+        .build()
+        .unwrap()
+}
+
+/// Every number of two static solutions, bit for bit.
+fn assert_identical(a: &StaticSolution, b: &StaticSolution) {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    assert_eq!(bits(&a.displacement), bits(&b.displacement));
+    for (x, y) in [
+        (&a.contact.normal_force, &b.contact.normal_force),
+        (&a.contact.tangential_force, &b.contact.tangential_force),
+        (&a.contact.gap, &b.contact.gap),
+        (&a.contact.slip, &b.contact.slip),
+    ] {
+        assert_eq!(bits(x), bits(y));
+    }
+    assert_eq!(a.contact.status, b.contact.status);
+    assert_eq!(
+        [
+            a.elastic_energy,
+            a.load_work,
+            a.friction_work,
+            a.lcp_residual
+        ]
+        .map(f64::to_bits),
+        [
+            b.elastic_energy,
+            b.load_work,
+            b.friction_work,
+            b.lcp_residual
+        ]
+        .map(f64::to_bits)
+    );
+    assert_eq!(
+        (a.lcp_dimension, a.lcp_pivots),
+        (b.lcp_dimension, b.lcp_pivots)
+    );
+}
+
+/// A failed increment leaves the quasi-static driver usable and as it was:
+/// the next increment is bit for bit the one a driver that never failed
+/// computes, after a good increment and on a fresh driver. (The solver's
+/// buffers were once taken out and put back around a solve, where one
+/// missed return path would have lost them; here the failures end on a
+/// ray, which writes no LCP solution. A failure after the LCP's solution
+/// was written, which must restore the warm start, is the unit test
+/// `a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was`.)
+#[test]
+fn a_failed_increment_leaves_the_solver_as_it_was() {
+    let expect_not_in_equilibrium = |result: Result<&StaticSolution, Error>| match result {
+        Err(Error::Static(e)) if matches!(*e, StaticError::NotInEquilibrium { .. }) => {}
+        other => panic!("{other:?}"),
+    };
+    // After a good increment.
+    let mut never_failed = QuasiStatic::new(pushed_block()).unwrap();
+    never_failed.step_to(0.0).unwrap();
+    let expected = never_failed.step_to(0.5).unwrap().clone();
+    let mut failed = QuasiStatic::new(pushed_block()).unwrap();
+    failed.step_to(0.0).unwrap();
+    expect_not_in_equilibrium(failed.step_to(1.0));
+    expect_not_in_equilibrium(failed.step_to(0.9));
+    let after_failure = failed.step_to(0.5).unwrap();
+    assert_identical(after_failure, &expected);
+    assert_eq!(
+        failed.simulation().displacement(),
+        never_failed.simulation().displacement()
+    );
+    // On a fresh driver: the first increment fails.
+    let mut fresh = QuasiStatic::new(pushed_block()).unwrap();
+    let expected = fresh.step_to(0.5).unwrap().clone();
+    let mut failed = QuasiStatic::new(pushed_block()).unwrap();
+    expect_not_in_equilibrium(failed.step_to(1.0));
+    assert_identical(failed.step_to(0.5).unwrap(), &expected);
 }
