@@ -94,8 +94,13 @@ impl ImpactLaws {
             displacement,
             dt: ctx.dt,
         };
+        // Without an impact (no pair closes), the pairs in persistent
+        // contact take no impulse unless the settings ask for the paper's
+        // procedure.
+        let no_impact = !ctx.params.persistent_contact_impulses()
+            && !active_set.any_closing(&inputs.first.status);
         let impulses = match self.law {
-            _ if self.massless => false,
+            _ if self.massless || no_impact => false,
             ImpactCorrection::Paper => self.paper.solve(contact, &inputs, outcome)?,
             ImpactCorrection::Complementarity => {
                 self.complementarity

@@ -73,6 +73,17 @@ pub enum IntegratorError {
         /// What is wrong, and what is likely meant.
         hint: &'static str,
     },
+    /// A setting of [`KimKwak`](super::KimKwak) that is out of its range,
+    /// found when the integrator is built.
+    #[error("the integrator setting {name} = {value:e} is invalid: {hint}")]
+    InvalidSetting {
+        /// The setting (its `with_` method's name without `with_`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The valid range, and what is likely meant.
+        hint: &'static str,
+    },
     /// A [`RayleighDamping`](super::RayleighDamping) that does not fit the
     /// structure: not one pair of coefficients per body
     /// ([`RayleighDamping::per_body`](super::RayleighDamping::per_body)),

@@ -177,6 +177,6 @@ pub(crate) use damping::check_coefficients as check_rayleigh_coefficients;
 pub use damping::RayleighDamping;
 pub use error::{IntegratorError, NonFiniteEntry, StepError};
 pub(crate) use formed_on_request::FormedOnRequest;
-pub use parameters::{Factorization, ImpactCorrection, KimKwak};
+pub use parameters::{Factorization, ImpactCorrection, KimKwak, DEFAULT_HIGH_FREQUENCY_DAMPING};
 pub(crate) use step::SavedIntegrator;
 pub use step::{Integrator, StepOutcome};

@@ -151,9 +151,14 @@ impl Integrator {
     /// `(2/dt^2) M + (2 gamma/dt) C + 2 beta K`, factored once as before;
     /// each step reports the damping forces' work
     /// ([`StepOutcome::damping_work`]). See `docs/theory.md`, section 3.
+    /// The settings' high-frequency damping
+    /// ([`KimKwak::with_high_frequency_damping`], on in
+    /// [`KimKwak::default`]) is added to `C` as `ratio dt K`, here as in
+    /// [`Integrator::new`].
     ///
     /// # Errors
-    /// As [`Integrator::new`], and
+    /// [`IntegratorError::InvalidSetting`] if that ratio is negative or
+    /// not finite; as [`Integrator::new`], and
     /// [`IntegratorError::RayleighDampingLength`] if `damping` is not for
     /// `matrices`' free degrees of freedom.
     pub fn new_with_damping(
@@ -179,6 +184,19 @@ impl Integrator {
             return Err(IntegratorError::InvalidTimeStep(dt));
         }
         let n = matrices.num_free();
+        // The scheme's own stiffness-proportional damping joins the
+        // bodies' Rayleigh damping: one C, one M*, one reported work.
+        let ratio = params.high_frequency_damping();
+        if !(ratio.is_finite() && ratio >= 0.0) {
+            return Err(IntegratorError::InvalidSetting {
+                name: "high_frequency_damping",
+                value: ratio,
+                hint: "the ratio must be finite and non-negative (0: none; the default is 0.1)",
+            });
+        }
+        let combined =
+            (ratio > 0.0).then(|| RayleighDamping::with_added_stiffness(damping, ratio * dt, n));
+        let damping = combined.as_ref().or(damping);
         for (what, found) in [
             ("initial displacement", displacement.len()),
             ("initial velocity", velocity.len()),
