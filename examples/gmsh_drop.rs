@@ -22,9 +22,11 @@
 //! rocks on its contact patch without bouncing off. Averaged over time the
 //! floor must carry the weight plus the pressure's resultant, `m g + p w t`
 //! (w = 0.1 m): over the last 0.1 s the mean contact force is within a few
-//! per cent of it (the undamped body keeps vibrating, so the average is not
+//! per cent of it (the body keeps vibrating a little, so the average is not
 //! exact). The energy balance, kinetic + elastic = initial + work of the
-//! loads + work of the contact forces + impulses, closes to round-off.
+//! loads + work of the contact forces + impulses + work of the default
+//! integrator's high-frequency damping ([`Energies::residual`]), closes to
+//! round-off.
 //!
 //! ## What it writes
 //!
@@ -92,14 +94,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         let total: f64 = s.last_step().contact.normal_force.iter().sum();
         force.push((s.time(), total));
         // Relative to the loads' work: the body starts at rest, with no energy.
+        // Every work term, the default integrator's damping included.
         let e = s.energies();
-        let residual = e.total()
-            - s.initial_energy()
-            - e.external_work
-            - e.contact_work
-            - e.impulse_energy_change
-            - e.prescribed_work;
-        worst = worst.max(residual.abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
+        worst = worst.max(e.residual().abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
     })?;
     let late: Vec<f64> = force
         .iter()

@@ -41,14 +41,9 @@ fn a_triangle_mesh_disk_dropped_on_a_floor_closes_its_energy_balance() {
         .run_until(0.04, |s| {
             let force: f64 = s.last_step().contact.normal_force.iter().sum();
             touched |= force > 0.0;
+            // Every work term, the default integrator's damping included.
             let e = s.energies();
-            let residual = e.total()
-                - s.initial_energy()
-                - e.external_work
-                - e.contact_work
-                - e.impulse_energy_change
-                - e.prescribed_work;
-            worst = worst.max(residual.abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
+            worst = worst.max(e.residual().abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
         })
         .unwrap();
     assert!(touched, "the disk never reached the floor");
