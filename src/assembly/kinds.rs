@@ -59,21 +59,47 @@ fn check_kind(kind: ElementKind, coords: &[[f64; 2]]) -> Result<(), AssemblyErro
     })
 }
 
+/// What an element's stiffness and mass take from its body's material,
+/// evaluated once per body.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ElementProperties {
+    /// The constitutive matrix `D`.
+    pub(crate) d: [[f64; 3]; 3],
+    pub(crate) thickness: f64,
+    pub(crate) density: f64,
+    /// Whether the Q4's volumetric part is integrated at the centroid.
+    pub(crate) selective: bool,
+}
+
+impl ElementProperties {
+    pub(crate) fn of(material: &Material) -> ElementProperties {
+        ElementProperties {
+            d: material.constitutive_matrix(),
+            thickness: material.thickness(),
+            density: material.density(),
+            selective: material.integrates_volume_selectively(),
+        }
+    }
+}
+
 /// Stiffness (`2n x 2n`, upper-left block of `k`) and scalar consistent
 /// mass (`n x n`, per direction) of a valid element with `n` nodes; entries
 /// outside those blocks are zero. Q4 by [`stiffness_and_mass`], bit for bit,
 /// or by [`selective_stiffness_and_mass`] if `selective`.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn kind_stiffness_and_mass(
     kind: ElementKind,
     coords: &[[f64; 2]],
-    d: &[[f64; 3]; 3],
-    thickness: f64,
-    density: f64,
-    selective: bool,
+    properties: &ElementProperties,
     k: &mut [[f64; MAX_DOFS]; MAX_DOFS],
     m: &mut [[f64; MAX_NODES]; MAX_NODES],
 ) {
+    let ElementProperties {
+        d,
+        thickness,
+        density,
+        selective,
+    } = properties;
+    let (thickness, density, selective) = (*thickness, *density, *selective);
     *k = [[0.0; MAX_DOFS]; MAX_DOFS];
     *m = [[0.0; MAX_NODES]; MAX_NODES];
     if kind == ElementKind::Quadrilateral4 {
@@ -206,10 +232,7 @@ fn matrices(
     kind_stiffness_and_mass(
         kind,
         coords,
-        &material.constitutive_matrix(),
-        material.thickness(),
-        material.density(),
-        material.integrates_volume_selectively(),
+        &ElementProperties::of(material),
         &mut k,
         &mut m,
     );

@@ -3,7 +3,7 @@
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 
 use super::blocks::PairedBlocks;
-use super::kinds::{kind_stiffness_and_mass, lumped_diagonal, MAX_DOFS};
+use super::kinds::{kind_stiffness_and_mass, lumped_diagonal, ElementProperties, MAX_DOFS};
 use super::redistributed::redistribute_scalar_mass;
 use super::{AssemblyError, DofMap};
 use crate::element::{check_element, ElementKind, GeometryDefect, MAX_NODES};
@@ -409,9 +409,7 @@ impl SystemMatrices {
         let mut offset = 0;
         let mut base = 0;
         for (body_index, body) in bodies.iter().enumerate() {
-            let d = body.material.constitutive_matrix();
-            let (t, rho) = (body.material.thickness(), body.material.density());
-            let selective = body.material.integrates_volume_selectively();
+            let properties = ElementProperties::of(body.material);
             let nodes = body.mesh.nodes();
             for conn in body.mesh.elements() {
                 let kind = conn.kind();
@@ -421,16 +419,7 @@ impl SystemMatrices {
                 for (c, &n) in coords.iter_mut().zip(conn) {
                     *c = nodes[n];
                 }
-                kind_stiffness_and_mass(
-                    kind,
-                    &coords[..count],
-                    &d,
-                    t,
-                    rho,
-                    selective,
-                    &mut k,
-                    &mut m,
-                );
+                kind_stiffness_and_mass(kind, &coords[..count], &properties, &mut k, &mut m);
                 if let Some(massless) = &self.massless {
                     // Q4 only: other kinds were refused above.
                     let corners = [coords[0], coords[1], coords[2], coords[3]];
