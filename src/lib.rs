@@ -1,7 +1,7 @@
 //! # contact2d
 //!
 //! Dynamic analysis of two-dimensional frictional contact between elastic
-//! bodies: bilinear finite elements in space, the Kim–Kwak quadratic-in-time
+//! bodies: finite elements in space, the Kim–Kwak quadratic-in-time
 //! integrator, and one linear complementarity problem (LCP) per time step
 //! that decides, for every contact pair, whether it is open, sticking or
 //! slipping (J. O. Kim and B. M. Kwak, *Computers & Structures*, 1996).
@@ -94,9 +94,14 @@
 //!   each other over many elements; rigid-obstacle and node-to-node pairs are
 //!   fixed when the problem is built, and node-to-node pairs keep their given
 //!   normal.
-//! - Linear elastic isotropic materials; bilinear quadrilateral (Q4)
-//!   elements; meshes from the structured and mapped generators, their
-//!   transforms, or Gmsh `.msh` files ([`Mesh::from_gmsh`](mesh::Mesh::from_gmsh)).
+//! - Linear elastic isotropic materials (nearly incompressible ones in
+//!   plane strain without locking: the Q4's volumetric part is integrated
+//!   selectively by default); linear and quadratic triangles and
+//!   quadrilaterals (T3, Q4, T6, Q8, Q9), mixed within one order; meshes from
+//!   the structured and mapped generators, their transforms, or Gmsh `.msh`
+//!   files of versions 2.2, 4.0 and 4.1 ([`Mesh::from_gmsh`](mesh::Mesh::from_gmsh)).
+//!   Surface contact takes linear edges only (quadratic meshes: obstacles
+//!   and node-to-node pairs).
 //! - Contact kinds: a node against a rigid obstacle (a half-plane or a
 //!   polyline, [`Obstacle`](contact::Obstacle)); node-to-node between bodies
 //!   with matching nodes; and surface contact between bodies with any meshes
@@ -118,8 +123,8 @@
 //!
 //! | module | job |
 //! |---|---|
-//! | [`element`] | the Q4 reference element: shape functions, Jacobian, Gauss rules, validity check |
-//! | [`mesh`] | nodes, bilinear quadrilaterals, generators, transforms, Gmsh import, node sets |
+//! | [`element`] | the element kinds (T3, Q4, T6, Q8, Q9): shape functions, Jacobian, quadrature, edges, validity check |
+//! | [`mesh`] | nodes, elements of any kind, generators, transforms, Gmsh import, node sets |
 //! | [`material`] | linear elastic isotropic material (plane stress / strain) |
 //! | [`assembly`] | element matrices and global sparse `K`, `M`, loads, DOF map |
 //! | [`contact`] | contact pairs, obstacles, the rows of `Dn`, `Dt`, the gaps, the frictional contact LCP |
