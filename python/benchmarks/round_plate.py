@@ -61,7 +61,7 @@ def main():
     options = parser.parse_args()
     load = os.getloadavg()[0]
     # Interleave the two sides so that a change of load hits both.
-    rust = json.with_load(open(options.rust_json)) if options.rust_json else rust_times(options.repeats)
+    rust = json.load(open(options.rust_json)) if options.rust_json else rust_times(options.repeats)
     python = python_times(options.repeats, callback=False)
     observed = python_times(options.repeats, callback=True)
     assert python["momentum_y"] == rust["momentum_y"], "not the same run"

@@ -3,7 +3,7 @@
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from os import PathLike
 from pathlib import Path
-from typing import Any, Literal, Optional, Union
+from typing import Any, List, Literal, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -62,6 +62,8 @@ class Mesh:
     def num_nodes(self) -> int: ...
     @property
     def num_elements(self) -> int: ...
+    @property
+    def element_kinds(self) -> List[str]: ...
     @property
     def structured_size(self) -> Optional[tuple[int, int]]: ...
     @property
@@ -173,18 +175,27 @@ FactorizationKind = Literal["auto", "sparse", "envelope"]
 class KimKwak:
     def __init__(self, beta: float, gamma: float, *, impact_correction: ImpactCorrection = "paper",
                  mass_matrix: MassMatrix = "consistent", factorization: FactorizationKind = "auto",
-                 warm_start: bool = True, pair_filter: bool = True) -> None: ...
+                 warm_start: bool = True, pair_filter: bool = True,
+                 high_frequency_damping: Optional[float] = None,
+                 persistent_contact_impulses: Optional[bool] = None) -> None: ...
     @staticmethod
     def trapezoidal(*, impact_correction: ImpactCorrection = "paper", mass_matrix: MassMatrix = "consistent",
                     factorization: FactorizationKind = "auto", warm_start: bool = True,
-                    pair_filter: bool = True) -> KimKwak: ...
+                    pair_filter: bool = True, high_frequency_damping: Optional[float] = None,
+                    persistent_contact_impulses: Optional[bool] = None) -> KimKwak: ...
     @staticmethod
     def numerically_damped(gamma: float, *, impact_correction: ImpactCorrection = "paper",
                            mass_matrix: MassMatrix = "consistent", factorization: FactorizationKind = "auto",
-                           warm_start: bool = True, pair_filter: bool = True) -> KimKwak: ...
+                           warm_start: bool = True, pair_filter: bool = True,
+                           high_frequency_damping: Optional[float] = None,
+                           persistent_contact_impulses: Optional[bool] = None) -> KimKwak: ...
+    @staticmethod
+    def default() -> KimKwak: ...
     def replace(self, *, impact_correction: Optional[ImpactCorrection] = None,
                 mass_matrix: Optional[MassMatrix] = None, factorization: Optional[FactorizationKind] = None,
-                warm_start: Optional[bool] = None, pair_filter: Optional[bool] = None) -> KimKwak: ...
+                warm_start: Optional[bool] = None, pair_filter: Optional[bool] = None,
+                high_frequency_damping: Optional[float] = None,
+                persistent_contact_impulses: Optional[bool] = None) -> KimKwak: ...
     @property
     def beta(self) -> float: ...
     @property
@@ -199,6 +210,10 @@ class KimKwak:
     def warm_start(self) -> bool: ...
     @property
     def pair_filter(self) -> bool: ...
+    @property
+    def high_frequency_damping(self) -> float: ...
+    @property
+    def persistent_contact_impulses(self) -> bool: ...
 
 class Lemke:
     def __init__(self, pivot_limit: Optional[int] = None, tolerance: Optional[float] = None,

@@ -167,6 +167,41 @@ pub fn rows<const K: usize>(
         .collect())
 }
 
+/// Elements as rows of node numbers: an `(m, k)` array, or a sequence of
+/// rows of different lengths (a mixed mesh), each of 3, 4, 6, 8 or 9 nodes.
+pub fn element_rows(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Vec<usize>>> {
+    let rows: Vec<Vec<usize>> = match naturals(value, what) {
+        Ok((shape, data)) => {
+            if shape.len() != 2 || shape[1] == 0 {
+                return Err(input_error(format!(
+                    "{what}: expected an array of shape (m, k) with k = 3, 4, 6, 8 or 9 nodes \
+                     per element (or a list of rows for a mixed mesh), got shape {shape:?}"
+                )));
+            }
+            data.chunks_exact(shape[1]).map(<[usize]>::to_vec).collect()
+        }
+        // A ragged list (a mixed mesh) does not convert to one array.
+        Err(error) => {
+            let Ok(iter) = value.try_iter() else {
+                return Err(error);
+            };
+            let mut rows = Vec::new();
+            for (e, row) in iter.enumerate() {
+                let row = row?;
+                let (shape, data) = naturals(&row, &format!("{what}: element {e}"))?;
+                if shape.len() != 1 {
+                    return Err(input_error(format!(
+                        "{what}: element {e} is not a row of node numbers (shape {shape:?})"
+                    )));
+                }
+                rows.push(data);
+            }
+            rows
+        }
+    };
+    Ok(rows)
+}
+
 fn check_range(data: &[usize], count: Option<usize>, what: &str) -> PyResult<()> {
     if let Some(count) = count {
         if let Some(position) = data.iter().position(|&i| i >= count) {

@@ -2,8 +2,9 @@
 
 use std::path::PathBuf;
 
-use contact2d::mesh::{Edge, Mesh};
-use numpy::{PyArray1, PyArray2};
+use contact2d::element::ElementKind;
+use contact2d::mesh::{Edge, Element, Mesh};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use crate::arrays;
@@ -21,13 +22,16 @@ pub fn edge(name: &str) -> PyResult<Edge> {
         })
 }
 
-/// A validated mesh of bilinear quadrilaterals (Q4): node coordinates,
-/// counter-clockwise elements, named node sets and edge sets.
+/// A validated mesh: node coordinates, counter-clockwise elements of any
+/// kind of one order (linear triangles T3 and quadrilaterals Q4, or
+/// quadratic T6, Q8, Q9), named node sets and edge sets.
 ///
 /// Mesh(nodes, elements, node_sets=None)
 ///
-/// ``nodes`` is an (n, 2) array of coordinates, ``elements`` an (m, 4)
-/// array of node numbers (from 0), counter-clockwise; ``node_sets`` an
+/// ``nodes`` is an (n, 2) array of coordinates, ``elements`` an (m, k)
+/// array of node numbers (from 0), counter-clockwise, in Gmsh's (and
+/// VTK's) node order, where k = 3 (T3), 4 (Q4), 6 (T6), 8 (Q8) or 9 (Q9);
+/// for a mixed mesh, a list of rows of those lengths. ``node_sets`` is an
 /// optional dict of name -> node numbers. The mesh is checked (finite
 /// coordinates, nodes in range, no inverted, collapsed or overlapping
 /// element, no unused node); a bad one raises ``contact2d.MeshError``.
@@ -48,8 +52,19 @@ impl PyMesh {
         node_sets: Option<&Bound<'_, pyo3::types::PyDict>>,
     ) -> PyResult<Self> {
         let nodes = arrays::points(nodes, "Mesh: nodes")?;
-        let elements = arrays::rows::<4>(elements, None, "Mesh: elements")?;
-        let mut mesh = Mesh::new(nodes, elements).or_raise()?;
+        let rows = arrays::element_rows(elements, "Mesh: elements")?;
+        let mut elements = Vec::with_capacity(rows.len());
+        for (e, row) in rows.iter().enumerate() {
+            let kind = kind_of(row.len()).ok_or_else(|| {
+                input_error(format!(
+                    "Mesh: elements: element {e} has {} nodes; an element has 3 (T3), 4 (Q4), 6 (T6), \
+                     8 (Q8) or 9 (Q9)",
+                    row.len()
+                ))
+            })?;
+            elements.push(Element::new(kind, row).or_raise()?);
+        }
+        let mut mesh = Mesh::from_elements(nodes, elements).or_raise()?;
         if let Some(sets) = node_sets {
             for (name, nodes) in sets.iter() {
                 let name: String = name
@@ -143,16 +158,46 @@ impl PyMesh {
         arrays::points_array(py, self.inner.nodes())
     }
 
-    /// The elements' node numbers, an (m, 4) int64 array (a copy), counter-clockwise.
+    /// The elements' node numbers, an (m, k) int64 array (a copy),
+    /// counter-clockwise in Gmsh's node order, k the nodes per element; in a
+    /// mixed mesh k is the largest count and shorter rows end in -1 (see
+    /// ``element_kinds``).
     #[getter]
     fn elements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
-        arrays::rows_array(py, self.inner.elements())
+        let elements = self.inner.elements();
+        let width = elements.iter().map(|e| e.nodes().len()).max().unwrap_or(4);
+        let flat: Vec<i64> = elements
+            .iter()
+            .flat_map(|e| {
+                let nodes = e.nodes();
+                (0..width).map(move |k| nodes.get(k).map_or(-1, |&n| n as i64))
+            })
+            .collect();
+        numpy::ndarray::Array2::from_shape_vec((elements.len(), width), flat)
+            .expect("width entries per row")
+            .into_pyarray(py)
     }
 
     /// The number of nodes.
     #[getter]
     fn num_nodes(&self) -> usize {
         self.inner.num_nodes()
+    }
+
+    /// The kind of every element: "T3", "Q4", "T6", "Q8" or "Q9".
+    #[getter]
+    fn element_kinds(&self) -> Vec<&'static str> {
+        self.inner
+            .elements()
+            .iter()
+            .map(|e| match e.kind() {
+                ElementKind::Triangle3 => "T3",
+                ElementKind::Quadrilateral4 => "Q4",
+                ElementKind::Triangle6 => "T6",
+                ElementKind::Quadrilateral8 => "Q8",
+                ElementKind::Quadrilateral9 => "Q9",
+            })
+            .collect()
     }
 
     /// The number of elements.
@@ -305,5 +350,17 @@ impl PyMesh {
                 None => String::new(),
             }
         )
+    }
+}
+
+/// The element kind with `nodes` nodes.
+fn kind_of(nodes: usize) -> Option<ElementKind> {
+    match nodes {
+        3 => Some(ElementKind::Triangle3),
+        4 => Some(ElementKind::Quadrilateral4),
+        6 => Some(ElementKind::Triangle6),
+        8 => Some(ElementKind::Quadrilateral8),
+        9 => Some(ElementKind::Quadrilateral9),
+        _ => None,
     }
 }

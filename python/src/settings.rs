@@ -67,8 +67,13 @@ fn factorization_name(value: Factorization) -> &'static str {
 /// The Kim–Kwak integrator and its settings.
 ///
 /// KimKwak(beta, gamma, *, impact_correction="paper", mass_matrix="consistent",
-///         factorization="auto", warm_start=True, pair_filter=True)
+///         factorization="auto", warm_start=True, pair_filter=True,
+///         high_frequency_damping=None, persistent_contact_impulses=None)
 ///
+/// ``KimKwak.default()`` is the problem's default (what ``Problem`` uses
+/// without an integrator): the trapezoidal rule with high-frequency
+/// damping ``C = 0.1 dt K``, the complementarity impact law and impulses
+/// only at impacts.
 /// ``KimKwak.trapezoidal()`` is beta = 1/4, gamma = 1/2 (no numerical
 /// damping); ``KimKwak.numerically_damped(gamma)`` takes beta = (gamma +
 /// 1/2)^2 / 4. ``impact_correction`` is the paper's impulses ("paper"),
@@ -87,22 +92,36 @@ fn with_options(
     factorization: &str,
     warm_start: bool,
     pair_filter: bool,
+    extra: Extra,
 ) -> PyResult<PyKimKwak> {
-    Ok(PyKimKwak {
-        inner: integrator
-            .with_impact_correction(self::impact_correction(impact_correction)?)
-            .with_mass_matrix(self::mass_matrix(mass_matrix)?)
-            .with_factorization(self::factorization(factorization)?)
-            .with_warm_start(warm_start)
-            .with_pair_filter(pair_filter),
-    })
+    let mut inner = integrator
+        .with_impact_correction(self::impact_correction(impact_correction)?)
+        .with_mass_matrix(self::mass_matrix(mass_matrix)?)
+        .with_factorization(self::factorization(factorization)?)
+        .with_warm_start(warm_start)
+        .with_pair_filter(pair_filter);
+    if let Some(ratio) = extra.high_frequency_damping {
+        inner = inner.with_high_frequency_damping(ratio);
+    }
+    if let Some(persistent) = extra.persistent_contact_impulses {
+        inner = inner.with_persistent_contact_impulses(persistent);
+    }
+    Ok(PyKimKwak { inner })
+}
+
+/// The settings beyond the paper's: `None` keeps the constructor's.
+#[derive(Clone, Copy, Default)]
+struct Extra {
+    high_frequency_damping: Option<f64>,
+    persistent_contact_impulses: Option<bool>,
 }
 
 #[pymethods]
 impl PyKimKwak {
     #[new]
     #[pyo3(signature = (beta, gamma, *, impact_correction = "paper", mass_matrix = "consistent",
-        factorization = "auto", warm_start = true, pair_filter = true))]
+        factorization = "auto", warm_start = true, pair_filter = true,
+        high_frequency_damping = None, persistent_contact_impulses = None))]
     fn new(
         beta: f64,
         gamma: f64,
@@ -111,6 +130,8 @@ impl PyKimKwak {
         factorization: &str,
         warm_start: bool,
         pair_filter: bool,
+        high_frequency_damping: Option<f64>,
+        persistent_contact_impulses: Option<bool>,
     ) -> PyResult<Self> {
         with_options(
             KimKwak::new(beta, gamma).or_raise()?,
@@ -119,19 +140,26 @@ impl PyKimKwak {
             factorization,
             warm_start,
             pair_filter,
+            Extra {
+                high_frequency_damping,
+                persistent_contact_impulses,
+            },
         )
     }
 
     /// KimKwak.trapezoidal(**options) -> KimKwak: beta = 1/4, gamma = 1/2.
     #[staticmethod]
     #[pyo3(signature = (*, impact_correction = "paper", mass_matrix = "consistent",
-        factorization = "auto", warm_start = true, pair_filter = true))]
+        factorization = "auto", warm_start = true, pair_filter = true,
+        high_frequency_damping = None, persistent_contact_impulses = None))]
     fn trapezoidal(
         impact_correction: &str,
         mass_matrix: &str,
         factorization: &str,
         warm_start: bool,
         pair_filter: bool,
+        high_frequency_damping: Option<f64>,
+        persistent_contact_impulses: Option<bool>,
     ) -> PyResult<Self> {
         with_options(
             KimKwak::trapezoidal(),
@@ -140,6 +168,10 @@ impl PyKimKwak {
             factorization,
             warm_start,
             pair_filter,
+            Extra {
+                high_frequency_damping,
+                persistent_contact_impulses,
+            },
         )
     }
 
@@ -148,7 +180,8 @@ impl PyKimKwak {
     /// Numerical damping gamma > 1/2 with beta = (gamma + 1/2)^2 / 4.
     #[staticmethod]
     #[pyo3(signature = (gamma, *, impact_correction = "paper", mass_matrix = "consistent",
-        factorization = "auto", warm_start = true, pair_filter = true))]
+        factorization = "auto", warm_start = true, pair_filter = true,
+        high_frequency_damping = None, persistent_contact_impulses = None))]
     fn numerically_damped(
         gamma: f64,
         impact_correction: &str,
@@ -156,6 +189,8 @@ impl PyKimKwak {
         factorization: &str,
         warm_start: bool,
         pair_filter: bool,
+        high_frequency_damping: Option<f64>,
+        persistent_contact_impulses: Option<bool>,
     ) -> PyResult<Self> {
         with_options(
             crate::checked::numerically_damped(gamma).or_raise()?,
@@ -164,12 +199,17 @@ impl PyKimKwak {
             factorization,
             warm_start,
             pair_filter,
+            Extra {
+                high_frequency_damping,
+                persistent_contact_impulses,
+            },
         )
     }
 
     /// replace(**options) -> KimKwak: a copy with some options changed.
     #[pyo3(signature = (*, impact_correction = None, mass_matrix = None,
-        factorization = None, warm_start = None, pair_filter = None))]
+        factorization = None, warm_start = None, pair_filter = None,
+        high_frequency_damping = None, persistent_contact_impulses = None))]
     fn replace(
         &self,
         impact_correction: Option<&str>,
@@ -177,6 +217,8 @@ impl PyKimKwak {
         factorization: Option<&str>,
         warm_start: Option<bool>,
         pair_filter: Option<bool>,
+        high_frequency_damping: Option<f64>,
+        persistent_contact_impulses: Option<bool>,
     ) -> PyResult<Self> {
         with_options(
             self.inner,
@@ -185,7 +227,36 @@ impl PyKimKwak {
             factorization.unwrap_or(self.factorization()),
             warm_start.unwrap_or(self.inner.warm_start()),
             pair_filter.unwrap_or(self.inner.pair_filter()),
+            Extra {
+                high_frequency_damping,
+                persistent_contact_impulses,
+            },
         )
+    }
+
+    /// KimKwak.default() -> KimKwak: the problem's default integrator, the
+    /// trapezoidal rule with high-frequency damping (0.1 dt K), the
+    /// complementarity impact law and impulses only at impacts, so that
+    /// bodies come to rest after impacts and no impulse adds energy.
+    #[staticmethod]
+    fn default() -> Self {
+        PyKimKwak {
+            inner: KimKwak::default(),
+        }
+    }
+
+    /// The ratio of the high-frequency damping ``C = ratio dt K`` (0 for
+    /// the paper's scheme).
+    #[getter]
+    fn high_frequency_damping(&self) -> f64 {
+        self.inner.high_frequency_damping()
+    }
+
+    /// Whether the impact correction runs at every step with pairs in
+    /// contact (the paper's) or only at impacts.
+    #[getter]
+    fn persistent_contact_impulses(&self) -> bool {
+        self.inner.persistent_contact_impulses()
     }
 
     /// beta.

@@ -108,11 +108,11 @@ def test_lcp_errors():
 
 
 def test_step_error():
-    problem = c2d.paper.oblique_plate(0.4).with_solver(c2d.Lemke(pivot_limit=1))
+    problem = c2d.paper.oblique_plate(0.4).solver(c2d.Lemke(pivot_limit=1))
     simulation = problem.build()
     error = expect(c2d.StepError, RuntimeError, simulation.step, "step 1")
     assert "pivot limit" in str(error)
-    problem = c2d.paper.oblique_plate(0.4).with_solver(c2d.Pgs(max_iterations=1))
+    problem = c2d.paper.oblique_plate(0.4).solver(c2d.Pgs(max_iterations=1))
     expect(c2d.StepError, RuntimeError, problem.build().step, "PGS")
 
 
@@ -153,7 +153,7 @@ def test_output_error(tmp_path):
 def test_input_errors_name_the_argument():
     bad = [
         (lambda: c2d.Mesh([[0, 0, 0]], [[0, 1, 2, 3]]), "nodes"),
-        (lambda: c2d.Mesh(SQUARE, [[0, 1, 2]]), "elements"),
+        (lambda: c2d.Mesh(SQUARE, [[0, 1, 2, 3, 0]]), "elements"),
         (lambda: c2d.Mesh(SQUARE, [[0.0, 1.5, 2.0, 3.0]]), "integers"),
         (lambda: c2d.Mesh(SQUARE, [[0, -1, 2, 3]]), "elements"),
         (lambda: c2d.Mesh([[0, 0], [1, 0], [1, np.inf], [0, 1]], [[0, 1, 2, 3]]), "finite"),
@@ -174,7 +174,7 @@ def test_input_errors_name_the_argument():
         (lambda: c2d.KimKwak.trapezoidal(mass_matrix="heavy"), "mass_matrix"),
         (lambda: c2d.Lemke(variant="fast"), "variant"),
         (lambda: c2d.Lemke(pivot_limit=-1), "pivot_limit"),
-        (lambda: c2d.paper.oblique_plate(0.4).with_solver("lemke"), "solver"),
+        (lambda: c2d.paper.oblique_plate(0.4).solver("lemke"), "solver"),
         (lambda: c2d.paper.oblique_plate(0.4).surface_contact(
             c2d.Surface.edge(0, "top"), c2d.Surface.edge(0, "top"), method="glue"), "method"),
         (lambda: c2d.paper.oblique_plate(0.4).rigid_obstacle(
@@ -213,9 +213,9 @@ def test_bad_problems_raise_errors_not_panics(steel):
     for case in cases:
         problem = c2d.Problem(time_step=case.get("time_step", 1e-4))
         if "gravity" in case:
-            problem.with_gravity(case["gravity"])
+            problem.gravity(case["gravity"])
         if "rayleigh" in case:
-            problem.with_rayleigh_damping(*case["rayleigh"])
+            problem.rayleigh_damping(*case["rayleigh"])
         loads = [c2d.Load.pressure("top", case.get("pressure", 1.0), ramp=case.get("ramp"))]
         body = problem.add_body(
             c2d.Body(mesh, steel, initial_velocity=case.get("velocity", (0.0, 0.0)), loads=loads)

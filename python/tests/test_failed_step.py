@@ -43,7 +43,7 @@ def test_a_failed_step_changes_nothing():
     # Catch, change (another solver) and continue: the changed problem,
     # built and run to the time of the failure, is where the failed one
     # stood, bit for bit; it goes on from there.
-    problem.with_solver(c2d.Lemke())
+    problem.solver(c2d.Lemke())
     recovered = problem.build()
     recovered.run_until(failing.time)
     assert_same(state(recovered), before)
