@@ -28,6 +28,7 @@ use std::error::Error;
 
 use common::model::Options;
 use common::plot::{line_chart, LineChart, LineStyle, Series};
+use contact2d::output::Progress;
 use contact2d::paper::{self, plate, rods};
 use contact2d::prelude::*;
 
@@ -91,8 +92,13 @@ fn rods_run(options: &Options, nu: f64, r: usize) -> Run<3> {
     let half = 0.5 * rods::bar_theory_stress() * area;
     let (mut curve, mut plateau_impulse) = (vec![(0.0, 0.0)], 0.0);
     let (mut first_release, mut half_unloaded) = (f64::NAN, f64::NAN);
-    // To 60 us: past the release, before the faces separate.
+    // To 60 us: past the release, before the faces separate. Long runs
+    // (R = 8 takes minutes) report their progress on stderr.
+    let mut progress = Progress::new(60e-6).with_interval(std::time::Duration::from_secs(5));
     simulation.run_until(60e-6, |s| {
+        if let Some(report) = progress.update(s) {
+            eprintln!("Example 1, R = {r}: {report}");
+        }
         let step = s.last_step();
         let (t, dt) = (s.time(), s.time_step());
         let force: f64 = step.contact.normal_force.iter().sum();
@@ -124,7 +130,11 @@ fn plate_run(options: &Options, r: usize) -> Run<2> {
     let area = plate::WIDTH * plate::THICKNESS;
     let (mut curve, mut impulse) = (vec![(0.0, 0.0)], 0.0);
     let t_end = plate::STEPS as f64 * plate::TIME_STEP;
+    let mut progress = Progress::new(t_end).with_interval(std::time::Duration::from_secs(5));
     simulation.run_until(t_end, |s| {
+        if let Some(report) = progress.update(s) {
+            eprintln!("Example 2, R = {r}: {report}");
+        }
         let step = s.last_step();
         let force: f64 = step.contact.normal_force.iter().sum();
         let phi: f64 = step.normal_impulse.iter().sum();
