@@ -12,8 +12,8 @@ for bit, and the wall times are compared.
 Writes DIR/friction_sweep.png (the rebound velocity and the plate's slant
 at t = 0.2 s against mu) and DIR/friction_sweep.csv.
 
-``--refinement R`` divides the elements and the time step by R (default 3:
-48 x 24 elements, 120 steps), so that a task is long enough for the
+``--refinement R`` divides the elements and the time step by R (default 6:
+96 x 48 elements, 240 steps), so that a task is long enough for the
 speed-up of the workers to show over Dask's own overhead per task.
 """
 
@@ -78,7 +78,7 @@ def figure(results, path, refinement):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="out/friction_sweep")
-    parser.add_argument("--refinement", type=int, default=3)
+    parser.add_argument("--refinement", type=int, default=6)
     parser.add_argument("--points", type=int, default=17)
     options = parser.parse_args()
     out = pathlib.Path(options.out)
