@@ -298,8 +298,12 @@ impl DynamicContactProblemBuilder {
         wave_transit_time(&self.bodies).map(|w| w.time)
     }
 
-    /// The LCP solver (default: [`Lemke::default`]); its settings are
-    /// checked at build.
+    /// The LCP solver of the contact LCPs (default: [`Lemke::default`]);
+    /// its settings are checked at build. The impulse LCP of
+    /// [`ImpactCorrection::Complementarity`](crate::integrator::ImpactCorrection::Complementarity)
+    /// is solved by a [`Lemke`] of its own whatever solver is given here
+    /// (it is small, and a solver of its own keeps this one's warm start
+    /// for the contact LCP).
     pub fn with_solver(mut self, solver: impl LcpSolver + 'static) -> Self {
         self.solver = Some(Box::new(solver));
         self
