@@ -122,6 +122,8 @@ impl PyKimKwak {
     #[pyo3(signature = (beta, gamma, *, impact_correction = "paper", mass_matrix = "consistent",
         factorization = "auto", warm_start = true, pair_filter = true,
         high_frequency_damping = None, persistent_contact_impulses = None))]
+    // One parameter per keyword of the Python signature.
+    #[allow(clippy::too_many_arguments)]
     fn new(
         beta: f64,
         gamma: f64,
@@ -182,6 +184,8 @@ impl PyKimKwak {
     #[pyo3(signature = (gamma, *, impact_correction = "paper", mass_matrix = "consistent",
         factorization = "auto", warm_start = true, pair_filter = true,
         high_frequency_damping = None, persistent_contact_impulses = None))]
+    // One parameter per keyword of the Python signature.
+    #[allow(clippy::too_many_arguments)]
     fn numerically_damped(
         gamma: f64,
         impact_correction: &str,
@@ -210,6 +214,8 @@ impl PyKimKwak {
     #[pyo3(signature = (*, impact_correction = None, mass_matrix = None,
         factorization = None, warm_start = None, pair_filter = None,
         high_frequency_damping = None, persistent_contact_impulses = None))]
+    // One parameter per keyword of the Python signature.
+    #[allow(clippy::too_many_arguments)]
     fn replace(
         &self,
         impact_correction: Option<&str>,
