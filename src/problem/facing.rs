@@ -45,9 +45,9 @@ pub(super) fn check_facing(
             continue;
         }
         let request = request_of_pair[first_pair];
-        let (slave, master) = match &requests[request] {
-            PairRequest::Surface { slave, master, .. } => (slave, master),
-            _ => unreachable!("surface pairs come from surface requests"),
+        // Surface pairs come from surface requests only.
+        let PairRequest::Surface { slave, master, .. } = &requests[request] else {
+            continue;
         };
         let h = bodies[pairing.slave_body]
             .mesh()
