@@ -47,25 +47,7 @@ pub(crate) fn stiffness_and_mass(
         for a in 0..4 {
             let (ax, ay) = (g[0][a] * f, g[1][a] * f);
             for b in a..4 {
-                let (bx, by) = (g[0][b], g[1][b]);
-                // D B_b, columns for u_bx and u_by
-                let c0 = [
-                    d[0][0] * bx + d[0][2] * by,
-                    d[1][0] * bx + d[1][2] * by,
-                    d[2][0] * bx + d[2][2] * by,
-                ];
-                let c1 = [
-                    d[0][1] * by + d[0][2] * bx,
-                    d[1][1] * by + d[1][2] * bx,
-                    d[2][1] * by + d[2][2] * bx,
-                ];
-                // B_a^T rows: (ax, 0, ay) and (0, ay, ax)
-                k[2 * a][2 * b] += ax * c0[0] + ay * c0[2];
-                k[2 * a][2 * b + 1] += ax * c1[0] + ay * c1[2];
-                k[2 * a + 1][2 * b + 1] += ay * c1[1] + ax * c1[2];
-                if b != a {
-                    k[2 * a + 1][2 * b] += ay * c0[1] + ax * c0[2];
-                }
+                add_node_pair_stiffness(k, d, a, b, [ax, ay], [g[0][b], g[1][b]]);
                 m[a][b] += fm * n[a] * n[b];
             }
         }
@@ -294,6 +276,42 @@ pub fn von_mises(stress: [f64; 3], material: &Material) -> f64 {
     };
     let (a, b, c) = (sxx - syy, syy - szz, szz - sxx);
     (0.5 * (a * a + b * b + c * c) + 3.0 * sxy * sxy).sqrt()
+}
+
+/// `B_a^T D B_b` of the node pair `a <= b` at one quadrature point, added
+/// into the upper triangle of `k` (the lower-left entry of the diagonal
+/// block `a == b` is its mirror, left out): `weighted_a` is node `a`'s
+/// shape-function gradient times the point's weight, `gradient_b` node
+/// `b`'s. Every element kind's stiffness is summed by this one kernel.
+#[inline]
+pub(crate) fn add_node_pair_stiffness<const N: usize>(
+    k: &mut [[f64; N]; N],
+    d: &[[f64; 3]; 3],
+    a: usize,
+    b: usize,
+    weighted_a: [f64; 2],
+    gradient_b: [f64; 2],
+) {
+    let [ax, ay] = weighted_a;
+    let [bx, by] = gradient_b;
+    // D B_b, columns for u_bx and u_by
+    let c0 = [
+        d[0][0] * bx + d[0][2] * by,
+        d[1][0] * bx + d[1][2] * by,
+        d[2][0] * bx + d[2][2] * by,
+    ];
+    let c1 = [
+        d[0][1] * by + d[0][2] * bx,
+        d[1][1] * by + d[1][2] * bx,
+        d[2][1] * by + d[2][2] * bx,
+    ];
+    // B_a^T rows: (ax, 0, ay) and (0, ay, ax)
+    k[2 * a][2 * b] += ax * c0[0] + ay * c0[2];
+    k[2 * a][2 * b + 1] += ax * c1[0] + ay * c1[2];
+    k[2 * a + 1][2 * b + 1] += ay * c1[1] + ax * c1[2];
+    if b != a {
+        k[2 * a + 1][2 * b] += ay * c0[1] + ax * c0[2];
+    }
 }
 
 #[cfg(test)]

@@ -24,7 +24,7 @@
 //! positive for every node because every diagonal entry is.
 
 use super::element::{
-    check, element_consistent_mass, element_lumped_mass, element_stress,
+    add_node_pair_stiffness, check, element_consistent_mass, element_lumped_mass, element_stress,
     selective_stiffness_and_mass, stiffness_and_mass,
 };
 use super::AssemblyError;
@@ -128,24 +128,7 @@ pub(crate) fn kind_stiffness_and_mass(
         for a in 0..n {
             let (ax, ay) = (g[0][a] * f, g[1][a] * f);
             for b in a..n {
-                let (bx, by) = (g[0][b], g[1][b]);
-                // D B_b, columns for u_bx and u_by
-                let c0 = [
-                    d[0][0] * bx + d[0][2] * by,
-                    d[1][0] * bx + d[1][2] * by,
-                    d[2][0] * bx + d[2][2] * by,
-                ];
-                let c1 = [
-                    d[0][1] * by + d[0][2] * bx,
-                    d[1][1] * by + d[1][2] * bx,
-                    d[2][1] * by + d[2][2] * bx,
-                ];
-                k[2 * a][2 * b] += ax * c0[0] + ay * c0[2];
-                k[2 * a][2 * b + 1] += ax * c1[0] + ay * c1[2];
-                k[2 * a + 1][2 * b + 1] += ay * c1[1] + ax * c1[2];
-                if b != a {
-                    k[2 * a + 1][2 * b] += ay * c0[1] + ax * c0[2];
-                }
+                add_node_pair_stiffness(k, d, a, b, [ax, ay], [g[0][b], g[1][b]]);
                 m[a][b] += fm * shape[a] * shape[b];
             }
         }
