@@ -526,25 +526,10 @@ fn scales_that_overflow_say_what_is_likely_wrong() {
 /// and nothing changes (they used to panic on an index out of bounds).
 #[test]
 fn the_bare_integrator_refuses_loads_and_states_of_the_wrong_length() {
-    use contact2d::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
     use contact2d::contact::ContactSet;
     use contact2d::integrator::{Integrator, KimKwak};
     use contact2d::lcp::Lemke;
-    use contact2d::material::{Isotropic, Material};
-    use contact2d::mesh::Mesh;
-    let mesh = Mesh::rectangle([0.0, 0.0], [1.0, 0.5], 2, 1).unwrap();
-    let material = Material::plane_stress(
-        Isotropic {
-            youngs_modulus: 1e6,
-            poissons_ratio: 0.25,
-            density: 1000.0,
-        },
-        0.01,
-    )
-    .unwrap();
-    let dofs = DofMap::new(&[mesh.num_nodes()]);
-    let body = BodyRef::new(&mesh, &material);
-    let matrices = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
+    let (mesh, dofs, matrices) = bare_plate(0.0);
     let n = dofs.num_free();
     let nodes = mesh.num_nodes();
     let contact = ContactSet::new(
@@ -649,25 +634,10 @@ fn a_time_that_overflows_is_an_error_and_the_last_good_time_stays() {
 /// clone of it. Regression: the docs said it panics; nothing checked it.
 #[test]
 fn the_bare_integrator_refuses_another_contact_set() {
-    use contact2d::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
     use contact2d::contact::{BodyNode, ContactPair, ContactSet, Counterpart, NodeDofs};
     use contact2d::integrator::{Integrator, KimKwak};
     use contact2d::lcp::Lemke;
-    use contact2d::material::{Isotropic, Material};
-    use contact2d::mesh::Mesh;
-    let mesh = Mesh::rectangle([0.0, 0.001], [1.0, 0.5], 2, 1).unwrap();
-    let material = Material::plane_stress(
-        Isotropic {
-            youngs_modulus: 1e6,
-            poissons_ratio: 0.25,
-            density: 1000.0,
-        },
-        0.01,
-    )
-    .unwrap();
-    let dofs = DofMap::new(&[mesh.num_nodes()]);
-    let body = BodyRef::new(&mesh, &material);
-    let matrices = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
+    let (mesh, dofs, matrices) = bare_plate(0.001);
     let n = dofs.num_free();
     let nodes = mesh.num_nodes();
     let coordinates = mesh.nodes().to_vec();
@@ -732,4 +702,33 @@ fn the_bare_integrator_refuses_another_contact_set() {
         .step(&own.clone(), &loads, &loads, &mut solver, &mut outcome)
         .unwrap();
     assert_eq!(integ.step_count(), 2);
+}
+
+/// The bare integrator tests' structure: a 1 x 0.5 plate of 2 x 1 Q4
+/// elements, its bottom at `y0`, soft and light (E = 1 MPa, nu = 0.25,
+/// rho = 1000, 1 cm thick), nothing prescribed; its DOF map and matrices.
+fn bare_plate(
+    y0: f64,
+) -> (
+    contact2d::mesh::Mesh,
+    contact2d::assembly::DofMap,
+    contact2d::assembly::SystemMatrices,
+) {
+    use contact2d::assembly::{BodyRef, DofMap, MassMatrix, SystemMatrices};
+    use contact2d::material::{Isotropic, Material};
+    use contact2d::mesh::Mesh;
+    let mesh = Mesh::rectangle([0.0, y0], [1.0, 0.5], 2, 1).unwrap();
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: 1e6,
+            poissons_ratio: 0.25,
+            density: 1000.0,
+        },
+        0.01,
+    )
+    .unwrap();
+    let dofs = DofMap::new(&[mesh.num_nodes()]);
+    let body = BodyRef::new(&mesh, &material);
+    let matrices = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
+    (mesh, dofs, matrices)
 }
