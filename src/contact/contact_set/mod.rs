@@ -468,6 +468,10 @@ impl ContactSet {
     /// node-to-segment's by design (the mortar condition holds on average
     /// over each slave node's support, not at the node; see
     /// `docs/theory.md`, section 8).
+    ///
+    /// # Panics
+    /// If `displacement` is shorter than the global DOFs of the surface's
+    /// nodes, as [`update`](Self::update) does.
     pub fn geometric_gap(&self, pair: usize, displacement: &[f64]) -> Option<f64> {
         let Counterpart::Surface { surface } = self.pairs.get(pair)?.counterpart else {
             return None;
