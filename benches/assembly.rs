@@ -54,16 +54,16 @@ fn mesh(n: usize) -> Mesh {
 }
 
 fn label(mesh: &Mesh) -> String {
-    format!("{}_dofs", 2 * mesh.num_nodes())
+    format!("{}_dofs", 2 * mesh.node_count())
 }
 
 fn triplet_assembly(
     mesh: &Mesh,
     mat: &Material,
 ) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
-    let n = 2 * mesh.num_nodes();
-    let mut k = Vec::with_capacity(64 * mesh.num_elements());
-    let mut m = Vec::with_capacity(64 * mesh.num_elements());
+    let n = 2 * mesh.node_count();
+    let mut k = Vec::with_capacity(64 * mesh.element_count());
+    let mut m = Vec::with_capacity(64 * mesh.element_count());
     for conn in mesh.elements() {
         let coords: [[f64; 2]; 4] = std::array::from_fn(|a| mesh.nodes()[conn[a]]);
         let ke = element_stiffness(&coords, mat).unwrap();
@@ -93,8 +93,8 @@ struct ArgsortAssembly {
 
 impl ArgsortAssembly {
     fn new(mesh: &Mesh) -> ArgsortAssembly {
-        let n = 2 * mesh.num_nodes();
-        let mut idx = Vec::with_capacity(64 * mesh.num_elements());
+        let n = 2 * mesh.node_count();
+        let mut idx = Vec::with_capacity(64 * mesh.element_count());
         for conn in mesh.elements() {
             for p in 0..8 {
                 for q in 0..8 {
@@ -158,7 +158,7 @@ fn benches(c: &mut Criterion) {
     for n in SIZES {
         let mesh = mesh(n);
         let id = label(&mesh);
-        let dofs = DofMap::new(&[mesh.num_nodes()]);
+        let dofs = DofMap::new(&[mesh.node_count()]);
         let bodies = [BodyRef::new(&mesh, &mat)];
 
         group.bench_with_input(BenchmarkId::new("assemble", &id), &bodies, |b, bodies| {
@@ -226,7 +226,7 @@ fn benches(c: &mut Criterion) {
         .unwrap();
         let llt = LltRef::new(&sym, &l_values);
         let mut solve_mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let mut rhs = faer::Mat::<f64>::from_fn(sys.num_free(), 1, |i, _| (i as f64).sin());
+        let mut rhs = faer::Mat::<f64>::from_fn(sys.free_dof_count(), 1, |i, _| (i as f64).sin());
         group.bench_function(BenchmarkId::new("solve", &id), |b| {
             b.iter(|| {
                 llt.solve_in_place_with_conj(
@@ -237,7 +237,9 @@ fn benches(c: &mut Criterion) {
                 );
             })
         });
-        let x: Vec<f64> = (0..sys.num_free()).map(|i| (i as f64).cos()).collect();
+        let x: Vec<f64> = (0..sys.free_dof_count())
+            .map(|i| (i as f64).cos())
+            .collect();
         let mut y = vec![0.0; x.len()];
         group.bench_function(BenchmarkId::new("stiffness_times", &id), |b| {
             b.iter(|| sys.stiffness_times(black_box(&x), &mut y))

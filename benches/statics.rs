@@ -54,7 +54,7 @@ fn bench(c: &mut Criterion) {
     for nx in sizes() {
         for (name, contact) in [("solve", true), ("factor_only", false)] {
             let mut simulation = block(nx, contact);
-            let dofs = simulation.dof_map().num_dofs();
+            let dofs = simulation.dof_map().dof_count();
             // Every timed solve starts from the undeformed state (a solve
             // moves the simulation to the equilibrium, and a second solve
             // from there is a different, cheaper problem): the checkpoint

@@ -300,7 +300,7 @@ pub fn solve_with_friction(
     let elements = simulation
         .bodies()
         .iter()
-        .map(|b| b.mesh().num_elements())
+        .map(|b| b.mesh().element_count())
         .sum();
     Ok(HertzResult {
         n,

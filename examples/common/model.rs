@@ -229,7 +229,7 @@ pub fn element_outlines(mesh: &Mesh, displacement: &[f64], scale: f64) -> Vec<[[
 
 /// Von Mises stress at the centre of every element of a body.
 pub fn von_mises_field(mesh: &Mesh, material: &Material, displacement: &[f64]) -> Vec<f64> {
-    (0..mesh.num_elements())
+    (0..mesh.element_count())
         .map(|e| {
             let coords = mesh.element_coordinates(e).expect("element exists");
             let element = mesh.elements()[e];

@@ -287,7 +287,7 @@ impl PyBody {
         prescribed: Vec<(i64, i64, f64)>,
         rayleigh_damping: Option<(f64, f64)>,
     ) -> PyResult<Self> {
-        let nodes = mesh.inner.num_nodes();
+        let nodes = mesh.inner.node_count();
         let mut body = Body::new(mesh.inner.clone(), material.inner);
         if let Some(g) = gravity {
             body = body.with_gravity(arrays::pair(g, "Body: gravity")?);
@@ -367,8 +367,8 @@ impl PyBody {
     fn __repr__(&self) -> String {
         format!(
             "Body({} nodes, {} elements, {} loads, {} motions)",
-            self.inner.mesh().num_nodes(),
-            self.inner.mesh().num_elements(),
+            self.inner.mesh().node_count(),
+            self.inner.mesh().element_count(),
             self.inner.loads().len(),
             self.inner.motions().len()
         )

@@ -71,7 +71,7 @@ impl PyMesh {
                     .extract()
                     .map_err(|_| input_error("Mesh: node set names must be strings"))?;
                 let what = format!("Mesh: node set {name:?}");
-                let nodes = arrays::indices(&nodes, Some(mesh.num_nodes()), &what)?;
+                let nodes = arrays::indices(&nodes, Some(mesh.node_count()), &what)?;
                 mesh.add_node_set(&name, nodes).or_raise()?;
             }
         }
@@ -180,8 +180,8 @@ impl PyMesh {
 
     /// The number of nodes.
     #[getter]
-    fn num_nodes(&self) -> usize {
-        self.inner.num_nodes()
+    fn node_count(&self) -> usize {
+        self.inner.node_count()
     }
 
     /// The kind of every element: "T3", "Q4", "T6", "Q8" or "Q9".
@@ -202,8 +202,8 @@ impl PyMesh {
 
     /// The number of elements.
     #[getter]
-    fn num_elements(&self) -> usize {
-        self.inner.num_elements()
+    fn element_count(&self) -> usize {
+        self.inner.element_count()
     }
 
     /// (nx, ny) for a structured mesh, else None.
@@ -272,7 +272,7 @@ impl PyMesh {
     /// A copy of the mesh with one more named node set.
     fn with_node_set(&self, name: &str, nodes: &Bound<'_, PyAny>) -> PyResult<Self> {
         let what = format!("with_node_set: {name:?}");
-        let nodes = arrays::indices(nodes, Some(self.inner.num_nodes()), &what)?;
+        let nodes = arrays::indices(nodes, Some(self.inner.node_count()), &what)?;
         let mut mesh = self.inner.clone();
         mesh.add_node_set(name, nodes).or_raise()?;
         Ok(PyMesh { inner: mesh })
@@ -343,8 +343,8 @@ impl PyMesh {
     fn __repr__(&self) -> String {
         format!(
             "Mesh({} nodes, {} elements{})",
-            self.inner.num_nodes(),
-            self.inner.num_elements(),
+            self.inner.node_count(),
+            self.inner.element_count(),
             match self.inner.structured_size() {
                 Some((nx, ny)) => format!(", structured {nx} x {ny}"),
                 None => String::new(),

@@ -148,7 +148,7 @@ impl PyProblem {
     }
 
     fn nodes_of(&self, body: usize) -> Option<usize> {
-        self.bodies.get(body).map(|b| b.mesh().num_nodes())
+        self.bodies.get(body).map(|b| b.mesh().node_count())
     }
 }
 
@@ -360,7 +360,7 @@ impl PyProblem {
 
     /// The number of bodies added.
     #[getter]
-    fn num_bodies(&self) -> usize {
+    fn body_count(&self) -> usize {
         self.bodies.len()
     }
 

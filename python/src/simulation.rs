@@ -212,13 +212,13 @@ impl PySimulation {
 
     /// The number of bodies.
     #[getter]
-    fn num_bodies(&self) -> usize {
+    fn body_count(&self) -> usize {
         self.lock().bodies().len()
     }
 
     /// The number of contact pairs.
     #[getter]
-    fn num_pairs(&self) -> usize {
+    fn pair_count(&self) -> usize {
         self.lock().last_step().contact.normal_force.len()
     }
 

@@ -18,8 +18,8 @@ def state(simulation):
     return {
         "time": simulation.time,
         "step_count": simulation.step_count,
-        "displacement": [simulation.displacement(b) for b in range(simulation.num_bodies)],
-        "velocity": [simulation.velocity(b) for b in range(simulation.num_bodies)],
+        "displacement": [simulation.displacement(b) for b in range(simulation.body_count)],
+        "velocity": [simulation.velocity(b) for b in range(simulation.body_count)],
         "energies": simulation.energies(),
         "report": report,
     }

@@ -29,7 +29,7 @@ def test_a_mesh_from_numpy_arrays_round_trips():
 
 def test_rectangle_edges_and_transforms():
     mesh = c2d.Mesh.rectangle((0.0, 0.0), (0.08, 0.04), 16, 8)
-    assert (mesh.num_nodes, mesh.num_elements) == (153, 128)
+    assert (mesh.node_count, mesh.element_count) == (153, 128)
     assert mesh.structured_size == (16, 8)
     assert list(mesh.edge_nodes("bottom")) == list(range(17))
     assert list(mesh.edge_nodes("left")) == [17 * j for j in range(9)]
@@ -66,7 +66,7 @@ def test_structured_from_a_function():
 
 def test_a_gmsh_mesh():
     mesh = c2d.Mesh.from_gmsh(HALF_DISK)
-    assert mesh.num_nodes > 0 and mesh.num_elements > 0
+    assert mesh.node_count > 0 and mesh.element_count > 0
     assert mesh.node_set_names  # the physical groups
     same = c2d.Mesh.from_gmsh_bytes(HALF_DISK.read_bytes())
     assert np.array_equal(same.nodes, mesh.nodes)
@@ -105,5 +105,5 @@ def test_meshio_reads_the_same_gmsh_mesh():
     quads = np.vstack([block.data for block in data.cells if block.type == "quad"])
     used = np.unique(quads)
     mesh = c2d.Mesh.from_gmsh(HALF_DISK)
-    assert len(quads) == mesh.num_elements
-    assert len(used) == mesh.num_nodes
+    assert len(quads) == mesh.element_count
+    assert len(used) == mesh.node_count

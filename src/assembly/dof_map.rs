@@ -30,7 +30,7 @@ struct Numbering {
 /// # Free numbering
 ///
 /// Some DOFs have a prescribed displacement `u_p` (zero for a clamp, or any
-/// constant value). The remaining *free* DOFs are numbered `0..num_free()`
+/// constant value). The remaining *free* DOFs are numbered `0..free_dof_count()`
 /// in increasing global order, and all global matrices act on free DOFs
 /// only: partitioning `U = (u_f, u_p)`,
 ///
@@ -51,10 +51,10 @@ struct Numbering {
 /// use contact2d::assembly::DofMap;
 /// # fn main() -> Result<(), contact2d::assembly::AssemblyError> {
 /// let mut dofs = DofMap::new(&[4, 3]);       // two bodies, 4 and 3 nodes
-/// assert_eq!(dofs.num_dofs(), 14);
+/// assert_eq!(dofs.dof_count(), 14);
 /// assert_eq!(dofs.global_dof(1, 0, 1)?, 9);   // body 1, node 0, y
 /// dofs.prescribe(1, 0, 1, 0.5)?;
-/// assert_eq!((dofs.num_free(), dofs.free_index(9), dofs.free_index(10)), (13, None, Some(9)));
+/// assert_eq!((dofs.free_dof_count(), dofs.free_index(9), dofs.free_index(10)), (13, None, Some(9)));
 /// let mut all = vec![0.0; 14];
 /// dofs.scatter(&[1.0; 13], &mut all);
 /// assert_eq!((all[8], all[9], all[10]), (1.0, 0.5, 1.0));
@@ -62,11 +62,11 @@ struct Numbering {
 /// ```
 #[derive(Clone, Debug)]
 pub struct DofMap {
-    /// Node offsets of the bodies, `num_bodies + 1` entries.
+    /// Node offsets of the bodies, `body_count + 1` entries.
     offsets: Vec<usize>,
     /// Prescribed value of each global DOF.
     values: Vec<Option<f64>>,
-    num_prescribed: usize,
+    prescribed_count: usize,
     numbering: OnceLock<Numbering>,
 }
 
@@ -83,7 +83,7 @@ impl DofMap {
         DofMap {
             offsets,
             values: vec![None; 2 * total],
-            num_prescribed: 0,
+            prescribed_count: 0,
             numbering: OnceLock::new(),
         }
     }
@@ -92,8 +92,8 @@ impl DofMap {
         self.numbering.get_or_init(|| {
             let n = self.values.len();
             let mut free_of_global = vec![PRESCRIBED; n];
-            let mut global_of_free = Vec::with_capacity(n - self.num_prescribed);
-            let mut prescribed = Vec::with_capacity(self.num_prescribed);
+            let mut global_of_free = Vec::with_capacity(n - self.prescribed_count);
+            let mut prescribed = Vec::with_capacity(self.prescribed_count);
             for (g, v) in self.values.iter().enumerate() {
                 match v {
                     Some(value) => prescribed.push((g, *value)),
@@ -138,19 +138,19 @@ impl DofMap {
             });
         }
         if self.values[g].replace(value).is_none() {
-            self.num_prescribed += 1;
+            self.prescribed_count += 1;
         }
         self.numbering = OnceLock::new();
         Ok(())
     }
 
     /// Number of bodies.
-    pub fn num_bodies(&self) -> usize {
+    pub fn body_count(&self) -> usize {
         self.offsets.len() - 1
     }
 
     /// Number of nodes of body `body` (0 for a body that does not exist).
-    pub fn num_nodes(&self, body: usize) -> usize {
+    pub fn node_count(&self, body: usize) -> usize {
         match (self.offsets.get(body), self.offsets.get(body + 1)) {
             (Some(a), Some(b)) => b - a,
             _ => 0,
@@ -158,13 +158,13 @@ impl DofMap {
     }
 
     /// Number of DOFs of all bodies, free and prescribed.
-    pub fn num_dofs(&self) -> usize {
+    pub fn dof_count(&self) -> usize {
         self.values.len()
     }
 
     /// Number of free DOFs.
-    pub fn num_free(&self) -> usize {
-        self.values.len() - self.num_prescribed
+    pub fn free_dof_count(&self) -> usize {
+        self.values.len() - self.prescribed_count
     }
 
     /// The global DOF `2 (offset_body + node) + component`.
@@ -178,16 +178,16 @@ impl DofMap {
         node: usize,
         component: usize,
     ) -> Result<usize, AssemblyError> {
-        let num_bodies = self.num_bodies();
-        if body >= num_bodies {
-            return Err(AssemblyError::UnknownBody { body, num_bodies });
+        let body_count = self.body_count();
+        if body >= body_count {
+            return Err(AssemblyError::UnknownBody { body, body_count });
         }
-        let num_nodes = self.num_nodes(body);
-        if node >= num_nodes {
+        let node_count = self.node_count(body);
+        if node >= node_count {
             return Err(AssemblyError::UnknownNode {
                 body,
                 node,
-                num_nodes,
+                node_count,
             });
         }
         if component > 1 {
@@ -217,7 +217,7 @@ impl DofMap {
     /// The global DOF of free index `free`.
     ///
     /// # Panics
-    /// If `free >= self.num_free()`.
+    /// If `free >= self.free_dof_count()`.
     pub fn global_of_free(&self, free: usize) -> usize {
         self.numbering().global_of_free[free]
     }
@@ -235,14 +235,14 @@ impl DofMap {
     fn check_lengths(&self, free: usize, all: usize) {
         assert_eq!(
             free,
-            self.num_free(),
+            self.free_dof_count(),
             "free-DOF vector has the wrong length"
         );
-        assert_eq!(all, self.num_dofs(), "all-DOF vector has the wrong length");
+        assert_eq!(all, self.dof_count(), "all-DOF vector has the wrong length");
     }
 
-    /// Fill `all_values` (length `num_dofs()`) from `free_values` (length
-    /// `num_free()`), prescribed entries receiving their prescribed values:
+    /// Fill `all_values` (length `dof_count()`) from `free_values` (length
+    /// `free_dof_count()`), prescribed entries receiving their prescribed values:
     /// use it for displacements.
     ///
     /// # Panics
@@ -274,8 +274,8 @@ impl DofMap {
         }
     }
 
-    /// Extract the free entries of `all_values` (length `num_dofs()`) into
-    /// `free_values` (length `num_free()`).
+    /// Extract the free entries of `all_values` (length `dof_count()`) into
+    /// `free_values` (length `free_dof_count()`).
     ///
     /// # Panics
     /// If a length is wrong.
@@ -294,16 +294,16 @@ mod tests {
     #[test]
     fn numbering_round_trip() {
         let mut d = DofMap::new(&[3, 2]);
-        assert_eq!(d.num_bodies(), 2);
+        assert_eq!(d.body_count(), 2);
         assert_eq!(d.body_dof_range(1), 6..10);
         assert_eq!(d.body_dof_range(2), 0..0);
         d.prescribe(0, 1, 0, 0.0).unwrap();
         d.prescribe(1, 1, 1, -2.0).unwrap();
         d.prescribe(1, 1, 1, 3.0).unwrap(); // replaces
-        assert_eq!(d.num_free(), 8);
+        assert_eq!(d.free_dof_count(), 8);
         assert_eq!(d.prescribed().collect::<Vec<_>>(), vec![(2, 0.0), (9, 3.0)]);
         assert_eq!(d.prescribed_value(9), Some(3.0));
-        for f in 0..d.num_free() {
+        for f in 0..d.free_dof_count() {
             assert_eq!(d.free_index(d.global_of_free(f)), Some(f));
         }
         assert_eq!(d.free_index(2), None);
@@ -326,7 +326,7 @@ mod tests {
             d.prescribe(1, 0, 0, 0.0),
             Err(AssemblyError::UnknownBody {
                 body: 1,
-                num_bodies: 1
+                body_count: 1
             })
         );
         assert_eq!(
@@ -334,7 +334,7 @@ mod tests {
             Err(AssemblyError::UnknownNode {
                 body: 0,
                 node: 3,
-                num_nodes: 3
+                node_count: 3
             })
         );
         assert_eq!(
@@ -345,6 +345,6 @@ mod tests {
             d.prescribe(0, 0, 0, f64::NAN),
             Err(AssemblyError::NonFinite { .. })
         ));
-        assert_eq!(d.num_free(), 6);
+        assert_eq!(d.free_dof_count(), 6);
     }
 }

@@ -75,23 +75,23 @@ pub enum AssemblyError {
         what: &'static str,
     },
     /// A body number that does not exist.
-    #[error("unknown body {body}: there are {num_bodies} bodies")]
+    #[error("unknown body {body}: there are {body_count} bodies")]
     UnknownBody {
         /// The offending body number.
         body: usize,
         /// The number of bodies.
-        num_bodies: usize,
+        body_count: usize,
     },
     /// A node number that does not exist in its body (`body` is 0 for
     /// functions that take a single mesh).
-    #[error("unknown node {node} of body {body}: it has {num_nodes} nodes")]
+    #[error("unknown node {node} of body {body}: it has {node_count} nodes")]
     UnknownNode {
         /// The body.
         body: usize,
         /// The offending node number.
         node: usize,
         /// The number of nodes in that body.
-        num_nodes: usize,
+        node_count: usize,
     },
     /// A displacement component other than 0 (x) or 1 (y).
     #[error("component {component} does not exist: use 0 (x) or 1 (y)")]

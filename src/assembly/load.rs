@@ -25,7 +25,7 @@ use crate::material::Material;
 use crate::mesh::{Element, Mesh};
 
 fn check_load_len(mesh: &Mesh, load: &[f64]) -> Result<(), AssemblyError> {
-    let expected = 2 * mesh.num_nodes();
+    let expected = 2 * mesh.node_count();
     if load.len() != expected {
         return Err(AssemblyError::SizeMismatch {
             what: "load vector",
@@ -38,7 +38,7 @@ fn check_load_len(mesh: &Mesh, load: &[f64]) -> Result<(), AssemblyError> {
 
 /// Add the consistent nodal forces of a uniform body force (force per unit
 /// volume, e.g. `rho g`) into `load`, which holds the body's own DOFs
-/// (length `2 * mesh.num_nodes()`, node `i` at `2i`, `2i + 1`).
+/// (length `2 * mesh.node_count()`, node `i` at `2i`, `2i + 1`).
 ///
 /// The forces sum to `body_force` times the body's volume `t A`.
 ///
@@ -144,7 +144,7 @@ pub(crate) fn quadratic_edge_forces(
 /// Add the consistent nodal forces of a uniform traction (force per unit
 /// area of the boundary surface; multiplied by the thickness here) acting on
 /// the chain of boundary nodes `edge_nodes` into `load` (body-local DOFs,
-/// length `2 * mesh.num_nodes()`).
+/// length `2 * mesh.node_count()`).
 ///
 /// Each consecutive pair of `edge_nodes` must be a boundary edge of the mesh
 /// (in either direction), e.g. the output of
@@ -162,7 +162,7 @@ pub(crate) fn quadratic_edge_forces(
 /// let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 4, 2)?;
 /// let parameters = Isotropic { youngs_modulus: 1.0, poissons_ratio: 0.3, density: 1.0 };
 /// let mat = Material::plane_stress(parameters, 0.1)?;
-/// let mut load = vec![0.0; 2 * mesh.num_nodes()];
+/// let mut load = vec![0.0; 2 * mesh.node_count()];
 /// add_edge_traction(&mesh, &mat, &mesh.edge_nodes(Edge::Top)?, [0.0, -5.0], &mut load)?;
 /// let total: f64 = load.iter().skip(1).step_by(2).sum();
 /// assert!((total + 5.0 * 0.1 * 2.0).abs() < 1e-14);
@@ -209,11 +209,11 @@ pub fn add_edge_traction_field(
             found: edge_nodes.len(),
         });
     }
-    if let Some(&node) = edge_nodes.iter().find(|&&n| n >= mesh.num_nodes()) {
+    if let Some(&node) = edge_nodes.iter().find(|&&n| n >= mesh.node_count()) {
         return Err(AssemblyError::UnknownNode {
             body: 0,
             node,
-            num_nodes: mesh.num_nodes(),
+            node_count: mesh.node_count(),
         });
     }
     let mut boundary: Vec<[usize; 2]> = mesh
@@ -341,7 +341,7 @@ mod tests {
     #[test]
     fn body_force_sums_to_weight() {
         let (mesh, mat) = setup();
-        let mut load = vec![0.0; 2 * mesh.num_nodes()];
+        let mut load = vec![0.0; 2 * mesh.node_count()];
         add_body_force(&mesh, &mat, [1.0, -2.0], &mut load).unwrap();
         let area: f64 = mesh
             .elements()
@@ -363,7 +363,7 @@ mod tests {
     fn linear_traction_is_integrated_exactly() {
         let (mesh, mat) = setup();
         let left = mesh.edge_nodes(Edge::Left).unwrap();
-        let mut load = vec![0.0; 2 * mesh.num_nodes()];
+        let mut load = vec![0.0; 2 * mesh.node_count()];
         add_edge_traction_field(&mesh, &mat, &left, |x| [x[1], 0.0], &mut load).unwrap();
         // Left edge is x = 0, y in [0, 1]: total t * 1/2, moment about 0: t * 1/3
         let total: f64 = left.iter().map(|&n| load[2 * n]).sum();
@@ -375,7 +375,7 @@ mod tests {
     #[test]
     fn invalid_loads_are_errors() {
         let (mesh, mat) = setup();
-        let n = 2 * mesh.num_nodes();
+        let n = 2 * mesh.node_count();
         let mut short = vec![0.0; n - 1];
         assert!(matches!(
             add_body_force(&mesh, &mat, [0.0, 1.0], &mut short),

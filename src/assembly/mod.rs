@@ -63,17 +63,17 @@
 //! let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 8, 4)?;
 //! let steel = Isotropic { youngs_modulus: 2.0e11, poissons_ratio: 0.3, density: 7850.0 };
 //! let steel = Material::plane_stress(steel, 0.01)?;
-//! let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+//! let mut dofs = DofMap::new(&[mesh.node_count()]);
 //! for node in mesh.edge_nodes(Edge::Left)? {
 //!     dofs.prescribe(0, node, 0, 0.0)?;
 //!     dofs.prescribe(0, node, 1, 0.0)?;
 //! }
 //! let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &steel)], &dofs, MassMatrix::Consistent)?;
-//! let mut body_load = vec![0.0; 2 * mesh.num_nodes()];
+//! let mut body_load = vec![0.0; 2 * mesh.node_count()];
 //! add_body_force(&mesh, &steel, [0.0, -7850.0 * 9.81], &mut body_load)?;
-//! let mut load = vec![0.0; sys.num_free()];
+//! let mut load = vec![0.0; sys.free_dof_count()];
 //! dofs.gather(&body_load, &mut load);
-//! assert_eq!(sys.num_free(), 2 * 9 * 5 - 2 * 5);
+//! assert_eq!(sys.free_dof_count(), 2 * 9 * 5 - 2 * 5);
 //! # Ok(()) }
 //! ```
 

@@ -53,7 +53,7 @@ const NOT_FREE: u32 = u32::MAX;
 ///
 /// # Storage
 ///
-/// Both matrices are `N x N` (`N = num_free()`), symmetric, and stored in
+/// Both matrices are `N x N` (`N = free_dof_count()`), symmetric, and stored in
 /// full (both triangles) in compressed sparse columns with sorted row
 /// indices, on the same [`faer::sparse::SymbolicSparseColMat`]: entry
 /// `(i, j)` is in the pattern when free DOFs `i` and `j` belong to nodes
@@ -88,9 +88,9 @@ const NOT_FREE: u32 = u32::MAX;
 /// let mesh = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?;
 /// let parameters = Isotropic { youngs_modulus: 1.0e4, poissons_ratio: 0.0, density: 1.0e4 };
 /// let mat = Material::plane_stress(parameters, 0.01)?;
-/// let dofs = DofMap::new(&[mesh.num_nodes()]);
+/// let dofs = DofMap::new(&[mesh.node_count()]);
 /// let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)?;
-/// assert_eq!(sys.num_free(), 306);
+/// assert_eq!(sys.free_dof_count(), 306);
 /// // M* = (2 / dt^2) M + 2 beta K on the shared pattern
 /// let (dt, beta) = (0.005, 0.25);
 /// let m_star = sys.combination(2.0 / (dt * dt), 2.0 * beta);
@@ -121,19 +121,19 @@ pub struct SystemMatrices {
 }
 
 fn check_bodies(bodies: &[BodyRef<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
-    if bodies.len() != dofs.num_bodies() {
+    if bodies.len() != dofs.body_count() {
         return Err(AssemblyError::SizeMismatch {
             what: "list of bodies",
-            expected: dofs.num_bodies(),
+            expected: dofs.body_count(),
             found: bodies.len(),
         });
     }
     for (body, b) in bodies.iter().enumerate() {
-        if b.mesh.num_nodes() != dofs.num_nodes(body) {
+        if b.mesh.node_count() != dofs.node_count(body) {
             return Err(AssemblyError::NodeCountMismatch {
                 body,
-                expected: dofs.num_nodes(body),
-                found: b.mesh.num_nodes(),
+                expected: dofs.node_count(body),
+                found: b.mesh.node_count(),
             });
         }
     }
@@ -162,15 +162,15 @@ fn element_dofs(
 /// Compressed-column pattern of the node-adjacency graph expanded to free DOFs.
 fn build_pattern(bodies: &[BodyRef<'_>], dofs: &DofMap) -> (Vec<usize>, Vec<usize>) {
     let free_of_global = dofs.free_of_global();
-    let mut col_ptr = Vec::with_capacity(dofs.num_free() + 1);
+    let mut col_ptr = Vec::with_capacity(dofs.free_dof_count() + 1);
     col_ptr.push(0);
     // A structured mesh has at most 9 neighbours per node, 18 rows per column.
-    let mut row_idx = Vec::with_capacity(18 * dofs.num_free());
+    let mut row_idx = Vec::with_capacity(18 * dofs.free_dof_count());
     let mut offset = 0;
     let mut neighbours = Vec::with_capacity(32);
     for body in bodies {
         let mesh = body.mesh;
-        let nn = mesh.num_nodes();
+        let nn = mesh.node_count();
         // elements of each node, compressed
         let mut start = vec![0usize; nn + 1];
         for conn in mesh.elements() {
@@ -222,7 +222,7 @@ impl SystemMatrices {
     ///
     /// # Errors
     /// [`AssemblyError::SizeMismatch`] if the number of bodies differs from
-    /// `dofs.num_bodies()`, [`AssemblyError::NodeCountMismatch`] if a mesh
+    /// `dofs.body_count()`, [`AssemblyError::NodeCountMismatch`] if a mesh
     /// has a different number of nodes than `dofs` expects,
     /// [`AssemblyError::TooLarge`] beyond about `4 x 10^9` nonzeros.
     pub fn assemble(
@@ -252,18 +252,18 @@ impl SystemMatrices {
     ) -> Result<SystemMatrices, AssemblyError> {
         let mut massless: Vec<Vec<bool>> = bodies
             .iter()
-            .map(|b| vec![false; b.mesh.num_nodes()])
+            .map(|b| vec![false; b.mesh.node_count()])
             .collect();
         for &(body, node) in contact_nodes {
             let nodes = massless.get_mut(body).ok_or(AssemblyError::UnknownBody {
                 body,
-                num_bodies: bodies.len(),
+                body_count: bodies.len(),
             })?;
-            let num_nodes = nodes.len();
+            let node_count = nodes.len();
             *nodes.get_mut(node).ok_or(AssemblyError::UnknownNode {
                 body,
                 node,
-                num_nodes,
+                node_count,
             })? = true;
         }
         Self::assemble_with(bodies, dofs, MassMatrix::Redistributed, Some(massless))
@@ -276,19 +276,19 @@ impl SystemMatrices {
         massless: Option<Vec<Vec<bool>>>,
     ) -> Result<SystemMatrices, AssemblyError> {
         check_bodies(bodies, dofs)?;
-        let n = dofs.num_free();
+        let n = dofs.free_dof_count();
         let (col_ptr, row_idx) = build_pattern(bodies, dofs);
         let nnz = row_idx.len();
         if nnz >= NOT_FREE as usize {
             return Err(AssemblyError::TooLarge { nnz });
         }
         let free_of_global = dofs.free_of_global();
-        let num_entries: usize = bodies
+        let entry_count: usize = bodies
             .iter()
             .flat_map(|b| b.mesh.elements())
             .map(|e| 4 * e.nodes().len() * e.nodes().len())
             .sum();
-        let mut positions = Vec::with_capacity(num_entries);
+        let mut positions = Vec::with_capacity(entry_count);
         let mut offset = 0;
         for body in bodies {
             for conn in body.mesh.elements() {
@@ -316,7 +316,7 @@ impl SystemMatrices {
                     }
                 }
             }
-            offset += body.mesh.num_nodes();
+            offset += body.mesh.node_count();
         }
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let mut this = SystemMatrices {
@@ -466,7 +466,7 @@ impl SystemMatrices {
                 }
                 base += size * size;
             }
-            offset += body.mesh.num_nodes();
+            offset += body.mesh.node_count();
         }
         if let Some(blocks) = self.stiffness_blocks.as_mut() {
             blocks.refill(&self.symbolic, &self.stiffness);
@@ -482,8 +482,8 @@ impl SystemMatrices {
     }
 
     /// Number of free DOFs `N`, the order of the matrices.
-    pub fn num_free(&self) -> usize {
-        self.dofs.num_free()
+    pub fn free_dof_count(&self) -> usize {
+        self.dofs.free_dof_count()
     }
 
     /// The DOF map the matrices were assembled for.
@@ -563,7 +563,7 @@ impl SystemMatrices {
         stiffness_coefficient: f64,
         out: &mut SparseColMat<usize, f64>,
     ) {
-        let n = self.num_free();
+        let n = self.free_dof_count();
         assert!(
             out.nrows() == n && out.ncols() == n && out.val().len() == self.stiffness.len(),
             "combination_into: the output matrix does not have the shared pattern"
@@ -594,9 +594,9 @@ impl SystemMatrices {
     /// No allocation.
     ///
     /// # Panics
-    /// If `u_free.len() != self.num_free()`.
+    /// If `u_free.len() != self.free_dof_count()`.
     pub fn elastic_energy(&self, u_free: &[f64]) -> f64 {
-        let n = self.num_free();
+        let n = self.free_dof_count();
         assert_eq!(u_free.len(), n, "elastic_energy: wrong vector length");
         let col_ptr = self.symbolic.col_ptr();
         let row_idx = self.symbolic.row_idx();
@@ -615,7 +615,7 @@ impl SystemMatrices {
     }
 
     fn symmetric_times(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
-        let n = self.num_free();
+        let n = self.free_dof_count();
         assert!(
             x.len() == n && y.len() == n,
             "matrix-vector product: wrong vector length"
@@ -632,11 +632,11 @@ impl SystemMatrices {
     /// `y = K x` on the free DOFs, into a preallocated `y`.
     ///
     /// # Panics
-    /// If `x` or `y` does not have length `num_free()`.
+    /// If `x` or `y` does not have length `free_dof_count()`.
     pub fn stiffness_times(&self, x: &[f64], y: &mut [f64]) {
         match &self.stiffness_blocks {
             Some(blocks) => {
-                let n = self.num_free();
+                let n = self.free_dof_count();
                 assert!(
                     x.len() == n && y.len() == n,
                     "matrix-vector product: wrong vector length"
@@ -652,14 +652,14 @@ impl SystemMatrices {
     /// preallocated vectors.
     ///
     /// # Panics
-    /// If a vector does not have length `num_free()`.
+    /// If a vector does not have length `free_dof_count()`.
     pub fn stiffness_and_mass_times(&self, u: &[f64], ku: &mut [f64], v: &[f64], mv: &mut [f64]) {
         if self.lumped.is_some() {
             self.stiffness_times(u, ku);
             self.mass_times(v, mv);
             return;
         }
-        let n = self.num_free();
+        let n = self.free_dof_count();
         assert!(
             u.len() == n && ku.len() == n && v.len() == n && mv.len() == n,
             "matrix-vector product: wrong vector length"
@@ -682,11 +682,11 @@ impl SystemMatrices {
     /// scaling for a lumped mass).
     ///
     /// # Panics
-    /// If `x` or `y` does not have length `num_free()`.
+    /// If `x` or `y` does not have length `free_dof_count()`.
     pub fn mass_times(&self, x: &[f64], y: &mut [f64]) {
         match &self.lumped {
             Some(diag) => {
-                let n = self.num_free();
+                let n = self.free_dof_count();
                 assert!(
                     x.len() == n && y.len() == n,
                     "matrix-vector product: wrong vector length"

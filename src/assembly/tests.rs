@@ -6,7 +6,7 @@ use crate::mesh::Mesh;
 
 /// Dense K and M (consistent) over all DOFs of several bodies.
 fn dense(bodies: &[BodyRef<'_>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let n: usize = bodies.iter().map(|b| 2 * b.mesh.num_nodes()).sum();
+    let n: usize = bodies.iter().map(|b| 2 * b.mesh.node_count()).sum();
     let mut k = vec![vec![0.0; n]; n];
     let mut m = vec![vec![0.0; n]; n];
     let mut offset = 0;
@@ -24,7 +24,7 @@ fn dense(bodies: &[BodyRef<'_>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
                 }
             }
         }
-        offset += b.mesh.num_nodes();
+        offset += b.mesh.node_count();
     }
     (k, m)
 }
@@ -77,7 +77,7 @@ fn fixture() -> (Mesh, Mesh, Material, Material) {
 fn assembled_matrices_match_dense_reference_with_prescribed_dofs() {
     let (a, b, ma, mb) = fixture();
     let bodies = [BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)];
-    let mut dofs = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
+    let mut dofs = DofMap::new(&[a.node_count(), b.node_count()]);
     dofs.prescribe(0, 0, 0, 0.1).unwrap();
     dofs.prescribe(0, 0, 1, -0.2).unwrap();
     dofs.prescribe(0, 4, 1, 0.3).unwrap();
@@ -85,7 +85,7 @@ fn assembled_matrices_match_dense_reference_with_prescribed_dofs() {
     let sys = SystemMatrices::assemble(&bodies, &dofs, MassMatrix::Consistent).unwrap();
     let (kd, md) = dense(&bodies);
     let (ks, ms) = (to_dense(sys.stiffness()), to_dense(sys.mass()));
-    let n = dofs.num_free();
+    let n = dofs.free_dof_count();
     let (kscale, mscale) = (max_abs(&kd), max_abs(&md));
     for i in 0..n {
         for j in 0..n {
@@ -96,12 +96,12 @@ fn assembled_matrices_match_dense_reference_with_prescribed_dofs() {
     }
     // the pattern is the node adjacency: no coupling between the two bodies
     let body0_free = (0..n)
-        .filter(|&f| dofs.global_of_free(f) < 2 * a.num_nodes())
+        .filter(|&f| dofs.global_of_free(f) < 2 * a.node_count())
         .count();
     assert!(ks[0][body0_free] == 0.0 && sys.stiffness().get(0, body0_free).is_none());
 
     // prescribed load -K_fp u_p and the energy over all DOFs
-    let mut u_all: Vec<f64> = (0..dofs.num_dofs())
+    let mut u_all: Vec<f64> = (0..dofs.dof_count())
         .map(|g| (g as f64 * 0.37).sin())
         .collect();
     for (g, v) in dofs.prescribed() {
@@ -145,22 +145,22 @@ fn assembled_matrices_match_dense_reference_with_prescribed_dofs() {
 fn lumped_mass_is_row_sum_on_the_diagonal() {
     let (a, _, ma, _) = fixture();
     let bodies = [BodyRef::new(&a, &ma)];
-    let mut dofs = DofMap::new(&[a.num_nodes()]);
+    let mut dofs = DofMap::new(&[a.node_count()]);
     dofs.prescribe(0, 2, 1, 0.0).unwrap();
     let sys = SystemMatrices::assemble(&bodies, &dofs, MassMatrix::Lumped).unwrap();
     assert_eq!(sys.mass_kind(), MassMatrix::Lumped);
     let (_, md) = dense(&bodies);
     let diag = sys.lumped_mass_diagonal().unwrap();
     let ms = to_dense(sys.mass());
-    for i in 0..sys.num_free() {
+    for i in 0..sys.free_dof_count() {
         let gi = dofs.global_of_free(i);
         let row_sum: f64 = md[gi].iter().sum();
         assert!((diag[i] - row_sum).abs() <= 1e-14 * row_sum);
-        for j in 0..sys.num_free() {
+        for j in 0..sys.free_dof_count() {
             assert_eq!(ms[i][j], if i == j { diag[i] } else { 0.0 });
         }
     }
-    let x: Vec<f64> = (0..sys.num_free()).map(|i| i as f64).collect();
+    let x: Vec<f64> = (0..sys.free_dof_count()).map(|i| i as f64).collect();
     let mut y = vec![0.0; x.len()];
     sys.mass_times(&x, &mut y);
     assert!(y.iter().zip(diag).zip(&x).all(|((y, d), x)| *y == d * x));
@@ -175,7 +175,7 @@ fn lumped_mass_is_row_sum_on_the_diagonal() {
 #[test]
 fn reassemble_and_combinations() {
     let (a, _, ma, _) = fixture();
-    let dofs = DofMap::new(&[a.num_nodes()]);
+    let dofs = DofMap::new(&[a.node_count()]);
     let mut sys =
         SystemMatrices::assemble(&[BodyRef::new(&a, &ma)], &dofs, MassMatrix::Consistent).unwrap();
     let k0 = sys.stiffness_values().to_vec();
@@ -211,7 +211,7 @@ fn reassemble_and_combinations() {
 
     // errors
     let other = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 3, 2).unwrap(); // same node count
-    assert_eq!(other.num_nodes(), a.num_nodes());
+    assert_eq!(other.node_count(), a.node_count());
     let mut swapped = other.clone();
     swapped = Mesh::from_elements(swapped.nodes().to_vec(), {
         let mut e = other.elements().to_vec();
@@ -268,7 +268,7 @@ fn everything_prescribed_gives_empty_matrices() {
     let sys =
         SystemMatrices::assemble(&[BodyRef::new(&small, &mat)], &dofs, MassMatrix::Consistent)
             .unwrap();
-    assert_eq!(sys.num_free(), 0);
+    assert_eq!(sys.free_dof_count(), 0);
     assert_eq!(sys.stiffness().compute_nnz(), 0);
     // u_x = x: uniform strain eps_xx = 1, energy = D11 / 2 * area * t = 0.5
     assert!((sys.elastic_energy(&[]) - 0.5).abs() < 1e-15);
@@ -288,7 +288,7 @@ fn node_block_product_matches_the_dense_product() {
         0.5,
     )
     .unwrap();
-    let dofs = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
+    let dofs = DofMap::new(&[a.node_count(), b.node_count()]);
     let mut sys = SystemMatrices::assemble(
         &[BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)],
         &dofs,
@@ -300,7 +300,7 @@ fn node_block_product_matches_the_dense_product() {
         let bodies = [BodyRef::new(&a, material), BodyRef::new(&b, &mb)];
         sys.reassemble(&bodies).unwrap();
         let (kd, _) = dense(&bodies);
-        let n = dofs.num_free();
+        let n = dofs.free_dof_count();
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
         let mut y = vec![0.0; n];
         sys.stiffness_times(&x, &mut y);
@@ -310,7 +310,7 @@ fn node_block_product_matches_the_dense_product() {
             assert!((y[i] - expected).abs() <= 1e-13 * scale, "{i}");
         }
     }
-    let mut supported = DofMap::new(&[a.num_nodes(), b.num_nodes()]);
+    let mut supported = DofMap::new(&[a.node_count(), b.node_count()]);
     supported.prescribe(1, 5, 0, 0.0).unwrap();
     let sys = SystemMatrices::assemble(
         &[BodyRef::new(&a, &ma), BodyRef::new(&b, &mb)],

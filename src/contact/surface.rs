@@ -173,12 +173,12 @@ impl Surface {
 }
 
 fn check_nodes(body: usize, mesh: &Mesh, nodes: &[usize]) -> Result<(), ContactError> {
-    if let Some(&node) = nodes.iter().find(|&&n| n >= mesh.num_nodes()) {
+    if let Some(&node) = nodes.iter().find(|&&n| n >= mesh.node_count()) {
         return Err(ContactError::InvalidSurface {
             body,
             reason: format!(
                 "node {node} does not exist (the body has {} nodes)",
-                mesh.num_nodes()
+                mesh.node_count()
             ),
         });
     }

@@ -58,11 +58,11 @@ impl RayleighDamping {
         dofs: &DofMap,
         coefficients: &[[f64; 2]],
     ) -> Result<RayleighDamping, IntegratorError> {
-        if coefficients.len() != dofs.num_bodies() {
+        if coefficients.len() != dofs.body_count() {
             return Err(IntegratorError::RayleighDampingLength {
                 what: "pairs of coefficients (one per body)",
                 found: coefficients.len(),
-                expected: dofs.num_bodies(),
+                expected: dofs.body_count(),
             });
         }
         for (body, &[a, b]) in coefficients.iter().enumerate() {
@@ -73,11 +73,11 @@ impl RayleighDamping {
                 hint,
             })?;
         }
-        let n = dofs.num_free();
+        let n = dofs.free_dof_count();
         let (mut mass, mut stiffness) = (vec![0.0; n], vec![0.0; n]);
         for free in 0..n {
             let global = dofs.global_of_free(free);
-            let body = (0..dofs.num_bodies())
+            let body = (0..dofs.body_count())
                 .find(|&k| dofs.body_dof_range(k).contains(&global))
                 .unwrap_or(0);
             [mass[free], stiffness[free]] = coefficients[body];

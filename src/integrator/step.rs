@@ -172,18 +172,18 @@ impl Integrator {
     ) -> Result<Integrator, IntegratorError> {
         if let Some(damping) = damping {
             let found = damping.mass_coefficients().len();
-            if found != matrices.num_free() {
+            if found != matrices.free_dof_count() {
                 return Err(IntegratorError::RayleighDampingLength {
                     what: "free degrees of freedom",
                     found,
-                    expected: matrices.num_free(),
+                    expected: matrices.free_dof_count(),
                 });
             }
         }
         if !(dt.is_finite() && dt > 0.0) {
             return Err(IntegratorError::InvalidTimeStep(dt));
         }
-        let n = matrices.num_free();
+        let n = matrices.free_dof_count();
         // The scheme's own stiffness-proportional damping joins the
         // bodies' Rayleigh damping: one C, one M*, one reported work.
         let ratio = params.high_frequency_damping();

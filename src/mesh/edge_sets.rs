@@ -29,12 +29,12 @@ impl Mesh {
     /// # Ok(()) }
     /// ```
     pub fn add_edge_set(&mut self, name: &str, edges: Vec<[usize; 2]>) -> Result<(), MeshError> {
-        let num_nodes = self.nodes.len();
-        if let Some(&edge) = edges.iter().find(|e| e.iter().any(|&n| n >= num_nodes)) {
+        let node_count = self.nodes.len();
+        if let Some(&edge) = edges.iter().find(|e| e.iter().any(|&n| n >= node_count)) {
             return Err(MeshError::UnknownEdgeNode {
                 name: name.to_owned(),
                 edge,
-                num_nodes,
+                node_count,
             });
         }
         if self.edge_sets.contains_key(name) {
@@ -74,7 +74,7 @@ mod tests {
             Err(MeshError::UnknownEdgeNode {
                 name: "a".into(),
                 edge: [0, 4],
-                num_nodes: 4
+                node_count: 4
             })
         );
         mesh.add_edge_set("a", vec![[0, 1]]).unwrap();

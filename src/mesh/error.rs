@@ -15,14 +15,14 @@ pub enum MeshError {
         node: usize,
     },
     /// An element refers to a node that does not exist.
-    #[error("element {element} refers to node {node}, but the mesh has {num_nodes} nodes")]
+    #[error("element {element} refers to node {node}, but the mesh has {node_count} nodes")]
     NodeOutOfRange {
         /// The element.
         element: usize,
         /// The offending node number.
         node: usize,
         /// The number of nodes in the mesh.
-        num_nodes: usize,
+        node_count: usize,
     },
     /// An element lists the same node twice.
     #[error("element {element} lists node {node} more than once")]
@@ -138,12 +138,12 @@ pub enum MeshError {
     #[error("the mesh is not structured")]
     NotStructured,
     /// A node number that does not exist.
-    #[error("unknown node {node}: the mesh has {num_nodes} nodes")]
+    #[error("unknown node {node}: the mesh has {node_count} nodes")]
     UnknownNode {
         /// The offending node number.
         node: usize,
         /// The number of nodes in the mesh.
-        num_nodes: usize,
+        node_count: usize,
     },
     /// A node set of this name exists already.
     #[error("a node set named {name:?} exists already")]
@@ -161,14 +161,14 @@ pub enum MeshError {
         requirement: &'static str,
     },
     /// An edge set names an edge whose nodes do not exist.
-    #[error("edge set {name:?}: edge {edge:?} refers to a node that does not exist (the mesh has {num_nodes} nodes)")]
+    #[error("edge set {name:?}: edge {edge:?} refers to a node that does not exist (the mesh has {node_count} nodes)")]
     UnknownEdgeNode {
         /// The edge set.
         name: String,
         /// The offending edge.
         edge: [usize; 2],
         /// The number of nodes in the mesh.
-        num_nodes: usize,
+        node_count: usize,
     },
     /// An edge set of this name exists already.
     #[error("an edge set named {name:?} exists already")]

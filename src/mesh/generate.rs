@@ -10,13 +10,13 @@ fn divisions(nx: usize, ny: usize) -> Result<(usize, usize), MeshError> {
     if nx == 0 || ny == 0 {
         return Err(invalid);
     }
-    let num_nodes = nx
+    let node_count = nx
         .checked_add(1)
         .zip(ny.checked_add(1))
         .and_then(|(a, b)| a.checked_mul(b))
         .filter(|n| n.checked_mul(2 * std::mem::size_of::<[f64; 2]>()).is_some());
-    let num_elements = nx.checked_mul(ny).filter(|n| n.checked_mul(64).is_some());
-    num_nodes.zip(num_elements).ok_or(invalid)
+    let element_count = nx.checked_mul(ny).filter(|n| n.checked_mul(64).is_some());
+    node_count.zip(element_count).ok_or(invalid)
 }
 
 /// A vector with room for `n` items, or `InvalidDivisions` if that much
@@ -35,15 +35,15 @@ fn structured(
     ny: usize,
     mut position: impl FnMut(usize, usize) -> [f64; 2],
 ) -> Result<Mesh, MeshError> {
-    let (num_nodes, num_elements) = divisions(nx, ny)?;
-    let mut nodes = reserve(num_nodes, nx, ny)?;
+    let (node_count, element_count) = divisions(nx, ny)?;
+    let mut nodes = reserve(node_count, nx, ny)?;
     for j in 0..=ny {
         for i in 0..=nx {
             nodes.push(position(i, j));
         }
     }
     let row = nx + 1;
-    let mut elements = reserve(num_elements, nx, ny)?;
+    let mut elements = reserve(element_count, nx, ny)?;
     for j in 0..ny {
         for i in 0..nx {
             let n0 = j * row + i;
@@ -107,7 +107,7 @@ impl Mesh {
     /// use contact2d::mesh::{Edge, Mesh};
     /// # fn main() -> Result<(), contact2d::mesh::MeshError> {
     /// let plate = Mesh::rectangle([0.0, 0.0], [0.08, 0.04], 16, 8)?; // Example 2
-    /// assert_eq!((plate.num_nodes(), plate.num_elements()), (153, 128));
+    /// assert_eq!((plate.node_count(), plate.element_count()), (153, 128));
     /// assert_eq!(plate.edge_nodes(Edge::Bottom)?.len(), 17);
     /// assert_eq!(plate.nodes()[plate.structured_node(8, 0).unwrap()], [0.04, 0.0]); // point A
     /// # Ok(()) }
@@ -210,8 +210,8 @@ mod tests {
     #[test]
     fn rectangle_numbering_and_edges() {
         let m = Mesh::rectangle([-0.2, 0.0], [0.2, 0.02], 60, 6).unwrap();
-        assert_eq!(m.num_nodes(), 61 * 7);
-        assert_eq!(m.num_elements(), 360);
+        assert_eq!(m.node_count(), 61 * 7);
+        assert_eq!(m.element_count(), 360);
         assert_eq!(m.structured_size(), Some((60, 6)));
         assert_eq!(m.structured_node(60, 6), Some(6 * 61 + 60));
         assert_eq!(m.structured_node(61, 0), None);

@@ -269,19 +269,19 @@ impl Mesh {
         {
             return Err(MeshError::NonFiniteCoordinate { node });
         }
-        let num_nodes = nodes.len();
-        let mut referenced = vec![false; num_nodes];
+        let node_count = nodes.len();
+        let mut referenced = vec![false; node_count];
         let mut shortest = f64::INFINITY;
         let mut collapsed = None;
         let mut coords = [[0.0; 2]; MAX_NODES];
         for (element, conn) in elements.iter().enumerate() {
             let all = conn.nodes();
             for (k, &node) in all.iter().enumerate() {
-                if node >= num_nodes {
+                if node >= node_count {
                     return Err(MeshError::NodeOutOfRange {
                         element,
                         node,
-                        num_nodes,
+                        node_count,
                     });
                 }
                 if all[..k].contains(&node) {
@@ -415,13 +415,26 @@ impl Mesh {
     }
 
     /// Number of nodes.
-    pub fn num_nodes(&self) -> usize {
+    pub fn node_count(&self) -> usize {
         self.nodes.len()
     }
 
     /// Number of elements.
-    pub fn num_elements(&self) -> usize {
+    pub fn element_count(&self) -> usize {
         self.elements.len()
+    }
+
+    /// Number of nodes (the name before 0.2; counts are now `*_count` across
+    /// the crate).
+    #[deprecated(since = "0.2.0", note = "renamed to `node_count`")]
+    pub fn num_nodes(&self) -> usize {
+        self.node_count()
+    }
+
+    /// Number of elements (the name before 0.2).
+    #[deprecated(since = "0.2.0", note = "renamed to `element_count`")]
+    pub fn num_elements(&self) -> usize {
+        self.element_count()
     }
 
     /// `Some((nx, ny))` for a mesh made by a structured generator.
@@ -463,7 +476,7 @@ impl Mesh {
         if let Some(&node) = nodes.iter().find(|&&n| n >= self.nodes.len()) {
             return Err(MeshError::UnknownNode {
                 node,
-                num_nodes: self.nodes.len(),
+                node_count: self.nodes.len(),
             });
         }
         if self.node_sets.contains_key(name) {
@@ -527,7 +540,7 @@ mod tests {
             MeshError::NodeOutOfRange {
                 element: 0,
                 node: 7,
-                num_nodes: 4
+                node_count: 4
             }
         );
         assert_eq!(
@@ -574,7 +587,7 @@ mod tests {
             mesh.add_node_set("x", vec![4]),
             Err(MeshError::UnknownNode {
                 node: 4,
-                num_nodes: 4
+                node_count: 4
             })
         );
         assert_eq!(mesh.node_set_names().collect::<Vec<_>>(), ["base"]);

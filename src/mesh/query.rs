@@ -158,7 +158,7 @@ mod tests {
         let m = Mesh::rectangle([0.0, 0.0], [1.0, 1.0], 2, 2).unwrap();
         assert_eq!(m.closest_node([0.49, 0.52]), 4);
         assert_eq!(m.closest_node([9.0, -9.0]), 2);
-        assert!(m.closest_node([f64::NAN, 0.0]) < m.num_nodes());
+        assert!(m.closest_node([f64::NAN, 0.0]) < m.node_count());
         assert_eq!(m.nodes_near([0.0, 0.0], 0.5), vec![0, 1, 3]);
         assert!(m.nodes_near([0.0, 0.0], -1.0).is_empty());
         assert!(m.nodes_near([0.0, 0.0], f64::NAN).is_empty());

@@ -25,7 +25,7 @@
 //! let tilted = plate
 //!     .rotated(30f64.to_radians(), [0.0, 0.0])?
 //!     .translated([0.0, 0.5])?;
-//! assert_eq!(tilted.num_elements(), 8);
+//! assert_eq!(tilted.element_count(), 8);
 //! assert_eq!(tilted.node_set("bottom"), plate.node_set("bottom"));
 //! # Ok(()) }
 //! ```
@@ -214,7 +214,7 @@ mod tests {
     use super::*;
 
     fn area(mesh: &Mesh) -> f64 {
-        (0..mesh.num_elements())
+        (0..mesh.element_count())
             .map(|e| {
                 let p = mesh.element_coordinates(e).unwrap();
                 0.5 * (0..4)
@@ -228,7 +228,7 @@ mod tests {
     }
 
     fn all_counter_clockwise(mesh: &Mesh) -> bool {
-        (0..mesh.num_elements()).all(|e| {
+        (0..mesh.element_count()).all(|e| {
             let p = mesh.element_coordinates(e).unwrap();
             (0..4).all(|a| {
                 let (o, q, r) = (p[a], p[(a + 1) % 4], p[(a + 2) % 4]);
@@ -273,7 +273,7 @@ mod tests {
         for (moved, ratio) in checks {
             assert!((area(&moved) - ratio * a).abs() <= 1e-13 * ratio * a);
             assert!(all_counter_clockwise(&moved));
-            assert_eq!(moved.num_nodes(), mesh.num_nodes());
+            assert_eq!(moved.node_count(), mesh.node_count());
             assert_eq!(moved.node_set("pin"), Some(&[7, 3][..]));
             assert_eq!(moved.node_set("left"), mesh.node_set("left"));
         }

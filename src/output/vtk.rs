@@ -139,12 +139,12 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
         .iter()
         .scan(0, |offset, b| {
             let start = *offset;
-            *offset += b.mesh().num_nodes();
+            *offset += b.mesh().node_count();
             Some(start)
         })
         .collect();
-    let points: usize = bodies.iter().map(|b| b.mesh().num_nodes()).sum();
-    let cells: usize = bodies.iter().map(|b| b.mesh().num_elements()).sum();
+    let points: usize = bodies.iter().map(|b| b.mesh().node_count()).sum();
+    let cells: usize = bodies.iter().map(|b| b.mesh().element_count()).sum();
 
     // Contact data per node (global node numbering across bodies).
     let mut status = vec![-1i32; points];

@@ -233,7 +233,7 @@ impl Body {
     /// Replace the mesh by one with the same numbering (the adjustment of
     /// initially penetrating nodes moves reference coordinates).
     pub(super) fn set_mesh(&mut self, mesh: Mesh) {
-        debug_assert_eq!(mesh.num_nodes(), self.mesh.num_nodes());
+        debug_assert_eq!(mesh.node_count(), self.mesh.node_count());
         self.mesh = mesh;
     }
 
@@ -268,13 +268,13 @@ impl Body {
     /// a field of the wrong length is returned as given, and refused by
     /// the build).
     pub fn initial_velocity(&self) -> Vec<f64> {
-        self.initial_velocity.to_vec(self.mesh.num_nodes())
+        self.initial_velocity.to_vec(self.mesh.node_count())
     }
 
     /// The initial displacement of every node, `[ux0, uy0, ...]` (zero
     /// unless set by [`with_initial_displacement_field`](Self::with_initial_displacement_field)).
     pub fn initial_displacement(&self) -> Vec<f64> {
-        self.initial_displacement.to_vec(self.mesh.num_nodes())
+        self.initial_displacement.to_vec(self.mesh.node_count())
     }
 
     /// The nodes whose both components are prescribed to zero (by
@@ -297,7 +297,7 @@ impl Body {
 
     pub(crate) fn validate(&self, index: usize) -> Result<(), Error> {
         // A mesh always has elements: `Mesh::new` refuses an empty one.
-        let nodes = self.mesh.num_nodes();
+        let nodes = self.mesh.node_count();
         self.initial_displacement
             .validate(index, nodes, "initial displacement")?;
         self.initial_velocity

@@ -503,8 +503,8 @@ impl DynamicContactProblemBuilder {
         }
 
         let (matrices, damping) = setup::matrices(&bodies, &dof_map, mass, &massless)?;
-        let mut displacement = vec![0.0; dof_map.num_free()];
-        let mut velocity = vec![0.0; dof_map.num_free()];
+        let mut displacement = vec![0.0; dof_map.free_dof_count()];
+        let mut velocity = vec![0.0; dof_map.free_dof_count()];
         dof_map.gather(&displacement_all, &mut displacement);
         dof_map.gather(&velocity_all, &mut velocity);
         let stepper = Integrator::new_with_damping(

@@ -214,10 +214,10 @@ impl Region {
             })?,
             Region::Nodes(nodes) => nodes.clone(),
         };
-        if let Some(&node) = nodes.iter().find(|&&n| n >= mesh.num_nodes()) {
+        if let Some(&node) = nodes.iter().find(|&&n| n >= mesh.node_count()) {
             return Err(format!(
                 "node {node} does not exist (the mesh has {} nodes)",
-                mesh.num_nodes()
+                mesh.node_count()
             ));
         }
         nodes.sort_unstable();
@@ -371,7 +371,7 @@ impl Load {
 
     /// The consistent nodal forces of the pattern on the body's own DOFs.
     fn nodal_forces(&self, mesh: &Mesh, material: &Material) -> Result<Vec<f64>, String> {
-        let mut f = vec![0.0; 2 * mesh.num_nodes()];
+        let mut f = vec![0.0; 2 * mesh.node_count()];
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         let surface = |region: &Region, traction: &dyn Fn([f64; 2]) -> [f64; 2], f: &mut [f64]| {
             let t = material.thickness();

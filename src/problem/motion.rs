@@ -95,7 +95,7 @@ impl MotionDriver {
         times: Vec<TimeFunction>,
         dt: f64,
     ) -> Result<MotionDriver, Error> {
-        let mut index_of = vec![usize::MAX; dof_map.num_dofs()];
+        let mut index_of = vec![usize::MAX; dof_map.dof_count()];
         let mut driven = Vec::with_capacity(moving.len());
         for (
             p,
@@ -198,7 +198,7 @@ impl MotionDriver {
                 m,
             })
             .collect();
-        let n = dof_map.num_free();
+        let n = dof_map.free_dof_count();
         let np = driven.len();
         let mut driver = MotionDriver {
             driven,

@@ -66,8 +66,8 @@ impl BodyMass {
         massless: Option<&[bool]>,
     ) -> BodyMass {
         let mesh = body.mesh();
-        let n = mesh.num_nodes();
-        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(16 * mesh.num_elements());
+        let n = mesh.node_count();
+        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(16 * mesh.element_count());
         for (e, element) in mesh.elements().iter().enumerate() {
             let coords = mesh.element_coordinates(e).expect("element exists");
             let (kind, nodes) = (element.kind(), element.nodes());

@@ -65,7 +65,7 @@ pub(super) fn checked_bodies(
 pub(super) fn degrees_of_freedom(
     bodies: &[Body],
 ) -> Result<(DofMap, Vec<MovingDof>, Vec<super::TimeFunction>), Error> {
-    let nodes_per_body: Vec<usize> = bodies.iter().map(|b| b.mesh().num_nodes()).collect();
+    let nodes_per_body: Vec<usize> = bodies.iter().map(|b| b.mesh().node_count()).collect();
     let mut dof_map = DofMap::new(&nodes_per_body);
     for (b, body) in bodies.iter().enumerate() {
         for &(node, component, value) in body.prescribed() {
@@ -162,8 +162,8 @@ pub(super) fn mesh_products(
 /// The displacement and velocity at `t = 0` over all DOFs: the bodies'
 /// initial fields, with the prescribed displacements (at rest).
 pub(super) fn initial_state(bodies: &[Body], dof_map: &DofMap) -> (Vec<f64>, Vec<f64>) {
-    let mut displacement = vec![0.0; dof_map.num_dofs()];
-    let mut velocity = vec![0.0; dof_map.num_dofs()];
+    let mut displacement = vec![0.0; dof_map.dof_count()];
+    let mut velocity = vec![0.0; dof_map.dof_count()];
     for (b, body) in bodies.iter().enumerate() {
         let range = dof_map.body_dof_range(b);
         body.initial_displacement_into(&mut displacement[range.clone()]);
@@ -210,7 +210,7 @@ pub(super) fn massless_nodes(
 ) -> Vec<Vec<bool>> {
     let mut massless: Vec<Vec<bool>> = bodies
         .iter()
-        .map(|b| vec![false; b.mesh().num_nodes()])
+        .map(|b| vec![false; b.mesh().node_count()])
         .collect();
     if mass == MassMatrix::Redistributed {
         for pair in contact.pairs() {

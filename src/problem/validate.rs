@@ -218,7 +218,7 @@ pub(super) fn contact_set(
         contact_pairs,
         surfaces,
         obstacles.to_vec(),
-        |b| bodies.get(b).map(|body| body.mesh().num_nodes()),
+        |b| bodies.get(b).map(|body| body.mesh().node_count()),
         node_dofs,
     )
     .map_err(|error| from_contact_set(requests, &request_of_pair, error))?;
@@ -247,7 +247,7 @@ pub(super) fn check_pair_geometry(
         let per_node = normals[n.body].get_or_insert_with(|| {
             let mesh = bodies[n.body].mesh();
             let x = mesh.nodes();
-            let mut sums = vec![([0.0, 0.0], false); mesh.num_nodes()];
+            let mut sums = vec![([0.0, 0.0], false); mesh.node_count()];
             for [p, q] in mesh.boundary_edges() {
                 // The body lies to the left of p -> q: the outward normal is
                 // the edge turned by -90 degrees.

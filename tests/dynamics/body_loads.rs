@@ -58,7 +58,7 @@ fn body_gravity_changes_momentum_by_m_g_t() {
 #[test]
 fn builder_gravity_is_the_manual_body_force_and_a_body_gravity_overrides_it() {
     let (mesh, material) = plate(10.0);
-    let mut weight = vec![0.0; 2 * mesh.num_nodes()];
+    let mut weight = vec![0.0; 2 * mesh.node_count()];
     add_body_force(&mesh, &material, [0.0, material.density() * G], &mut weight).unwrap();
     let n = weight.len();
     let manual = DynamicContactProblem::builder()

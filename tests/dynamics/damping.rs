@@ -42,11 +42,11 @@ fn axial_mode(k: usize) -> (f64, Vec<f64>) {
     let h = LENGTH / NX as f64;
     let theta = k as f64 * PI / NX as f64;
     let omega = (c / h) * (6.0 * (1.0 - theta.cos()) / (2.0 + theta.cos())).sqrt();
-    let mut shape = vec![0.0; 2 * mesh.num_nodes()];
+    let mut shape = vec![0.0; 2 * mesh.node_count()];
     for (node, x) in mesh.nodes().iter().enumerate() {
         shape[2 * node] = (k as f64 * PI * x[0] / LENGTH).cos();
     }
-    let dofs = DofMap::new(&[mesh.num_nodes()]);
+    let dofs = DofMap::new(&[mesh.node_count()]);
     let material = steel();
     let matrices = SystemMatrices::assemble(
         &[BodyRef::new(&mesh, &material)],

@@ -530,8 +530,8 @@ fn the_bare_integrator_refuses_loads_and_states_of_the_wrong_length() {
     use contact2d::integrator::{Integrator, KimKwak};
     use contact2d::lcp::Lemke;
     let (mesh, dofs, matrices) = bare_plate(0.0);
-    let n = dofs.num_free();
-    let nodes = mesh.num_nodes();
+    let n = dofs.free_dof_count();
+    let nodes = mesh.node_count();
     let contact = ContactSet::new(
         Vec::new(),
         Vec::new(),
@@ -638,8 +638,8 @@ fn the_bare_integrator_refuses_another_contact_set() {
     use contact2d::integrator::{Integrator, KimKwak};
     use contact2d::lcp::Lemke;
     let (mesh, dofs, matrices) = bare_plate(0.001);
-    let n = dofs.num_free();
-    let nodes = mesh.num_nodes();
+    let n = dofs.free_dof_count();
+    let nodes = mesh.node_count();
     let coordinates = mesh.nodes().to_vec();
     // One node on a floor: node 0, or node 1 (two contact DOFs each).
     let on_floor = |node: usize| {
@@ -727,7 +727,7 @@ fn bare_plate(
         0.01,
     )
     .unwrap();
-    let dofs = DofMap::new(&[mesh.num_nodes()]);
+    let dofs = DofMap::new(&[mesh.node_count()]);
     let body = BodyRef::new(&mesh, &material);
     let matrices = SystemMatrices::assemble(&[body], &dofs, MassMatrix::Consistent).unwrap();
     (mesh, dofs, matrices)

@@ -22,7 +22,7 @@ fn plate(y0: f64) -> (Mesh, Material) {
 }
 
 fn weight_vector(mesh: &Mesh, material: &Material) -> Vec<f64> {
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     add_body_force(
         mesh,
         material,

@@ -215,7 +215,7 @@ fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides()
         if b == lower {
             0
         } else {
-            lower_mesh.num_nodes()
+            lower_mesh.node_count()
         }
     };
     for (body, mesh) in [(lower, lower_mesh), (upper, upper_mesh)] {

@@ -85,7 +85,7 @@ fn a_pinned_block_has_its_rotation_held_by_contact() {
         let (l, h) = (0.2, 0.05);
         let mesh = Mesh::rectangle([0.0, 0.0], [l, h], 8, 2).unwrap();
         let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
-        let pin = (0..mesh.num_nodes())
+        let pin = (0..mesh.node_count())
             .find(|&n| mesh.nodes()[n] == [0.0, h])
             .unwrap();
         let xs: Vec<f64> = bottom.iter().map(|&n| mesh.nodes()[n][0]).collect();

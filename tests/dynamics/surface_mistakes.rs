@@ -169,7 +169,7 @@ fn geometric_gap_measures_the_overlap_of_surface_pairs() {
         // The upper block 4 mm into the lower, by its initial displacement.
         let (builder, lower, upper) = stacked(0.3, 0.3);
         let mut bodies = builder.bodies().to_vec();
-        let nodes = bodies[1].mesh().num_nodes();
+        let nodes = bodies[1].mesh().node_count();
         let down: Vec<f64> = (0..nodes).flat_map(|_| [0.0, -0.004]).collect();
         bodies[1] = bodies[1].clone().with_initial_displacement_field(down);
         let mut builder = DynamicContactProblem::builder();

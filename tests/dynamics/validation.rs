@@ -363,7 +363,7 @@ fn accessors_with_an_unknown_body_or_node_answer_none() {
     assert!(sim.body(1).is_none());
     assert_eq!(sim.body_displacement(0).map(<[f64]>::len), Some(30));
     assert_eq!(sim.body_velocity(0).map(<[f64]>::len), Some(30));
-    assert_eq!(sim.body(0).map(|b| b.mesh().num_nodes()), Some(15));
+    assert_eq!(sim.body(0).map(|b| b.mesh().node_count()), Some(15));
     assert!(sim.node_displacement(99, 0).is_none());
     assert!(sim.node_displacement(0, 15).is_none());
     assert!(sim.node_velocity(0, 15).is_none());

@@ -70,7 +70,7 @@ fn solve(ny: usize) -> Result {
         1.0,
     )
     .unwrap();
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     for n in mesh.edge_nodes(Edge::Left).unwrap() {
         let u = exact(mesh.nodes()[n]);
         dofs.prescribe(0, n, 0, u[0]).unwrap();
@@ -78,7 +78,7 @@ fn solve(ny: usize) -> Result {
     }
     let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)
         .unwrap();
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     let shear = |p: [f64; 2]| [0.0, P / (2.0 * inertia()) * (D * D / 4.0 - p[1] * p[1])];
     add_edge_traction_field(
         &mesh,
@@ -88,13 +88,13 @@ fn solve(ny: usize) -> Result {
         &mut load,
     )
     .unwrap();
-    let mut f = vec![0.0; sys.num_free()];
+    let mut f = vec![0.0; sys.free_dof_count()];
     dofs.gather(&load, &mut f);
     for (fi, pi) in f.iter_mut().zip(sys.prescribed_load()) {
         *fi += pi;
     }
     let u_free = solve_static(&sys, &f);
-    let mut u = vec![0.0; dofs.num_dofs()];
+    let mut u = vec![0.0; dofs.dof_count()];
     dofs.scatter(&u_free, &mut u);
     let tip = mesh.structured_node(nx, ny / 2).unwrap();
     assert_eq!(mesh.nodes()[tip], [L, 0.0]);
@@ -102,7 +102,7 @@ fn solve(ny: usize) -> Result {
     let expected: Vec<f64> = mesh.nodes().iter().flat_map(|&p| exact(p)).collect();
     let err: Vec<f64> = u.iter().zip(&expected).map(|(a, b)| a - b).collect();
     Result {
-        dofs: dofs.num_free(),
+        dofs: dofs.free_dof_count(),
         tip_error: (u[2 * tip + 1] - tip_exact).abs() / tip_exact.abs(),
         nodal_error: max_abs(&err) / max_abs(&expected),
     }

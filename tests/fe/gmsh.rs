@@ -28,14 +28,14 @@ fn twice_area(mesh: &Mesh, e: usize) -> f64 {
 }
 
 fn area(mesh: &Mesh) -> f64 {
-    0.5 * (0..mesh.num_elements())
+    0.5 * (0..mesh.element_count())
         .map(|e| twice_area(mesh, e))
         .sum::<f64>()
 }
 
 /// Every corner of every element turns left.
 fn all_counter_clockwise(mesh: &Mesh) -> bool {
-    (0..mesh.num_elements()).all(|e| {
+    (0..mesh.element_count()).all(|e| {
         let p = mesh.element_coordinates(e).unwrap();
         let n = mesh.elements()[e].corners().len();
         (0..n).all(|a| {
@@ -54,7 +54,7 @@ fn is_boundary_chain(mesh: &Mesh, edges: &[[usize; 2]]) -> bool {
 
 /// The same nodes up to the 16 digits of an ASCII file.
 fn same_nodes(a: &Mesh, b: &Mesh) -> bool {
-    a.num_nodes() == b.num_nodes()
+    a.node_count() == b.node_count()
         && a.nodes().iter().zip(b.nodes()).all(|(p, q)| {
             (p[0] - q[0]).abs() <= 1e-15 * p[0].abs().max(1.0)
                 && (p[1] - q[1]).abs() <= 1e-15 * p[1].abs().max(1.0)
@@ -71,8 +71,8 @@ fn gmsh_error(result: Result<Mesh, MeshError>) -> GmshError {
 #[test]
 fn rectangle_counts_area_and_orientation() {
     let mesh = read("rectangle");
-    assert_eq!(mesh.num_nodes(), 56);
-    assert_eq!(mesh.num_elements(), 43);
+    assert_eq!(mesh.node_count(), 56);
+    assert_eq!(mesh.element_count(), 43);
     assert!((area(&mesh) - 2.0).abs() < 1e-13);
     assert!(all_counter_clockwise(&mesh));
     assert_eq!(mesh.structured_size(), None);
@@ -92,7 +92,7 @@ fn rectangle_physical_groups() {
     assert_eq!(edge_names, ["bottom", "physical curve 7", "top"]);
     let p = mesh.nodes();
     let on = |test: &dyn Fn([f64; 2]) -> bool| -> Vec<usize> {
-        (0..mesh.num_nodes()).filter(|&n| test(p[n])).collect()
+        (0..mesh.node_count()).filter(|&n| test(p[n])).collect()
     };
     let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
 
@@ -138,7 +138,7 @@ fn ascii_and_binary_give_the_same_mesh() {
     let binary = read("rectangle_binary");
     // Gmsh writes ASCII coordinates with 16 significant digits, binary ones
     // exactly: they agree to that precision.
-    assert_eq!(ascii.num_nodes(), binary.num_nodes());
+    assert_eq!(ascii.node_count(), binary.node_count());
     for (p, q) in ascii.nodes().iter().zip(binary.nodes()) {
         for k in 0..2 {
             assert!((p[k] - q[k]).abs() <= 1e-15 * q[k].abs(), "{p:?} {q:?}");
@@ -162,8 +162,8 @@ fn ascii_and_binary_give_the_same_mesh() {
 fn half_disk_is_reoriented_and_its_arcs_are_one_chain() {
     // Gmsh numbered these quadrilaterals clockwise (the curve loop is).
     let mesh = read("half_disk");
-    assert_eq!(mesh.num_nodes(), 297);
-    assert_eq!(mesh.num_elements(), 264);
+    assert_eq!(mesh.node_count(), 297);
+    assert_eq!(mesh.element_count(), 264);
     assert!(all_counter_clockwise(&mesh));
     // An inscribed polygon: a little less than pi / 2.
     let half_disk = std::f64::consts::FRAC_PI_2;
@@ -182,7 +182,7 @@ fn half_disk_is_reoriented_and_its_arcs_are_one_chain() {
     assert!(nodes.iter().all(|&n| on_circle(n)));
     assert_eq!(
         nodes.len(),
-        (0..mesh.num_nodes()).filter(|&n| on_circle(n)).count()
+        (0..mesh.node_count()).filter(|&n| on_circle(n)).count()
     );
     let top = mesh.edge_set("top").unwrap();
     assert!(is_boundary_chain(&mesh, top));
@@ -196,8 +196,8 @@ fn clockwise_square_and_unused_node() {
     let text = String::from_utf8(bytes("clockwise")).unwrap();
     assert!(text.contains("\n10 31 1 31\n"));
     let mesh = read("clockwise");
-    assert_eq!(mesh.num_nodes(), 30);
-    assert_eq!(mesh.num_elements(), 21);
+    assert_eq!(mesh.node_count(), 30);
+    assert_eq!(mesh.element_count(), 21);
     assert!(mesh.nodes().iter().all(|q| q[1] <= 1.0));
     assert!((area(&mesh) - 1.0).abs() < 1e-14);
     assert!(all_counter_clockwise(&mesh));
@@ -211,7 +211,7 @@ fn clockwise_square_and_unused_node() {
 #[test]
 fn triangles_and_second_order_meshes_are_read() {
     let triangles = read("triangles");
-    assert_eq!(triangles.num_elements(), 14);
+    assert_eq!(triangles.element_count(), 14);
     assert!(triangles
         .elements()
         .iter()
@@ -221,7 +221,7 @@ fn triangles_and_second_order_meshes_are_read() {
     // A recombined second-order mesh: its boundary lines are 3-node lines
     // (type 8), which are read for the physical groups, not refused.
     let quad9 = read("quad9");
-    assert_eq!(quad9.num_elements(), 6);
+    assert_eq!(quad9.element_count(), 6);
     assert!(quad9
         .elements()
         .iter()
@@ -343,7 +343,7 @@ fn hand_written_files() {
     // The unused node 5 is dropped; the physical point on it is refused.
     let ok = square("0", "0 0 15 0\n");
     let mesh = Mesh::from_gmsh_bytes(ok.as_bytes()).unwrap();
-    assert_eq!(mesh.num_nodes(), 4);
+    assert_eq!(mesh.node_count(), 4);
     assert_eq!(mesh.elements(), [[0, 1, 2, 3]]);
     let grouped = square("0", "0 9 15 1\n2 5\n");
     assert_eq!(

@@ -33,7 +33,7 @@ fn invalid_meshes() {
         NodeOutOfRange {
             element: 0,
             node: 4,
-            num_nodes: 4
+            node_count: 4
         }
     );
     assert_eq!(
@@ -41,7 +41,7 @@ fn invalid_meshes() {
         NodeOutOfRange {
             element: 0,
             node: usize::MAX,
-            num_nodes: 4
+            node_count: 4
         }
     );
     assert_eq!(
@@ -129,7 +129,7 @@ fn invalid_meshes() {
         m.add_node_set("a", vec![0, 9]).unwrap_err(),
         UnknownNode {
             node: 9,
-            num_nodes: 4
+            node_count: 4
         }
     );
     m.add_node_set("a", vec![0]).unwrap();
@@ -225,7 +225,7 @@ fn invalid_elements_and_loads() {
     ));
 
     let mesh = Mesh::rectangle([0.0, 0.0], [2.0, 1.0], 2, 1).unwrap();
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     let mut wrong = vec![0.0; 3];
     assert_eq!(
         add_body_force(&mesh, &mat, [0.0, 1.0], &mut wrong),
@@ -292,12 +292,12 @@ fn invalid_dofs_and_assembly() {
         1.0,
     )
     .unwrap();
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     assert_eq!(
         dofs.prescribe(1, 0, 0, 0.0),
         Err(AssemblyError::UnknownBody {
             body: 1,
-            num_bodies: 1
+            body_count: 1
         })
     );
     assert_eq!(
@@ -305,7 +305,7 @@ fn invalid_dofs_and_assembly() {
         Err(AssemblyError::UnknownNode {
             body: 0,
             node: 6,
-            num_nodes: 6
+            node_count: 6
         })
     );
     assert_eq!(
@@ -358,7 +358,7 @@ fn errors_convert_into_the_crate_error() {
             },
             1.0,
         )?;
-        let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+        let mut dofs = DofMap::new(&[mesh.node_count()]);
         dofs.prescribe(0, 99, 0, 0.0)?;
         Ok(SystemMatrices::assemble(
             &[BodyRef::new(&mesh, &mat)],

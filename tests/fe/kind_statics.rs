@@ -23,7 +23,7 @@ fn plates_of_every_kind_rest_on_a_floor_in_equilibrium() {
             .into_iter()
             .filter(|&n| mesh.nodes()[n][1] < 1e-9)
             .collect();
-        let area: f64 = (0..mesh.num_elements())
+        let area: f64 = (0..mesh.element_count())
             .map(|e| {
                 let p = mesh.element_coordinates(e).unwrap();
                 let n = mesh.elements()[e].corners().len();

@@ -176,10 +176,10 @@ fn every_kind_passes_the_displacement_patch_test_on_distorted_meshes() {
         .collect();
     for fill in FILLS {
         let mesh = grid(fill, 4, 3, map);
-        let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+        let mut dofs = DofMap::new(&[mesh.node_count()]);
         let boundary = mesh.boundary_nodes();
         assert!(
-            boundary.len() < mesh.num_nodes(),
+            boundary.len() < mesh.node_count(),
             "{fill:?}: no interior node"
         );
         for n in boundary {
@@ -191,7 +191,7 @@ fn every_kind_passes_the_displacement_patch_test_on_distorted_meshes() {
             SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)
                 .unwrap();
         let u_free = solve_static(&sys, sys.prescribed_load());
-        let mut u = vec![0.0; dofs.num_dofs()];
+        let mut u = vec![0.0; dofs.dof_count()];
         dofs.scatter(&u_free, &mut u);
         for (n, &p) in mesh.nodes().iter().enumerate() {
             let e = exact(p);
@@ -228,7 +228,7 @@ fn lumped_masses_are_positive_and_sum_to_the_mass_for_every_kind() {
     let mat = material(0.3);
     for fill in FILLS {
         let mesh = grid(fill, 3, 2, |[s, t]| [2.0 * s + 0.3 * t, t + 0.1 * s]);
-        let dofs = DofMap::new(&[mesh.num_nodes()]);
+        let dofs = DofMap::new(&[mesh.node_count()]);
         let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Lumped)
             .unwrap();
         let lumped = sys.lumped_mass_diagonal().unwrap();
@@ -248,7 +248,7 @@ fn body_forces_sum_to_the_weight_and_edge_chains_may_list_middle_nodes() {
     let mat = material(0.3);
     for fill in FILLS {
         let mesh = grid(fill, 3, 2, |[s, t]| [2.0 * s + 0.3 * t, t + 0.1 * s]);
-        let mut load = vec![0.0; 2 * mesh.num_nodes()];
+        let mut load = vec![0.0; 2 * mesh.node_count()];
         add_body_force(&mesh, &mat, [1.0, -2.0], &mut load).unwrap();
         let volume = mat.thickness() * 1.97;
         let fx: f64 = load.iter().step_by(2).sum();
@@ -258,15 +258,15 @@ fn body_forces_sum_to_the_weight_and_edge_chains_may_list_middle_nodes() {
             "{fill:?}"
         );
         // The bottom edge (t = 0), with and without its middle nodes.
-        let mut bottom: Vec<usize> = (0..mesh.num_nodes())
+        let mut bottom: Vec<usize> = (0..mesh.node_count())
             .filter(|&n| (mesh.nodes()[n][1] - 0.05 * mesh.nodes()[n][0]).abs() < 1e-14)
             .collect();
         bottom.sort_by(|&a, &b| mesh.nodes()[a][0].total_cmp(&mesh.nodes()[b][0]));
         let ends: Vec<usize> = bottom.iter().copied().step_by(fill.order()).collect();
         let traction = |x: [f64; 2]| [x[0], 1.0];
-        let mut all = vec![0.0; 2 * mesh.num_nodes()];
+        let mut all = vec![0.0; 2 * mesh.node_count()];
         add_edge_traction_field(&mesh, &mat, &bottom, traction, &mut all).unwrap();
-        let mut corners = vec![0.0; 2 * mesh.num_nodes()];
+        let mut corners = vec![0.0; 2 * mesh.node_count()];
         add_edge_traction_field(&mesh, &mat, &ends, traction, &mut corners).unwrap();
         assert_eq!(all, corners, "{fill:?}");
         // The resultant of ts = (x, 1) along the chord from (0, 0) to (2, 0.1).
@@ -308,7 +308,7 @@ fn cantilever_l2_error(fill: Fill, ny: usize) -> (f64, usize) {
     )
     .unwrap();
     let mesh = grid(fill, 4 * ny, ny, |[s, t]| [L * s, D * (t - 0.5)]);
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     let mut tip: Vec<usize> = Vec::new();
     for (n, &p) in mesh.nodes().iter().enumerate() {
         if p[0] == 0.0 {
@@ -322,16 +322,16 @@ fn cantilever_l2_error(fill: Fill, ny: usize) -> (f64, usize) {
     tip.sort_by(|&a, &b| mesh.nodes()[a][1].total_cmp(&mesh.nodes()[b][1]));
     let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)
         .unwrap();
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     let shear = |p: [f64; 2]| [0.0, P / (2.0 * inertia) * (D * D / 4.0 - p[1] * p[1])];
     add_edge_traction_field(&mesh, &mat, &tip, shear, &mut load).unwrap();
-    let mut f = vec![0.0; sys.num_free()];
+    let mut f = vec![0.0; sys.free_dof_count()];
     dofs.gather(&load, &mut f);
     for (fi, pi) in f.iter_mut().zip(sys.prescribed_load()) {
         *fi += pi;
     }
     let u_free = solve_static(&sys, &f);
-    let mut u = vec![0.0; dofs.num_dofs()];
+    let mut u = vec![0.0; dofs.dof_count()];
     dofs.scatter(&u_free, &mut u);
     // L2 norms by a rule finer than the elements' own.
     let (mut error, mut norm) = (0.0, 0.0);
@@ -359,7 +359,7 @@ fn cantilever_l2_error(fill: Fill, ny: usize) -> (f64, usize) {
             norm += dv * (ux[0] * ux[0] + ux[1] * ux[1]);
         }
     }
-    ((error / norm).sqrt(), dofs.num_free())
+    ((error / norm).sqrt(), dofs.free_dof_count())
 }
 
 /// The rates of the L2 error between the meshes `ny` and `2 ny`.

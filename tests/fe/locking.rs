@@ -36,7 +36,7 @@ fn cylinder_error(material: &Material) -> f64 {
         [r * theta.cos(), r * theta.sin()]
     })
     .unwrap();
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     // Symmetry: no normal displacement on the two straight edges.
     for n in mesh.edge_nodes(Edge::Bottom).unwrap() {
         dofs.prescribe(0, n, 1, 0.0).unwrap();
@@ -47,16 +47,16 @@ fn cylinder_error(material: &Material) -> f64 {
     let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, material)], &dofs, MassMatrix::Lumped)
         .unwrap();
     let inner = mesh.edge_nodes(Edge::Left).unwrap();
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     let push = |x: [f64; 2]| {
         let r = x[0].hypot(x[1]);
         [PRESSURE * x[0] / r, PRESSURE * x[1] / r]
     };
     add_edge_traction_field(&mesh, material, &inner, push, &mut load).unwrap();
-    let mut f = vec![0.0; sys.num_free()];
+    let mut f = vec![0.0; sys.free_dof_count()];
     dofs.gather(&load, &mut f);
     let u_free = solve_static(&sys, &f);
-    let mut u = vec![0.0; dofs.num_dofs()];
+    let mut u = vec![0.0; dofs.dof_count()];
     dofs.scatter(&u_free, &mut u);
     let radial: f64 = inner
         .iter()
@@ -117,7 +117,7 @@ fn selective_q4_passes_the_patch_test_and_keeps_three_rigid_modes() {
     };
     let mesh = grid(Fill::Only(ElementKind::Quadrilateral4), 4, 3, map);
     let exact = |p: [f64; 2]| [1e-3 + 2e-3 * p[0] - 1e-3 * p[1], 3e-3 * p[1] + 5e-4 * p[0]];
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     for n in mesh.boundary_nodes() {
         let u = exact(mesh.nodes()[n]);
         dofs.prescribe(0, n, 0, u[0]).unwrap();
@@ -127,7 +127,7 @@ fn selective_q4_passes_the_patch_test_and_keeps_three_rigid_modes() {
         SystemMatrices::assemble(&[BodyRef::new(&mesh, &material)], &dofs, MassMatrix::Lumped)
             .unwrap();
     let u_free = solve_static(&sys, sys.prescribed_load());
-    let mut u = vec![0.0; dofs.num_dofs()];
+    let mut u = vec![0.0; dofs.dof_count()];
     dofs.scatter(&u_free, &mut u);
     let d = material.constitutive_matrix();
     let strain = [2e-3, 3e-3, -1e-3 + 5e-4];

@@ -53,7 +53,7 @@ fn displacement_patch(
             u0[1] + g[1][0] * p[0] + g[1][1] * p[1],
         ]
     };
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     for n in mesh.boundary_nodes() {
         let u = exact(mesh.nodes()[n]);
         dofs.prescribe(0, n, 0, u[0]).unwrap();
@@ -62,7 +62,7 @@ fn displacement_patch(
     let sys = SystemMatrices::assemble(&[BodyRef::new(mesh, mat)], &dofs, MassMatrix::Consistent)
         .unwrap();
     let u_free = solve_static(&sys, sys.prescribed_load());
-    let mut u = vec![0.0; dofs.num_dofs()];
+    let mut u = vec![0.0; dofs.dof_count()];
     dofs.scatter(&u_free, &mut u);
     let expected: Vec<f64> = mesh.nodes().iter().flat_map(|&p| exact(p)).collect();
     let err: Vec<f64> = u.iter().zip(&expected).map(|(a, b)| a - b).collect();
@@ -149,18 +149,18 @@ fn macneal_harder_traction_patch() {
         0.01,
     )
     .unwrap();
-    let mut dofs = DofMap::new(&[mesh.num_nodes()]);
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
     dofs.prescribe(0, 0, 0, 0.0).unwrap();
     dofs.prescribe(0, 0, 1, 0.0).unwrap();
     dofs.prescribe(0, 3, 0, 0.0).unwrap();
     let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent)
         .unwrap();
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     add_edge_traction(&mesh, &mat, &[1, 2], [s, 0.0], &mut load).unwrap();
-    let mut f = vec![0.0; sys.num_free()];
+    let mut f = vec![0.0; sys.free_dof_count()];
     dofs.gather(&load, &mut f);
     let u_free = solve_static(&sys, &f);
-    let mut u = vec![0.0; dofs.num_dofs()];
+    let mut u = vec![0.0; dofs.dof_count()];
     dofs.scatter(&u_free, &mut u);
     let scale = s / e * 0.24;
     for (n, p) in mesh.nodes().iter().enumerate() {

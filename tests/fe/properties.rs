@@ -202,9 +202,9 @@ proptest! {
         (tx, ty, w, ox, oy) in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -5.0f64..5.0, -5.0f64..5.0),
     ) {
         let mesh = jittered_mesh(nx, ny, &jitter);
-        let dofs = DofMap::new(&[mesh.num_nodes()]);
+        let dofs = DofMap::new(&[mesh.node_count()]);
         let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, &mat)], &dofs, MassMatrix::Consistent).unwrap();
-        let mut r = vec![0.0; dofs.num_dofs()];
+        let mut r = vec![0.0; dofs.dof_count()];
         for (n, p) in mesh.nodes().iter().enumerate() {
             r[2 * n] = tx - w * (p[1] - oy);
             r[2 * n + 1] = ty + w * (p[0] - ox);
@@ -218,7 +218,7 @@ proptest! {
         prop_assert!(sys.elastic_energy(&r).abs() <= 1e-13 * energy_scale);
 
         // consistent mass sums to rho t A in each direction; lumped is the row sum
-        let area: f64 = (0..mesh.num_elements())
+        let area: f64 = (0..mesh.element_count())
             .map(|e| quad_area(&mesh.element_coordinates(e).unwrap().try_into().unwrap()))
             .sum();
         let total = mat.density() * mat.thickness() * area;

@@ -25,12 +25,12 @@ pub fn usable_mesh(mesh: &Mesh) -> Result<(), TestCaseError> {
     prop_assert!(!mesh.boundary_edges().is_empty());
     prop_assert!(!mesh.boundary_nodes().is_empty());
     let p = mesh.nodes()[0];
-    prop_assert!(mesh.closest_node(p) < mesh.num_nodes());
+    prop_assert!(mesh.closest_node(p) < mesh.node_count());
     prop_assert!(!mesh.nodes_near(p, h).is_empty());
     for edge in Edge::ALL {
         let _ = mesh.edge_nodes(edge);
     }
-    for e in 0..mesh.num_elements() {
+    for e in 0..mesh.element_count() {
         let coords = mesh.element_coordinates(e).unwrap();
         let material = steel();
         let kind = mesh.elements()[e].kind();
@@ -38,7 +38,7 @@ pub fn usable_mesh(mesh: &Mesh) -> Result<(), TestCaseError> {
             .map_err(|e| TestCaseError::fail(format!("valid element refused: {e}")))?;
         finite("element stiffness", k.iter().flatten().copied())?;
     }
-    let mut load = vec![0.0; 2 * mesh.num_nodes()];
+    let mut load = vec![0.0; 2 * mesh.node_count()];
     add_body_force(mesh, &steel(), [0.0, -9.81], &mut load)
         .map_err(|e| TestCaseError::fail(format!("body force refused: {e}")))?;
     finite("body force", load)?;

@@ -365,7 +365,7 @@ fn add_groups(
         let name = group_name(file, dimension, tag);
         if dimension == 1 {
             let edges = joined(group.curves);
-            let mut seen = vec![false; mesh.num_nodes()];
+            let mut seen = vec![false; mesh.node_count()];
             let mut nodes = Vec::new();
             for &[p, q] in &edges {
                 // A quadratic edge's middle node lies between its ends.

@@ -385,14 +385,14 @@ fn entities(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
                 6
             };
             r.skip_doubles(box_size, "an entity's box")?;
-            let num_groups = r.count("a number of physical tags")?;
-            let mut groups = Vec::with_capacity(num_groups.min(64));
-            for _ in 0..num_groups {
+            let group_count = r.count("a number of physical tags")?;
+            let mut groups = Vec::with_capacity(group_count.min(64));
+            for _ in 0..group_count {
                 groups.push(r.int("a physical tag")?);
             }
             if dimension > 0 {
-                let num_bounding = r.count("a number of bounding entities")?;
-                for _ in 0..num_bounding {
+                let bounding_count = r.count("a number of bounding entities")?;
+                for _ in 0..bounding_count {
                     r.int("a bounding entity")?;
                 }
             }
@@ -403,15 +403,15 @@ fn entities(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
 }
 
 fn nodes(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
-    let num_blocks = r.count("the number of node blocks")?;
-    let num_nodes = r.count("the number of nodes")?;
+    let block_count = r.count("the number of node blocks")?;
+    let node_count = r.count("the number of nodes")?;
     if r.version == Version::V41 {
         r.size("the smallest node tag")?;
         r.size("the largest node tag")?;
     }
-    file.node_tags.reserve(num_nodes);
-    file.coordinates.reserve(num_nodes);
-    for _ in 0..num_blocks {
+    file.node_tags.reserve(node_count);
+    file.coordinates.reserve(node_count);
+    for _ in 0..block_count {
         let dimension = if r.version == Version::V41 {
             let dimension = r.int("a node block's entity dimension")?;
             r.int("a node block's entity tag")?;
@@ -452,9 +452,9 @@ fn nodes(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
             }
         }
     }
-    if file.node_tags.len() != num_nodes {
+    if file.node_tags.len() != node_count {
         return r.malformed(format!(
-            "the $Nodes section announces {num_nodes} nodes but has {}",
+            "the $Nodes section announces {node_count} nodes but has {}",
             file.node_tags.len()
         ));
     }
@@ -496,19 +496,20 @@ fn elements_22(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
     // The current binary run: its type, its remaining elements, its number of tags.
     let mut run = (0, 0, 0);
     while read < n {
-        let (gmsh_type, num_tags) = if r.binary {
+        let (gmsh_type, tag_count) = if r.binary {
             if run.1 == 0 {
                 let gmsh_type = r.int("an element type")?;
                 let count = r.int("a number of elements")?;
-                let num_tags = r.int("a number of element tags")?;
-                let (Ok(count), Ok(num_tags)) = (usize::try_from(count), usize::try_from(num_tags))
+                let tag_count = r.int("a number of element tags")?;
+                let (Ok(count), Ok(tag_count)) =
+                    (usize::try_from(count), usize::try_from(tag_count))
                 else {
                     return r.malformed("a negative count in an element header");
                 };
                 if count == 0 {
                     return r.malformed("an element header for no elements");
                 }
-                run = (gmsh_type, count, num_tags);
+                run = (gmsh_type, count, tag_count);
             }
             run.1 -= 1;
             r.int("an element tag")?;
@@ -516,14 +517,14 @@ fn elements_22(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
         } else {
             r.size("an element tag")?;
             let gmsh_type = r.int("an element type")?;
-            let num_tags = r.count("a number of element tags")?;
-            (gmsh_type, num_tags)
+            let tag_count = r.count("a number of element tags")?;
+            (gmsh_type, tag_count)
         };
         let Some((_, per_element)) = element_type(gmsh_type) else {
             return r.malformed(format!("unknown element type {gmsh_type}"));
         };
         let mut tags = [0; 2];
-        for k in 0..num_tags {
+        for k in 0..tag_count {
             let tag = r.int("an element's tag")?;
             if k < 2 {
                 tags[k] = tag;
@@ -559,13 +560,13 @@ fn elements_22(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
 }
 
 fn elements(r: &mut Reader, file: &mut MshFile) -> Result<(), GmshError> {
-    let num_blocks = r.count("the number of element blocks")?;
+    let block_count = r.count("the number of element blocks")?;
     r.count("the number of elements")?;
     if r.version == Version::V41 {
         r.size("the smallest element tag")?;
         r.size("the largest element tag")?;
     }
-    for _ in 0..num_blocks {
+    for _ in 0..block_count {
         let (dimension, entity) = if r.version == Version::V41 {
             let dimension = r.int("an element block's entity dimension")?;
             (dimension, r.int("an element block's entity tag")?)

@@ -60,7 +60,7 @@ impl std::fmt::Debug for Simulation {
             .field("time", &self.time())
             .field("bodies", &self.bodies.len())
             .field("pairs", &self.contact.len())
-            .field("dofs", &self.dof_map.num_dofs())
+            .field("dofs", &self.dof_map.dof_count())
             .field("solver", &self.solver)
             .finish()
     }
@@ -102,8 +102,8 @@ impl Simulation {
         let mut solver = solver;
         // The largest LCP: three unknowns per pair.
         solver.reserve(3 * contact.len());
-        let n_all = dof_map.num_dofs();
-        let n_free = dof_map.num_free();
+        let n_all = dof_map.dof_count();
+        let n_free = dof_map.free_dof_count();
         let pairs = contact.len();
         let mass_kind = integrator.params().mass_matrix();
         let massless = integrator.matrices().massless_nodes();

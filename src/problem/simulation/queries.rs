@@ -45,7 +45,7 @@ impl Simulation {
     /// form it unless asked.
     pub fn velocity(&self) -> &[f64] {
         self.velocity.get_or_form(|velocity| {
-            velocity.resize(self.dof_map.num_dofs(), 0.0);
+            velocity.resize(self.dof_map.dof_count(), 0.0);
             self.dof_map
                 .scatter_homogeneous(self.integrator.velocity(), velocity);
             if let Some(motion) = &self.motion {
@@ -99,7 +99,7 @@ impl Simulation {
         component: usize,
     ) -> Option<usize> {
         let body = body.into().index();
-        if body >= self.bodies.len() || node >= self.bodies[body].mesh().num_nodes() {
+        if body >= self.bodies.len() || node >= self.bodies[body].mesh().node_count() {
             return None;
         }
         self.dof_map.global_dof(body, node, component).ok()

@@ -119,7 +119,7 @@ impl Simulation {
         let mut solver = solver_for(self)?;
         let time = self.time();
         let mut solution = StaticSolution::default();
-        let velocity = vec![0.0; self.dof_map.num_free()];
+        let velocity = vec![0.0; self.dof_map.free_dof_count()];
         self.settle(&mut solver, time, &velocity, &mut solution)?;
         Ok(solution)
     }

@@ -71,7 +71,7 @@ impl QuasiStatic {
     /// some rigid-body motion; a factorization failure.
     pub fn new(simulation: Simulation) -> Result<QuasiStatic, Error> {
         let solver = solver_for(&simulation)?;
-        let velocity = vec![0.0; simulation.dof_map.num_free()];
+        let velocity = vec![0.0; simulation.dof_map.free_dof_count()];
         let initial_energy = simulation.energies.total();
         Ok(QuasiStatic {
             simulation,

@@ -128,7 +128,7 @@ impl StaticSolver {
         contact: &ContactSet,
         modes: Vec<Mode>,
     ) -> Result<StaticSolver, StaticError> {
-        let n = matrices.num_free();
+        let n = matrices.free_dof_count();
         let pinned = pinned_dofs(&modes);
         let mut is_pinned = vec![false; n];
         for &p in &pinned {
@@ -543,7 +543,7 @@ mod tests {
             .build()
             .unwrap();
         let mut solver = solver_for(&simulation).unwrap();
-        let velocity = vec![0.0; simulation.dof_map.num_free()];
+        let velocity = vec![0.0; simulation.dof_map.free_dof_count()];
         let mut solution = StaticSolution::default();
         simulation
             .settle(&mut solver, 0.0, &velocity, &mut solution)
@@ -685,7 +685,7 @@ mod tests {
                 if matches!(error, crate::lcp::LcpError::Unverified { .. })),
             "{error:?}"
         );
-        let velocity = vec![0.0; never_failed.dof_map.num_free()];
+        let velocity = vec![0.0; never_failed.dof_map.free_dof_count()];
         let (mut expected, mut after_failure) =
             (StaticSolution::default(), StaticSolution::default());
         never_failed
