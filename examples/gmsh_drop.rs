@@ -1,7 +1,7 @@
 //! # A half cylinder meshed in Gmsh, dropped on a rigid floor under gravity
 //!
 //! ```text
-//! cargo run --release --example gmsh_drop [-- --out DIR]
+//! cargo run --release --example gmsh_drop [-- --out DIR] [--mesh FILE]
 //! ```
 //!
 //! ## The model
@@ -15,6 +15,22 @@
 //! arc are frictional (mu = 0.3) node-to-floor pairs. A small pressure on
 //! the flat top (100 Pa, ramped in over 20 ms) adds to the weight.
 //! Trapezoidal rule, dt = 0.2 ms, 0.3 s.
+//!
+//! ## Another mesh: `--mesh FILE`
+//!
+//! Any Gmsh mesh (MSH 2.2, 4.0 or 4.1; linear or quadratic triangles and
+//! quadrilaterals, mixed or not) of the same half disk: radius 1, flat
+//! side up on y = 0, physical curves "contact" and "top".
+//! `examples/data/half_disk_triangles.msh` is one, made from
+//! `half_disk_triangles.geo` with Gmsh's default settings (linear
+//! triangles):
+//!
+//! ```text
+//! cargo run --release --example gmsh_drop -- --mesh examples/data/half_disk_triangles.msh
+//! ```
+//!
+//! Results then go to `out/gmsh_drop/<file stem>/`, beside those of the
+//! default mesh.
 //!
 //! ## What to expect
 //!
@@ -30,13 +46,14 @@
 //!
 //! ## What it writes
 //!
-//! `out/gmsh_drop/`: `force.csv` (time, total contact force, weight plus
+//! `out/gmsh_drop/` (`out/gmsh_drop/<file stem>/` with `--mesh`): `force.csv` (time, total contact force, weight plus
 //! pressure) and the figure `force` (SVG and PNG).
 
 mod common;
 
 use std::error::Error;
 use std::io::Write;
+use std::path::PathBuf;
 
 use common::model::Options;
 use common::plot::{line_chart, LineChart, LineStyle, Series};
@@ -51,21 +68,61 @@ fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
 }
 
+/// `--mesh FILE` taken out of the command line; the rest is the examples'
+/// common options.
+fn mesh_option() -> Result<(Option<PathBuf>, Options), String> {
+    let mut rest = Vec::new();
+    let mut mesh = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        if arg == "--mesh" {
+            let file = args
+                .next()
+                .ok_or("--mesh needs a Gmsh file (a half disk of radius 1, flat side up, with physical curves \"contact\" and \"top\")")?;
+            mesh = Some(PathBuf::from(file));
+        } else {
+            rest.push(arg);
+        }
+    }
+    Ok((mesh, Options::from_arg_list(rest)?))
+}
+
 fn run() -> Result<(), Box<dyn Error>> {
-    let options = Options::from_args()?.without_refinement("gmsh_drop")?;
-    let root = options.root.join("gmsh_drop");
+    let (mesh_file, options) = mesh_option()?;
+    let options = options.without_refinement("gmsh_drop")?;
+    let mut root = options.root.join("gmsh_drop");
     println!(
         "gmsh_drop: a Gmsh-meshed rubber half cylinder (R = 5 cm) dropped 0.1 mm onto a rigid floor under gravity"
     );
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/half_disk.msh");
+    let default_path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/half_disk.msh");
+    let path = match &mesh_file {
+        Some(file) => {
+            root = root.join(file.file_stem().ok_or("--mesh: the path names no file")?);
+            file.clone()
+        }
+        None => PathBuf::from(default_path),
+    };
     // The arc's lowest point is at y = -1 before scaling.
-    let mesh = Mesh::from_gmsh(path)?
+    let mesh = Mesh::from_gmsh(&path)?
         .scaled(RADIUS)?
         .translated([0.0, RADIUS + LIFT])?;
     let arc = mesh
         .node_set("contact")
         .ok_or("the mesh has no \"contact\" set")?
         .to_vec();
+    if mesh_file.is_some() {
+        let mut kinds: Vec<&str> = mesh.elements().iter().map(|e| e.kind().name()).collect();
+        kinds.sort_unstable();
+        kinds.dedup();
+        println!(
+            "mesh {}: {} nodes, {} elements ({}), {} contact nodes",
+            path.display(),
+            mesh.node_count(),
+            mesh.element_count(),
+            kinds.join(", "),
+            arc.len()
+        );
+    }
     let rubber = Isotropic {
         youngs_modulus: 1e6,
         poissons_ratio: 0.3,

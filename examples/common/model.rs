@@ -47,7 +47,13 @@ pub struct Options {
 impl Options {
     /// Parse the command line; any other argument is an error.
     pub fn from_args() -> Result<Options, String> {
-        let mut args = std::env::args().skip(1);
+        Options::from_arg_list(std::env::args().skip(1))
+    }
+
+    /// Parse these arguments (the command line without the program name,
+    /// less any an example parses itself); any other argument is an error.
+    pub fn from_arg_list(args: impl IntoIterator<Item = String>) -> Result<Options, String> {
+        let mut args = args.into_iter();
         let mut options = Options {
             root: PathBuf::from("out"),
             impact: ImpactCorrection::Paper,
