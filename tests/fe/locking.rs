@@ -156,3 +156,95 @@ fn selective_q4_passes_the_patch_test_and_keeps_three_rigid_modes() {
         assert!(eigenvalues[3] > 1e-6 * eigenvalues[7], "{eigenvalues:?}");
     }
 }
+
+/// The quarter ring on `nr x nt` cells of `fill` (triangle kinds: two per
+/// cell, one diagonal direction), the nodes of a quadratic kind on the
+/// exact circles; the mean radial displacement of the inner surface
+/// relative to Lame's, and the number of DOFs.
+fn kind_cylinder_error(kind: ElementKind, material: &Material) -> (f64, usize) {
+    let (nr, nt) = (8, 16);
+    let map = |[s, t]: [f64; 2]| {
+        let r = A + (B - A) * s;
+        let theta = std::f64::consts::FRAC_PI_2 * t;
+        [r * theta.cos(), r * theta.sin()]
+    };
+    let mesh = grid(Fill::Only(kind), nr, nt, map);
+    let on = |x: f64, target: f64| (x - target).abs() < 1e-12 * B;
+    let mut dofs = DofMap::new(&[mesh.node_count()]);
+    let mut inner = Vec::new();
+    for (n, &x) in mesh.nodes().iter().enumerate() {
+        // Symmetry: no normal displacement on the two straight edges.
+        if on(x[1], 0.0) {
+            dofs.prescribe(0, n, 1, 0.0).unwrap();
+        }
+        if on(x[0], 0.0) {
+            dofs.prescribe(0, n, 0, 0.0).unwrap();
+        }
+        // Node order is increasing angle along the inner arc.
+        if on(x[0].hypot(x[1]), A) {
+            inner.push(n);
+        }
+    }
+    let sys = SystemMatrices::assemble(&[BodyRef::new(&mesh, material)], &dofs, MassMatrix::Lumped)
+        .unwrap();
+    let mut load = vec![0.0; 2 * mesh.node_count()];
+    let push = |x: [f64; 2]| {
+        let r = x[0].hypot(x[1]);
+        [PRESSURE * x[0] / r, PRESSURE * x[1] / r]
+    };
+    add_edge_traction_field(&mesh, material, &inner, push, &mut load).unwrap();
+    let mut f = vec![0.0; sys.free_dof_count()];
+    dofs.gather(&load, &mut f);
+    let u_free = solve_static(&sys, &f);
+    let mut u = vec![0.0; dofs.dof_count()];
+    dofs.scatter(&u_free, &mut u);
+    let radial: f64 = inner
+        .iter()
+        .map(|&n| {
+            let x = mesh.nodes()[n];
+            (u[2 * n] * x[0] + u[2 * n + 1] * x[1]) / x[0].hypot(x[1])
+        })
+        .sum::<f64>()
+        / inner.len() as f64;
+    let exact = exact_inner_displacement(material.poissons_ratio());
+    ((radial - exact) / exact, dofs.dof_count())
+}
+
+/// The table of docs/validation.md, "Nearly incompressible materials: every
+/// element kind": the linear triangle has no element-level remedy (its
+/// strain is constant, so there is nothing to integrate less), locks, and
+/// the defaults leave it as it is; T6, Q9 and the default Q4 do not lock.
+#[test]
+fn thick_cylinder_on_every_kind_t3_locks_t6_q9_and_the_default_q4_do_not() {
+    use ElementKind::*;
+    let mut rows = Vec::new();
+    for nu in [0.3, 0.49, 0.4999] {
+        let material = plane_strain(nu);
+        let full = material.with_volumetric_integration(VolumetricIntegration::Full);
+        let t3 = kind_cylinder_error(Triangle3, &material);
+        let t3_full = kind_cylinder_error(Triangle3, &full);
+        let t6 = kind_cylinder_error(Triangle6, &material);
+        let q4 = kind_cylinder_error(Quadrilateral4, &material);
+        let q4_full = kind_cylinder_error(Quadrilateral4, &full);
+        let q8 = kind_cylinder_error(Quadrilateral8, &material);
+        let q9 = kind_cylinder_error(Quadrilateral9, &material);
+        eprintln!(
+            "nu = {nu}: T3 {:+.2} % (standard {:+.2} %, {} DOFs), T6 {:+.2} % ({} DOFs), Q4 default {:+.2} % (standard {:+.2} %, {} DOFs), Q8 {:+.2} % ({} DOFs), Q9 {:+.2} % ({} DOFs)",
+            100.0 * t3.0, 100.0 * t3_full.0, t3.1, 100.0 * t6.0, t6.1, 100.0 * q4.0,
+            100.0 * q4_full.0, q4.1, 100.0 * q8.0, q8.1, 100.0 * q9.0, q9.1
+        );
+        // The volumetric setting changes nothing for a triangle.
+        assert_eq!(t3.0, t3_full.0);
+        rows.push((nu, t3.0, t6.0, q4.0, q4_full.0, q8.0, q9.0));
+    }
+    for &(nu, t3, t6, q4, _, _, q9) in &rows {
+        assert!(q4.abs() < 0.02, "nu = {nu}: default Q4 {q4}");
+        assert!(t6.abs() < 0.02, "nu = {nu}: T6 {t6}");
+        assert!(q9.abs() < 0.02, "nu = {nu}: Q9 {q9}");
+        if nu < 0.4 {
+            assert!(t3.abs() < 0.02, "nu = {nu}: T3 {t3}");
+        }
+    }
+    // T3 locks at 0.4999: far too stiff.
+    assert!(rows[2].1 < -0.2, "T3 at 0.4999: {}", rows[2].1);
+}
