@@ -424,3 +424,63 @@ fn transforms_of_an_imported_mesh() {
         image.edge_set("contact").unwrap()
     ));
 }
+
+/// The refusals name what the file has: every surface element type with
+/// its count beside the one refused, both orders of a mixed-order mesh,
+/// and the version a malformed file was read as (Gmsh writes "4" for 4.0).
+#[test]
+fn refusals_name_what_the_file_has() {
+    // A quadrilateral and a third-order incomplete triangle.
+    let cubic = square("0", "2 1 20 1\n2 1 2 3 4 1 2 3 4 1\n");
+    let e = gmsh_error(Mesh::from_gmsh_bytes(cubic.as_bytes()));
+    let GmshError::UnsupportedElements {
+        name, count, found, ..
+    } = e.clone()
+    else {
+        panic!("{e:?}");
+    };
+    assert_eq!((name, count), ("9-node third-order incomplete triangle", 1));
+    assert_eq!(
+        found,
+        "1 4-node quadrilateral and 1 9-node third-order incomplete triangle"
+    );
+    assert!(e.to_string().contains(&found), "{e}");
+    // A quadrilateral and a second-order triangle.
+    let mixed = square("0", "2 1 9 1\n2 1 2 3 1 2 3\n");
+    let e = gmsh_error(Mesh::from_gmsh_bytes(mixed.as_bytes()));
+    assert_eq!(
+        e,
+        GmshError::MixedOrders {
+            found: "1 4-node quadrilateral and 1 6-node second-order triangle".into()
+        }
+    );
+    let message = e.to_string();
+    for part in [
+        "mixes element orders",
+        "1 4-node quadrilateral and 1 6-node second-order triangle",
+        "Mesh.ElementOrder",
+    ] {
+        assert!(message.contains(part), "{part} not in: {message}");
+    }
+    // The T10 plate: its count in the list.
+    let e = gmsh_error(Mesh::from_gmsh(mesh_path("plate_t10")));
+    let GmshError::UnsupportedElements { count, found, .. } = e else {
+        panic!("{e:?}");
+    };
+    assert_eq!(found, format!("{count} 10-node third-order triangles"));
+    // MSH 4.0 (header "4") and 2.2, truncated inside $Nodes.
+    for (name, version) in [("disk_msh40", "4.0"), ("disk_msh22", "2.2")] {
+        let data = bytes(name);
+        let text = String::from_utf8(data).unwrap();
+        let cut = text.find("$EndNodes").unwrap();
+        let e = gmsh_error(Mesh::from_gmsh_bytes(&text.as_bytes()[..cut - 10]));
+        assert!(matches!(e, GmshError::Malformed { .. }), "{e:?}");
+        let read_as = format!("read as MSH {version} ASCII");
+        assert!(e.to_string().contains(&read_as), "{name}: {e}");
+    }
+    let binary = gmsh_error(Mesh::from_gmsh_bytes(&bytes("disk_msh40_binary")[..2000]));
+    assert!(
+        binary.to_string().contains("read as MSH 4.0 binary"),
+        "{binary}"
+    );
+}

@@ -56,7 +56,7 @@ pub enum GmshError {
     /// triangles and quadrilaterals of order 1 or 2, lines and points). The
     /// message says which element kinds are read and how to get them from
     /// Gmsh.
-    #[error("the file has {count} {name} elements (Gmsh element type {gmsh_type}). {hint}", hint = ORDER_HINT)]
+    #[error("the file has {count} {name} elements (Gmsh element type {gmsh_type}; its surface elements: {found}). {hint}", hint = ORDER_HINT)]
     UnsupportedElements {
         /// Gmsh's name of the element type, e.g. `"3-node triangle"`.
         name: &'static str,
@@ -64,6 +64,17 @@ pub enum GmshError {
         gmsh_type: i32,
         /// How many elements of that type the file has.
         count: usize,
+        /// Every type of surface element in the file with its count, e.g.
+        /// `"120 10-node third-order triangles and 8 4-node
+        /// quadrilaterals"`: what the user has to convert.
+        found: String,
+    },
+    /// Surface elements of both orders, e.g. linear triangles with
+    /// quadratic ones: their shared edges would not be compatible.
+    #[error("the file mixes element orders: it has {found}; a mesh may mix triangles and quadrilaterals of one order only (3-node triangles with 4-node quadrilaterals, or 6-node triangles with 8- and 9-node quadrilaterals): mesh the whole model with one `Mesh.ElementOrder`")]
+    MixedOrders {
+        /// Every type of surface element in the file with its count.
+        found: String,
     },
     /// A three-dimensional model: volume entities or elements, or a node
     /// with `z != 0`.
@@ -148,7 +159,20 @@ fn check_supported(file: &MshFile) -> Result<(), GmshError> {
             name,
             gmsh_type: block.gmsh_type,
             count,
+            found: surface_elements(file),
         });
+    }
+    let mut orders = file
+        .blocks
+        .iter()
+        .filter_map(|b| ElementKind::from_gmsh_type(b.gmsh_type))
+        .map(ElementKind::order);
+    if let Some(first) = orders.next() {
+        if orders.any(|order| order != first) {
+            return Err(GmshError::MixedOrders {
+                found: surface_elements(file),
+            });
+        }
     }
     if let Some(p) = file.coordinates.iter().find(|p| p[2] != 0.0) {
         return Err(GmshError::ThreeDimensional {
@@ -156,6 +180,38 @@ fn check_supported(file: &MshFile) -> Result<(), GmshError> {
         });
     }
     Ok(())
+}
+
+/// The surface element types of a file with their counts, in order of
+/// Gmsh type: `"40 3-node triangles and 1 4-node quadrilateral"`.
+fn surface_elements(file: &MshFile) -> String {
+    let mut counts: Vec<(i32, usize)> = Vec::new();
+    for block in file
+        .blocks
+        .iter()
+        .filter(|b| element_dimension(b.gmsh_type) == 2)
+    {
+        let per_element = element_type(block.gmsh_type).map_or(1, |(_, n)| n);
+        let count = block.nodes.len() / per_element;
+        match counts.iter_mut().find(|(t, _)| *t == block.gmsh_type) {
+            Some((_, total)) => *total += count,
+            None => counts.push((block.gmsh_type, count)),
+        }
+    }
+    counts.sort_unstable();
+    let items: Vec<String> = counts
+        .iter()
+        .map(|&(gmsh_type, count)| {
+            let name = element_type(gmsh_type).map_or("unknown", |(name, _)| name);
+            let plural = if count == 1 { "" } else { "s" };
+            format!("{count} {name}{plural}")
+        })
+        .collect();
+    match items.as_slice() {
+        [] => "none".to_string(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
 }
 
 /// Twice the signed area of the polygon of an element's corners (positive
@@ -399,14 +455,17 @@ impl Mesh {
     /// - **Elements.** All triangles and quadrilaterals of the file, linear
     ///   or quadratic (Gmsh types 2, 3, 9, 16 and 10: T3, Q4, T6, Q8 and Q9,
     ///   see [`ElementKind`]), in file order, form one mesh; kinds of one
-    ///   order may be mixed. Gmsh numbers a surface's elements clockwise when
+    ///   order may be mixed; both orders in one file are refused with
+    ///   [`GmshError::MixedOrders`], which lists the element types found.
+    ///   Gmsh numbers a surface's elements clockwise when
     ///   the surface's normal points along `-z` (a curve loop given
     ///   clockwise): such elements are reversed ([`Element::reversed`]), not
     ///   rejected. Lines (types 1 and 8) and points (type 15) are read for the
     ///   physical groups only. Any other element type is refused with
     ///   [`GmshError::UnsupportedElements`], naming the surface elements
-    ///   before the lines of their boundary, whose message says how to make
-    ///   Gmsh produce elements of order 1 or 2; volume elements, volume
+    ///   before the lines of their boundary, whose message lists every
+    ///   surface element type of the file with its count and says how to
+    ///   make Gmsh produce elements of order 1 or 2; volume elements, volume
     ///   entities and nodes off the plane `z = 0` with
     ///   [`GmshError::ThreeDimensional`].
     /// - **Nodes.** Those used by an element, renumbered `0, 1, ...` in

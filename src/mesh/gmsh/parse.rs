@@ -83,6 +83,17 @@ pub(super) enum Version {
     V41,
 }
 
+impl Version {
+    /// The version as the user's Gmsh names it (a 4.0 header may say "4").
+    pub(super) const fn name(self) -> &'static str {
+        match self {
+            Version::V22 => "2.2",
+            Version::V40 => "4.0",
+            Version::V41 => "4.1",
+        }
+    }
+}
+
 /// The bytes of a file and a position in them, with the number readers of
 /// the file's encoding.
 struct Reader<'a> {
@@ -92,13 +103,26 @@ struct Reader<'a> {
     binary: bool,
     /// Binary numbers in the other byte order than this machine's.
     swap: bool,
+    /// The file's version and whether it is binary, once the header is read.
+    header: Option<(Version, bool)>,
 }
 
 impl<'a> Reader<'a> {
+    /// A malformed-file error here; after the header, the message names
+    /// the version and encoding the file was read as, since a file whose
+    /// header misstates its version fails in this way.
     fn malformed<T>(&self, message: impl Into<String>) -> Result<T, GmshError> {
+        let message = message.into();
+        let message = match self.header {
+            Some((version, binary)) => {
+                let encoding = if binary { "binary" } else { "ASCII" };
+                format!("{message} (read as MSH {} {encoding})", version.name())
+            }
+            None => message,
+        };
         Err(GmshError::Malformed {
             offset: self.pos,
-            message: message.into(),
+            message,
         })
     }
 
@@ -259,6 +283,7 @@ pub(super) fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
         version: Version::V41,
         binary: false,
         swap: false,
+        header: None,
     };
     if r.token() != Some("$MeshFormat") {
         return r.malformed("expected $MeshFormat at the start");
@@ -292,6 +317,7 @@ pub(super) fn parse(data: &[u8]) -> Result<MshFile, GmshError> {
         r.line();
     }
     r.section_end("MeshFormat")?;
+    r.header = Some((r.version, file_type == 1));
     let mut file = MshFile::default();
     let mut seen = Vec::new();
     loop {
