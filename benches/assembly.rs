@@ -12,6 +12,11 @@
 //! - `solve`: one solve with the factor, preallocated workspace;
 //! - `stiffness_times`: `y = K x`.
 //!
+//! `fe_kinds`: `assemble` and `reassemble` of K and M on a square of each
+//! element kind at the same number of nodes (5041 nodes, 10 082 DOFs; Q8,
+//! which has no centre nodes, 4961 nodes), and `cholesky_numeric` of its
+//! `M*`: the cost of a kind at equal resolution in DOFs.
+//!
 //! The sizes of L are printed once per mesh. Settings are modest (10
 //! samples, short measurement) so that the whole run takes a few minutes.
 
@@ -21,6 +26,7 @@ use std::time::Duration;
 use contact2d::assembly::{
     element_consistent_mass, element_stiffness, BodyRef, DofMap, MassMatrix, SystemMatrices,
 };
+use contact2d::element::ElementKind;
 use contact2d::material::{Isotropic, Material};
 use contact2d::mesh::Mesh;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -55,6 +61,69 @@ fn mesh(n: usize) -> Mesh {
 
 fn label(mesh: &Mesh) -> String {
     format!("{}_dofs", 2 * mesh.node_count())
+}
+
+#[path = "support/kind_meshes.rs"]
+mod kind_meshes;
+
+/// Each kind with its cells per side: 5041 nodes (Q8: 4961).
+const KINDS: [(ElementKind, usize); 5] = [
+    (ElementKind::Triangle3, 70),
+    (ElementKind::Quadrilateral4, 70),
+    (ElementKind::Triangle6, 35),
+    (ElementKind::Quadrilateral8, 40),
+    (ElementKind::Quadrilateral9, 35),
+];
+
+fn kinds(c: &mut Criterion) {
+    let mat = steel();
+    let mut group = c.benchmark_group("fe_kinds");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for (kind, cells) in KINDS {
+        let mesh = kind_meshes::rectangle_of(kind, 0.1, 0.1, cells, cells);
+        let id = format!("{}_{}_dofs", kind.name(), 2 * mesh.node_count());
+        let dofs = DofMap::new(&[mesh.node_count()]);
+        let bodies = [BodyRef::new(&mesh, &mat)];
+        group.bench_function(BenchmarkId::new("assemble", &id), |b| {
+            b.iter(|| {
+                SystemMatrices::assemble(black_box(&bodies), &dofs, MassMatrix::Consistent).unwrap()
+            })
+        });
+        let mut sys = SystemMatrices::assemble(&bodies, &dofs, MassMatrix::Consistent).unwrap();
+        group.bench_function(BenchmarkId::new("reassemble", &id), |b| {
+            b.iter(|| sys.reassemble(black_box(&bodies)).unwrap())
+        });
+        let a = sys.combination(2.0 / (1e-6 * 1e-6), 0.5);
+        let sym = symbolic(&sys, SupernodalThreshold::AUTO);
+        println!(
+            "{id}: {} elements, nnz(K) = {}, L storage = {} values",
+            mesh.element_count(),
+            sys.stiffness().compute_nnz(),
+            sym.len_val()
+        );
+        let mut l_values = vec![0.0; sym.len_val()];
+        let mut factor_mem =
+            MemBuffer::new(sym.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        group.bench_function(BenchmarkId::new("cholesky_numeric", &id), |b| {
+            b.iter(|| {
+                sym.factorize_numeric_llt(
+                    &mut l_values,
+                    black_box(a.as_ref()),
+                    Side::Lower,
+                    LltRegularization::default(),
+                    Par::Seq,
+                    MemStack::new(&mut factor_mem),
+                    Default::default(),
+                )
+                .map(|_| ())
+                .unwrap()
+            })
+        });
+    }
+    group.finish();
 }
 
 fn triplet_assembly(
@@ -248,5 +317,5 @@ fn benches(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(fe_benches, benches);
+criterion_group!(fe_benches, benches, kinds);
 criterion_main!(fe_benches);

@@ -17,6 +17,14 @@
 //! DOFs, 33 to 97 slave nodes); the method is `NodeToSegment`, and
 //! `Mortar` too once it builds.
 //!
+//! `step_kinds/<plain|contact>/<T3|Q4>_<DOFs>`: Example 2's plate (steel,
+//! 8 x 4 cm) on `32 r x 16 r` cells of Q4, or the same nodes as T3 (each
+//! cell split in two), for refinements r = 1, 2, 4: in free flight at
+//! Example 2's velocity (`plain`), and resting under gravity on a rigid
+//! floor, every bottom node a frictional pair in contact, started from
+//! equilibrium (`contact`): the cost of a step of a triangle mesh against
+//! a quadrilateral mesh of the same nodes.
+//!
 //! Each iteration restores a checkpoint taken at t = 0.02 s and times the
 //! `step()` call alone. Refinements are chosen with the environment variable
 //! `CONTACT2D_BENCH_REFINEMENTS` (comma separated, default `1,2,4,8`).
@@ -24,12 +32,16 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
+use contact2d::element::ElementKind;
 use contact2d::paper;
 use contact2d::prelude::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 
 #[path = "../examples/common/sliding.rs"]
 mod sliding;
+
+#[path = "support/kind_meshes.rs"]
+mod kind_meshes;
 
 fn refinements(variable: &str, default: &[usize]) -> Vec<usize> {
     std::env::var(variable)
@@ -177,5 +189,72 @@ fn surface(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step, surface);
+/// Example 2's plate on `32 r x 16 r` cells of `kind`: in free flight, or
+/// resting on a floor from equilibrium.
+fn kind_plate(kind: ElementKind, r: usize, contact: bool) -> Simulation {
+    use contact2d::paper::plate::*;
+    let mesh = kind_meshes::rectangle_of(kind, WIDTH, HEIGHT, 32 * r, 16 * r);
+    let material = Material::plane_stress(
+        Isotropic {
+            youngs_modulus: YOUNGS_MODULUS,
+            poissons_ratio: POISSONS_RATIO,
+            density: DENSITY,
+        },
+        THICKNESS,
+    )
+    .unwrap();
+    let bottom = mesh.node_set("bottom").unwrap().to_vec();
+    let builder = DynamicContactProblem::builder().with_time_step(TIME_STEP / r as f64);
+    if contact {
+        builder
+            .body(Body::new(mesh, material).with_gravity([0.0, -9.81]))
+            .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.4)
+            .start_from_equilibrium()
+            .build()
+            .unwrap()
+    } else {
+        builder
+            .body(Body::new(mesh, material).with_initial_velocity(INITIAL_VELOCITY))
+            .build()
+            .unwrap()
+    }
+}
+
+fn kinds(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step_kinds");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(3));
+    for r in refinements("CONTACT2D_BENCH_KIND_REFINEMENTS", &[1, 2, 4]) {
+        for kind in [ElementKind::Quadrilateral4, ElementKind::Triangle3] {
+            for contact in [false, true] {
+                let mut simulation = kind_plate(kind, r, contact);
+                // A few steps in, off the initial state.
+                for _ in 0..5 {
+                    simulation.step().unwrap();
+                }
+                let closed = simulation
+                    .last_step()
+                    .contact
+                    .status
+                    .iter()
+                    .filter(|s| **s != PairStatus::Open)
+                    .count();
+                let id = format!("{}_{}", kind.name(), simulation.displacement().len());
+                eprintln!(
+                    "{id}: {} elements, {closed} of {} pairs closed",
+                    simulation.bodies()[0].mesh().element_count(),
+                    simulation.contact().len()
+                );
+                let name = if contact { "contact" } else { "plain" };
+                group.bench_function(BenchmarkId::new(name, id), |b| {
+                    b.iter_custom(|iterations| time_steps(&mut simulation, iterations))
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step, surface, kinds);
 criterion_main!(benches);
