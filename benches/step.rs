@@ -21,8 +21,8 @@
 //! 8 x 4 cm) on `32 r x 16 r` cells of Q4, or the same nodes as T3 (each
 //! cell split in two), for refinements r = 1, 2, 4: in free flight at
 //! Example 2's velocity (`plain`), and resting under gravity on a rigid
-//! floor, every bottom node a frictional pair in contact, started from
-//! equilibrium (`contact`): the cost of a step of a triangle mesh against
+//! floor from rest, every bottom node a frictional pair (`contact`: the
+//! pairs closed are printed): the cost of a step of a triangle mesh against
 //! a quadrilateral mesh of the same nodes.
 //!
 //! Each iteration restores a checkpoint taken at t = 0.02 s and times the
@@ -190,7 +190,7 @@ fn surface(c: &mut Criterion) {
 }
 
 /// Example 2's plate on `32 r x 16 r` cells of `kind`: in free flight, or
-/// resting on a floor from equilibrium.
+/// put on a floor at rest under gravity.
 fn kind_plate(kind: ElementKind, r: usize, contact: bool) -> Simulation {
     use contact2d::paper::plate::*;
     let mesh = kind_meshes::rectangle_of(kind, WIDTH, HEIGHT, 32 * r, 16 * r);
@@ -209,7 +209,6 @@ fn kind_plate(kind: ElementKind, r: usize, contact: bool) -> Simulation {
         builder
             .body(Body::new(mesh, material).with_gravity([0.0, -9.81]))
             .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.4)
-            .start_from_equilibrium()
             .build()
             .unwrap()
     } else {
