@@ -88,8 +88,16 @@ pub const NEARLY_INCOMPRESSIBLE: f64 = 0.4;
 /// instead of four and does not lock as `nu -> 1/2`; it still passes the
 /// patch test and has no spurious zero-energy mode (the shear part alone
 /// has rank 5). See `docs/theory.md` for the derivation. Other element
-/// kinds are always integrated fully (the quadratic ones are the other
-/// remedy for locking).
+/// kinds are always integrated fully, whatever this setting: the quadratic
+/// ones (T6, Q8, Q9) are the other remedy for locking (within 0.7 % in a
+/// thick-walled cylinder at `nu = 0.4999`), but the linear triangle (T3)
+/// has no element-level remedy (its strain is constant: there is nothing
+/// to integrate less) and locks: 8 % too stiff at `nu = 0.49` and 26 % at
+/// `0.4999` in that cylinder. **Mesh rubber with quadrilaterals or
+/// quadratic elements, not linear triangles** (in Gmsh
+/// `Mesh.RecombineAll = 1;` or `Mesh.ElementOrder = 2;`); the measurements
+/// and the remedies that would couple elements are in
+/// `docs/finite-elements.md`, section 12.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum VolumetricIntegration {
     /// Selective in plane strain when `nu > NEARLY_INCOMPRESSIBLE` (0.4),
@@ -269,7 +277,10 @@ impl Material {
     }
 
     /// A plane-strain material; `thickness` is the length of the slice
-    /// modelled (use 1 for results per unit length).
+    /// modelled (use 1 for results per unit length). Nearly incompressible
+    /// (`nu > 0.4`): the bilinear quadrilateral does not lock by default
+    /// ([`VolumetricIntegration`]); linear triangles do (mesh rubber with
+    /// quadrilaterals or quadratic elements).
     ///
     /// # Errors
     /// As [`Material::plane_stress`].

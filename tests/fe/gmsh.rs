@@ -484,3 +484,33 @@ fn refusals_name_what_the_file_has() {
         "{binary}"
     );
 }
+
+/// `examples/data/half_disk_triangles.msh`, Gmsh's default mesh of the half
+/// disk for `gmsh_drop --mesh`: linear triangles only, with the example's
+/// node sets, the flat side on y = 0 and the arc down to y = -1.
+#[test]
+fn gmsh_default_half_disk_is_a_triangle_mesh_with_the_examples_sets() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/data/half_disk_triangles.msh"
+    );
+    let mesh = Mesh::from_gmsh(path).unwrap();
+    assert!(mesh
+        .elements()
+        .iter()
+        .all(|e| e.kind() == ElementKind::Triangle3));
+    assert!(all_counter_clockwise(&mesh));
+    for n in mesh.node_set("top").unwrap() {
+        assert!(mesh.nodes()[*n][1].abs() < 1e-12);
+    }
+    let arc = mesh.node_set("contact").unwrap();
+    for n in arc {
+        let [x, y] = mesh.nodes()[*n];
+        assert!((x.hypot(y) - 1.0).abs() < 1e-9 && y <= 1e-12);
+    }
+    let lowest = mesh.nodes().iter().map(|p| p[1]).fold(f64::MAX, f64::min);
+    assert!((lowest + 1.0).abs() < 1e-12);
+    // The half disk's area less the polygon's sagitta segments.
+    let area = area(&mesh);
+    assert!(area < 0.5 * std::f64::consts::PI && area > 0.99 * 0.5 * std::f64::consts::PI);
+}
