@@ -82,18 +82,19 @@ pub fn rectangle_of(kind: ElementKind, width: f64, height: f64, nx: usize, ny: u
         })
         .collect();
     let mut mesh = Mesh::from_elements(nodes, elements).unwrap();
-    let sides: [(&str, Box<dyn Fn(usize, usize) -> bool>); 4] = [
-        ("bottom", Box::new(|_, j| j == 0)),
-        ("right", Box::new(move |i, _| i == mx)),
-        ("top", Box::new(move |_, j| j == my)),
-        ("left", Box::new(|i, _| i == 0)),
+    // Which lattice points (i, j) lie on each side.
+    let sides = [
+        ("bottom", [None, Some(0)]),
+        ("right", [Some(mx), None]),
+        ("top", [None, Some(my)]),
+        ("left", [Some(0), None]),
     ];
     for (name, on) in sides {
         let mut set: Vec<(usize, usize)> = Vec::new();
         for j in 0..=my {
             for i in 0..=mx {
                 let k = lattice(i, j);
-                if used[k] && on(i, j) {
+                if used[k] && on[0].is_none_or(|v| v == i) && on[1].is_none_or(|v| v == j) {
                     set.push((i + j, number[k]));
                 }
             }
