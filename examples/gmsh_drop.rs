@@ -30,7 +30,8 @@
 //! ```
 //!
 //! Results then go to `out/gmsh_drop/<file stem>/`, beside those of the
-//! default mesh.
+//! default mesh; the weight and the pressure's resultant the floor must
+//! carry are then those of the mesh (its area, the width of its "top").
 //!
 //! ## What to expect
 //!
@@ -110,6 +111,11 @@ fn run() -> Result<(), Box<dyn Error>> {
         .node_set("contact")
         .ok_or("the mesh has no \"contact\" set")?
         .to_vec();
+    let top_width = {
+        let top = mesh.node_set("top").ok_or("the mesh has no \"top\" set")?;
+        let xs = top.iter().map(|&n| mesh.nodes()[n][0]);
+        xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min)
+    };
     if mesh_file.is_some() {
         let mut kinds: Vec<&str> = mesh.elements().iter().map(|e| e.kind().name()).collect();
         kinds.sort_unstable();
@@ -137,14 +143,26 @@ fn run() -> Result<(), Box<dyn Error>> {
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, arc, Friction::coulomb(0.3)?)
         .with_time_step(2e-4);
     let mut simulation = options.apply(builder)?.build()?;
-    let weight = material.density()
-        * 0.5
-        * std::f64::consts::PI
-        * RADIUS
-        * RADIUS
-        * material.thickness()
-        * 9.81;
-    let carried = weight + PRESSURE * 2.0 * RADIUS * material.thickness();
+    // The half disk's weight and the pressure's resultant; for another
+    // mesh, those of the mesh (its polygonal area, its top's width).
+    let (mass, width) = match &mesh_file {
+        None => (
+            material.density()
+                * 0.5
+                * std::f64::consts::PI
+                * RADIUS
+                * RADIUS
+                * material.thickness(),
+            2.0 * RADIUS,
+        ),
+        Some(_) => (
+            simulation
+                .body_mass(0)
+                .ok_or("the simulation has no body 0")?,
+            top_width,
+        ),
+    };
+    let carried = mass * 9.81 + PRESSURE * width * material.thickness();
     let mut force = vec![];
     let mut worst: f64 = 0.0;
     simulation.run_until(T_END, |s| {
