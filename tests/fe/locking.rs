@@ -248,3 +248,147 @@ fn thick_cylinder_on_every_kind_t3_locks_t6_q9_and_the_default_q4_do_not() {
     // T3 locks at 0.4999: far too stiff.
     assert!(rows[2].1 < -0.2, "T3 at 0.4999: {}", rows[2].1);
 }
+
+/// The cylinder on T3 with the averaged nodal volumetric strain of Bonet
+/// and Burton (1998), assembled here (dense) to measure the remedy the
+/// crate does not build in (`docs/finite-elements.md`, section 12): the
+/// shear part per element, `K_e - lambda' t A_e b_e b_e^T` (`b_e^T u_e =
+/// div u_e`), plus `sum_a lambda' t V_a theta_a theta_a^T` with the
+/// nodal volume `V_a = sum_e A_e / 3` and `theta_a = sum_e (A_e / 3) b_e
+/// / V_a` over the triangles around node `a`. Returns the error and the
+/// number of node pairs the two stiffnesses couple.
+fn averaged_nodal_t3_cylinder_error(material: &Material) -> (f64, usize, usize) {
+    use contact2d::assembly::element_stiffness_matrix;
+    let (nr, nt) = (8, 16);
+    let map = |[s, t]: [f64; 2]| {
+        let r = A + (B - A) * s;
+        let theta = std::f64::consts::FRAC_PI_2 * t;
+        [r * theta.cos(), r * theta.sin()]
+    };
+    let mesh = grid(Fill::Only(ElementKind::Triangle3), nr, nt, map);
+    let n = 2 * mesh.node_count();
+    let lambda = material.constitutive_matrix()[0][1];
+    let t = material.thickness();
+    let mut k = vec![vec![0.0; n]; n];
+    let mut standard_pairs = std::collections::BTreeSet::new();
+    let mut volume = vec![0.0; mesh.node_count()];
+    let mut theta: Vec<std::collections::BTreeMap<usize, f64>> =
+        vec![Default::default(); mesh.node_count()];
+    for (e, element) in mesh.elements().iter().enumerate() {
+        let nodes = element.nodes();
+        let p = mesh.element_coordinates(e).unwrap();
+        let twice_area =
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+        let area = 0.5 * twice_area;
+        let b = [
+            (p[1][1] - p[2][1]) / twice_area,
+            (p[2][0] - p[1][0]) / twice_area,
+            (p[2][1] - p[0][1]) / twice_area,
+            (p[0][0] - p[2][0]) / twice_area,
+            (p[0][1] - p[1][1]) / twice_area,
+            (p[1][0] - p[0][0]) / twice_area,
+        ];
+        let ke = element_stiffness_matrix(ElementKind::Triangle3, &p, material).unwrap();
+        for i in 0..6 {
+            for j in 0..6 {
+                let (gi, gj) = (2 * nodes[i / 2] + i % 2, 2 * nodes[j / 2] + j % 2);
+                k[gi][gj] += ke[i][j] - lambda * t * area * b[i] * b[j];
+                standard_pairs.insert((nodes[i / 2], nodes[j / 2]));
+            }
+        }
+        for &a in nodes {
+            volume[a] += area / 3.0;
+            for (i, bi) in b.iter().enumerate() {
+                *theta[a].entry(2 * nodes[i / 2] + i % 2).or_default() += area / 3.0 * bi;
+            }
+        }
+    }
+    let mut averaged_pairs = std::collections::BTreeSet::new();
+    for a in 0..mesh.node_count() {
+        for (&i, &ti) in &theta[a] {
+            for (&j, &tj) in &theta[a] {
+                k[i][j] += lambda * t * ti * tj / volume[a];
+                averaged_pairs.insert((i / 2, j / 2));
+            }
+        }
+    }
+    let on = |x: f64, target: f64| (x - target).abs() < 1e-12 * B;
+    let mut free = vec![true; n];
+    let mut inner = Vec::new();
+    for (node, &x) in mesh.nodes().iter().enumerate() {
+        if on(x[1], 0.0) {
+            free[2 * node + 1] = false;
+        }
+        if on(x[0], 0.0) {
+            free[2 * node] = false;
+        }
+        if on(x[0].hypot(x[1]), A) {
+            inner.push(node);
+        }
+    }
+    let mut load = vec![0.0; n];
+    let push = |x: [f64; 2]| {
+        let r = x[0].hypot(x[1]);
+        [PRESSURE * x[0] / r, PRESSURE * x[1] / r]
+    };
+    add_edge_traction_field(&mesh, material, &inner, push, &mut load).unwrap();
+    let dofs: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
+    let kff = faer::Mat::from_fn(dofs.len(), dofs.len(), |i, j| k[dofs[i]][dofs[j]]);
+    let f = faer::Mat::from_fn(dofs.len(), 1, |i, _| load[dofs[i]]);
+    let x = faer::linalg::solvers::Solve::solve(
+        &kff.llt(faer::Side::Lower).expect("positive definite"),
+        &f,
+    );
+    let mut u = vec![0.0; n];
+    for (i, &d) in dofs.iter().enumerate() {
+        u[d] = x[(i, 0)];
+    }
+    let radial: f64 = inner
+        .iter()
+        .map(|&node| {
+            let x = mesh.nodes()[node];
+            (u[2 * node] * x[0] + u[2 * node + 1] * x[1]) / x[0].hypot(x[1])
+        })
+        .sum::<f64>()
+        / inner.len() as f64;
+    let exact = exact_inner_displacement(material.poissons_ratio());
+    (
+        (radial - exact) / exact,
+        standard_pairs.len(),
+        averaged_pairs.len(),
+    )
+}
+
+/// What the averaged nodal volumetric strain would give T3, and at what
+/// cost in the stiffness's sparsity (`docs/finite-elements.md`, section 12).
+#[test]
+fn averaged_nodal_volumetric_strain_unlocks_t3_at_a_wider_pattern() {
+    let mut rows = Vec::new();
+    for nu in [0.3, 0.49, 0.4999] {
+        let (error, standard_pairs, averaged_pairs) =
+            averaged_nodal_t3_cylinder_error(&plane_strain(nu));
+        eprintln!(
+            "nu = {nu}: averaged nodal T3 {:+.2} %; node pairs coupled {standard_pairs} (standard) -> {averaged_pairs}",
+            100.0 * error
+        );
+        rows.push((nu, error, standard_pairs, averaged_pairs));
+    }
+    // The Q4 mesh of the same nodes couples the nine nodes around each.
+    let q4 = grid(Fill::Only(ElementKind::Quadrilateral4), 8, 16, |p| p);
+    let mut q4_pairs = std::collections::BTreeSet::new();
+    for element in q4.elements() {
+        for &a in element.nodes() {
+            for &b in element.nodes() {
+                q4_pairs.insert((a, b));
+            }
+        }
+    }
+    eprintln!("Q4 on the same nodes: {} node pairs", q4_pairs.len());
+    for &(nu, error, standard_pairs, averaged_pairs) in &rows {
+        assert!(error.abs() < 0.02, "nu = {nu}: {error}");
+        // Two elements apart: 2.5 times the standard T3's couplings, about
+        // twice the Q4's.
+        assert!(averaged_pairs > 2 * standard_pairs);
+        assert!(averaged_pairs > q4_pairs.len() * 3 / 2);
+    }
+}
