@@ -1,5 +1,5 @@
 //! Finite elements: element properties (proptest), patch tests, the
-//! cantilever's convergence, Gmsh import, and the errors of invalid meshes, materials,
+//! cantilever's convergence, Gmsh import, locking and a rubber seal, and the errors of invalid meshes, materials,
 //! elements, loads and degrees of freedom.
 
 mod cantilever;
@@ -11,4 +11,5 @@ mod kinds;
 mod locking;
 mod patch;
 mod properties;
+mod rubber;
 mod support;
