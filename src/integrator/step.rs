@@ -23,11 +23,41 @@ use super::{Factorization, IntegratorError, KimKwak, RayleighDamping, StepError}
 #[derive(Clone, Debug, Default)]
 pub struct StepOutcome {
     /// Per pair: the final `Pn`, `Pt`, `gap3`, `slip3` and status.
+    ///
+    /// `contact.normal_force` and `contact.tangential_force` are the LCP's
+    /// forces alone: they leave out the step's impact impulses, so at
+    /// steps with impulses they do not balance the loads (a sliding
+    /// block's `Pn` summed over a run averages 1.6 % above its weight
+    /// under the paper's impulses); the forces that do are
+    /// [`total_normal_force`](Self::total_normal_force) and
+    /// [`total_tangential_force`](Self::total_tangential_force).
     pub contact: ContactSolution,
     /// Normal impulses `Phi` applied at the start of the step.
     pub normal_impulse: Vec<f64>,
     /// Tangential impulses `Psi`.
     pub tangential_impulse: Vec<f64>,
+    /// Per pair, the step's total normal contact force, N: the LCP's force
+    /// plus the step's normal impulse over the time step,
+    /// `Pn + Phi / dt`, the mean force that acted over the step (the
+    /// impulses' momentum spread over it), which balances the loads and
+    /// the inertia over the step. Equal to `contact.normal_force` at steps
+    /// without impulses.
+    pub total_normal_force: Vec<f64>,
+    /// Per pair, the step's total tangential contact force, N:
+    /// `Pt + Psi / dt`, along the pair's tangent `t = (n_y, -n_x)`.
+    pub total_tangential_force: Vec<f64>,
+    /// Per pair, the contact pressure at its slave node, Pa (force per
+    /// unit area, positive in compression): the total normal force over
+    /// the pair's [`ContactSet::contact_area`] (the slave node's
+    /// tributary length along its chain times the slave body's thickness
+    /// for node-to-segment and node pairs; the mortar weight times the
+    /// thickness for mortar pairs; `docs/theory.md`, "Contact pressure and
+    /// shear"). Zero for an open pair and for a pair with no tributary
+    /// length.
+    pub contact_pressure: Vec<f64>,
+    /// Per pair, the shear traction at its slave node, Pa: the total
+    /// tangential force over the same area (along the pair's tangent).
+    pub contact_shear: Vec<f64>,
     /// Kinetic energy just after the impulses minus just before (negative
     /// when the impulses remove energy).
     pub impulse_energy_change: f64,
@@ -83,11 +113,49 @@ impl StepOutcome {
         outcome
     }
 
+    /// The step's totals from its forces and impulses (`dt` the time step)
+    /// and the pressures from them on `contact`'s areas (those of the rows
+    /// the step used).
+    fn contact_totals(&mut self, contact: &ContactSet, dt: f64) {
+        let c = &self.contact;
+        for (j, total) in self.total_normal_force.iter_mut().enumerate() {
+            *total = c.normal_force[j] + self.normal_impulse[j] / dt;
+        }
+        for (j, total) in self.total_tangential_force.iter_mut().enumerate() {
+            *total = c.tangential_force[j] + self.tangential_impulse[j] / dt;
+        }
+        contact.pressure_of(&self.total_normal_force, &mut self.contact_pressure);
+        contact.pressure_of(&self.total_tangential_force, &mut self.contact_shear);
+    }
+
+    /// After a static solve (or before the first step): no impulse, so the
+    /// totals are the forces, on `contact`'s areas (those of the rows the
+    /// forces were computed with).
+    pub(crate) fn static_totals(&mut self, contact: &ContactSet) {
+        let pairs = self.contact.normal_force.len();
+        for v in [
+            &mut self.normal_impulse,
+            &mut self.tangential_impulse,
+            &mut self.total_normal_force,
+            &mut self.total_tangential_force,
+            &mut self.contact_pressure,
+            &mut self.contact_shear,
+        ] {
+            v.clear();
+            v.resize(pairs, 0.0);
+        }
+        self.contact_totals(contact, 1.0);
+    }
+
     /// At the start of a step: no impulse, no LCP solved yet, one entry
     /// per pair.
     fn start(&mut self, pairs: usize) {
         self.normal_impulse.resize(pairs, 0.0);
         self.tangential_impulse.resize(pairs, 0.0);
+        self.total_normal_force.resize(pairs, 0.0);
+        self.total_tangential_force.resize(pairs, 0.0);
+        self.contact_pressure.resize(pairs, 0.0);
+        self.contact_shear.resize(pairs, 0.0);
         self.operators_rebuilt = false;
         self.factorizations = 0;
         self.lcp_solves = 0;
@@ -547,6 +615,7 @@ impl Integrator {
             // Steps 2-3: the impulses and the second LCP.
             impact.correct(&ctx, active_set, free, &state.displacement, solver, outcome)?;
         }
+        outcome.contact_totals(contact, *dt);
 
         // Step 4: U3 and V3, and the products the next step needs.
         let any_impulse = state.advance(&ctx, outcome, half, mass_inverse.get_mut());

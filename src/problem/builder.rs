@@ -528,6 +528,8 @@ impl DynamicContactProblemBuilder {
             displacement: displacement_all,
             velocity: velocity_all,
             initial_adjustments,
+            request_of_pair,
+            request_kinds: pairs.iter().map(PairRequest::method).collect(),
         })?;
         if start_from_equilibrium {
             simulation.start_from_equilibrium()?;

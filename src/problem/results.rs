@@ -172,6 +172,18 @@ impl BodyMass {
         [first[0] / self.total, first[1] / self.total]
     }
 
+    /// `(M v)_a = sum_b M_ab v_b` at node `a`, both directions (`v` the
+    /// body's nodal vector).
+    pub(crate) fn row_times(&self, a: usize, v: &[f64]) -> [f64; 2] {
+        let mut mv = [0.0; 2];
+        for k in self.row_start[a]..self.row_start[a + 1] {
+            let b = self.columns[k];
+            mv[0] += self.values[k] * v[2 * b];
+            mv[1] += self.values[k] * v[2 * b + 1];
+        }
+        mv
+    }
+
     /// `sum_ab M_ab (x_a - q) × v_b` (the z component).
     pub(crate) fn angular_momentum(
         &self,

@@ -7,6 +7,7 @@
 //! `surface_rows.rs`, from the geometry the `segment` and `mortar` modules
 //! found.
 
+mod areas;
 mod surface_rows;
 
 pub use surface_rows::MasterShares;
@@ -82,6 +83,11 @@ pub struct ContactSet {
     changed: Vec<bool>,
     /// The surface contacts.
     surfaces: Vec<SurfaceGeometry>,
+    /// Per pair, the thickness of its slave (first) body and, for the
+    /// pairs that are not surface pairs, the tributary length of its node
+    /// (see `areas.rs`).
+    thickness: Vec<f64>,
+    tributary: Vec<f64>,
     /// A normal and a tangent row being formed (mortar rows are longer
     /// than a [`RowBuffer`]), with room for the widest reserved row.
     scratch: (Vec<Entry>, Vec<Entry>),
@@ -320,6 +326,8 @@ impl ContactSet {
             tangent_len: vec![0; n],
             active: vec![true; n],
             changed: vec![true; n],
+            thickness: vec![1.0; n],
+            tributary: vec![0.0; n],
             scratch: (Vec::with_capacity(widest), Vec::with_capacity(widest)),
             surfaces,
             previous_rows_version: version,

@@ -125,13 +125,18 @@ impl ContactSet {
         self.scratch = (n_row, t_row);
     }
 
-    /// The weight `w_j` of a mortar pair: the length of slave surface its
-    /// row stands for (the integral of the slave node's shape function
-    /// over the part of its support facing the master, current
-    /// configuration), so that `Pn_j / w_j` is the contact pressure (force
-    /// per unit length and per unit thickness times the thickness) at the
-    /// slave node. Zero for an inactive mortar pair, `None` for every
-    /// other pair.
+    /// The weight `w_j` of mortar pair `pair`, a length: the integral of
+    /// its slave node's shape function over the part of the slave surface
+    /// that faces the master, in the configuration of the current rows
+    /// (those of the last [`update`](Self::update), which the last step's
+    /// forces were computed with; a static solve leaves them as its forces
+    /// had them). Its row is divided by `w_j`, so `Pn_j` is the slave
+    /// node's force and the contact pressure there is
+    /// `Pn_j / (w_j t)` with `t` the slave body's thickness
+    /// ([`contact_area`](Self::contact_area) is `w_j t`; the step report's
+    /// [`contact_pressure`](crate::integrator::StepOutcome::contact_pressure)
+    /// gives the pressure itself). Zero for an inactive mortar pair,
+    /// `None` for every other pair.
     pub fn mortar_weight(&self, pair: usize) -> Option<f64> {
         let s = self
             .surfaces

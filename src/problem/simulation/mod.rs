@@ -16,6 +16,7 @@ use crate::integrator::{FormedOnRequest, Integrator, StepError, StepOutcome};
 use crate::lcp::LcpSolver;
 use crate::Error;
 
+use super::reactions::ReactionRows;
 use super::results::BodyMass;
 use super::{Body, Energies, InitialAdjustment, LoadFunction, Observation};
 
@@ -41,16 +42,22 @@ pub struct Simulation {
     /// request after a step (it may cost a solve with `M`; see
     /// [`Integrator::velocity`]).
     pub(super) velocity: FormedOnRequest,
-    load_all: Vec<f64>,
+    pub(super) load_all: Vec<f64>,
     pub(super) load_start: Vec<f64>,
     pub(super) load_end: Vec<f64>,
     pub(super) outcome: StepOutcome,
     pub(super) energies: Energies,
     pub(super) initial_energy: f64,
     /// Per-body nodal masses and mass matrices, for the per-body results.
-    body_masses: Vec<BodyMass>,
+    pub(super) body_masses: Vec<BodyMass>,
     /// The nodes the builder moved onto their counterparts.
     pub(super) initial_adjustments: Vec<super::InitialAdjustment>,
+    /// The builder's contact request of every pair, and each request's
+    /// kind (its builder method).
+    pub(super) request_of_pair: Vec<usize>,
+    pub(super) request_kinds: Vec<&'static str>,
+    /// The rows of `K` on the prescribed DOFs, for the reactions.
+    pub(super) reaction_rows: ReactionRows,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -82,6 +89,10 @@ pub(in crate::problem) struct SimulationParts {
     pub(in crate::problem) displacement: Vec<f64>,
     pub(in crate::problem) velocity: Vec<f64>,
     pub(in crate::problem) initial_adjustments: Vec<InitialAdjustment>,
+    /// The builder's contact request of every pair, and the kind (builder
+    /// method) of every request.
+    pub(in crate::problem) request_of_pair: Vec<usize>,
+    pub(in crate::problem) request_kinds: Vec<&'static str>,
 }
 
 impl Simulation {
@@ -98,7 +109,14 @@ impl Simulation {
             displacement,
             velocity,
             initial_adjustments,
+            request_of_pair,
+            request_kinds,
         } = parts;
+        let mut contact = contact;
+        let tributary =
+            super::contact_results::tributary_lengths(&bodies, &contact, &request_of_pair);
+        contact.set_contact_lengths(|b| bodies[b].material().thickness(), &tributary);
+        let reaction_rows = ReactionRows::new(&bodies, &dof_map);
         let mut solver = solver;
         // The largest LCP: three unknowns per pair.
         solver.reserve(3 * contact.len());
@@ -131,6 +149,9 @@ impl Simulation {
             initial_energy: 0.0,
             body_masses,
             initial_adjustments,
+            request_of_pair,
+            request_kinds,
+            reaction_rows,
         };
         if let Err(NonFiniteLoadValue(dof, value)) = simulation.evaluate_loads(0.0, true) {
             let (body, node, component) = simulation.locate(dof);
@@ -172,6 +193,10 @@ impl Simulation {
         c.contact.status = vec![crate::contact::PairStatus::Open; pairs];
         c.normal_impulse = vec![0.0; pairs];
         c.tangential_impulse = vec![0.0; pairs];
+        c.total_normal_force = vec![0.0; pairs];
+        c.total_tangential_force = vec![0.0; pairs];
+        c.contact_pressure = vec![0.0; pairs];
+        c.contact_shear = vec![0.0; pairs];
         c.kinetic_energy = simulation.energies.kinetic;
         c.elastic_energy = simulation.energies.elastic;
         Ok(simulation)

@@ -7,7 +7,8 @@ use crate::contact::ContactSet;
 use crate::integrator::{Integrator, StepOutcome};
 use crate::lcp::LcpSolver;
 
-use super::super::{Body, BodyId, Energies};
+use super::super::contact_results::{resultant, ContactResultant};
+use super::super::{Body, BodyId, Energies, Reactions};
 use super::Simulation;
 
 impl Simulation {
@@ -237,5 +238,81 @@ impl Simulation {
     /// The LCP solver.
     pub fn solver(&self) -> &dyn LcpSolver {
         self.solver.as_ref()
+    }
+
+    /// Number of contact requests given to the builder (each
+    /// `rigid_obstacle`, `node_to_node`, `coincident_nodes`,
+    /// `surface_contact` call is one).
+    pub fn contact_request_count(&self) -> usize {
+        self.request_kinds.len()
+    }
+
+    /// The contact request each pair came from (by pair number).
+    pub fn request_of_pair(&self) -> &[usize] {
+        &self.request_of_pair
+    }
+
+    /// The resultant force and moment of contact request `request` (its
+    /// number in the order the requests were added to the builder) at
+    /// the last step, from its pairs' total forces
+    /// ([`StepOutcome::total_normal_force`]; after a static solve, the
+    /// static forces): see [`ContactResultant`]. `None` if there is no
+    /// such request or it made no pair. Allocates nothing.
+    pub fn contact_resultant(&self, request: usize) -> Option<ContactResultant> {
+        let kind = *self.request_kinds.get(request)?;
+        let o = &self.outcome;
+        resultant(
+            request,
+            kind,
+            &self.contact,
+            &self.request_of_pair,
+            [&o.total_normal_force, &o.total_tangential_force],
+            |j| {
+                let d = self.contact.first_node_dofs(j);
+                [
+                    d.reference[0] + self.displacement[d.global[0]],
+                    d.reference[1] + self.displacement[d.global[1]],
+                ]
+            },
+        )
+    }
+
+    /// The resultants of every contact request that made pairs
+    /// ([`contact_resultant`](Self::contact_resultant)), in request order.
+    pub fn contact_resultants(&self) -> Vec<ContactResultant> {
+        (0..self.contact_request_count())
+            .filter_map(|r| self.contact_resultant(r))
+            .collect()
+    }
+
+    /// The reactions at the prescribed and fixed nodes of `body` in the
+    /// current state: `R = K u + C v - f` on its prescribed degrees of
+    /// freedom, per node and summed (see [`Reactions`] and
+    /// `docs/theory.md`, "Resultants and reactions"), with `C` the body's
+    /// Rayleigh damping plus the scheme's high-frequency damping
+    /// ([`KimKwak::high_frequency_damping`](crate::integrator::KimKwak::high_frequency_damping)
+    /// times the time step, times `K`) and `f` the loads at the current
+    /// time. After [`solve_static`](Self::solve_static) (zero velocity) it
+    /// is the static `R = K u - f`. The inertia of the prescribed DOFs'
+    /// rows, `M a`, is not included (the scheme keeps no acceleration): in
+    /// a dynamic run the reactions are those of the current displacement
+    /// and velocity, exact at rest. `None` if `body` is not a body of the
+    /// problem. Allocates its result.
+    pub fn reactions(&self, body: impl Into<BodyId>) -> Option<Reactions> {
+        let b = self.body_index(body.into())?;
+        let range = self.dof_map.body_dof_range(b);
+        let rayleigh = self.bodies[b].rayleigh_damping().unwrap_or([0.0, 0.0]);
+        let scheme = self.integrator.params().high_frequency_damping() * self.time_step();
+        let velocity = self.velocity();
+        Some(self.reaction_rows.of_body(
+            b,
+            [
+                &self.displacement[range.clone()],
+                &velocity[range.clone()],
+                &self.load_all[range],
+            ],
+            [rayleigh[0], rayleigh[1] + scheme],
+            &self.body_masses[b],
+        ))
     }
 }

@@ -85,7 +85,12 @@ impl Simulation {
     /// [`QuasiStatic`](crate::problem::QuasiStatic) for many solves on the same factorization).
     /// Degrees of freedom driven by a [`Motion`](crate::problem::Motion) are held
     /// where they are; the contact geometry is that of the current state
-    /// (small displacements).
+    /// (small displacements), and [`contact`](Self::contact) keeps the
+    /// rows the solve used afterwards (their normals, master points and
+    /// mortar weights go with the report's forces, as after a step; the
+    /// next step re-evaluates them on the solved state). The report's
+    /// and the solution's `contact_pressure` and `contact_shear` are the
+    /// forces over those rows' areas.
     ///
     /// ```
     /// use contact2d::prelude::*;
@@ -152,6 +157,12 @@ impl Simulation {
         solution.time = time;
         solution.displacement.clone_from(&self.displacement);
         solution.contact.copy_from(&increment.contact);
+        solution
+            .contact_pressure
+            .clone_from(&self.outcome.contact_pressure);
+        solution
+            .contact_shear
+            .clone_from(&self.outcome.contact_shear);
         solution.elastic_energy = self.outcome.elastic_energy;
         solution.load_work += work;
         solution.friction_work += friction;
@@ -204,16 +215,17 @@ impl Simulation {
         for ((s, &f), &p) in self.load_start.iter_mut().zip(&solver.load).zip(prescribed) {
             *s = f - p;
         }
-        self.contact.update(&self.displacement);
+        // The contact set keeps the rows the static forces were solved on
+        // (as after a step, whose report goes with the rows of its start):
+        // re-evaluated on the solved state, a mortar pair's weight, normal
+        // and master points would belong to other rows than its force (a
+        // node whose overlap shrank past the activity threshold reads a
+        // weight of 0 under a force, an infinite pressure). The next step
+        // or increment updates the geometry first.
         self.outcome.contact.copy_from(&increment.contact);
-        self.outcome
-            .normal_impulse
-            .iter_mut()
-            .for_each(|x| *x = 0.0);
-        self.outcome
-            .tangential_impulse
-            .iter_mut()
-            .for_each(|x| *x = 0.0);
+        // No impulse: the totals are the forces, the pressures on the
+        // areas of the solve's rows.
+        self.outcome.static_totals(&self.contact);
         self.outcome.kinetic_energy = self.integrator.kinetic_energy();
         self.outcome.elastic_energy = self.integrator.elastic_energy();
         self.outcome.lcp_solves = 1;

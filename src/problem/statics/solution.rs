@@ -16,6 +16,17 @@ pub struct StaticSolution {
     /// Per pair: normal and tangential force, gap, the slip of the
     /// increment and the status.
     pub contact: ContactSolution,
+    /// Per pair, the contact pressure at its slave node, Pa: the normal
+    /// force over the pair's
+    /// [`ContactSet::contact_area`](crate::contact::ContactSet::contact_area)
+    /// on the rows the solve used (tributary length along the slave chain,
+    /// or mortar weight, times the thickness; `docs/theory.md`, "Contact
+    /// pressure and shear"), as in
+    /// [`StepOutcome::contact_pressure`](crate::integrator::StepOutcome::contact_pressure).
+    pub contact_pressure: Vec<f64>,
+    /// Per pair, the shear traction at its slave node, Pa: the tangential
+    /// force over the same area.
+    pub contact_shear: Vec<f64>,
     /// Elastic energy `U^T K U / 2`.
     pub elastic_energy: f64,
     /// Work of the loads (for one solve from the unloaded state `F . U`;
