@@ -109,11 +109,12 @@ fn status_name(status: PairStatus) -> &'static str {
 /// | `prescribed_work` | J | work done through the prescribed motions since `t = 0` ([`Energies::prescribed_work`]; zero without motions) |
 /// | `energy_residual` | J | [`Energies::residual`] |
 /// | `step_impulse_energy_change` | J | the impulses' kinetic energy change in this step alone (same sign) |
-/// | `total_normal_force`, `total_tangential_force` | N | the step's `sum Pn`, `sum Pt` |
+/// | `total_normal_force`, `total_tangential_force` | N | the step's total contact forces summed over the pairs, `sum (Pn + Phi / dt)`, `sum (Pt + Psi / dt)` ([`StepOutcome::total_normal_force`](crate::integrator::StepOutcome::total_normal_force): the LCP forces and the impulses over the step) |
 /// | `pairs_open`, `pairs_stick`, `pairs_slip` | | pair counts by status |
 /// | `lcp_pivots` | | Lemke pivots (or PGS sweeps) over the step's LCPs |
 /// | `lcp_residual` | | the largest dimensionless LCP residual |
 /// | `damping_work` | J | work of the Rayleigh damping forces since `t = 0`, negative ([`Energies::damping_work`]; zero without damping) |
+/// | `request<r>_fx`, `request<r>_fy`, `request<r>_moment` | N, N m | with [`HistoryWriter::create_for`]: for each contact request `r` of the builder (in the order added) its resultant force on the slave body and its moment about the request's slave-node centroid ([`Simulation::contact_resultant`]) |
 ///
 /// The works and energies carry the signs of [`Energies`], so that on
 /// every row
@@ -138,6 +139,8 @@ fn status_name(status: PairStatus) -> &'static str {
 /// [`Energies::damping_work`]: crate::problem::Energies::damping_work
 pub struct HistoryWriter<W: Write = BufWriter<File>> {
     table: Table<W>,
+    /// Contact requests with resultant columns.
+    requests: usize,
 }
 
 const HISTORY_HEADER: &str = "t,kinetic_energy,elastic_energy,external_work,contact_work,\
@@ -149,8 +152,34 @@ impl HistoryWriter {
     pub fn create(path: impl AsRef<Path>) -> Result<Self, OutputError> {
         Ok(HistoryWriter {
             table: Table::create(path.as_ref(), HISTORY_HEADER)?,
+            requests: 0,
         })
     }
+
+    /// As [`create`](Self::create), with three more columns per contact
+    /// request of `simulation` (`request<r>_fx`, `request<r>_fy`,
+    /// `request<r>_moment`: its [`Simulation::contact_resultant`]) after
+    /// the others; [`Recorder`](super::Recorder) writes these.
+    pub fn create_for(
+        path: impl AsRef<Path>,
+        simulation: &Simulation,
+    ) -> Result<Self, OutputError> {
+        let requests = simulation.contact_request_count();
+        Ok(HistoryWriter {
+            table: Table::create(path.as_ref(), &history_header(requests))?,
+            requests,
+        })
+    }
+}
+
+/// The header with the resultant columns of `requests` contact requests.
+fn history_header(requests: usize) -> String {
+    use std::fmt::Write as _;
+    let mut header = String::from(HISTORY_HEADER);
+    for r in 0..requests {
+        let _ = write!(header, ",request{r}_fx,request{r}_fy,request{r}_moment");
+    }
+    header
 }
 
 impl<W: Write> HistoryWriter<W> {
@@ -158,6 +187,17 @@ impl<W: Write> HistoryWriter<W> {
     pub fn new(writer: W) -> Result<Self, OutputError> {
         Ok(HistoryWriter {
             table: Table::new(writer, "history".into(), HISTORY_HEADER)?,
+            requests: 0,
+        })
+    }
+
+    /// As [`new`](Self::new), with the resultant columns of
+    /// [`create_for`](HistoryWriter::create_for).
+    pub fn new_for(writer: W, simulation: &Simulation) -> Result<Self, OutputError> {
+        let requests = simulation.contact_request_count();
+        Ok(HistoryWriter {
+            table: Table::new(writer, "history".into(), &history_header(requests))?,
+            requests,
         })
     }
 
@@ -185,8 +225,8 @@ impl<W: Write> HistoryWriter<W> {
             energies.prescribed_work,
             energies.residual(),
             step.impulse_energy_change,
-            step.contact.normal_force.iter().sum(),
-            step.contact.tangential_force.iter().sum(),
+            step.total_normal_force.iter().sum(),
+            step.total_tangential_force.iter().sum(),
         ] {
             t.number(x + 0.0);
         }
@@ -196,6 +236,14 @@ impl<W: Write> HistoryWriter<W> {
         t.integer(step.lcp_pivots + step.lcp_iterations);
         t.number(step.lcp_residual);
         t.number(energies.damping_work + 0.0);
+        for r in 0..self.requests {
+            let (force, moment) = simulation
+                .contact_resultant(r)
+                .map_or(([0.0; 2], 0.0), |c| (c.force, c.moment));
+            t.number(force[0] + 0.0);
+            t.number(force[1] + 0.0);
+            t.number(moment + 0.0);
+        }
         t.end_line()
     }
 

@@ -47,7 +47,7 @@ mod vtk;
 pub use csv::{HistoryWriter, PairsWriter, Probe, ProbesWriter};
 pub use progress::{Progress, ProgressReport};
 pub use recorder::{Recorder, VtkOutput};
-pub use vtk::VtkSeries;
+pub use vtk::{VtkEncoding, VtkSeries};
 
 use std::fmt::Write as _;
 

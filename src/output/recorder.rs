@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkSeries};
+use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkEncoding, VtkSeries};
 use crate::problem::{QuasiStatic, Simulation};
 
 /// Writes `history.csv`, `pairs.csv`, `probes.csv` and (optionally, see
@@ -62,6 +62,7 @@ impl std::fmt::Debug for Recorder {
 pub struct VtkOutput {
     name: String,
     step_interval: usize,
+    encoding: VtkEncoding,
 }
 
 impl VtkOutput {
@@ -70,6 +71,7 @@ impl VtkOutput {
         VtkOutput {
             name: name.into(),
             step_interval: 1,
+            encoding: VtkEncoding::default(),
         }
     }
 
@@ -78,6 +80,18 @@ impl VtkOutput {
     pub fn with_step_interval(mut self, steps: usize) -> VtkOutput {
         self.step_interval = steps.max(1);
         self
+    }
+
+    /// Write the arrays with `encoding` ([`VtkEncoding::Binary`] by
+    /// default; [`VtkEncoding::Ascii`] for text).
+    pub fn with_encoding(mut self, encoding: VtkEncoding) -> VtkOutput {
+        self.encoding = encoding;
+        self
+    }
+
+    /// The encoding of the arrays.
+    pub fn encoding(&self) -> VtkEncoding {
+        self.encoding
     }
 
     /// The series name.
@@ -101,7 +115,7 @@ impl Recorder {
     ) -> Result<Recorder, OutputError> {
         let directory = directory.as_ref().to_path_buf();
         Ok(Recorder {
-            history: HistoryWriter::create(directory.join("history.csv"))?,
+            history: HistoryWriter::create_for(directory.join("history.csv"), simulation)?,
             pairs: PairsWriter::create(directory.join("pairs.csv"))?,
             probes: ProbesWriter::create(directory.join("probes.csv"), simulation, probes)?,
             vtk: None,
@@ -113,7 +127,7 @@ impl Recorder {
     /// Also write the deformed bodies as a VTK series (replacing any series
     /// set before; call it before the first [`Recorder::record`]).
     pub fn with_vtk(mut self, vtk: VtkOutput) -> Result<Recorder, OutputError> {
-        let series = VtkSeries::new(&self.directory, &vtk.name)?;
+        let series = VtkSeries::new(&self.directory, &vtk.name)?.with_encoding(vtk.encoding);
         self.vtk = Some((series, vtk.step_interval));
         Ok(self)
     }

@@ -1,27 +1,37 @@
 //! A VTK series for ParaView: one XML unstructured-grid file (`.vtu`) per
 //! saved step and a collection file (`.pvd`) listing them with their times.
 //!
-//! The format is written directly (ASCII, full precision): it is a few
-//! lines of XML, and the Rust VTK crates available either pull in C code
-//! or are no longer maintained.
+//! The format is written directly: it is a few lines of XML, and the Rust
+//! VTK crates available either pull in C code or are no longer
+//! maintained. By default ([`VtkEncoding::Binary`]) the arrays are
+//! appended raw binary data (`<AppendedData encoding="raw">`, each array a
+//! `UInt64` byte count and its little-endian values: exact, and about a
+//! third of the ASCII size); [`VtkEncoding::Ascii`] writes them as text
+//! (full precision, every number reads back to the same `f64`), for
+//! reading by eye or by tools that parse only ASCII
+//! ([`VtkSeries::with_encoding`], [`VtkOutput::with_encoding`](super::VtkOutput::with_encoding)).
 //!
 //! Each `.vtu` holds all bodies of the simulation as one grid of
-//! quadrilaterals (`VTK_QUAD`), at their *reference* coordinates, with
+//! their elements (the VTK cell type of each kind), at their *reference*
+//! coordinates, with
 //!
 //! - point data `displacement` and `velocity` (3 components, z = 0): apply
 //!   ParaView's *Warp By Vector* filter with `displacement` to see the
 //!   deformed shape;
 //! - point data `contact_status` (-1: not a contact node, 0 open, 1 stick,
-//!   2 slip), `normal_force`, `tangential_force` (the step's `Pn`, `Pt`,
-//!   summed over the pairs a node belongs to; zero elsewhere). A surface
-//!   pair's force is written on its slave node and on every master node
-//!   its row acts on, times that node's share
-//!   ([`ContactSet::master_shares`](crate::contact::ContactSet::master_shares):
-//!   `1 - xi`, `xi` on a node-to-segment pair's segment, the coefficients
-//!   `b_jl` of a mortar row), so each side's field sums to the pairs'
-//!   total and the master side's is the force the master nodes carry
-//!   (for mortar under a uniform pressure, `p` times each master node's
-//!   tributary length);
+//!   2 slip; on the slave node and on the master nodes its row acts on);
+//! - point data on the slave (first) node of each pair only, zero
+//!   elsewhere, summed over the pairs a node belongs to:
+//!   `normal_force`, `tangential_force` (the step's total forces,
+//!   [`StepOutcome::total_normal_force`](crate::integrator::StepOutcome::total_normal_force),
+//!   N: the LCP forces plus the impulses over the time step), so that each
+//!   field sums to the contact's total force once; `contact_pressure`,
+//!   `contact_shear` (Pa,
+//!   [`StepOutcome::contact_pressure`](crate::integrator::StepOutcome::contact_pressure));
+//! - point data `reaction_force` (3 components, N): the reactions at the
+//!   prescribed and fixed nodes
+//!   ([`Simulation::reactions`](crate::problem::Simulation::reactions)),
+//!   zero at the other nodes;
 //! - cell data `sigma_xx`, `sigma_yy`, `sigma_xy`, `von_mises` (at the
 //!   element centre) and `body`.
 
@@ -34,6 +44,18 @@ use crate::contact::{Counterpart, PairStatus};
 use crate::element::MAX_NODES;
 use crate::problem::Simulation;
 
+/// How the arrays of a `.vtu` file are written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VtkEncoding {
+    /// Appended raw binary data (`<AppendedData encoding="raw">`,
+    /// `header_type="UInt64"`): exact values, the smallest files, read by
+    /// ParaView, VTK and meshio. The default.
+    #[default]
+    Binary,
+    /// Text, every number in its shortest round-trip form.
+    Ascii,
+}
+
 /// Writes `<name>_0000.vtu`, `<name>_0001.vtu`, ... and `<name>.pvd` in a
 /// directory.
 #[derive(Debug)]
@@ -41,7 +63,8 @@ pub struct VtkSeries {
     directory: PathBuf,
     name: String,
     entries: Vec<(f64, String)>,
-    buffer: String,
+    encoding: VtkEncoding,
+    buffer: Vec<u8>,
 }
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -63,8 +86,21 @@ impl VtkSeries {
             directory,
             name: name.to_string(),
             entries: Vec::new(),
-            buffer: String::new(),
+            encoding: VtkEncoding::default(),
+            buffer: Vec::new(),
         })
+    }
+
+    /// Write the arrays with `encoding` ([`VtkEncoding::Binary`] by
+    /// default).
+    pub fn with_encoding(mut self, encoding: VtkEncoding) -> VtkSeries {
+        self.encoding = encoding;
+        self
+    }
+
+    /// The encoding of the arrays.
+    pub fn encoding(&self) -> VtkEncoding {
+        self.encoding
     }
 
     /// Files written so far: (time, file name relative to the directory).
@@ -84,8 +120,8 @@ impl VtkSeries {
         let file = format!("{}_{:04}.vtu", self.name, self.entries.len());
         let path = self.directory.join(&file);
         self.buffer.clear();
-        write_vtu(&mut self.buffer, simulation, time);
-        std::fs::write(&path, self.buffer.as_bytes()).map_err(io_error(&path))?;
+        write_vtu(&mut self.buffer, simulation, time, self.encoding);
+        std::fs::write(&path, &self.buffer).map_err(io_error(&path))?;
         self.entries.push((time, file));
         Ok(path)
     }
@@ -107,24 +143,150 @@ impl VtkSeries {
     }
 }
 
-fn data_array(
-    out: &mut String,
-    kind: &str,
-    name: &str,
-    components: usize,
-    values: impl Iterator<Item = String>,
-) {
-    let _ = write!(
-        out,
-        "        <DataArray type=\"{kind}\" Name=\"{name}\" NumberOfComponents=\"{components}\" format=\"ascii\">\n          "
-    );
-    for (k, v) in values.enumerate() {
-        if k > 0 {
-            out.push(' ');
+/// The values of one data array.
+enum Values {
+    F64(Vec<f64>),
+    I32(Vec<i32>),
+    I64(Vec<i64>),
+    U8(Vec<u8>),
+}
+
+impl Values {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Values::F64(_) => "Float64",
+            Values::I32(_) => "Int32",
+            Values::I64(_) => "Int64",
+            Values::U8(_) => "UInt8",
         }
-        out.push_str(&v);
     }
-    out.push_str("\n        </DataArray>\n");
+
+    fn byte_len(&self) -> usize {
+        match self {
+            Values::F64(v) => 8 * v.len(),
+            Values::I32(v) => 4 * v.len(),
+            Values::I64(v) => 8 * v.len(),
+            Values::U8(v) => v.len(),
+        }
+    }
+
+    fn push_bytes(&self, out: &mut Vec<u8>) {
+        match self {
+            Values::F64(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Values::I32(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Values::I64(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Values::U8(v) => out.extend_from_slice(v),
+        }
+    }
+
+    fn push_text(&self, out: &mut String) {
+        fn join<T>(out: &mut String, v: &[T], mut push: impl FnMut(&mut String, &T)) {
+            for (k, x) in v.iter().enumerate() {
+                if k > 0 {
+                    out.push(' ');
+                }
+                push(out, x);
+            }
+        }
+        match self {
+            Values::F64(v) => join(out, v, |o, &x| push_number(o, x)),
+            Values::I32(v) => join(out, v, |o, x| {
+                let _ = write!(o, "{x}");
+            }),
+            Values::I64(v) => join(out, v, |o, x| {
+                let _ = write!(o, "{x}");
+            }),
+            Values::U8(v) => join(out, v, |o, x| {
+                let _ = write!(o, "{x}");
+            }),
+        }
+    }
+}
+
+/// One data array: its name, components and values.
+struct Array {
+    name: &'static str,
+    components: usize,
+    values: Values,
+}
+
+/// The arrays of one file, by section, written in `encoding`.
+struct Grid {
+    points: usize,
+    cells: usize,
+    point_data: Vec<Array>,
+    cell_data: Vec<Array>,
+    coordinates: Array,
+    cell_arrays: Vec<Array>,
+}
+
+impl Grid {
+    /// The whole `.vtu` into `out`: the XML, and for
+    /// [`VtkEncoding::Binary`] the appended raw data (each array a `UInt64`
+    /// byte count followed by its little-endian values).
+    fn write(&self, out: &mut Vec<u8>, encoding: VtkEncoding, time: f64) {
+        let mut xml = String::new();
+        let _ = write!(
+            xml,
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <!-- contact2d, t = {} -->\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n      <PointData Vectors=\"displacement\">\n",
+            number(time),
+            self.points,
+            self.cells
+        );
+        let mut offset = 0usize;
+        let mut section = |xml: &mut String, arrays: &[Array]| {
+            for a in arrays {
+                let _ = write!(
+                    xml,
+                    "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"",
+                    a.values.type_name(),
+                    a.name,
+                    a.components
+                );
+                match encoding {
+                    VtkEncoding::Ascii => {
+                        xml.push_str(" format=\"ascii\">\n          ");
+                        a.values.push_text(xml);
+                        xml.push_str("\n        </DataArray>\n");
+                    }
+                    VtkEncoding::Binary => {
+                        let _ = writeln!(xml, " format=\"appended\" offset=\"{offset}\"/>");
+                        offset += 8 + a.values.byte_len();
+                    }
+                }
+            }
+        };
+        section(&mut xml, &self.point_data);
+        xml.push_str("      </PointData>\n      <CellData Scalars=\"von_mises\">\n");
+        section(&mut xml, &self.cell_data);
+        xml.push_str("      </CellData>\n      <Points>\n");
+        section(&mut xml, std::slice::from_ref(&self.coordinates));
+        xml.push_str("      </Points>\n      <Cells>\n");
+        section(&mut xml, &self.cell_arrays);
+        xml.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n");
+        out.extend_from_slice(xml.as_bytes());
+        if encoding == VtkEncoding::Binary {
+            out.extend_from_slice(b"  <AppendedData encoding=\"raw\">\n   _");
+            let all = self
+                .point_data
+                .iter()
+                .chain(&self.cell_data)
+                .chain(std::iter::once(&self.coordinates))
+                .chain(&self.cell_arrays);
+            for a in all {
+                out.extend_from_slice(&(a.values.byte_len() as u64).to_le_bytes());
+                a.values.push_bytes(out);
+            }
+            out.extend_from_slice(b"\n  </AppendedData>\n");
+        }
+        out.extend_from_slice(b"</VTKFile>\n");
+    }
 }
 
 fn number(x: f64) -> String {
@@ -133,7 +295,7 @@ fn number(x: f64) -> String {
     s
 }
 
-fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
+fn write_vtu(out: &mut Vec<u8>, simulation: &Simulation, time: f64, encoding: VtkEncoding) {
     let bodies = simulation.bodies();
     let node_offsets: Vec<usize> = bodies
         .iter()
@@ -150,6 +312,8 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
     let mut status = vec![-1i32; points];
     let mut normal = vec![0.0; points];
     let mut tangential = vec![0.0; points];
+    let mut pressure = vec![0.0; points];
+    let mut shear = vec![0.0; points];
     let step = simulation.last_step();
     for (j, pair) in simulation.contact().pairs().iter().enumerate() {
         let code = match step.contact.status[j] {
@@ -159,85 +323,70 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
         };
         // (A master node shared by several slave nodes shows the most
         // closed status of their pairs.)
-        let mut mark = |body: usize, node: usize, weight: f64, shared: bool| {
+        let mut mark = |body: usize, node: usize, shared: bool| {
             let k = node_offsets[body] + node;
             status[k] = if shared { status[k].max(code) } else { code };
-            normal[k] += weight * step.contact.normal_force[j];
-            tangential[k] += weight * step.contact.tangential_force[j];
         };
-        mark(pair.node.body, pair.node.node, 1.0, false);
+        mark(pair.node.body, pair.node.node, false);
+        // The forces and tractions on the slave (first) node only, so
+        // that each field sums to the pairs' total once.
+        let k = node_offsets[pair.node.body] + pair.node.node;
+        let total = |v: &[f64]| v.get(j).copied().unwrap_or(0.0);
+        normal[k] += total(&step.total_normal_force);
+        tangential[k] += total(&step.total_tangential_force);
+        pressure[k] += total(&step.contact_pressure);
+        shear[k] += total(&step.contact_shear);
         match pair.counterpart {
-            Counterpart::Node { node, .. } => mark(node.body, node.node, 1.0, false),
-            // The master nodes share the force by the row's coefficients
-            // (node-to-segment: the segment's two nodes by `1 - xi`, `xi`;
-            // mortar: every node under the slave node's support by
-            // `b_jl`): the force the pair puts on each of them, so that
-            // the master side's field is the master part of `Dn^T Pn`.
+            Counterpart::Node { node, .. } => mark(node.body, node.node, false),
             Counterpart::Surface { .. } => {
                 if let Some(shares) = simulation.contact().master_shares(j) {
                     let body = shares.body();
-                    for (node, share) in shares {
-                        mark(body, node, share, true);
+                    for (node, _) in shares {
+                        mark(body, node, true);
                     }
                 }
             }
             Counterpart::Obstacle(_) => {}
         }
     }
+    let mut reaction = vec![0.0; 3 * points];
+    for (b, &offset) in node_offsets.iter().enumerate() {
+        if let Some(r) = simulation.reactions(b) {
+            for (&node, force) in r.nodes.iter().zip(&r.forces) {
+                reaction[3 * (offset + node)] = force[0];
+                reaction[3 * (offset + node) + 1] = force[1];
+            }
+        }
+    }
 
-    let _ = write!(
-        out,
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <!-- contact2d, t = {} -->\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"{points}\" NumberOfCells=\"{cells}\">\n      <PointData Vectors=\"displacement\">\n",
-        number(time)
-    );
     // Every body index below `bodies.len()` exists: the fields are `Some`.
     let nodal = |field: fn(&Simulation, usize) -> Option<&[f64]>| {
-        (0..bodies.len())
-            .flat_map(move |b| {
-                field(simulation, b)
-                    .unwrap_or_default()
-                    .chunks_exact(2)
-                    .flat_map(|v| [v[0], v[1], 0.0])
-                    .collect::<Vec<_>>()
-            })
-            .map(number)
+        Values::F64(
+            (0..bodies.len())
+                .flat_map(|b| {
+                    field(simulation, b)
+                        .unwrap_or_default()
+                        .chunks_exact(2)
+                        .flat_map(|v| [v[0], v[1], 0.0])
+                })
+                .collect(),
+        )
     };
-    data_array(
-        out,
-        "Float64",
-        "displacement",
-        3,
-        nodal(|s, b| s.body_displacement(b)),
-    );
-    data_array(
-        out,
-        "Float64",
-        "velocity",
-        3,
-        nodal(|s, b| s.body_velocity(b)),
-    );
-    data_array(
-        out,
-        "Int32",
-        "contact_status",
-        1,
-        status.iter().map(|s| s.to_string()),
-    );
-    data_array(
-        out,
-        "Float64",
-        "normal_force",
-        1,
-        normal.iter().map(|&x| number(x)),
-    );
-    data_array(
-        out,
-        "Float64",
-        "tangential_force",
-        1,
-        tangential.iter().map(|&x| number(x)),
-    );
-    out.push_str("      </PointData>\n      <CellData Scalars=\"von_mises\">\n");
+    let array = |name, components, values| Array {
+        name,
+        components,
+        values,
+    };
+    let point_data = vec![
+        array("displacement", 3, nodal(|s, b| s.body_displacement(b))),
+        array("velocity", 3, nodal(|s, b| s.body_velocity(b))),
+        array("contact_status", 1, Values::I32(status)),
+        array("normal_force", 1, Values::F64(normal)),
+        array("tangential_force", 1, Values::F64(tangential)),
+        array("contact_pressure", 1, Values::F64(pressure)),
+        array("contact_shear", 1, Values::F64(shear)),
+        array("reaction_force", 3, Values::F64(reaction)),
+    ];
 
     let mut stresses = Vec::with_capacity(cells);
     for (b, body) in bodies.iter().enumerate() {
@@ -257,91 +406,72 @@ fn write_vtu(out: &mut String, simulation: &Simulation, time: f64) {
             stresses.push((s, von_mises(s, body.material()), b));
         }
     }
-    data_array(
-        out,
-        "Float64",
-        "sigma_xx",
-        1,
-        stresses.iter().map(|s| number(s.0[0])),
-    );
-    data_array(
-        out,
-        "Float64",
-        "sigma_yy",
-        1,
-        stresses.iter().map(|s| number(s.0[1])),
-    );
-    data_array(
-        out,
-        "Float64",
-        "sigma_xy",
-        1,
-        stresses.iter().map(|s| number(s.0[2])),
-    );
-    data_array(
-        out,
-        "Float64",
-        "von_mises",
-        1,
-        stresses.iter().map(|s| number(s.1)),
-    );
-    data_array(
-        out,
-        "Int32",
-        "body",
-        1,
-        stresses.iter().map(|s| s.2.to_string()),
-    );
-    out.push_str("      </CellData>\n      <Points>\n");
-    data_array(
-        out,
-        "Float64",
+    let stress =
+        |f: fn(&([f64; 3], f64, usize)) -> f64| Values::F64(stresses.iter().map(f).collect());
+    let cell_data = vec![
+        array("sigma_xx", 1, stress(|s| s.0[0])),
+        array("sigma_yy", 1, stress(|s| s.0[1])),
+        array("sigma_xy", 1, stress(|s| s.0[2])),
+        array("von_mises", 1, stress(|s| s.1)),
+        array(
+            "body",
+            1,
+            Values::I32(stresses.iter().map(|s| s.2 as i32).collect()),
+        ),
+    ];
+    let coordinates = array(
         "reference_coordinates",
         3,
-        bodies
-            .iter()
-            .flat_map(|b| b.mesh().nodes().iter().flat_map(|p| [p[0], p[1], 0.0]))
-            .map(number),
+        Values::F64(
+            bodies
+                .iter()
+                .flat_map(|b| b.mesh().nodes().iter().flat_map(|p| [p[0], p[1], 0.0]))
+                .collect(),
+        ),
     );
-    out.push_str("      </Points>\n      <Cells>\n");
-    data_array(
-        out,
-        "Int64",
-        "connectivity",
-        1,
-        bodies
-            .iter()
-            .zip(&node_offsets)
-            .flat_map(|(b, &offset)| {
-                b.mesh()
-                    .elements()
+    let elements = || bodies.iter().flat_map(|b| b.mesh().elements());
+    let cell_arrays = vec![
+        array(
+            "connectivity",
+            1,
+            Values::I64(
+                bodies
                     .iter()
-                    .flat_map(move |e| e.nodes().iter().map(move |n| n + offset))
-            })
-            .map(|n| n.to_string()),
-    );
-    data_array(
-        out,
-        "Int64",
-        "offsets",
-        1,
-        bodies
-            .iter()
-            .flat_map(|b| b.mesh().elements())
-            .scan(0, |end, e| {
-                *end += e.nodes().len();
-                Some(end.to_string())
-            }),
-    );
-    data_array(
-        out,
-        "UInt8",
-        "types",
-        1,
-        bodies
-            .iter()
-            .flat_map(|b| b.mesh().elements())
-            .map(|e| e.kind().vtk_cell_type().to_string()),
-    );
-    out.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+                    .zip(&node_offsets)
+                    .flat_map(|(b, &offset)| {
+                        b.mesh()
+                            .elements()
+                            .iter()
+                            .flat_map(move |e| e.nodes().iter().map(move |n| (n + offset) as i64))
+                    })
+                    .collect(),
+            ),
+        ),
+        array(
+            "offsets",
+            1,
+            Values::I64(
+                elements()
+                    .scan(0i64, |end, e| {
+                        *end += e.nodes().len() as i64;
+                        Some(*end)
+                    })
+                    .collect(),
+            ),
+        ),
+        array(
+            "types",
+            1,
+            Values::U8(elements().map(|e| e.kind().vtk_cell_type()).collect()),
+        ),
+    ];
+    Grid {
+        points,
+        cells,
+        point_data,
+        cell_data,
+        coordinates,
+        cell_arrays,
+    }
+    .write(out, encoding, time);
 }
