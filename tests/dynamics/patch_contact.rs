@@ -184,14 +184,16 @@ fn vtu_array(text: &str, name: &str) -> Vec<f64> {
         .collect()
 }
 
-/// The VTK files' nodal contact forces of the mortar patch test: a mortar
-/// pair's force is spread over every master node of its row by the row's
-/// coefficients (`Dn^T Pn`), so the master side carries the load to
-/// round-off, each node `p t` times its tributary length (the consistent
-/// nodal forces of the uniform pressure, eq. M8 of `docs/theory.md`), as
-/// the slave side does; not all of it on one master node per pair.
+/// The nodal contact forces of the mortar patch test: a mortar pair's
+/// force is spread over every master node of its row by the row's
+/// coefficients (`Dn^T Pn`, [`ContactSet::master_shares`]), so the master
+/// side carries the load to round-off, each node `p t` times its
+/// tributary length (the consistent nodal forces of the uniform pressure,
+/// eq. M8 of `docs/theory.md`), as the slave side does in the VTK file
+/// (which writes the forces on the slave side only, and the pressure `p`
+/// there); not all of it on one master node per pair.
 #[test]
-fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides() {
+fn mortar_forces_are_the_consistent_nodal_forces_on_both_sides() {
     let (sim, lower, upper) = patch_test(SurfaceMethod::Mortar);
     let contact = sim.contact();
     let load = PRESSURE * 1.0 * THICKNESS;
@@ -204,11 +206,14 @@ fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides()
         assert_eq!(contact.master_shares(j).unwrap().body(), lower.index());
     }
     let dir = std::env::temp_dir().join(format!("contact2d-vtk-mortar-{}", std::process::id()));
-    let mut series = VtkSeries::new(&dir, "patch").unwrap();
+    let mut series = VtkSeries::new(&dir, "patch")
+        .unwrap()
+        .with_encoding(contact2d::output::VtkEncoding::Ascii);
     let path = series.write(&sim).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
-    let normal = vtu_array(&text, "normal_force");
+    let written = vtu_array(&text, "normal_force");
+    let pressure = vtu_array(&text, "contact_pressure");
     let lower_mesh = sim.body(lower).unwrap().mesh();
     let upper_mesh = sim.body(upper).unwrap().mesh();
     let offset = |b: BodyId| {
@@ -218,6 +223,25 @@ fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides()
             lower_mesh.node_count()
         }
     };
+    // The master side's nodal forces from the rows' shares; the VTK
+    // fields are zero there.
+    let mut master = vec![0.0; lower_mesh.node_count()];
+    for j in 0..contact.len() {
+        for (node, share) in contact.master_shares(j).unwrap() {
+            master[node] += share * sim.last_step().total_normal_force[j];
+        }
+    }
+    let mut normal = written.clone();
+    for (n, &force) in master.iter().enumerate() {
+        assert_eq!(written[n], 0.0, "master node {n}");
+        assert_eq!(pressure[n], 0.0, "master node {n}");
+        normal[n] = force;
+    }
+    for j in 0..contact.len() {
+        let node = contact.pairs()[j].node.node;
+        let p = pressure[offset(upper) + node];
+        assert!((p - PRESSURE).abs() < 1e-10 * PRESSURE, "pair {j}: {p}");
+    }
     for (body, mesh) in [(lower, lower_mesh), (upper, upper_mesh)] {
         let edge = if body == lower {
             Edge::Top

@@ -109,7 +109,9 @@ fn vtk_cells_have_the_types_of_their_kinds() {
             .build()
             .unwrap();
         simulation.step().unwrap();
-        let mut series = VtkSeries::new(&dir, file).unwrap();
+        let mut series = VtkSeries::new(&dir, file)
+            .unwrap()
+            .with_encoding(contact2d::output::VtkEncoding::Ascii);
         let text = std::fs::read_to_string(series.write(&simulation).unwrap()).unwrap();
         let types = vtu_array(&text, "types");
         let offsets = vtu_array(&text, "offsets");

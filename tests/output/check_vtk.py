@@ -1,6 +1,11 @@
 """Open a VTK series with real readers and fail on any warning or error.
 
-Usage: check_vtk.py SERIES.pvd EXPECTED_POINTS EXPECTED_CELLS
+Usage: check_vtk.py SERIES.pvd EXPECTED_POINTS EXPECTED_CELLS [EXPECTED.json]
+With EXPECTED.json ({"field": [values...]}, point fields, a vector field
+flattened x, y, z node by node), the last file's fields must hold those
+values (to 1e-12 of the field's largest value; exactly for the binary
+files' raw data and the ASCII files' round-trip numbers, so any
+difference is a misplaced or misread value).
 Exit status 0: every reader found opened every file cleanly; 3: no reader
 is installed (the calling test skips); anything else: a failure, printed.
 VTK also logs some complaints straight to stderr, so the caller treats any
@@ -11,6 +16,11 @@ import sys
 import xml.etree.ElementTree as ET
 
 pvd, points, cells = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+expected = None
+if len(sys.argv) > 4:
+    import json
+    with open(sys.argv[4]) as f:
+        expected = json.load(f)
 directory = os.path.dirname(pvd)
 root = ET.parse(pvd).getroot()
 assert root.tag == "VTKFile" and root.get("type") == "Collection", root.attrib
@@ -34,6 +44,21 @@ if not readers:
     sys.exit(3)
 
 problems = []
+POINT_FIELDS = ("displacement", "velocity", "contact_status", "normal_force", "tangential_force",
+                "contact_pressure", "contact_shear", "reaction_force")
+
+
+def compare(reader, f, name, found, values):
+    """Compare a field read back with the expected values."""
+    found = [float(x) for x in found]
+    if len(found) != len(values):
+        problems.append(f"{reader} {f}: {name} has {len(found)} values, expected {len(values)}")
+        return
+    scale = max([abs(v) for v in values] + [1e-300])
+    worst = max(abs(a - b) for a, b in zip(found, values))
+    if worst > 1e-12 * scale:
+        problems.append(f"{reader} {f}: {name} differs by {worst:e} (scale {scale:e})")
+
 if vtk is not None:
     # Everything VTK would print in ParaView's output window, captured.
     window = vtk.vtkStringOutputWindow()
@@ -55,7 +80,7 @@ if vtk is not None:
                 problems.append(f"vtk {f}: cell {k} is not a quad")
                 break
         pd = grid.GetPointData()
-        for name in ("displacement", "velocity", "contact_status", "normal_force", "tangential_force"):
+        for name in POINT_FIELDS:
             if pd.GetArray(name) is None:
                 problems.append(f"vtk {f}: no point array {name}")
         if pd.GetVectors() is None or pd.GetVectors().GetName() != "displacement":
@@ -63,6 +88,12 @@ if vtk is not None:
         for name in ("sigma_xx", "sigma_yy", "sigma_xy", "von_mises", "body"):
             if grid.GetCellData().GetArray(name) is None:
                 problems.append(f"vtk {f}: no cell array {name}")
+        if expected is not None and f == files[-1]:
+            for name, values in expected.items():
+                array = pd.GetArray(name)
+                if array is not None:
+                    n = array.GetNumberOfTuples() * array.GetNumberOfComponents()
+                    compare("vtk", f, name, [array.GetValue(i) for i in range(n)], values)
     text = window.GetOutput()
     if events or text.strip():
         problems.append(f"vtk: {events} {text}")
@@ -82,7 +113,16 @@ if meshio is not None:
             problems.append(f"meshio {f}: wrong size")
         if [c.type for c in mesh.cells] != ["quad"]:
             problems.append(f"meshio {f}: cells {[c.type for c in mesh.cells]}")
+        for name in POINT_FIELDS:
+            if name not in mesh.point_data:
+                problems.append(f"meshio {f}: no point array {name}")
+        if expected is not None and f == files[-1]:
+            for name, values in expected.items():
+                if name in mesh.point_data:
+                    compare("meshio", f, name, mesh.point_data[name].reshape(-1), values)
 if problems:
     print("\n".join(problems))
     sys.exit(1)
 print("opened", len(files), "files with", " and ".join(readers))
+if expected is not None:
+    print("checked the fields", ", ".join(expected))

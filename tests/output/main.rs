@@ -1,13 +1,14 @@
 //! The output writers: what is written reads back, exactly.
 
-use contact2d::output::{HistoryWriter, PairsWriter, Probe, ProbesWriter, VtkSeries};
+use contact2d::output::{HistoryWriter, PairsWriter, Probe, ProbesWriter, VtkEncoding, VtkSeries};
 use contact2d::paper::{self, plate};
 
 mod quasi_static;
+mod results;
 #[path = "../support/two_blocks.rs"]
 mod two_blocks;
 
-fn csv_rows(bytes: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+pub(crate) fn csv_rows(bytes: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let text = String::from_utf8(bytes.to_vec()).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
@@ -144,7 +145,7 @@ fn history_csv_closes_the_energy_balance_on_its_own() {
 }
 
 /// The `k`-th DataArray named `name` of a `.vtu` file, as numbers.
-fn vtu_array(text: &str, name: &str) -> Vec<f64> {
+pub(crate) fn vtu_array(text: &str, name: &str) -> Vec<f64> {
     let start = text
         .find(&format!("Name=\"{name}\""))
         .unwrap_or_else(|| panic!("no array {name}"));
@@ -163,7 +164,9 @@ fn vtk_series_reads_back() {
         .unwrap()
         .build()
         .unwrap();
-    let mut series = VtkSeries::new(&dir, "rods").unwrap();
+    let mut series = VtkSeries::new(&dir, "rods")
+        .unwrap()
+        .with_encoding(VtkEncoding::Ascii);
     series.write(&sim).unwrap();
     for _ in 0..10 {
         sim.step().unwrap();
@@ -189,11 +192,11 @@ fn vtk_series_reads_back() {
         "7 pairs, two nodes each"
     );
     let normal = vtu_array(&text, "normal_force");
-    let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+    let total: f64 = sim.last_step().total_normal_force.iter().sum();
     // Node-to-node pairs have no master shares.
     assert!((0..7).all(|j| sim.contact().master_shares(j).is_none()));
-    // Each pair's force is written on both of its nodes.
-    assert!((normal.iter().sum::<f64>() - 2.0 * total).abs() <= 1e-12 * total.abs());
+    // Each pair's total force is written once, on its first node.
+    assert!((normal.iter().sum::<f64>() - total).abs() <= 1e-12 * total.abs());
     assert!(total > 0.0, "the rods are pressed together");
     let sxx = vtu_array(&text, "sigma_xx");
     assert_eq!(sxx.len(), cells);
@@ -213,6 +216,12 @@ fn vtk_series_reads_back() {
     assert!(pvd.contains(&format!("timestep=\"{expected}\"")), "{pvd}");
     assert!(dir.join("rods_0001.vtu").exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The Python that runs `check_vtk.py`: `CONTACT2D_PYTHON` if set (a venv
+/// with meshio or vtk), else `python3`.
+pub(crate) fn python() -> String {
+    std::env::var("CONTACT2D_PYTHON").unwrap_or_else(|_| "python3".into())
 }
 
 /// The VTK series opened by real readers (VTK's own Python package and
@@ -236,7 +245,7 @@ fn vtk_series_opens_in_real_readers() {
     let pvd = series.finish().unwrap();
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/output/check_vtk.py");
     let (points, cells) = (81, 64);
-    let output = match std::process::Command::new("python3")
+    let output = match std::process::Command::new(python())
         .arg(&script)
         .arg(&pvd)
         .arg(points.to_string())
@@ -266,8 +275,8 @@ fn vtk_series_opens_in_real_readers() {
 /// Surface pairs in `pairs.csv` and the VTK file: the second member is
 /// the master node nearer the closest point (empty when the slave node is
 /// not in contact, whose gap is `inf`), and each pair's normal force is
-/// written on its slave node and split over the master segment's nodes by
-/// the row's weights, so that the file's total is twice the pairs' total.
+/// written on its slave node only, so that the file's total is the pairs'
+/// total.
 #[test]
 fn surface_pairs_are_written_without_lying() {
     use contact2d::prelude::*;
@@ -319,12 +328,14 @@ fn surface_pairs_are_written_without_lying() {
         }
     }
     let dir = std::env::temp_dir().join(format!("contact2d-vtk-surface-{}", std::process::id()));
-    let mut series = VtkSeries::new(&dir, "blocks").unwrap();
+    let mut series = VtkSeries::new(&dir, "blocks")
+        .unwrap()
+        .with_encoding(VtkEncoding::Ascii);
     let path = series.write(&sim).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     let normal = vtu_array(&text, "normal_force");
-    let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+    let total: f64 = sim.last_step().total_normal_force.iter().sum();
     assert!(total > 0.0);
-    assert!((normal.iter().sum::<f64>() - 2.0 * total).abs() <= 1e-12 * total);
+    assert!((normal.iter().sum::<f64>() - total).abs() <= 1e-12 * total);
     std::fs::remove_dir_all(&dir).unwrap();
 }

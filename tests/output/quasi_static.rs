@@ -137,7 +137,8 @@ fn quasi_static_increments_are_recorded_with_their_pseudo_times() {
             );
         }
         assert!(!dir.join("block_0003.vtu").exists());
-        let vtu = std::fs::read_to_string(dir.join("block_0002.vtu")).unwrap();
+        let vtu = String::from_utf8_lossy(&std::fs::read(dir.join("block_0002.vtu")).unwrap())
+            .into_owned();
         assert!(vtu.contains("t = 0.75 "), "{name}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
