@@ -90,7 +90,9 @@ fn run() -> Result<(), Box<dyn Error>> {
     let carried = weight + PRESSURE * 2.0 * RADIUS * material.thickness();
     let mut force = vec![];
     let mut worst: f64 = 0.0;
+    let mut progress = options.progress(T_END);
     simulation.run_until(T_END, |s| {
+        common::model::report(&mut progress, "gmsh_drop", s);
         let total: f64 = s.last_step().contact.normal_force.iter().sum();
         force.push((s.time(), total));
         // Relative to the loads' work: the body starts at rest, with no energy.

@@ -109,7 +109,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         let mut pressure_impulse = 0.0;
         let mut largest_gain = f64::NEG_INFINITY;
         let mut last_total = simulation.initial_energy();
+        let mut progress = options.progress(t_end);
         let mut observe = |s: &Simulation| {
+            common::model::report(&mut progress, "oblique_plate", s);
             if s.step_count() > 0 {
                 let step = s.last_step();
                 if s.time() <= 0.08 + 1e-9 {

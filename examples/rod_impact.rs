@@ -145,7 +145,9 @@ fn run() -> Result<(), Box<dyn Error>> {
         let mut output_time = std::time::Duration::ZERO;
 
         let started = Instant::now();
+        let mut progress = options.progress(t_end);
         simulation.run_until(t_end, |s| {
+            common::model::report(&mut progress, "rod_impact", s);
             let writing = Instant::now();
             recorder.record(s);
             output_time += writing.elapsed();

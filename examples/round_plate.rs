@@ -78,7 +78,9 @@ fn run() -> Result<(), Box<dyn Error>> {
     // energy) and the total of the previous step.
     let mut largest_gain = f64::NEG_INFINITY;
     let mut last_total = simulation.initial_energy();
+    let mut progress = options.progress(round::STEPS as f64 * round::TIME_STEP);
     let mut observe = |s: &Simulation| {
+        common::model::report(&mut progress, "round_plate", s);
         let total = s.energies().total();
         if s.step_count() > 0 {
             largest_gain = largest_gain.max((total - last_total) / s.initial_energy());

@@ -22,7 +22,7 @@ pub fn exit_code(result: Result<(), Box<dyn std::error::Error>>) -> std::process
 }
 
 /// The usage line of the paper examples.
-const USAGE: &str = "usage: [--out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed] [--damping a,b] [--refine R] [--refine-mesh R] [--refine-time R]   (results go to DIR/<example>/<run>/, default out/)";
+const USAGE: &str = "usage: [--out DIR] [--impact paper|none|complementarity] [--mass consistent|lumped|redistributed] [--damping a,b] [--refine R] [--refine-mesh R] [--refine-time R] [--quiet]   (results go to DIR/<example>/<run>/, default out/)";
 
 /// The command line of the examples: where results go and which scheme
 /// runs (the paper's by default).
@@ -39,6 +39,8 @@ pub struct Options {
     /// `--refine R` (both below) or `--refine-mesh R`: R times the paper's
     /// elements in each direction (default 1, the paper's mesh).
     pub mesh_refinement: usize,
+    /// `--quiet`: no progress reports on stderr.
+    pub quiet: bool,
     /// `--refine R` or `--refine-time R`: the paper's time step over R
     /// (default 1). `--refine R` keeps the Courant number of the paper.
     pub time_refinement: usize,
@@ -55,6 +57,7 @@ impl Options {
             damping: None,
             mesh_refinement: 1,
             time_refinement: 1,
+            quiet: false,
         };
         while let Some(arg) = args.next() {
             let mut value = |what: &str| args.next().ok_or(format!("{arg} needs {what}; {USAGE}"));
@@ -113,11 +116,21 @@ impl Options {
                         options.time_refinement = r;
                     }
                 }
+                "--quiet" => options.quiet = true,
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other:?}; {USAGE}")),
             }
         }
         Ok(options)
+    }
+
+    /// A progress reporter towards `end_time` (every 2 s of wall-clock
+    /// time), unless `--quiet`; [`report`] shows its reports on stderr.
+    pub fn progress(&self, end_time: f64) -> Option<contact2d::output::Progress> {
+        (!self.quiet).then(|| {
+            contact2d::output::Progress::new(end_time)
+                .with_interval(std::time::Duration::from_secs(2))
+        })
     }
 
     /// The builder with the chosen impact correction and mass on its
@@ -287,4 +300,16 @@ pub fn contact_marks(simulation: &Simulation, scale: f64) -> Vec<NodeMark> {
 /// initial - works`, which is zero to round-off for the trapezoidal rule.
 pub fn energy_imbalance(simulation: &Simulation) -> f64 {
     simulation.energies().relative_residual()
+}
+
+/// Show `progress`'s report of `simulation` on stderr when one is due
+/// (nothing with `--quiet`, where `progress` is `None`).
+pub fn report(
+    progress: &mut Option<contact2d::output::Progress>,
+    name: &str,
+    simulation: &contact2d::problem::Simulation,
+) {
+    if let Some(report) = progress.as_mut().and_then(|p| p.update(simulation)) {
+        eprintln!("{name}: {report}");
+    }
 }

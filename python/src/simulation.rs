@@ -256,8 +256,11 @@ impl PySimulation {
     /// The report of the last step: per pair (numpy arrays, in pair order)
     /// ``normal_force``, ``tangential_force``, ``gap``, ``slip``,
     /// ``status`` (int8: 0 open, 1 stick, 2 slip; ``contact2d.OPEN``,
-    /// ``STICK``, ``SLIP``), ``normal_impulse``, ``tangential_impulse``;
-    /// and the step's scalars ``kinetic_energy``, ``elastic_energy``,
+    /// ``STICK``, ``SLIP``), ``normal_impulse``, ``tangential_impulse``,
+    /// ``total_normal_force``, ``total_tangential_force`` (the forces plus
+    /// the impulses over the time step: what balances the loads; N),
+    /// ``contact_pressure``, ``contact_shear`` (Pa, at each pair's slave
+    /// node); and the step's scalars ``kinetic_energy``, ``elastic_energy``,
     /// ``external_work``, ``contact_work``, ``impulse_energy_change``,
     /// ``damping_work``, ``lcp_solves``, ``lcp_pivots``,
     /// ``lcp_iterations``, ``lcp_residual``, ``lcp_dimension``,
@@ -275,6 +278,14 @@ impl PySimulation {
             "tangential_impulse",
             arrays::vector_array(py, &o.tangential_impulse),
         )?;
+        for (name, values) in [
+            ("total_normal_force", &o.total_normal_force),
+            ("total_tangential_force", &o.total_tangential_force),
+            ("contact_pressure", &o.contact_pressure),
+            ("contact_shear", &o.contact_shear),
+        ] {
+            dict.set_item(name, arrays::vector_array(py, values))?;
+        }
         dict.set_item("kinetic_energy", o.kinetic_energy)?;
         dict.set_item("elastic_energy", o.elastic_energy)?;
         dict.set_item("external_work", o.external_work)?;
@@ -374,7 +385,8 @@ impl PySimulation {
     /// current time; the simulation moves there (at rest). Returns
     /// ``displacement`` (all DOFs, flat), the per-pair arrays as in
     /// ``last_step``, ``elastic_energy``, ``load_work``,
-    /// ``friction_work``, ``lcp_pivots``, ``lcp_residual`` and ``time``.
+    /// ``friction_work``, ``lcp_pivots``, ``lcp_residual``, ``time`` and
+    /// ``contact_pressure``, ``contact_shear`` (Pa, per pair).
     /// Raises ``contact2d.StaticError`` with the simulation unchanged.
     fn solve_static<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let solution = py.detach(|| self.lock().solve_static()).or_raise()?;
@@ -391,6 +403,56 @@ impl PySimulation {
         dict.set_item("lcp_pivots", solution.lcp_pivots)?;
         dict.set_item("lcp_residual", solution.lcp_residual)?;
         dict.set_item("time", solution.time)?;
+        dict.set_item(
+            "contact_pressure",
+            arrays::vector_array(py, &solution.contact_pressure),
+        )?;
+        dict.set_item(
+            "contact_shear",
+            arrays::vector_array(py, &solution.contact_shear),
+        )?;
+        Ok(dict)
+    }
+
+    /// contact_resultants() -> list of dict
+    ///
+    /// Per contact request of the builder (in the order added), its
+    /// resultant at the last step: ``request`` (its number), ``kind``
+    /// (the builder method), ``body`` (the slave body), ``force`` ((2,)
+    /// array, N, on the slave body), ``moment`` (N m, about ``point``) and
+    /// ``point`` ((2,) array: the centroid of the request's slave nodes).
+    fn contact_resultants<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let simulation = self.lock();
+        let mut list = Vec::new();
+        for r in simulation.contact_resultants() {
+            let dict = PyDict::new(py);
+            dict.set_item("request", r.request)?;
+            dict.set_item("kind", r.kind)?;
+            dict.set_item("body", r.body.index())?;
+            dict.set_item("force", arrays::vector_array(py, &r.force))?;
+            dict.set_item("moment", r.moment)?;
+            dict.set_item("point", arrays::vector_array(py, &r.point))?;
+            list.push(dict);
+        }
+        Ok(list)
+    }
+
+    /// reactions(body) -> dict
+    ///
+    /// The reactions at the body's prescribed and fixed nodes in the
+    /// current state (``K u + C v - f`` on those DOFs): ``nodes`` (int64
+    /// array), ``forces`` ((n, 2) array, N, the supports' force on the
+    /// body) and ``resultant`` ((2,) array, their sum).
+    fn reactions<'py>(&self, py: Python<'py>, body: i64) -> PyResult<Bound<'py, PyDict>> {
+        let simulation = self.lock();
+        let body = Self::body_index(&simulation, body)?;
+        let r = simulation.reactions(body).expect("checked body");
+        let dict = PyDict::new(py);
+        let nodes: Vec<i64> = r.nodes.iter().map(|&n| n as i64).collect();
+        dict.set_item("nodes", PyArray1::from_vec(py, nodes))?;
+        let flat: Vec<f64> = r.forces.iter().flatten().copied().collect();
+        dict.set_item("forces", arrays::nodal_array(py, &flat))?;
+        dict.set_item("resultant", arrays::vector_array(py, &r.resultant))?;
         Ok(dict)
     }
 

@@ -30,7 +30,7 @@ fn the_quickstart_model_runs_and_balances_its_energy() -> Result<(), contact2d::
     let mut touched = false;
     let mut worst: f64 = 0.0;
     simulation.run_until(0.1, |s| {
-        let force: f64 = s.last_step().contact.normal_force.iter().sum();
+        let force: f64 = s.last_step().total_normal_force.iter().sum();
         touched |= force > 0.0;
         let e = s.energies();
         let residual = e.total()
