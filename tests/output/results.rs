@@ -403,3 +403,38 @@ fn vtk_fields_read_back_by_a_real_reader_in_both_encodings() {
     );
     assert!(sizes[0] < sizes[1]);
 }
+
+/// The size of one frame of a realistic model (the oblique plate refined
+/// 4 times, 2,145 points, after its first contact) in both encodings: the
+/// binary file is the smaller by the measured ratio.
+#[test]
+fn a_binary_frame_is_smaller_than_an_ascii_one() {
+    let mut sim = contact2d::paper::oblique_plate_refined(0.4, 4)
+        .unwrap()
+        .build()
+        .unwrap();
+    sim.run_until(0.1, |_| {}).unwrap();
+    assert!(sim.last_step().total_normal_force.iter().any(|&p| p > 0.0));
+    let mut sizes = Vec::new();
+    for encoding in [VtkEncoding::Binary, VtkEncoding::Ascii] {
+        let dir = std::env::temp_dir().join(format!(
+            "contact2d-vtk-size-{encoding:?}-{}",
+            std::process::id()
+        ));
+        let mut series = VtkSeries::new(&dir, "plate")
+            .unwrap()
+            .with_encoding(encoding);
+        let file = series.write(&sim).unwrap();
+        sizes.push(std::fs::metadata(&file).unwrap().len());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    let points = sim.bodies()[0].mesh().node_count();
+    eprintln!(
+        "one frame of {points} points: {} bytes binary, {} bytes ASCII ({:.2})",
+        sizes[0],
+        sizes[1],
+        sizes[0] as f64 / sizes[1] as f64
+    );
+    assert_eq!(points, 2145);
+    assert!(sizes[0] < sizes[1], "{sizes:?}");
+}
