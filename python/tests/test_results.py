@@ -29,7 +29,10 @@ def test_static_pressure_resultant_and_totals(steel):
     assert pressure.shape == (5,)
     force = (pressure * lengths * thickness).sum()
     assert np.all(pressure > 0.0)
-    np.testing.assert_array_equal(solution["contact_shear"], np.zeros(5))
+    # Friction holds the bottom's Poisson expansion symmetrically.
+    shear = solution["contact_shear"]
+    assert abs((shear * lengths * thickness).sum()) < 1e-9 * weight
+    np.testing.assert_allclose(shear, -shear[::-1], atol=1e-9 * np.abs(shear).max())
     report = simulation.last_step()
     np.testing.assert_array_equal(report["total_normal_force"], solution["normal_force"])
     np.testing.assert_array_equal(report["contact_pressure"], pressure)
