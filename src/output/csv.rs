@@ -262,7 +262,10 @@ impl<W: Write> HistoryWriter<W> {
 /// the master node nearer the slave node's closest point on the master
 /// surface (the larger weight of the row; for a mortar row the master node
 /// of largest coefficient), empty when the slave node is not in contact
-/// (then `gap` is `inf`). The forces are the pair's; how a surface pair's
+/// (then `gap` is `inf`). The forces are the pair's LCP forces
+/// (`StepOutcome::contact`, without the step's impulses; the totals are
+/// [`StepOutcome::total_normal_force`](crate::integrator::StepOutcome::total_normal_force)
+/// and the columns of [`HistoryWriter`]); how a surface pair's
 /// force is split over all the master nodes of its row is
 /// [`ContactSet::master_shares`](crate::contact::ContactSet::master_shares)
 /// (and the VTK files' nodal fields). `gap` and `slip` are the

@@ -4,10 +4,10 @@
 //!
 //! | writer | file | one row per |
 //! |---|---|---|
-//! | [`HistoryWriter`] | `history.csv` | step: energies, total forces, pair counts, LCP statistics |
+//! | [`HistoryWriter`] | `history.csv` | step: energies, total contact forces, pair counts, LCP statistics (and, from [`HistoryWriter::create_for`], each contact request's resultant) |
 //! | [`PairsWriter`] | `pairs.csv` | pair per step: status, forces, gap, slip |
 //! | [`ProbesWriter`] | `probes.csv` | probe node per step: displacement, velocity |
-//! | [`VtkSeries`] | `<name>_NNNN.vtu`, `<name>.pvd` | saved step: the deformed bodies |
+//! | [`VtkSeries`] | `<name>_NNNN.vtu`, `<name>.pvd` | saved step: the deformed bodies, contact forces, pressure and shear, reactions (binary by default, [`VtkEncoding`]) |
 //! | [`Recorder`] | all of the above in one directory | |
 //!
 //! [`Progress`] reports how far a long run has come and how fast it goes

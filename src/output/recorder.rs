@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkEncoding, VtkSeries};
 use crate::problem::{QuasiStatic, Simulation};
 
-/// Writes `history.csv`, `pairs.csv`, `probes.csv` and (optionally, see
-/// [`Recorder::with_vtk`]) a VTK series `<name>_NNNN.vtu` + `<name>.pvd`
-/// into one directory.
+/// Writes `history.csv` (with the resultant columns of every contact
+/// request, [`HistoryWriter::create_for`]), `pairs.csv`, `probes.csv` and
+/// (optionally, see [`Recorder::with_vtk`]) a VTK series
+/// `<name>_NNNN.vtu` + `<name>.pvd` into one directory.
 ///
 /// Call [`Recorder::record`] with the initial state and then from the
 /// observer of [`Simulation::run_until`] (`|s| recorder.record(s)`); it
