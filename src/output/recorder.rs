@@ -2,12 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkSeries};
+use super::{HistoryWriter, OutputError, PairsWriter, Probe, ProbesWriter, VtkEncoding, VtkSeries};
 use crate::problem::{QuasiStatic, Simulation};
 
-/// Writes `history.csv`, `pairs.csv`, `probes.csv` and (optionally, see
-/// [`Recorder::with_vtk`]) a VTK series `<name>_NNNN.vtu` + `<name>.pvd`
-/// into one directory.
+/// Writes `history.csv` (with the resultant columns of every contact
+/// request, [`HistoryWriter::create_for`]), `pairs.csv`, `probes.csv` and
+/// (optionally, see [`Recorder::with_vtk`]) a VTK series
+/// `<name>_NNNN.vtu` + `<name>.pvd` into one directory.
 ///
 /// Call [`Recorder::record`] with the initial state and then from the
 /// observer of [`Simulation::run_until`] (`|s| recorder.record(s)`); it
@@ -62,6 +63,7 @@ impl std::fmt::Debug for Recorder {
 pub struct VtkOutput {
     name: String,
     step_interval: usize,
+    encoding: VtkEncoding,
 }
 
 impl VtkOutput {
@@ -70,6 +72,7 @@ impl VtkOutput {
         VtkOutput {
             name: name.into(),
             step_interval: 1,
+            encoding: VtkEncoding::default(),
         }
     }
 
@@ -78,6 +81,18 @@ impl VtkOutput {
     pub fn with_step_interval(mut self, steps: usize) -> VtkOutput {
         self.step_interval = steps.max(1);
         self
+    }
+
+    /// Write the arrays with `encoding` ([`VtkEncoding::Binary`] by
+    /// default; [`VtkEncoding::Ascii`] for text).
+    pub fn with_encoding(mut self, encoding: VtkEncoding) -> VtkOutput {
+        self.encoding = encoding;
+        self
+    }
+
+    /// The encoding of the arrays.
+    pub fn encoding(&self) -> VtkEncoding {
+        self.encoding
     }
 
     /// The series name.
@@ -101,7 +116,7 @@ impl Recorder {
     ) -> Result<Recorder, OutputError> {
         let directory = directory.as_ref().to_path_buf();
         Ok(Recorder {
-            history: HistoryWriter::create(directory.join("history.csv"))?,
+            history: HistoryWriter::create_for(directory.join("history.csv"), simulation)?,
             pairs: PairsWriter::create(directory.join("pairs.csv"))?,
             probes: ProbesWriter::create(directory.join("probes.csv"), simulation, probes)?,
             vtk: None,
@@ -113,7 +128,7 @@ impl Recorder {
     /// Also write the deformed bodies as a VTK series (replacing any series
     /// set before; call it before the first [`Recorder::record`]).
     pub fn with_vtk(mut self, vtk: VtkOutput) -> Result<Recorder, OutputError> {
-        let series = VtkSeries::new(&self.directory, &vtk.name)?;
+        let series = VtkSeries::new(&self.directory, &vtk.name)?.with_encoding(vtk.encoding);
         self.vtk = Some((series, vtk.step_interval));
         Ok(self)
     }
