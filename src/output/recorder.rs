@@ -83,7 +83,7 @@ impl VtkOutput {
         self
     }
 
-    /// Write the arrays with `encoding` ([`VtkEncoding::Binary`] by
+    /// Write the arrays with `encoding` ([`VtkEncoding::Compressed`] by
     /// default; [`VtkEncoding::Ascii`] for text).
     pub fn with_encoding(mut self, encoding: VtkEncoding) -> VtkOutput {
         self.encoding = encoding;

@@ -3,13 +3,20 @@
 //!
 //! The format is written directly: it is a few lines of XML, and the Rust
 //! VTK crates available either pull in C code or are no longer
-//! maintained. By default ([`VtkEncoding::Binary`]) the arrays are
-//! appended raw binary data (`<AppendedData encoding="raw">`, each array a
-//! `UInt64` byte count and its little-endian values: exact, and about a
-//! third of the ASCII size); [`VtkEncoding::Ascii`] writes them as text
-//! (full precision, every number reads back to the same `f64`), for
-//! reading by eye or by tools that parse only ASCII
-//! ([`VtkSeries::with_encoding`], [`VtkOutput::with_encoding`](super::VtkOutput::with_encoding)).
+//! maintained. By default ([`VtkEncoding::Compressed`]) the arrays are
+//! appended binary data compressed with zlib (`<AppendedData
+//! encoding="raw">` with `compressor="vtkZLibDataCompressor"`, blocks of
+//! 32 KiB, `UInt64` headers): exact values, and the many zero entries of
+//! the contact fields and the z components cost almost nothing: about a
+//! third of the ASCII size.
+//! [`VtkEncoding::Binary`] writes the same data uncompressed (for readers
+//! without zlib), and [`VtkEncoding::Ascii`] as text (full precision, every
+//! number reads back to the same `f64`), for reading by eye or by tools
+//! that parse only ASCII ([`VtkSeries::with_encoding`],
+//! [`VtkOutput::with_encoding`](super::VtkOutput::with_encoding)). One
+//! frame of the refined Example 2 (2,145 points) takes 473 KB in ASCII,
+//! 443 KB uncompressed and 153 KB compressed (the non-zero `f64`
+//! values themselves compress little).
 //!
 //! Each `.vtu` holds all bodies of the simulation as one grid of
 //! their elements (the VTK cell type of each kind), at their *reference*
@@ -47,14 +54,27 @@ use crate::problem::Simulation;
 /// How the arrays of a `.vtu` file are written.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum VtkEncoding {
-    /// Appended raw binary data (`<AppendedData encoding="raw">`,
-    /// `header_type="UInt64"`): exact values, the smallest files, read by
-    /// ParaView, VTK and meshio. The default.
+    /// Appended binary data compressed with zlib
+    /// (`compressor="vtkZLibDataCompressor"`, `header_type="UInt64"`):
+    /// exact values, the smallest files, read by ParaView, VTK and meshio.
+    /// The default.
     #[default]
+    Compressed,
+    /// Appended raw binary data, uncompressed (`<AppendedData
+    /// encoding="raw">`, `header_type="UInt64"`): exact values, for readers
+    /// built without zlib.
     Binary,
     /// Text, every number in its shortest round-trip form.
     Ascii,
 }
+
+/// The uncompressed size of the blocks of a compressed array (VTK's own
+/// default).
+const COMPRESSION_BLOCK: usize = 32 * 1024;
+
+/// zlib's level: 6 is zlib's default, most of the gain at a fraction of
+/// the time of level 9.
+const COMPRESSION_LEVEL: u8 = 6;
 
 /// Writes `<name>_0000.vtu`, `<name>_0001.vtu`, ... and `<name>.pvd` in a
 /// directory.
@@ -91,7 +111,7 @@ impl VtkSeries {
         })
     }
 
-    /// Write the arrays with `encoding` ([`VtkEncoding::Binary`] by
+    /// Write the arrays with `encoding` ([`VtkEncoding::Compressed`] by
     /// default).
     pub fn with_encoding(mut self, encoding: VtkEncoding) -> VtkSeries {
         self.encoding = encoding;
@@ -227,19 +247,48 @@ struct Grid {
 }
 
 impl Grid {
-    /// The whole `.vtu` into `out`: the XML, and for
-    /// [`VtkEncoding::Binary`] the appended raw data (each array a `UInt64`
-    /// byte count followed by its little-endian values).
+    /// The whole `.vtu` into `out`: the XML, and for the binary encodings
+    /// the appended data (each array preceded by its `UInt64` header: the
+    /// byte count, or for [`VtkEncoding::Compressed`] the block count, the
+    /// block size, the size of a partial last block and each block's
+    /// compressed size).
     fn write(&self, out: &mut Vec<u8>, encoding: VtkEncoding, time: f64) {
+        let all: Vec<&Array> = self
+            .point_data
+            .iter()
+            .chain(&self.cell_data)
+            .chain(std::iter::once(&self.coordinates))
+            .chain(&self.cell_arrays)
+            .collect();
+        let appended: Vec<Vec<u8>> = match encoding {
+            VtkEncoding::Ascii => Vec::new(),
+            VtkEncoding::Binary => all
+                .iter()
+                .map(|a| {
+                    let mut bytes = Vec::with_capacity(8 + a.values.byte_len());
+                    bytes.extend_from_slice(&(a.values.byte_len() as u64).to_le_bytes());
+                    a.values.push_bytes(&mut bytes);
+                    bytes
+                })
+                .collect(),
+            VtkEncoding::Compressed => all.iter().map(|a| compressed(&a.values)).collect(),
+        };
+        let compressor = if encoding == VtkEncoding::Compressed {
+            " compressor=\"vtkZLibDataCompressor\""
+        } else {
+            ""
+        };
         let mut xml = String::new();
         let _ = write!(
             xml,
-            "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <!-- contact2d, t = {} -->\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n      <PointData Vectors=\"displacement\">\n",
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"{}>\n  <!-- contact2d, t = {} -->\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n      <PointData Vectors=\"displacement\">\n",
+            compressor,
             number(time),
             self.points,
             self.cells
         );
         let mut offset = 0usize;
+        let mut index = 0usize;
         let mut section = |xml: &mut String, arrays: &[Array]| {
             for a in arrays {
                 let _ = write!(
@@ -249,17 +298,15 @@ impl Grid {
                     a.name,
                     a.components
                 );
-                match encoding {
-                    VtkEncoding::Ascii => {
-                        xml.push_str(" format=\"ascii\">\n          ");
-                        a.values.push_text(xml);
-                        xml.push_str("\n        </DataArray>\n");
-                    }
-                    VtkEncoding::Binary => {
-                        let _ = writeln!(xml, " format=\"appended\" offset=\"{offset}\"/>");
-                        offset += 8 + a.values.byte_len();
-                    }
+                if encoding == VtkEncoding::Ascii {
+                    xml.push_str(" format=\"ascii\">\n          ");
+                    a.values.push_text(xml);
+                    xml.push_str("\n        </DataArray>\n");
+                } else {
+                    let _ = writeln!(xml, " format=\"appended\" offset=\"{offset}\"/>");
+                    offset += appended[index].len();
                 }
+                index += 1;
             }
         };
         section(&mut xml, &self.point_data);
@@ -271,22 +318,45 @@ impl Grid {
         section(&mut xml, &self.cell_arrays);
         xml.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n");
         out.extend_from_slice(xml.as_bytes());
-        if encoding == VtkEncoding::Binary {
+        if encoding != VtkEncoding::Ascii {
             out.extend_from_slice(b"  <AppendedData encoding=\"raw\">\n   _");
-            let all = self
-                .point_data
-                .iter()
-                .chain(&self.cell_data)
-                .chain(std::iter::once(&self.coordinates))
-                .chain(&self.cell_arrays);
-            for a in all {
-                out.extend_from_slice(&(a.values.byte_len() as u64).to_le_bytes());
-                a.values.push_bytes(out);
+            for bytes in &appended {
+                out.extend_from_slice(bytes);
             }
             out.extend_from_slice(b"\n  </AppendedData>\n");
         }
         out.extend_from_slice(b"</VTKFile>\n");
     }
+}
+
+/// One array as VTK's zlib-compressed appended data: the header (block
+/// count, uncompressed block size, uncompressed size of a partial last
+/// block or 0 when the last block is full, then each block's compressed
+/// size, all `UInt64`) followed by the blocks, each compressed alone.
+fn compressed(values: &Values) -> Vec<u8> {
+    let mut raw = Vec::with_capacity(values.byte_len());
+    values.push_bytes(&mut raw);
+    let blocks: Vec<Vec<u8>> = raw
+        .chunks(COMPRESSION_BLOCK)
+        .map(|block| miniz_oxide::deflate::compress_to_vec_zlib(block, COMPRESSION_LEVEL))
+        .collect();
+    let mut out =
+        Vec::with_capacity(8 * (3 + blocks.len()) + blocks.iter().map(Vec::len).sum::<usize>());
+    let header = [
+        blocks.len() as u64,
+        COMPRESSION_BLOCK as u64,
+        (raw.len() % COMPRESSION_BLOCK) as u64,
+    ];
+    for h in header
+        .into_iter()
+        .chain(blocks.iter().map(|b| b.len() as u64))
+    {
+        out.extend_from_slice(&h.to_le_bytes());
+    }
+    for block in &blocks {
+        out.extend_from_slice(block);
+    }
+    out
 }
 
 fn number(x: f64) -> String {

@@ -288,7 +288,7 @@ fn a_static_block_on_a_fixed_base_is_carried_by_its_reactions() {
 /// values of the simulation: the pressure and shear on the slave nodes,
 /// the reactions at the fixed nodes, the forces once per pair.
 #[test]
-fn vtk_fields_read_back_by_a_real_reader_in_both_encodings() {
+fn vtk_fields_read_back_by_a_real_reader_in_every_encoding() {
     let (builder, lower, upper) = two_blocks::stacked(0.3, 0.4);
     let mut sim = builder
         .surface_contact(
@@ -340,6 +340,7 @@ fn vtk_fields_read_back_by_a_real_reader_in_both_encodings() {
     );
     let mut sizes = Vec::new();
     for (encoding, name) in [
+        (VtkEncoding::Compressed, "compressed"),
         (VtkEncoding::Binary, "binary"),
         (VtkEncoding::Ascii, "ascii"),
     ] {
@@ -348,7 +349,7 @@ fn vtk_fields_read_back_by_a_real_reader_in_both_encodings() {
             std::process::id()
         ));
         let mut series = VtkSeries::new(&dir, "blocks").unwrap();
-        if encoding == VtkEncoding::Ascii {
+        if encoding != VtkEncoding::Compressed {
             series = series.with_encoding(encoding);
         }
         assert_eq!(series.encoding(), encoding);
@@ -358,7 +359,11 @@ fn vtk_fields_read_back_by_a_real_reader_in_both_encodings() {
         let text = String::from_utf8_lossy(&bytes);
         assert_eq!(
             text.contains("<AppendedData encoding=\"raw\">"),
-            encoding == VtkEncoding::Binary
+            encoding != VtkEncoding::Ascii
+        );
+        assert_eq!(
+            text.contains("compressor=\"vtkZLibDataCompressor\""),
+            encoding == VtkEncoding::Compressed
         );
         let pvd = series.finish().unwrap();
         let expected_path = dir.join("expected.json");
@@ -398,17 +403,20 @@ fn vtk_fields_read_back_by_a_real_reader_in_both_encodings() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
     eprintln!(
-        "one frame of {points} points: {} bytes binary, {} bytes ASCII",
-        sizes[0], sizes[1]
+        "one frame of {points} points: {} bytes compressed, {} bytes binary, {} bytes ASCII",
+        sizes[0], sizes[1], sizes[2]
     );
-    assert!(sizes[0] < sizes[1]);
+    assert!(sizes[0] < sizes[1] && sizes[1] < sizes[2], "{sizes:?}");
 }
 
 /// The size of one frame of a realistic model (the oblique plate refined
-/// 4 times, 2,145 points, after its first contact) in both encodings: the
-/// binary file is the smaller by the measured ratio.
+/// 4 times, 2,145 points, after its first contact) in the three encodings:
+/// uncompressed binary is barely smaller than ASCII (the many zeros of the
+/// contact fields and z components are one character of text), and the
+/// default, compressed, is about a third of the ASCII size (measured 0.33:
+/// the non-zero `f64` values themselves compress little).
 #[test]
-fn a_binary_frame_is_smaller_than_an_ascii_one() {
+fn a_compressed_frame_is_a_third_of_an_ascii_one() {
     let mut sim = contact2d::paper::oblique_plate_refined(0.4, 4)
         .unwrap()
         .build()
@@ -416,7 +424,11 @@ fn a_binary_frame_is_smaller_than_an_ascii_one() {
     sim.run_until(0.1, |_| {}).unwrap();
     assert!(sim.last_step().total_normal_force.iter().any(|&p| p > 0.0));
     let mut sizes = Vec::new();
-    for encoding in [VtkEncoding::Binary, VtkEncoding::Ascii] {
+    for encoding in [
+        VtkEncoding::Compressed,
+        VtkEncoding::Binary,
+        VtkEncoding::Ascii,
+    ] {
         let dir = std::env::temp_dir().join(format!(
             "contact2d-vtk-size-{encoding:?}-{}",
             std::process::id()
@@ -430,11 +442,14 @@ fn a_binary_frame_is_smaller_than_an_ascii_one() {
     }
     let points = sim.bodies()[0].mesh().node_count();
     eprintln!(
-        "one frame of {points} points: {} bytes binary, {} bytes ASCII ({:.2})",
+        "one frame of {points} points: {} bytes compressed, {} bytes binary, {} bytes ASCII \
+         (compressed / ASCII {:.3})",
         sizes[0],
         sizes[1],
-        sizes[0] as f64 / sizes[1] as f64
+        sizes[2],
+        sizes[0] as f64 / sizes[2] as f64
     );
     assert_eq!(points, 2145);
-    assert!(sizes[0] < sizes[1], "{sizes:?}");
+    assert!(sizes[1] < sizes[2], "{sizes:?}");
+    assert!(5 * sizes[0] < 2 * sizes[2], "{sizes:?}");
 }
