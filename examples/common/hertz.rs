@@ -243,7 +243,9 @@ pub fn builder_with_friction(
             }
         }
     }
-    (builder.with_time_step(1.0), mesh)
+    // No time step: the problem is for static solves only (no dynamics
+    // matrix is factored); add one to run dynamics.
+    (builder, mesh)
 }
 
 /// Solve the static problem with `n` elements on the half-width and

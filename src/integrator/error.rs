@@ -236,6 +236,17 @@ pub enum StepError {
         /// That of the set the integrator was built with.
         expected: u64,
     },
+    /// The integrator was built for static solves only (its problem was
+    /// built without a time step, so no `M*` was factored): it cannot
+    /// step. The step was not taken. Give the problem a time step
+    /// (`DynamicContactProblemBuilder::with_time_step`) to run dynamics.
+    #[error("step {step} (from t = {time:.6e}) failed: the integrator was built for static solves only (no time step); build the problem with with_time_step(dt) to step it")]
+    StaticOnly {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+    },
     /// A load returned a value that is not finite.
     #[error("step {step} (from t = {time:.6e}) failed: the load at t = {load_time:.6e} is {value} at body {body}, node {node}, {} component (global DOF {dof})", component_name(*.component))]
     NonFiniteLoad {
@@ -331,7 +342,8 @@ impl StepError {
             | StepError::NonFiniteLoad { step, .. }
             | StepError::NonFiniteMotion { step, .. }
             | StepError::LoadLength { step, .. }
-            | StepError::ForeignContactSet { step, .. } => *step,
+            | StepError::ForeignContactSet { step, .. }
+            | StepError::StaticOnly { step, .. } => *step,
         }
     }
 
@@ -346,7 +358,8 @@ impl StepError {
             | StepError::NonFiniteLoad { time, .. }
             | StepError::NonFiniteMotion { time, .. }
             | StepError::LoadLength { time, .. }
-            | StepError::ForeignContactSet { time, .. } => *time,
+            | StepError::ForeignContactSet { time, .. }
+            | StepError::StaticOnly { time, .. } => *time,
         }
     }
 

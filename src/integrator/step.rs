@@ -5,6 +5,10 @@
 //! correction ([`ImpactLaws`]), each given the step's read-only data as
 //! one [`StepContext`].
 
+use std::cell::RefCell;
+
+use faer::Mat;
+
 use crate::assembly::SystemMatrices;
 use crate::contact::ContactSet;
 use crate::contact::ContactSolution;
@@ -15,7 +19,7 @@ use super::context::StepContext;
 use super::correction::{ImpactLaws, SavedImpactLaw};
 use super::error::Failure;
 use super::free_motion::FreeMotion;
-use super::operators::Operators;
+use super::operators::{MassInverse, Operators};
 use super::state::{dot, SavedState, State};
 use super::{Factorization, IntegratorError, KimKwak, RayleighDamping, StepError};
 
@@ -117,7 +121,10 @@ pub struct Integrator {
     matrices: SystemMatrices,
     /// Energy of the prescribed displacements alone, `u_p^T K_pp u_p / 2`.
     prescribed_energy: f64,
-    operators: Operators,
+    /// `M*`, `M^-1` and the contact operators; `None` for an integrator of
+    /// static solves only ([`Integrator::static_only`]), which factors
+    /// neither and cannot step.
+    operators: Option<Operators>,
     state: State,
     free: FreeMotion,
     active_set: ActiveSet,
@@ -256,9 +263,71 @@ impl Integrator {
             active_set,
             impact,
             scratch: StepOutcome::with_pairs(nc),
-            operators,
+            operators: Some(operators),
             matrices,
         })
+    }
+
+    /// An integrator for static solves only: the state `displacement`,
+    /// `velocity` (free degrees of freedom) at step 0 and time 0 on
+    /// `matrices` (`K` and `M`, for the energies and the momentum), with
+    /// no time step (its [`time_step`](Self::time_step) is 0), no `M*` and
+    /// no factor of `M`: what a problem built without a time step keeps
+    /// (`DynamicContactProblemBuilder::build`), whose set-up is then the
+    /// assembly alone. [`step`](Self::step) refuses to step it
+    /// ([`StepError::StaticOnly`]).
+    ///
+    /// # Errors
+    /// [`IntegratorError::StateLength`] if a length differs from the
+    /// number of free degrees of freedom.
+    pub(crate) fn static_only(
+        params: KimKwak,
+        matrices: SystemMatrices,
+        contact: &ContactSet,
+        displacement: Vec<f64>,
+        velocity: Vec<f64>,
+    ) -> Result<Integrator, IntegratorError> {
+        let n = matrices.free_dof_count();
+        for (what, found) in [
+            ("initial displacement", displacement.len()),
+            ("initial velocity", velocity.len()),
+        ] {
+            if found != n {
+                return Err(IntegratorError::StateLength {
+                    what,
+                    found,
+                    expected: n,
+                });
+            }
+        }
+        let prescribed_energy = matrices.elastic_energy(&vec![0.0; n]);
+        // No step, so no contact DOFs in the state, no lazy velocity and
+        // no workspace of the free motion, the LCP or the impulses.
+        let mut state = State::new(displacement, velocity, 0, false, false, false);
+        state.exact_products(&matrices);
+        let massless = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
+        let none = Mat::<f64>::zeros(0, 0);
+        Ok(Integrator {
+            identity: next_identity(),
+            contact_identity: contact.identity(),
+            params,
+            dt: 0.0,
+            prescribed_energy,
+            state,
+            free: FreeMotion::new(0, 0, 0),
+            active_set: ActiveSet::new(0, &none)?,
+            impact: ImpactLaws::new(0, &none, params.impact_correction(), massless)?,
+            scratch: StepOutcome::with_pairs(contact.len()),
+            operators: None,
+            matrices,
+        })
+    }
+
+    /// Whether this integrator was built for static solves only (by a
+    /// problem built without a time step): it has no time step and cannot
+    /// [`step`](Self::step).
+    pub fn is_static_only(&self) -> bool {
+        self.operators.is_none()
     }
 
     /// The parameters.
@@ -266,7 +335,8 @@ impl Integrator {
         &self.params
     }
 
-    /// The time step.
+    /// The time step (0 for an integrator of static solves only,
+    /// [`is_static_only`](Self::is_static_only)).
     pub fn time_step(&self) -> f64 {
         self.dt
     }
@@ -303,9 +373,18 @@ impl Integrator {
     /// backward substitution with the factor of `M`, into storage kept for
     /// it), and kept until the next step.
     pub fn velocity(&self) -> &[f64] {
-        self.state
-            .velocity
-            .get(&self.operators.mass_inverse, &self.operators.contact_dofs)
+        match &self.operators {
+            Some(operators) => self
+                .state
+                .velocity
+                .get(&operators.mass_inverse, &operators.contact_dofs),
+            // Without steps the velocity is never kept as `W`, `p`: it
+            // needs no `M^-1`.
+            None => self
+                .state
+                .velocity
+                .get(&RefCell::new(MassInverse::Massless), &[]),
+        }
     }
 
     /// Keep the velocity as `W`, `p` or form it at every step (for tests
@@ -374,7 +453,9 @@ impl Integrator {
         }
         self.active_set.clone_from(&saved.active_set);
         self.impact.restore(&saved.impact);
-        self.operators.rebuild_for(contact, &self.params, self.dt);
+        if let Some(operators) = &mut self.operators {
+            operators.rebuild_for(contact, &self.params, self.dt);
+        }
     }
 
     /// The last LCP solved (after a step with impulses, the second one),
@@ -406,18 +487,23 @@ impl Integrator {
     }
 
     /// The factorization used for `M*` and `M` (`Sparse` or `Envelope`;
-    /// [`KimKwak::factorization`] is the one asked for).
+    /// [`KimKwak::factorization`] is the one asked for, and what this
+    /// returns for an integrator of static solves only, which factors
+    /// neither).
     pub fn factorization_used(&self) -> Factorization {
-        if self.operators.effective.is_envelope() {
-            Factorization::Envelope
-        } else {
-            Factorization::Sparse
+        match &self.operators {
+            Some(operators) if operators.effective.is_envelope() => Factorization::Envelope,
+            Some(_) => Factorization::Sparse,
+            None => self.params.factorization(),
         }
     }
 
-    /// Number of stored entries of the Cholesky factor of `M*`.
+    /// Number of stored entries of the Cholesky factor of `M*` (0 for an
+    /// integrator of static solves only, which has none).
     pub fn effective_factor_nnz(&self) -> usize {
-        self.operators.effective.factor_nnz()
+        self.operators
+            .as_ref()
+            .map_or(0, |operators| operators.effective.factor_nnz())
     }
 
     /// Advance one step. `contact` holds the geometry at the start of the
@@ -440,7 +526,9 @@ impl Integrator {
     /// singular, or the new state is not finite; [`StepError::LoadLength`]
     /// if a load vector's length is not the number of free degrees of
     /// freedom; [`StepError::ForeignContactSet`] if `contact` is not the
-    /// set the integrator was built with (or a clone of it).
+    /// set the integrator was built with (or a clone of it);
+    /// [`StepError::StaticOnly`] if the integrator was built for static
+    /// solves only.
     pub fn step(
         &mut self,
         contact: &ContactSet,
@@ -450,6 +538,9 @@ impl Integrator {
         outcome: &mut StepOutcome,
     ) -> Result<(), StepError> {
         let (step, time) = (self.state.step_count + 1, self.time());
+        if self.operators.is_none() {
+            return Err(StepError::StaticOnly { step, time });
+        }
         if contact.identity() != self.contact_identity {
             return Err(StepError::ForeignContactSet {
                 step,
@@ -482,8 +573,20 @@ impl Integrator {
                 entry: None,
             });
         }
+        // Taken out for the step, so that the procedure borrows them apart
+        // from the rest (a move of the struct, no allocation).
+        let Some(mut operators) = self.operators.take() else {
+            return Err(StepError::StaticOnly { step, time });
+        };
         let mut scratch = std::mem::take(&mut self.scratch);
-        let result = self.solution_procedure(contact, [load_start, load_end], solver, &mut scratch);
+        let result = self.solution_procedure(
+            &mut operators,
+            contact,
+            [load_start, load_end],
+            solver,
+            &mut scratch,
+        );
+        self.operators = Some(operators);
         if result.is_ok() {
             std::mem::swap(outcome, &mut scratch);
         }
@@ -496,6 +599,7 @@ impl Integrator {
     /// `F(t_n + dt)`).
     fn solution_procedure(
         &mut self,
+        operators: &mut Operators,
         contact: &ContactSet,
         loads: [&[f64]; 2],
         solver: &mut dyn LcpSolver,
@@ -503,7 +607,7 @@ impl Integrator {
     ) -> Result<(), Failure> {
         outcome.start(contact.len());
         self.state.settle_velocity();
-        if self.operators.update(contact, &self.params, self.dt) {
+        if operators.update(contact, &self.params, self.dt) {
             self.active_set.matrix_changed();
             self.impact.matrix_changed();
             outcome.operators_rebuilt = true;
@@ -512,7 +616,6 @@ impl Integrator {
             params,
             dt,
             matrices,
-            operators,
             state,
             free,
             active_set,
@@ -552,7 +655,7 @@ impl Integrator {
         let any_impulse = state.advance(&ctx, outcome, half, mass_inverse.get_mut());
         state.next_products(&ctx, matrices, &free.rhs, any_impulse);
 
-        self.finish_report(contact, any_impulse, outcome)?;
+        self.finish_report(operators, contact, any_impulse, outcome)?;
         self.state.commit();
         self.active_set.record_closed(&outcome.contact.status);
         Ok(())
@@ -562,11 +665,11 @@ impl Integrator {
     /// the check that the new state is finite.
     fn finish_report(
         &mut self,
+        operators: &Operators,
         contact: &ContactSet,
         any_impulse: bool,
         outcome: &mut StepOutcome,
     ) -> Result<(), Failure> {
-        let operators = &self.operators;
         let ctx = StepContext {
             contact,
             params: &self.params,

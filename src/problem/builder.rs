@@ -262,7 +262,14 @@ impl DynamicContactProblemBuilder {
         self.integrator
     }
 
-    /// The time step (required; checked at build: finite and positive).
+    /// The time step of the dynamics (checked at build: finite and
+    /// positive). Without one, [`build`](Self::build) makes a problem for
+    /// static solves only ([`Simulation::solve_static`],
+    /// [`QuasiStatic`](super::QuasiStatic)): it factors no dynamics matrix
+    /// `M*` and no mass matrix, so its set-up is about the assembly alone,
+    /// and its [`step`](Simulation::step) and
+    /// [`run_until`](Simulation::run_until) refuse to run
+    /// ([`SimulationError::StaticOnly`](super::SimulationError::StaticOnly)).
     pub fn with_time_step(mut self, dt: f64) -> Self {
         self.time_step = Some(dt);
         self
@@ -407,7 +414,11 @@ impl DynamicContactProblemBuilder {
     /// ```
     ///
     /// # Errors (from [`build`](Self::build))
-    /// The static solve's: [`StaticError`](super::StaticError) as [`Error::Static`].
+    /// The static solve's: [`StaticError`](super::StaticError) as [`Error::Static`];
+    /// [`ProblemError::MissingTimeStep`] without a time step (the start is
+    /// that of the dynamics: give [`with_time_step`](Self::with_time_step),
+    /// or, for the static solution alone, build without this switch and call
+    /// [`Simulation::solve_static`]).
     pub fn start_from_equilibrium(mut self) -> Self {
         self.start_from_equilibrium = true;
         self
@@ -415,6 +426,43 @@ impl DynamicContactProblemBuilder {
 
     /// Validate the description, assemble and factor the matrices, and
     /// return the simulation at `t = 0`.
+    ///
+    /// Without a [time step](Self::with_time_step) the problem is for
+    /// static solves only: `K` and `M` are assembled (`M` for the
+    /// energies, momentum and mass properties, which all work), but
+    /// neither the dynamics matrix `M*` nor `M` is factored, nor are the
+    /// contact operators of the steps formed; the static solve factors
+    /// what it needs itself. Such a simulation's
+    /// [`time_step`](Simulation::time_step) is 0, and
+    /// [`step`](Simulation::step) and [`run_until`](Simulation::run_until)
+    /// return [`SimulationError::StaticOnly`](super::SimulationError::StaticOnly).
+    ///
+    /// ```
+    /// use contact2d::prelude::*;
+    /// # fn main() -> Result<(), contact2d::Error> {
+    /// // A block resting on a floor, solved statically: no time step.
+    /// let mesh = Mesh::rectangle([0.0, 0.0], [0.1, 0.05], 4, 2)?;
+    /// let bottom = mesh.edge_nodes(Edge::Bottom)?;
+    /// let steel = Isotropic { youngs_modulus: 2e11, poissons_ratio: 0.3, density: 7800.0 };
+    /// let mut builder = DynamicContactProblem::builder();
+    /// let block = builder.add_body(Body::new(mesh, Material::plane_stress(steel, 0.01)?));
+    /// let mut simulation = builder
+    ///     .rigid_obstacle(Obstacle::floor(0.0)?, block, bottom, 0.5)
+    ///     .with_gravity([0.0, -9.81])
+    ///     .build()?;
+    /// assert!(simulation.is_static_only());
+    /// let solution = simulation.solve_static()?;
+    /// let weight = 7800.0 * 0.1 * 0.05 * 0.01 * 9.81;
+    /// assert!((solution.contact_resultant(&simulation)[1] - weight).abs() < 1e-12 * weight);
+    /// assert!(simulation.step().is_err()); // SimulationError::StaticOnly
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// # Errors
+    /// Every setting, body, contact request and load checked
+    /// ([`ProblemError`], [`IntegratorError`](crate::integrator::IntegratorError),
+    /// ...), and the static solve of
+    /// [`start_from_equilibrium`](Self::start_from_equilibrium).
     pub fn build(self) -> Result<Simulation, Error> {
         let DynamicContactProblemBuilder {
             bodies,
@@ -434,6 +482,7 @@ impl DynamicContactProblemBuilder {
             bodies,
             rayleigh_damping,
             time_step,
+            start_from_equilibrium,
             gravity,
             solver.as_deref(),
         )?;
@@ -507,15 +556,22 @@ impl DynamicContactProblemBuilder {
         let mut velocity = vec![0.0; dof_map.free_dof_count()];
         dof_map.gather(&displacement_all, &mut displacement);
         dof_map.gather(&velocity_all, &mut velocity);
-        let stepper = Integrator::new_with_damping(
-            integrator,
-            dt,
-            matrices,
-            Some(&damping),
-            &contact,
-            displacement,
-            velocity,
-        )?;
+        let stepper = match dt {
+            Some(dt) => Integrator::new_with_damping(
+                integrator,
+                dt,
+                matrices,
+                Some(&damping),
+                &contact,
+                displacement,
+                velocity,
+            )?,
+            // Static solves only: `M*`, the factor of `M` and the contact
+            // operators of the dynamics are never formed.
+            None => {
+                Integrator::static_only(integrator, matrices, &contact, displacement, velocity)?
+            }
+        };
         let mut simulation = Simulation::new(SimulationParts {
             bodies,
             dof_map,

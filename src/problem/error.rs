@@ -14,8 +14,11 @@ pub enum ProblemError {
     /// No body was added.
     #[error("the problem has no body")]
     NoBodies,
-    /// No time step was given.
-    #[error("no time step was given")]
+    /// [`start_from_equilibrium`](super::DynamicContactProblemBuilder::start_from_equilibrium)
+    /// without a time step: it starts the dynamics from the static
+    /// solution, and dynamics need a time step (a problem without one is
+    /// for static solves only).
+    #[error("start_from_equilibrium() starts the dynamics, which need a time step: add with_time_step(dt), or, for the static solution alone, build without start_from_equilibrium() and call solve_static()")]
     MissingTimeStep,
     /// A nodal field (initial displacement or velocity) has the wrong length.
     #[error("body {body}: the {field} has {found} values, expected {expected} (two per node)")]

@@ -9,7 +9,7 @@
 //! surfaces back to back (the top of the upper block against the bottom
 //! of the lower: each lies behind the other, outside its body).
 
-use super::penetration::{BodyOutline, INITIAL_GAP_TOLERANCE};
+use super::penetration::{coordinate_magnitude, round_off_depth, BodyOutline};
 use super::{Body, PairRequest};
 use crate::assembly::DofMap;
 use crate::contact::{ContactError, ContactSet, Surface};
@@ -49,10 +49,15 @@ pub(super) fn check_facing(
         let PairRequest::Surface { slave, master, .. } = &requests[request] else {
             continue;
         };
-        let h = bodies[pairing.slave_body]
-            .mesh()
-            .characteristic_length()
-            .min(bodies[pairing.master_body].mesh().characteristic_length());
+        let (slave_body, master_body) = (&bodies[pairing.slave_body], &bodies[pairing.master_body]);
+        // Behind by more than the coordinates' round-off (`penetration.rs`).
+        let round_off = round_off_depth(
+            slave_body
+                .mesh()
+                .characteristic_length()
+                .min(master_body.mesh().characteristic_length()),
+            coordinate_magnitude(slave_body).max(coordinate_magnitude(master_body)),
+        );
         let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
         let mean = |f: &dyn Fn(&Overlap) -> [f64; 2]| {
             let sum = overlaps.iter().fold([0.0, 0.0], |s, o| {
@@ -77,7 +82,7 @@ pub(super) fn check_facing(
                 },
             ));
         }
-        let behind = |o: &Overlap| o.distance < -INITIAL_GAP_TOLERANCE * h;
+        let behind = |o: &Overlap| o.distance < -round_off;
         if overlaps.iter().all(behind) {
             let outline = BodyOutline::new(
                 &bodies[pairing.master_body],

@@ -85,7 +85,10 @@ pub(crate) struct MovingDof {
 
 impl MotionDriver {
     /// The moving DOFs, prescribed to zero in `dof_map` by the caller, and
-    /// the couplings of the elements touching them.
+    /// the couplings of the elements touching them; `dt` the time step
+    /// (the initial rate of a displacement given as a function of time is
+    /// taken over the first step), `None` for a problem of static solves
+    /// only, whose driven displacements start at rest.
     pub(crate) fn new(
         bodies: &[Body],
         dof_map: &DofMap,
@@ -93,7 +96,7 @@ impl MotionDriver {
         massless: &[Vec<bool>],
         moving: &[MovingDof],
         times: Vec<TimeFunction>,
-        dt: f64,
+        dt: Option<f64>,
     ) -> Result<MotionDriver, Error> {
         let mut index_of = vec![usize::MAX; dof_map.dof_count()];
         let mut driven = Vec::with_capacity(moving.len());
@@ -217,7 +220,9 @@ impl MotionDriver {
         for (p, d) in driver.driven.iter().enumerate() {
             let g = &driver.times[d.time];
             let (u, v) = match d.kind {
-                MotionKind::Displacement => (g.value(0.0), g.initial_rate(dt)),
+                // Without a time step (static solves only) nothing moves
+                // between solves: the driven DOFs start at rest.
+                MotionKind::Displacement => (g.value(0.0), dt.map_or(0.0, |dt| g.initial_rate(dt))),
                 MotionKind::Velocity => (0.0, g.value(0.0)),
             };
             driver.u[p] = d.amplitude * u;

@@ -11,9 +11,46 @@ use crate::assembly::DofMap;
 use crate::contact::{BodyNode, ContactSet, Counterpart};
 
 /// Gaps at `t = 0` down to `-INITIAL_GAP_TOLERANCE` times the element size
-/// are round-off (the paper's bodies start touching with gaps of 1e-17 m on
-/// elements of 3 mm); below that a pair starts penetrating.
+/// are round-off of the gaps' arithmetic (the paper's bodies start touching
+/// with gaps of 1e-17 m on elements of 3 mm), whatever the coordinates.
 pub(super) const INITIAL_GAP_TOLERANCE: f64 = 1e-9;
+
+/// The round-off of the coordinates themselves, relative to their
+/// magnitude (the largest `|x|`, `|y|` of a body's reference nodes): nodes
+/// placed on curves and snapped to other entities by a mesh generator
+/// carry the error of its geometry kernel, whose tolerance is of this
+/// order relative to the model (Gmsh's default `Geometry.Tolerance` is
+/// 1e-8), and coordinates written with ten significant digits carry 1e-10.
+/// Two bodies meshed to touch may overlap by that much. The round-off of
+/// `f64` alone (a few hundred ulps, about 1e-13 of the magnitude) is far
+/// smaller: a node 1e-11 m inside a block whose coordinates are of order
+/// 1e-2 m is 1e-9 of them, a generator's round-off, not an overlap.
+pub(super) const COORDINATE_ROUND_OFF: f64 = 1e-8;
+
+/// The coordinates' round-off is accepted up to this fraction of the
+/// element size, never more: a node that deep strains its elements by
+/// about as much, far below any load's strain, so the start it makes is
+/// the touching one to that accuracy; deeper is an overlap whatever the
+/// coordinates' magnitude.
+pub(super) const ROUND_OFF_ELEMENT_LIMIT: f64 = 1e-6;
+
+/// The largest depth at `t = 0` that is round-off, not penetration, for a
+/// pair whose bodies have the smaller element size `h` and coordinates up
+/// to `magnitude`: `max(INITIAL_GAP_TOLERANCE h, min(COORDINATE_ROUND_OFF
+/// magnitude, ROUND_OFF_ELEMENT_LIMIT h))`.
+pub(super) fn round_off_depth(h: f64, magnitude: f64) -> f64 {
+    (INITIAL_GAP_TOLERANCE * h)
+        .max((COORDINATE_ROUND_OFF * magnitude).min(ROUND_OFF_ELEMENT_LIMIT * h))
+}
+
+/// The largest `|x|`, `|y|` of a body's reference nodes (the magnitude its
+/// coordinates' round-off is relative to).
+pub(super) fn coordinate_magnitude(body: &Body) -> f64 {
+    body.mesh()
+        .nodes()
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(x[0].abs()).max(x[1].abs()))
+}
 
 /// A pair that starts inside its counterpart, as reported by
 /// [`ProblemError::InitialPenetration`](super::ProblemError::InitialPenetration).
@@ -101,9 +138,10 @@ pub(super) fn penetration_message(pairs: &[Penetration]) -> String {
 }
 
 /// The pairs whose gap at `t = 0` ([`ContactSet::gap0`], after the first
-/// update) is below `-INITIAL_GAP_TOLERANCE` times the smaller element size
-/// of their bodies, and the surface pairs whose slave node, without a gap
-/// from the search, lies inside the master body by more than that.
+/// update) is below minus the [round-off depth](round_off_depth) of their
+/// bodies (their smaller element size, their larger coordinates), and the
+/// surface pairs whose slave node, without a gap from the search, lies
+/// inside the master body by more than that.
 pub(super) fn initial_penetrations(
     bodies: &[Body],
     contact: &ContactSet,
@@ -112,27 +150,33 @@ pub(super) fn initial_penetrations(
     displacement: &[f64],
 ) -> Vec<Penetration> {
     let size = |body: usize| bodies[body].mesh().characteristic_length();
+    let magnitudes: Vec<f64> = bodies.iter().map(coordinate_magnitude).collect();
+    let tolerance = |first: usize, second: usize| {
+        round_off_depth(
+            size(first).min(size(second)),
+            magnitudes[first].max(magnitudes[second]),
+        )
+    };
     let mut found: Vec<Penetration> = contact
         .pairs()
         .iter()
         .zip(contact.gap0())
         .enumerate()
         .filter_map(|(j, (pair, &gap))| {
-            let (h, counterpart) = match pair.counterpart {
-                Counterpart::Obstacle(_) => (size(pair.node.body), PenetratedCounterpart::Obstacle),
-                Counterpart::Node { node, .. } => (
-                    size(pair.node.body).min(size(node.body)),
-                    PenetratedCounterpart::Node,
-                ),
+            let body = pair.node.body;
+            let (depth, counterpart) = match pair.counterpart {
+                Counterpart::Obstacle(_) => {
+                    (tolerance(body, body), PenetratedCounterpart::Obstacle)
+                }
+                Counterpart::Node { node, .. } => {
+                    (tolerance(body, node.body), PenetratedCounterpart::Node)
+                }
                 Counterpart::Surface { surface } => {
                     let master = contact.surface_pairing(surface).0.master_body;
-                    (
-                        size(pair.node.body).min(size(master)),
-                        PenetratedCounterpart::Surface,
-                    )
+                    (tolerance(body, master), PenetratedCounterpart::Surface)
                 }
             };
-            (gap < -INITIAL_GAP_TOLERANCE * h).then_some(Penetration {
+            (gap < -depth).then_some(Penetration {
                 pair: j,
                 request: request_of_pair[j],
                 node: pair.node,
@@ -144,7 +188,7 @@ pub(super) fn initial_penetrations(
     for surface in 0..contact.surface_count() {
         let (pairing, first_pair) = contact.surface_pairing(surface);
         let (slave_x, master_x) = contact.surface_positions(surface);
-        let h = size(pairing.slave_body).min(size(pairing.master_body));
+        let round_off = tolerance(pairing.slave_body, pairing.master_body);
         let master = BodyOutline::new(
             &bodies[pairing.master_body],
             pairing.master_body,
@@ -157,7 +201,7 @@ pub(super) fn initial_penetrations(
                 continue;
             }
             let depth = distance_to_chain(x, master_x);
-            if depth > INITIAL_GAP_TOLERANCE * h {
+            if depth > round_off {
                 found.push(Penetration {
                     pair: j,
                     request: request_of_pair[j],

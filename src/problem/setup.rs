@@ -17,15 +17,18 @@ use crate::lcp::LcpSolver;
 use crate::Error;
 
 /// The bodies with the builder's Rayleigh damping given to those that have
-/// none of their own, each checked; the time step, the builder's gravity
-/// and the solver's settings ([`LcpSolver::check_settings`]) checked.
+/// none of their own, each checked; the time step if any (none: a problem
+/// for static solves only, which cannot start from equilibrium, since that
+/// starts dynamics), the builder's gravity and the solver's settings
+/// ([`LcpSolver::check_settings`]) checked.
 pub(super) fn checked_bodies(
     bodies: Vec<Body>,
     rayleigh_damping: Option<[f64; 2]>,
     time_step: Option<f64>,
+    start_from_equilibrium: bool,
     gravity: Option<[f64; 2]>,
     solver: Option<&dyn LcpSolver>,
-) -> Result<(Vec<Body>, f64), Error> {
+) -> Result<(Vec<Body>, Option<f64>), Error> {
     let bodies: Vec<Body> = bodies
         .into_iter()
         .map(|body| match (body.rayleigh_damping(), rayleigh_damping) {
@@ -36,9 +39,12 @@ pub(super) fn checked_bodies(
     if bodies.is_empty() {
         return Err(ProblemError::NoBodies.into());
     }
-    let dt = time_step.ok_or(ProblemError::MissingTimeStep)?;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(IntegratorError::InvalidTimeStep(dt).into());
+    match time_step {
+        None if start_from_equilibrium => return Err(ProblemError::MissingTimeStep.into()),
+        Some(dt) if !(dt.is_finite() && dt > 0.0) => {
+            return Err(IntegratorError::InvalidTimeStep(dt).into())
+        }
+        _ => {}
     }
     for (b, body) in bodies.iter().enumerate() {
         body.validate(b)?;
@@ -55,7 +61,7 @@ pub(super) fn checked_bodies(
     if let Some(solver) = solver {
         solver.check_settings()?;
     }
-    Ok((bodies, dt))
+    Ok((bodies, time_step))
 }
 
 /// The degrees of freedom: fixed and prescribed displacements eliminated in
@@ -224,14 +230,15 @@ pub(super) fn massless_nodes(
 }
 
 /// The motion driver of the moving DOFs (none if no motion is prescribed),
-/// with their values at `t = 0` written into the initial state.
+/// with their values at `t = 0` written into the initial state (`dt` is
+/// `None` for a problem of static solves only).
 pub(super) fn motion_driver(
     bodies: &[Body],
     dof_map: &DofMap,
     mass: MassMatrix,
     massless: &[Vec<bool>],
     moving: (Vec<MovingDof>, Vec<super::TimeFunction>),
-    dt: f64,
+    dt: Option<f64>,
     state: (&mut [f64], &mut [f64]),
 ) -> Result<Option<MotionDriver>, Error> {
     let (moving, times) = moving;

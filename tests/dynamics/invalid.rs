@@ -39,8 +39,18 @@ fn invalid_descriptions_are_errors() {
     ));
     // A body with no elements cannot even be meshed.
     assert!(Mesh::new(vec![[0.0, 0.0]], vec![]).is_err());
+    // Without a time step the problem is for static solves only; starting
+    // its dynamics from equilibrium needs one.
+    assert!(DynamicContactProblem::builder()
+        .body(plate_body())
+        .build()
+        .unwrap()
+        .is_static_only());
     assert!(matches!(
-        DynamicContactProblem::builder().body(plate_body()).build(),
+        DynamicContactProblem::builder()
+            .body(plate_body())
+            .start_from_equilibrium()
+            .build(),
         Err(Error::Problem(ProblemError::MissingTimeStep))
     ));
     for dt in [0.0, -1.0, f64::NAN, f64::INFINITY] {

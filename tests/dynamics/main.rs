@@ -24,6 +24,7 @@ mod restore;
 mod results;
 mod rods;
 mod round;
+mod static_only;
 mod statics;
 mod statics_pairs;
 mod statics_repeat;

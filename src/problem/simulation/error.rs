@@ -5,6 +5,16 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimulationError {
+    /// [`Simulation::step`](super::Simulation::step) or
+    /// [`Simulation::run_until`](super::Simulation::run_until) on a
+    /// simulation built without a time step: such a problem is for static
+    /// solves only (no dynamics matrix was factored). Give the builder a
+    /// time step with `with_time_step(dt)` to run dynamics.
+    #[error("{request}: the problem was built without a time step, for static solves only (solve_static, QuasiStatic); build it with with_time_step(dt) to run dynamics")]
+    StaticOnly {
+        /// The request refused (`"step"` or `"run_until"`).
+        request: &'static str,
+    },
     /// [`Simulation::run_until`](super::Simulation::run_until) with an end time that is not finite.
     #[error("run_until: the end time {t_end} is not finite")]
     NonFiniteEndTime {

@@ -10,6 +10,8 @@ pub(in crate::problem) mod statics;
 pub use checkpoint::Checkpoint;
 pub use error::SimulationError;
 
+use std::cell::OnceCell;
+
 use crate::assembly::DofMap;
 use crate::contact::ContactSet;
 use crate::integrator::{FormedOnRequest, Integrator, StepError, StepOutcome};
@@ -47,8 +49,11 @@ pub struct Simulation {
     pub(super) outcome: StepOutcome,
     pub(super) energies: Energies,
     pub(super) initial_energy: f64,
-    /// Per-body nodal masses and mass matrices, for the per-body results.
-    body_masses: Vec<BodyMass>,
+    /// Per-body nodal masses and mass matrices, for the per-body results:
+    /// formed on the first per-body query ([`Simulation::body_masses`]),
+    /// since their assembly costs a tenth of a large model's set-up and
+    /// neither a step nor a static solve needs them.
+    body_masses: OnceCell<Vec<BodyMass>>,
     /// The nodes the builder moved onto their counterparts.
     pub(super) initial_adjustments: Vec<super::InitialAdjustment>,
 }
@@ -105,13 +110,6 @@ impl Simulation {
         let n_all = dof_map.dof_count();
         let n_free = dof_map.free_dof_count();
         let pairs = contact.len();
-        let mass_kind = integrator.params().mass_matrix();
-        let massless = integrator.matrices().massless_nodes();
-        let body_masses = bodies
-            .iter()
-            .enumerate()
-            .map(|(i, b)| BodyMass::new(b, mass_kind, massless.map(|m| m[i].as_slice())))
-            .collect();
         let mut simulation = Simulation {
             bodies,
             dof_map,
@@ -129,7 +127,7 @@ impl Simulation {
             outcome: StepOutcome::default(),
             energies: Energies::default(),
             initial_energy: 0.0,
-            body_masses,
+            body_masses: OnceCell::new(),
             initial_adjustments,
         };
         if let Err(NonFiniteLoadValue(dof, value)) = simulation.evaluate_loads(0.0, true) {
@@ -177,6 +175,20 @@ impl Simulation {
         Ok(simulation)
     }
 
+    /// The per-body masses, formed on the first call from the bodies and
+    /// the integrator's kind of mass matrix (and massless nodes).
+    pub(super) fn body_masses(&self) -> &[BodyMass] {
+        self.body_masses.get_or_init(|| {
+            let mass_kind = self.integrator.params().mass_matrix();
+            let massless = self.integrator.matrices().massless_nodes();
+            self.bodies
+                .iter()
+                .enumerate()
+                .map(|(i, b)| BodyMass::new(b, mass_kind, massless.map(|m| m[i].as_slice())))
+                .collect()
+        })
+    }
+
     /// Evaluate the loads at `t` into `load_start` (if `start`) or
     /// `load_end`; the first value that is not finite is an error (and the
     /// target keeps its values).
@@ -217,10 +229,20 @@ impl Simulation {
         (body, local / 2, local % 2)
     }
 
+    /// Whether the problem was built without a time step, for static solves
+    /// only ([`DynamicContactProblemBuilder::build`](super::DynamicContactProblemBuilder::build)):
+    /// then [`step`](Self::step) and [`run_until`](Self::run_until) are
+    /// refused, and [`time_step`](Self::time_step) is 0.
+    pub fn is_static_only(&self) -> bool {
+        self.integrator.is_static_only()
+    }
+
     /// Advance one time step and return its report (also
     /// [`last_step`](Self::last_step)).
     ///
     /// # Errors
+    /// [`SimulationError::StaticOnly`] if the problem was built without a
+    /// time step (for static solves only; nothing changes);
     /// [`Error::Step`] with a [`StepError`] that names the step (its number
     /// and start time) and what failed: an LCP the solver could not solve
     /// (the LCP is attached, [`StepError::lcp`], so that it can be written
@@ -240,6 +262,9 @@ impl Simulation {
     /// earlier and go on from there (a run continued from a checkpoint is
     /// the same, bit for bit, as one that never failed).
     pub fn step(&mut self) -> Result<&StepOutcome, Error> {
+        if self.is_static_only() {
+            return Err(SimulationError::StaticOnly { request: "step" }.into());
+        }
         let t_start = self.time();
         let t_end = (self.step_count() + 1) as f64 * self.integrator.time_step();
         if let Err(NonFiniteLoadValue(dof, value)) = self.evaluate_loads(t_end, false) {
@@ -356,7 +381,8 @@ impl Simulation {
     /// ```
     ///
     /// # Errors
-    /// [`SimulationError::NonFiniteEndTime`] and
+    /// [`SimulationError::StaticOnly`] (a problem built without a time
+    /// step), [`SimulationError::NonFiniteEndTime`] and
     /// [`SimulationError::EndTimeBeforeNow`] before any step; a failed step
     /// as [`step`](Self::step) (the simulation stays at the last good step,
     /// and the observer has seen every step before it); the observer's error.
@@ -365,6 +391,12 @@ impl Simulation {
         t_end: f64,
         mut observer: impl FnMut(&Simulation) -> R,
     ) -> Result<(), R::Error> {
+        if self.is_static_only() {
+            return Err(Error::from(SimulationError::StaticOnly {
+                request: "run_until",
+            })
+            .into());
+        }
         let dt = self.integrator.time_step();
         if !t_end.is_finite() {
             return Err(Error::from(SimulationError::NonFiniteEndTime { t_end }).into());

@@ -27,7 +27,8 @@ impl Simulation {
         self.integrator.time()
     }
 
-    /// The time step.
+    /// The time step (0 for a problem built without one, for static
+    /// solves only: [`is_static_only`](Self::is_static_only)).
     pub fn time_step(&self) -> f64 {
         self.integrator.time_step()
     }
@@ -162,7 +163,7 @@ impl Simulation {
     /// accessor).
     pub fn body_mass(&self, body: impl Into<BodyId>) -> Option<f64> {
         let b = self.body_index(body.into())?;
-        Some(self.body_masses[b].total())
+        Some(self.body_masses()[b].total())
     }
 
     /// The linear momentum of `body`, `integral rho t v dA`, kg m/s:
@@ -175,7 +176,7 @@ impl Simulation {
     pub fn body_momentum(&self, body: impl Into<BodyId>) -> Option<[f64; 2]> {
         let b = self.body_index(body.into())?;
         let velocity = &self.velocity()[self.dof_map.body_dof_range(b)];
-        Some(self.body_masses[b].momentum(velocity))
+        Some(self.body_masses()[b].momentum(velocity))
     }
 
     /// The centre of mass of `body` in the current configuration (nodes at
@@ -185,7 +186,7 @@ impl Simulation {
     pub fn body_centre_of_mass(&self, body: impl Into<BodyId>) -> Option<[f64; 2]> {
         let b = self.body_index(body.into())?;
         let displacement = &self.displacement[self.dof_map.body_dof_range(b)];
-        Some(self.body_masses[b].centre_of_mass(self.bodies[b].mesh().nodes(), displacement))
+        Some(self.body_masses()[b].centre_of_mass(self.bodies[b].mesh().nodes(), displacement))
     }
 
     /// The angular momentum of `body` about the origin, kg m^2/s
@@ -211,7 +212,7 @@ impl Simulation {
     ) -> Option<f64> {
         let b = self.body_index(body.into())?;
         let range = self.dof_map.body_dof_range(b);
-        Some(self.body_masses[b].angular_momentum(
+        Some(self.body_masses()[b].angular_momentum(
             self.bodies[b].mesh().nodes(),
             &self.displacement[range.clone()],
             &self.velocity()[range],

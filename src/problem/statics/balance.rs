@@ -216,10 +216,18 @@ pub(super) fn lcp_failure(
             if unbalanced.is_confirmed() {
                 unbalanced.not_in_equilibrium(time, Some(lcp))
             } else {
-                StaticError::Lcp { time, error, lcp }
+                StaticError::Lcp {
+                    time,
+                    error,
+                    lcp: Some(lcp),
+                }
             }
         }
-        error => StaticError::Lcp { time, error, lcp },
+        error => StaticError::Lcp {
+            time,
+            error,
+            lcp: Some(lcp),
+        },
     }
 }
 

@@ -9,7 +9,17 @@ use super::RigidMotion;
 
 /// Why a static solve failed; the simulation (or quasi-static driver) is
 /// unchanged.
-#[derive(Debug, thiserror::Error)]
+///
+/// The LCP a variant keeps ([`StaticError::lcp`]) is the one the solver
+/// was given, as it was given (the transformed LCP of the increment, the
+/// free rigid-mode amplitudes eliminated): a first solve gives it to the
+/// solver cold, so the same solver fails on it again the same way, and
+/// another solver can be tried on it (a repeat solve or a
+/// [`QuasiStatic`](super::QuasiStatic) increment warm-starts it from the
+/// previous solution). Its `Debug` output gives the LCP's dimension, not
+/// its entries (write it with [`write_lcp_json`](crate::lcp::write_lcp_json)
+/// to look at them).
+#[derive(thiserror::Error)]
 #[non_exhaustive]
 pub enum StaticError {
     /// A body has a rigid-body motion that no support and no contact pair
@@ -71,15 +81,17 @@ pub enum StaticError {
     /// The solver failed on a problem that has a solution (rigidly the
     /// loads can be balanced), or whose lack of one could not be confirmed
     /// (the distance of the loads to the friction cones could not be
-    /// measured); the LCP is kept for replay.
+    /// measured), or the LCP could not be formed (an entry of its data that
+    /// is not finite: `error` names it).
     #[error("static solve at t = {time:e}: the LCP solver failed: {error}")]
     Lcp {
         /// The (pseudo-)time of the loads.
         time: f64,
-        /// The solver's error.
+        /// The solver's error, or why the LCP could not be formed.
         error: LcpError,
-        /// The LCP.
-        lcp: Box<Lcp>,
+        /// The LCP the solver failed on, to replay; `None` when no LCP
+        /// could be formed (nothing was given to the solver).
+        lcp: Option<Box<Lcp>>,
     },
     /// The stiffness with the rigid-body modes pinned could not be factored.
     #[error("static solve: {0}")]
@@ -105,12 +117,15 @@ pub enum StaticError {
 }
 
 impl StaticError {
-    /// The LCP of the failed solve, when one was formed (to write with
-    /// [`write_lcp_json`](crate::lcp::write_lcp_json) and replay).
+    /// The LCP of the failed solve as the solver was given it, when one
+    /// was formed (to write with [`write_lcp_json`](crate::lcp::write_lcp_json)
+    /// and replay: the same solver fails on it the same way).
     pub fn lcp(&self) -> Option<&Lcp> {
         match self {
-            StaticError::NotInEquilibrium { lcp, .. } => lcp.as_deref(),
-            StaticError::Lcp { lcp, .. } | StaticError::NumericalImbalance { lcp, .. } => Some(lcp),
+            StaticError::NotInEquilibrium { lcp, .. } | StaticError::Lcp { lcp, .. } => {
+                lcp.as_deref()
+            }
+            StaticError::NumericalImbalance { lcp, .. } => Some(lcp),
             _ => None,
         }
     }
@@ -132,6 +147,82 @@ impl StaticError {
             | StaticError::NotInEquilibrium { motion, .. }
             | StaticError::NumericalImbalance { motion, .. } => Some(motion),
             _ => None,
+        }
+    }
+}
+
+/// A kept LCP in a `Debug` output: its dimension, not its `n x n` entries.
+struct KeptLcp<'a>(Option<&'a Lcp>);
+
+impl std::fmt::Debug for KeptLcp<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(lcp) => write!(f, "Some(Lcp {{ dimension: {} }})", lcp.dim()),
+            None => f.write_str("None"),
+        }
+    }
+}
+
+impl std::fmt::Debug for StaticError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StaticError::Unsupported { body, motion } => f
+                .debug_struct("Unsupported")
+                .field("body", body)
+                .field("motion", motion)
+                .finish(),
+            StaticError::NotInEquilibrium {
+                time,
+                body,
+                motion,
+                unbalanced_force,
+                unbalanced_moment,
+                lcp,
+            } => f
+                .debug_struct("NotInEquilibrium")
+                .field("time", time)
+                .field("body", body)
+                .field("motion", motion)
+                .field("unbalanced_force", unbalanced_force)
+                .field("unbalanced_moment", unbalanced_moment)
+                .field("lcp", &KeptLcp(lcp.as_deref()))
+                .finish(),
+            StaticError::NumericalImbalance {
+                time,
+                body,
+                motion,
+                residual,
+                tolerance,
+                lcp,
+            } => f
+                .debug_struct("NumericalImbalance")
+                .field("time", time)
+                .field("body", body)
+                .field("motion", motion)
+                .field("residual", residual)
+                .field("tolerance", tolerance)
+                .field("lcp", &KeptLcp(Some(lcp)))
+                .finish(),
+            StaticError::Lcp { time, error, lcp } => f
+                .debug_struct("Lcp")
+                .field("time", time)
+                .field("error", error)
+                .field("lcp", &KeptLcp(lcp.as_deref()))
+                .finish(),
+            StaticError::Factorization(error) => {
+                f.debug_tuple("Factorization").field(error).finish()
+            }
+            StaticError::NonFiniteLoad { time, dof, value } => f
+                .debug_struct("NonFiniteLoad")
+                .field("time", time)
+                .field("dof", dof)
+                .field("value", value)
+                .finish(),
+            StaticError::InvalidTime { time, current } => f
+                .debug_struct("InvalidTime")
+                .field("time", time)
+                .field("current", current)
+                .finish(),
         }
     }
 }

@@ -17,7 +17,7 @@ use crate::lcp::LcpSolver;
 use crate::linalg::{ContactOrderedCholesky, Solves};
 
 use super::balance::{self, UnbalancedLoad};
-use super::reduced_lcp::{empty_lcp, ReducedLcp};
+use super::reduced_lcp::ReducedLcp;
 use super::rigid_modes::{pinned_dofs, remove_rigid_motion, Mode};
 use super::{RigidMotion, StaticError};
 
@@ -194,7 +194,7 @@ impl StaticSolver {
         let lcp = ReducedLcp::new(nm, nc).map_err(|error| StaticError::Lcp {
             time: 0.0,
             error,
-            lcp: Box::new(empty_lcp()),
+            lcp: None,
         })?;
         let mut solver = StaticSolver {
             stiffness: PinnedStiffness {
@@ -416,10 +416,12 @@ impl StaticSolver {
     ) -> Result<(), StaticError> {
         let mu = contact.friction();
         if let Err(error) = self.lcp.assemble(self.q.as_ref(), self.work.r.as_ref(), mu) {
+            // Its data are not an LCP (`error` names the entry): the solver
+            // was given nothing.
             return Err(StaticError::Lcp {
                 time,
                 error,
-                lcp: Box::new(self.lcp.lcp().clone()),
+                lcp: None,
             });
         }
         if let Err(error) = self.lcp.solve(&self.g, &self.work.h, mu, solver) {
