@@ -12,11 +12,32 @@
 //! Sizes are chosen with `CONTACT2D_BENCH_STATIC_ELEMENTS` (comma
 //! separated elements along x; the block has half as many along y;
 //! default `100,316`: 10,302 and 100,806 DOFs).
+//!
+//! `statics/hertz_static_only/<DOFs>` times what a user of a static model
+//! waits for: the build and one `solve_static` of the Hertz model of
+//! `examples/hertz.rs` on the elastic block (node-to-segment), built
+//! without a time step (static only: no dynamics matrix factored);
+//! `statics/hertz_with_time_step/<DOFs>` the same with a time step, the
+//! build factoring `M*` and `M` as dynamics need. `n` elements on Hertz's
+//! half-width from `CONTACT2D_BENCH_HERTZ_N` (default 80: 77,456 DOFs, the
+//! size of GetFEM's Hertz model).
 
 use std::hint::black_box;
 
 use contact2d::prelude::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+
+#[path = "../examples/common/hertz.rs"]
+#[allow(dead_code)]
+mod hertz;
+
+/// Elements on Hertz's half-width of the Hertz case.
+fn hertz_elements() -> usize {
+    std::env::var("CONTACT2D_BENCH_HERTZ_N")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(80)
+}
 
 fn sizes() -> Vec<usize> {
     std::env::var("CONTACT2D_BENCH_STATIC_ELEMENTS")
@@ -73,6 +94,39 @@ fn bench(c: &mut Criterion) {
                 })
             });
         }
+    }
+    let n = hertz_elements();
+    let foundation = hertz::Foundation::ElasticBlock {
+        method: SurfaceMethod::NodeToSegment,
+        ratio: 1.3,
+    };
+    let dofs = hertz::builder(n, foundation)
+        .0
+        .build()
+        .unwrap()
+        .dof_map()
+        .dof_count();
+    for (name, time_step) in [
+        ("hertz_static_only", None),
+        ("hertz_with_time_step", Some(1.0)),
+    ] {
+        group.bench_with_input(BenchmarkId::new(name, dofs), &dofs, |b, _| {
+            b.iter_custom(|iterations| {
+                let mut total = std::time::Duration::ZERO;
+                for _ in 0..iterations {
+                    // The model's description is made outside the timing.
+                    let (mut builder, _) = hertz::builder(n, foundation);
+                    if let Some(dt) = time_step {
+                        builder = builder.with_time_step(dt);
+                    }
+                    let t = std::time::Instant::now();
+                    let mut simulation = builder.build().unwrap();
+                    black_box(simulation.solve_static().unwrap().lcp_dimension);
+                    total += t.elapsed();
+                }
+                total
+            })
+        });
     }
     group.finish();
 }

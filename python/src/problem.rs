@@ -49,7 +49,11 @@ pub enum Request {
 ///
 /// Problem(time_step=None, integrator=None, gravity=None, solver=None)
 ///
-/// ``time_step`` is required before ``build``; ``integrator`` is a
+/// Without ``time_step``, ``build`` makes a problem for static solves
+/// only (``solve_static``; no dynamics matrix is factored, so the set-up
+/// is about the assembly alone; ``step`` and ``run_until`` raise
+/// ``SimulationError``, and ``build(start_from_equilibrium=True)`` raises
+/// ``ProblemError``, since it starts dynamics); ``integrator`` is a
 /// ``KimKwak`` (default ``KimKwak.trapezoidal()``); ``gravity`` (gx, gy)
 /// acts on every body without its own; ``solver`` a ``Lemke`` (default)
 /// or ``Pgs``. The description is only checked by ``build()``, which
@@ -393,8 +397,10 @@ impl PyProblem {
     ///
     /// Check the description, assemble and factor the matrices and return
     /// the simulation at t = 0 (with ``start_from_equilibrium``, from the
-    /// static solution under the loads at t = 0). The interpreter lock is
-    /// released meanwhile. Raises a ``contact2d.Error`` subclass.
+    /// static solution under the loads at t = 0; that needs a time step).
+    /// Without a time step nothing is factored: the simulation is for
+    /// static solves only (``Simulation.is_static_only``). The interpreter
+    /// lock is released meanwhile. Raises a ``contact2d.Error`` subclass.
     #[pyo3(signature = (start_from_equilibrium = false))]
     fn build(&self, py: Python<'_>, start_from_equilibrium: bool) -> PyResult<PySimulation> {
         let mut builder = self.builder()?;

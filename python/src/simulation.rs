@@ -204,10 +204,18 @@ impl PySimulation {
         self.lock().step_count()
     }
 
-    /// The time step.
+    /// The time step (0 for a problem built without one, for static
+    /// solves only).
     #[getter]
     fn time_step(&self) -> f64 {
         self.lock().time_step()
+    }
+
+    /// Whether the problem was built without a time step, for static
+    /// solves only (``step`` and ``run_until`` raise ``SimulationError``).
+    #[getter]
+    fn is_static_only(&self) -> bool {
+        self.lock().is_static_only()
     }
 
     /// The number of bodies.

@@ -123,9 +123,12 @@ pub enum ProblemError {
         /// What is wrong.
         error: ContactError,
     },
-    /// Contact pairs that start inside their counterpart: a gap at `t = 0`
-    /// below `-1e-9` times the element size (smaller gaps are round-off of
-    /// bodies placed touching). Refused unless
+    /// Contact pairs that start inside their counterpart deeper than
+    /// round-off: a gap at `t = 0` below `-max(1e-9 h, min(1e-8 X, 1e-6 h))`,
+    /// `h` the smaller element size of the pair's bodies and `X` the
+    /// largest magnitude of their coordinates (shallower gaps are the
+    /// round-off of the arithmetic, or of coordinates placed touching by a
+    /// mesh generator; `docs/theory.md`, section 2). Refused unless
     /// [`DynamicContactProblemBuilder::allow_initial_penetration`](super::DynamicContactProblemBuilder::allow_initial_penetration) is called.
     #[error("{}", penetration::penetration_message(pairs))]
     InitialPenetration {

@@ -284,3 +284,38 @@ fn a_failed_static_solve_keeps_the_lcp_it_failed_on_and_prints_its_size_only() {
     let debug = format!("{:?}", Error::Static(error));
     assert!(debug.len() < 400, "{} characters: {debug}", debug.len());
 }
+
+/// The static model of `docs/quickstart.md` ("A static model: no time
+/// step"): the floor carries the weight and the pressure's resultant.
+#[test]
+fn the_quickstart_static_model_solves_without_a_time_step() {
+    let mesh = Mesh::from_gmsh("examples/data/half_disk.msh")
+        .unwrap()
+        .scaled(0.05)
+        .unwrap()
+        .translated([0.0, 0.05])
+        .unwrap();
+    let arc = mesh.node_set("contact").unwrap().to_vec();
+    let rubber = Isotropic {
+        youngs_modulus: 1e6,
+        poissons_ratio: 0.3,
+        density: 1000.0,
+    };
+    let body = Body::new(mesh, Material::plane_strain(rubber, 0.01).unwrap())
+        .with_gravity([0.0, -9.81])
+        .with_load(Load::pressure("top", 1000.0));
+    let mut simulation = DynamicContactProblem::builder()
+        .body(body)
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, arc, 0.3)
+        .build()
+        .unwrap();
+    let solution = simulation.solve_static().unwrap();
+    let force: f64 = solution.contact.normal_force.iter().sum();
+    // The flat top is 0.1 m long, 1 cm thick: 1 N of pressure.
+    let expected = simulation.body_mass(0).unwrap() * 9.81 + 1000.0 * 0.1 * 0.01;
+    assert!(
+        (force - expected).abs() < 1e-9 * expected,
+        "{force} {expected}"
+    );
+    assert!(solution.elastic_energy > 0.0);
+}
