@@ -69,9 +69,16 @@ def test_integrator_error():
 
 def test_problem_error():
     expect(c2d.ProblemError, ValueError, c2d.Problem(time_step=1e-3).build, "no body")
+    # Without a time step a problem is for static solves only: starting its
+    # dynamics from equilibrium needs one.
     problem = c2d.paper.oblique_plate(0.4)
     problem.time_step = None
-    expect(c2d.ProblemError, ValueError, problem.build)
+    assert problem.build().is_static_only
+
+    def from_equilibrium():
+        return problem.build(start_from_equilibrium=True)
+
+    expect(c2d.ProblemError, ValueError, from_equilibrium, "with_time_step")
     # A pair on a body that does not exist.
     problem = c2d.paper.oblique_plate(0.4)
     problem.rigid_obstacle(c2d.Obstacle.floor(0.0), 3, [0, 1], friction=0.1)
