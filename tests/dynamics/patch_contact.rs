@@ -145,11 +145,18 @@ fn mortar_passes_the_contact_patch_test() {
     assert!(interface < 1e-8, "interface stress off by {interface:e}");
     assert!(field < 1e-8, "stress field off by {field:e}");
     // The weights are the slave nodes' tributary lengths (full overlap)
-    // on the deformed interface: they sum to its current length.
-    let w: f64 = (0..8)
+    // on the deformed interface: they sum to its current length. (The
+    // simulation's contact set keeps the rows the solve used, those of the
+    // reference configuration, whose weights sum to 1: the solved state's
+    // are those of a set updated on it.)
+    let reference: f64 = (0..8)
         .map(|j| sim.contact().mortar_weight(j).unwrap())
         .sum();
-    let (slave, _) = sim.contact().surface_positions(0);
+    assert!((reference - 1.0).abs() < 1e-12, "{reference}");
+    let mut solved = sim.contact().clone();
+    solved.update(sim.displacement());
+    let w: f64 = (0..8).map(|j| solved.mortar_weight(j).unwrap()).sum();
+    let (slave, _) = solved.surface_positions(0);
     let length = slave[slave.len() - 1][0] - slave[0][0];
     assert!(length > 1.001, "the interface did stretch: {length}");
     assert!((w - length).abs() < 1e-12 * length, "{w} vs {length}");
@@ -184,14 +191,16 @@ fn vtu_array(text: &str, name: &str) -> Vec<f64> {
         .collect()
 }
 
-/// The VTK files' nodal contact forces of the mortar patch test: a mortar
-/// pair's force is spread over every master node of its row by the row's
-/// coefficients (`Dn^T Pn`), so the master side carries the load to
-/// round-off, each node `p t` times its tributary length (the consistent
-/// nodal forces of the uniform pressure, eq. M8 of `docs/theory.md`), as
-/// the slave side does; not all of it on one master node per pair.
+/// The nodal contact forces of the mortar patch test: a mortar pair's
+/// force is spread over every master node of its row by the row's
+/// coefficients (`Dn^T Pn`, [`ContactSet::master_shares`]), so the master
+/// side carries the load to round-off, each node `p t` times its
+/// tributary length (the consistent nodal forces of the uniform pressure,
+/// eq. M8 of `docs/theory.md`), as the slave side does in the VTK file
+/// (which writes the forces on the slave side only, and the pressure `p`
+/// there); not all of it on one master node per pair.
 #[test]
-fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides() {
+fn mortar_forces_are_the_consistent_nodal_forces_on_both_sides() {
     let (sim, lower, upper) = patch_test(SurfaceMethod::Mortar);
     let contact = sim.contact();
     let load = PRESSURE * 1.0 * THICKNESS;
@@ -204,11 +213,14 @@ fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides()
         assert_eq!(contact.master_shares(j).unwrap().body(), lower.index());
     }
     let dir = std::env::temp_dir().join(format!("contact2d-vtk-mortar-{}", std::process::id()));
-    let mut series = VtkSeries::new(&dir, "patch").unwrap();
+    let mut series = VtkSeries::new(&dir, "patch")
+        .unwrap()
+        .with_encoding(contact2d::output::VtkEncoding::Ascii);
     let path = series.write(&sim).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
-    let normal = vtu_array(&text, "normal_force");
+    let written = vtu_array(&text, "normal_force");
+    let pressure = vtu_array(&text, "contact_pressure");
     let lower_mesh = sim.body(lower).unwrap().mesh();
     let upper_mesh = sim.body(upper).unwrap().mesh();
     let offset = |b: BodyId| {
@@ -218,6 +230,25 @@ fn mortar_forces_in_the_vtk_file_are_the_consistent_nodal_forces_on_both_sides()
             lower_mesh.node_count()
         }
     };
+    // The master side's nodal forces from the rows' shares; the VTK
+    // fields are zero there.
+    let mut master = vec![0.0; lower_mesh.node_count()];
+    for j in 0..contact.len() {
+        for (node, share) in contact.master_shares(j).unwrap() {
+            master[node] += share * sim.last_step().total_normal_force[j];
+        }
+    }
+    let mut normal = written.clone();
+    for (n, &force) in master.iter().enumerate() {
+        assert_eq!(written[n], 0.0, "master node {n}");
+        assert_eq!(pressure[n], 0.0, "master node {n}");
+        normal[n] = force;
+    }
+    for j in 0..contact.len() {
+        let node = contact.pairs()[j].node.node;
+        let p = pressure[offset(upper) + node];
+        assert!((p - PRESSURE).abs() < 1e-10 * PRESSURE, "pair {j}: {p}");
+    }
     for (body, mesh) in [(lower, lower_mesh), (upper, upper_mesh)] {
         let edge = if body == lower {
             Edge::Top
