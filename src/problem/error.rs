@@ -14,8 +14,11 @@ pub enum ProblemError {
     /// No body was added.
     #[error("the problem has no body")]
     NoBodies,
-    /// No time step was given.
-    #[error("no time step was given")]
+    /// [`start_from_equilibrium`](super::DynamicContactProblemBuilder::start_from_equilibrium)
+    /// without a time step: it starts the dynamics from the static
+    /// solution, and dynamics need a time step (a problem without one is
+    /// for static solves only).
+    #[error("start_from_equilibrium() starts the dynamics, which need a time step: add with_time_step(dt), or, for the static solution alone, build without start_from_equilibrium() and call solve_static()")]
     MissingTimeStep,
     /// A nodal field (initial displacement or velocity) has the wrong length.
     #[error("body {body}: the {field} has {found} values, expected {expected} (two per node)")]
@@ -120,9 +123,12 @@ pub enum ProblemError {
         /// What is wrong.
         error: ContactError,
     },
-    /// Contact pairs that start inside their counterpart: a gap at `t = 0`
-    /// below `-1e-9` times the element size (smaller gaps are round-off of
-    /// bodies placed touching). Refused unless
+    /// Contact pairs that start inside their counterpart deeper than
+    /// round-off: a gap at `t = 0` below `-max(1e-9 h, min(1e-8 X, 1e-6 h))`,
+    /// `h` the smaller element size of the pair's bodies and `X` the
+    /// largest magnitude of their coordinates (shallower gaps are the
+    /// round-off of the arithmetic, or of coordinates placed touching by a
+    /// mesh generator; `docs/theory.md`, section 2). Refused unless
     /// [`DynamicContactProblemBuilder::allow_initial_penetration`](super::DynamicContactProblemBuilder::allow_initial_penetration) is called.
     #[error("{}", penetration::penetration_message(pairs))]
     InitialPenetration {
