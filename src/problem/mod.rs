@@ -56,7 +56,10 @@ pub use observation::Observation;
 pub use penetration::{PenetratedCounterpart, Penetration};
 pub use results::{wave_transit_time, WaveTransit};
 pub use simulation::{Checkpoint, Simulation, SimulationError};
-pub use statics::{QuasiStatic, RigidMode, RigidMotion, StaticError, StaticSolution};
+pub use statics::{
+    IndeterminateMode, QuasiStatic, RigidMode, RigidMotion, StaticError, StaticSolution,
+    GEOMETRY_ITERATION_LIMIT, GEOMETRY_TOLERANCE,
+};
 
 /// The entry point of the high-level API; see the [module documentation](self).
 #[derive(Debug)]

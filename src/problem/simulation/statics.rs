@@ -5,7 +5,10 @@
 //! contact").
 
 use super::Simulation;
-use crate::problem::statics::{free_rigid_modes, StaticError, StaticSolution, StaticSolver};
+use crate::problem::statics::{
+    free_rigid_modes, StaticError, StaticSolution, StaticSolver, GEOMETRY_ITERATION_LIMIT,
+    GEOMETRY_TOLERANCE,
+};
 use crate::Error;
 
 /// A static solver for the simulation's structure and contact set.
@@ -137,6 +140,7 @@ impl Simulation {
     ) -> Result<(), StaticError> {
         loads_at(self, time, &mut solver.load)?;
         self.contact.update(&self.displacement);
+        solver.start_increment();
         solver.solve(
             self.integrator.matrices(),
             &self.contact,
@@ -144,6 +148,16 @@ impl Simulation {
             self.solver.as_mut(),
             time,
         )?;
+        let geometry_iterations = match self.converge_geometry(solver, time) {
+            Ok(iterations) => iterations,
+            Err(error) => {
+                // The contact set back at the unchanged state.
+                self.contact.update(&self.displacement);
+                return Err(error);
+            }
+        };
+        // The solved state is final here: checks of it come before the
+        // commit.
         let first = solution.displacement.is_empty();
         let work = self.load_work(solver, first);
         let friction = friction_work(solver, solution, first);
@@ -158,12 +172,69 @@ impl Simulation {
         solution.lcp_dimension = increment.lcp_dimension;
         solution.lcp_pivots = increment.lcp_pivots;
         solution.lcp_residual = increment.lcp_residual;
+        solution.geometry_iterations = geometry_iterations;
+        solution.indeterminate_modes.clear();
+        solution
+            .indeterminate_modes
+            .extend(solver.indeterminate_modes());
         if solution.body_ranges.is_empty() {
             solution.body_ranges = (0..self.bodies.len())
                 .map(|b| self.dof_map.body_dof_range(b))
                 .collect();
         }
         Ok(())
+    }
+
+    /// With surface contacts, the solves of the increment (the first one
+    /// made) until its solution satisfies the contact conditions on the
+    /// geometry of its own state (`statics/geometry.rs`): the rows
+    /// evaluated there, the increment solved again from the same starting
+    /// state on them. The contact set is left at the solved state; the
+    /// number of solves is returned.
+    fn converge_geometry(
+        &mut self,
+        solver: &mut StaticSolver,
+        time: f64,
+    ) -> Result<usize, StaticError> {
+        if self.contact.surface_count() == 0 {
+            // Obstacles and node pairs: rows that do not depend on where
+            // the nodes are along them.
+            return Ok(1);
+        }
+        let mut configuration = self.displacement.clone();
+        let mut iterations = 1;
+        loop {
+            let rows_version = self.contact.rows_version();
+            self.dof_map
+                .scatter(&solver.increment.state, &mut configuration);
+            self.contact.update(&configuration);
+            if self.contact.rows_version() == rows_version {
+                return Ok(iterations);
+            }
+            let residual = solver.geometry_residual(&self.contact);
+            if residual.converged() {
+                return Ok(iterations);
+            }
+            if iterations == GEOMETRY_ITERATION_LIMIT {
+                return Err(StaticError::GeometryNotConverged {
+                    time,
+                    iterations,
+                    force_residual: residual.force,
+                    gap_residual: residual.gap,
+                    pair: residual.pair,
+                    tolerance: GEOMETRY_TOLERANCE,
+                });
+            }
+            solver.linearise_at_last_state();
+            solver.solve(
+                self.integrator.matrices(),
+                &self.contact,
+                self.integrator.displacement(),
+                self.solver.as_mut(),
+                time,
+            )?;
+            iterations += 1;
+        }
     }
 
     /// Work of the loads over the solver's increment: the load applied at

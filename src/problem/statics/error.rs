@@ -6,6 +6,7 @@ use crate::Error;
 
 use super::super::BodyId;
 use super::RigidMotion;
+use crate::contact::BodyNode;
 
 /// Why a static solve failed; the simulation (or quasi-static driver) is
 /// unchanged.
@@ -84,6 +85,46 @@ pub enum StaticError {
     /// The stiffness with the rigid-body modes pinned could not be factored.
     #[error("static solve: {0}")]
     Factorization(FactorizationError),
+    /// A pair would enter the static LCP with a value that is not finite
+    /// (its gap, its slip under the out-of-balance load, or its compliance):
+    /// the pair, its node and the likely cause are named.
+    #[error("static solve at t = {time:e}: pair {pair} (body {}, node {}) would enter the LCP with a {quantity} of {value}: {cause}", node.body, node.node)]
+    NonFiniteContact {
+        /// The (pseudo-)time of the loads.
+        time: f64,
+        /// The pair.
+        pair: usize,
+        /// The pair's (slave) node.
+        node: BodyNode,
+        /// What is not finite: "gap", "slip" or "compliance".
+        quantity: &'static str,
+        /// The value.
+        value: f64,
+        /// The likely cause.
+        cause: &'static str,
+    },
+    /// The contact geometry of a static solve with surface contacts did not
+    /// converge: after the most solves allowed, the solution still misses
+    /// the contact conditions on its own geometry (the rows evaluated at
+    /// the solved state) by more than the tolerance. The active set may
+    /// cycle (a load at the edge of a contact) or the displacement be too
+    /// large for the small-strain rows; reach the load in
+    /// [`QuasiStatic`](super::QuasiStatic) increments.
+    #[error("static solve at t = {time:e}: the contact geometry did not converge in {iterations} solves: the nodal contact forces on the rows of the solved state differ by {force_residual:.3e} (relative) and the gaps miss by {gap_residual:.3e} of the displacement{}, above the tolerance {tolerance:.0e}; reach the load in QuasiStatic increments", pair.map_or(String::new(), |j| format!(" (worst at pair {j})")))]
+    GeometryNotConverged {
+        /// The (pseudo-)time of the loads.
+        time: f64,
+        /// The solves made.
+        iterations: usize,
+        /// The relative change of the nodal contact forces.
+        force_residual: f64,
+        /// The relative gap violation.
+        gap_residual: f64,
+        /// The pair of the largest gap violation, if any.
+        pair: Option<usize>,
+        /// The tolerance of both residuals.
+        tolerance: f64,
+    },
     /// A load is not finite at the time of the solve.
     #[error("static solve at t = {time:e}: the load is {value} at global DOF {dof}")]
     NonFiniteLoad {

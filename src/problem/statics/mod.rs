@@ -11,7 +11,20 @@
 //! exactly, or is reported as
 //! [`StaticError::NotInEquilibrium`] naming the body, the motion and the
 //! unbalanced load (physics; a solution that round-off leaves out of
-//! balance is [`StaticError::NumericalImbalance`] instead).
+//! balance is [`StaticError::NumericalImbalance`] instead). A free motion
+//! that the loaded pairs do not restrain and the loads do not drive (a
+//! frictionless cylinder's rotation about its centre) is indeterminate:
+//! it gets zero amplitude and is reported in
+//! [`StaticSolution::indeterminate_modes`].
+//!
+//! Only the pairs that can touch their counterpart enter the LCP (a
+//! surface pair's slave node with no master point never does). With
+//! surface contacts the geometry is converged: the rows are evaluated
+//! again at the solved state (a new contact search) and the increment
+//! solved again on them, on the same factor of the stiffness, until the
+//! solution satisfies the contact conditions on its own geometry
+//! ([`GEOMETRY_TOLERANCE`], at most [`GEOMETRY_ITERATION_LIMIT`] solves;
+//! [`StaticSolution::geometry_iterations`]).
 //!
 //! - [`Simulation::solve_static`]: the static solution under the loads at
 //!   the simulation's current time, and the simulation moved to it.
@@ -23,6 +36,8 @@
 mod balance;
 mod driver;
 mod error;
+mod geometry;
+mod indeterminate;
 mod reduced_lcp;
 mod reduction;
 mod rigid_modes;
@@ -33,5 +48,6 @@ pub use driver::QuasiStatic;
 pub use error::StaticError;
 pub(crate) use rigid_modes::free_rigid_modes;
 pub use rigid_modes::{RigidMode, RigidMotion};
-pub use solution::StaticSolution;
+pub use geometry::{GEOMETRY_ITERATION_LIMIT, GEOMETRY_TOLERANCE};
+pub use solution::{IndeterminateMode, StaticSolution};
 pub(crate) use solver::StaticSolver;

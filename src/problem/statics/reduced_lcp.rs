@@ -131,6 +131,30 @@ impl ReducedLcp {
         self.reducible = self.reduction.select(g, mu, loaded);
     }
 
+    /// The LCP's pairs change from `previous` to `pairs` (indices among
+    /// `total` pairs): the preferred pairs follow them, the warm start (a
+    /// basis of the other pairs) is dropped.
+    pub(super) fn change_pairs(&mut self, previous: &[usize], pairs: &[usize], total: usize) {
+        let remap = |loaded: &mut Option<Vec<bool>>| {
+            if let Some(flags) = loaded.take() {
+                if flags.len() == previous.len() {
+                    let mut all = vec![false; total];
+                    for (&j, &f) in previous.iter().zip(&flags) {
+                        all[j] = f;
+                    }
+                    *loaded = Some(pairs.iter().map(|&j| all[j]).collect());
+                }
+            }
+        };
+        remap(&mut self.loaded);
+        remap(&mut self.saved_loaded);
+        if !previous.is_empty() {
+            self.solution = LcpSolution::new();
+        }
+        self.zfull.resize(3 * pairs.len(), 0.0);
+        self.pair_w.resize(3 * pairs.len(), 0.0);
+    }
+
     /// Keep the warm start and the preferred pairs of the last successful
     /// increment, for [`restore`](Self::restore) (no allocation once the
     /// copies have grown).

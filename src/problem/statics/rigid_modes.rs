@@ -248,6 +248,18 @@ impl RigidMotion {
         }
     }
 
+    /// The point the motion turns about (where it moves nothing), if it
+    /// rotates: `about + (-translation_y, translation_x) / rotation`.
+    /// `None` for a translation.
+    pub fn centre_of_rotation(&self) -> Option<[f64; 2]> {
+        (self.rotation != 0.0).then(|| {
+            [
+                self.about[0] - self.translation[1] / self.rotation,
+                self.about[1] + self.translation[0] / self.rotation,
+            ]
+        })
+    }
+
     /// Which of translation x, translation y or rotation dominates.
     pub fn dominant(&self) -> RigidMode {
         let c = [

@@ -5,6 +5,24 @@ use std::ops::Range;
 use crate::contact::ContactSolution;
 
 use super::super::{BodyId, Simulation};
+use super::RigidMotion;
+
+/// A free rigid-body motion of a body that no support holds, that the
+/// loaded contact pairs of the solution do not restrain and that the loads
+/// do not drive: indeterminate (a frictionless cylinder pressed on a
+/// block, free to rotate about its centre; a block on a frictionless
+/// floor, free to slide). The solution gives it zero amplitude (the
+/// minimum-norm solution) and keeps its contact state; a load that drives
+/// it is refused as [`StaticError::NotInEquilibrium`](super::StaticError::NotInEquilibrium).
+/// See `docs/theory.md`, "Indeterminate rigid motions".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IndeterminateMode {
+    /// The body (its index in the order the bodies were added).
+    pub body: usize,
+    /// The motion ([`RigidMotion::centre_of_rotation`] gives the point a
+    /// rotation is about).
+    pub motion: RigidMotion,
+}
 
 /// A static solution (or the result of one quasi-static increment).
 #[derive(Clone, Debug, Default)]
@@ -30,13 +48,22 @@ pub struct StaticSolution {
     /// `elastic_energy = load_work + friction_work` for loads ramped from
     /// zero.
     pub friction_work: f64,
-    /// Unknowns of the LCP: three per pair (the amplitudes of the
-    /// rigid-body modes held only by contact are eliminated from it).
+    /// Unknowns of the LCP: three per pair that can touch its
+    /// counterpart (the amplitudes of the rigid-body modes held only by
+    /// contact are eliminated from it).
     pub lcp_dimension: usize,
     /// Lemke pivots (or PGS sweeps) of the last increment.
     pub lcp_pivots: usize,
     /// The LCP's dimensionless residual.
     pub lcp_residual: f64,
+    /// The solves of the last increment while its contact geometry
+    /// converged: 1 when the rows of its starting state held (always
+    /// without surface contacts), more when they were evaluated again at
+    /// the solved state (see [`GEOMETRY_TOLERANCE`](super::GEOMETRY_TOLERANCE)).
+    pub geometry_iterations: usize,
+    /// The free rigid-body motions found indeterminate (see
+    /// [`IndeterminateMode`]), at most three per body.
+    pub indeterminate_modes: Vec<IndeterminateMode>,
     /// Per body, its range of global DOFs (set by the first increment).
     pub(in crate::problem) body_ranges: Vec<Range<usize>>,
 }

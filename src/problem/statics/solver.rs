@@ -18,7 +18,10 @@ use crate::linalg::{ContactOrderedCholesky, Solves};
 
 use super::balance::{self, UnbalancedLoad};
 use super::reduced_lcp::{empty_lcp, ReducedLcp};
+use super::geometry::{self, GeometryResidual};
+use super::indeterminate::{find_indeterminate, remove_directions, IndeterminateDirection};
 use super::rigid_modes::{pinned_dofs, remove_rigid_motion, Mode};
+use super::solution::IndeterminateMode;
 use super::{RigidMotion, StaticError};
 
 /// The part of the modal load no pair can act on, relative to the terms it
@@ -95,6 +98,13 @@ struct IncrementWork {
     h_size: Vec<f64>,
     /// `D^T P` on the contact DOFs.
     forces: Vec<f64>,
+    /// The forces of the LCP's pairs (`pairs` order), for the balance
+    /// check.
+    pair_normal: Vec<f64>,
+    pair_tangential: Vec<f64>,
+    /// `D^T P` on the contact DOFs with the rows of the solved state (the
+    /// geometry iteration's residual).
+    updated_forces: Vec<f64>,
 }
 
 /// The factored stiffness (rigid modes pinned), the contact operators and
@@ -105,10 +115,23 @@ pub(crate) struct StaticSolver {
     modes: Vec<Mode>,
     /// `(K+)_cc` on the contact DOFs, pinned rows and columns zero.
     block: Mat<f64>,
-    /// `Q = D K+ D^T` and `G = D R` for the rows of `rows_version`.
+    /// The pairs of the LCP: those that can touch their counterpart
+    /// ([`ContactSet::is_active`]); a surface pair with no master point
+    /// has no row and never enters it. Their friction coefficients.
+    pairs: Vec<usize>,
+    mu: Vec<f64>,
+    /// `Q = D K+ D^T` and `G = D R` on the rows of `pairs`, for the rows
+    /// of `rows_version` (`G` without the indeterminate directions).
     q: Mat<f64>,
     g: Mat<f64>,
     rows_version: u64,
+    /// The directions of the free modes that the loaded pairs do not
+    /// restrain (`indeterminate.rs`): taken out of `G`.
+    indeterminate: Vec<IndeterminateDirection>,
+    /// The increment the rows were evaluated after (free DOFs): the
+    /// geometry of a re-solve is linearised at `u0 + offset`, its gaps
+    /// `gap(u0 + offset) + Dn (dU - offset)`; `None` for the rows of `u0`.
+    geometry_offset: Option<Vec<f64>>,
     /// `|K|` in compressed columns: the size of the terms of `K u0`, which
     /// decides whether a modal load no pair acts on is round-off.
     abs_stiffness: (Vec<usize>, Vec<usize>, Vec<f64>),
@@ -204,9 +227,13 @@ impl StaticSolver {
                 contact_dofs,
             },
             block,
+            pairs: Vec::with_capacity(nc),
+            mu: Vec::with_capacity(nc),
             q: Mat::zeros(2 * nc, 2 * nc),
             g: Mat::zeros(2 * nc, nm),
             rows_version: 0,
+            indeterminate: Vec::new(),
+            geometry_offset: None,
             abs_stiffness,
             lcp,
             work: IncrementWork {
@@ -218,6 +245,9 @@ impl StaticSolver {
                 h: vec![0.0; nm],
                 h_size: vec![0.0; nm],
                 forces: Vec::new(),
+                pair_normal: Vec::with_capacity(nc),
+                pair_tangential: Vec::with_capacity(nc),
+                updated_forces: Vec::new(),
             },
             load: vec![0.0; n],
             increment: Increment {
@@ -228,6 +258,7 @@ impl StaticSolver {
             modes,
         };
         solver.work.forces = vec![0.0; solver.stiffness.contact_dofs.len()];
+        solver.work.updated_forces = vec![0.0; solver.stiffness.contact_dofs.len()];
         solver.rebuild(contact);
         Ok(solver)
     }
@@ -241,8 +272,8 @@ impl StaticSolver {
         if self.modes.is_empty() || normal_force.len() != contact.len() || largest == 0.0 {
             return;
         }
-        self.lcp
-            .prefer_loaded_pairs(&self.g, contact.friction(), normal_force);
+        let forces: Vec<f64> = self.pairs.iter().map(|&j| normal_force[j]).collect();
+        self.lcp.prefer_loaded_pairs(&self.g, &self.mu, &forces);
     }
 
     /// A free rigid-body mode that no pair's row touches (body and
@@ -255,10 +286,30 @@ impl StaticSolver {
         })
     }
 
-    /// `Q` and `G` from the current rows of `contact`.
+    /// The LCP's pairs, `Q` and `G` from the current rows of `contact`.
     fn rebuild(&mut self, contact: &ContactSet) {
-        let nc = contact.len();
-        let row = |a: usize| contact.stacked_row(a);
+        let active = (0..contact.len()).filter(|&j| contact.is_active(j));
+        if !active.clone().eq(self.pairs.iter().copied()) {
+            let previous = std::mem::take(&mut self.pairs);
+            self.pairs.extend(active);
+            self.lcp.change_pairs(&previous, &self.pairs, contact.len());
+            let na = self.pairs.len();
+            self.q.resize_with(2 * na, 2 * na, |_, _| 0.0);
+            self.g.resize_with(2 * na, self.modes.len(), |_, _| 0.0);
+            self.work.r.resize_with(2 * na, |_| 0.0);
+        }
+        self.mu.clear();
+        self.mu
+            .extend(self.pairs.iter().map(|&j| contact.friction()[j]));
+        let nc = self.pairs.len();
+        let pairs = &self.pairs;
+        let row = |a: usize| {
+            if a < nc {
+                contact.normal_row(pairs[a])
+            } else {
+                contact.tangent_row(pairs[a - nc])
+            }
+        };
         for b in 0..2 * nc {
             for a in 0..2 * nc {
                 let mut sum = 0.0;
@@ -277,7 +328,8 @@ impl StaticSolver {
                     .sum();
             }
         }
-        self.lcp.select(&self.g, contact.friction());
+        remove_directions(&self.indeterminate, &mut self.g, &self.mu);
+        self.lcp.select(&self.g, &self.mu);
         self.rows_version = contact.rows_version();
     }
 
@@ -298,11 +350,110 @@ impl StaticSolver {
             self.rebuild(contact);
         }
         self.lcp.save();
-        let result = self.increment_stages(matrices, contact, u0, solver, time);
+        let known = self.indeterminate.len();
+        let mut result = self.increment_stages(matrices, contact, u0, solver, time);
+        if result.is_ok()
+            && find_indeterminate(
+                &self.modes,
+                &self.g,
+                &self.work.pair_normal,
+                &self.mu,
+                &mut self.indeterminate,
+            )
+        {
+            // A direction the solution used that its loaded pairs do not
+            // restrain: solved again with it taken out (zero amplitude).
+            remove_directions(&self.indeterminate[known..], &mut self.g, &self.mu);
+            self.lcp.select(&self.g, &self.mu);
+            result = self.increment_stages(matrices, contact, u0, solver, time);
+        }
         if result.is_err() {
-            self.lcp.restore(&self.g, contact.friction());
+            if self.indeterminate.len() > known {
+                // `G` without those directions: rebuilt by the next solve.
+                self.indeterminate.truncate(known);
+                self.rows_version = 0;
+            }
+            self.lcp.restore(&self.g, &self.mu);
         }
         result
+    }
+
+    /// The free rigid motions found indeterminate so far (see
+    /// `indeterminate.rs`), per body.
+    pub(crate) fn indeterminate_modes(&self) -> impl Iterator<Item = IndeterminateMode> + '_ {
+        self.indeterminate.iter().map(|d| IndeterminateMode {
+            body: d.body,
+            motion: d.motion,
+        })
+    }
+
+    /// The next solve is a new increment: its rows are those of `u0`.
+    pub(crate) fn start_increment(&mut self) {
+        self.geometry_offset = None;
+    }
+
+    /// The next solve re-linearises the contact geometry at the state of
+    /// the last solve: the rows of `contact` are evaluated there (`u0 +
+    /// dU`), and the increment is still measured from `u0`.
+    pub(crate) fn linearise_at_last_state(&mut self) {
+        let du = &self.increment.displacement;
+        match &mut self.geometry_offset {
+            Some(offset) => offset.copy_from_slice(du),
+            None => self.geometry_offset = Some(du.clone()),
+        }
+    }
+
+    /// How far the last solution is from the contact conditions on the
+    /// geometry of its own state (`contact` updated there), see
+    /// `geometry.rs`.
+    pub(crate) fn geometry_residual(&mut self, contact: &ContactSet) -> GeometryResidual {
+        geometry::residual(
+            contact,
+            &self.stiffness.contact_dofs,
+            &self.work.forces,
+            &self.increment,
+            &mut self.work.updated_forces,
+        )
+    }
+
+    /// The first entry of the increment's LCP data (`r`, then `Q`) that is
+    /// not finite, as the error that names its pair, slave node and cause.
+    fn non_finite_input(&self, contact: &ContactSet, time: f64) -> Option<StaticError> {
+        let nc = self.pairs.len();
+        let error = |a: usize, quantity: &'static str, value: f64, cause: &'static str| {
+            let pair = self.pairs[a % nc];
+            StaticError::NonFiniteContact {
+                time,
+                pair,
+                node: contact.pairs()[pair].node,
+                quantity,
+                value,
+                cause,
+            }
+        };
+        for a in 0..2 * nc {
+            let value = self.work.r[a];
+            if value.is_finite() {
+                continue;
+            }
+            let (quantity, cause) = if a >= nc {
+                ("slip", geometry::CAUSE_LOAD)
+            } else if !contact.gap0()[self.pairs[a]].is_finite() {
+                ("gap", geometry::CAUSE_GAP)
+            } else {
+                ("gap", geometry::CAUSE_LOAD)
+            };
+            return Some(error(a, quantity, value, cause));
+        }
+        for b in 0..2 * nc {
+            for a in 0..2 * nc {
+                let value = self.q[(a, b)];
+                if !value.is_finite() {
+                    return Some(error(a, "compliance", value, geometry::CAUSE_STIFFNESS));
+                }
+            }
+        }
+        None
     }
 
     /// The stages of [`solve`](Self::solve).
@@ -315,16 +466,15 @@ impl StaticSolver {
         time: f64,
     ) -> Result<(), StaticError> {
         self.out_of_balance_load(matrices, contact, u0);
-        self.check_modal_loads(contact, time)?;
+        self.check_modal_loads(time)?;
         self.solve_lcp(contact, solver, time)?;
         self.recover_increment(contact, u0);
-        let out = &self.increment.contact;
         match balance::modal_imbalance(
             &self.work.h,
             &self.work.h_size,
             &self.g,
-            &out.normal_force,
-            &out.tangential_force,
+            &self.work.pair_normal,
+            &self.work.pair_tangential,
         ) {
             Some(imbalance) => Err(balance::numerical_imbalance(
                 time,
@@ -353,12 +503,16 @@ impl StaticSolver {
         }
         self.stiffness
             .apply_inverse(&work.out_of_balance, None, &mut work.free_solution);
-        let nc = contact.len();
+        let nc = self.pairs.len();
         let dofs = &self.stiffness.contact_dofs;
-        for j in 0..nc {
+        for (a, &j) in self.pairs.iter().enumerate() {
             let gap0 = contact.gap0()[j];
-            work.r[j] = gap0 + dot_free(contact.normal_row(j), dofs, &work.free_solution);
-            work.r[nc + j] = dot_free(contact.tangent_row(j), dofs, &work.free_solution);
+            let normal = contact.normal_row(j);
+            work.r[a] = gap0 + dot_free(normal, dofs, &work.free_solution);
+            if let Some(offset) = &self.geometry_offset {
+                work.r[a] -= dot_free(normal, dofs, offset);
+            }
+            work.r[nc + a] = dot_free(contact.tangent_row(j), dofs, &work.free_solution);
         }
         if !self.modes.is_empty() {
             let (cp, ri, av) = &self.abs_stiffness;
@@ -385,7 +539,7 @@ impl StaticSolver {
     /// the modal loads are made of; and the amplitudes must be
     /// eliminable. Otherwise the loads drive a free rigid motion:
     /// [`StaticError::NotInEquilibrium`].
-    fn check_modal_loads(&mut self, contact: &ContactSet, time: f64) -> Result<(), StaticError> {
+    fn check_modal_loads(&mut self, time: f64) -> Result<(), StaticError> {
         if self.modes.is_empty() {
             return Ok(());
         }
@@ -398,8 +552,7 @@ impl StaticSolver {
         if !self.lcp.is_reducible() || unreachable > UNREACHABLE_LOAD * load_size.sqrt() {
             // The pairs' own friction: the pairs' LCP of this increment is
             // not assembled yet.
-            let unbalanced =
-                UnbalancedLoad::of(&self.modes, &self.g, contact.friction(), &self.work.h);
+            let unbalanced = UnbalancedLoad::of(&self.modes, &self.g, &self.mu, &self.work.h);
             // No LCP of this increment was formed.
             return Err(unbalanced.not_in_equilibrium(time, None));
         }
@@ -414,7 +567,10 @@ impl StaticSolver {
         solver: &mut dyn LcpSolver,
         time: f64,
     ) -> Result<(), StaticError> {
-        let mu = contact.friction();
+        if let Some(error) = self.non_finite_input(contact, time) {
+            return Err(error);
+        }
+        let mu = &self.mu;
         if let Err(error) = self.lcp.assemble(self.q.as_ref(), self.work.r.as_ref(), mu) {
             return Err(StaticError::Lcp {
                 time,
@@ -440,25 +596,30 @@ impl StaticSolver {
     /// the increment and the slips of the increment, the pairs' status.
     fn recover_increment(&mut self, contact: &ContactSet, u0: &[f64]) {
         let nc = contact.len();
-        let mu = contact.friction();
+        let mu = &self.mu;
         let z = &self.lcp.zfull;
         let work = &mut self.work;
         work.forces.iter_mut().for_each(|g| *g = 0.0);
         let out = &mut self.increment.contact;
-        for v in [
-            &mut out.normal_force,
-            &mut out.tangential_force,
-            &mut out.gap,
-            &mut out.slip,
-        ] {
+        // The pairs outside the LCP: no force, their gap (`+inf` for a
+        // slave node with no master point), no slip, open.
+        for v in [&mut out.normal_force, &mut out.tangential_force, &mut out.slip] {
+            v.clear();
             v.resize(nc, 0.0);
         }
+        out.gap.clear();
+        out.gap.extend_from_slice(contact.gap0());
+        out.status.clear();
         out.status.resize(nc, PairStatus::Open);
-        for j in 0..nc {
-            let pn = z[3 * j];
-            let pt = 2.0 * z[3 * j + 1] - mu[j] * pn;
+        work.pair_normal.clear();
+        work.pair_tangential.clear();
+        for (a, &j) in self.pairs.iter().enumerate() {
+            let pn = z[3 * a];
+            let pt = 2.0 * z[3 * a + 1] - mu[a] * pn;
             out.normal_force[j] = pn;
             out.tangential_force[j] = pt;
+            work.pair_normal.push(pn);
+            work.pair_tangential.push(pt);
             contact.normal_row(j).add_transpose_to(pn, &mut work.forces);
             contact
                 .tangent_row(j)
@@ -481,15 +642,19 @@ impl StaticSolver {
         let sf = pairs.force_scale();
         let tol = pairs.status_tolerance();
         let dofs = &self.stiffness.contact_dofs;
-        for j in 0..nc {
-            let gap = contact.gap0()[j] + dot_free(contact.normal_row(j), dofs, du);
+        for (a, &j) in self.pairs.iter().enumerate() {
+            let normal = contact.normal_row(j);
+            let mut gap = contact.gap0()[j] + dot_free(normal, dofs, du);
+            if let Some(offset) = &self.geometry_offset {
+                gap -= dot_free(normal, dofs, offset);
+            }
             let slip = dot_free(contact.tangent_row(j), dofs, du);
             out.gap[j] = gap;
             out.slip[j] = slip;
             let pn = out.normal_force[j];
             out.status[j] = if pn <= tol * sf {
                 PairStatus::Open
-            } else if slip.abs() > tol * sl || mu[j] == 0.0 {
+            } else if slip.abs() > tol * sl || mu[a] == 0.0 {
                 PairStatus::Slip
             } else {
                 PairStatus::Stick
@@ -498,7 +663,7 @@ impl StaticSolver {
         let solution = self.lcp.solution();
         self.increment.lcp_pivots = solution.pivots();
         self.increment.lcp_residual = solution.residual();
-        self.increment.lcp_dimension = 3 * nc;
+        self.increment.lcp_dimension = 3 * self.pairs.len();
     }
 }
 
@@ -512,205 +677,5 @@ fn dot_free(row: ContactRow<'_>, contact_dofs: &[usize], x: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::super::balance;
-    use super::super::{StaticError, StaticSolution};
-    use super::StaticSolver;
-    use crate::prelude::*;
-    use crate::problem::simulation::statics::solver_for;
-
-    /// A steel block 1 um above a floor with friction, under gravity with a
-    /// sideways part that friction holds, settled by one static solve: a
-    /// rigid motion and three free modes.
-    fn settled_block() -> (Simulation, StaticSolver) {
-        let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
-        let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
-        let steel = Material::plane_strain(
-            Isotropic {
-                youngs_modulus: 2.0e11,
-                poissons_ratio: 0.3,
-                density: 7800.0,
-            },
-            1.0,
-        )
-        .unwrap();
-        let mut builder = DynamicContactProblem::builder();
-        let block = builder.add_body(Body::new(mesh, steel));
-        let mut simulation = builder
-            .rigid_obstacle(Obstacle::floor(-1e-6).unwrap(), block, bottom, 0.5)
-            .with_gravity([1.0, -9.81])
-            .with_time_step(1e-4)
-            .build()
-            .unwrap();
-        let mut solver = solver_for(&simulation).unwrap();
-        let velocity = vec![0.0; simulation.dof_map.free_dof_count()];
-        let mut solution = StaticSolution::default();
-        simulation
-            .settle(&mut solver, 0.0, &velocity, &mut solution)
-            .unwrap();
-        (simulation, solver)
-    }
-
-    /// The fallback of a static solve whose rigid-mode amplitudes were lost
-    /// (`a` is a difference of terms of the transformed LCP's solution;
-    /// when Lemke's method returns an open exchanged pair's `Sp` and `Sm`
-    /// at 1e29 it has no digit left, and the statics fuzz found an `Ok`
-    /// with a 1.3 % penetration before the pairs' check was added; that
-    /// input was not kept). Here the amplitudes are spoiled by hand after
-    /// an exact solve: the pairs' check sees it, and the least squares over
-    /// the rows that carry a force gives them back.
-    #[test]
-    fn spoiled_amplitudes_are_seen_and_recovered_from_the_loaded_rows() {
-        let (_simulation, mut solver) = settled_block();
-        let g = &solver.g;
-        let lcp = &mut solver.lcp;
-        assert_eq!(lcp.amplitude.len(), 3);
-        let exact = lcp.amplitude.clone();
-        let size = exact.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        assert!(size > 0.0);
-        let residual = lcp.pair_residual(g);
-        assert!(residual < 1e-12, "{residual}");
-        for (k, a) in lcp.amplitude.iter_mut().enumerate() {
-            *a += [1e-2, -3e-3, 5e-3][k] * size;
-        }
-        let residual = lcp.pair_residual(g);
-        assert!(residual > 1e-4, "{residual}");
-        lcp.amplitudes_from_loaded_rows(g);
-        let residual = lcp.pair_residual(g);
-        assert!(residual < 1e-12, "{residual}");
-        for (a, b) in lcp.amplitude.iter().zip(&exact) {
-            assert!((a - b).abs() <= 1e-9 * size, "{a:e} vs {b:e}");
-        }
-    }
-
-    /// The balance check on a real solution: the solved forces balance the
-    /// three free modes to round-off; the same forces with a relative error
-    /// of 1e-6 (what a recovery spoiled by round-off leaves) fail it, and
-    /// that failure is reported as numerical, not as a motion of the body.
-    #[test]
-    fn a_solution_spoiled_by_round_off_is_a_numerical_imbalance() {
-        let (_simulation, solver) = settled_block();
-        let (work, out) = (&solver.work, &solver.increment.contact);
-        let check = |normal: &[f64]| {
-            balance::modal_imbalance(
-                &work.h,
-                &work.h_size,
-                &solver.g,
-                normal,
-                &out.tangential_force,
-            )
-        };
-        assert_eq!(check(&out.normal_force), None);
-        let spoiled: Vec<f64> = out
-            .normal_force
-            .iter()
-            .enumerate()
-            .map(|(j, p)| p * (1.0 + 1e-6 * (1.0 + j as f64 / 8.0)))
-            .collect();
-        let imbalance = check(&spoiled).expect("a 1e-6 error in the forces is seen");
-        assert!(
-            imbalance.residual > balance::BALANCE_TOLERANCE && imbalance.residual < 1e-5,
-            "{imbalance:?}"
-        );
-        let error = balance::numerical_imbalance(
-            0.0,
-            &solver.modes,
-            imbalance,
-            Box::new(solver.lcp.lcp().clone()),
-        );
-        let StaticError::NumericalImbalance {
-            body,
-            residual,
-            tolerance,
-            ..
-        } = &error
-        else {
-            panic!("{error:?}");
-        };
-        assert_eq!(
-            (*body, *residual, *tolerance),
-            (0, imbalance.residual, 1e-8)
-        );
-        assert!(error.to_string().contains("numerical failure"), "{error}");
-        assert!(error.lcp().is_some());
-    }
-
-    /// An LCP solver that accepts any problem with a made-up solution
-    /// (every unknown 1, every `z` basic): the static solve's own check of
-    /// the pairs' conditions refuses it after it has been written.
-    #[derive(Debug)]
-    struct MadeUp;
-
-    impl crate::lcp::LcpSolver for MadeUp {
-        fn name(&self) -> &'static str {
-            "made-up"
-        }
-
-        fn solve_into(
-            &mut self,
-            lcp: &crate::lcp::Lcp,
-            solution: &mut crate::lcp::LcpSolution,
-            _warm_start: bool,
-        ) -> Result<(), crate::lcp::LcpError> {
-            let n = lcp.q.nrows();
-            solution.z = vec![1.0; n];
-            solution.w = vec![1.0; n];
-            solution.basic = vec![true; n];
-            solution.pivots = 7;
-            Ok(())
-        }
-    }
-
-    /// A solve that fails after its LCP solver wrote a solution (here one
-    /// the pairs' check refuses) leaves the static solver as it was: the
-    /// repeat solve that follows (warm started from the last good
-    /// solution) is bit for bit that of a solver that never failed. Without
-    /// the restore, it is warm started from the refused solution, and its
-    /// displacement differs in the last bits.
-    #[test]
-    fn a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was() {
-        let (mut never_failed, mut solver) = settled_block();
-        let (mut failed, mut failing) = settled_block();
-        let error = failing
-            .solve(
-                failed.integrator.matrices(),
-                &failed.contact,
-                failed.integrator.displacement(),
-                &mut MadeUp,
-                0.0,
-            )
-            .unwrap_err();
-        assert!(
-            matches!(&error, StaticError::Lcp { error, .. }
-                if matches!(error, crate::lcp::LcpError::Unverified { .. })),
-            "{error:?}"
-        );
-        let velocity = vec![0.0; never_failed.dof_map.free_dof_count()];
-        let (mut expected, mut after_failure) =
-            (StaticSolution::default(), StaticSolution::default());
-        never_failed
-            .settle(&mut solver, 0.0, &velocity, &mut expected)
-            .unwrap();
-        failed
-            .settle(&mut failing, 0.0, &velocity, &mut after_failure)
-            .unwrap();
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
-        assert_eq!(
-            bits(&after_failure.displacement),
-            bits(&expected.displacement)
-        );
-        assert_eq!(
-            bits(&after_failure.contact.normal_force),
-            bits(&expected.contact.normal_force)
-        );
-        assert_eq!(
-            bits(&after_failure.contact.tangential_force),
-            bits(&expected.contact.tangential_force)
-        );
-        assert_eq!(after_failure.lcp_pivots, expected.lcp_pivots);
-        assert_eq!(
-            after_failure.lcp_residual.to_bits(),
-            expected.lcp_residual.to_bits()
-        );
-    }
-}
+#[path = "solver_tests.rs"]
+mod tests;

@@ -1,0 +1,203 @@
+//! Tests of the static solver on a settled block: the recovery of spoiled
+//! amplitudes, the balance check, and the restore after a failed solve.
+
+use super::super::balance;
+use super::super::{StaticError, StaticSolution};
+use super::StaticSolver;
+use crate::prelude::*;
+use crate::problem::simulation::statics::solver_for;
+
+/// A steel block 1 um above a floor with friction, under gravity with a
+/// sideways part that friction holds, settled by one static solve: a
+/// rigid motion and three free modes.
+fn settled_block() -> (Simulation, StaticSolver) {
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.2, 0.1], 8, 4).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let steel = Material::plane_strain(
+        Isotropic {
+            youngs_modulus: 2.0e11,
+            poissons_ratio: 0.3,
+            density: 7800.0,
+        },
+        1.0,
+    )
+    .unwrap();
+    let mut builder = DynamicContactProblem::builder();
+    let block = builder.add_body(Body::new(mesh, steel));
+    let mut simulation = builder
+        .rigid_obstacle(Obstacle::floor(-1e-6).unwrap(), block, bottom, 0.5)
+        .with_gravity([1.0, -9.81])
+        .with_time_step(1e-4)
+        .build()
+        .unwrap();
+    let mut solver = solver_for(&simulation).unwrap();
+    let velocity = vec![0.0; simulation.dof_map.free_dof_count()];
+    let mut solution = StaticSolution::default();
+    simulation
+        .settle(&mut solver, 0.0, &velocity, &mut solution)
+        .unwrap();
+    (simulation, solver)
+}
+
+/// The fallback of a static solve whose rigid-mode amplitudes were lost
+/// (`a` is a difference of terms of the transformed LCP's solution;
+/// when Lemke's method returns an open exchanged pair's `Sp` and `Sm`
+/// at 1e29 it has no digit left, and the statics fuzz found an `Ok`
+/// with a 1.3 % penetration before the pairs' check was added; that
+/// input was not kept). Here the amplitudes are spoiled by hand after
+/// an exact solve: the pairs' check sees it, and the least squares over
+/// the rows that carry a force gives them back.
+#[test]
+fn spoiled_amplitudes_are_seen_and_recovered_from_the_loaded_rows() {
+    let (_simulation, mut solver) = settled_block();
+    let g = &solver.g;
+    let lcp = &mut solver.lcp;
+    assert_eq!(lcp.amplitude.len(), 3);
+    let exact = lcp.amplitude.clone();
+    let size = exact.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    assert!(size > 0.0);
+    let residual = lcp.pair_residual(g);
+    assert!(residual < 1e-12, "{residual}");
+    for (k, a) in lcp.amplitude.iter_mut().enumerate() {
+        *a += [1e-2, -3e-3, 5e-3][k] * size;
+    }
+    let residual = lcp.pair_residual(g);
+    assert!(residual > 1e-4, "{residual}");
+    lcp.amplitudes_from_loaded_rows(g);
+    let residual = lcp.pair_residual(g);
+    assert!(residual < 1e-12, "{residual}");
+    for (a, b) in lcp.amplitude.iter().zip(&exact) {
+        assert!((a - b).abs() <= 1e-9 * size, "{a:e} vs {b:e}");
+    }
+}
+
+/// The balance check on a real solution: the solved forces balance the
+/// three free modes to round-off; the same forces with a relative error
+/// of 1e-6 (what a recovery spoiled by round-off leaves) fail it, and
+/// that failure is reported as numerical, not as a motion of the body.
+#[test]
+fn a_solution_spoiled_by_round_off_is_a_numerical_imbalance() {
+    let (_simulation, solver) = settled_block();
+    let (work, out) = (&solver.work, &solver.increment.contact);
+    let check = |normal: &[f64]| {
+        balance::modal_imbalance(
+            &work.h,
+            &work.h_size,
+            &solver.g,
+            normal,
+            &out.tangential_force,
+        )
+    };
+    assert_eq!(check(&out.normal_force), None);
+    let spoiled: Vec<f64> = out
+        .normal_force
+        .iter()
+        .enumerate()
+        .map(|(j, p)| p * (1.0 + 1e-6 * (1.0 + j as f64 / 8.0)))
+        .collect();
+    let imbalance = check(&spoiled).expect("a 1e-6 error in the forces is seen");
+    assert!(
+        imbalance.residual > balance::BALANCE_TOLERANCE && imbalance.residual < 1e-5,
+        "{imbalance:?}"
+    );
+    let error = balance::numerical_imbalance(
+        0.0,
+        &solver.modes,
+        imbalance,
+        Box::new(solver.lcp.lcp().clone()),
+    );
+    let StaticError::NumericalImbalance {
+        body,
+        residual,
+        tolerance,
+        ..
+    } = &error
+    else {
+        panic!("{error:?}");
+    };
+    assert_eq!(
+        (*body, *residual, *tolerance),
+        (0, imbalance.residual, 1e-8)
+    );
+    assert!(error.to_string().contains("numerical failure"), "{error}");
+    assert!(error.lcp().is_some());
+}
+
+/// An LCP solver that accepts any problem with a made-up solution
+/// (every unknown 1, every `z` basic): the static solve's own check of
+/// the pairs' conditions refuses it after it has been written.
+#[derive(Debug)]
+struct MadeUp;
+
+impl crate::lcp::LcpSolver for MadeUp {
+    fn name(&self) -> &'static str {
+        "made-up"
+    }
+
+    fn solve_into(
+        &mut self,
+        lcp: &crate::lcp::Lcp,
+        solution: &mut crate::lcp::LcpSolution,
+        _warm_start: bool,
+    ) -> Result<(), crate::lcp::LcpError> {
+        let n = lcp.q.nrows();
+        solution.z = vec![1.0; n];
+        solution.w = vec![1.0; n];
+        solution.basic = vec![true; n];
+        solution.pivots = 7;
+        Ok(())
+    }
+}
+
+/// A solve that fails after its LCP solver wrote a solution (here one
+/// the pairs' check refuses) leaves the static solver as it was: the
+/// repeat solve that follows (warm started from the last good
+/// solution) is bit for bit that of a solver that never failed. Without
+/// the restore, it is warm started from the refused solution, and its
+/// displacement differs in the last bits.
+#[test]
+fn a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was() {
+    let (mut never_failed, mut solver) = settled_block();
+    let (mut failed, mut failing) = settled_block();
+    let error = failing
+        .solve(
+            failed.integrator.matrices(),
+            &failed.contact,
+            failed.integrator.displacement(),
+            &mut MadeUp,
+            0.0,
+        )
+        .unwrap_err();
+    assert!(
+        matches!(&error, StaticError::Lcp { error, .. }
+            if matches!(error, crate::lcp::LcpError::Unverified { .. })),
+        "{error:?}"
+    );
+    let velocity = vec![0.0; never_failed.dof_map.free_dof_count()];
+    let (mut expected, mut after_failure) =
+        (StaticSolution::default(), StaticSolution::default());
+    never_failed
+        .settle(&mut solver, 0.0, &velocity, &mut expected)
+        .unwrap();
+    failed
+        .settle(&mut failing, 0.0, &velocity, &mut after_failure)
+        .unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    assert_eq!(
+        bits(&after_failure.displacement),
+        bits(&expected.displacement)
+    );
+    assert_eq!(
+        bits(&after_failure.contact.normal_force),
+        bits(&expected.contact.normal_force)
+    );
+    assert_eq!(
+        bits(&after_failure.contact.tangential_force),
+        bits(&expected.contact.tangential_force)
+    );
+    assert_eq!(after_failure.lcp_pivots, expected.lcp_pivots);
+    assert_eq!(
+        after_failure.lcp_residual.to_bits(),
+        expected.lcp_residual.to_bits()
+    );
+}
