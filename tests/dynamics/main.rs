@@ -11,6 +11,7 @@ mod failed_steps;
 mod filter;
 mod free_flight;
 mod hertz;
+mod hertz_arc;
 mod impact_laws;
 mod initial_adjustment;
 mod invalid;

@@ -39,7 +39,11 @@ pub(in crate::problem) fn solver_for(simulation: &Simulation) -> Result<StaticSo
 
 /// Loads at `time` (free DOFs, the prescribed displacements' load
 /// included) into `out`.
-fn loads_at(simulation: &mut Simulation, time: f64, out: &mut Vec<f64>) -> Result<(), StaticError> {
+pub(in crate::problem) fn loads_at(
+    simulation: &mut Simulation,
+    time: f64,
+    out: &mut Vec<f64>,
+) -> Result<(), StaticError> {
     let saved = std::mem::take(&mut simulation.load_end);
     simulation.load_end = std::mem::take(out);
     let result = simulation.evaluate_loads(time, false);

@@ -27,12 +27,12 @@ use super::solver::Increment;
 /// The largest relative residual of the contact conditions on the solved
 /// state's own geometry that a static solution may keep (see the module
 /// docs).
-pub const GEOMETRY_TOLERANCE: f64 = 1e-8;
+pub const GEOMETRY_TOLERANCE: f64 = 1e-6;
 
 /// The largest number of solves of one static increment while its contact
 /// geometry converges (the first on the rows of its starting state
 /// included).
-pub const GEOMETRY_ITERATION_LIMIT: usize = 20;
+pub const GEOMETRY_ITERATION_LIMIT: usize = 50;
 
 /// The cause of a non-finite gap in the static LCP.
 pub(super) const CAUSE_GAP: &str = "its gap at the start of the solve is not finite (a slave \

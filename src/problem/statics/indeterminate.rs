@@ -45,6 +45,10 @@ pub(super) struct IndeterminateDirection {
     count: usize,
     /// Unit vector over the body's modes.
     direction: [f64; 3],
+    /// Whether some row held it at all (weakly: a lever below
+    /// [`INDETERMINATE_LEVER`]); a direction no row reaches is a mode no
+    /// pair can act on, whose load must vanish to round-off.
+    reached: bool,
     /// The direction as a motion of the body.
     pub(super) motion: RigidMotion,
 }
@@ -154,6 +158,7 @@ pub(super) fn find_indeterminate(
                     first,
                     count,
                     direction: d,
+                    reached,
                     motion: RigidMotion::along(e, mode.centre, mode.size),
                 });
             }
@@ -163,6 +168,31 @@ pub(super) fn find_indeterminate(
             .unwrap_or(modes.len());
     }
     repeat
+}
+
+/// The part of the modal loads `h` along the reached directions of
+/// `directions` that their weak lever balances (at most
+/// [`INDETERMINATE_LEVER`] of the body's modal load: a symmetric load on a
+/// mesh whose normals pass through the centre only up to its tilt) is
+/// taken out of `h`, as their equilibrium is not imposed; the index of
+/// the first direction the loads drive beyond that, if any (`h` then
+/// unchanged from it on).
+pub(super) fn drop_balanced_loads(
+    directions: &[IndeterminateDirection],
+    h: &mut [f64],
+) -> Option<usize> {
+    for (k, d) in directions.iter().enumerate().filter(|(_, d)| d.reached) {
+        let modes = d.first..d.first + d.count;
+        let along: f64 = modes.clone().map(|m| h[m] * d.direction[m - d.first]).sum();
+        let size = modes.clone().map(|m| h[m] * h[m]).sum::<f64>().sqrt();
+        if along.abs() > INDETERMINATE_LEVER * size {
+            return Some(k);
+        }
+        for m in modes {
+            h[m] -= along * d.direction[m - d.first];
+        }
+    }
+    None
 }
 
 /// Whether row `a` of `G` can hold a mode in the reduction: a normal row,

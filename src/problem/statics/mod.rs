@@ -46,8 +46,8 @@ mod solver;
 
 pub use driver::QuasiStatic;
 pub use error::StaticError;
+pub use geometry::{GEOMETRY_ITERATION_LIMIT, GEOMETRY_TOLERANCE};
 pub(crate) use rigid_modes::free_rigid_modes;
 pub use rigid_modes::{RigidMode, RigidMotion};
-pub use geometry::{GEOMETRY_ITERATION_LIMIT, GEOMETRY_TOLERANCE};
 pub use solution::{IndeterminateMode, StaticSolution};
 pub(crate) use solver::StaticSolver;

@@ -17,9 +17,11 @@ use crate::lcp::LcpSolver;
 use crate::linalg::{ContactOrderedCholesky, Solves};
 
 use super::balance::{self, UnbalancedLoad};
-use super::reduced_lcp::{empty_lcp, ReducedLcp};
 use super::geometry::{self, GeometryResidual};
-use super::indeterminate::{find_indeterminate, remove_directions, IndeterminateDirection};
+use super::indeterminate::{
+    drop_balanced_loads, find_indeterminate, remove_directions, IndeterminateDirection,
+};
+use super::reduced_lcp::{empty_lcp, ReducedLcp};
 use super::rigid_modes::{pinned_dofs, remove_rigid_motion, Mode};
 use super::solution::IndeterminateMode;
 use super::{RigidMotion, StaticError};
@@ -328,6 +330,24 @@ impl StaticSolver {
                     .sum();
             }
         }
+        // The indeterminate directions of these rows, from the pairs the
+        // last solution loaded (the directions move with the rows: a
+        // rotation about a cylinder's centre as the arc deforms).
+        self.indeterminate.clear();
+        let previous = &self.increment.contact.normal_force;
+        if !self.modes.is_empty() && previous.len() == contact.len() {
+            self.work.pair_normal.clear();
+            self.work
+                .pair_normal
+                .extend(self.pairs.iter().map(|&j| previous[j]));
+            find_indeterminate(
+                &self.modes,
+                &self.g,
+                &self.work.pair_normal,
+                &self.mu,
+                &mut self.indeterminate,
+            );
+        }
         remove_directions(&self.indeterminate, &mut self.g, &self.mu);
         self.lcp.select(&self.g, &self.mu);
         self.rows_version = contact.rows_version();
@@ -543,6 +563,12 @@ impl StaticSolver {
         if self.modes.is_empty() {
             return Ok(());
         }
+        if drop_balanced_loads(&self.indeterminate, &mut self.work.h).is_some() {
+            // A load along a weakly held direction, beyond what its lever
+            // holds: the motion is driven, not indeterminate.
+            let unbalanced = UnbalancedLoad::of(&self.modes, &self.g, &self.mu, &self.work.h);
+            return Err(unbalanced.not_in_equilibrium(time, None));
+        }
         let load_size = self
             .work
             .h_size
@@ -603,7 +629,11 @@ impl StaticSolver {
         let out = &mut self.increment.contact;
         // The pairs outside the LCP: no force, their gap (`+inf` for a
         // slave node with no master point), no slip, open.
-        for v in [&mut out.normal_force, &mut out.tangential_force, &mut out.slip] {
+        for v in [
+            &mut out.normal_force,
+            &mut out.tangential_force,
+            &mut out.slip,
+        ] {
             v.clear();
             v.resize(nc, 0.0);
         }

@@ -174,8 +174,7 @@ fn a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was() {
         "{error:?}"
     );
     let velocity = vec![0.0; never_failed.dof_map.free_dof_count()];
-    let (mut expected, mut after_failure) =
-        (StaticSolution::default(), StaticSolution::default());
+    let (mut expected, mut after_failure) = (StaticSolution::default(), StaticSolution::default());
     never_failed
         .settle(&mut solver, 0.0, &velocity, &mut expected)
         .unwrap();
@@ -199,5 +198,86 @@ fn a_solve_that_fails_after_its_lcp_leaves_the_solver_as_it_was() {
     assert_eq!(
         after_failure.lcp_residual.to_bits(),
         expected.lcp_residual.to_bits()
+    );
+}
+
+/// Mortar Hertz on the Gmsh half cylinder of `tests/dynamics/hertz_arc.rs`
+/// (frictionless, the whole arc the slave surface): the half-width from
+/// the converged contact geometry is closer to Hertz's than from one solve
+/// on the rows of the reference configuration (the arc's normals tilt as
+/// it flattens). `a = 2 sqrt(<x^2>)` from the second moment of the contact
+/// forces.
+#[test]
+fn the_converged_geometry_brings_mortar_hertz_closer() {
+    use crate::problem::statics::GEOMETRY_ITERATION_LIMIT;
+    let (r, e, nu, a) = (0.02, 2.0e11, 0.3, 1.0e-3);
+    let load = a * a * std::f64::consts::PI * 0.5 * e / (1.0 - nu * nu) / (4.0 * r);
+    let steel = Material::plane_strain(
+        Isotropic {
+            youngs_modulus: e,
+            poissons_ratio: nu,
+            density: 7800.0,
+        },
+        1.0,
+    )
+    .unwrap();
+    let mesh = |name: &str| {
+        Mesh::from_gmsh(format!(
+            "{}/tests/data/gmsh/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    };
+    let (cylinder_mesh, block_mesh) = (mesh("hertz_cylinder.msh"), mesh("hertz_block.msh"));
+    let fixed = block_mesh.node_set("bottom").unwrap().to_vec();
+    let mut builder = DynamicContactProblem::builder();
+    let cylinder = builder.add_body(
+        Body::new(cylinder_mesh, steel.clone())
+            .with_load(Load::traction("top", [0.0, -load / (2.0 * r)])),
+    );
+    let block = builder.add_body(Body::new(block_mesh, steel).with_fixed_nodes(fixed));
+    let mut simulation = builder
+        .surface_contact(
+            Surface::node_set(cylinder, "arc"),
+            Surface::node_set(block, "top"),
+            0.0,
+            SurfaceMethod::Mortar,
+        )
+        .with_time_step(1e-7)
+        .build()
+        .unwrap();
+    let half_width = |simulation: &Simulation, forces: &[f64]| {
+        let (mut f0, mut f2) = (0.0, 0.0);
+        for (j, &f) in forces.iter().enumerate() {
+            let x = simulation.contact.first_node_dofs(j).reference[0];
+            f0 += f;
+            f2 += f * x * x;
+        }
+        2.0 * (f2 / f0).sqrt()
+    };
+    // One solve on the reference rows.
+    let mut solver = solver_for(&simulation).unwrap();
+    crate::problem::simulation::statics::loads_at(&mut simulation, 0.0, &mut solver.load).unwrap();
+    solver
+        .solve(
+            simulation.integrator.matrices(),
+            &simulation.contact,
+            simulation.integrator.displacement(),
+            simulation.solver.as_mut(),
+            0.0,
+        )
+        .unwrap();
+    let single = half_width(&simulation, &solver.increment.contact.normal_force);
+    let solution = simulation.solve_static().unwrap();
+    let converged = half_width(&simulation, &solution.contact.normal_force);
+    let (single_error, converged_error) = ((single - a).abs() / a, (converged - a).abs() / a);
+    assert!(
+        solution.geometry_iterations > 1 && solution.geometry_iterations < GEOMETRY_ITERATION_LIMIT,
+        "{}",
+        solution.geometry_iterations
+    );
+    assert!(
+        converged_error < 0.03 && converged_error < single_error,
+        "a from one solve {single:e} ({single_error:e}), converged {converged:e} ({converged_error:e})"
     );
 }
