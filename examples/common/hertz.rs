@@ -262,20 +262,19 @@ pub fn solve_with_friction(
     let start = Instant::now();
     let mut simulation = builder.build()?;
     let build_seconds = start.elapsed().as_secs_f64();
-    // The rows of the one static solve are those of the configuration at
-    // build (the reference): their normals and, for mortar pairs, their
-    // weights `w_j` (the contact set moves on to the solved configuration
-    // afterwards).
+    let start = Instant::now();
+    let solution = simulation.solve_static()?;
+    let solve_seconds = start.elapsed().as_secs_f64();
+    // The static solve converges the contact geometry: the rows of the
+    // solved configuration (where the contact set is left) are those of
+    // its last solve to the geometry tolerance (1e-6): their normals and,
+    // for mortar pairs, their weights `w_j`.
     let contact = simulation.contact();
     let normals = contact.normals().to_vec();
     let tangents: Vec<[f64; 2]> = (0..contact.len()).map(|j| contact.tangent(j)).collect();
     let weights: Vec<Option<f64>> = (0..contact.len())
         .map(|j| contact.mortar_weight(j))
         .collect();
-    let start = Instant::now();
-    let solution = simulation.solve_static()?;
-    let solve_seconds = start.elapsed().as_secs_f64();
-    let contact = simulation.contact();
     let xs: Vec<f64> = (0..contact.len())
         .map(|j| contact.first_node_dofs(j).reference[0])
         .collect();

@@ -5,6 +5,10 @@
 //! example's (`examples/common/hertz.rs`, included by path): the lower
 //! half of the cylinder truncated at 0.8 R (16 a x 20 a), `n` uniform
 //! elements on the half-width, sizes growing by 1.1 beyond 1.25 a.
+//!
+//! The surface contacts' force balance is read on the rows of the solved
+//! configuration, which the static solve's geometry iteration converges
+//! to `1e-6` (relative): it balances the load to that, not to round-off.
 
 #[allow(dead_code)]
 #[path = "../../examples/common/hertz.rs"]
@@ -44,7 +48,7 @@ fn hertz_on_an_elastic_block_with_a_non_matching_mesh_within_three_percent() {
         "hertz block n=10: a {:.3e} p0 {:.3e}",
         r.error_a, r.error_p0
     );
-    assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
+    assert!((r.force_balance - 1.0).abs() < 1e-6, "{}", r.force_balance);
     // Measured 2.38 % and 0.84 % (10 elements on the half-width, 20 across
     // the contact width).
     assert!(r.error_a < 0.03 && r.error_p0 < 0.03, "{r:?}");
@@ -63,7 +67,7 @@ fn hertz_on_an_elastic_block_with_mortar_within_three_percent() {
     );
     // The vertical resultant of the mortar rows' forces (along the slave
     // surface's normals) balances the load.
-    assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
+    assert!((r.force_balance - 1.0).abs() < 1e-6, "{}", r.force_balance);
     // Measured 0.24 % and 0.18 % (node-to-segment on the same meshes:
     // 2.38 % and 0.84 %): the 3 %, and the mortar pressure
     // `Pn_j / w_j` smooth enough to beat node-to-segment's in a.
@@ -87,7 +91,7 @@ fn hertz_on_an_elastic_block_with_mortar_at_twenty_elements_solves() {
         "hertz block, mortar, n=20: a {:.3e} p0 {:.3e}",
         r.error_a, r.error_p0
     );
-    assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
+    assert!((r.force_balance - 1.0).abs() < 1e-6, "{}", r.force_balance);
     // Measured 0.006 % and 0.21 %.
     assert!(r.error_a < 0.03 && r.error_p0 < 0.03, "{r:?}");
 }
@@ -106,16 +110,30 @@ fn hertz_on_an_elastic_block_with_friction_solves() {
         ratio: 1.3,
     };
     let frictionless = model::solve(20, mortar).unwrap();
-    for (n, foundation, friction) in [(20, mortar, 1e-3), (20, mortar, 0.1), (80, BLOCK, 0.01)] {
+    // Node-to-segment at n = 80 with mu = 0.01: the geometry iteration of
+    // the static solve cycles (slave nodes that stick or slip pass from
+    // one master segment to the next, the rows jump): its force residual
+    // stays at 2.3e-3 and the solve is refused as not converged.
+    let (nts, _) = model::builder_with_friction(80, BLOCK, 0.01);
+    let error = nts.build().unwrap().solve_static().unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("contact geometry did not converge"),
+        "{error}"
+    );
+    for (n, foundation, friction) in [(20, mortar, 1e-3), (20, mortar, 0.1)] {
         let r = model::solve_with_friction(n, foundation, friction).unwrap();
         println!(
             "hertz block n={n} mu={friction}: a {:.3e} p0 {:.3e}",
             r.error_a, r.error_p0
         );
         // The vertical resultant of the normal and tangential forces.
-        assert!((r.force_balance - 1.0).abs() < 1e-9, "{}", r.force_balance);
-        // Measured: a 0.004 %, p0 0.21 % (mortar, mu = 1e-3); 0.03 %,
-        // 0.09 % (mortar, 0.1); 0.37 %, 0.018 % (node-to-segment, 0.01).
+        assert!((r.force_balance - 1.0).abs() < 1e-6, "{}", r.force_balance);
+        // Measured with the converged geometry: a 0.145 %, p0 0.76 %
+        // (mortar, mu = 1e-3); 0.158 %, 0.72 % (mortar, 0.1). On the
+        // reference rows alone they were 0.004 %, 0.21 % and 0.03 %,
+        // 0.09 %.
         assert!(r.error_a < 0.01 && r.error_p0 < 0.01, "{r:?}");
         if foundation == mortar {
             let change = (r.p0 - frictionless.p0).abs() / frictionless.p0;

@@ -13,7 +13,8 @@
 //!   largest nodal contact force;
 //! - the gaps `g(u1)` must vanish at the loaded pairs and not be negative
 //!   at the others (in reach), to [`GEOMETRY_TOLERANCE`] of the largest
-//!   displacement of the increment on the contact nodes.
+//!   displacement (of the increment or of the state) on the contact
+//!   nodes.
 //!
 //! Otherwise the increment is solved again from `u0` with the geometry
 //! linearised at `u1` (gaps `g(u1) + Dn(u1) (dU - dU1)`, slips still
@@ -54,8 +55,8 @@ pub(crate) struct GeometryResidual {
     /// `max |D(u1)^T P - D(u0)^T P| / max |D(u0)^T P|` over the contact
     /// DOFs.
     pub(crate) force: f64,
-    /// The largest violation of the gaps at `u1`, over the increment's
-    /// largest displacement on the contact DOFs.
+    /// The largest violation of the gaps at `u1`, over the largest
+    /// displacement of the increment or of the state on the contact DOFs.
     pub(crate) gap: f64,
     /// The pair of the largest gap violation, if any.
     pub(crate) pair: Option<usize>,
@@ -94,9 +95,10 @@ pub(super) fn residual(
         .zip(scratch.iter())
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     let force = if largest > 0.0 { change / largest } else { 0.0 };
-    let length = contact_dofs
-        .iter()
-        .fold(0.0f64, |m, &d| m.max(increment.displacement[d].abs()));
+    let length = contact_dofs.iter().fold(0.0f64, |m, &d| {
+        m.max(increment.displacement[d].abs())
+            .max(increment.state[d].abs())
+    });
     let mut gap = 0.0;
     let mut pair = None;
     if length > 0.0 {
