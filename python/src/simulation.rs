@@ -374,8 +374,14 @@ impl PySimulation {
     /// current time; the simulation moves there (at rest). Returns
     /// ``displacement`` (all DOFs, flat), the per-pair arrays as in
     /// ``last_step``, ``elastic_energy``, ``load_work``,
-    /// ``friction_work``, ``lcp_pivots``, ``lcp_residual`` and ``time``.
-    /// Raises ``contact2d.StaticError`` with the simulation unchanged.
+    /// ``friction_work``, ``lcp_pivots``, ``lcp_residual``,
+    /// ``geometry_iterations`` (the solves while the contact geometry of
+    /// surface contacts converged; 1 without them),
+    /// ``indeterminate_modes`` (a list of dicts ``body``, ``translation``,
+    /// ``rotation``, ``about``, ``centre_of_rotation``: the free rigid
+    /// motions the loaded pairs do not restrain, given zero amplitude) and
+    /// ``time``. Raises ``contact2d.StaticError`` with the simulation
+    /// unchanged.
     fn solve_static<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let solution = py.detach(|| self.lock().solve_static()).or_raise()?;
         let dict = PyDict::new(py);
@@ -390,6 +396,21 @@ impl PySimulation {
         dict.set_item("lcp_dimension", solution.lcp_dimension)?;
         dict.set_item("lcp_pivots", solution.lcp_pivots)?;
         dict.set_item("lcp_residual", solution.lcp_residual)?;
+        dict.set_item("geometry_iterations", solution.geometry_iterations)?;
+        let modes = pyo3::types::PyList::empty(py);
+        for mode in &solution.indeterminate_modes {
+            let entry = PyDict::new(py);
+            entry.set_item("body", mode.body)?;
+            entry.set_item("translation", mode.motion.translation.to_vec())?;
+            entry.set_item("rotation", mode.motion.rotation)?;
+            entry.set_item("about", mode.motion.about.to_vec())?;
+            entry.set_item(
+                "centre_of_rotation",
+                mode.motion.centre_of_rotation().map(|c| c.to_vec()),
+            )?;
+            modes.append(entry)?;
+        }
+        dict.set_item("indeterminate_modes", modes)?;
         dict.set_item("time", solution.time)?;
         Ok(dict)
     }

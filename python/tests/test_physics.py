@@ -89,3 +89,22 @@ def test_static_solve_of_a_pressed_block(steel):
     simulation = problem.build()
     solution = simulation.solve_static()
     assert solution["normal_force"].sum() == pytest.approx(1.0e6 * 0.1 * 0.01, rel=1e-9)
+    # An obstacle: one solve, no geometry to converge; friction holds every
+    # free mode of the block.
+    assert solution["geometry_iterations"] == 1
+    assert solution["indeterminate_modes"] == []
+
+
+def test_static_solve_reports_a_free_sliding(steel):
+    """A block pressed on a frictionless floor: its horizontal sliding is
+    indeterminate, given zero amplitude and reported."""
+    mesh = c2d.Mesh.rectangle((0.0, 0.0), (0.1, 0.05), 4, 2)
+    problem = c2d.Problem(time_step=1e-4)
+    block = problem.add_body(
+        c2d.Body(mesh, steel, loads=[c2d.Load.pressure("top", 1.0e6)], fixed_nodes=[])
+    )
+    problem.rigid_obstacle(c2d.Obstacle.floor(0.0), block, mesh.edge_nodes("bottom"), friction=0.0)
+    solution = problem.build().solve_static()
+    modes = solution["indeterminate_modes"]
+    assert len(modes) == 1 and modes[0]["body"] == block
+    assert abs(modes[0]["translation"][0]) == pytest.approx(1.0, rel=1e-9)

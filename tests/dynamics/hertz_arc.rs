@@ -208,6 +208,7 @@ fn check_static(method: SurfaceMethod, friction: f64) -> Measured {
         (m.vertical_resultant - load()).abs() < 1e-5 * load(),
         "{m:?}"
     );
+    assert!(m.a > 0.0 && m.p0 > 0.0, "{m:?}");
     assert!(m.error_a < 0.03 && m.error_p0 < 0.03, "{m:?}");
     // A physical displacement: the order of the elastic approach, not a
     // rigid rotation of millimetres.

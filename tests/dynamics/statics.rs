@@ -516,3 +516,46 @@ fn a_load_along_a_frictionless_floor_drives_a_rigid_motion() {
     assert!(error.to_string().contains("would move"), "{error}");
     assert_eq!(simulation.displacement(), &before[..]);
 }
+
+/// A block pressed on a frictionless floor: its horizontal sliding is
+/// indeterminate (no pair can act on it, the loads do not drive it): zero
+/// amplitude, reported with the body; an obstacle's static solve is one
+/// solve (no contact geometry to converge).
+#[test]
+fn a_free_sliding_on_a_frictionless_floor_is_reported() {
+    let mesh = Mesh::rectangle([0.0, 0.0], [0.1, 0.05], 4, 2).unwrap();
+    let bottom = mesh.edge_nodes(Edge::Bottom).unwrap();
+    let steel = Isotropic {
+        youngs_modulus: 2e11,
+        poissons_ratio: 0.3,
+        density: 7800.0,
+    };
+    let body = Body::new(mesh, Material::plane_stress(steel, 0.01).unwrap())
+        .with_load(Load::pressure(Edge::Top, 1e6));
+    let mut builder = DynamicContactProblem::builder();
+    let block = builder.add_body(body);
+    let mut simulation = builder
+        .rigid_obstacle(Obstacle::floor(0.0).unwrap(), block, bottom, 0.0)
+        .with_time_step(1e-5)
+        .build()
+        .unwrap();
+    let solution = simulation.solve_static().unwrap();
+    assert_eq!(solution.geometry_iterations, 1);
+    assert_eq!(solution.indeterminate_modes.len(), 1, "{solution:?}");
+    let mode = solution.indeterminate_modes[0];
+    assert_eq!(mode.body, block.index());
+    assert!(
+        (mode.motion.translation[0].abs() - 1.0).abs() < 1e-9,
+        "{mode:?}"
+    );
+    // Zero amplitude: the block slides no more than its elastic
+    // displacement (measured from its pinned node).
+    let u = solution.body_displacement(block).unwrap();
+    let mean_x = u.iter().step_by(2).sum::<f64>() / (u.len() / 2) as f64;
+    let largest = u
+        .iter()
+        .skip(1)
+        .step_by(2)
+        .fold(0.0f64, |m, y| m.max(y.abs()));
+    assert!(mean_x.abs() <= largest, "{mean_x:e} against {largest:e}");
+}

@@ -232,8 +232,7 @@ fn the_converged_geometry_brings_mortar_hertz_closer() {
     let fixed = block_mesh.node_set("bottom").unwrap().to_vec();
     let mut builder = DynamicContactProblem::builder();
     let cylinder = builder.add_body(
-        Body::new(cylinder_mesh, steel.clone())
-            .with_load(Load::traction("top", [0.0, -load / (2.0 * r)])),
+        Body::new(cylinder_mesh, steel).with_load(Load::traction("top", [0.0, -load / (2.0 * r)])),
     );
     let block = builder.add_body(Body::new(block_mesh, steel).with_fixed_nodes(fixed));
     let mut simulation = builder
