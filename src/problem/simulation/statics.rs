@@ -91,8 +91,17 @@ impl Simulation {
     /// Costs one factorization of the stiffness and one LCP (use
     /// [`QuasiStatic`](crate::problem::QuasiStatic) for many solves on the same factorization).
     /// Degrees of freedom driven by a [`Motion`](crate::problem::Motion) are held
-    /// where they are; the contact geometry is that of the current state
-    /// (small displacements).
+    /// where they are. Only the pairs that can touch their counterpart
+    /// enter the LCP (a surface pair whose slave node has no master point
+    /// never does). With surface contacts the contact geometry is
+    /// converged: the rows are evaluated again at the solved state (a new
+    /// search) and the increment solved again on them, on the same
+    /// factorization, until the solution satisfies the contact conditions
+    /// on its own geometry ([`StaticSolution::geometry_iterations`] solves
+    /// in all); obstacles and node pairs take one solve. A free rigid motion
+    /// that the loaded pairs do not restrain and the loads do not drive gets
+    /// zero amplitude and is listed in
+    /// [`StaticSolution::indeterminate_modes`].
     ///
     /// ```
     /// use contact2d::prelude::*;
@@ -120,8 +129,10 @@ impl Simulation {
     /// restrains, loads that no contact forces balance (naming the body,
     /// the motion and the unbalanced resultant), a failed LCP (kept), a
     /// solution that round-off left out of balance
-    /// ([`StaticError::NumericalImbalance`]); the simulation is then
-    /// unchanged.
+    /// ([`StaticError::NumericalImbalance`]), a pair whose LCP data are not
+    /// finite ([`StaticError::NonFiniteContact`]), a contact geometry that
+    /// did not converge ([`StaticError::GeometryNotConverged`]); the
+    /// simulation is then unchanged.
     pub fn solve_static(&mut self) -> Result<StaticSolution, Error> {
         let mut solver = solver_for(self)?;
         let time = self.time();

@@ -31,6 +31,11 @@ use super::RigidMotion;
 /// counts as not restrained by the loaded pairs (see the module docs).
 pub(super) const INDETERMINATE_LEVER: f64 = 1e-2;
 
+/// The part of a row along a direction, relative to the largest row,
+/// below which the reduction does not count the direction as reached (its
+/// rank tolerance): its amplitude is zero without taking it out of `G`.
+const REACHED: f64 = 1e-9;
+
 /// Relative size below which a normal force counts as none (a pair that
 /// carries no load), against the largest one.
 const LOADED_FORCE: f64 = 1e-9;
@@ -64,7 +69,9 @@ pub(super) fn remove_directions(
     mu: &[f64],
 ) {
     let nc = mu.len();
-    for d in directions {
+    // An unreached direction has zero amplitude already: `G` is left as
+    // it is (bit for bit).
+    for d in directions.iter().filter(|d| d.reached) {
         for row in (0..g.nrows()).filter(|&a| restraining_candidate(a, nc, mu)) {
             let along: f64 = (0..d.count)
                 .map(|k| g[(row, d.first + k)] * d.direction[k])
@@ -141,10 +148,16 @@ pub(super) fn find_indeterminate(
                     continue;
                 }
                 d.iter_mut().for_each(|x| *x /= norm);
-                let reached = (0..2 * nc).any(|a| {
-                    restraining_candidate(a, nc, mu)
-                        && (0..count).any(|i| g[(a, first + i)] * d[i] != 0.0)
-                });
+                // Reached as the reduction sees it: some row's part along
+                // it above `REACHED` of the largest row.
+                let (mut along, mut largest_row) = (0.0f64, 0.0f64);
+                for a in (0..2 * nc).filter(|&a| restraining_candidate(a, nc, mu)) {
+                    let row = (0..count).map(|i| g[(a, first + i)].powi(2)).sum::<f64>();
+                    let part: f64 = (0..count).map(|i| g[(a, first + i)] * d[i]).sum();
+                    largest_row = largest_row.max(row.sqrt());
+                    along = along.max(part.abs());
+                }
+                let reached = along > REACHED * largest_row;
                 repeat |= reached;
                 let mode = &modes[first];
                 let mut e = [0.0; 3];

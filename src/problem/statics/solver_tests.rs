@@ -270,6 +270,10 @@ fn the_converged_geometry_brings_mortar_hertz_closer() {
     let solution = simulation.solve_static().unwrap();
     let converged = half_width(&simulation, &solution.contact.normal_force);
     let (single_error, converged_error) = ((single - a).abs() / a, (converged - a).abs() / a);
+    println!(
+        "mortar a: one solve {single_error:e}, converged {converged_error:e} ({} solves)",
+        solution.geometry_iterations
+    );
     assert!(
         solution.geometry_iterations > 1 && solution.geometry_iterations < GEOMETRY_ITERATION_LIMIT,
         "{}",
@@ -278,5 +282,36 @@ fn the_converged_geometry_brings_mortar_hertz_closer() {
     assert!(
         converged_error < 0.03 && converged_error < single_error,
         "a from one solve {single:e} ({single_error:e}), converged {converged:e} ({converged_error:e})"
+    );
+}
+
+/// A value of the static LCP that is not finite is refused before the
+/// solve, naming the pair, its node and the cause (here a gap poisoned by
+/// hand: pairs that cannot touch never enter the LCP, so no model reaches
+/// this with finite coordinates and loads).
+#[test]
+fn a_non_finite_lcp_entry_names_its_pair_node_and_cause() {
+    let (simulation, mut solver) = settled_block();
+    let nc = solver.pairs.len();
+    assert_eq!(nc, simulation.contact.len());
+    solver.work.r[nc + 2] = f64::NAN;
+    let error = solver
+        .non_finite_input(&simulation.contact, 0.5)
+        .expect("a NaN slip is refused");
+    let StaticError::NonFiniteContact {
+        pair,
+        node,
+        quantity,
+        ..
+    } = &error
+    else {
+        panic!("{error:?}");
+    };
+    assert_eq!((*pair, *quantity), (2, "slip"));
+    assert_eq!(*node, simulation.contact.pairs()[2].node);
+    let message = error.to_string();
+    assert!(
+        message.contains("pair 2") && message.contains("out-of-balance load"),
+        "{message}"
     );
 }
