@@ -5,7 +5,10 @@
 //! contact").
 
 use super::Simulation;
-use crate::problem::statics::{free_rigid_modes, StaticError, StaticSolution, StaticSolver};
+use crate::problem::statics::{
+    free_rigid_modes, StaticError, StaticSolution, StaticSolver, GEOMETRY_ITERATION_LIMIT,
+    GEOMETRY_TOLERANCE,
+};
 use crate::Error;
 
 /// A static solver for the simulation's structure and contact set.
@@ -36,7 +39,11 @@ pub(in crate::problem) fn solver_for(simulation: &Simulation) -> Result<StaticSo
 
 /// Loads at `time` (free DOFs, the prescribed displacements' load
 /// included) into `out`.
-fn loads_at(simulation: &mut Simulation, time: f64, out: &mut Vec<f64>) -> Result<(), StaticError> {
+pub(in crate::problem) fn loads_at(
+    simulation: &mut Simulation,
+    time: f64,
+    out: &mut Vec<f64>,
+) -> Result<(), StaticError> {
     let saved = std::mem::take(&mut simulation.load_end);
     simulation.load_end = std::mem::take(out);
     let result = simulation.evaluate_loads(time, false);
@@ -84,13 +91,22 @@ impl Simulation {
     /// Costs one factorization of the stiffness and one LCP (use
     /// [`QuasiStatic`](crate::problem::QuasiStatic) for many solves on the same factorization).
     /// Degrees of freedom driven by a [`Motion`](crate::problem::Motion) are held
-    /// where they are; the contact geometry is that of the current state
-    /// (small displacements), and [`contact`](Self::contact) keeps the
-    /// rows the solve used afterwards (their normals, master points and
-    /// mortar weights go with the report's forces, as after a step; the
-    /// next step re-evaluates them on the solved state). The report's
-    /// and the solution's `contact_pressure` and `contact_shear` are the
-    /// forces over those rows' areas.
+    /// where they are. Only the pairs that can touch their counterpart
+    /// enter the LCP (a surface pair whose slave node has no master point
+    /// never does). With surface contacts the contact geometry is
+    /// converged: the rows are evaluated again at the solved state (a new
+    /// search) and the increment solved again on them, on the same
+    /// factorization, until the solution satisfies the contact conditions
+    /// on its own geometry ([`StaticSolution::geometry_iterations`] solves
+    /// in all); obstacles and node pairs take one solve. A free rigid motion
+    /// that the loaded pairs do not restrain and the loads do not drive gets
+    /// zero amplitude and is listed in
+    /// [`StaticSolution::indeterminate_modes`].
+    /// Afterwards [`contact`](Self::contact) keeps the rows the last solve
+    /// used (their normals, master points and mortar weights go with the
+    /// report's forces, as after a step); the report's and the solution's
+    /// `contact_pressure` and `contact_shear` are the forces over those
+    /// rows' areas.
     ///
     /// ```
     /// use contact2d::prelude::*;
@@ -118,8 +134,10 @@ impl Simulation {
     /// restrains, loads that no contact forces balance (naming the body,
     /// the motion and the unbalanced resultant), a failed LCP (kept), a
     /// solution that round-off left out of balance
-    /// ([`StaticError::NumericalImbalance`]); the simulation is then
-    /// unchanged.
+    /// ([`StaticError::NumericalImbalance`]), a pair whose LCP data are not
+    /// finite ([`StaticError::NonFiniteContact`]), a contact geometry that
+    /// did not converge ([`StaticError::GeometryNotConverged`]); the
+    /// simulation is then unchanged.
     pub fn solve_static(&mut self) -> Result<StaticSolution, Error> {
         let mut solver = solver_for(self)?;
         let time = self.time();
@@ -142,6 +160,7 @@ impl Simulation {
     ) -> Result<(), StaticError> {
         loads_at(self, time, &mut solver.load)?;
         self.contact.update(&self.displacement);
+        solver.start_increment();
         solver.solve(
             self.integrator.matrices(),
             &self.contact,
@@ -149,6 +168,16 @@ impl Simulation {
             self.solver.as_mut(),
             time,
         )?;
+        let geometry_iterations = match self.converge_geometry(solver, time) {
+            Ok(iterations) => iterations,
+            Err(error) => {
+                // The contact set back at the unchanged state.
+                self.contact.update(&self.displacement);
+                return Err(error);
+            }
+        };
+        // The solved state is final here: checks of it come before the
+        // commit.
         let first = solution.displacement.is_empty();
         let work = self.load_work(solver, first);
         let friction = friction_work(solver, solution, first);
@@ -169,12 +198,69 @@ impl Simulation {
         solution.lcp_dimension = increment.lcp_dimension;
         solution.lcp_pivots = increment.lcp_pivots;
         solution.lcp_residual = increment.lcp_residual;
+        solution.geometry_iterations = geometry_iterations;
+        solution.indeterminate_modes.clear();
+        solution
+            .indeterminate_modes
+            .extend(solver.indeterminate_modes());
         if solution.body_ranges.is_empty() {
             solution.body_ranges = (0..self.bodies.len())
                 .map(|b| self.dof_map.body_dof_range(b))
                 .collect();
         }
         Ok(())
+    }
+
+    /// With surface contacts, the solves of the increment (the first one
+    /// made) until its solution satisfies the contact conditions on the
+    /// geometry of its own state (`statics/geometry.rs`): the rows
+    /// evaluated there, the increment solved again from the same starting
+    /// state on them. The contact set is left at the solved state; the
+    /// number of solves is returned.
+    fn converge_geometry(
+        &mut self,
+        solver: &mut StaticSolver,
+        time: f64,
+    ) -> Result<usize, StaticError> {
+        if self.contact.surface_count() == 0 {
+            // Obstacles and node pairs: rows that do not depend on where
+            // the nodes are along them.
+            return Ok(1);
+        }
+        let mut configuration = self.displacement.clone();
+        let mut iterations = 1;
+        loop {
+            let rows_version = self.contact.rows_version();
+            self.dof_map
+                .scatter(&solver.increment.state, &mut configuration);
+            self.contact.update(&configuration);
+            if self.contact.rows_version() == rows_version {
+                return Ok(iterations);
+            }
+            let residual = solver.geometry_residual(&self.contact);
+            if residual.converged() {
+                return Ok(iterations);
+            }
+            if iterations == GEOMETRY_ITERATION_LIMIT {
+                return Err(StaticError::GeometryNotConverged {
+                    time,
+                    iterations,
+                    force_residual: residual.force,
+                    gap_residual: residual.gap,
+                    pair: residual.pair,
+                    tolerance: GEOMETRY_TOLERANCE,
+                });
+            }
+            solver.linearise_at_last_state();
+            solver.solve(
+                self.integrator.matrices(),
+                &self.contact,
+                self.integrator.displacement(),
+                self.solver.as_mut(),
+                time,
+            )?;
+            iterations += 1;
+        }
     }
 
     /// Work of the loads over the solver's increment: the load applied at
