@@ -61,6 +61,7 @@ mod obstacle;
 mod search;
 mod segment;
 mod surface;
+mod surface_geometry;
 mod vector;
 
 pub use error::ContactError;
@@ -72,9 +73,10 @@ pub use obstacle::{Obstacle, Projection};
 pub use frictional_lcp::{ContactSolution, FrictionalContactLcp, PairStatus};
 
 pub use contact_set::{ContactSet, MasterShares};
-pub(crate) use segment::SurfacePairing;
 pub use segment::{MasterPoint, END_TOLERANCE};
+pub(crate) use segment::{Segment, SegmentKind};
 pub use surface::{Surface, SurfaceMethod};
+pub(crate) use surface_geometry::SurfacePairing;
 
 pub(crate) use vector::unit as unit_normal;
 

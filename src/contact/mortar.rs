@@ -35,6 +35,7 @@
 //! [`MortarRows::compute`] allocates nothing once [`MortarRows::new`] has
 //! reserved its storage for the bound documented there.
 
+use super::segment::SegmentKind;
 use super::vector::{cross, dot, sub, CANCELLED_NORMALS};
 
 /// Gauss-Legendre abscissa of the 2-point rule on `[-1, 1]` (`1 / sqrt 3`).
@@ -111,6 +112,11 @@ pub(crate) struct MortarRows {
     overlaps: Vec<Overlap>,
     /// `(slave node, master node, M_jl)` contributions before merging.
     triplets: Vec<(usize, usize, f64)>,
+    /// The overlaps when a chain has curved segments (`curved.rs`).
+    curved_overlaps: Vec<curved::CurvedOverlap>,
+    /// The chains' segments.
+    slave_kind: SegmentKind,
+    master_kind: SegmentKind,
 }
 
 impl MortarRows {
@@ -124,9 +130,15 @@ impl MortarRows {
     /// overlaps (concave corners cover some slave segments twice), four
     /// contributions per overlap, and as many master entries. `compute`
     /// grows a vector, and then allocates, only beyond this bound.
-    pub(crate) fn new(slave_nodes: usize, master_nodes: usize) -> MortarRows {
+    pub(crate) fn new(
+        slave_nodes: usize,
+        master_nodes: usize,
+        slave_kind: SegmentKind,
+        master_kind: SegmentKind,
+    ) -> MortarRows {
         let segments = slave_nodes.saturating_sub(1) + master_nodes.saturating_sub(1);
         let overlaps = 2 * segments + 4;
+        let straight = slave_kind == SegmentKind::Straight && master_kind == SegmentKind::Straight;
         MortarRows {
             segment_length: Vec::with_capacity(slave_nodes),
             segment_normal: Vec::with_capacity(slave_nodes),
@@ -139,7 +151,15 @@ impl MortarRows {
             master_range: Vec::with_capacity(slave_nodes),
             master_entries: Vec::with_capacity(4 * overlaps),
             overlaps: Vec::with_capacity(overlaps),
-            triplets: Vec::with_capacity(4 * overlaps),
+            // Four contributions per overlap, nine between curved segments.
+            triplets: Vec::with_capacity(if straight { 4 } else { 9 } * overlaps),
+            curved_overlaps: if straight {
+                Vec::new()
+            } else {
+                Vec::with_capacity(overlaps)
+            },
+            slave_kind,
+            master_kind,
         }
     }
 
@@ -155,23 +175,27 @@ impl MortarRows {
         segment_pairs: &[(usize, usize)],
     ) {
         let ns = slave.len();
-        self.slave_geometry(slave);
-        self.find_overlaps(slave, master, segment_pairs);
+        if self.slave_kind == SegmentKind::Straight && self.master_kind == SegmentKind::Straight {
+            self.slave_geometry(slave);
+            self.find_overlaps(slave, master, segment_pairs);
 
-        // Mortar integrals, one slave segment (with all its overlaps) at a
-        // time: the dual basis of a segment depends on all of them.
-        self.weight.clear();
-        self.weight.resize(ns, 0.0);
-        self.triplets.clear();
-        let mut first = 0;
-        while first < self.overlaps.len() {
-            let e = self.overlaps[first].slave_segment;
-            let mut last = first + 1;
-            while last < self.overlaps.len() && self.overlaps[last].slave_segment == e {
-                last += 1;
+            // Mortar integrals, one slave segment (with all its overlaps)
+            // at a time: the dual basis of a segment depends on all of them.
+            self.weight.clear();
+            self.weight.resize(ns, 0.0);
+            self.triplets.clear();
+            let mut first = 0;
+            while first < self.overlaps.len() {
+                let e = self.overlaps[first].slave_segment;
+                let mut last = first + 1;
+                while last < self.overlaps.len() && self.overlaps[last].slave_segment == e {
+                    last += 1;
+                }
+                self.integrate_segment(first, last);
+                first = last;
             }
-            self.integrate_segment(first, last);
-            first = last;
+        } else {
+            self.integrate_curved(slave, master, segment_pairs);
         }
         // Generated slave segment by slave segment, so nearly sorted.
         sort_nearly_sorted(&mut self.triplets, |t| (t.0, t.1));
@@ -589,6 +613,8 @@ fn sort_nearly_sorted<T: Copy, K: Ord>(items: &mut [T], key: impl Fn(&T) -> K) {
         }
     }
 }
+
+mod curved;
 
 #[cfg(test)]
 mod tests;

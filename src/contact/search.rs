@@ -13,6 +13,8 @@
 //! (far beyond the small strains the rows assume) can make the listing
 //! outgrow its reserve.
 
+use super::segment::{Segment, SegmentKind};
+
 /// The grid of one master chain's segments.
 #[derive(Clone, Debug)]
 pub(crate) struct SegmentGrid {
@@ -91,17 +93,14 @@ impl SegmentGrid {
         cell_count(x0, y0, x1, y1) > (self.mask as u128) + 1
     }
 
-    /// List the segments `(points[k], points[k + 1])` of a chain.
-    pub(crate) fn rebuild(&mut self, points: &[[f64; 2]]) {
-        let segments = points.len().saturating_sub(1);
+    /// List the segments of a chain of `points` with segments of `kind`
+    /// (straight: `(points[k], points[k + 1])`; curved: through
+    /// `points[2k + 1]` to `points[2k + 2]`, listed by the box that holds
+    /// the whole curve).
+    pub(crate) fn rebuild(&mut self, points: &[[f64; 2]], kind: SegmentKind) {
+        let segments = kind.segment_count(points.len());
         for k in 0..segments {
-            let (a, b) = (points[k], points[k + 1]);
-            self.boxes[k] = [
-                a[0].min(b[0]),
-                a[1].min(b[1]),
-                a[0].max(b[0]),
-                a[1].max(b[1]),
-            ];
+            self.boxes[k] = Segment::of_chain(points, kind, k).bounding_box();
         }
         self.start.iter_mut().for_each(|s| *s = 0);
         let mut total = 0;
@@ -234,7 +233,7 @@ mod tests {
             }
             let radius = 0.3 + rng.next();
             let mut grid = SegmentGrid::new(n - 1, radius);
-            grid.rebuild(&chain);
+            grid.rebuild(&chain, SegmentKind::Straight);
             let capacity = grid.entries.capacity();
             let mut out = Vec::with_capacity(n);
             for _ in 0..100 {
@@ -255,7 +254,7 @@ mod tests {
             for p in &mut chain {
                 p[0] += 0.01;
             }
-            grid.rebuild(&chain);
+            grid.rebuild(&chain, SegmentKind::Straight);
             assert_eq!(grid.entries.capacity(), capacity);
         }
     }
@@ -302,7 +301,7 @@ mod tests {
         // to 1e15 (far beyond the radius 0.5).
         let mut chain: Vec<[f64; 2]> = (0..=10).map(|i| [i as f64, 0.0]).collect();
         let mut grid = SegmentGrid::new(10, 0.5);
-        grid.rebuild(&chain);
+        grid.rebuild(&chain, SegmentKind::Straight);
         let mut out = Vec::new();
         // A query box of 1e15 x 1e15 meets every segment.
         grid.candidates([-5e14, -5e14, 5e14, 5e14], &mut out);
@@ -316,7 +315,7 @@ mod tests {
         // The last node flung to 1e15: its segment is listed in every
         // bucket and found from both its ends, the others as before.
         chain[10] = [1e15, 0.0];
-        grid.rebuild(&chain);
+        grid.rebuild(&chain, SegmentKind::Straight);
         grid.candidates([1e15, 0.0, 1e15, 0.0], &mut out);
         assert_eq!(out, vec![9]);
         grid.candidates([3.0, 0.0, 3.0, 0.0], &mut out);

@@ -49,7 +49,9 @@ enum Chain {
 }
 
 /// A contact surface: a chain of consecutive boundary nodes of one body,
-/// with the segments between them. When the problem is built the chain is
+/// with the segments between them (on a quadratic mesh, T6, Q8, Q9, the
+/// element edges themselves: curved three-node segments whose middle
+/// nodes are in the chain, and are slave nodes like the corners). When the problem is built the chain is
 /// ordered counterclockwise from the mesh (the body on the left of each
 /// segment `a -> b`, whose outward normal is `b - a` turned by -90
 /// degrees), whatever order the nodes were given in.
@@ -79,7 +81,9 @@ impl Surface {
     /// Any chain of boundary nodes, in either direction along the
     /// boundary: the nodes must exist, be distinct, and consecutive ones
     /// must share a boundary edge of the mesh (checked when the problem is
-    /// built; the chain is then ordered counterclockwise).
+    /// built; the chain is then ordered counterclockwise). On a quadratic
+    /// mesh the edges' middle nodes may be listed or left out: the chain
+    /// holds them either way.
     pub fn nodes(body: impl Into<BodyId>, nodes: impl IntoIterator<Item = usize>) -> Surface {
         Surface {
             body: body.into(),
@@ -121,24 +125,31 @@ impl Surface {
         }
     }
 
-    /// The chain on `mesh` (the body's), ordered counterclockwise.
+    /// The chain on `mesh` (the body's), ordered counterclockwise. On a
+    /// quadratic mesh the chain lists every edge's middle node between its
+    /// corners (the curved three-node segments of the contact geometry),
+    /// whether or not the surface named the middle nodes.
     pub(crate) fn resolve(&self, mesh: &Mesh) -> Result<Vec<usize>, ContactError> {
         let body = self.body.index();
-        if mesh.order() > 1 {
-            // Quadratic edges are curved three-node segments, which the
-            // node-to-segment and mortar rows do not model.
-            return Err(ContactError::InvalidSurface {
-                body,
-                reason: "surface contact on quadratic meshes (T6, Q8, Q9) is not supported: \
-                         use a rigid obstacle or node-to-node pairs on this body, or a \
-                         linear mesh (T3, Q4)"
-                    .to_owned(),
-            });
-        }
         let edges = mesh.boundary_edges();
         let forward: HashSet<(usize, usize)> = edges.iter().map(|&[a, b]| (a, b)).collect();
-        match &self.chain {
-            Chain::Nodes(nodes) => ordered_chain(body, mesh, &forward, nodes),
+        // The middle nodes of the boundary edges: the chain is ordered by
+        // its corners, and the middles it was given are checked against it.
+        let middles: HashMap<usize, [usize; 2]> = edges
+            .iter()
+            .filter_map(|&[a, b]| mesh.edge_middle(a, b).map(|m| (m, [a, b])))
+            .collect();
+        let split = |nodes: &[usize]| -> (Vec<usize>, Vec<usize>) {
+            nodes
+                .iter()
+                .copied()
+                .partition(|n| !middles.contains_key(n))
+        };
+        let (corners, given_middles) = match &self.chain {
+            Chain::Nodes(nodes) => {
+                let (corners, given) = split(nodes);
+                (ordered_chain(body, mesh, &forward, &corners)?, given)
+            }
             Chain::Edge(edge) => {
                 let nodes = mesh
                     .edge_nodes(*edge)
@@ -149,7 +160,7 @@ impl Surface {
                              use Surface::nodes or Surface::node_set"
                         ),
                     })?;
-                unordered_chain(body, mesh, &edges, &nodes)
+                (unordered_chain(body, mesh, &edges, &nodes)?, Vec::new())
             }
             Chain::NodeSet(name) => {
                 let nodes: Vec<usize> = match (mesh.node_set(name), mesh.edge_set(name)) {
@@ -166,10 +177,57 @@ impl Surface {
                         });
                     }
                 };
-                unordered_chain(body, mesh, &edges, &nodes)
+                let (corners, given) = split(&nodes);
+                (unordered_chain(body, mesh, &edges, &corners)?, given)
             }
+        };
+        if mesh.order() == 1 {
+            return Ok(corners);
+        }
+        with_middles(body, mesh, &corners, &middles, &given_middles)
+    }
+}
+
+/// A quadratic mesh's chain of `corners` with each edge's middle node
+/// between its corners; every middle node the surface was `given` must be
+/// one of them, each once.
+fn with_middles(
+    body: usize,
+    mesh: &Mesh,
+    corners: &[usize],
+    middles: &HashMap<usize, [usize; 2]>,
+    given: &[usize],
+) -> Result<Vec<usize>, ContactError> {
+    let mut chain = Vec::with_capacity(2 * corners.len() - 1);
+    chain.push(corners[0]);
+    for w in corners.windows(2) {
+        let middle = mesh
+            .edge_middle(w[0], w[1])
+            .expect("consecutive chain corners share a boundary edge, which has a middle node");
+        chain.push(middle);
+        chain.push(w[1]);
+    }
+    let mut seen = HashSet::with_capacity(given.len());
+    for &m in given {
+        let [a, b] = middles[&m];
+        if !seen.insert(m) {
+            return Err(ContactError::InvalidSurface {
+                body,
+                reason: format!("node {m} appears twice; a surface is a chain of distinct nodes"),
+            });
+        }
+        if !chain.contains(&m) {
+            return Err(ContactError::InvalidSurface {
+                body,
+                reason: format!(
+                    "node {m} is the middle node of the boundary edge {a}-{b}, which is not in \
+                     the chain: name both corners of every edge of a surface (its middle \
+                     nodes may be left out)"
+                ),
+            });
         }
     }
+    Ok(chain)
 }
 
 fn check_nodes(body: usize, mesh: &Mesh, nodes: &[usize]) -> Result<(), ContactError> {

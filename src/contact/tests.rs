@@ -266,8 +266,10 @@ pub(crate) fn chain_contact(
     let surfaces = vec![SurfacePairing {
         slave_body: 0,
         slave: (0..ns).collect(),
+        slave_kind: SegmentKind::Straight,
         master_body: 1,
         master: (0..nm).collect(),
+        master_kind: SegmentKind::Straight,
         friction,
         method,
     }];

@@ -264,7 +264,7 @@ impl<W: Write> PairsWriter<W> {
                 // The master node nearer the closest point (the larger
                 // weight of the row); empty when not in contact.
                 Counterpart::Surface { .. } => match simulation.contact().master_point(j) {
-                    Some((p, _, nodes)) => t.integer(nodes[p.segment + usize::from(p.xi > 0.5)]),
+                    Some((p, _, nodes)) => t.integer(nodes[p.nearest_node()]),
                     None => t.text(""),
                 },
             }

@@ -12,7 +12,7 @@
 use super::penetration::{BodyOutline, INITIAL_GAP_TOLERANCE};
 use super::{Body, PairRequest};
 use crate::assembly::DofMap;
-use crate::contact::{ContactError, ContactSet, Surface};
+use crate::contact::{ContactError, ContactSet, Segment, SegmentKind, Surface};
 use crate::mesh::Edge;
 
 /// Where one slave node lies against the master surface.
@@ -40,7 +40,7 @@ pub(super) fn check_facing(
     for surface in 0..contact.surface_count() {
         let (pairing, first_pair) = contact.surface_pairing(surface);
         let (slave_x, master_x) = contact.surface_positions(surface);
-        let overlaps = overlaps(slave_x, master_x);
+        let overlaps = overlaps(slave_x, master_x, pairing.master_kind);
         if overlaps.is_empty() {
             continue;
         }
@@ -105,11 +105,14 @@ pub(super) fn check_facing(
     Ok(())
 }
 
-/// The slave nodes whose orthogonal projection falls on a master segment,
-/// each against the nearest such segment. Chains are counterclockwise
-/// about their bodies (the body on the left of each segment), so a
-/// segment's outward normal is its direction turned by -90 degrees.
-fn overlaps(slave_x: &[[f64; 2]], master_x: &[[f64; 2]]) -> Vec<Overlap> {
+/// The slave nodes whose orthogonal projection falls on a master segment
+/// (straight or curved, of `master_kind`), each against the nearest such
+/// segment. Chains are counterclockwise about their bodies (the body on the
+/// left of each segment), so a segment's outward normal is its direction
+/// turned by -90 degrees; a slave node's normal is the mean of those of
+/// the chords to its neighbours (the middle nodes of a quadratic chain
+/// included).
+fn overlaps(slave_x: &[[f64; 2]], master_x: &[[f64; 2]], master_kind: SegmentKind) -> Vec<Overlap> {
     let outward = |a: [f64; 2], b: [f64; 2]| {
         let d = [b[0] - a[0], b[1] - a[1]];
         let length = d[0].hypot(d[1]);
@@ -134,17 +137,24 @@ fn overlaps(slave_x: &[[f64; 2]], master_x: &[[f64; 2]]) -> Vec<Overlap> {
         }
         let slave_normal = [sum[0] / length, sum[1] / length];
         let mut best: Option<Overlap> = None;
-        for w in master_x.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let Some(master_normal) = outward(a, b) else {
-                continue;
-            };
-            let d = [b[0] - a[0], b[1] - a[1]];
-            let t = ((x[0] - a[0]) * d[0] + (x[1] - a[1]) * d[1]) / (d[0] * d[0] + d[1] * d[1]);
-            if !(0.0..=1.0).contains(&t) {
+        for k in 0..master_kind.segment_count(master_x.len()) {
+            let segment = Segment::of_chain(master_x, master_kind, k);
+            let [a, b] = segment.ends();
+            if outward(a, b).is_none() {
                 continue;
             }
-            let distance = (x[0] - a[0]) * master_normal[0] + (x[1] - a[1]) * master_normal[1];
+            let projection = segment.project(x);
+            if !(0.0..=1.0).contains(&projection.raw) {
+                continue;
+            }
+            let master_normal = segment.normal(projection.xi);
+            // A straight segment's distance from its first node, as its
+            // normal is the same everywhere.
+            let q = match master_kind {
+                SegmentKind::Straight => a,
+                SegmentKind::Curved => segment.point(projection.xi),
+            };
+            let distance = (x[0] - q[0]) * master_normal[0] + (x[1] - q[1]) * master_normal[1];
             if best
                 .as_ref()
                 .is_none_or(|o| distance.abs() < o.distance.abs())

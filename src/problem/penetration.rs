@@ -8,7 +8,7 @@
 
 use super::Body;
 use crate::assembly::DofMap;
-use crate::contact::{BodyNode, ContactSet, Counterpart};
+use crate::contact::{BodyNode, ContactSet, Counterpart, Segment, SegmentKind};
 
 /// Gaps at `t = 0` down to `-INITIAL_GAP_TOLERANCE` times the element size
 /// are round-off (the paper's bodies start touching with gaps of 1e-17 m on
@@ -156,7 +156,7 @@ pub(super) fn initial_penetrations(
             if contact.gap0()[j].is_finite() || !master.contains(x) {
                 continue;
             }
-            let depth = distance_to_chain(x, master_x);
+            let depth = distance_to_chain(x, master_x, pairing.master_kind);
             if depth > INITIAL_GAP_TOLERANCE * h {
                 found.push(Penetration {
                     pair: j,
@@ -196,11 +196,17 @@ impl BodyOutline {
                 x[1] + displacement[offset + 2 * n + 1],
             ]
         };
-        let edges = mesh
-            .boundary_edges()
-            .into_iter()
-            .map(|[p, q]| [position(p), position(q)])
-            .collect();
+        // A quadratic edge by its two chords through the middle node.
+        let mut edges = Vec::new();
+        for [p, q] in mesh.boundary_edges() {
+            match mesh.edge_middle(p, q) {
+                Some(m) => {
+                    edges.push([position(p), position(m)]);
+                    edges.push([position(m), position(q)]);
+                }
+                None => edges.push([position(p), position(q)]),
+            }
+        }
         BodyOutline { edges }
     }
 
@@ -224,8 +230,14 @@ impl BodyOutline {
     }
 }
 
-/// The distance from `x` to the polyline through `chain`.
-pub(super) fn distance_to_chain(x: [f64; 2], chain: &[[f64; 2]]) -> f64 {
+/// The distance from `x` to the chain of segments of `kind` through
+/// `chain` (straight: the polyline; curved: the quadratic edges).
+pub(super) fn distance_to_chain(x: [f64; 2], chain: &[[f64; 2]], kind: SegmentKind) -> f64 {
+    if kind == SegmentKind::Curved {
+        return (0..kind.segment_count(chain.len()))
+            .map(|k| Segment::of_chain(chain, kind, k).project(x).distance)
+            .fold(f64::INFINITY, f64::min);
+    }
     chain
         .windows(2)
         .map(|w| {
@@ -269,8 +281,17 @@ mod tests {
     #[test]
     fn distance_to_a_chain_is_to_its_nearest_segment() {
         let chain = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]];
-        assert_eq!(distance_to_chain([0.5, -0.25], &chain), 0.25);
-        assert_eq!(distance_to_chain([1.5, 0.5], &chain), 0.5);
-        assert_eq!(distance_to_chain([-3.0, 4.0], &chain), 5.0);
+        assert_eq!(
+            distance_to_chain([0.5, -0.25], &chain, SegmentKind::Straight),
+            0.25
+        );
+        assert_eq!(
+            distance_to_chain([1.5, 0.5], &chain, SegmentKind::Straight),
+            0.5
+        );
+        assert_eq!(
+            distance_to_chain([-3.0, 4.0], &chain, SegmentKind::Straight),
+            5.0
+        );
     }
 }

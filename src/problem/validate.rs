@@ -5,7 +5,7 @@ use super::{Body, PairRequest, ProblemError};
 use crate::assembly::DofMap;
 use crate::contact::{
     BodyNode, ContactError, ContactPair, ContactSet, Counterpart, Friction, NodeDofs, Obstacle,
-    SurfacePairing,
+    SegmentKind, SurfacePairing,
 };
 use crate::mesh::coincident_boundary_nodes;
 use crate::Error;
@@ -178,8 +178,10 @@ pub(super) fn resolve_pairs(
                 surfaces.push(SurfacePairing {
                     slave_body: slave.body().index(),
                     slave: slave_nodes,
+                    slave_kind: SegmentKind::of_order(slave_body.mesh().order()),
                     master_body: master.body().index(),
                     master: master_nodes,
+                    master_kind: SegmentKind::of_order(master_body.mesh().order()),
                     friction,
                     method: *method,
                 });

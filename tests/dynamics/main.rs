@@ -4,6 +4,7 @@
 //! and failed steps; Rayleigh damping.
 
 mod body_loads;
+mod curved_contact;
 mod damping;
 mod defaults;
 mod factorization;
@@ -19,6 +20,7 @@ mod motion;
 mod patch_contact;
 mod plate;
 mod pressed_block;
+mod quadratic_patch;
 mod quickstart;
 mod restore;
 mod results;

@@ -11,7 +11,8 @@ mod surface_rows;
 
 pub use surface_rows::MasterShares;
 
-use super::segment::{MasterPoint, SurfaceGeometry, SurfacePairing};
+use super::segment::MasterPoint;
+use super::surface_geometry::{SurfaceGeometry, SurfacePairing};
 use super::vector::{dot, sub, unit};
 use super::{BodyNode, ContactError, ContactPair, ContactRow, Counterpart, NodeDofs, Obstacle};
 
@@ -22,10 +23,14 @@ type Entry = (usize, f64);
 /// node and a master segment's two nodes), two directions each.
 const ROW_CAPACITY: usize = 6;
 
+/// Entries of the longest row formed on the stack: a slave node and a
+/// curved master segment's three nodes, two directions each.
+const ROW_BUFFER: usize = 8;
+
 /// A row being formed, on the stack.
 #[derive(Clone, Copy, Default)]
 struct RowBuffer {
-    entries: [(usize, f64); ROW_CAPACITY],
+    entries: [(usize, f64); ROW_BUFFER],
     len: usize,
 }
 

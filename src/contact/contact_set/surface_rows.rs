@@ -3,7 +3,8 @@
 //! of the step.
 //!
 //! - **Node-to-segment**: `+n` on the slave node, `-(1 - xi) n`, `-xi n`
-//!   on the master segment's nodes (see the `segment` module).
+//!   on the master segment's nodes (on a curved segment `-N_k(xi) n` on
+//!   its corner, middle and corner nodes: see the `segment` module).
 //! - **Mortar** (see the `mortar` module and `docs/theory.md`, "Mortar
 //!   contact rows"): row `j` of slave node `j` is `+a_jk n_j` on the slave
 //!   nodes (the dual basis makes it `+n_j` on node `j` alone) and
@@ -18,6 +19,13 @@
 //! from the stored ones, compared exactly.
 
 use super::{ContactSet, RowBuffer};
+use crate::contact::segment::Segment;
+
+/// The quadratic shape functions of a curved segment at `xi`: the shares of
+/// its corner, middle and corner nodes.
+fn curved_shares(xi: f64) -> [f64; 3] {
+    Segment::Curved([[0.0; 2]; 3]).shape_functions(xi)
+}
 
 impl ContactSet {
     /// The rows, gaps and activity of surface contact `k`'s pairs.
@@ -46,16 +54,25 @@ impl ContactSet {
                 Some(p) => {
                     let (n, t) = (p.normal, [p.normal[1], -p.normal[0]]);
                     let slave = [self.local[j][0], self.local[j][1]];
-                    let (a, b) = (
-                        surface.master_local[p.segment],
-                        surface.master_local[p.segment + 1],
-                    );
                     n_row.add_node(slave, 1.0, n);
                     t_row.add_node(slave, 1.0, t);
-                    n_row.add_node(a, -(1.0 - p.xi), n);
-                    t_row.add_node(a, -(1.0 - p.xi), t);
-                    n_row.add_node(b, -p.xi, n);
-                    t_row.add_node(b, -p.xi, t);
+                    if p.segment_nodes == 2 {
+                        let (a, b) = (
+                            surface.master_local[p.segment],
+                            surface.master_local[p.segment + 1],
+                        );
+                        n_row.add_node(a, -(1.0 - p.xi), n);
+                        t_row.add_node(a, -(1.0 - p.xi), t);
+                        n_row.add_node(b, -p.xi, n);
+                        t_row.add_node(b, -p.xi, t);
+                    } else {
+                        // Corner, middle, corner of the curved segment.
+                        for (k, share) in curved_shares(p.xi).into_iter().enumerate() {
+                            let node = surface.master_local[p.segment + k];
+                            n_row.add_node(node, -share, n);
+                            t_row.add_node(node, -share, t);
+                        }
+                    }
                     self.gap0[j] = p.gap;
                     self.normals[j] = n;
                     self.active[j] = true;
@@ -159,9 +176,15 @@ pub struct MasterShares<'a> {
 
 #[derive(Clone, Debug)]
 enum Shares<'a> {
-    /// Node-to-segment: the segment's first chain node and `xi`; `next`
-    /// counts the nodes already given (two in all).
-    Segment { first: usize, xi: f64, next: u8 },
+    /// Node-to-segment: the segment's first chain node, `xi` and its
+    /// number of nodes (2, or 3 for a curved segment); `next` counts the
+    /// nodes already given.
+    Segment {
+        first: usize,
+        xi: f64,
+        nodes: u8,
+        next: u8,
+    },
     /// Mortar: the row's `(master chain node, b_jl)`.
     Mortar(std::slice::Iter<'a, (usize, f64)>),
 }
@@ -178,12 +201,22 @@ impl Iterator for MasterShares<'_> {
 
     fn next(&mut self) -> Option<(usize, f64)> {
         match &mut self.kind {
-            Shares::Segment { first, xi, next } => {
-                let item = match *next {
-                    0 => (self.nodes[*first], 1.0 - *xi),
-                    1 => (self.nodes[*first + 1], *xi),
-                    _ => return None,
+            Shares::Segment {
+                first,
+                xi,
+                nodes,
+                next,
+            } => {
+                if *next >= *nodes {
+                    return None;
+                }
+                let k = usize::from(*next);
+                let share = if *nodes == 2 {
+                    [1.0 - *xi, *xi][k]
+                } else {
+                    curved_shares(*xi)[k]
                 };
+                let item = (self.nodes[*first + k], share);
                 *next += 1;
                 Some(item)
             }
@@ -199,7 +232,10 @@ impl ContactSet {
     /// step used; after a static solve, those of the solved state):
     ///
     /// - node-to-segment: the master segment's two nodes, `1 - xi` and
-    ///   `xi` (a share may be zero);
+    ///   `xi` (a share may be zero); on a curved segment its three nodes
+    ///   (corner, middle, corner) with their quadratic shape functions at
+    ///   `xi` (a corner's share is negative on the half of the
+    ///   segment beyond the middle node);
     /// - mortar: every master node under the slave node's support, with
     ///   the row's coefficients `b_jl` (which may be negative where the
     ///   dual basis is; they sum to 1).
@@ -230,6 +266,7 @@ impl ContactSet {
                 Shares::Segment {
                     first: point.segment,
                     xi: point.xi,
+                    nodes: if point.segment_nodes == 2 { 2 } else { 3 },
                     next: 0,
                 }
             }

@@ -30,7 +30,12 @@ fn all_pairs(slave: usize, master: usize) -> Vec<(usize, usize)> {
 }
 
 fn rows(slave: &[[f64; 2]], master: &[[f64; 2]]) -> MortarRows {
-    let mut rows = MortarRows::new(slave.len(), master.len());
+    let mut rows = MortarRows::new(
+        slave.len(),
+        master.len(),
+        SegmentKind::Straight,
+        SegmentKind::Straight,
+    );
     rows.compute(slave, master, &all_pairs(slave.len(), master.len()));
     rows
 }
@@ -387,7 +392,12 @@ fn rows_do_not_depend_on_the_unit_of_length() {
 #[test]
 fn compute_does_not_allocate() {
     let (slave, master) = curved();
-    let mut r = MortarRows::new(slave.len(), master.len());
+    let mut r = MortarRows::new(
+        slave.len(),
+        master.len(),
+        SegmentKind::Straight,
+        SegmentKind::Straight,
+    );
     let capacities = |r: &MortarRows| {
         [
             r.segment_length.capacity(),

@@ -1,0 +1,325 @@
+//! Surface contact on every element kind: quadratic edges are curved
+//! three-node segments whose middle nodes are slave nodes. Node-to-segment
+//! on a curved master, a block pressed on a quadratic block, and a disk of
+//! quadratic elements dropped on a floor through surface contact with its
+//! energy balance closed.
+
+use contact2d::assembly::element_stress_at_centroid;
+use contact2d::element::ElementKind;
+use contact2d::mesh::Element;
+use contact2d::prelude::*;
+
+/// A rectangle `[x0, x0 + width] x [y0, y0 + height]` of `nx x ny` cells
+/// of `kind` (a triangle kind: two per cell), each node `(s, t)` of the
+/// lattice at `map` of its position (the identity for a straight-sided
+/// mesh), with the node sets `bottom`, `right`, `top`, `left` (middle
+/// nodes included).
+pub(crate) fn block(
+    kind: ElementKind,
+    corner: [f64; 2],
+    size: [f64; 2],
+    cells: [usize; 2],
+    map: impl Fn([f64; 2]) -> [f64; 2],
+) -> Mesh {
+    let r = kind.order();
+    let [nx, ny] = cells;
+    let (mx, my) = (r * nx, r * ny);
+    let lattice = |i: usize, j: usize| j * (mx + 1) + i;
+    let mut elements: Vec<Vec<usize>> = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            let (i0, j0) = (r * i, r * j);
+            let c = [
+                lattice(i0, j0),
+                lattice(i0 + r, j0),
+                lattice(i0 + r, j0 + r),
+                lattice(i0, j0 + r),
+            ];
+            match kind {
+                ElementKind::Quadrilateral4 => elements.push(c.to_vec()),
+                ElementKind::Triangle3 => {
+                    elements.push(vec![c[0], c[1], c[2]]);
+                    elements.push(vec![c[0], c[2], c[3]]);
+                }
+                _ => {
+                    let mid = [
+                        lattice(i0 + 1, j0),
+                        lattice(i0 + 2, j0 + 1),
+                        lattice(i0 + 1, j0 + 2),
+                        lattice(i0, j0 + 1),
+                    ];
+                    let centre = lattice(i0 + 1, j0 + 1);
+                    let mut nodes = c.to_vec();
+                    match kind {
+                        ElementKind::Quadrilateral9 => {
+                            nodes.extend(mid);
+                            nodes.push(centre);
+                        }
+                        ElementKind::Quadrilateral8 => nodes.extend(mid),
+                        _ => {
+                            elements.push(vec![c[0], c[1], c[2], mid[0], mid[1], centre]);
+                            nodes = vec![c[0], c[2], c[3], centre, mid[2], mid[3]];
+                        }
+                    }
+                    elements.push(nodes);
+                }
+            }
+        }
+    }
+    let mut number = vec![usize::MAX; (mx + 1) * (my + 1)];
+    let mut nodes = Vec::new();
+    let mut sets: [Vec<usize>; 4] = Default::default();
+    for j in 0..=my {
+        for i in 0..=mx {
+            let k = lattice(i, j);
+            if elements.iter().any(|e| e.contains(&k)) {
+                number[k] = nodes.len();
+                let (s, t) = (i as f64 / mx as f64, j as f64 / my as f64);
+                let [u, v] = map([s, t]);
+                nodes.push([corner[0] + size[0] * u, corner[1] + size[1] * v]);
+                for (set, on) in sets.iter_mut().zip([j == 0, i == mx, j == my, i == 0]) {
+                    if on {
+                        set.push(number[k]);
+                    }
+                }
+            }
+        }
+    }
+    let elements = elements
+        .into_iter()
+        .map(|e| {
+            let local: Vec<usize> = e.iter().map(|&k| number[k]).collect();
+            Element::new(kind, &local).unwrap()
+        })
+        .collect();
+    let mut mesh = Mesh::from_elements(nodes, elements).unwrap();
+    for (name, set) in ["bottom", "right", "top", "left"].into_iter().zip(sets) {
+        mesh.add_node_set(name, set).unwrap();
+    }
+    mesh
+}
+
+pub(crate) fn material() -> Material {
+    Material::plane_strain(
+        Isotropic {
+            youngs_modulus: 1.0e7,
+            poissons_ratio: 0.3,
+            density: 1000.0,
+        },
+        0.1,
+    )
+    .unwrap()
+}
+
+/// The largest deviation of an element's centroid stress from
+/// `(0, -pressure, 0)` relative to `pressure`, over every body.
+pub(crate) fn field_error(sim: &Simulation, pressure: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for b in 0..sim.bodies().len() {
+        let body = sim.body(b).unwrap();
+        let u = sim.body_displacement(b).unwrap();
+        let mesh = body.mesh();
+        for (e, element) in mesh.elements().iter().enumerate() {
+            let coords = mesh.element_coordinates(e).unwrap();
+            let ue: Vec<f64> = element
+                .nodes()
+                .iter()
+                .flat_map(|&n| [u[2 * n], u[2 * n + 1]])
+                .collect();
+            let s =
+                element_stress_at_centroid(element.kind(), &coords, body.material(), &ue).unwrap();
+            let d = [s[0], s[1] + pressure, s[2]];
+            worst = worst.max(d.iter().fold(0.0_f64, |m, x| m.max(x.abs())) / pressure);
+        }
+    }
+    worst
+}
+
+/// An upper block of `upper` elements pressed by `pressure` on a lower
+/// block of `lower` elements (`[0, 1] x [-0.4, 0]` on rollers, its
+/// bottom-left node pinned; the upper `[0, 1] x [0, 0.3]` held in x at its
+/// top-left node), solved statically.
+pub(crate) fn pressed_blocks(
+    upper: (ElementKind, [usize; 2]),
+    lower: (ElementKind, [usize; 2]),
+    method: SurfaceMethod,
+    pressure: f64,
+) -> Simulation {
+    let identity = |p: [f64; 2]| p;
+    let lower_mesh = block(lower.0, [0.0, -0.4], [1.0, 0.4], lower.1, identity);
+    let upper_mesh = block(upper.0, [0.0, 0.0], [1.0, 0.3], upper.1, identity);
+    let bottom = lower_mesh.node_set("bottom").unwrap().to_vec();
+    let top_left = upper_mesh
+        .node_set("top")
+        .unwrap()
+        .iter()
+        .copied()
+        .find(|&n| upper_mesh.nodes()[n][0] == 0.0)
+        .unwrap();
+    let mut lower_body =
+        Body::new(lower_mesh, material()).with_prescribed_displacement(bottom[0], 0, 0.0);
+    for &n in &bottom {
+        lower_body = lower_body.with_prescribed_displacement(n, 1, 0.0);
+    }
+    let upper_body = Body::new(upper_mesh, material())
+        .with_prescribed_displacement(top_left, 0, 0.0)
+        .with_load(Load::pressure("top", pressure));
+    let mut builder = DynamicContactProblem::builder();
+    let lower = builder.add_body(lower_body);
+    let upper = builder.add_body(upper_body);
+    let mut sim = builder
+        .surface_contact(
+            Surface::node_set(upper, "bottom"),
+            Surface::node_set(lower, "top"),
+            Friction::frictionless(),
+            method,
+        )
+        .with_time_step(1e-3)
+        .build()
+        .unwrap();
+    sim.solve_static().unwrap();
+    sim
+}
+
+/// A node of a block of Q9 elements, placed on a curved (bulged) edge of
+/// a Q9 master, is on the master curve: its geometric gap is zero to
+/// round-off, and so is the gap of a point of the curve between nodes.
+#[test]
+fn node_to_segment_projects_exactly_onto_a_curved_quadratic_master() {
+    // The master's top bulges: y = 0.1 sin(pi x) (its nodes on that
+    // curve, its edges the quadratics through them).
+    let lower = block(
+        ElementKind::Quadrilateral9,
+        [0.0, -0.4],
+        [1.0, 0.4],
+        [3, 1],
+        |p| {
+            [
+                p[0],
+                p[1] + 0.25 * p[1] * (std::f64::consts::PI * p[0]).sin(),
+            ]
+        },
+    );
+    let top: Vec<[f64; 2]> = lower
+        .node_set("top")
+        .unwrap()
+        .iter()
+        .map(|&n| lower.nodes()[n])
+        .collect();
+    // A slave block whose bottom nodes are points of the master's curved
+    // edges: the corners and middles of one curved edge, and points in
+    // between on its quadratic interpolation.
+    // The middle element's top edge: x = 1/3, 1/2 (its middle), 2/3.
+    let edge = [top[2], top[3], top[4]];
+    let on_curve = |xi: f64| {
+        let n = [
+            (1.0 - xi) * (1.0 - 2.0 * xi),
+            4.0 * xi * (1.0 - xi),
+            xi * (2.0 * xi - 1.0),
+        ];
+        [
+            n[0] * edge[0][0] + n[1] * edge[1][0] + n[2] * edge[2][0],
+            n[0] * edge[0][1] + n[1] * edge[1][1] + n[2] * edge[2][1],
+        ]
+    };
+    let xs = [0.1, 0.35, 0.8];
+    let bottom: Vec<[f64; 2]> = xs.iter().map(|&xi| on_curve(xi)).collect();
+    // A Q9 slave element above those three points.
+    let mid = |p: [f64; 2], q: [f64; 2]| [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+    let (top_right, top_left) = ([bottom[2][0], 0.3], [bottom[0][0], 0.3]);
+    let top_middle = mid(top_left, top_right);
+    let nodes = vec![
+        bottom[0],
+        bottom[2],
+        top_right,
+        top_left,
+        bottom[1],
+        mid(bottom[2], top_right),
+        top_middle,
+        mid(top_left, bottom[0]),
+        mid(bottom[1], top_middle),
+    ];
+    let element = Element::new(ElementKind::Quadrilateral9, &[0, 1, 2, 3, 4, 5, 6, 7, 8]).unwrap();
+    let upper = Mesh::from_elements(nodes, vec![element]).unwrap();
+    let mut builder = DynamicContactProblem::builder();
+    let lower_id = builder.add_body(Body::new(lower, material()));
+    let upper_id = builder.add_body(Body::new(upper, material()));
+    let sim = builder
+        .surface_contact(
+            Surface::nodes(upper_id, [0, 4, 1]),
+            Surface::node_set(lower_id, "top"),
+            Friction::frictionless(),
+            SurfaceMethod::NodeToSegment,
+        )
+        .with_time_step(1e-3)
+        .build()
+        .unwrap();
+    let contact = sim.contact();
+    // One pair per slave node, the middle node included.
+    assert_eq!(contact.len(), 3);
+    let u = vec![0.0; 2 * (sim.body(0).unwrap().mesh().node_count() + 9)];
+    for (j, &xi) in xs.iter().enumerate() {
+        let gap = contact.geometric_gap(j, &u).unwrap();
+        assert!(gap.abs() < 1e-15, "pair {j}: gap {gap:e}");
+        let (point, _, master) = contact.master_point(j).unwrap();
+        assert_eq!(point.segment_nodes, 3);
+        // The master chain runs right to left along the top: its
+        // parameter on that edge is 1 - xi, and the edge is its segment at
+        // chain positions 2, 3, 4.
+        assert_eq!(point.segment, 2);
+        assert!(
+            (point.xi - (1.0 - xi)).abs() < 1e-12,
+            "pair {j}: xi {} vs {}",
+            point.xi,
+            1.0 - xi
+        );
+        let shares: Vec<(usize, f64)> = contact.master_shares(j).unwrap().collect();
+        assert_eq!(shares.len(), 3);
+        let nodes: Vec<usize> = shares.iter().map(|s| s.0).collect();
+        assert_eq!(&master[2..5], &nodes[..]);
+        let t = 1.0 - xi;
+        let expected = [
+            (1.0 - t) * (1.0 - 2.0 * t),
+            4.0 * t * (1.0 - t),
+            t * (2.0 * t - 1.0),
+        ];
+        for (share, e) in shares.iter().zip(expected) {
+            assert!((share.1 - e).abs() < 1e-11, "{shares:?} vs {expected:?}");
+        }
+        assert!(contact.gap0()[j].abs() < 1e-15);
+    }
+}
+
+/// A Q9 block pressed on a Q9 block (non-matching meshes) with
+/// node-to-segment rows: every slave node (middles included) is a pair,
+/// the contact forces carry the load exactly, and the block is in
+/// equilibrium.
+#[test]
+fn a_quadratic_block_pressed_on_a_quadratic_block_carries_the_load() {
+    let pressure = 1.0e5;
+    for (upper, lower) in [
+        (ElementKind::Quadrilateral9, ElementKind::Quadrilateral9),
+        (ElementKind::Triangle6, ElementKind::Quadrilateral8),
+        (ElementKind::Triangle3, ElementKind::Quadrilateral9),
+        (ElementKind::Quadrilateral9, ElementKind::Quadrilateral4),
+    ] {
+        let sim = pressed_blocks(
+            (upper, [5, 2]),
+            (lower, [3, 2]),
+            SurfaceMethod::NodeToSegment,
+            pressure,
+        );
+        let slave_nodes = 5 * upper.order() + 1;
+        assert_eq!(sim.contact().len(), slave_nodes, "{upper:?} on {lower:?}");
+        let forces = &sim.last_step().contact.normal_force;
+        let total: f64 = forces.iter().sum();
+        let load = pressure * 1.0 * 0.1;
+        assert!(
+            (total - load).abs() < 1e-9 * load,
+            "{upper:?} on {lower:?}: {total} vs {load}"
+        );
+        assert!((0..slave_nodes).all(|j| sim.contact().is_active(j)));
+        let field = field_error(&sim, pressure);
+        eprintln!("node-to-segment, {upper:?} on {lower:?}: stress field off by {field:.2e}");
+    }
+}
