@@ -323,3 +323,86 @@ fn a_quadratic_block_pressed_on_a_quadratic_block_carries_the_load() {
         eprintln!("node-to-segment, {upper:?} on {lower:?}: stress field off by {field:.2e}");
     }
 }
+
+/// Dynamics through surface contact on quadratic meshes: a disk of
+/// second-order triangles (T6, Gmsh) falls onto a block of Q9 elements,
+/// both curved-edged surfaces (the disk's lower rim, corners and middles,
+/// the slave; the block's top the master), bounces, and closes its energy
+/// balance to 1e-9 of the work of gravity. Both methods.
+#[test]
+fn a_t6_disk_dropped_on_a_q9_block_through_surface_contact_closes_its_energy_balance() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/gmsh/disk_t6.msh");
+    for method in [SurfaceMethod::NodeToSegment, SurfaceMethod::Mortar] {
+        // Radius 0.05 centred at y = 0.06: lowest point 0.1 mm above the
+        // block's top.
+        let mut disk = Mesh::from_gmsh(path)
+            .unwrap()
+            .translated([0.0, -0.0099])
+            .unwrap();
+        assert_eq!(disk.order(), 2);
+        // The rim's corners below the centre: an open chain (its middle
+        // nodes are added by the surface).
+        let middles: Vec<usize> = disk
+            .boundary_edges()
+            .iter()
+            .filter_map(|&[a, b]| disk.edge_middle(a, b))
+            .collect();
+        let lower_rim: Vec<usize> = disk
+            .node_set("rim")
+            .unwrap()
+            .iter()
+            .copied()
+            .filter(|n| !middles.contains(n) && disk.nodes()[*n][1] < 0.035)
+            .collect();
+        disk.add_node_set("lower_rim", lower_rim).unwrap();
+        let floor = block(
+            ElementKind::Quadrilateral9,
+            [-0.1, -0.02],
+            [0.2, 0.02],
+            [6, 1],
+            |p| p,
+        );
+        let rubber = Isotropic {
+            youngs_modulus: 1e6,
+            poissons_ratio: 0.3,
+            density: 1000.0,
+        };
+        let material = Material::plane_strain(rubber, 0.01).unwrap();
+        let mut floor_body = Body::new(floor.clone(), material);
+        for &n in floor.node_set("bottom").unwrap() {
+            floor_body = floor_body
+                .with_prescribed_displacement(n, 0, 0.0)
+                .with_prescribed_displacement(n, 1, 0.0);
+        }
+        let mut builder = DynamicContactProblem::builder();
+        let floor_id = builder.add_body(floor_body);
+        let disk_id = builder.add_body(Body::new(disk, material).with_gravity([0.0, -9.81]));
+        let mut simulation = builder
+            .surface_contact(
+                Surface::node_set(disk_id, "lower_rim"),
+                Surface::node_set(floor_id, "top"),
+                Friction::coulomb(0.3).unwrap(),
+                method,
+            )
+            .with_time_step(2e-4)
+            .build()
+            .unwrap();
+        let mut worst: f64 = 0.0;
+        let mut touched = false;
+        simulation
+            .run_until(0.03, |s| {
+                let force: f64 = s.last_step().contact.normal_force.iter().sum();
+                touched |= force > 0.0;
+                let e = s.energies();
+                worst = worst
+                    .max(e.residual().abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
+            })
+            .unwrap();
+        assert!(touched, "{method:?}: the disk never reached the block");
+        eprintln!("T6 disk on a Q9 block, {method:?}: energy balance within {worst:.2e}");
+        assert!(
+            worst < 1e-9,
+            "{method:?}: energy balance error {worst:e} of the work of gravity"
+        );
+    }
+}

@@ -61,36 +61,55 @@ fn plates_of_every_kind_rest_on_a_floor_in_equilibrium() {
     }
 }
 
+/// Surface contact between two Q9 plates of Gmsh (curved three-node
+/// segments, middle nodes as slave nodes), both methods: the upper plate's
+/// weight is carried by the contact forces.
 #[test]
-fn surface_contact_on_a_quadratic_mesh_is_refused_with_the_alternatives() {
+fn surface_contact_between_quadratic_meshes_carries_the_weight() {
+    let (rho, g, thickness) = (1000.0, 9.81, 0.01);
     let path = format!(
         "{}/tests/data/gmsh/plate_q9.msh",
         env!("CARGO_MANIFEST_DIR")
     );
-    let lower = Mesh::from_gmsh(&path).unwrap();
-    let upper = lower.translated([0.0, 1.0]).unwrap();
-    let rubber = Isotropic {
-        youngs_modulus: 1e6,
-        poissons_ratio: 0.3,
-        density: 1000.0,
-    };
-    let material = Material::plane_strain(rubber, 0.01).unwrap();
-    let mut builder = DynamicContactProblem::builder();
-    let lower = builder.add_body(Body::new(lower, material));
-    let upper = builder.add_body(Body::new(upper, material));
-    let error = builder
-        .surface_contact(
-            Surface::node_set(upper, "bottom"),
-            Surface::node_set(lower, "top"),
-            Friction::coulomb(0.3).unwrap(),
-            SurfaceMethod::Mortar,
-        )
-        .with_time_step(1e-3)
-        .build()
-        .err()
-        .unwrap()
-        .to_string();
-    for part in ["quadratic meshes", "rigid obstacle", "node-to-node"] {
-        assert!(error.contains(part), "{part} not in: {error}");
+    for method in [SurfaceMethod::NodeToSegment, SurfaceMethod::Mortar] {
+        let lower = Mesh::from_gmsh(&path).unwrap();
+        // The plate is [0, 2] x [0, 1]: the upper one rests on the lower.
+        let upper = lower.translated([0.0, 1.0]).unwrap();
+        let corner = upper.closest_node([0.0, 2.0]);
+        let rubber = Isotropic {
+            youngs_modulus: 1e6,
+            poissons_ratio: 0.3,
+            density: rho,
+        };
+        let material = Material::plane_strain(rubber, thickness).unwrap();
+        let mut lower_body = Body::new(lower.clone(), material);
+        for &n in lower.node_set("bottom").unwrap() {
+            lower_body = lower_body
+                .with_prescribed_displacement(n, 0, 0.0)
+                .with_prescribed_displacement(n, 1, 0.0);
+        }
+        let upper_body = Body::new(upper, material)
+            .with_gravity([0.0, -g])
+            .with_prescribed_displacement(corner, 0, 0.0);
+        let mut builder = DynamicContactProblem::builder();
+        let lower = builder.add_body(lower_body);
+        let upper = builder.add_body(upper_body);
+        let mut simulation = builder
+            .surface_contact(
+                Surface::node_set(upper, "bottom"),
+                Surface::node_set(lower, "top"),
+                Friction::frictionless(),
+                method,
+            )
+            .with_time_step(1e-3)
+            .build()
+            .unwrap();
+        simulation.solve_static().unwrap();
+        let total: f64 = simulation.last_step().contact.normal_force.iter().sum();
+        let weight = rho * 2.0 * thickness * g;
+        assert!(
+            (total - weight).abs() < 1e-9 * weight,
+            "{method:?}: {total} vs {weight}"
+        );
     }
 }
