@@ -406,3 +406,62 @@ fn a_t6_disk_dropped_on_a_q9_block_through_surface_contact_closes_its_energy_bal
         );
     }
 }
+
+/// Rigid obstacles and node-to-node pairs on every kind: a block of each
+/// kind pressed on a rigid floor, and on a block of its kind through the
+/// coincident nodes of their interface (middle nodes included), carries
+/// the load in a static solve.
+#[test]
+fn rigid_obstacles_and_node_to_node_pairs_work_on_every_kind() {
+    let pressure = 1.0e5;
+    let load = pressure * 1.0 * 0.1;
+    for kind in [
+        ElementKind::Triangle3,
+        ElementKind::Quadrilateral4,
+        ElementKind::Triangle6,
+        ElementKind::Quadrilateral8,
+        ElementKind::Quadrilateral9,
+    ] {
+        let upper = block(kind, [0.0, 0.0], [1.0, 0.3], [4, 2], |p| p);
+        let top_left = upper.closest_node([0.0, 0.3]);
+        let bottom = upper.node_set("bottom").unwrap().to_vec();
+        assert_eq!(bottom.len(), 4 * kind.order() + 1);
+        let pressed = Body::new(upper.clone(), material())
+            .with_prescribed_displacement(top_left, 0, 0.0)
+            .with_load(Load::pressure("top", pressure));
+        // On a rigid floor.
+        let mut sim = DynamicContactProblem::builder()
+            .body(pressed.clone())
+            .rigid_obstacle(Obstacle::floor(0.0).unwrap(), 0, bottom, 0.0)
+            .with_time_step(1e-3)
+            .build()
+            .unwrap();
+        sim.solve_static().unwrap();
+        let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+        assert!((total - load).abs() < 1e-9 * load, "{kind:?} on a floor: {total}");
+        // The uniform stress, exactly: the floor's nodal forces are the
+        // consistent ones.
+        let field = field_error(&sim, pressure);
+        assert!(field < 1e-8, "{kind:?} on a floor: stress off by {field:e}");
+        // On a block of its kind, node to node.
+        let lower = block(kind, [0.0, -0.3], [1.0, 0.3], [4, 2], |p| p);
+        let mut lower_body = Body::new(lower.clone(), material());
+        for &n in lower.node_set("bottom").unwrap() {
+            lower_body = lower_body
+                .with_prescribed_displacement(n, 0, 0.0)
+                .with_prescribed_displacement(n, 1, 0.0);
+        }
+        let mut builder = DynamicContactProblem::builder();
+        let upper_id = builder.add_body(pressed);
+        let lower_id = builder.add_body(lower_body);
+        let mut sim = builder
+            .coincident_nodes(upper_id, lower_id, [0.0, 1.0], 0.0)
+            .with_time_step(1e-3)
+            .build()
+            .unwrap();
+        assert_eq!(sim.contact().len(), 4 * kind.order() + 1, "{kind:?}");
+        sim.solve_static().unwrap();
+        let total: f64 = sim.last_step().contact.normal_force.iter().sum();
+        assert!((total - load).abs() < 1e-9 * load, "{kind:?} node to node: {total}");
+    }
+}
