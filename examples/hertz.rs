@@ -1,7 +1,7 @@
 //! # Hertz: a plane-strain cylinder pressed on a rigid flat and on an elastic block, static
 //!
 //! ```text
-//! cargo run --release --example hertz [-- --out DIR] [--fine] [--mortar] [--friction MU]
+//! cargo run --release --example hertz [-- --out DIR] [--fine] [--mortar] [--friction MU] [--quadratic]
 //! ```
 //!
 //! ## The model
@@ -74,12 +74,12 @@ use std::error::Error;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use common::hertz::{self, Foundation, HertzResult, A};
+use common::hertz::{self, Elements, Foundation, HertzResult, A};
 use common::plot::{line_chart, LineChart, LineStyle, Series};
 use contact2d::prelude::*;
 
 const USAGE: &str =
-    "usage: [--out DIR] [--fine] [--mortar] [--friction MU]   (results go to DIR/hertz/, default out/)";
+    "usage: [--out DIR] [--fine] [--mortar] [--friction MU] [--quadratic]   (results go to DIR/hertz/, default out/)";
 
 fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
@@ -102,6 +102,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let mut fine = false;
     let mut mortar = false;
     let mut friction = 0.0;
+    let mut quadratic = false;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -113,6 +114,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             }
             "--fine" => fine = true,
             "--mortar" => mortar = true,
+            "--quadratic" => quadratic = true,
             "--friction" => {
                 friction = args
                     .next()
@@ -124,6 +126,9 @@ fn run() -> Result<(), Box<dyn Error>> {
             }
             other => return Err(format!("unknown argument {other}; {USAGE}").into()),
         }
+    }
+    if quadratic {
+        return quadratic_comparison(&root.join("hertz"), friction);
     }
     println!(
         "Hertz contact of a plane-strain cylinder (R = 1 m, E = 1 Pa, nu = 0.3, a = 0.05 R), \
@@ -319,5 +324,49 @@ fn write_pressure(
         writeln!(csv, "{x:.10e},{p:.10e},{hertz:.10e}")?;
     }
     std::fs::write(path, csv)?;
+    Ok(())
+}
+
+/// `--quadratic`: the cylinder on the block with mortar contact, both
+/// bodies of Q9 elements (curved edges, the arc's middle nodes on the arc)
+/// against Q4 on the same element edges, with the far field graded by 1.1
+/// (the Q4 model) and by 1.5; `quadratic.csv`.
+fn quadratic_comparison(directory: &std::path::Path, friction: f64) -> Result<(), Box<dyn Error>> {
+    std::fs::create_dir_all(directory)?;
+    println!(
+        "Hertz, cylinder on an elastic block, mortar, friction {friction}: Q4 against Q9 \
+         (a = {A:.4e} m, p0 = {:.4e} Pa)",
+        BLOCK_MORTAR.p0()
+    );
+    println!("elements          n   DOFs  error a   error p0");
+    let mut csv = String::from("elements,growth,n,dofs,error_a,error_p0\n");
+    for (name, elements, growth) in [
+        ("Q4", Elements::Q4, 1.1),
+        ("Q4", Elements::Q4Graded { growth: 1.5 }, 1.5),
+        ("Q9", Elements::Q9 { growth: 1.1 }, 1.1),
+        ("Q9", Elements::Q9 { growth: 1.5 }, 1.5),
+    ] {
+        for n in 2..=8 {
+            let r = match hertz::solve_of(n, BLOCK_MORTAR, friction, elements) {
+                Ok(r) => r,
+                Err(error) => {
+                    println!("{name} (growth {growth}) {n:4}  the static solve failed: {error}");
+                    continue;
+                }
+            };
+            println!(
+                "{name} (growth {growth}) {n:4} {:6}  {:7.3} % {:7.3} %",
+                r.dofs,
+                100.0 * r.error_a,
+                100.0 * r.error_p0
+            );
+            writeln!(
+                csv,
+                "{name},{growth},{n},{},{:.6e},{:.6e}",
+                r.dofs, r.error_a, r.error_p0
+            )?;
+        }
+    }
+    std::fs::write(directory.join("quadratic.csv"), csv)?;
     Ok(())
 }

@@ -33,6 +33,30 @@ pub const NU: f64 = 0.3;
 pub const A: f64 = 0.05 * R;
 /// Growth ratio of the element sizes beyond the uniform zone.
 const GROWTH: f64 = 1.1;
+/// The growth ratio of the Q9 meshes: quadratic elements carry the far
+/// field's smooth decay on elements growing faster for the same accuracy
+/// (measured in `docs/validation.md`, "Hertz on quadratic meshes").
+pub const QUADRATIC_GROWTH: f64 = 1.3;
+
+/// The elements of both bodies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Elements {
+    /// Bilinear quadrilaterals, sizes growing by 1.1 beyond the uniform
+    /// zone (the model of the module docs).
+    Q4,
+    /// Bilinear quadrilaterals, sizes growing by the given ratio.
+    Q4Graded {
+        /// Growth ratio of the element sizes beyond the uniform zone.
+        growth: f64,
+    },
+    /// Nine-node quadratic quadrilaterals on the element edges of the Q4
+    /// mesh of the same `n` in the uniform zone, sizes growing by the
+    /// given ratio beyond it ([`QUADRATIC_GROWTH`] in the example).
+    Q9 {
+        /// Growth ratio of the element sizes beyond the uniform zone.
+        growth: f64,
+    },
+}
 
 /// What the cylinder is pressed on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -111,13 +135,18 @@ pub struct HertzResult {
 /// whole elements), then growing by `GROWTH` per element, the growing part
 /// scaled to end exactly at `length`.
 pub fn graded(h: f64, uniform: f64, length: f64) -> Vec<f64> {
+    graded_by(h, uniform, length, GROWTH)
+}
+
+/// [`graded`] with the sizes growing by `growth` per element.
+pub fn graded_by(h: f64, uniform: f64, length: f64, growth: f64) -> Vec<f64> {
     let m = (uniform / h).ceil() as usize;
     let mut xs: Vec<f64> = (0..=m).map(|i| i as f64 * h).collect();
     let start = m as f64 * h;
     let mut steps = Vec::new();
     let (mut step, mut sum) = (h, 0.0);
     while sum < length - start {
-        step *= GROWTH;
+        step *= growth;
         steps.push(step);
         sum += step;
     }
@@ -134,10 +163,15 @@ pub fn graded(h: f64, uniform: f64, length: f64) -> Vec<f64> {
 /// The cylinder's half model with `h = A / n` (see the module docs), and
 /// its bottom nodes within `2 A` of the axis (the contact candidates).
 pub fn cylinder_mesh(n: usize) -> (Mesh, Vec<usize>) {
+    cylinder_mesh_by(n, GROWTH)
+}
+
+/// [`cylinder_mesh`] with sizes growing by `growth`.
+pub fn cylinder_mesh_by(n: usize, growth: f64) -> (Mesh, Vec<usize>) {
     let h = A / n as f64;
     let w = 0.8 * R;
-    let xs = graded(h, 1.25 * A, w);
-    let etas = graded(h / R, 1.25 * A / R, 1.0);
+    let xs = graded_by(h, 1.25 * A, w, growth);
+    let etas = graded_by(h / R, 1.25 * A / R, 1.0, growth);
     let arc = |x: f64| R - (R * R - x * x).sqrt();
     let mesh = Mesh::structured(xs.len() - 1, etas.len() - 1, |i, j| {
         let b = arc(xs[i]);
@@ -156,9 +190,14 @@ pub fn cylinder_mesh(n: usize) -> (Mesh, Vec<usize>) {
 /// The block `0 <= x <= 0.8 R`, `-0.8 R <= y <= 0`, element size `h` near
 /// the origin.
 pub fn block_mesh(h: f64) -> Mesh {
+    block_mesh_by(h, GROWTH)
+}
+
+/// [`block_mesh`] with sizes growing by `growth`.
+pub fn block_mesh_by(h: f64, growth: f64) -> Mesh {
     let d = 0.8 * R;
-    let xs = graded(h, 1.25 * A, d);
-    let ys = graded(h, 1.25 * A, d);
+    let xs = graded_by(h, 1.25 * A, d, growth);
+    let ys = graded_by(h, 1.25 * A, d, growth);
     let ny = ys.len() - 1;
     Mesh::structured(xs.len() - 1, ny, |i, j| [xs[i], -ys[ny - j]]).unwrap()
 }
@@ -202,7 +241,24 @@ pub fn builder_with_friction(
     foundation: Foundation,
     friction: f64,
 ) -> (DynamicContactProblemBuilder, Mesh) {
-    let (mesh, candidates) = cylinder_mesh(n);
+    builder_of(n, foundation, friction, Elements::Q4)
+}
+
+/// The problem with the bodies meshed by `elements`: for [`Elements::Q9`]
+/// the same element edges (`h = A / n`) with a middle node on each, on the
+/// cylinder's arc exactly, and the surfaces the curved three-node edges.
+pub fn builder_of(
+    n: usize,
+    foundation: Foundation,
+    friction: f64,
+    elements: Elements,
+) -> (DynamicContactProblemBuilder, Mesh) {
+    let growth = match elements {
+        Elements::Q9 { growth } => return quadratic_builder(n, foundation, friction, growth),
+        Elements::Q4Graded { growth } => growth,
+        Elements::Q4 => GROWTH,
+    };
+    let (mesh, candidates) = cylinder_mesh_by(n, growth);
     let mut builder = DynamicContactProblem::builder();
     let cylinder = builder.add_body(cylinder_body(&mesh, foundation));
     match foundation {
@@ -215,7 +271,7 @@ pub fn builder_with_friction(
             )
         }
         Foundation::ElasticBlock { method, ratio } => {
-            let block_mesh = block_mesh(ratio * A / n as f64);
+            let block_mesh = block_mesh_by(ratio * A / n as f64, growth);
             let mut block = Body::new(block_mesh.clone(), material())
                 .with_fixed_nodes(block_mesh.edge_nodes(Edge::Bottom).unwrap());
             for k in block_mesh.edge_nodes(Edge::Left).unwrap() {
@@ -258,7 +314,17 @@ pub fn solve_with_friction(
     foundation: Foundation,
     friction: f64,
 ) -> Result<HertzResult, contact2d::Error> {
-    let (builder, _) = builder_with_friction(n, foundation, friction);
+    solve_of(n, foundation, friction, Elements::Q4)
+}
+
+/// [`solve_with_friction`] on meshes of `elements`.
+pub fn solve_of(
+    n: usize,
+    foundation: Foundation,
+    friction: f64,
+    elements: Elements,
+) -> Result<HertzResult, contact2d::Error> {
+    let (builder, _) = builder_of(n, foundation, friction, elements);
     let start = Instant::now();
     let mut simulation = builder.build()?;
     let build_seconds = start.elapsed().as_secs_f64();
@@ -279,6 +345,9 @@ pub fn solve_with_friction(
     let xs: Vec<f64> = (0..contact.len())
         .map(|j| contact.first_node_dofs(j).reference[0])
         .collect();
+    // The rigid flat's pairs are the candidates in the mesh's order; the
+    // surface pairs run counterclockwise along the cylinder's bottom,
+    // increasing x either way.
     let pn = &solution.contact.normal_force;
     let mut pressure = nodal_pressure(&xs, pn);
     for ((point, &force), weight) in pressure.iter_mut().zip(pn).zip(&weights) {
@@ -357,4 +426,149 @@ pub fn fit(pressure: &[(f64, f64)]) -> (f64, f64) {
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
     ((intercept / -slope).sqrt(), intercept.sqrt())
+}
+
+/// The lines `xs` with the midpoint of each interval inserted: the node
+/// lines of quadratic elements on the same element edges.
+fn with_midpoints(xs: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(2 * xs.len() - 1);
+    for w in xs.windows(2) {
+        out.push(w[0]);
+        out.push(0.5 * (w[0] + w[1]));
+    }
+    out.push(xs[xs.len() - 1]);
+    out
+}
+
+/// A mesh of Q9 elements on the `(2 nx + 1) x (2 ny + 1)` node lattice,
+/// node `(i, j)` at `position(i, j)`, with the node sets `bottom`,
+/// `right`, `top`, `left` (middle nodes included).
+pub fn q9_mesh(nx: usize, ny: usize, position: impl Fn(usize, usize) -> [f64; 2]) -> Mesh {
+    use contact2d::element::ElementKind;
+    use contact2d::mesh::Element;
+    let (mx, my) = (2 * nx, 2 * ny);
+    let node = |i: usize, j: usize| j * (mx + 1) + i;
+    let mut nodes = Vec::with_capacity((mx + 1) * (my + 1));
+    for j in 0..=my {
+        for i in 0..=mx {
+            nodes.push(position(i, j));
+        }
+    }
+    let mut elements = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            let (i0, j0) = (2 * i, 2 * j);
+            let local = [
+                node(i0, j0),
+                node(i0 + 2, j0),
+                node(i0 + 2, j0 + 2),
+                node(i0, j0 + 2),
+                node(i0 + 1, j0),
+                node(i0 + 2, j0 + 1),
+                node(i0 + 1, j0 + 2),
+                node(i0, j0 + 1),
+                node(i0 + 1, j0 + 1),
+            ];
+            elements.push(Element::new(ElementKind::Quadrilateral9, &local).unwrap());
+        }
+    }
+    let mut mesh = Mesh::from_elements(nodes, elements).unwrap();
+    let sets = [
+        ("bottom", (0..=mx).map(|i| node(i, 0)).collect::<Vec<_>>()),
+        ("right", (0..=my).map(|j| node(mx, j)).collect()),
+        ("top", (0..=mx).map(|i| node(i, my)).collect()),
+        ("left", (0..=my).map(|j| node(0, j)).collect()),
+    ];
+    for (name, set) in sets {
+        mesh.add_node_set(name, set).unwrap();
+    }
+    mesh
+}
+
+/// The cylinder's half model in Q9 elements (the element edges of
+/// [`cylinder_mesh`], the nodes of the arc on the arc), and its bottom
+/// nodes within `2 A` of the axis.
+pub fn quadratic_cylinder_mesh(n: usize, growth: f64) -> (Mesh, Vec<usize>) {
+    let h = A / n as f64;
+    let w = 0.8 * R;
+    let xs = with_midpoints(&graded_by(h, 1.25 * A, w, growth));
+    let etas = with_midpoints(&graded_by(h / R, 1.25 * A / R, 1.0, growth));
+    let arc = |x: f64| R - (R * R - x * x).sqrt();
+    let mesh = q9_mesh((xs.len() - 1) / 2, (etas.len() - 1) / 2, |i, j| {
+        let b = arc(xs[i]);
+        [xs[i], b + (R - b) * etas[j]]
+    });
+    // The bottom row is nodes 0, 1, ... (middles odd): the candidates end
+    // on a corner.
+    let mut candidates: Vec<usize> = mesh
+        .node_set("bottom")
+        .unwrap()
+        .iter()
+        .copied()
+        .filter(|&k| mesh.nodes()[k][0] < 2.0 * A)
+        .collect();
+    if candidates.last().is_some_and(|&k| k % 2 == 1) {
+        candidates.pop();
+    }
+    (mesh, candidates)
+}
+
+/// The block of [`block_mesh`] in Q9 elements.
+pub fn quadratic_block_mesh(h: f64, growth: f64) -> Mesh {
+    let d = 0.8 * R;
+    let xs = with_midpoints(&graded_by(h, 1.25 * A, d, growth));
+    let ys = with_midpoints(&graded_by(h, 1.25 * A, d, growth));
+    let my = ys.len() - 1;
+    q9_mesh((xs.len() - 1) / 2, my / 2, |i, j| [xs[i], -ys[my - j]])
+}
+
+/// [`builder_of`] for Q9 meshes.
+fn quadratic_builder(
+    n: usize,
+    foundation: Foundation,
+    friction: f64,
+    growth: f64,
+) -> (DynamicContactProblemBuilder, Mesh) {
+    let (mesh, candidates) = quadratic_cylinder_mesh(n, growth);
+    let w = 0.8 * R;
+    let mut cylinder_body = Body::new(mesh.clone(), material())
+        .with_load(Load::traction("top", [0.0, -0.5 * foundation.load() / w]));
+    for &k in mesh.node_set("left").unwrap() {
+        cylinder_body = cylinder_body.with_prescribed_displacement(k, 0, 0.0);
+    }
+    let mut builder = DynamicContactProblem::builder();
+    let cylinder = builder.add_body(cylinder_body);
+    match foundation {
+        Foundation::RigidFlat => {
+            builder = builder.rigid_obstacle(
+                Obstacle::floor(0.0).unwrap(),
+                cylinder,
+                candidates,
+                friction,
+            )
+        }
+        Foundation::ElasticBlock { method, ratio } => {
+            let block_mesh = quadratic_block_mesh(ratio * A / n as f64, growth);
+            let mut block = Body::new(block_mesh.clone(), material())
+                .with_fixed_nodes(block_mesh.node_set("bottom").unwrap().to_vec());
+            for &k in block_mesh.node_set("left").unwrap() {
+                if block_mesh.nodes()[k][1] > -0.8 * R {
+                    block = block.with_prescribed_displacement(k, 0, 0.0);
+                }
+            }
+            let block = builder.add_body(block);
+            builder = builder.surface_contact(
+                Surface::nodes(cylinder, candidates),
+                Surface::node_set(block, "top"),
+                friction,
+                method,
+            );
+            if method == SurfaceMethod::Mortar {
+                // As for Q4 (see `builder_of`): the end node's weighted gap
+                // on the symmetry line is a sliver below zero.
+                builder = builder.allow_initial_penetration();
+            }
+        }
+    }
+    (builder.with_time_step(1.0), mesh)
 }

@@ -394,8 +394,8 @@ fn a_t6_disk_dropped_on_a_q9_block_through_surface_contact_closes_its_energy_bal
                 let force: f64 = s.last_step().contact.normal_force.iter().sum();
                 touched |= force > 0.0;
                 let e = s.energies();
-                worst = worst
-                    .max(e.residual().abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
+                worst =
+                    worst.max(e.residual().abs() / e.external_work.abs().max(f64::MIN_POSITIVE));
             })
             .unwrap();
         assert!(touched, "{method:?}: the disk never reached the block");
@@ -438,7 +438,10 @@ fn rigid_obstacles_and_node_to_node_pairs_work_on_every_kind() {
             .unwrap();
         sim.solve_static().unwrap();
         let total: f64 = sim.last_step().contact.normal_force.iter().sum();
-        assert!((total - load).abs() < 1e-9 * load, "{kind:?} on a floor: {total}");
+        assert!(
+            (total - load).abs() < 1e-9 * load,
+            "{kind:?} on a floor: {total}"
+        );
         // The uniform stress, exactly: the floor's nodal forces are the
         // consistent ones.
         let field = field_error(&sim, pressure);
@@ -462,6 +465,75 @@ fn rigid_obstacles_and_node_to_node_pairs_work_on_every_kind() {
         assert_eq!(sim.contact().len(), 4 * kind.order() + 1, "{kind:?}");
         sim.solve_static().unwrap();
         let total: f64 = sim.last_step().contact.normal_force.iter().sum();
-        assert!((total - load).abs() < 1e-9 * load, "{kind:?} node to node: {total}");
+        assert!(
+            (total - load).abs() < 1e-9 * load,
+            "{kind:?} node to node: {total}"
+        );
     }
+}
+
+use crate::hertz::model as hertz_model;
+
+const MORTAR_BLOCK: hertz_model::Foundation = hertz_model::Foundation::ElasticBlock {
+    method: SurfaceMethod::Mortar,
+    ratio: 1.3,
+};
+
+/// The table of `docs/validation.md` ("Hertz on quadratic meshes"): `cargo
+/// test --release --test dynamics hertz_quadratic_table -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn hertz_quadratic_table() {
+    use hertz_model::{solve_of, Elements};
+    for (elements, sizes) in [
+        (Elements::Q4, &[3usize, 4, 5, 6][..]),
+        (Elements::Q4Graded { growth: 1.5 }, &[3, 4, 5, 6][..]),
+        (Elements::Q9 { growth: 1.1 }, &[2, 3, 4][..]),
+        (Elements::Q9 { growth: 1.5 }, &[2, 3, 4][..]),
+    ] {
+        for &n in sizes {
+            match solve_of(n, MORTAR_BLOCK, 0.0, elements) {
+                Ok(r) => println!(
+                    "hertz mortar {elements:?} n={n}: {} DOFs, a {:.3} %, p0 {:.3} %, balance {:.2e}",
+                    r.dofs,
+                    100.0 * r.error_a,
+                    100.0 * r.error_p0,
+                    r.force_balance - 1.0
+                ),
+                Err(e) => println!("hertz mortar {elements:?} n={n}: {e}"),
+            }
+        }
+    }
+}
+
+/// Hertz on quadratic meshes: the cylinder of Q9 elements (curved edges,
+/// the arc's middle nodes on the arc) on a Q9 block, mortar contact, static
+/// solve: within 1 % of Hertz's a and p0 at 4 elements on the half-width
+/// (measured 0.012 % and 0.364 %, 2624 DOFs with the far field graded by
+/// 1.5). The Q4 model on the same grading reaches 1 % at n = 5 with 936
+/// DOFs (`docs/validation.md`, "Hertz on quadratic meshes": the contact
+/// edge's square-root pressure, not the element order, limits the
+/// accuracy, so Q9 does not need fewer DOFs here).
+#[test]
+fn hertz_on_q9_meshes_within_one_percent() {
+    use hertz_model::{solve_of, Elements};
+    let q9 = solve_of(4, MORTAR_BLOCK, 0.0, Elements::Q9 { growth: 1.5 }).unwrap();
+    assert!(
+        (q9.force_balance - 1.0).abs() < 1e-9,
+        "{}",
+        q9.force_balance
+    );
+    assert!(q9.error_a < 0.01 && q9.error_p0 < 0.01, "{q9:?}");
+    let q4 = solve_of(5, MORTAR_BLOCK, 0.0, Elements::Q4Graded { growth: 1.5 }).unwrap();
+    assert!(q4.error_a < 0.01 && q4.error_p0 < 0.01, "{q4:?}");
+    println!(
+        "hertz mortar Q9 n=4: {} DOFs, a {:.3} %, p0 {:.3} %; Q4 n=5: {} DOFs, a {:.3} %, p0 {:.3} %",
+        q9.dofs,
+        100.0 * q9.error_a,
+        100.0 * q9.error_p0,
+        q4.dofs,
+        100.0 * q4.error_a,
+        100.0 * q4.error_p0
+    );
 }

@@ -8,7 +8,7 @@
 
 #[allow(dead_code)]
 #[path = "../../examples/common/hertz.rs"]
-mod model;
+pub(crate) mod model;
 
 use contact2d::prelude::*;
 use model::Foundation;
