@@ -525,6 +525,14 @@ fn hertz_on_q9_meshes_within_one_percent() {
         q9.force_balance
     );
     assert!(q9.error_a < 0.01 && q9.error_p0 < 0.01, "{q9:?}");
+    // A master node whose projection onto a curved slave segment stalled
+    // at round-off above Newton's tolerance left a middle node without a
+    // row inside the contact zone, and the static solve with it (at n = 8).
+    let q9_fine = solve_of(8, MORTAR_BLOCK, 0.0, Elements::Q9 { growth: 1.5 }).unwrap();
+    assert!(
+        q9_fine.error_a < 0.01 && q9_fine.error_p0 < 0.01,
+        "{q9_fine:?}"
+    );
     let q4 = solve_of(5, MORTAR_BLOCK, 0.0, Elements::Q4Graded { growth: 1.5 }).unwrap();
     assert!(q4.error_a < 0.01 && q4.error_p0 < 0.01, "{q4:?}");
     println!(

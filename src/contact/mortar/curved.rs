@@ -47,6 +47,13 @@ const GAUSS_3: [(f64, f64); 3] = [
 /// round-off and still count as inside it.
 const INSIDE: f64 = 64.0 * f64::EPSILON;
 
+/// The largest last Newton step (relative to the parameter) of a
+/// converged projection onto a slave curve: Newton's convergence is
+/// quadratic, so a root whose step stalls above `4 eps` is at the round-off
+/// of the residual, far below this; a projection that has not converged
+/// after 50 steps has a step far above it.
+const ROUND_OFF_STEP: f64 = 1e-10;
+
 /// Pivots below this fraction of the largest entry make the small systems
 /// of the dual basis singular (the overlap is then left out).
 const PIVOT_TOLERANCE: f64 = 1e-13;
@@ -97,6 +104,7 @@ impl SlaveCurve {
         let [a, b] = self.segment.ends();
         let chord = sub(b, a);
         let mut xi = dot(sub(p, a), chord) / dot(chord, chord);
+        let mut step = f64::INFINITY;
         for _ in 0..50 {
             let x = self.segment.point(xi);
             let nu = self.normal_field(xi);
@@ -106,13 +114,16 @@ impl SlaveCurve {
             if slope == 0.0 || !slope.is_finite() {
                 return None;
             }
-            let step = (f / slope).clamp(-1.0, 1.0);
+            step = (f / slope).clamp(-1.0, 1.0);
             xi -= step;
             if step.abs() <= 4.0 * f64::EPSILON * xi.abs().max(1.0) {
-                return xi.is_finite().then_some(xi);
+                break;
             }
         }
-        None
+        // Newton's steps settle at the round-off of `f` (a few eps of the
+        // segment's parameter), which may stay above the tolerance: such a
+        // root is converged; a step still large is not.
+        (step.abs() <= ROUND_OFF_STEP * xi.abs().max(1.0) && xi.is_finite()).then_some(xi)
     }
 }
 
