@@ -24,7 +24,11 @@
 //! slave node and `-(1 - xi) n`, `-xi n` on the two nodes of the master
 //! segment, with the segment's outward normal `n` (see the `segment`
 //! module's docs and `docs/theory.md`, "Node-to-segment rows", for the
-//! search radius, the chain ends and the corners). With
+//! search radius, the chain ends and the corners). On a quadratic mesh
+//! (T6, Q8, Q9) the segments are the curved three-node element edges, the
+//! chains include their middle nodes (each a slave node with its pair), and
+//! a row holds `-N_k(xi) n` on the three nodes of the curved master
+//! segment. With
 //! [`SurfaceMethod::Mortar`] row `j` holds `+n_j` on slave node `j` and
 //! `-b_jl n_j` on the master nodes under its support, from the mortar
 //! integrals (`docs/theory.md`, section 8), and `gap0` is the weighted gap.

@@ -32,6 +32,11 @@
 //!   for the products of two linear functions in `D` and (when the chains
 //!   are straight and parallel, where the projection is affine) in `M`.
 //!
+//! * When either chain has curved three-node segments (quadratic meshes),
+//!   the same construction is written for segments of two or three nodes
+//!   and integrated over the overlaps of the curved segments with the
+//!   3-point rule (`curved.rs`); straight chains keep the kernel above.
+//!
 //! [`MortarRows::compute`] allocates nothing once [`MortarRows::new`] has
 //! reserved its storage for the bound documented there.
 
@@ -128,7 +133,8 @@ impl MortarRows {
     /// merge of the two chains' partitions, at most `ns + nm - 1` for `ns`
     /// slave and `nm` master segments. Twice that is reserved for the
     /// overlaps (concave corners cover some slave segments twice), four
-    /// contributions per overlap, and as many master entries. `compute`
+    /// contributions per overlap (nine between curved segments), and as
+    /// many master entries. `compute`
     /// grows a vector, and then allocates, only beyond this bound.
     pub(crate) fn new(
         slave_nodes: usize,
@@ -149,7 +155,7 @@ impl MortarRows {
             active: Vec::with_capacity(slave_nodes),
             slave_coefficient: Vec::with_capacity(slave_nodes),
             master_range: Vec::with_capacity(slave_nodes),
-            master_entries: Vec::with_capacity(4 * overlaps),
+            master_entries: Vec::with_capacity(if straight { 4 } else { 9 } * overlaps),
             overlaps: Vec::with_capacity(overlaps),
             // Four contributions per overlap, nine between curved segments.
             triplets: Vec::with_capacity(if straight { 4 } else { 9 } * overlaps),

@@ -622,7 +622,15 @@ mod tests {
         let b = Segment::of_chain(&chain, SegmentKind::Curved, 0).bounding_box();
         for k in 0..=20 {
             let q = Segment::of_chain(&chain, SegmentKind::Curved, 0).point(k as f64 / 20.0);
-            assert!(q[0] >= b[0] && q[0] <= b[2] && q[1] >= b[1] && q[1] <= b[3]);
+            // To the round-off of the power form at the ends.
+            let slack = 4.0 * f64::EPSILON;
+            assert!(
+                q[0] >= b[0] - slack
+                    && q[0] <= b[2] + slack
+                    && q[1] >= b[1] - slack
+                    && q[1] <= b[3] + slack,
+                "{q:?} outside {b:?}"
+            );
         }
         // A bulging segment's box reaches beyond its nodes' box.
         let bulge = Segment::Curved([[1.0, 0.0], [0.0, 0.5], [-1.0, 0.0]]);
