@@ -1,7 +1,7 @@
 //! # A half cylinder meshed in Gmsh, dropped on a rigid floor under gravity
 //!
 //! ```text
-//! cargo run --release --example gmsh_drop [-- --out DIR]
+//! cargo run --release --example gmsh_drop [-- --out DIR] [--mesh FILE]
 //! ```
 //!
 //! ## The model
@@ -15,6 +15,23 @@
 //! arc are frictional (mu = 0.3) node-to-floor pairs. A small pressure on
 //! the flat top (100 Pa, ramped in over 20 ms) adds to the weight.
 //! Trapezoidal rule, dt = 0.2 ms, 0.3 s.
+//!
+//! ## Another mesh: `--mesh FILE`
+//!
+//! Any Gmsh mesh (MSH 2.2, 4.0 or 4.1; linear or quadratic triangles and
+//! quadrilaterals, mixed or not) of the same half disk: radius 1, flat
+//! side up on y = 0, physical curves "contact" and "top".
+//! `examples/data/half_disk_triangles.msh` is one, made from
+//! `half_disk_triangles.geo` with Gmsh's default settings (linear
+//! triangles):
+//!
+//! ```text
+//! cargo run --release --example gmsh_drop -- --mesh examples/data/half_disk_triangles.msh
+//! ```
+//!
+//! Results then go to `out/gmsh_drop/<file stem>/`, beside those of the
+//! default mesh; the weight and the pressure's resultant the floor must
+//! carry are then those of the mesh (its area, the width of its "top").
 //!
 //! ## What to expect
 //!
@@ -30,13 +47,14 @@
 //!
 //! ## What it writes
 //!
-//! `out/gmsh_drop/`: `force.csv` (time, total contact force, weight plus
+//! `out/gmsh_drop/` (`out/gmsh_drop/<file stem>/` with `--mesh`): `force.csv` (time, total contact force, weight plus
 //! pressure) and the figure `force` (SVG and PNG).
 
 mod common;
 
 use std::error::Error;
 use std::io::Write;
+use std::path::PathBuf;
 
 use common::model::Options;
 use common::plot::{line_chart, LineChart, LineStyle, Series};
@@ -51,21 +69,66 @@ fn main() -> std::process::ExitCode {
     common::model::exit_code(run())
 }
 
+/// `--mesh FILE` taken out of the command line; the rest is the examples'
+/// common options.
+fn mesh_option() -> Result<(Option<PathBuf>, Options), String> {
+    let mut rest = Vec::new();
+    let mut mesh = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        if arg == "--mesh" {
+            let file = args
+                .next()
+                .ok_or("--mesh needs a Gmsh file (a half disk of radius 1, flat side up, with physical curves \"contact\" and \"top\")")?;
+            mesh = Some(PathBuf::from(file));
+        } else {
+            rest.push(arg);
+        }
+    }
+    Ok((mesh, Options::from_arg_list(rest)?))
+}
+
 fn run() -> Result<(), Box<dyn Error>> {
-    let options = Options::from_args()?.without_refinement("gmsh_drop")?;
-    let root = options.root.join("gmsh_drop");
+    let (mesh_file, options) = mesh_option()?;
+    let options = options.without_refinement("gmsh_drop")?;
+    let mut root = options.root.join("gmsh_drop");
     println!(
         "gmsh_drop: a Gmsh-meshed rubber half cylinder (R = 5 cm) dropped 0.1 mm onto a rigid floor under gravity"
     );
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/half_disk.msh");
+    let default_path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/half_disk.msh");
+    let path = match &mesh_file {
+        Some(file) => {
+            root = root.join(file.file_stem().ok_or("--mesh: the path names no file")?);
+            file.clone()
+        }
+        None => PathBuf::from(default_path),
+    };
     // The arc's lowest point is at y = -1 before scaling.
-    let mesh = Mesh::from_gmsh(path)?
+    let mesh = Mesh::from_gmsh(&path)?
         .scaled(RADIUS)?
         .translated([0.0, RADIUS + LIFT])?;
     let arc = mesh
         .node_set("contact")
         .ok_or("the mesh has no \"contact\" set")?
         .to_vec();
+    let top_width = {
+        let top = mesh.node_set("top").ok_or("the mesh has no \"top\" set")?;
+        let xs = top.iter().map(|&n| mesh.nodes()[n][0]);
+        xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min)
+    };
+    if mesh_file.is_some() {
+        let mut kinds: Vec<&str> = mesh.elements().iter().map(|e| e.kind().name()).collect();
+        kinds.sort_unstable();
+        kinds.dedup();
+        println!(
+            "mesh {}: {} nodes, {} elements ({}), {} contact nodes",
+            path.display(),
+            mesh.node_count(),
+            mesh.element_count(),
+            kinds.join(", "),
+            arc.len()
+        );
+    }
     let rubber = Isotropic {
         youngs_modulus: 1e6,
         poissons_ratio: 0.3,
@@ -80,17 +143,31 @@ fn run() -> Result<(), Box<dyn Error>> {
         .rigid_obstacle(Obstacle::floor(0.0)?, 0, arc, Friction::coulomb(0.3)?)
         .with_time_step(2e-4);
     let mut simulation = options.apply(builder)?.build()?;
-    let weight = material.density()
-        * 0.5
-        * std::f64::consts::PI
-        * RADIUS
-        * RADIUS
-        * material.thickness()
-        * 9.81;
-    let carried = weight + PRESSURE * 2.0 * RADIUS * material.thickness();
+    // The half disk's weight and the pressure's resultant; for another
+    // mesh, those of the mesh (its polygonal area, its top's width).
+    let (mass, width) = match &mesh_file {
+        None => (
+            material.density()
+                * 0.5
+                * std::f64::consts::PI
+                * RADIUS
+                * RADIUS
+                * material.thickness(),
+            2.0 * RADIUS,
+        ),
+        Some(_) => (
+            simulation
+                .body_mass(0)
+                .ok_or("the simulation has no body 0")?,
+            top_width,
+        ),
+    };
+    let carried = mass * 9.81 + PRESSURE * width * material.thickness();
     let mut force = vec![];
     let mut worst: f64 = 0.0;
+    let mut progress = options.progress(T_END);
     simulation.run_until(T_END, |s| {
+        common::model::report(&mut progress, "gmsh_drop", s);
         let total: f64 = s.last_step().contact.normal_force.iter().sum();
         force.push((s.time(), total));
         // Relative to the loads' work: the body starts at rest, with no energy.
