@@ -191,6 +191,26 @@ impl Segment {
         }
     }
 
+    /// The integral of shape function `k` over the segment,
+    /// `int_0^1 N_k |x'(xi)| dxi`, by the 3-point Gauss rule (exact for a
+    /// straight-sided segment: `L / 6`, `2 L / 3`, `L / 6` for a curved
+    /// one's nodes, `L / 2` each for a straight one's).
+    pub(crate) fn shape_integral(&self, k: usize) -> f64 {
+        const GAUSS_3: [(f64, f64); 3] = [
+            (-0.774_596_669_241_483_4, 5.0 / 9.0),
+            (0.0, 8.0 / 9.0),
+            (0.774_596_669_241_483_4, 5.0 / 9.0),
+        ];
+        GAUSS_3
+            .iter()
+            .map(|&(g, w)| {
+                let xi = 0.5 * (1.0 + g);
+                let t = self.tangent(xi);
+                0.5 * w * t[0].hypot(t[1]) * self.shape_functions(xi)[k]
+            })
+            .sum()
+    }
+
     /// The point at `xi`.
     pub(crate) fn point(&self, xi: f64) -> [f64; 2] {
         let [c0, c1, c2] = self.power_form();

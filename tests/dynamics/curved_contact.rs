@@ -319,6 +319,18 @@ fn a_quadratic_block_pressed_on_a_quadratic_block_carries_the_load() {
             "{upper:?} on {lower:?}: {total} vs {load}"
         );
         assert!((0..slave_nodes).all(|j| sim.contact().is_active(j)));
+        // The pairs' contact lengths: the integrals of the slave nodes'
+        // shape functions (on a quadratic edge L/6, 2L/3, L/6), summing to
+        // the interface's length (stretched by the lateral strain).
+        let lengths: Vec<f64> = (0..slave_nodes)
+            .map(|j| sim.contact().contact_length(j))
+            .collect();
+        let total_length: f64 = lengths.iter().sum();
+        assert!((total_length - 1.0).abs() < 1e-2, "{lengths:?}");
+        if upper.order() == 2 {
+            let ratio = lengths[1] / lengths[0];
+            assert!((ratio - 4.0).abs() < 1e-6, "{upper:?}: {lengths:?}");
+        }
         let field = field_error(&sim, pressure);
         eprintln!("node-to-segment, {upper:?} on {lower:?}: stress field off by {field:.2e}");
     }

@@ -4,6 +4,7 @@
 //! its slave (first) body. See `docs/theory.md`, "Contact pressure and
 //! shear".
 
+use super::super::segment::{Segment, SegmentKind};
 use super::super::Counterpart;
 use super::ContactSet;
 
@@ -32,7 +33,9 @@ impl ContactSet {
     ///
     /// - node-to-segment: the slave node's tributary length along its
     ///   chain, half the length of each chain segment it ends (a chain's end
-    ///   node has one);
+    ///   node has one); on a curved (quadratic) chain the integral of the
+    ///   node's shape function over its segments (`L / 6` per end of a
+    ///   straight-sided edge, `2 L / 3` for its middle node);
     /// - mortar: the pair's weight ([`mortar_weight`](Self::mortar_weight));
     ///   zero for an inactive pair;
     /// - rigid obstacle, node-to-node and coincident-node pairs: the
@@ -52,6 +55,26 @@ impl ContactSet {
             return mortar.weight(i);
         }
         let (slave, _) = s.positions();
+        if s.pairing.slave_kind == SegmentKind::Curved {
+            // The integral of the node's shape function over its curved
+            // segments: a corner's ends two segments (L / 6 each on a
+            // straight-sided edge), a middle node's is its own (2 L / 3).
+            let kind = SegmentKind::Curved;
+            let segments = kind.segment_count(slave.len());
+            let part =
+                |k: usize, local: usize| Segment::of_chain(slave, kind, k).shape_integral(local);
+            return if i % 2 == 1 {
+                part(i / 2, 1)
+            } else {
+                let before = if i > 0 { part(i / 2 - 1, 2) } else { 0.0 };
+                let after = if i / 2 < segments {
+                    part(i / 2, 0)
+                } else {
+                    0.0
+                };
+                before + after
+            };
+        }
         let half = |a: [f64; 2], b: [f64; 2]| 0.5 * (b[0] - a[0]).hypot(b[1] - a[1]);
         let mut length = 0.0;
         if i > 0 {
