@@ -37,6 +37,8 @@ pub(crate) struct SurfaceGeometry {
     /// The first pair (slave node 0); the slave nodes are consecutive pairs.
     pub(crate) first_pair: usize,
     slave_x: Vec<[f64; 2]>,
+    /// The slave chain's reference positions.
+    slave_reference: Vec<[f64; 2]>,
     master_x: Vec<[f64; 2]>,
     grid: SegmentGrid,
     candidates: Vec<usize>,
@@ -86,6 +88,7 @@ impl SurfaceGeometry {
         SurfaceGeometry {
             mortar,
             slave_x: vec![[0.0; 2]; ns],
+            slave_reference: slave_dofs.iter().map(|d| d.reference).collect(),
             master_x: vec![[0.0; 2]; nm],
             grid: SegmentGrid::new(pairing.master_kind.segment_count(nm), radius),
             candidates: Vec::with_capacity(nm),
@@ -108,6 +111,11 @@ impl SurfaceGeometry {
     /// [`update`](Self::update)).
     pub(crate) fn positions(&self) -> (&[[f64; 2]], &[[f64; 2]]) {
         (&self.slave_x, &self.master_x)
+    }
+
+    /// The slave chain's nodes in the reference configuration.
+    pub(crate) fn slave_reference(&self) -> &[[f64; 2]] {
+        &self.slave_reference
     }
 
     /// The geometric gap of slave node `i` against the master chain on

@@ -8,6 +8,7 @@ use contact2d::assembly::element_stress_at_centroid;
 use contact2d::element::ElementKind;
 use contact2d::mesh::Element;
 use contact2d::prelude::*;
+use contact2d::problem::GEOMETRY_TOLERANCE;
 
 /// A rectangle `[x0, x0 + width] x [y0, y0 + height]` of `nx x ny` cells
 /// of `kind` (a triangle kind: two per cell), each node `(s, t)` of the
@@ -311,11 +312,14 @@ fn a_quadratic_block_pressed_on_a_quadratic_block_carries_the_load() {
         );
         let slave_nodes = 5 * upper.order() + 1;
         assert_eq!(sim.contact().len(), slave_nodes, "{upper:?} on {lower:?}");
-        let forces = &sim.last_step().contact.normal_force;
-        let total: f64 = forces.iter().sum();
+        // The contact's resultant on the slave body (its normals are those
+        // of the solved state's rows, converged to the geometry's
+        // tolerance) carries the load.
+        let resultant = sim.contact_resultant(0).unwrap();
+        let total = resultant.force[1].abs();
         let load = pressure * 1.0 * 0.1;
         assert!(
-            (total - load).abs() < 1e-9 * load,
+            (total - load).abs() < GEOMETRY_TOLERANCE * load,
             "{upper:?} on {lower:?}: {total} vs {load}"
         );
         assert!((0..slave_nodes).all(|j| sim.contact().is_active(j)));
@@ -532,7 +536,8 @@ fn hertz_on_q9_meshes_within_one_percent() {
     use hertz_model::{solve_of, Elements};
     let q9 = solve_of(4, MORTAR_BLOCK, 0.0, Elements::Q9 { growth: 1.5 }).unwrap();
     assert!(
-        (q9.force_balance - 1.0).abs() < 1e-9,
+        // Read on the solved state's rows: to the geometry's tolerance.
+        (q9.force_balance - 1.0).abs() < GEOMETRY_TOLERANCE,
         "{}",
         q9.force_balance
     );

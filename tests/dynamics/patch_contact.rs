@@ -145,21 +145,21 @@ fn mortar_passes_the_contact_patch_test() {
     assert!(interface < 1e-8, "interface stress off by {interface:e}");
     assert!(field < 1e-8, "stress field off by {field:e}");
     // The weights are the slave nodes' tributary lengths (full overlap)
-    // on the deformed interface: they sum to its current length. (The
-    // simulation's contact set keeps the rows the solve used, those of the
-    // reference configuration, whose weights sum to 1: the solved state's
-    // are those of a set updated on it.)
-    let reference: f64 = (0..8)
+    // on the deformed interface: the static solve converged the contact
+    // geometry, so the simulation's contact set holds the rows of the
+    // solved state, whose weights sum to the interface's current length.
+    let w: f64 = (0..8)
         .map(|j| sim.contact().mortar_weight(j).unwrap())
         .sum();
-    assert!((reference - 1.0).abs() < 1e-12, "{reference}");
-    let mut solved = sim.contact().clone();
-    solved.update(sim.displacement());
-    let w: f64 = (0..8).map(|j| solved.mortar_weight(j).unwrap()).sum();
-    let (slave, _) = solved.surface_positions(0);
+    let (slave, _) = sim.contact().surface_positions(0);
     let length = slave[slave.len() - 1][0] - slave[0][0];
     assert!(length > 1.001, "the interface did stretch: {length}");
     assert!((w - length).abs() < 1e-12 * length, "{w} vs {length}");
+    // The pressure is per unit reference area: exactly the applied one,
+    // whatever the stretch.
+    for (j, &p) in sim.last_step().contact_pressure.iter().enumerate() {
+        assert!((p - PRESSURE).abs() < 1e-10 * PRESSURE, "pair {j}: {p}");
+    }
 }
 
 #[test]

@@ -105,10 +105,12 @@ fn surface_contact_between_quadratic_meshes_carries_the_weight() {
             .build()
             .unwrap();
         simulation.solve_static().unwrap();
-        let total: f64 = simulation.last_step().contact.normal_force.iter().sum();
+        // The contact's resultant on the upper body (the normals of the
+        // solved state's rows, converged to the geometry's tolerance).
+        let total = simulation.contact_resultant(0).unwrap().force[1].abs();
         let weight = rho * 2.0 * thickness * g;
         assert!(
-            (total - weight).abs() < 1e-9 * weight,
+            (total - weight).abs() < contact2d::problem::GEOMETRY_TOLERANCE * weight,
             "{method:?}: {total} vs {weight}"
         );
     }

@@ -88,14 +88,17 @@ fn hertz_pressure_at_the_centre_is_p0() {
     ] {
         let (builder, _) = hertz::builder(10, foundation);
         let mut sim = builder.build().unwrap();
-        let weights_before: Vec<Option<f64>> = (0..sim.contact().len())
-            .map(|j| sim.contact().mortar_weight(j))
-            .collect();
         let solution = sim.solve_static().unwrap();
         let contact = sim.contact();
-        // The weights are those the solve's rows had: unchanged.
-        for (j, w) in weights_before.iter().enumerate() {
-            assert_eq!(*w, contact.mortar_weight(j), "pair {j}");
+        // The contact geometry converged: the set holds the rows of the
+        // solved state, whose weights are those of the solved state.
+        let mut solved = contact.clone();
+        solved.update(sim.displacement());
+        for j in 0..contact.len() {
+            match (contact.mortar_weight(j), solved.mortar_weight(j)) {
+                (Some(w), Some(v)) => assert!((w - v).abs() <= 1e-12 * v.abs(), "pair {j}"),
+                (w, v) => assert_eq!(w, v, "pair {j}"),
+            }
         }
         let centre = (0..contact.len())
             .find(|&j| contact.first_node_dofs(j).reference[0] == 0.0)

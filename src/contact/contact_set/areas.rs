@@ -1,7 +1,8 @@
 //! The area each pair's force acts on, so that a nodal force becomes a
-//! pressure: the pair's length of contact surface (its slave node's
-//! tributary length, or a mortar pair's weight) times the thickness of
-//! its slave (first) body. See `docs/theory.md`, "Contact pressure and
+//! pressure: the pair's length of contact surface in the reference
+//! configuration (its slave node's tributary length, or a mortar pair's
+//! weight brought back to it) times the thickness of its slave (first)
+//! body. See `docs/theory.md`, "Contact pressure and
 //! shear".
 
 use super::super::segment::{Segment, SegmentKind};
@@ -28,16 +29,22 @@ impl ContactSet {
     }
 
     /// The length of contact surface that pair `pair`'s force stands for,
-    /// in the configuration of the current rows (those of the last
-    /// [`update`](Self::update)):
+    /// measured in the reference configuration, so that the force over it
+    /// is a pressure per unit reference area: the measure of the linear
+    /// (small-strain) theory's stresses, in which a uniform pressure reads
+    /// exactly whatever the interface's stretch (the contact patch test):
     ///
     /// - node-to-segment: the slave node's tributary length along its
-    ///   chain, half the length of each chain segment it ends (a chain's end
-    ///   node has one); on a curved (quadratic) chain the integral of the
-    ///   node's shape function over its segments (`L / 6` per end of a
-    ///   straight-sided edge, `2 L / 3` for its middle node);
-    /// - mortar: the pair's weight ([`mortar_weight`](Self::mortar_weight));
-    ///   zero for an inactive pair;
+    ///   chain in the reference configuration, half the length of each
+    ///   chain segment it ends (a chain's end node has one); on a curved
+    ///   (quadratic) chain the integral of the node's shape function over
+    ///   its segments (`L / 6` per end of a straight-sided edge, `2 L / 3`
+    ///   for its middle node);
+    /// - mortar: the pair's weight ([`mortar_weight`](Self::mortar_weight):
+    ///   the part of that length, in the configuration of the current rows,
+    ///   that faces the master) times the ratio of the node's reference
+    ///   tributary length to its current one, the stretch of the slave
+    ///   chain there; zero for an inactive pair;
     /// - rigid obstacle, node-to-node and coincident-node pairs: the
     ///   tributary length of the (first) node along the boundary edges of
     ///   its body whose nodes all belong to the same contact request
@@ -51,39 +58,19 @@ impl ContactSet {
         };
         let s = &self.surfaces[surface];
         let i = pair - s.first_pair;
-        if let Some(mortar) = &s.mortar {
-            return mortar.weight(i);
-        }
-        let (slave, _) = s.positions();
-        if s.pairing.slave_kind == SegmentKind::Curved {
-            // The integral of the node's shape function over its curved
-            // segments: a corner's ends two segments (L / 6 each on a
-            // straight-sided edge), a middle node's is its own (2 L / 3).
-            let kind = SegmentKind::Curved;
-            let segments = kind.segment_count(slave.len());
-            let part =
-                |k: usize, local: usize| Segment::of_chain(slave, kind, k).shape_integral(local);
-            return if i % 2 == 1 {
-                part(i / 2, 1)
-            } else {
-                let before = if i > 0 { part(i / 2 - 1, 2) } else { 0.0 };
-                let after = if i / 2 < segments {
-                    part(i / 2, 0)
+        let kind = s.pairing.slave_kind;
+        let reference = tributary_length(s.slave_reference(), kind, i);
+        match &s.mortar {
+            Some(mortar) => {
+                let current = tributary_length(s.positions().0, kind, i);
+                if current > 0.0 {
+                    mortar.weight(i) * (reference / current)
                 } else {
                     0.0
-                };
-                before + after
-            };
+                }
+            }
+            None => reference,
         }
-        let half = |a: [f64; 2], b: [f64; 2]| 0.5 * (b[0] - a[0]).hypot(b[1] - a[1]);
-        let mut length = 0.0;
-        if i > 0 {
-            length += half(slave[i - 1], slave[i]);
-        }
-        if i + 1 < slave.len() {
-            length += half(slave[i], slave[i + 1]);
-        }
-        length
     }
 
     /// The thickness of pair `pair`'s slave (first) body (1 until the
@@ -112,4 +99,36 @@ impl ContactSet {
             pressure[j] = if area > 0.0 { force[j] / area } else { 0.0 };
         }
     }
+}
+
+/// The tributary length of node `i` of a chain at positions `chain`: half
+/// of each straight segment it ends, or on a curved chain the integral of
+/// its shape function over its segments.
+fn tributary_length(chain: &[[f64; 2]], kind: SegmentKind, i: usize) -> f64 {
+    if kind == SegmentKind::Curved {
+        // A corner ends two segments (L / 6 each on a straight-sided edge),
+        // a middle node's is its own (2 L / 3).
+        let segments = kind.segment_count(chain.len());
+        let part = |k: usize, local: usize| Segment::of_chain(chain, kind, k).shape_integral(local);
+        return if i % 2 == 1 {
+            part(i / 2, 1)
+        } else {
+            let before = if i > 0 { part(i / 2 - 1, 2) } else { 0.0 };
+            let after = if i / 2 < segments {
+                part(i / 2, 0)
+            } else {
+                0.0
+            };
+            before + after
+        };
+    }
+    let half = |a: [f64; 2], b: [f64; 2]| 0.5 * (b[0] - a[0]).hypot(b[1] - a[1]);
+    let mut length = 0.0;
+    if i > 0 {
+        length += half(chain[i - 1], chain[i]);
+    }
+    if i + 1 < chain.len() {
+        length += half(chain[i], chain[i + 1]);
+    }
+    length
 }
