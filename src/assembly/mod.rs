@@ -19,6 +19,7 @@
 //! | loads | [`add_body_force`], [`add_edge_traction`], [`add_edge_traction_field`] |
 //! | numbering | [`DofMap`]: several bodies, prescribed displacements, free numbering |
 //! | global matrices | [`SystemMatrices`]: `K` and `M` on one shared `faer` sparsity pattern |
+//! | deformation | [`DeformationCheck`]: `det(I + grad u)` at the stiffness rule's points, [`InvertedElement`] |
 //!
 //! # The element
 //!
@@ -78,6 +79,7 @@
 //! ```
 
 mod blocks;
+mod deformation;
 mod dof_map;
 mod element;
 mod error;
@@ -86,6 +88,8 @@ mod load;
 mod redistributed;
 mod system;
 
+pub(crate) use deformation::inverted_others;
+pub use deformation::{DeformationCheck, InvertedElement};
 pub use dof_map::DofMap;
 pub use element::{
     element_consistent_mass, element_lumped_mass, element_stiffness, element_stress, von_mises,

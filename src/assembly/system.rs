@@ -3,6 +3,7 @@
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 
 use super::blocks::PairedBlocks;
+use super::deformation::DeformationCheck;
 use super::kinds::{kind_stiffness_and_mass, lumped_diagonal, ElementProperties, MAX_DOFS};
 use super::redistributed::redistribute_scalar_mass;
 use super::{AssemblyError, DofMap};
@@ -118,9 +119,12 @@ pub struct SystemMatrices {
     prescribed_energy: f64,
     /// `K` by 2 x 2 node blocks when the pattern allows (every node free).
     stiffness_blocks: Option<PairedBlocks>,
+    /// The elements' gradients at their stiffness rule's points, for the
+    /// check that a displacement inverts none.
+    deformation: DeformationCheck,
 }
 
-fn check_bodies(bodies: &[BodyRef<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
+pub(super) fn check_bodies(bodies: &[BodyRef<'_>], dofs: &DofMap) -> Result<(), AssemblyError> {
     if bodies.len() != dofs.body_count() {
         return Err(AssemblyError::SizeMismatch {
             what: "list of bodies",
@@ -332,9 +336,11 @@ impl SystemMatrices {
             prescribed_load: vec![0.0; n],
             prescribed_energy: 0.0,
             stiffness_blocks: None,
+            deformation: DeformationCheck::default(),
         };
         this.stiffness_blocks = PairedBlocks::detect(&this.symbolic);
         this.fill(bodies)?;
+        this.deformation = DeformationCheck::new(bodies, dofs)?;
         Ok(this)
     }
 
@@ -354,7 +360,9 @@ impl SystemMatrices {
                 return Err(AssemblyError::PatternMismatch { body });
             }
         }
-        self.fill(bodies)
+        self.fill(bodies)?;
+        self.deformation.refill(bodies);
+        Ok(())
     }
 
     /// One pass over all elements adding `K_e` and `M_e` into the value arrays.
@@ -484,6 +492,12 @@ impl SystemMatrices {
     /// Number of free DOFs `N`, the order of the matrices.
     pub fn free_dof_count(&self) -> usize {
         self.dofs.free_dof_count()
+    }
+
+    /// The check that a displacement turns no element inside out, for
+    /// these meshes (built with the matrices).
+    pub fn deformation(&self) -> &DeformationCheck {
+        &self.deformation
     }
 
     /// The DOF map the matrices were assembled for.

@@ -1,6 +1,8 @@
 //! The integrator's two errors: [`IntegratorError`] when it cannot be set
 //! up, [`StepError`] when a step fails.
 
+use crate::assembly::{inverted_others, InvertedElement};
+use crate::element::ElementKind;
 use crate::lcp::{Lcp, LcpError};
 use crate::linalg::FactorizationError;
 
@@ -276,6 +278,39 @@ pub enum StepError {
         /// The value.
         value: f64,
     },
+    /// The displacement at the end of the step turns an element inside
+    /// out: `det(I + grad u) <= 0` at a quadrature point of its stiffness
+    /// rule. Small-strain theory cannot describe such a state (nor any
+    /// state near it: `docs/theory.md`, "Limits of the small-strain
+    /// theory"), so the step was not taken. The usual causes: loads in the
+    /// wrong units (pascals for megapascals, newtons for kilonewtons), a
+    /// time step far too large for the loads, or a support missing, so
+    /// that a load drives a body without limit.
+    #[error(
+        "step {step} (from t = {time:.6e}) failed: the displacement turns element {element} ({kind}, centroid ({:.4e}, {:.4e})) of body {body} inside out: det(I + grad u) = {determinant:.4e} at its quadrature point {point}{}; the small-strain theory means nothing there. Likely causes: loads in the wrong units (Pa for MPa, N for kN), a time step too large for the loads, or a missing support",
+        centroid[0], centroid[1], inverted_others(*inverted_elements)
+    )]
+    InvertedElement {
+        /// The number of the step that failed (1 for the first step).
+        step: usize,
+        /// The time at the start of the failed step.
+        time: f64,
+        /// The body.
+        body: usize,
+        /// The element of the body with the smallest determinant.
+        element: usize,
+        /// Its kind.
+        kind: ElementKind,
+        /// The quadrature point (of [`ElementKind::quadrature`]) where the
+        /// determinant is smallest.
+        point: usize,
+        /// `det(I + grad u)` there (not positive, or NaN).
+        determinant: f64,
+        /// The element's centroid in the reference configuration.
+        centroid: [f64; 2],
+        /// How many elements the step would invert, this one included.
+        inverted_elements: usize,
+    },
 }
 
 /// Where a non-finite value of a state was found: the free degree of
@@ -331,7 +366,8 @@ impl StepError {
             | StepError::NonFiniteLoad { step, .. }
             | StepError::NonFiniteMotion { step, .. }
             | StepError::LoadLength { step, .. }
-            | StepError::ForeignContactSet { step, .. } => *step,
+            | StepError::ForeignContactSet { step, .. }
+            | StepError::InvertedElement { step, .. } => *step,
         }
     }
 
@@ -346,7 +382,8 @@ impl StepError {
             | StepError::NonFiniteLoad { time, .. }
             | StepError::NonFiniteMotion { time, .. }
             | StepError::LoadLength { time, .. }
-            | StepError::ForeignContactSet { time, .. } => *time,
+            | StepError::ForeignContactSet { time, .. }
+            | StepError::InvertedElement { time, .. } => *time,
         }
     }
 
@@ -383,6 +420,7 @@ pub(super) enum Failure {
         problem: String,
         expected: usize,
     },
+    InvertedElement(InvertedElement),
 }
 
 impl Failure {
@@ -420,6 +458,17 @@ impl Failure {
                 solver,
                 problem,
                 expected,
+            },
+            Failure::InvertedElement(inverted) => StepError::InvertedElement {
+                step,
+                time,
+                body: inverted.body,
+                element: inverted.element,
+                kind: inverted.kind,
+                point: inverted.point,
+                determinant: inverted.determinant,
+                centroid: inverted.centroid,
+                inverted_elements: inverted.inverted_elements,
             },
         }
     }

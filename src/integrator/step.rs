@@ -127,6 +127,14 @@ pub struct Integrator {
     /// on success, so that a failed step leaves the last good report as
     /// it leaves the state.
     scratch: StepOutcome,
+    /// The end-of-step displacement over all degrees of freedom, for the
+    /// check that it inverts no element: the prescribed values in place,
+    /// and those of driven degrees of freedom as last set
+    /// ([`Integrator::set_driven_displacement`]).
+    deformed: Vec<f64>,
+    /// Whether some degree of freedom is driven: the elastic energy of a
+    /// step (with driven degrees of freedom at zero) then bounds nothing.
+    driven: bool,
 }
 
 impl Integrator {
@@ -245,6 +253,8 @@ impl Integrator {
         // Massless contact nodes (the redistributed mass) take no impulse.
         let massless = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
         let impact = ImpactLaws::new(nc, &operators.pairs.w, params.impact_correction(), massless)?;
+        let mut deformed = vec![0.0; matrices.dofs().dof_count()];
+        matrices.dofs().scatter(&vec![0.0; n], &mut deformed);
         Ok(Integrator {
             identity: next_identity(),
             contact_identity: contact.identity(),
@@ -258,6 +268,8 @@ impl Integrator {
             scratch: StepOutcome::with_pairs(nc),
             operators,
             matrices,
+            deformed,
+            driven: false,
         })
     }
 
@@ -403,6 +415,23 @@ impl Integrator {
         // 0.5 U^T K U over all DOFs = 0.5 u K_ff u + u K_fp u_p + 0.5 u_p K_pp u_p,
         // and the prescribed load is -K_fp u_p.
         0.5 * dot(u, ku) - dot(u, self.matrices.prescribed_load()) + self.prescribed_energy
+    }
+
+    /// The displacement at the end of the next step of a degree of freedom
+    /// that the caller drives (`global_dof` in the numbering of the
+    /// matrices' [`DofMap`](crate::assembly::DofMap), prescribed there, its
+    /// value changing in time, like the DOFs of a
+    /// [`Motion`](crate::problem::Motion)): the check that a step inverts
+    /// no element reads it (otherwise a prescribed DOF counts with its
+    /// value in the `DofMap`). Once any is set, every step checks every
+    /// element: the energy screen (`DeformationCheck::energy_limit`)
+    /// no longer applies.
+    ///
+    /// # Panics
+    /// If `global_dof` is not a degree of freedom of the matrices.
+    pub fn set_driven_displacement(&mut self, global_dof: usize, value: f64) {
+        self.deformed[global_dof] = value;
+        self.driven = true;
     }
 
     /// The factorization used for `M*` and `M` (`Sparse` or `Envelope`;
@@ -609,7 +638,27 @@ impl Integrator {
                 });
             }
         }
-        Ok(())
+        self.check_deformation(outcome.elastic_energy)
+    }
+
+    /// Refuse an end-of-step displacement that turns an element inside
+    /// out. Free when the step's elastic energy proves that none can be
+    /// ([`DeformationCheck::energy_limit`](crate::assembly::DeformationCheck::energy_limit)),
+    /// else one pass over the elements.
+    fn check_deformation(&mut self, elastic_energy: f64) -> Result<(), Failure> {
+        let check = self.matrices.deformation();
+        if !self.driven && elastic_energy < check.energy_limit() {
+            return Ok(());
+        }
+        let (u3, _) = self.state.next_displacement();
+        let dofs = self.matrices.dofs();
+        for (free, &value) in u3.iter().enumerate() {
+            self.deformed[dofs.global_of_free(free)] = value;
+        }
+        match check.first_inversion(&self.deformed) {
+            Some(inverted) => Err(Failure::InvertedElement(inverted)),
+            None => Ok(()),
+        }
     }
 }
 

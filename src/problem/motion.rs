@@ -287,6 +287,15 @@ impl MotionDriver {
         Ok(())
     }
 
+    /// Give `integrator` the moving DOFs' displacements at the end of the
+    /// step [`prepare`](Self::prepare)d, for its check that the step
+    /// inverts no element.
+    pub(crate) fn drive(&self, integrator: &mut Integrator) {
+        for (d, &u) in self.driven.iter().zip(&self.u_next) {
+            integrator.set_driven_displacement(d.global, u);
+        }
+    }
+
     /// After a completed step: correct `outcome`'s energies to all DOFs and
     /// its external work to the loads alone, commit the moving DOFs, and
     /// return the work done on the body through them.

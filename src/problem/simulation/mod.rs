@@ -3,6 +3,7 @@
 //! requests it refuses (`error`).
 
 mod checkpoint;
+mod deformation;
 mod error;
 mod queries;
 pub(in crate::problem) mod statics;
@@ -272,6 +273,7 @@ impl Simulation {
                 }
                 .into());
             }
+            motion.drive(&mut self.integrator);
             motion
                 .u_prev
                 .copy_from_slice(self.integrator.displacement());

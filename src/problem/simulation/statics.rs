@@ -144,6 +144,7 @@ impl Simulation {
             self.solver.as_mut(),
             time,
         )?;
+        self.check_static_deformation(solver, time)?;
         let first = solution.displacement.is_empty();
         let work = self.load_work(solver, first);
         let friction = friction_work(solver, solution, first);

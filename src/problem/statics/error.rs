@@ -94,6 +94,37 @@ pub enum StaticError {
         /// The value.
         value: f64,
     },
+    /// The static solution turns an element inside out:
+    /// `det(I + grad u) <= 0` at a quadrature point of its stiffness rule.
+    /// Small-strain theory cannot describe such a state (`docs/theory.md`,
+    /// "Limits of the small-strain theory"); the usual causes are loads in
+    /// the wrong units (pascals for megapascals, newtons for kilonewtons)
+    /// or a support missing, so that a soft path carries the whole load.
+    /// The simulation is unchanged.
+    #[error(
+        "static solve at t = {time:e}: the solution turns element {element} ({kind}, centroid ({:.4e}, {:.4e})) of body {body} inside out: det(I + grad u) = {determinant:.4e} at its quadrature point {point}{}; the small-strain theory means nothing there. Likely causes: loads in the wrong units (Pa for MPa, N for kN) or a missing support",
+        centroid[0], centroid[1], crate::assembly::inverted_others(*inverted_elements)
+    )]
+    InvertedElement {
+        /// The (pseudo-)time of the loads.
+        time: f64,
+        /// The body.
+        body: usize,
+        /// The element of the body with the smallest determinant.
+        element: usize,
+        /// Its kind.
+        kind: crate::element::ElementKind,
+        /// The quadrature point (of
+        /// [`ElementKind::quadrature`](crate::element::ElementKind::quadrature))
+        /// where the determinant is smallest.
+        point: usize,
+        /// `det(I + grad u)` there (not positive, or NaN).
+        determinant: f64,
+        /// The element's centroid in the reference configuration.
+        centroid: [f64; 2],
+        /// How many elements the solution inverts, this one included.
+        inverted_elements: usize,
+    },
     /// A pseudo-time that is not finite or goes back.
     #[error("quasi-static step_to({time}): the time must be finite and not before the current time {current}")]
     InvalidTime {
@@ -120,7 +151,8 @@ impl StaticError {
         match self {
             StaticError::Unsupported { body, .. }
             | StaticError::NotInEquilibrium { body, .. }
-            | StaticError::NumericalImbalance { body, .. } => Some(BodyId::new(*body)),
+            | StaticError::NumericalImbalance { body, .. }
+            | StaticError::InvertedElement { body, .. } => Some(BodyId::new(*body)),
             _ => None,
         }
     }

@@ -305,6 +305,13 @@ impl StaticSolver {
         result
     }
 
+    /// After a successful [`solve`](Self::solve) whose increment the
+    /// caller refuses (it inverts an element): go on as if it had not
+    /// been tried, as after a failed one.
+    pub(crate) fn forget_increment(&mut self, contact: &ContactSet) {
+        self.lcp.restore(&self.g, contact.friction());
+    }
+
     /// The stages of [`solve`](Self::solve).
     fn increment_stages(
         &mut self,

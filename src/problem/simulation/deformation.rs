@@ -1,0 +1,40 @@
+//! The check that a static solution turns no element inside out
+//! (`docs/theory.md`, "Limits of the small-strain theory").
+
+use super::Simulation;
+use crate::problem::statics::{StaticError, StaticSolver};
+
+impl Simulation {
+    /// Refuse the increment `solver` has just solved (under the loads at
+    /// `time`) if its displacement turns an element inside out; the solver
+    /// then goes on as if it had not been tried. The degrees of freedom
+    /// the solve does not move (prescribed, or driven by a motion) are
+    /// where the simulation holds them.
+    pub(in crate::problem) fn check_static_deformation(
+        &self,
+        solver: &mut StaticSolver,
+        time: f64,
+    ) -> Result<(), StaticError> {
+        let mut deformed = self.displacement.clone();
+        for (free, &value) in solver.increment.state.iter().enumerate() {
+            deformed[self.dof_map.global_of_free(free)] = value;
+        }
+        let check = self.integrator.matrices().deformation();
+        match check.first_inversion(&deformed) {
+            None => Ok(()),
+            Some(inverted) => {
+                solver.forget_increment(&self.contact);
+                Err(StaticError::InvertedElement {
+                    time,
+                    body: inverted.body,
+                    element: inverted.element,
+                    kind: inverted.kind,
+                    point: inverted.point,
+                    determinant: inverted.determinant,
+                    centroid: inverted.centroid,
+                    inverted_elements: inverted.inverted_elements,
+                })
+            }
+        }
+    }
+}
