@@ -418,8 +418,8 @@ mod tests {
         // The energy of a uniform strain is the sum over the element's
         // points of t w det J eps D eps / 2. A pure shear of |eps| = 1/2
         // strains along D's weakest direction (2 G = E / (1 + nu)): on a
-        // one-point triangle its energy is the limit itself, on the other
-        // kinds (several points) more.
+        // triangle (three points of weight 1/6, det J constant) its energy
+        // is three times the limit, on the other kinds more than the limit.
         let material = material();
         let shear = 1.0 / 8.0_f64.sqrt();
         for kind in ElementKind::ALL {

@@ -13,6 +13,7 @@ mod free_flight;
 mod hertz;
 mod impact_laws;
 mod initial_adjustment;
+mod inversion;
 mod invalid;
 mod loads;
 mod motion;
