@@ -23,6 +23,9 @@ __all__ = [
     "FactorizationError",
     "StaticError",
     "StepError",
+    "InvertedElementError",
+    "InvertedElementStepError",
+    "InvertedElementStaticError",
     "OutputError",
 ]
 
@@ -90,6 +93,25 @@ class StaticError(Error, RuntimeError):
 class StepError(Error, RuntimeError):
     """A time step failed; the simulation is left exactly as before the
     step, so one can change a setting (or restore a checkpoint) and go on."""
+
+
+class InvertedElementError(Error, RuntimeError):
+    """A step or static solution would turn an element inside out
+    (det(I + grad u) <= 0 at a quadrature point): the message names the
+    body, the element and the likely cause (loads in the wrong units, such
+    as Pa for MPa; a time step too large; a missing support). Raised as
+    :class:`InvertedElementStepError` or :class:`InvertedElementStaticError`;
+    catch this class for both."""
+
+
+class InvertedElementStepError(InvertedElementError, StepError):
+    """A time step that would invert an element (also a :class:`StepError`);
+    the simulation is left exactly as before the step."""
+
+
+class InvertedElementStaticError(InvertedElementError, StaticError):
+    """A static solve whose solution would invert an element (also a
+    :class:`StaticError`); the simulation is unchanged."""
 
 
 class OutputError(Error, OSError):

@@ -6,6 +6,8 @@ use pyo3::types::PyType;
 /// The Python class that stands for a library error: one per module's
 /// error enum, so that `except contact2d.MeshError` reads like the Rust.
 fn class_of(error: &contact2d::Error) -> &'static str {
+    use contact2d::integrator::StepError;
+    use contact2d::problem::StaticError;
     use contact2d::Error as E;
     match error {
         E::Mesh(_) => "MeshError",
@@ -20,7 +22,13 @@ fn class_of(error: &contact2d::Error) -> &'static str {
         E::Problem(_) => "ProblemError",
         E::Simulation(_) => "SimulationError",
         E::Output(_) => "OutputError",
+        E::Static(error) if matches!(**error, StaticError::InvertedElement { .. }) => {
+            "InvertedElementStaticError"
+        }
         E::Static(_) => "StaticError",
+        E::Step(error) if matches!(**error, StepError::InvertedElement { .. }) => {
+            "InvertedElementStepError"
+        }
         E::Step(_) => "StepError",
         _ => "Error",
     }

@@ -229,3 +229,35 @@ def test_bad_problems_raise_errors_not_panics(steel):
             simulation.run_until(10 * simulation.time_step)
         except c2d.Error:
             pass
+
+
+def pressed_rubber_block(pressure):
+    """A 1 cm rubber block on a floor, its top pressed by ``pressure`` (Pa)."""
+    mesh = c2d.Mesh.rectangle((0.0, 0.0), (0.01, 0.01), 4, 4)
+    rubber = c2d.Material.plane_strain(
+        youngs_modulus=5e6, poissons_ratio=0.45, density=1100.0, thickness=0.01
+    )
+    problem = c2d.Problem(time_step=1e-5)
+    block = problem.add_body(c2d.Body(mesh, rubber, loads=[c2d.Load.pressure("top", pressure)]))
+    problem.rigid_obstacle(c2d.Obstacle.floor(0.0), block, mesh.edge_nodes("bottom"), friction=0.5)
+    return problem
+
+
+def test_inverted_element_errors():
+    # 1e9 Pa meant as 1e9 of something smaller: a linear strain of 200.
+    simulation = pressed_rubber_block(1e9).build()
+    error = expect(
+        c2d.InvertedElementStepError, c2d.StepError, simulation.step, "body 0 inside out"
+    )
+    assert isinstance(error, c2d.InvertedElementError) and isinstance(error, RuntimeError)
+    assert "wrong units" in str(error) and "step 1 " in str(error)
+    assert simulation.step_count == 0
+    error = expect(
+        c2d.InvertedElementStaticError, c2d.StaticError, simulation.solve_static, "wrong units"
+    )
+    assert isinstance(error, c2d.InvertedElementError)
+    assert not isinstance(error, c2d.StepError)
+    # The physical load (1e5 Pa) runs.
+    fine = pressed_rubber_block(1e5).build()
+    fine.run_until(1e-4)
+    fine.solve_static()

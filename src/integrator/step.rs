@@ -466,7 +466,8 @@ impl Integrator {
     /// # Errors
     /// [`StepError`]: the LCP could not be formed or solved, the solver
     /// returned something that is not a solution, the impulse system is
-    /// singular, or the new state is not finite; [`StepError::LoadLength`]
+    /// singular, the new state is not finite, or it turns an element
+    /// inside out ([`StepError::InvertedElement`]); [`StepError::LoadLength`]
     /// if a load vector's length is not the number of free degrees of
     /// freedom; [`StepError::ForeignContactSet`] if `contact` is not the
     /// set the integrator was built with (or a clone of it).

@@ -7,7 +7,7 @@
 
 use contact2d::integrator::StepError;
 use contact2d::prelude::*;
-use contact2d::problem::StaticError;
+use contact2d::problem::{DynamicContactProblemBuilder, StaticError};
 
 /// Rubber, plane strain (nearly incompressible: the Q4's selective
 /// integration, so the energy screen is off and every step checks every
@@ -189,8 +189,14 @@ fn a_failed_step_leaves_the_state_and_the_last_report_as_they_were() {
     let last = simulation.last_step();
     assert_eq!(last.contact.normal_force, report.contact.normal_force);
     assert_eq!(last.contact.gap, report.contact.gap);
-    assert_eq!(last.kinetic_energy.to_bits(), report.kinetic_energy.to_bits());
-    assert_eq!(last.elastic_energy.to_bits(), report.elastic_energy.to_bits());
+    assert_eq!(
+        last.kinetic_energy.to_bits(),
+        report.kinetic_energy.to_bits()
+    );
+    assert_eq!(
+        last.elastic_energy.to_bits(),
+        report.elastic_energy.to_bits()
+    );
     assert_eq!(last.external_work.to_bits(), report.external_work.to_bits());
 }
 
@@ -200,16 +206,21 @@ fn a_body_carried_far_by_a_prescribed_motion_is_not_inverted() {
     // follows rigidly. The driven nodes must count where the motion puts
     // them, not where the DofMap holds them (at zero).
     let mesh = Mesh::rectangle([0.0, 0.0], [0.01, 0.01], 4, 4).unwrap();
-    let body = Body::new(mesh, rubber(false)).with_prescribed_motion(
-        Motion::displacement(Edge::Bottom, [0.0, -0.05]).ramped(0.0, 0.05),
-    );
+    let body = Body::new(mesh, rubber(false))
+        .with_prescribed_motion(Motion::displacement(Edge::Bottom, [0.0, -0.05]).ramped(0.0, 0.05));
     let mut simulation = DynamicContactProblem::builder()
         .body(body)
         .with_time_step(1e-4)
         .build()
         .unwrap();
     simulation.run_until(0.06, |_| {}).unwrap();
-    let uy: Vec<f64> = simulation.displacement().iter().skip(1).step_by(2).copied().collect();
+    let uy: Vec<f64> = simulation
+        .displacement()
+        .iter()
+        .skip(1)
+        .step_by(2)
+        .copied()
+        .collect();
     assert!(uy.iter().all(|&u| (u + 0.05).abs() < 1e-3), "{uy:?}");
 }
 
@@ -232,5 +243,9 @@ fn a_prescribed_motion_that_crushes_a_block_is_an_inverted_element() {
         "{error}"
     );
     // Before the top reaches the bottom (at half the ramp, t = 10 ms).
-    assert!(simulation.time() > 0.0 && simulation.time() < 0.0101, "{}", simulation.time());
+    assert!(
+        simulation.time() > 0.0 && simulation.time() < 0.0101,
+        "{}",
+        simulation.time()
+    );
 }

@@ -228,8 +228,11 @@ impl Simulation {
     /// with [`write_lcp_json`](crate::lcp::write_lcp_json) and replayed), a
     /// solver that returned something other than a solution, a singular
     /// impulse system, a load that is not finite (with the body, node and
-    /// component), or a new state that is not finite (the first
-    /// non-finite entry's body, node and component when there is one).
+    /// component), a new state that is not finite (the first
+    /// non-finite entry's body, node and component when there is one), or
+    /// one that turns an element inside out
+    /// ([`StepError::InvertedElement`]: the body, the element and the
+    /// likely cause, such as loads in the wrong units).
     ///
     /// A failed step changes nothing: the step count, the time, the
     /// displacement and velocity, the energies and works, the
