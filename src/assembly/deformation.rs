@@ -435,12 +435,13 @@ mod tests {
                     .map(|p| (0..u.len()).map(|q| u[p] * k[p][q] * u[q]).sum::<f64>())
                     .sum::<f64>();
             if kind == ElementKind::Triangle3 {
-                // t w det J (2 G) / 8 with w = 1/2, det J = 2 * 1.5 - 0.3 * 0.1.
-                let expected = 0.01 * 0.5 * 2.97 * (1e6 / 1.3) / 8.0;
+                // t w det J (2 G) / 8 with w = 1/6, det J = 2 * 1.5 - 0.3 * 0.1.
+                let expected = 0.01 / 6.0 * 2.97 * (1e6 / 1.3) / 8.0;
                 assert!((limit - expected).abs() < 1e-12 * expected, "{limit}");
+                let three = 3.0 * limit;
                 assert!(
-                    (energy - limit).abs() < 1e-12 * limit,
-                    "{energy} != {limit}"
+                    (energy - three).abs() < 1e-12 * three,
+                    "{energy} != {three}"
                 );
             } else {
                 assert!(energy > limit, "{kind}: {energy} <= {limit}");
