@@ -208,7 +208,7 @@ impl DeformationCheck {
         let points = element.kind.quadrature().len();
         Some(
             (0..points)
-                .map(|p| self.determinant(element, p, displacement))
+                .map(|p| self.determinant(element, p, &|dof| displacement[dof]))
                 .collect(),
         )
     }
@@ -224,6 +224,17 @@ impl DeformationCheck {
     /// freedom.
     pub fn first_inversion(&self, displacement: &[f64]) -> Option<InvertedElement> {
         self.check_length(displacement);
+        self.first_inversion_by(|dof| displacement[dof])
+    }
+
+    /// As [`first_inversion`](Self::first_inversion), with the
+    /// displacement of global degree of freedom `dof` given by
+    /// `displacement(dof)` (to read it from where it is kept, without
+    /// gathering it into one vector).
+    pub(crate) fn first_inversion_by(
+        &self,
+        displacement: impl Fn(usize) -> f64,
+    ) -> Option<InvertedElement> {
         // NaN (a state that is not finite) counts as the worst value.
         let key = |det: f64| if det.is_nan() { f64::NEG_INFINITY } else { det };
         let mut worst: Option<InvertedElement> = None;
@@ -231,7 +242,7 @@ impl DeformationCheck {
         for element in &self.elements {
             let mut smallest = (f64::INFINITY, 0);
             for point in 0..element.kind.quadrature().len() {
-                let det = self.determinant(element, point, displacement);
+                let det = self.determinant(element, point, &displacement);
                 if key(det) < key(smallest.0) {
                     smallest = (det, point);
                 }
@@ -268,14 +279,19 @@ impl DeformationCheck {
     }
 
     /// `det(I + A)`, `A = sum_a u_a (grad N_a)^T`, at one point.
-    fn determinant(&self, element: &CheckedElement, point: usize, u: &[f64]) -> f64 {
+    fn determinant(
+        &self,
+        element: &CheckedElement,
+        point: usize,
+        u: &impl Fn(usize) -> f64,
+    ) -> f64 {
         let count = element.kind.node_count();
         let nodes = &self.nodes[element.node_start..element.node_start + count];
         let start = element.gradient_start + point * count;
         let gradients = &self.gradients[start..start + count];
         let mut a = [0.0; 4];
         for (&node, g) in nodes.iter().zip(gradients) {
-            let (ux, uy) = (u[2 * node], u[2 * node + 1]);
+            let (ux, uy) = (u(2 * node), u(2 * node + 1));
             a[0] += ux * g[0];
             a[1] += ux * g[1];
             a[2] += uy * g[0];

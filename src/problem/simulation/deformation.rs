@@ -15,12 +15,17 @@ impl Simulation {
         solver: &mut StaticSolver,
         time: f64,
     ) -> Result<(), StaticError> {
-        let mut deformed = self.displacement.clone();
-        for (free, &value) in solver.increment.state.iter().enumerate() {
-            deformed[self.dof_map.global_of_free(free)] = value;
-        }
+        // The free DOFs from the solution, the others where the
+        // simulation holds them (without gathering: an increment of a
+        // quasi-static run allocates nothing).
+        let free_of_global = self.dof_map.free_of_global();
+        let (free, held) = (&solver.increment.state, &self.displacement);
         let check = self.integrator.matrices().deformation();
-        match check.first_inversion(&deformed) {
+        let at = |dof: usize| match free_of_global[dof] {
+            usize::MAX => held[dof],
+            index => free[index],
+        };
+        match check.first_inversion_by(at) {
             None => Ok(()),
             Some(inverted) => {
                 solver.forget_increment(&self.contact);
