@@ -149,7 +149,9 @@ fn traction_nodal_force_and_body_force_on_named_sets_and_edge_sets() {
     let body = Body::new(mesh, material)
         .with_load(Load::traction("base", [3.0, 0.0]))
         .with_load(Load::pressure("base", 10.0).with_time_function(smooth.clone()))
-        .with_load(Load::nodal_force(vec![0, 4], [0.0, 1.0]))
+        // (A small force: 1 N at a node of this soft plate, a linear
+        // strain of about 1000, turns its element inside out.)
+        .with_load(Load::nodal_force(vec![0, 4], [0.0, 1e-4]))
         .with_load(
             Load::body_force([0.0, 100.0]).with_time_function(TimeFunction::custom(|t| 2.0 * t)),
         );
@@ -165,7 +167,7 @@ fn traction_nodal_force_and_body_force_on_named_sets_and_edge_sets() {
         expected[0] += 3.0 * 2.0 * h * thickness * 1e-3;
         // The pressure on the bottom pushes up (+y).
         expected[1] += 10.0 * 2.0 * h * thickness * avg(&|t| smooth.value(t));
-        expected[1] += 2.0 * 1e-3;
+        expected[1] += 2.0 * 1e-4 * 1e-3;
         expected[1] += 100.0 * 0.08 * 0.04 * thickness * avg(&|t| 2.0 * t);
         sim.step().unwrap();
         let p = sim.momentum();
