@@ -202,6 +202,14 @@ pub struct Integrator {
     /// on success, so that a failed step leaves the last good report as
     /// it leaves the state.
     scratch: StepOutcome,
+    /// The end-of-step displacement over all degrees of freedom, for the
+    /// check that it inverts no element: the prescribed values in place,
+    /// and those of driven degrees of freedom as last set
+    /// ([`Integrator::set_driven_displacement`]).
+    deformed: Vec<f64>,
+    /// Whether some degree of freedom is driven: the elastic energy of a
+    /// step (with driven degrees of freedom at zero) then bounds nothing.
+    driven: bool,
 }
 
 impl Integrator {
@@ -320,6 +328,8 @@ impl Integrator {
         // Massless contact nodes (the redistributed mass) take no impulse.
         let massless = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
         let impact = ImpactLaws::new(nc, &operators.pairs.w, params.impact_correction(), massless)?;
+        let mut deformed = vec![0.0; matrices.dofs().dof_count()];
+        matrices.dofs().scatter(&vec![0.0; n], &mut deformed);
         Ok(Integrator {
             identity: next_identity(),
             contact_identity: contact.identity(),
@@ -333,6 +343,8 @@ impl Integrator {
             scratch: StepOutcome::with_pairs(nc),
             operators: Some(operators),
             matrices,
+            deformed,
+            driven: false,
         })
     }
 
@@ -375,6 +387,8 @@ impl Integrator {
         state.exact_products(&matrices);
         let massless = matrices.mass_kind() == crate::assembly::MassMatrix::Redistributed;
         let none = Mat::<f64>::zeros(0, 0);
+        let mut deformed = vec![0.0; matrices.dofs().dof_count()];
+        matrices.dofs().scatter(&vec![0.0; n], &mut deformed);
         Ok(Integrator {
             identity: next_identity(),
             contact_identity: contact.identity(),
@@ -387,6 +401,8 @@ impl Integrator {
             impact: ImpactLaws::new(0, &none, params.impact_correction(), massless)?,
             scratch: StepOutcome::with_pairs(contact.len()),
             operators: None,
+            deformed,
+            driven: false,
             matrices,
         })
     }
@@ -554,6 +570,23 @@ impl Integrator {
         0.5 * dot(u, ku) - dot(u, self.matrices.prescribed_load()) + self.prescribed_energy
     }
 
+    /// The displacement at the end of the next step of a degree of freedom
+    /// that the caller drives (`global_dof` in the numbering of the
+    /// matrices' [`DofMap`](crate::assembly::DofMap), prescribed there, its
+    /// value changing in time, like the DOFs of a
+    /// [`Motion`](crate::problem::Motion)): the check that a step inverts
+    /// no element reads it (otherwise a prescribed DOF counts with its
+    /// value in the `DofMap`). Once any is set, every step checks every
+    /// element: the energy screen (`DeformationCheck::energy_limit`)
+    /// no longer applies.
+    ///
+    /// # Panics
+    /// If `global_dof` is not a degree of freedom of the matrices.
+    pub fn set_driven_displacement(&mut self, global_dof: usize, value: f64) {
+        self.deformed[global_dof] = value;
+        self.driven = true;
+    }
+
     /// The factorization used for `M*` and `M` (`Sparse` or `Envelope`;
     /// [`KimKwak::factorization`] is the one asked for, and what this
     /// returns for an integrator of static solves only, which factors
@@ -591,7 +624,8 @@ impl Integrator {
     /// # Errors
     /// [`StepError`]: the LCP could not be formed or solved, the solver
     /// returned something that is not a solution, the impulse system is
-    /// singular, or the new state is not finite; [`StepError::LoadLength`]
+    /// singular, the new state is not finite, or it turns an element
+    /// inside out ([`StepError::InvertedElement`]); [`StepError::LoadLength`]
     /// if a load vector's length is not the number of free degrees of
     /// freedom; [`StepError::ForeignContactSet`] if `contact` is not the
     /// set the integrator was built with (or a clone of it);
@@ -781,7 +815,27 @@ impl Integrator {
                 });
             }
         }
-        Ok(())
+        self.check_deformation(outcome.elastic_energy)
+    }
+
+    /// Refuse an end-of-step displacement that turns an element inside
+    /// out. Free when the step's elastic energy proves that none can be
+    /// ([`DeformationCheck::energy_limit`](crate::assembly::DeformationCheck::energy_limit)),
+    /// else one pass over the elements.
+    fn check_deformation(&mut self, elastic_energy: f64) -> Result<(), Failure> {
+        let check = self.matrices.deformation();
+        if !self.driven && elastic_energy < check.energy_limit() {
+            return Ok(());
+        }
+        let (u3, _) = self.state.next_displacement();
+        let dofs = self.matrices.dofs();
+        for (free, &value) in u3.iter().enumerate() {
+            self.deformed[dofs.global_of_free(free)] = value;
+        }
+        match check.first_inversion(&self.deformed) {
+            Some(inverted) => Err(Failure::InvertedElement(inverted)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -16,6 +16,7 @@ mod hertz_arc;
 mod impact_laws;
 mod initial_adjustment;
 mod invalid;
+mod inversion;
 mod loads;
 mod motion;
 mod patch_contact;

@@ -168,6 +168,10 @@ impl Simulation {
             self.solver.as_mut(),
             time,
         )?;
+        // An increment that turns an element inside out is refused before
+        // its geometry is iterated (which it would only confuse), and the
+        // converged state is checked again before the commit.
+        self.check_static_deformation(solver, time)?;
         let geometry_iterations = match self.converge_geometry(solver, time) {
             Ok(iterations) => iterations,
             Err(error) => {
@@ -176,8 +180,12 @@ impl Simulation {
                 return Err(error);
             }
         };
-        // The solved state is final here: checks of it come before the
-        // commit.
+        if geometry_iterations > 1 {
+            if let Err(error) = self.check_static_deformation(solver, time) {
+                self.contact.update(&self.displacement);
+                return Err(error);
+            }
+        }
         let first = solution.displacement.is_empty();
         let work = self.load_work(solver, first);
         let friction = friction_work(solver, solution, first);
