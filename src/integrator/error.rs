@@ -298,7 +298,7 @@ pub enum StepError {
     /// time step far too large for the loads, or a support missing, so
     /// that a load drives a body without limit.
     #[error(
-        "step {step} (from t = {time:.6e}) failed: the displacement turns element {element} ({kind}, centroid ({:.4e}, {:.4e})) of body {body} inside out: det(I + grad u) = {determinant:.4e} at its quadrature point {point}{}; the small-strain theory means nothing there. Likely causes: loads in the wrong units (Pa for MPa, N for kN), a time step too large for the loads, or a missing support",
+        "step {step} (from t = {time:.6e}) failed: the displacement turns element {element} ({kind}, centroid ({:.4e}, {:.4e})) of body {body} inside out: det(I + grad u) = {determinant:.4e} at its quadrature point {point}{}; the small-strain theory means nothing there. Likely causes: loads or a modulus in the wrong units (Pa for MPa, N for kN), a time step too large for the loads, or a missing support",
         centroid[0], centroid[1], inverted_others(*inverted_elements)
     )]
     InvertedElement {

@@ -122,7 +122,7 @@ pub enum StaticError {
     /// cycle (a load at the edge of a contact) or the displacement be too
     /// large for the small-strain rows; reach the load in
     /// [`QuasiStatic`](super::QuasiStatic) increments.
-    #[error("static solve at t = {time:e}: the contact geometry did not converge in {iterations} solves: the nodal contact forces on the rows of the solved state differ by {force_residual:.3e} (relative) and the gaps miss by {gap_residual:.3e} of the displacement{}, above the tolerance {tolerance:.0e}; reach the load in QuasiStatic increments", pair.map_or(String::new(), |j| format!(" (worst at pair {j})")))]
+    #[error("static solve at t = {time:e}: the contact geometry did not converge in {iterations} solves: the nodal contact forces on the rows of the solved state differ by {force_residual:.3e} (relative) and the gaps miss by {gap_residual:.3e} of the displacement{}, above the tolerance {tolerance:.0e}; reach the load in QuasiStatic increments, or use SurfaceMethod::Mortar (node-to-segment rows jump between master segments, and a fine mesh can cycle between them)", pair.map_or(String::new(), |j| format!(" (worst at pair {j})")))]
     GeometryNotConverged {
         /// The (pseudo-)time of the loads.
         time: f64,
@@ -155,7 +155,7 @@ pub enum StaticError {
     /// or a support missing, so that a soft path carries the whole load.
     /// The simulation is unchanged.
     #[error(
-        "static solve at t = {time:e}: the solution turns element {element} ({kind}, centroid ({:.4e}, {:.4e})) of body {body} inside out: det(I + grad u) = {determinant:.4e} at its quadrature point {point}{}; the small-strain theory means nothing there. Likely causes: loads in the wrong units (Pa for MPa, N for kN) or a missing support",
+        "static solve at t = {time:e}: the solution turns element {element} ({kind}, centroid ({:.4e}, {:.4e})) of body {body} inside out: det(I + grad u) = {determinant:.4e} at its quadrature point {point}{}; the small-strain theory means nothing there. Likely causes: loads or a modulus in the wrong units (Pa for MPa, N for kN) or a missing support",
         centroid[0], centroid[1], crate::assembly::inverted_others(*inverted_elements)
     )]
     InvertedElement {
