@@ -351,12 +351,17 @@ pub fn solve_of(
     // increasing x either way.
     let pn = &solution.contact.normal_force;
     let mut pressure = nodal_pressure(&xs, pn);
-    for ((point, &force), weight) in pressure.iter_mut().zip(pn).zip(&weights) {
+    for ((point, &p), weight) in pressure
+        .iter_mut()
+        .zip(&solution.contact_pressure)
+        .zip(&weights)
+    {
         // A mortar pair's force is `w_j` times the multiplier (the
-        // pressure) at its node: the pressure is `Pn_j / w_j`, with the
-        // weight its row was built with.
-        if let Some(w) = *weight {
-            point.1 = if w > 0.0 { force / w } else { 0.0 };
+        // pressure) at its node: the solution's pressure is that force over
+        // the weight brought back to the reference configuration (per unit
+        // reference area, as the linear theory's stresses and Hertz's p0).
+        if weight.is_some() {
+            point.1 = p;
         }
     }
     let (a, p0) = fit(&pressure);

@@ -526,7 +526,7 @@ fn hertz_quadratic_table() {
 /// Hertz on quadratic meshes: the cylinder of Q9 elements (curved edges,
 /// the arc's middle nodes on the arc) on a Q9 block, mortar contact, static
 /// solve: within 1 % of Hertz's a and p0 at 4 elements on the half-width
-/// (measured 0.012 % and 0.364 %, 2624 DOFs with the far field graded by
+/// (measured 0.12 % and 0.20 %, 2624 DOFs with the far field graded by
 /// 1.5). The Q4 model on the same grading reaches 1 % at n = 5 with 936
 /// DOFs (`docs/validation.md`, "Hertz on quadratic meshes": the contact
 /// edge's square-root pressure, not the element order, limits the

@@ -130,10 +130,10 @@ fn hertz_on_an_elastic_block_with_friction_solves() {
         );
         // The vertical resultant of the normal and tangential forces.
         assert!((r.force_balance - 1.0).abs() < 1e-6, "{}", r.force_balance);
-        // Measured with the converged geometry: a 0.145 %, p0 0.76 %
-        // (mortar, mu = 1e-3); 0.158 %, 0.72 % (mortar, 0.1). On the
-        // reference rows alone they were 0.004 %, 0.21 % and 0.03 %,
-        // 0.09 %.
+        // Measured with the converged geometry and the pressure per unit
+        // reference area: a 0.035 %, p0 0.066 % (mortar, mu = 1e-3);
+        // 0.039 %, 0.065 % (mortar, 0.1). On the reference rows alone
+        // they were 0.004 %, 0.21 % and 0.03 %, 0.09 %.
         assert!(r.error_a < 0.01 && r.error_p0 < 0.01, "{r:?}");
         if foundation == mortar {
             let change = (r.p0 - frictionless.p0).abs() / frictionless.p0;
