@@ -98,6 +98,14 @@ struct IncrementWork {
     /// |u0|)_i)`, the size of its terms.
     h: Vec<f64>,
     h_size: Vec<f64>,
+    /// The modal loads as computed, before `check_modal_loads` drops the
+    /// parts weak levers balance.
+    h_computed: Vec<f64>,
+    /// Whether `out_of_balance`, `free_solution`, `h_computed` and
+    /// `h_size` are those of the current increment: they depend on `u0`
+    /// and the loads only, not on the rows, so the geometry iteration's
+    /// solves reuse them.
+    free_solution_current: bool,
     /// `D^T P` on the contact DOFs.
     forces: Vec<f64>,
     /// The forces of the LCP's pairs (`pairs` order), for the balance
@@ -246,6 +254,8 @@ impl StaticSolver {
                 r: faer::Col::zeros(2 * nc),
                 h: vec![0.0; nm],
                 h_size: vec![0.0; nm],
+                h_computed: vec![0.0; nm],
+                free_solution_current: false,
                 forces: Vec::new(),
                 pair_normal: Vec::with_capacity(nc),
                 pair_tangential: Vec::with_capacity(nc),
@@ -410,6 +420,7 @@ impl StaticSolver {
     /// The next solve is a new increment: its rows are those of `u0`.
     pub(crate) fn start_increment(&mut self) {
         self.geometry_offset = None;
+        self.work.free_solution_current = false;
     }
 
     /// The next solve re-linearises the contact geometry at the state of
@@ -517,6 +528,31 @@ impl StaticSolver {
     /// `r` from `x0`, and the modal loads `h = R^T f0` with the size of
     /// their terms.
     fn out_of_balance_load(&mut self, matrices: &SystemMatrices, contact: &ContactSet, u0: &[f64]) {
+        // A solve of the geometry iteration (same `u0`, same loads): the
+        // free solution and the modal loads are those of the increment's
+        // first solve; only the rows' right-hand side changes.
+        let reuse = self.geometry_offset.is_some() && self.work.free_solution_current;
+        if !reuse {
+            self.free_solution_and_modal_loads(matrices, u0);
+        }
+        let work = &mut self.work;
+        work.h.copy_from_slice(&work.h_computed);
+        let nc = self.pairs.len();
+        let dofs = &self.stiffness.contact_dofs;
+        for (a, &j) in self.pairs.iter().enumerate() {
+            let gap0 = contact.gap0()[j];
+            let normal = contact.normal_row(j);
+            work.r[a] = gap0 + dot_free(normal, dofs, &work.free_solution);
+            if let Some(offset) = &self.geometry_offset {
+                work.r[a] -= dot_free(normal, dofs, offset);
+            }
+            work.r[nc + a] = dot_free(contact.tangent_row(j), dofs, &work.free_solution);
+        }
+    }
+
+    /// `f0 = F - K u0`, `x0 = K+ f0`, and the modal loads `h = R^T f0`
+    /// with the size of their terms, into the work (`h_computed`).
+    fn free_solution_and_modal_loads(&mut self, matrices: &SystemMatrices, u0: &[f64]) {
         let work = &mut self.work;
         // The free rigid-body modes are in the null space of K, so K u0 is
         // computed on u0 without them: on u0 itself its round-off is
@@ -530,17 +566,6 @@ impl StaticSolver {
         }
         self.stiffness
             .apply_inverse(&work.out_of_balance, None, &mut work.free_solution);
-        let nc = self.pairs.len();
-        let dofs = &self.stiffness.contact_dofs;
-        for (a, &j) in self.pairs.iter().enumerate() {
-            let gap0 = contact.gap0()[j];
-            let normal = contact.normal_row(j);
-            work.r[a] = gap0 + dot_free(normal, dofs, &work.free_solution);
-            if let Some(offset) = &self.geometry_offset {
-                work.r[a] -= dot_free(normal, dofs, offset);
-            }
-            work.r[nc + a] = dot_free(contact.tangent_row(j), dofs, &work.free_solution);
-        }
         if !self.modes.is_empty() {
             let (cp, ri, av) = &self.abs_stiffness;
             for (j, t) in work.term_size.iter_mut().enumerate() {
@@ -556,9 +581,10 @@ impl StaticSolver {
                 h += v * work.out_of_balance[mode.start + i];
                 size += (v * work.term_size[mode.start + i]).abs();
             }
-            work.h[m] = h;
+            work.h_computed[m] = h;
             work.h_size[m] = size;
         }
+        work.free_solution_current = true;
     }
 
     /// The part of the modal loads that no pair can act on must vanish (a
